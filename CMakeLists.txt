@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(Cubist VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CUBIST_BUILD_TESTS "Build the test suite" ON)
+option(CUBIST_BUILD_RUNTIME "Build the Vulkan runtime (cubist-view)" ON)
+option(CUBIST_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+include(cmake/CubistWarnings.cmake)
+
+# Every dependency comes from Debian's packages through find_package; nothing is vendored.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(OpenSubdiv REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+add_subdirectory(engine)
+add_subdirectory(baker)
+if(CUBIST_BUILD_RUNTIME)
+  find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
+  find_package(glfw3 3.3 REQUIRED)
+  add_subdirectory(shaders)
+  add_subdirectory(runtime)
+endif()
+
+if(CUBIST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,13 @@
+# baker: the offline pipeline and cubist-bake. Depends on engine only; never on runtime/ or Vulkan.
+file(GLOB CUBIST_BAKER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER CUBIST_BAKER_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(cubist_baker STATIC ${CUBIST_BAKER_SOURCES})
+target_include_directories(cubist_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(cubist_baker
+  PUBLIC cubist_engine Eigen3::Eigen
+  PRIVATE OpenMeshCore embree nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+cubist_target_warnings(cubist_baker)
+
+add_executable(cubist-bake src/main.cpp)
+target_link_libraries(cubist-bake PRIVATE cubist_baker CLI11::CLI11 nlohmann_json::nlohmann_json)
+cubist_target_warnings(cubist-bake)

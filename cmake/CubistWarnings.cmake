@@ -1,0 +1,7 @@
+# Warnings are errors in project code (never in third-party headers, which are SYSTEM).
+function(cubist_target_warnings target)
+  target_compile_options(${target} PRIVATE
+    -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+    -Wunused -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2
+    -Wimplicit-fallthrough -Werror)
+endfunction()

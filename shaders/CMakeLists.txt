@@ -1,0 +1,1 @@
+# owned by the runtime work; replaced when it lands

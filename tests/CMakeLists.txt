@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every test binary knows where the sources and the sample content are.
+set(CUBIST_TEST_DEFINITIONS
+  CUBIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CUBIST_CONTENT_DIR="${PROJECT_SOURCE_DIR}/content"
+  CUBIST_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  CUBIST_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test-output")
+
+# cubist_add_gtest(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2)
+function(cubist_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE ${CUBIST_TEST_DEFINITIONS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
+  cubist_target_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${ARG_PROPERTIES})
+endfunction()
+
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
+
+# One folder per module; each owns its CMakeLists.txt.
+foreach(module layering asset mesh_input inputs cli runtime)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
