@@ -1,7 +1,50 @@
-// cubist-bake: mesh + polycube (+ strokes) -> .cubist asset + report.json.
-// (Being assembled; the stages land in baker/src as they are written.)
+// cubist-bake: triangle mesh + polycube (+ strokes) -> .cubist asset (+ report.json).
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
-int main() {
-  std::fprintf(stderr, "cubist-bake: not assembled yet\n");
-  return 1;
+#include <exception>
+
+#include "cubist/baker/bake.h"
+#include "cubist/engine/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"cubist-bake: turns a dense triangle mesh and a coarse polycube (with optional "
+               "sketched strokes) into a Cubist subdivision asset"};
+  cubist::BakeOptions options;
+  std::string strokes, report, debugDir;
+  app.add_option("--mesh", options.meshPath, "input triangle mesh (.obj, .ply, .off, .stl)")
+      ->required();
+  app.add_option("--polycube", options.polycubePath, "polycube.json")->required();
+  app.add_option("--strokes", strokes, "strokes.json: sketched stroke correspondences");
+  app.add_option("-o,--output", options.outputPath, "the asset to write (.cubist)")->required();
+  app.add_option("--report", report, "where to write report.json");
+  app.add_option("--debug-dir", debugDir, "folder for debug files (OBJ of M, P and the strokes)");
+  app.add_flag("--fill-holes", options.fillHoles,
+               "close open boundaries (minimal-area triangulation, refined and faired)");
+  app.add_flag("--largest-component", options.largestComponent,
+               "keep only the largest connected component of the mesh");
+  app.add_option("--snap-tolerance", options.snapToleranceFraction,
+                 "how far a stroke point may lie from the surface, as a fraction of the "
+                 "bounding-box diagonal")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  if (!strokes.empty()) options.strokesPath = strokes;
+  if (!report.empty()) options.reportPath = report;
+  if (!debugDir.empty()) options.debugDir = debugDir;
+  options.showProgress = ::isatty(STDERR_FILENO) != 0;
+
+  try {
+    cubist::runBake(options);
+  } catch (const cubist::InputError& error) {
+    std::fprintf(stderr, "cubist-bake: error: %s\n", error.what());
+    return 1;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "cubist-bake: error: %s\n", error.what());
+    return 1;
+  }
+  std::printf("cubist-bake: wrote %s\n", options.outputPath.c_str());
+  return 0;
 }

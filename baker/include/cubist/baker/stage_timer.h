@@ -1,0 +1,32 @@
+#pragma once
+// Per-stage wall time and peak resident memory, for report.json and tools/bench.
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace cubist {
+
+struct StageRecord {
+  std::string name;
+  double seconds = 0.0;
+  double peakMemoryMiB = 0.0;  // the process's peak resident set at the end of the stage
+};
+
+class StageTimer {
+public:
+  explicit StageTimer(bool showProgress) : showProgress_(showProgress) {}
+  void begin(std::string name);
+  void end();
+  const std::vector<StageRecord>& records() const { return records_; }
+  double totalSeconds() const;
+
+private:
+  bool showProgress_;
+  std::string current_;
+  std::chrono::steady_clock::time_point start_;
+  std::vector<StageRecord> records_;
+};
+
+double peakResidentMemoryMiB();
+
+}  // namespace cubist

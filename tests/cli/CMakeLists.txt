@@ -1,0 +1,16 @@
+# cubist-bake as a user runs it: bad inputs give a one-line error, exit 1 and no output.
+cubist_add_gtest(bake_cli_test
+  SOURCES bake_cli_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(bake_cli_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
+add_dependencies(bake_cli_test cubist-bake)
+
+# The sample asset that the golden-image tests render: bunny-small on its hand-made polycube.
+add_test(NAME bake_sample_asset
+  COMMAND cubist-bake
+    --mesh ${PROJECT_SOURCE_DIR}/content/meshes/bunny-small.off
+    --polycube ${PROJECT_SOURCE_DIR}/content/bunny-small.polycube.json
+    --strokes ${PROJECT_SOURCE_DIR}/content/bunny-small.strokes.json
+    -o ${PROJECT_BINARY_DIR}/test-output/sample.cubist
+    --report ${PROJECT_BINARY_DIR}/test-output/sample.report.json)
+set_tests_properties(bake_sample_asset PROPERTIES FIXTURES_SETUP CubistSampleAsset)

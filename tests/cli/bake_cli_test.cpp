@@ -1,0 +1,270 @@
+// cubist-bake end to end: every bad input is refused with exit code 1, a one-line message
+// that names the problem, and no output file left behind; good inputs write both outputs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "run_process.h"
+
+namespace fs = std::filesystem;
+using cubist::test::runProcess;
+
+namespace {
+
+const fs::path kContent = CUBIST_CONTENT_DIR;
+const fs::path kBunnyMesh = kContent / "meshes" / "bunny-small.off";
+const fs::path kBunnyPolycube = kContent / "bunny-small.polycube.json";
+const fs::path kBunnyStrokes = kContent / "bunny-small.strokes.json";
+
+// A closed tetrahedron, counter-clockwise from outside, and matching one-cube polycube.
+const char* kTetrahedron = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+const char* kOneCube = R"({"format":"cubist-polycube","version":1,"cell_size":1.0,
+  "origin":[0,0,0],"cells":[[0,0,0]]})";
+
+class BakeCli : public ::testing::Test {
+protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(CUBIST_TEST_OUTPUT_DIR) / "cli" / info->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+
+  fs::path write(const std::string& name, const std::string& text) const {
+    const fs::path path = dir_ / name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  }
+
+  fs::path asset() const { return dir_ / "out.cubist"; }
+  fs::path report() const { return dir_ / "report.json"; }
+
+  cubist::test::ProcessResult bake(const fs::path& mesh, const fs::path& polycube,
+                                   std::vector<std::string> extra = {}) const {
+    std::vector<std::string> args = {CUBIST_BAKE_EXE, "--mesh", mesh.string(), "--polycube",
+                                     polycube.string(), "-o", asset().string(), "--report",
+                                     report().string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return runProcess(args);
+  }
+
+  // The contract for bad input: exit 1, one line naming the problem, nothing written.
+  void expectRefused(const cubist::test::ProcessResult& result,
+                     const std::vector<std::string>& phrases) const {
+    EXPECT_EQ(result.exitCode, 1) << result.output;
+    ASSERT_FALSE(result.output.empty());
+    EXPECT_EQ(result.output.find('\n'), result.output.size() - 1)
+        << "expected a one-line message, got:\n" << result.output;
+    EXPECT_EQ(result.output.rfind("cubist-bake: error: ", 0), 0u) << result.output;
+    for (const std::string& phrase : phrases)
+      EXPECT_NE(result.output.find(phrase), std::string::npos)
+          << "message lacks '" << phrase << "':\n" << result.output;
+    EXPECT_FALSE(fs::exists(asset())) << "partial asset left behind";
+    EXPECT_FALSE(fs::exists(report())) << "partial report left behind";
+    for (const auto& entry : fs::directory_iterator(dir_))
+      EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+  }
+
+  nlohmann::json readReport() const {
+    std::ifstream in(report());
+    return nlohmann::json::parse(in);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(BakeCli, BakesTheSampleAndWritesAReport) {
+  const auto result = bake(kBunnyMesh, kBunnyPolycube, {"--strokes", kBunnyStrokes.string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  ASSERT_TRUE(fs::exists(asset()));
+  const nlohmann::json r = readReport();
+  EXPECT_EQ(r["format"], "cubist-report");
+  EXPECT_EQ(r["mesh"]["genus"], 0);
+  EXPECT_EQ(r["mesh"]["triangles"], 6966);
+  EXPECT_EQ(r["polycube"]["genus"], 0);
+  EXPECT_GT(r["base_mesh"]["faces"].get<int>(), 0);
+  EXPECT_GT(r["strokes"]["strokes_in_file"].get<int>(), 0);
+  EXPECT_FALSE(r["stages"].empty());
+}
+
+TEST_F(BakeCli, HelpListsTheOptions) {
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--help"});
+  EXPECT_EQ(result.exitCode, 0);
+  for (const char* flag : {"--mesh", "--polycube", "--strokes", "--report", "--fill-holes",
+                           "--debug-dir", "--largest-component"})
+    EXPECT_NE(result.output.find(flag), std::string::npos) << flag;
+}
+
+TEST_F(BakeCli, DebugDirGetsViewableFiles) {
+  const auto result = bake(kBunnyMesh, kBunnyPolycube,
+                           {"--strokes", kBunnyStrokes.string(), "--debug-dir",
+                            (dir_ / "debug").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  for (const char* name : {"mesh.obj", "polycube-surface.obj", "strokes-mesh.obj",
+                           "strokes-polycube.obj"})
+    EXPECT_GT(fs::file_size(dir_ / "debug" / name), 0u) << name;
+}
+
+// --- mesh input -------------------------------------------------------------------------
+
+TEST_F(BakeCli, MissingMeshFile) {
+  expectRefused(bake(dir_ / "nope.off", write("p.json", kOneCube)), {"nope.off"});
+}
+
+TEST_F(BakeCli, EmptyMeshFile) {
+  expectRefused(bake(write("empty.off", "OFF\n0 0 0\n"), write("p.json", kOneCube)),
+                {"empty.off"});
+}
+
+TEST_F(BakeCli, NonFiniteCoordinates) {
+  const std::string mesh =
+      "OFF\n4 4 0\n0 0 0\n1 0 0\n0 nan 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  expectRefused(bake(write("nan.off", mesh), write("p.json", kOneCube)), {"nan.off", "finite"});
+}
+
+TEST_F(BakeCli, NonManifoldEdge) {
+  // Three triangles share the edge 0-1.
+  const std::string mesh =
+      "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";
+  expectRefused(bake(write("fan.off", mesh), write("p.json", kOneCube)),
+                {"fan.off", "non-manifold", "vertex"});
+}
+
+TEST_F(BakeCli, NonManifoldVertex) {
+  // Two closed tetrahedra glued at one vertex (vertex 0).
+  const std::string mesh =
+      "OFF\n7 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n-1 0 0\n0 -1 0\n0 0 -1\n"
+      "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
+      "3 0 5 4\n3 0 4 6\n3 0 6 5\n3 4 5 6\n";
+  expectRefused(bake(write("bowtie.off", mesh), write("p.json", kOneCube)),
+                {"bowtie.off", "non-manifold", "vertex"});
+}
+
+TEST_F(BakeCli, NonOrientable) {
+  // A Moebius strip of 6 triangles.
+  const std::string mesh =
+      "OFF\n6 6 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n1 1 0\n2 1 1\n"
+      "3 0 1 4\n3 0 4 3\n3 1 2 5\n3 1 5 4\n3 2 3 0\n3 2 0 5\n";
+  expectRefused(bake(write("moebius.off", mesh), write("p.json", kOneCube)),
+                {"moebius.off", "orientable"});
+}
+
+TEST_F(BakeCli, SeveralComponents) {
+  const std::string mesh =
+      "OFF\n8 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n5 0 0\n6 0 0\n5 1 0\n5 0 1\n"
+      "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n3 4 6 5\n3 4 5 7\n3 4 7 6\n3 5 6 7\n";
+  expectRefused(bake(write("two.off", mesh), write("p.json", kOneCube)),
+                {"two.off", "2", "component", "--largest-component"});
+}
+
+TEST_F(BakeCli, LargestComponentKeepsOne) {
+  const std::string mesh =
+      "OFF\n8 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n5 0 0\n6 0 0\n5 1 0\n5 0 1\n"
+      "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n3 4 6 5\n3 4 5 7\n3 4 7 6\n3 5 6 7\n";
+  const auto result =
+      bake(write("two.off", mesh), write("p.json", kOneCube), {"--largest-component"});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_EQ(readReport()["mesh"]["components_dropped"], 1);
+}
+
+TEST_F(BakeCli, OpenBoundary) {
+  const std::string mesh = "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n";
+  expectRefused(bake(write("open.off", mesh), write("p.json", kOneCube)),
+                {"open.off", "1 boundary loop", "--fill-holes"});
+}
+
+TEST_F(BakeCli, FillHolesClosesTheStanfordBunny) {
+  const auto result = bake(kContent / "meshes" / "stanford-bunny.obj",
+                           write("p.json", kOneCube), {"--fill-holes"});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  const nlohmann::json r = readReport();
+  EXPECT_EQ(r["mesh"]["holes_filled"], 5);
+  EXPECT_EQ(r["mesh"]["unreferenced_vertices_dropped"], 1113);
+  EXPECT_EQ(r["mesh"]["genus"], 0);
+}
+
+TEST_F(BakeCli, PolygonsDegenerateAndUnreferencedAreRepairedAndCounted) {
+  // A cube of quads, one extra unused vertex, and one degenerate triangle.
+  const std::string mesh =
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nv 9 9 9\n"
+      "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\nf 1 1 2\n";
+  const auto result = bake(write("cube.obj", mesh), write("p.json", kOneCube));
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  const nlohmann::json r = readReport();
+  EXPECT_EQ(r["mesh"]["polygons_triangulated"], 6);
+  EXPECT_EQ(r["mesh"]["degenerate_faces_dropped"], 1);
+  EXPECT_EQ(r["mesh"]["unreferenced_vertices_dropped"], 1);
+  EXPECT_EQ(r["mesh"]["triangles"], 12);
+}
+
+// --- polycube input ----------------------------------------------------------------------
+
+TEST_F(BakeCli, PolycubeNotJson) {
+  expectRefused(bake(write("t.off", kTetrahedron), write("bad.json", "{cells: ")), {"bad.json"});
+}
+
+TEST_F(BakeCli, PolycubeWrongVersion) {
+  const std::string p = R"({"format":"cubist-polycube","version":7,"cell_size":1,
+    "origin":[0,0,0],"cells":[[0,0,0]]})";
+  expectRefused(bake(write("t.off", kTetrahedron), write("v7.json", p)), {"v7.json", "7", "1"});
+}
+
+TEST_F(BakeCli, PolycubeEdgeContact) {
+  const std::string p = R"({"format":"cubist-polycube","version":1,"cell_size":1,
+    "origin":[0,0,0],"cells":[[0,0,0],[1,1,0]]})";
+  expectRefused(bake(write("t.off", kTetrahedron), write("edge.json", p)),
+                {"edge.json", "[0,0,0]", "[1,1,0]"});
+}
+
+TEST_F(BakeCli, PolycubeCornerContact) {
+  const std::string p = R"({"format":"cubist-polycube","version":1,"cell_size":1,
+    "origin":[0,0,0],"cells":[[0,0,0],[1,1,1]]})";
+  expectRefused(bake(write("t.off", kTetrahedron), write("corner.json", p)),
+                {"corner.json", "[0,0,0]", "[1,1,1]"});
+}
+
+TEST_F(BakeCli, GenusMismatchGivesBothNumbers) {
+  // A ring of 8 cells around an empty centre: genus 1, against a genus-0 tetrahedron.
+  const std::string p = R"({"format":"cubist-polycube","version":1,"cell_size":1,
+    "origin":[0,0,0],"cells":[[0,0,0],[1,0,0],[2,0,0],[0,1,0],[2,1,0],[0,2,0],[1,2,0],[2,2,0]]})";
+  expectRefused(bake(write("t.off", kTetrahedron), write("ring.json", p)),
+                {"genus 1", "genus 0"});
+}
+
+// --- strokes input -----------------------------------------------------------------------
+
+TEST_F(BakeCli, StrokePointFarFromTheSurface) {
+  const std::string s = R"({"format":"cubist-strokes","version":1,"strokes":[
+    {"name":"far","closed":false,"mesh":[[0.1,0.1,0.0],[50,50,50]],
+     "polycube":[[0.1,0.1,0.0],[0.5,0.5,0.0]]}]})";
+  expectRefused(bake(write("t.off", kTetrahedron), write("p.json", kOneCube),
+                     {"--strokes", write("far.json", s).string()}),
+                {"far.json", "far", "point 1", "--snap-tolerance"});
+}
+
+TEST_F(BakeCli, StrokeWithoutItsPolycubeSide) {
+  const std::string s = R"({"format":"cubist-strokes","version":1,"strokes":[
+    {"name":"lonely","closed":false,"mesh":[[0.1,0.1,0.0],[0.5,0.1,0.0]],"polycube":[]}]})";
+  expectRefused(bake(write("t.off", kTetrahedron), write("p.json", kOneCube),
+                     {"--strokes", write("lonely.json", s).string()}),
+                {"lonely.json", "lonely", "polycube"});
+}
+
+TEST_F(BakeCli, StrokesWrongFormat) {
+  expectRefused(bake(write("t.off", kTetrahedron), write("p.json", kOneCube),
+                     {"--strokes", write("s.json", R"({"format":"other","version":1})").string()}),
+                {"s.json", "cubist-strokes"});
+}
+
+TEST_F(BakeCli, UnwritableOutputLeavesNothing) {
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", kBunnyMesh.string(), "--polycube",
+                                  kBunnyPolycube.string(), "-o",
+                                  (dir_ / "no-such-dir" / "a.cubist").string()});
+  EXPECT_EQ(result.exitCode, 1) << result.output;
+  EXPECT_NE(result.output.find("no-such-dir"), std::string::npos) << result.output;
+}
+
+}  // namespace
