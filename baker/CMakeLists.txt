@@ -1,6 +1,5 @@
 # baker: the offline pipeline and cubist-bake. Depends on engine only; never on runtime/ or Vulkan.
 file(GLOB CUBIST_BAKER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-list(FILTER CUBIST_BAKER_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(cubist_baker STATIC ${CUBIST_BAKER_SOURCES})
 target_include_directories(cubist_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cubist_baker
@@ -8,6 +7,7 @@ target_link_libraries(cubist_baker
   PRIVATE OpenMeshCore embree nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 cubist_target_warnings(cubist_baker)
 
-add_executable(cubist-bake src/main.cpp)
-target_link_libraries(cubist-bake PRIVATE cubist_baker CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The pipeline that ties the stages together, and its command line.
+add_executable(cubist-bake app/main.cpp app/bake.cpp app/debug_output.cpp)
+target_link_libraries(cubist-bake PRIVATE cubist_baker CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 cubist_target_warnings(cubist-bake)
