@@ -1,0 +1,74 @@
+#pragma once
+// Sample assets and comparison helpers shared by the asset tests.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "cubist/engine/asset.h"
+#include "cubist/engine/error.h"
+
+namespace cubist::test {
+
+// A bumpy n x n grid of quads: positions are not round numbers, square ids vary.
+inline Asset gridAsset(uint32_t n) {
+  Asset asset;
+  for (uint32_t y = 0; y <= n; ++y) {
+    for (uint32_t x = 0; x <= n; ++x) {
+      const float fx = static_cast<float>(x) / 7.0f;
+      const float fy = static_cast<float>(y) / 3.0f;
+      asset.base.positions.push_back({fx, fy, std::sin(fx * 1.3f) * std::cos(fy) - 0.25f});
+    }
+  }
+  for (uint32_t y = 0; y < n; ++y) {
+    for (uint32_t x = 0; x < n; ++x) {
+      const uint32_t v = y * (n + 1) + x;
+      asset.base.quads.push_back({v, v + 1, v + n + 2, v + n + 1});
+      asset.base.quadSquare.push_back((x / 2 + 5 * (y / 3)) % 97);
+    }
+  }
+  asset.metadataJson =
+      R"({"inputs":{"mesh":"xxh3:5f1e2a9c"},"settings":{"levels":)" + std::to_string(n % 5) +
+      R"(},"metrics":{"hausdorff":0.00125,"name":"grïd \u00e9"}})";
+  return asset;
+}
+
+// Bitwise equality, so that -0.0f and NaN payloads would count as differences.
+inline void expectSameAsset(const Asset& a, const Asset& b) {
+  ASSERT_EQ(a.base.positions.size(), b.base.positions.size());
+  for (std::size_t i = 0; i < a.base.positions.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(std::bit_cast<uint32_t>(a.base.positions[i][k]),
+                std::bit_cast<uint32_t>(b.base.positions[i][k]))
+          << "position " << i << " component " << k;
+    }
+  }
+  EXPECT_EQ(a.base.quads, b.base.quads);
+  EXPECT_EQ(a.base.quadSquare, b.base.quadSquare);
+  EXPECT_EQ(a.metadataJson, b.metadataJson);
+}
+
+// The message decodeAsset refuses `bytes` with; fails the test when it accepts them.
+inline std::string refusal(std::span<const uint8_t> bytes, const std::string& source = "sample.cubist") {
+  try {
+    (void)decodeAsset(bytes, source);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "decodeAsset accepted a damaged file of " << bytes.size() << " bytes";
+  return {};
+}
+
+// Every refusal is one line that names the file and says what to do.
+inline void expectWellFormedMessage(const std::string& message,
+                                    const std::string& source = "sample.cubist") {
+  EXPECT_EQ(message.rfind(source + ": ", 0), 0u) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  EXPECT_NE(message.find("re-bake"), std::string::npos) << message;
+}
+
+}  // namespace cubist::test
