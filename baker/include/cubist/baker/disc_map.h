@@ -1,0 +1,44 @@
+#pragma once
+// Harmonic maps of disc-topology patches to the unit disc (paper 3.2.4).
+//
+// Weights: Floater's mean-value coordinates. They are positive for every interior vertex of
+// any triangulation, so by Tutte/Floater the map of a patch onto a convex boundary polygon is
+// an embedding (no flipped triangle), which cotangent weights do not guarantee on the
+// obtuse, scan-quality triangles of real meshes. The price is a non-symmetric system, solved
+// with a sparse LU factorisation shared by the u and v solves.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace cubist {
+
+struct DiscBoundaryAnchor {
+  std::size_t boundaryIndex;  // position in the boundary loop
+  double angle;               // radians, increasing counter-clockwise along the loop
+};
+
+// Places the boundary loop on the unit circle: anchors at their angles (strictly increasing
+// along the loop, within one turn of the first), the vertices between two anchors spread by
+// arc length. With no anchors, the whole loop is spread by arc length from angle 0.
+std::vector<glm::dvec2> circleBoundary(const std::vector<glm::dvec3>& positions,
+                                       const std::vector<uint32_t>& boundaryLoop,
+                                       const std::vector<DiscBoundaryAnchor>& anchors = {});
+
+// Solves for every vertex used by `triangles` a position in the plane such that boundary
+// vertices sit at `boundaryUv` and interior vertices are the mean-value-weighted average of
+// their neighbours. The patch must be a topological disc whose only boundary is
+// `boundaryLoop`, ordered so the patch lies to its left (counter-clockwise in the disc).
+// Returns one uv per entry of `positions`; vertices outside the patch get NaN.
+std::vector<glm::dvec2> harmonicDiscMap(const std::vector<glm::dvec3>& positions,
+                                        const std::vector<std::array<uint32_t, 3>>& triangles,
+                                        const std::vector<uint32_t>& boundaryLoop,
+                                        const std::vector<glm::dvec2>& boundaryUv);
+
+// Triangles whose image has non-positive signed area (flipped or degenerate).
+std::size_t countFlippedTriangles(const std::vector<glm::dvec2>& uv,
+                                  const std::vector<std::array<uint32_t, 3>>& triangles);
+
+}  // namespace cubist

@@ -1,0 +1,70 @@
+#pragma once
+// Segmentation of M and P into matching disc patches (paper 3.2.2-3.2.3).
+//
+// Strokes are sampled (m = floor(L / l) + 2 samples each, matched by relative arc length);
+// a multi-source Dijkstra from the samples gives their Voronoi regions on M, and samples whose
+// regions touch are joined by shortest paths on M and on P. A path is kept only if it crosses
+// no stroke and no kept path on either surface and enters its two samples in the same cyclic
+// order on both (so the two cut graphs stay the same embedded graph). Cuts run along mesh
+// edges: stroke paths and shortest paths are vertex paths. The patches are what is left
+// between the cuts, each re-indexed as its own mesh (a vertex on a cut gets one copy per side).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cubist/engine/mesh.h"
+
+namespace cubist {
+
+// One stroke pair as vertex paths on M and on P (consecutive vertices share a mesh edge).
+struct StrokePaths {
+  std::string name;
+  bool closed = false;
+  std::vector<uint32_t> meshPath, polycubePath;
+};
+
+struct SegmentationOptions {
+  // The stroke spacing l is the shortest distance between two strokes, clamped to this range
+  // (fractions of M's bounding-box diagonal): the lower bound keeps nearly touching strokes
+  // from producing thousands of samples, the upper bound keeps samples dense enough to cut
+  // the surface into discs when there are only a few strokes.
+  double minSampleSpacing = 0.03;
+  double maxSampleSpacing = 0.12;
+};
+
+struct SurfaceSide {
+  const TriangleMesh* surface = nullptr;
+  std::vector<uint32_t> sampleVertex;  // per sample
+};
+
+// A patch of one surface as a disc mesh of its own.
+struct Patch {
+  std::vector<uint32_t> vertexOrigin;             // patch vertex -> surface vertex
+  std::vector<std::array<uint32_t, 3>> triangles;  // over patch vertices
+  std::vector<uint32_t> triangleOrigin;           // patch triangle -> surface triangle
+  std::vector<uint32_t> boundary;                 // the loop, patch on its left
+  std::vector<std::size_t> anchorIndices;         // positions in `boundary` that are samples
+  std::vector<uint32_t> anchorSamples;            // the sample at each of those positions
+  std::vector<uint32_t> boundaryCutEdges;         // per anchor: the cut edge leaving it along the loop
+  int boundaryLoops = 0;
+  int eulerCharacteristic = 0;
+  bool isDisc() const { return boundaryLoops == 1 && eulerCharacteristic == 1; }
+};
+
+struct Segmentation {
+  SurfaceSide mesh, polycube;
+  std::vector<std::string> sampleStroke;  // name of a stroke each sample lies on
+  std::size_t strokeSegments = 0, pathsKept = 0, pathsRejected = 0;
+  std::vector<Patch> meshPatches, polycubePatches;  // paired by index when consistent
+  std::vector<uint32_t> meshTrianglePatch, polycubeTrianglePatch;  // indices before pairing
+  // Empty when the two segmentations match; otherwise one line naming the strokes around the
+  // first region that differs and how (the caller writes debug files, then reports it).
+  std::string inconsistency;
+};
+
+// Throws InputError for strokes that cannot be drawn (overlapping, or meeting on one surface
+// only); differences between the segmentations are returned in `inconsistency`.
+Segmentation segment(const TriangleMesh& mesh, const TriangleMesh& polycube,
+                     const std::vector<StrokePaths>& strokes, const SegmentationOptions& options = {});
+
+}  // namespace cubist

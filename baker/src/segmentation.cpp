@@ -1,0 +1,204 @@
+#include "cubist/baker/segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+
+#include "cubist/engine/error.h"
+#include "segmentation_graph.h"
+
+namespace cubist {
+namespace {
+
+using detail::CutEdge;
+using detail::CutSurface;
+
+double pathLength(const TriangleMesh& s, const std::vector<uint32_t>& path, bool closed) {
+  double length = 0.0;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    length += glm::length(s.positions[path[i + 1]] - s.positions[path[i]]);
+  if (closed && path.size() > 1) length += glm::length(s.positions[path.front()] - s.positions[path.back()]);
+  return length;
+}
+
+// Index into `path` of the vertex nearest to relative arc length t in [0, 1].
+std::size_t vertexAtArcFraction(const TriangleMesh& s, const std::vector<uint32_t>& path,
+                                bool closed, double t) {
+  const double target = t * pathLength(s, path, closed);
+  double walked = 0.0;
+  std::size_t best = 0;
+  double bestGap = target;
+  for (std::size_t i = 1; i <= path.size() - (closed ? 0 : 1); ++i) {
+    walked += glm::length(s.positions[path[i % path.size()]] - s.positions[path[i - 1]]);
+    if (std::abs(walked - target) < bestGap) {
+      bestGap = std::abs(walked - target);
+      best = i % path.size();
+    }
+  }
+  return best;
+}
+
+double strokeSpacing(const TriangleMesh& mesh, const std::vector<StrokePaths>& strokes,
+                     const SegmentationOptions& options) {
+  const double diagonal = boundingBox(mesh.positions).diagonal();
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t a = 0; a < strokes.size(); ++a)
+    for (std::size_t b = a + 1; b < strokes.size(); ++b)
+      for (uint32_t u : strokes[a].meshPath)
+        for (uint32_t v : strokes[b].meshPath)
+          closest = std::min(closest, glm::length(mesh.positions[u] - mesh.positions[v]));
+  return std::clamp(closest, options.minSampleSpacing * diagonal, options.maxSampleSpacing * diagonal);
+}
+
+struct Builder {
+  const std::vector<StrokePaths>& strokes;
+  std::vector<uint32_t> meshSample, polycubeSample;  // per sample: vertex
+  std::vector<std::string> sampleStroke;
+  std::unordered_map<uint32_t, uint32_t> sampleOfMeshVertex;
+  std::vector<CutEdge> edges;
+
+  uint32_t addSample(uint32_t meshVertex, uint32_t polycubeVertex, std::size_t stroke) {
+    const auto [it, inserted] = sampleOfMeshVertex.try_emplace(meshVertex, uint32_t(meshSample.size()));
+    if (inserted) {
+      meshSample.push_back(meshVertex);
+      polycubeSample.push_back(polycubeVertex);
+      sampleStroke.push_back(strokes[stroke].name);
+    } else if (polycubeSample[it->second] != polycubeVertex) {
+      throw InputError("strokes '" + sampleStroke[it->second] + "' and '" + strokes[stroke].name +
+                       "' meet on the mesh but not at the same point on the polycube; make the "
+                       "two strokes cross (or end) at corresponding points on both surfaces");
+    }
+    return it->second;
+  }
+
+  void sampleStrokes(const TriangleMesh& mesh, const TriangleMesh& polycube, double spacing) {
+    for (std::size_t i = 0; i < strokes.size(); ++i) {
+      const StrokePaths& s = strokes[i];
+      const double length = pathLength(mesh, s.meshPath, s.closed);
+      const std::size_t m = std::max<std::size_t>(s.closed ? 3 : 2, std::size_t(std::floor(length / spacing)) + 2);
+      const std::size_t intervals = s.closed ? m : m - 1;
+      std::vector<std::size_t> onMesh, onPolycube;
+      for (std::size_t k = 0; k < m; ++k) {
+        const double t = double(k) / double(intervals);
+        const std::size_t a = vertexAtArcFraction(mesh, s.meshPath, s.closed, t);
+        const std::size_t b = vertexAtArcFraction(polycube, s.polycubePath, s.closed, t);
+        if (!onMesh.empty() && (a <= onMesh.back() || b <= onPolycube.back())) continue;
+        onMesh.push_back(a);
+        onPolycube.push_back(b);
+      }
+      if (onMesh.size() < (s.closed ? 3u : 2u))
+        throw InputError("stroke '" + s.name + "' is too short to sample; draw it longer or remove it");
+      std::vector<uint32_t> ids;
+      for (std::size_t k = 0; k < onMesh.size(); ++k)
+        ids.push_back(addSample(s.meshPath[onMesh[k]], s.polycubePath[onPolycube[k]], i));
+      const std::size_t segments = s.closed ? onMesh.size() : onMesh.size() - 1;
+      for (std::size_t k = 0; k < segments; ++k) {
+        const std::size_t k1 = (k + 1) % onMesh.size();
+        CutEdge e{ids[k], ids[k1], slice(s.meshPath, onMesh[k], onMesh[k1]),
+                  slice(s.polycubePath, onPolycube[k], onPolycube[k1]), int(i)};
+        edges.push_back(std::move(e));
+      }
+    }
+  }
+
+  static std::vector<uint32_t> slice(const std::vector<uint32_t>& path, std::size_t from, std::size_t to) {
+    std::vector<uint32_t> out;
+    for (std::size_t i = from;; i = (i + 1) % path.size()) {
+      out.push_back(path[i]);
+      if (i == to && out.size() > 1) break;
+    }
+    return out;
+  }
+};
+
+// Sample pairs whose Voronoi regions on `side` share an edge, shortest estimated path first.
+std::vector<std::pair<uint32_t, uint32_t>> voronoiNeighbours(const CutSurface& side) {
+  const SurfaceGraph& graph = side.graph();
+  const ShortestPaths voronoi = multiSourceDijkstra(graph, side.sampleVertex());
+  std::map<std::pair<uint32_t, uint32_t>, double> best;
+  for (uint32_t e = 0; e < graph.edgeCount(); ++e) {
+    const auto [a, b] = graph.edges()[e];
+    const uint32_t sa = voronoi.source[a], sb = voronoi.source[b];
+    if (sa == sb || sa == kNone || sb == kNone) continue;
+    const double estimate = voronoi.distance[a] + graph.edgeLength(e) + voronoi.distance[b];
+    const auto key = std::minmax(sa, sb);
+    auto [it, inserted] = best.try_emplace({key.first, key.second}, estimate);
+    if (!inserted) it->second = std::min(it->second, estimate);
+  }
+  std::vector<std::pair<double, std::pair<uint32_t, uint32_t>>> sorted;
+  for (const auto& [pair, estimate] : best) sorted.push_back({estimate, pair});
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;
+  for (const auto& entry : sorted) pairs.push_back(entry.second);
+  return pairs;
+}
+
+std::vector<uint32_t> freePath(const CutSurface& side, uint32_t a, uint32_t b) {
+  std::vector<uint32_t> path = shortestPath(side.graph(), side.sampleVertex()[a], side.sampleVertex()[b],
+                                            [&](uint32_t v) { return side.occupied(v); });
+  return side.isFree(path) ? path : std::vector<uint32_t>{};
+}
+
+}  // namespace
+
+std::string describePatch(const Patch& patch);
+std::string matchPatches(Segmentation& result, const std::vector<CutEdge>& edges,
+                         const std::vector<StrokePaths>& strokes);
+
+Segmentation segment(const TriangleMesh& mesh, const TriangleMesh& polycube,
+                     const std::vector<StrokePaths>& strokes, const SegmentationOptions& options) {
+  Builder builder{strokes, {}, {}, {}, {}, {}};
+  builder.sampleStrokes(mesh, polycube, strokeSpacing(mesh, strokes, options));
+  CutSurface onMesh(mesh, builder.meshSample), onPolycube(polycube, builder.polycubeSample);
+
+  std::set<std::pair<uint32_t, uint32_t>> joined;
+  for (uint32_t e = 0; e < builder.edges.size(); ++e) {
+    const CutEdge& edge = builder.edges[e];
+    if (!onMesh.isFree(edge.meshPath) || !onPolycube.isFree(edge.polycubePath))
+      throw InputError("stroke '" + strokes[std::size_t(edge.stroke)].name +
+                       "' runs along another stroke; strokes may cross but not overlap");
+    onMesh.draw(e, edge.meshPath);
+    onPolycube.draw(e, edge.polycubePath);
+    joined.insert(std::minmax(edge.from, edge.to));
+  }
+
+  Segmentation result;
+  result.strokeSegments = builder.edges.size();
+  for (const auto& [a, b] : voronoiNeighbours(onMesh)) {
+    if (joined.count({a, b})) continue;
+    std::vector<uint32_t> meshPath = freePath(onMesh, a, b);
+    std::vector<uint32_t> polycubePath = meshPath.empty() ? meshPath : freePath(onPolycube, a, b);
+    if (polycubePath.empty()) {
+      ++result.pathsRejected;
+      continue;
+    }
+    builder.edges.push_back({a, b, std::move(meshPath), std::move(polycubePath), -1});
+    const bool sameOrder =
+        detail::sameCycle(onMesh.rotationAt(a, builder.edges, true), onPolycube.rotationAt(a, builder.edges, false)) &&
+        detail::sameCycle(onMesh.rotationAt(b, builder.edges, true), onPolycube.rotationAt(b, builder.edges, false));
+    if (!sameOrder) {
+      builder.edges.pop_back();
+      ++result.pathsRejected;
+      continue;
+    }
+    const uint32_t id = uint32_t(builder.edges.size() - 1);
+    onMesh.draw(id, builder.edges.back().meshPath);
+    onPolycube.draw(id, builder.edges.back().polycubePath);
+    joined.insert({a, b});
+    ++result.pathsKept;
+  }
+
+  result.mesh = {&mesh, builder.meshSample};
+  result.polycube = {&polycube, builder.polycubeSample};
+  result.sampleStroke = builder.sampleStroke;
+  result.meshPatches = detail::extractPatches(onMesh, result.meshTrianglePatch);
+  result.polycubePatches = detail::extractPatches(onPolycube, result.polycubeTrianglePatch);
+  result.inconsistency = matchPatches(result, builder.edges, strokes);
+  return result;
+}
+
+}  // namespace cubist

@@ -1,0 +1,1 @@
+cubist_add_gtest(polycube_map_test SOURCES disc_map_test.cpp LIBS cubist_baker)
