@@ -27,6 +27,7 @@ find_package(OpenMesh REQUIRED)
 include(cmake/CubistOpenSubdiv.cmake)
 find_package(OpenImageIO REQUIRED)
 find_package(embree 3 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 

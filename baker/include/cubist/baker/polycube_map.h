@@ -1,0 +1,74 @@
+#pragma once
+// The polycube map phi: P -> M (paper 3.2.4-3.2.6), sampled on S_n, the polycube surface
+// refined so that each base quad is a 2^n x 2^n grid.
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "cubist/baker/segmentation.h"
+#include "cubist/engine/mesh.h"
+#include "cubist/engine/polycube.h"
+
+namespace cubist {
+
+class SurfaceQuery;
+
+// S_n: the base quads of P each split into resolution x resolution grid quads, welded
+// exactly on the polycube lattice. Quads keep the base quads' counter-clockwise order.
+struct GridSurface {
+  int resolution = 1;                 // 2^n grid quads along a base quad's side
+  QuadMesh domain;                    // on P
+  std::vector<uint32_t> quadBaseFace; // per grid quad: the base quad of P it lies in
+  std::vector<glm::dvec2> vertexUv;   // per grid vertex: (u, v) in [0, 1]^2 of some base quad
+  std::vector<uint32_t> vertexBaseFace;
+};
+
+GridSurface refinePolycubeSurface(const Polycube& polycube, const PolycubeSurface& surface, int levels);
+
+// phi sampled at the grid vertices: each vertex's image on M and the M triangle it lies in.
+struct MapSamples {
+  std::vector<glm::dvec3> position;
+  std::vector<uint32_t> meshTriangle;
+};
+
+// Maps every patch pair to the unit disc (mean-value harmonic maps with the pair's samples at
+// the same angles) and carries each grid vertex P -> disc -> M. `polycubeQuery` is built over
+// segmentation.polycube's surface.
+struct PatchMapStats {
+  std::size_t patches = 0, flippedMeshTriangles = 0, flippedPolycubeTriangles = 0;
+};
+MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery& polycubeQuery,
+                            const GridSurface& grid, PatchMapStats* stats = nullptr);
+
+// Global smoothing (paper 3.2.5): explicit steps p <- p - delta (Laplacian p) tangential to M
+// with the uniform grid Laplacian, each step projected back onto M.
+struct SmoothingOptions {
+  int maxIterations = 300;
+  double step = 0.05;
+  int checkEvery = 20;  // distortion is measured this often; smoothing stops when it stalls
+  double minImprovement = 1e-4;
+};
+struct SmoothingResult {
+  int iterations = 0;
+  double angleBefore = 0.0, angleAfter = 0.0;
+};
+SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                          const SmoothingOptions& options = {});
+
+// Paper's metrics on S_n -> M, each 1 for an isometry (after scaling to equal total area).
+struct MapMetrics {
+  double angleDistortion = 0.0;  // area-weighted mean of (s1/s2 + s2/s1) / 2
+  double areaDistortion = 0.0;   // area-weighted mean of (s1 s2 + 1/(s1 s2)) / 2
+  std::size_t flippedElements = 0, elements = 0;
+  double hausdorff = 0.0;        // max of both one-sided distances, relative to M's bbox diagonal
+  double meshToGrid = 0.0, gridToMesh = 0.0;
+};
+MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map);
+void measureHausdorff(const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
+                      const GridSurface& grid, const MapSamples& map, MapMetrics& metrics);
+
+// S_n with phi's positions, as a quad mesh on M.
+QuadMesh mappedGrid(const GridSurface& grid, const MapSamples& map);
+
+}  // namespace cubist

@@ -1,0 +1,53 @@
+#include <cmath>
+#include <unordered_map>
+
+#include "cubist/baker/polycube_map.h"
+#include "cubist/engine/error.h"
+
+namespace cubist {
+
+GridSurface refinePolycubeSurface(const Polycube& polycube, const PolycubeSurface& surface, int levels) {
+  CUBIST_ASSERT(levels >= 0 && levels <= 8, "levels within 0..8");
+  GridSurface grid;
+  const int r = 1 << levels;
+  grid.resolution = r;
+  // Grid vertices sit on the lattice refined baseSplit * r times: weld on integer keys.
+  const double scale = double(polycube.baseSplit * r) / polycube.cellSize;
+  std::unordered_map<uint64_t, uint32_t> vertexOfKey;
+  auto vertexAt = [&](const glm::dvec3& p, uint32_t face, glm::dvec2 uv) {
+    const glm::dvec3 q = (p - polycube.origin) * scale;
+    const auto key = [](double x) { return uint64_t(int64_t(std::llround(x)) + (1ll << 20)) & 0x1fffff; };
+    const uint64_t k = (key(q.x) << 42) | (key(q.y) << 21) | key(q.z);
+    auto [it, inserted] = vertexOfKey.try_emplace(k, uint32_t(grid.domain.positions.size()));
+    if (inserted) {
+      grid.domain.positions.push_back(polycube.origin + glm::dvec3(std::llround(q.x), std::llround(q.y), std::llround(q.z)) / scale);
+      grid.vertexUv.push_back(uv);
+      grid.vertexBaseFace.push_back(face);
+    }
+    return it->second;
+  };
+  for (uint32_t f = 0; f < surface.mesh.quads.size(); ++f) {
+    const auto& quad = surface.mesh.quads[f];
+    const glm::dvec3 a = surface.mesh.positions[quad[0]], b = surface.mesh.positions[quad[1]],
+                     d = surface.mesh.positions[quad[3]];
+    std::vector<uint32_t> ids(std::size_t((r + 1) * (r + 1)));
+    for (int j = 0; j <= r; ++j)
+      for (int i = 0; i <= r; ++i) {
+        const glm::dvec2 uv(double(i) / r, double(j) / r);
+        ids[std::size_t(j * (r + 1) + i)] = vertexAt(a + (b - a) * uv.x + (d - a) * uv.y, f, uv);
+      }
+    for (int j = 0; j < r; ++j)
+      for (int i = 0; i < r; ++i) {
+        const auto at = [&](int di, int dj) { return ids[std::size_t((j + dj) * (r + 1) + i + di)]; };
+        grid.domain.quads.push_back({at(0, 0), at(1, 0), at(1, 1), at(0, 1)});
+        grid.quadBaseFace.push_back(f);
+      }
+  }
+  return grid;
+}
+
+QuadMesh mappedGrid(const GridSurface& grid, const MapSamples& map) {
+  return {map.position, grid.domain.quads};
+}
+
+}  // namespace cubist
