@@ -1,0 +1,64 @@
+#pragma once
+// Closest-point and ray queries on a triangle mesh through an Embree 3 BVH.
+// Embree builds over float positions; the closest-point callback measures in double on the
+// mesh's own positions, so results are exact up to the BVH's conservative culling.
+#include <cstdint>
+#include <limits>
+#include <optional>
+
+#include <glm/vec3.hpp>
+
+#include "cubist/engine/mesh.h"
+
+namespace cubist {
+
+struct SurfacePoint {
+  uint32_t triangle = 0;
+  glm::dvec3 barycentric{1.0, 0.0, 0.0};  // weights of the triangle's corners 0, 1, 2
+  glm::dvec3 point{0.0};
+  double distance = 0.0;
+};
+
+struct RayHit {
+  uint32_t triangle = 0;
+  glm::dvec3 barycentric{1.0, 0.0, 0.0};
+  glm::dvec3 point{0.0};
+  double t = 0.0;                // along the (not necessarily unit) direction
+  glm::dvec3 geometricNormal{0.0};  // unit, from the triangle's CCW winding
+};
+
+// Move-only owner of an Embree device and scene built over a copy of `mesh`.
+class SurfaceQuery {
+public:
+  // Asserts that the mesh is non-empty with finite positions and valid indices (the loaders
+  // check those). Throws InputError if Embree cannot start.
+  explicit SurfaceQuery(const TriangleMesh& mesh);
+  ~SurfaceQuery();
+  SurfaceQuery(SurfaceQuery&& other) noexcept;
+  SurfaceQuery& operator=(SurfaceQuery&& other) noexcept;
+  SurfaceQuery(const SurfaceQuery&) = delete;
+  SurfaceQuery& operator=(const SurfaceQuery&) = delete;
+
+  // Closest point of the surface to p within maxDistance; nullopt if none is that close.
+  std::optional<SurfacePoint> closestPoint(const glm::dvec3& p,
+                                           double maxDistance = std::numeric_limits<double>::infinity()) const;
+
+  // First hit of the ray origin + t * direction with tMin <= t <= tMax, either side facing.
+  std::optional<RayHit> intersect(const glm::dvec3& origin, const glm::dvec3& direction, double tMin = 0.0,
+                                  double tMax = std::numeric_limits<double>::infinity()) const;
+
+  const TriangleMesh& mesh() const { return mesh_; }
+
+private:
+  void release();
+
+  TriangleMesh mesh_;
+  void* device_ = nullptr;  // RTCDevice, kept opaque so that users need no Embree headers
+  void* scene_ = nullptr;   // RTCScene
+};
+
+// Closest point on triangle (a, b, c) to p, as barycentric weights of a, b, c.
+glm::dvec3 closestPointBarycentric(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                                   const glm::dvec3& c);
+
+}  // namespace cubist
