@@ -1,1 +1,58 @@
-# owned by the runtime work; replaced when it lands
+# shaders: GLSL compiled to SPIR-V 1.0 at build time and embedded into the program, so
+# cubist-view never looks for shader files at run time.
+#
+# Each stage is one file; its SPIR-V is reachable in C++ as cubist::shaders::<name>_<stage>()
+# (base.vert -> base_vert()) from the generated header <cubist/shaders/embedded.h>.
+# Headers under include/ are shared by GLSL and C++ (see draw_interface.h); the engine's
+# include folder is on the GLSL include path too, so shaders that mirror engine code (ACC
+# patch evaluation) can include the engine's C++/GLSL headers directly.
+set(CUBIST_SHADER_STAGES
+  base.vert
+  base.frag
+  wire.vert
+  wire.frag)
+
+set(CUBIST_SHADER_INCLUDE_DIRS
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${PROJECT_SOURCE_DIR}/engine/include)
+set(CUBIST_SHADER_OUT ${CMAKE_CURRENT_BINARY_DIR}/spirv)
+set(CUBIST_SHADER_GEN ${CMAKE_CURRENT_BINARY_DIR}/generated)
+file(MAKE_DIRECTORY ${CUBIST_SHADER_OUT} ${CUBIST_SHADER_GEN}/cubist/shaders)
+
+set(include_flags "")
+foreach(dir IN LISTS CUBIST_SHADER_INCLUDE_DIRS)
+  list(APPEND include_flags "-I${dir}")
+endforeach()
+
+set(spirv_files "")
+foreach(stage IN LISTS CUBIST_SHADER_STAGES)
+  set(spv ${CUBIST_SHADER_OUT}/${stage}.spv)
+  add_custom_command(
+    OUTPUT ${spv}
+    COMMAND Vulkan::glslangValidator -V --target-env vulkan1.0 ${include_flags}
+            --depfile ${spv}.d -o ${spv} ${CMAKE_CURRENT_SOURCE_DIR}/${stage}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}
+    DEPFILE ${spv}.d
+    COMMENT "glslang: ${stage}"
+    VERBATIM)
+  list(APPEND spirv_files ${spv})
+endforeach()
+
+set(embedded_header ${CUBIST_SHADER_GEN}/cubist/shaders/embedded.h)
+set(embedded_source ${CUBIST_SHADER_GEN}/embedded.cpp)
+add_custom_command(
+  OUTPUT ${embedded_header} ${embedded_source}
+  COMMAND ${CMAKE_COMMAND}
+          "-DSPIRV_FILES=${spirv_files}"
+          -DHEADER=${embedded_header} -DSOURCE=${embedded_source}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedSpirv.cmake
+  DEPENDS ${spirv_files} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedSpirv.cmake
+  COMMENT "Embedding SPIR-V"
+  VERBATIM)
+
+add_library(cubist_shaders STATIC ${embedded_source} ${embedded_header})
+target_include_directories(cubist_shaders PUBLIC
+  ${CUBIST_SHADER_GEN} ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# draw_interface.h uses GLM types on the C++ side.
+target_link_libraries(cubist_shaders PUBLIC glm::glm)
+cubist_target_warnings(cubist_shaders)

@@ -1,0 +1,108 @@
+// cubist-view: draw a .cubist asset in a window, or headless into a PNG.
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "cubist/engine/asset.h"
+#include "cubist/engine/error.h"
+#include "cubist/runtime/view.h"
+
+namespace {
+
+struct Arguments {
+  std::string asset;
+  bool headless = false;
+  std::string output;
+  bool listDevices = false;
+  bool validate = false;
+  std::optional<uint32_t> width, height;
+  std::optional<uint64_t> frames;
+  std::string color = "shaded";
+  cubist::runtime::RenderOptions render;
+  cubist::runtime::GpuOptions gpu;
+};
+
+void defineOptions(CLI::App& app, Arguments& a) {
+  app.add_option("asset", a.asset, "the .cubist asset to draw");
+  app.add_flag("--headless", a.headless, "render one image offscreen instead of opening a window");
+  app.add_option("-o,--output", a.output, "PNG to write (with --headless)");
+  app.add_option("--width", a.width, "image or window width (default 512 headless, 1024 windowed)");
+  app.add_option("--height", a.height, "image or window height (default 512 headless, 768 windowed)");
+  app.add_option("--azimuth", a.render.azimuthDegrees, "camera azimuth around +Y in degrees")->capture_default_str();
+  app.add_option("--elevation", a.render.elevationDegrees, "camera elevation in degrees")
+      ->check(CLI::Range(-90.0f, 90.0f))
+      ->capture_default_str();
+  app.add_option("--distance", a.render.distance, "camera distance from the centre (default: frame the object)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--wireframe", a.render.wireframe, "overlay the base quads' edges");
+  app.add_option("--color", a.color, "shaded, or patches (one colour per polycube square)")
+      ->check(CLI::IsMember({"shaded", "patches"}))
+      ->capture_default_str();
+  app.add_option("--device", a.gpu.device, "Vulkan device: index or name substring (see --list-devices)");
+  app.add_flag("--list-devices", a.listDevices, "print the Vulkan devices and exit");
+  app.add_flag("--validate", a.validate,
+               "enable Vulkan validation (also CUBIST_VALIDATION=1); any message fails the run");
+  // For tests: run the windowed path for a fixed number of presented frames.
+  app.add_option("--frames", a.frames)->group("")->check(CLI::PositiveNumber);
+}
+
+int run(Arguments& a, cubist::runtime::ValidationLog& log) {
+  const char* env = std::getenv("CUBIST_VALIDATION");
+  a.gpu.validation = a.validate || (env && std::string(env) == "1");
+  a.gpu.log = &log;
+  if (a.listDevices) {
+    cubist::runtime::listDevices(std::cout, a.gpu);
+    return 0;
+  }
+  if (a.asset.empty()) throw cubist::InputError("no asset given; usage: cubist-view ASSET [--headless -o out.png]");
+  if (a.headless && a.output.empty()) throw cubist::InputError("--headless needs -o out.png");
+  if (!a.headless && !a.output.empty()) throw cubist::InputError("-o is for --headless rendering");
+  a.render.color = a.color == "patches" ? cubist::runtime::ColorMode::Patches : cubist::runtime::ColorMode::Shaded;
+  a.render.width = a.width.value_or(a.headless ? 512 : 1024);
+  a.render.height = a.height.value_or(a.headless ? 512 : 768);
+
+  cubist::Asset asset = cubist::readAsset(a.asset);
+  if (a.headless) {
+    cubist::runtime::RgbaImage image = cubist::runtime::renderOffscreen(asset, a.render, a.gpu);
+    cubist::runtime::writePng(a.output, image);
+    std::cout << a.output << '\n';
+  } else {
+    cubist::runtime::runWindow(asset, a.render, a.gpu, a.frames);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app("cubist-view: draw a .cubist asset (window, or --headless into a PNG)", "cubist-view");
+  Arguments arguments;
+  defineOptions(app, arguments);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "cubist-view: error: " << e.what() << " (see --help)\n";
+    return 1;
+  }
+
+  cubist::runtime::ValidationLog log;
+  int status = 1;
+  try {
+    status = run(arguments, log);
+  } catch (const std::exception& e) {
+    std::cerr << "cubist-view: error: " << e.what() << '\n';
+  }
+  // Validation output comes after the run (it would otherwise interleave with progress)
+  // and turns a clean exit into a failure: a run with --validate passes only when silent.
+  if (!log.messages.empty()) {
+    std::cerr << "cubist-view: validation reported " << log.messages.size() << " message(s):\n";
+    for (const std::string& m : log.messages) std::cerr << "  " << m << '\n';
+    if (status == 0) status = 2;
+  }
+  return status;
+}

@@ -1,0 +1,42 @@
+#pragma once
+// Buffers and images with their memory, owned together.
+#include <cstddef>
+#include <span>
+
+#include "context.h"
+
+namespace cubist::vk {
+
+struct Buffer {
+  UniqueBuffer buffer;
+  UniqueMemory memory;
+  VkDeviceSize size = 0;
+};
+
+Buffer createBuffer(const Device& device, VkDeviceSize size, VkBufferUsageFlags usage,
+                    VkMemoryPropertyFlags properties);
+// A device-local buffer holding `bytes`, filled through a staging copy (so it is fast on
+// discrete GPUs and still correct where all memory is host memory, as on lavapipe).
+Buffer createDeviceBuffer(const Device& device, std::span<const std::byte> bytes,
+                          VkBufferUsageFlags usage);
+
+struct Image {
+  UniqueImage image;
+  UniqueMemory memory;
+  UniqueImageView view;
+  VkFormat format = VK_FORMAT_UNDEFINED;
+  VkExtent2D extent{};
+};
+
+// A single-sample 2D attachment (colour or depth, by `aspect`) in device-local memory.
+Image createAttachment(const Device& device, VkFormat format, VkExtent2D extent,
+                       VkImageUsageFlags usage, VkImageAspectFlags aspect);
+
+UniqueImageView createImageView(VkDevice device, VkImage image, VkFormat format,
+                                VkImageAspectFlags aspect);
+
+// The first depth format the device can attach (depth-only formats, most precise first), so views
+// need only the depth aspect.
+VkFormat chooseDepthFormat(VkPhysicalDevice physical);
+
+}  // namespace cubist::vk

@@ -1,0 +1,38 @@
+#pragma once
+// A FIFO swapchain with its depth buffer and framebuffers, rebuilt whole on resize.
+#include <vector>
+
+#include "resources.h"
+
+namespace cubist::vk {
+
+// An sRGB 8-bit format if the surface offers one (the shaders write linear colour).
+VkSurfaceFormatKHR chooseSurfaceFormat(VkPhysicalDevice physical, VkSurfaceKHR surface);
+
+class Swapchain {
+public:
+  // `framebufferSize` is used only where the surface leaves the extent to the application.
+  // `old` (may be null) is retired by this one.
+  Swapchain(const Device& device, VkSurfaceKHR surface, VkSurfaceFormatKHR format, VkFormat depthFormat,
+            VkRenderPass pass, VkExtent2D framebufferSize, VkSwapchainKHR old);
+
+  VkSwapchainKHR get() const { return swapchain_.get(); }
+  VkExtent2D extent() const { return extent_; }
+  VkFramebuffer framebuffer(uint32_t image) const { return framebuffers_[image].get(); }
+  // Signalled by the frame's submission, waited on by its presentation: one per image, so
+  // a semaphore is never re-signalled while a present may still wait on it.
+  VkSemaphore renderDone(uint32_t image) const { return renderDone_[image].get(); }
+
+private:
+  UniqueSwapchain swapchain_;
+  VkExtent2D extent_{};
+  std::vector<UniqueImageView> views_;
+  Image depth_;
+  std::vector<UniqueFramebuffer> framebuffers_;
+  std::vector<UniqueSemaphore> renderDone_;
+};
+
+UniqueSemaphore createSemaphore(VkDevice device);
+UniqueFence createFence(VkDevice device, bool signalled);
+
+}  // namespace cubist::vk

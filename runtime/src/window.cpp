@@ -1,0 +1,243 @@
+// The interactive viewer: a GLFW window, a FIFO swapchain, and an orbit camera.
+//   left drag: orbit   wheel: zoom   W: toggle wireframe   Esc: quit
+#define GLFW_INCLUDE_VULKAN
+#include <GLFW/glfw3.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+
+#include "camera.h"
+#include "cubist/engine/error.h"
+#include "cubist/runtime/view.h"
+#include "scene_renderer.h"
+#include "swapchain.h"
+
+namespace cubist::runtime {
+namespace {
+
+std::string lastGlfwError() {
+  const char* description = nullptr;
+  glfwGetError(&description);
+  return description ? description : "unknown GLFW error";
+}
+
+struct GlfwSession {
+  GlfwSession() {
+    if (!glfwInit())
+      throw InputError("cannot open a window (" + lastGlfwError() + "); use --headless -o out.png without a display");
+  }
+  ~GlfwSession() { glfwTerminate(); }
+  GlfwSession(const GlfwSession&) = delete;
+  GlfwSession& operator=(const GlfwSession&) = delete;
+};
+
+struct WindowDeleter {
+  void operator()(GLFWwindow* window) const { glfwDestroyWindow(window); }
+};
+
+// What the input callbacks change; read by the frame loop.
+struct Controls {
+  float azimuth = 0.0f;
+  float elevation = 0.0f;
+  float distance = 1.0f;
+  float minDistance = 0.0f;
+  bool wireframe = false;
+  bool dragging = false;
+  bool resized = false;
+  double lastX = 0.0;
+  double lastY = 0.0;
+};
+
+Controls& controlsOf(GLFWwindow* window) { return *static_cast<Controls*>(glfwGetWindowUserPointer(window)); }
+
+void installCallbacks(GLFWwindow* window) {
+  glfwSetMouseButtonCallback(window, [](GLFWwindow* w, int button, int action, int) {
+    if (button != GLFW_MOUSE_BUTTON_LEFT) return;
+    Controls& c = controlsOf(w);
+    c.dragging = action == GLFW_PRESS;
+    glfwGetCursorPos(w, &c.lastX, &c.lastY);
+  });
+  glfwSetCursorPosCallback(window, [](GLFWwindow* w, double x, double y) {
+    Controls& c = controlsOf(w);
+    if (!c.dragging) return;
+    constexpr double kDegreesPerPixel = 0.3;
+    c.azimuth -= static_cast<float>((x - c.lastX) * kDegreesPerPixel);
+    c.elevation = std::clamp(c.elevation + static_cast<float>((y - c.lastY) * kDegreesPerPixel), -89.0f, 89.0f);
+    c.lastX = x;
+    c.lastY = y;
+  });
+  glfwSetScrollCallback(window, [](GLFWwindow* w, double, double dy) {
+    Controls& c = controlsOf(w);
+    c.distance = std::max(c.minDistance, c.distance * std::pow(0.9f, static_cast<float>(dy)));
+  });
+  glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) {
+    if (action != GLFW_PRESS) return;
+    if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
+    if (key == GLFW_KEY_W) controlsOf(w).wireframe = !controlsOf(w).wireframe;
+  });
+  glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { controlsOf(w).resized = true; });
+}
+
+std::vector<const char*> requiredInstanceExtensions() {
+  uint32_t count = 0;
+  const char** names = glfwGetRequiredInstanceExtensions(&count);
+  if (!names) throw InputError("this window system cannot show Vulkan output (" + lastGlfwError() + ")");
+  return {names, names + count};
+}
+
+VkExtent2D framebufferSize(GLFWwindow* window) {
+  int width = 0, height = 0;
+  glfwGetFramebufferSize(window, &width, &height);
+  return {static_cast<uint32_t>(width), static_cast<uint32_t>(height)};
+}
+
+struct FrameSync {
+  VkCommandBuffer cmd = VK_NULL_HANDLE;  // freed with the device's pool
+  vk::UniqueSemaphore imageReady;
+  vk::UniqueFence done;
+};
+
+FrameSync createFrameSync(const vk::Device& device) {
+  VkCommandBufferAllocateInfo alloc{};
+  alloc.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+  alloc.commandPool = device.commandPool();
+  alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  alloc.commandBufferCount = 1;
+  FrameSync frame;
+  CUBIST_VK(vkAllocateCommandBuffers, device.get(), &alloc, &frame.cmd);
+  frame.imageReady = vk::createSemaphore(device.get());
+  frame.done = vk::createFence(device.get(), true);
+  return frame;
+}
+
+void recordFrame(VkCommandBuffer cmd, VkRenderPass pass, const vk::Swapchain& swapchain, uint32_t image,
+                 const vk::SceneRenderer& renderer, const vk::FrameView& view) {
+  CUBIST_VK(vkResetCommandBuffer, cmd, 0);
+  VkCommandBufferBeginInfo begin{};
+  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  CUBIST_VK(vkBeginCommandBuffer, cmd, &begin);
+  VkClearValue clears[2];
+  clears[0].color = vk::kBackground;
+  clears[1].depthStencil = {1.0f, 0};
+  VkRenderPassBeginInfo passBegin{};
+  passBegin.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
+  passBegin.renderPass = pass;
+  passBegin.framebuffer = swapchain.framebuffer(image);
+  passBegin.renderArea = {{0, 0}, swapchain.extent()};
+  passBegin.clearValueCount = 2;
+  passBegin.pClearValues = clears;
+  vkCmdBeginRenderPass(cmd, &passBegin, VK_SUBPASS_CONTENTS_INLINE);
+  renderer.record(cmd, view);
+  vkCmdEndRenderPass(cmd);
+  CUBIST_VK(vkEndCommandBuffer, cmd);
+}
+
+}  // namespace
+
+void runWindow(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu,
+               std::optional<uint64_t> frameLimit) {
+  DrawMesh mesh = buildDrawMesh(asset);
+  GlfwSession glfw;
+  if (!glfwVulkanSupported()) throw InputError("no Vulkan loader or driver usable for windows was found");
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+  std::unique_ptr<GLFWwindow, WindowDeleter> window(glfwCreateWindow(
+      static_cast<int>(options.width), static_cast<int>(options.height), "cubist-view", nullptr, nullptr));
+  if (!window) throw InputError("cannot create a window (" + lastGlfwError() + ")");
+
+  vk::Instance instance(requiredInstanceExtensions(), gpu.validation, gpu.log);
+  VkSurfaceKHR surfaceHandle = VK_NULL_HANDLE;
+  vk::check(glfwCreateWindowSurface(instance.get(), window.get(), nullptr, &surfaceHandle),
+            "glfwCreateWindowSurface");
+  vk::UniqueSurface surface(instance.get(), surfaceHandle);
+
+  std::vector<vk::PhysicalDeviceInfo> devices = vk::listPhysicalDevices(instance.get(), surface.get());
+  vk::Device device(vk::choosePhysicalDevice(devices, gpu.device), {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
+  VkSurfaceFormatKHR format = vk::chooseSurfaceFormat(device.physical(), surface.get());
+  VkFormat depthFormat = vk::chooseDepthFormat(device.physical());
+  vk::UniqueRenderPass pass =
+      vk::createRenderPass(device.get(), format.format, depthFormat, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
+  vk::SceneRenderer renderer(device, mesh, pass.get());
+
+  Controls controls;
+  controls.azimuth = options.azimuthDegrees;
+  controls.elevation = options.elevationDegrees;
+  controls.distance = options.distance.value_or(
+      framingDistance(mesh.radius, static_cast<float>(options.width) / static_cast<float>(options.height)));
+  controls.minDistance = mesh.radius * 0.05f;
+  controls.wireframe = options.wireframe;
+  glfwSetWindowUserPointer(window.get(), &controls);
+  installCallbacks(window.get());
+
+  auto swapchain = std::make_unique<vk::Swapchain>(device, surface.get(), format, depthFormat, pass.get(),
+                                                   framebufferSize(window.get()), VK_NULL_HANDLE);
+  auto rebuild = [&] {
+    CUBIST_VK(vkDeviceWaitIdle, device.get());
+    swapchain = std::make_unique<vk::Swapchain>(device, surface.get(), format, depthFormat, pass.get(),
+                                                framebufferSize(window.get()), swapchain->get());
+    controls.resized = false;
+  };
+  std::array<FrameSync, 2> frames{createFrameSync(device), createFrameSync(device)};  // frames in flight
+
+  uint64_t presented = 0;
+  for (std::size_t frameIndex = 0; !glfwWindowShouldClose(window.get()); frameIndex = (frameIndex + 1) % 2) {
+    glfwPollEvents();
+    VkExtent2D size = framebufferSize(window.get());
+    if (size.width == 0 || size.height == 0) {  // minimised: nothing to draw into
+      glfwWaitEvents();
+      continue;
+    }
+    if (controls.resized) rebuild();
+
+    FrameSync& frame = frames[frameIndex];
+    VkFence fence = frame.done.get();
+    CUBIST_VK(vkWaitForFences, device.get(), 1, &fence, VK_TRUE, UINT64_MAX);
+    uint32_t image = 0;
+    VkResult acquired = vkAcquireNextImageKHR(device.get(), swapchain->get(), UINT64_MAX, frame.imageReady.get(),
+                                              VK_NULL_HANDLE, &image);
+    if (acquired == VK_ERROR_OUT_OF_DATE_KHR) {
+      rebuild();
+      continue;
+    }
+    if (acquired != VK_SUBOPTIMAL_KHR) vk::check(acquired, "vkAcquireNextImageKHR");
+    CUBIST_VK(vkResetFences, device.get(), 1, &fence);  // only now: a skipped frame must not leave it unsignalled
+
+    vk::FrameView view{swapchain->extent(), controls.azimuth, controls.elevation, controls.distance,
+                       controls.wireframe, options.color};
+    recordFrame(frame.cmd, pass.get(), *swapchain, image, renderer, view);
+
+    VkSemaphore waitSemaphore = frame.imageReady.get();
+    VkSemaphore doneSemaphore = swapchain->renderDone(image);
+    VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+    VkSubmitInfo submit{};
+    submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+    submit.waitSemaphoreCount = 1;
+    submit.pWaitSemaphores = &waitSemaphore;
+    submit.pWaitDstStageMask = &waitStage;
+    submit.commandBufferCount = 1;
+    submit.pCommandBuffers = &frame.cmd;
+    submit.signalSemaphoreCount = 1;
+    submit.pSignalSemaphores = &doneSemaphore;
+    CUBIST_VK(vkQueueSubmit, device.queue(), 1, &submit, fence);
+
+    VkSwapchainKHR swapchainHandle = swapchain->get();
+    VkPresentInfoKHR present{};
+    present.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR;
+    present.waitSemaphoreCount = 1;
+    present.pWaitSemaphores = &doneSemaphore;
+    present.swapchainCount = 1;
+    present.pSwapchains = &swapchainHandle;
+    present.pImageIndices = &image;
+    VkResult result = vkQueuePresentKHR(device.queue(), &present);
+    if (result == VK_ERROR_OUT_OF_DATE_KHR || result == VK_SUBOPTIMAL_KHR)
+      controls.resized = true;
+    else
+      vk::check(result, "vkQueuePresentKHR");
+    if (frameLimit && ++presented >= *frameLimit) break;
+  }
+  CUBIST_VK(vkDeviceWaitIdle, device.get());
+}
+
+}  // namespace cubist::runtime

@@ -1,0 +1,17 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "cubist/shaders/draw_interface.h"
+#include "cubist/shaders/shading.glsl"
+
+layout(push_constant) uniform Push { DrawConstants draw; };
+
+layout(location = 0) in vec3 inNormal;
+layout(location = 1) flat in uint inPatch;
+
+layout(location = 0) out vec4 outColor;
+
+void main() {
+  vec3 albedo = draw.colorMode == CUBIST_COLOR_PATCHES ? patchColor(inPatch) : vec3(0.80, 0.78, 0.74);
+  // Linear colour: the sRGB attachment encodes it on store.
+  outColor = vec4(shade(albedo, inNormal, draw.headlight.xyz), 1.0);
+}

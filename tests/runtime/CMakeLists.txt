@@ -1,0 +1,51 @@
+# Runtime tests: cubist-view's CPU pieces, offscreen rendering, golden images, its command
+# line and its windowed path. All of them run on lavapipe with validation enabled and fail
+# on any validation message. Goldens live in tests/golden/; tools/update-goldens rewrites them.
+add_library(cubist_runtime_test_support STATIC
+  support/golden.cpp
+  support/image_compare.cpp
+  support/runtime_test_support.cpp)
+target_include_directories(cubist_runtime_test_support PUBLIC support)
+target_link_libraries(cubist_runtime_test_support
+  PUBLIC cubist_engine
+  PRIVATE cubist_openimageio GTest::gtest)
+target_compile_definitions(cubist_runtime_test_support PRIVATE ${CUBIST_TEST_DEFINITIONS}
+  CUBIST_VIEW_EXE="$<TARGET_FILE:cubist-view>")
+cubist_target_warnings(cubist_runtime_test_support)
+add_dependencies(cubist_runtime_test_support cubist-view)
+
+find_program(CUBIST_XVFB_RUN xvfb-run)
+target_compile_definitions(cubist_runtime_test_support PRIVATE CUBIST_XVFB_RUN="${CUBIST_XVFB_RUN}")
+
+# Lavapipe renders on the CPU; give the rendering tests room on a loaded two-core machine.
+set(render_props TIMEOUT 300)
+
+cubist_add_gtest(runtime_unit_test
+  SOURCES runtime_unit_test.cpp
+  LIBS cubist_runtime cubist_runtime_test_support
+  PROPERTIES ${render_props})
+target_include_directories(runtime_unit_test PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+
+cubist_add_gtest(runtime_cli_test
+  SOURCES viewer_cli_test.cpp
+  LIBS cubist_runtime_test_support
+  PROPERTIES ${render_props})
+
+cubist_add_gtest(runtime_golden_generated_test
+  SOURCES golden_generated_test.cpp
+  LIBS cubist_runtime_test_support
+  PROPERTIES ${render_props} LABELS golden)
+
+cubist_add_gtest(runtime_golden_sample_test
+  SOURCES golden_sample_test.cpp
+  LIBS cubist_runtime_test_support
+  PROPERTIES ${render_props} LABELS golden FIXTURES_REQUIRED CubistSampleAsset)
+
+if(CUBIST_XVFB_RUN)
+  cubist_add_gtest(runtime_window_test
+    SOURCES viewer_window_test.cpp
+    LIBS cubist_runtime_test_support
+    PROPERTIES ${render_props})
+else()
+  message(WARNING "xvfb-run not found: the windowed cubist-view test is not built (install xvfb)")
+endif()

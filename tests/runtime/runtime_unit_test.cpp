@@ -1,0 +1,146 @@
+// The runtime's CPU-side pieces (draw mesh, camera) and its offscreen renderer in-process
+// on lavapipe, with validation on.
+#include <algorithm>
+#include <cstdlib>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+#include <glm/vec4.hpp>
+
+#include "camera.h"
+#include "cubist/engine/error.h"
+#include "cubist/runtime/view.h"
+#include "draw_mesh.h"
+#include "runtime_test_support.h"
+
+namespace cubist::test {
+namespace {
+
+Asset unitCube() {
+  Asset a;
+  for (int i = 0; i < 8; ++i) a.base.positions.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  // CCW seen from outside.
+  a.base.quads = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  a.base.quadSquare = {0, 1, 2, 3, 4, 5};
+  return a;
+}
+
+TEST(DrawMesh, CubeHasTwoTrianglesPerQuadAndEachEdgeOnce) {
+  runtime::DrawMesh mesh = runtime::buildDrawMesh(unitCube());
+  EXPECT_EQ(mesh.triangles.size(), 36u);
+  EXPECT_EQ(mesh.edges.size(), 24u);  // 12 edges, two points each; no diagonals
+  for (std::size_t i = 0; i < mesh.edges.size(); i += 2)  // cube edges are axis-aligned
+    EXPECT_EQ(glm::length(mesh.edges[i] - mesh.edges[i + 1]), 1.0f);
+  EXPECT_EQ(mesh.center, glm::vec3(0.5f));
+  EXPECT_NEAR(mesh.radius, std::sqrt(0.75f), 1e-6f);
+  for (const runtime::SurfaceVertex& v : mesh.triangles)  // flat normals point outward
+    EXPECT_GT(glm::dot(v.normal, v.position - mesh.center), 0.0f);
+}
+
+TEST(DrawMesh, RejectsInconsistentBaseMesh) {
+  Asset badIndex = unitCube();
+  badIndex.base.quads[3][2] = 8;
+  EXPECT_THROW(runtime::buildDrawMesh(badIndex), InputError);
+  Asset badSquares = unitCube();
+  badSquares.base.quadSquare.pop_back();
+  EXPECT_THROW(runtime::buildDrawMesh(badSquares), InputError);
+  EXPECT_THROW(runtime::buildDrawMesh(Asset{}), InputError);
+}
+
+TEST(Camera, FramingKeepsTheBoundingSphereInView) {
+  for (float aspect : {0.5f, 1.0f, 2.0f}) {
+    runtime::OrbitCamera camera{glm::vec3(1, 2, 3), 30.0f, 20.0f, runtime::framingDistance(2.0f, aspect)};
+    glm::mat4 vp = runtime::viewProjection(camera, aspect, 2.0f);
+    float extreme = 0.0f;
+    for (int i = 0; i < 400; ++i) {  // points spread over the sphere
+      float z = -1.0f + 2.0f * (static_cast<float>(i) + 0.5f) / 400.0f;
+      float phi = 2.39996f * static_cast<float>(i);
+      glm::vec3 dir(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
+      glm::vec4 clip = vp * glm::vec4(camera.target + 2.0f * dir, 1.0f);
+      glm::vec3 ndc = glm::vec3(clip) / clip.w;
+      EXPECT_LE(std::abs(ndc.x), 1.0f);
+      EXPECT_LE(std::abs(ndc.y), 1.0f);
+      EXPECT_GE(ndc.z, 0.0f);
+      EXPECT_LE(ndc.z, 1.0f);
+      extreme = std::max({extreme, std::abs(ndc.x), std::abs(ndc.y)});
+    }
+    EXPECT_GT(extreme, 0.8f) << "the sphere should nearly fill the view at aspect " << aspect;
+  }
+}
+
+class Offscreen : public ::testing::Test {
+protected:
+  static void SetUpTestSuite() {
+    static std::string dir = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
+    ASSERT_NE(mkdtemp(dir.data()), nullptr);
+    setenv("XDG_RUNTIME_DIR", dir.c_str(), 1);
+  }
+  runtime::RgbaImage render(const runtime::RenderOptions& options) {
+    runtime::ValidationLog log;
+    runtime::GpuOptions gpu;
+    gpu.validation = true;
+    gpu.log = &log;
+    runtime::RgbaImage image = runtime::renderOffscreen(lShapeAsset(), options, gpu);
+    for (const std::string& m : log.messages) ADD_FAILURE() << m;
+    return image;
+  }
+  static uint32_t pixel(const runtime::RgbaImage& im, uint32_t x, uint32_t y) {
+    const uint8_t* p = &im.pixels[(std::size_t{y} * im.width + x) * 4];
+    return uint32_t{p[0]} | uint32_t{p[1]} << 8 | uint32_t{p[2]} << 16 | uint32_t{p[3]} << 24;
+  }
+};
+
+TEST_F(Offscreen, ObjectIsFramedOnTheBackground) {
+  runtime::RenderOptions options;
+  options.width = 256;
+  options.height = 192;
+  runtime::RgbaImage image = render(options);
+  ASSERT_EQ(image.pixels.size(), 256u * 192u * 4u);
+  const uint32_t background = pixel(image, 0, 0);
+  EXPECT_EQ(pixel(image, 255, 191), background);
+  EXPECT_EQ(background >> 24, 255u) << "opaque";
+  uint32_t minX = image.width, maxX = 0, minY = image.height, maxY = 0;
+  for (uint32_t y = 0; y < image.height; ++y)
+    for (uint32_t x = 0; x < image.width; ++x)
+      if (pixel(image, x, y) != background) {
+        minX = std::min(minX, x), maxX = std::max(maxX, x);
+        minY = std::min(minY, y), maxY = std::max(maxY, y);
+      }
+  ASSERT_LT(minX, maxX) << "nothing was drawn";
+  // The framed bounding sphere fills most of the shorter side, and the object sits in it.
+  EXPECT_GT(maxY - minY, image.height / 3);
+  EXPECT_GT(minX, 0u);
+  EXPECT_LT(maxX, image.width - 1);
+}
+
+TEST_F(Offscreen, PatchColoursAndWireframeChangeOnlyWhatTheyShould) {
+  runtime::RenderOptions options;
+  options.width = options.height = 200;
+  runtime::RgbaImage shaded = render(options);
+  options.color = runtime::ColorMode::Patches;
+  runtime::RgbaImage patches = render(options);
+  options.wireframe = true;
+  runtime::RgbaImage wired = render(options);
+
+  const uint32_t background = pixel(shaded, 0, 0);
+  std::set<uint32_t> shadedColours, patchColours;
+  std::size_t object = 0, wireChanged = 0;
+  for (uint32_t y = 0; y < 200; ++y)
+    for (uint32_t x = 0; x < 200; ++x) {
+      if (pixel(shaded, x, y) == background) continue;
+      ++object;
+      shadedColours.insert(pixel(shaded, x, y));
+      patchColours.insert(pixel(patches, x, y));
+      wireChanged += pixel(patches, x, y) != pixel(wired, x, y);
+    }
+  // Flat shading: one colour per visible face orientation; patches: one per square.
+  EXPECT_LE(shadedColours.size(), 6u);
+  EXPECT_GE(patchColours.size(), 8u);
+  // Lines cover some of the object but far from all of it (no triangle diagonals).
+  EXPECT_GT(wireChanged, object / 50);
+  EXPECT_LT(wireChanged, object / 3);
+}
+
+}  // namespace
+}  // namespace cubist::test

@@ -1,0 +1,98 @@
+#include "runtime_test_support.h"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cubist/engine/polycube.h"
+
+namespace cubist::test {
+
+Asset lShapeAsset() {
+  const char* json = R"({"format": "cubist-polycube", "version": 1,
+    "cell_size": 0.5, "origin": [-0.75, -0.75, -0.25], "base_split": 2,
+    "cells": [[0,0,0], [1,0,0], [2,0,0], [0,1,0], [0,2,0]]})";
+  Polycube polycube = parsePolycube(json, "l-shape.polycube.json");
+  PolycubeSurface surface = buildPolycubeSurface(polycube, "l-shape.polycube.json");
+  Asset asset;
+  for (const glm::dvec3& p : surface.mesh.positions) asset.base.positions.emplace_back(glm::vec3(p));
+  asset.base.quads = surface.mesh.quads;
+  asset.base.quadSquare = surface.quadSquare;
+  return asset;
+}
+
+std::filesystem::path runtimeOutputDir() {
+  std::filesystem::path dir = std::filesystem::path(CUBIST_TEST_OUTPUT_DIR) / "runtime";
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::filesystem::path writeTestAsset(const std::string& fileName, const Asset& asset) {
+  std::filesystem::path path = runtimeOutputDir() / fileName;
+  writeAsset(path, asset);
+  return path;
+}
+
+std::vector<std::string> ProcessResult::errLines() const {
+  std::vector<std::string> lines;
+  std::istringstream in(err);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+namespace {
+
+std::string shellQuote(const std::string& s) {
+  std::string quoted;
+  quoted.push_back('\'');
+  for (char c : s) {
+    if (c == '\'')
+      quoted.append("'\\''");
+    else
+      quoted.push_back(c);
+  }
+  quoted.push_back('\'');
+  return quoted;
+}
+
+std::string readFile(const std::filesystem::path& path) {
+  std::ostringstream text;
+  std::ifstream in(path, std::ios::binary);
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+ProcessResult runViewer(const std::vector<std::string>& args, bool underXvfb) {
+  // A private runtime folder per run: the WSI code wants one and warns without it.
+  std::string runtimeTemplate = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
+  if (!mkdtemp(runtimeTemplate.data())) throw std::runtime_error("mkdtemp failed for " + runtimeTemplate);
+  const std::filesystem::path runtimeDir = runtimeTemplate;
+
+  const std::filesystem::path outPath = runtimeDir / "stdout", errPath = runtimeDir / "stderr";
+  std::vector<std::string> words = {"env", "-u", "CUBIST_VALIDATION", "XDG_RUNTIME_DIR=" + runtimeDir.string()};
+  if (underXvfb) words.insert(words.end(), {CUBIST_XVFB_RUN, "-a", "-s", "-screen 0 640x480x24"});
+  words.push_back(CUBIST_VIEW_EXE);
+  words.insert(words.end(), args.begin(), args.end());
+  std::string command;
+  for (const std::string& w : words) {
+    command.append(shellQuote(w));
+    command.push_back(' ');
+  }
+  command.append(">").append(shellQuote(outPath.string())).append(" 2>").append(shellQuote(errPath.string()));
+
+  int status = std::system(command.c_str());
+  ProcessResult result;
+  result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.out = readFile(outPath);
+  result.err = readFile(errPath);
+  std::filesystem::remove_all(runtimeDir);
+  return result;
+}
+
+}  // namespace cubist::test

@@ -1,0 +1,36 @@
+#pragma once
+// Shared by the runtime tests: a generated asset that needs no baker, and a way to run
+// cubist-view as a user would (a child process, with validation on).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cubist/engine/asset.h"
+
+namespace cubist::test {
+
+// An L-shaped polycube (5 cells, base_split 2: 88 quads) turned into an asset through the
+// engine's real polycube surface builder. Non-symmetric, with concave edges, so a wrong
+// winding, normal or camera shows up.
+Asset lShapeAsset();
+
+// CUBIST_TEST_OUTPUT_DIR/runtime, created on first use.
+std::filesystem::path runtimeOutputDir();
+
+// Writes `asset` (with writeAsset) into runtimeOutputDir() and returns its path.
+std::filesystem::path writeTestAsset(const std::string& fileName, const Asset& asset);
+
+struct ProcessResult {
+  int exitCode = -1;
+  std::string out;
+  std::string err;
+  // Non-empty lines of err.
+  std::vector<std::string> errLines() const;
+};
+
+// Runs cubist-view with `args`, XDG_RUNTIME_DIR set to a private temporary folder and
+// CUBIST_VALIDATION unset (tests pass --validate themselves). With `underXvfb`, the
+// command runs under `xvfb-run -a` so the windowed path has a display.
+ProcessResult runViewer(const std::vector<std::string>& args, bool underXvfb = false);
+
+}  // namespace cubist::test

@@ -1,0 +1,82 @@
+// cubist-view as a user meets it: errors are one line and exit 1, nothing is written on
+// failure, devices can be listed. Every run has validation on and must stay silent.
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "runtime_test_support.h"
+
+namespace cubist::test {
+namespace {
+
+void expectOneLineError(const ProcessResult& run, const std::string& mustMention) {
+  EXPECT_EQ(run.exitCode, 1) << run.err;
+  std::vector<std::string> lines = run.errLines();
+  ASSERT_EQ(lines.size(), 1u) << run.err;
+  EXPECT_EQ(lines[0].rfind("cubist-view: error: ", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find(mustMention), std::string::npos) << lines[0];
+}
+
+std::string readBytes(const std::filesystem::path& path) {
+  std::ostringstream bytes;
+  std::ifstream in(path, std::ios::binary);
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+void writeBytes(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+TEST(ViewerCli, DamagedAssetIsOneLineErrorAndWritesNothing) {
+  const std::filesystem::path good = writeTestAsset("cli-good.cubist", lShapeAsset());
+  const std::string bytes = readBytes(good);
+  ASSERT_GT(bytes.size(), 64u);
+
+  // One flipped byte in the middle (a checksum must catch it) and a cut-off file.
+  std::string flipped = bytes;
+  flipped[flipped.size() / 2] = static_cast<char>(flipped[flipped.size() / 2] ^ 0x5a);
+  const std::string truncated = bytes.substr(0, bytes.size() / 3);
+  const std::pair<std::string, std::string> cases[] = {{"cli-flipped.cubist", flipped},
+                                                       {"cli-truncated.cubist", truncated}};
+  for (const auto& [name, damaged] : cases) {
+    const std::filesystem::path path = runtimeOutputDir() / name;
+    writeBytes(path, damaged);
+    const std::filesystem::path png = runtimeOutputDir() / (name + ".png");
+    std::filesystem::remove(png);
+    SCOPED_TRACE(name);
+    ProcessResult run = runViewer({path.string(), "--headless", "--validate", "-o", png.string()});
+    expectOneLineError(run, name);
+    EXPECT_FALSE(std::filesystem::exists(png));
+    EXPECT_EQ(run.out, "");
+  }
+}
+
+TEST(ViewerCli, MissingAssetIsOneLineError) {
+  const std::filesystem::path missing = runtimeOutputDir() / "no-such-asset.cubist";
+  ProcessResult run = runViewer({missing.string(), "--headless", "--validate", "-o", "unused.png"});
+  expectOneLineError(run, "no-such-asset.cubist");
+}
+
+TEST(ViewerCli, UsageErrorsAreOneLine) {
+  const std::filesystem::path asset = writeTestAsset("cli-usage.cubist", lShapeAsset());
+  expectOneLineError(runViewer({asset.string(), "--headless", "--validate"}), "-o");
+  expectOneLineError(runViewer({asset.string(), "--headless", "-o", "x.png", "--color", "rainbow"}), "rainbow");
+  expectOneLineError(runViewer({asset.string(), "--headless", "--validate", "-o", "x.png", "--device", "no-such-gpu"}),
+                     "no-such-gpu");
+}
+
+TEST(ViewerCli, ListsDevicesAndMarksTheDefault) {
+  ProcessResult run = runViewer({"--list-devices", "--validate"});
+  ASSERT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  // This machine has no GPU, so lavapipe (a CPU device) must be listed and chosen.
+  EXPECT_NE(run.out.find("* "), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("llvmpipe"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("CPU"), std::string::npos) << run.out;
+}
+
+}  // namespace
+}  // namespace cubist::test
