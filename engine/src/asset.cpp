@@ -136,6 +136,10 @@ struct Problem {
 };
 
 std::optional<Problem> metadataProblem(const std::string& text) {
+  // nlohmann's lexer takes a NUL byte for the end of the input, so "{}\0anything" would pass.
+  if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
+    return Problem{"metadata is not valid JSON", "NUL byte at offset " + std::to_string(nul)};
+  }
   // accept() validates without building a document, so deep nesting costs no recursion.
   if (!nlohmann::json::accept(text.begin(), text.end())) {
     std::string reason = "not valid JSON";
@@ -189,10 +193,11 @@ std::vector<uint8_t> readWholeFile(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throwSystem(path, "open the asset", errno);
   struct ::stat info {};
-  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode)) {
-    const int error = errno != 0 ? errno : EINVAL;
+  const bool statted = ::fstat(fd, &info) == 0;
+  if (!statted || !S_ISREG(info.st_mode)) {
+    const int error = !statted ? errno : S_ISDIR(info.st_mode) ? EISDIR : EINVAL;
     ::close(fd);
-    throwSystem(path, "read the asset, it is not a regular file", error);
+    throwSystem(path, "read the asset", error);
   }
   std::vector<uint8_t> bytes(static_cast<std::size_t>(info.st_size));
   std::size_t done = 0;

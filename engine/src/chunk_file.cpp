@@ -109,7 +109,7 @@ uint32_t checkHeader(std::span<const uint8_t> bytes, const std::string& sourceNa
                   bytes.begin())) {
     throwDamaged(sourceName, "is not a .cubist asset",
                  "its first bytes are not the magic \"CUBIST\\0\\0\"",
-                 "bake it with cubist-bake or pass the right file");
+                 "check the path, or re-bake the asset");
   }
   if (bytes.size() < kHeaderSize) {
     throwDamaged(sourceName, "file is truncated",

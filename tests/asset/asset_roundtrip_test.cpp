@@ -138,7 +138,13 @@ TEST_F(AssetFileTest, ReadMissingOrNonRegularFileIsRefused) {
     EXPECT_EQ(std::string(error.what()),
               missing.string() + ": cannot open the asset (No such file or directory)");
   }
-  EXPECT_THROW((void)readAsset(folder_), InputError);
+  try {
+    (void)readAsset(folder_);
+    FAIL() << "readAsset read a folder";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string(error.what()),
+              folder_.string() + ": cannot read the asset (Is a directory)");
+  }
 }
 
 TEST_F(AssetFileTest, ReadDamagedFileNamesIt) {
