@@ -1,0 +1,1 @@
+cubist_add_gtest(mesh_input_test SOURCES mesh_input_test.cpp LIBS cubist_baker)
