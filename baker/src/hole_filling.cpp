@@ -345,6 +345,13 @@ HoleFillingResult fillHoles(TriangleMesh& mesh, const HoleFillingOptions& option
     if (uses[v] > 0.0) sigma[v] /= uses[v];
 
   for (const BoundaryLoop& loop : loops) {
+    // The dynamic programme needs n^2 memory and n^3 time; past this a scan is missing a
+    // whole side, which no automatic patch restores faithfully.
+    constexpr std::size_t maxHoleEdges = 2000;
+    if (loop.vertices.size() > maxHoleEdges)
+      throw InputError("has a hole of " + std::to_string(loop.vertices.size()) + " edges near " +
+                       mesh_checks::formatPoint(mesh.positions[loop.vertices.front()]) + ", more than the " +
+                       std::to_string(maxHoleEdges) + " that --fill-holes closes; close it in a modelling tool");
     std::vector<Triangle> patch = triangulateHole(mesh.positions, loop, meshEdges);
     if (patch.empty()) {
       const glm::dvec3& p = mesh.positions[loop.vertices.front()];

@@ -9,7 +9,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <string>
 
 #include <OpenMesh/Core/IO/IOManager.hh>
@@ -143,6 +146,36 @@ private:
   bool log_, err_, out_;
 };
 
+// OpenMesh's OBJ reader skips a "v" line whose coordinates do not parse as floats (which
+// includes nan and inf), shifting every later vertex. A second look at the text names
+// that vertex instead of failing later with a confusing index error.
+void checkObjVertexLines(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::size_t lineNumber = 0, vertex = 0;
+  while (std::getline(in, line)) {
+    ++lineNumber;
+    const std::size_t start = line.find_first_not_of(" \t");
+    if (start == std::string::npos || line.compare(start, 2, "v ") != 0) continue;
+    const char* cursor = line.c_str() + start + 2;
+    for (int axis = 0; axis < 3; ++axis) {
+      while (*cursor == ' ' || *cursor == '\t') ++cursor;
+      char* end = nullptr;
+      const double value = std::strtod(cursor, &end);
+      const std::string where = "mesh '" + path.string() + "' has a";
+      if (end == cursor)
+        throw InputError(where + "n unreadable coordinate at vertex " + std::to_string(vertex) + " (line " +
+                         std::to_string(lineNumber) + "); fix or remove that vertex and export again");
+      if (!std::isfinite(value))
+        throw InputError(where + " non-finite coordinate at vertex " + std::to_string(vertex) + " (" +
+                         "xyz"[axis] + " = " + std::string(cursor, static_cast<std::size_t>(end - cursor)) + ", line " + std::to_string(lineNumber) +
+                         "); fix or remove that vertex and export again");
+      cursor = end;
+    }
+    ++vertex;
+  }
+}
+
 PolygonSoup readSoup(const std::filesystem::path& path) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) cannotRead(path, "no such file; check the path");
@@ -166,6 +199,7 @@ PolygonSoup readSoup(const std::filesystem::path& path) {
   if (!ok)
     cannotRead(path, "the file is damaged or not a valid " + extension.substr(1) +
                          " file; export it again as OBJ, PLY, OFF or STL");
+  if (extension == ".obj") checkObjVertexLines(path);  // before the index check it explains
   if (importer.badIndexFace() >= 0)
     throw InputError("mesh '" + path.string() + "': face " + std::to_string(importer.badIndexFace()) +
                      " uses vertex index " + std::to_string(importer.badIndex()) + " but the file has " +

@@ -3,6 +3,7 @@
 // be counted.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -163,8 +164,8 @@ TEST(MeshInput, StanfordBunnyHolesAreFilled) {
     const auto start = std::chrono::steady_clock::now();
     LoadedMesh result = loadMesh(meshPath("stanford-bunny.obj"), options);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("stanford-bunny.obj: load + checks + fill %.3f s, %zu fill triangles\n", seconds,
-                result.report.holeTrianglesAdded);
+    std::printf("stanford-bunny.obj: load + checks + fill %.3f s; %zu degenerate faces dropped, %zu fill triangles\n",
+                seconds, result.report.degenerateFacesDropped, result.report.holeTrianglesAdded);
     return result;
   }();
   const cubist::MeshLoadReport& report = original.report;
@@ -191,8 +192,22 @@ TEST(MeshInput, StanfordBunnyHolesAreFilled) {
     }
   meshEdge /= 3.0 * static_cast<double>(keptTriangles);
   fillEdge /= 3.0 * static_cast<double>(report.holeTrianglesAdded);
+  std::printf("mean edge length: fill %.3g, scan %.3g\n", fillEdge, meshEdge);
   EXPECT_GT(fillEdge, 0.6 * meshEdge);
   EXPECT_LT(fillEdge, 1.6 * meshEdge);
+
+  // The faired patch is smooth: neighbouring fill triangles never fold sharply.
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<glm::dvec3>> fillNormals;
+  for (std::size_t f = keptTriangles; f < mesh.triangles.size(); ++f) {
+    const auto& t = mesh.triangles[f];
+    const glm::dvec3 normal = glm::normalize(
+        glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]));
+    for (int c = 0; c < 3; ++c) fillNormals[{std::min(t[c], t[(c + 1) % 3]), std::max(t[c], t[(c + 1) % 3])}].push_back(normal);
+  }
+  double sharpest = 0.0;
+  for (const auto& [edge, normals] : fillNormals)
+    if (normals.size() == 2) sharpest = std::max(sharpest, std::acos(std::clamp(glm::dot(normals[0], normals[1]), -1.0, 1.0)));
+  EXPECT_LT(sharpest * 180.0 / std::numbers::pi, 70.0);
 
   // New vertices stay close to the scan: none farther from the nearest scan vertex than a
   // small fraction of the diagonal (the largest hole, in the base, is about 4% across).
@@ -247,6 +262,13 @@ TEST(MeshInput, NonFiniteCoordinateNamesVertexAndValue) {
   }
   const std::string message = loadError(writeText("nan.ply", ply));
   EXPECT_NE(message.find("nan.ply' has a non-finite coordinate at vertex 2 (y = nan)"), std::string::npos) << message;
+}
+
+TEST(MeshInput, NonFiniteObjCoordinateNamesVertexAndLine) {
+  const std::string obj = "v 0 0 0\nv 1 0 0\n# comment\nv 0 inf 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  const std::string message = loadError(writeText("inf.obj", obj));
+  EXPECT_NE(message.find("inf.obj' has a non-finite coordinate at vertex 2 (y = inf, line 4)"), std::string::npos)
+      << message;
 }
 
 TEST(MeshInput, BinaryPlyTetrahedronLoads) {
