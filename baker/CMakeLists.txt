@@ -8,6 +8,6 @@ target_link_libraries(cubist_baker
 cubist_target_warnings(cubist_baker)
 
 # The pipeline that ties the stages together, and its command line.
-add_executable(cubist-bake app/main.cpp app/bake.cpp app/debug_output.cpp)
+add_executable(cubist-bake app/main.cpp app/bake.cpp)
 target_link_libraries(cubist-bake PRIVATE cubist_baker CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 cubist_target_warnings(cubist-bake)

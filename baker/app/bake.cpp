@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "cubist/baker/debug_output.h"
+#include "cubist/baker/map_pipeline.h"
 #include "cubist/baker/mesh_input.h"
 #include "cubist/baker/stage_timer.h"
 #include "cubist/baker/strokes.h"
@@ -116,21 +117,53 @@ void runBake(const BakeOptions& options) {
                         {"genus", surface.genus}};
 
   const TriangleMesh polycubeTriangles = triangulate(surface.mesh);
-  std::optional<SnappedStrokes> strokes;
-  if (options.strokesPath) {
-    timer.begin("load strokes");
-    const StrokeFile file = readStrokes(*options.strokesPath);
-    strokes = snapStrokes(file, loaded.mesh, polycubeTriangles,
-                          {.snapToleranceFraction = options.snapToleranceFraction},
-                          options.strokesPath->filename().string());
-    timer.end();
-    report["strokes"] = {{"path", options.strokesPath->string()},
-                         {"content_hash", contentHash(*options.strokesPath)},
-                         {"strokes_in_file", file.strokes.size()},
-                         {"strokes_after_crossing_splits", strokes->meshStrokes.size()},
-                         {"crossings", strokes->crossingCount},
-                         {"control_points", strokes->controlPoints.size()}};
-  }
+  timer.begin("load strokes");
+  const StrokeFile strokeFile = options.strokesPath ? readStrokes(*options.strokesPath) : StrokeFile{};
+  const std::string strokesName =
+      options.strokesPath ? options.strokesPath->filename().string() : std::string("default strokes");
+  const SnappedStrokes strokes =
+      snapStrokes(strokeFile, loaded.mesh, polycubeTriangles,
+                  {.snapToleranceFraction = options.snapToleranceFraction}, strokesName);
+  timer.end();
+  report["strokes"] = {{"path", options.strokesPath ? options.strokesPath->string() : ""},
+                       {"content_hash", options.strokesPath ? contentHash(*options.strokesPath) : ""},
+                       {"strokes_in_file", strokeFile.strokes.size()},
+                       {"strokes_after_crossing_splits", strokes.meshStrokes.size()},
+                       {"crossings", strokes.crossingCount},
+                       {"control_points", strokes.controlPoints.size()}};
+
+  PolycubeMapOptions mapOptions;
+  mapOptions.levels = options.levels;
+  mapOptions.smooth = options.smoothingIterations > 0;
+  mapOptions.smoothing.maxIterations = options.smoothingIterations;
+  mapOptions.smoothing.step = options.smoothingStep;
+  mapOptions.debugDir = options.debugDir;
+  const PolycubeMapResult map = buildPolycubeMap(strokes, polycube, surface, mapOptions, strokesName, &timer);
+  report["polycube_map"] = {
+      {"levels", options.levels},
+      {"correspondences", map.defaultCorrespondences
+                              ? "default: no strokes were given, so the polycube's lattice vertices were "
+                                "paired with their nearest mesh vertices"
+                              : "strokes"},
+      {"samples", map.samples},
+      {"stroke_segments", map.segmentation.strokeSegments},
+      {"paths_kept", map.segmentation.pathsKept},
+      {"paths_rejected", map.segmentation.pathsRejected},
+      {"patches", map.patchMaps.patches},
+      {"patch_map_flips_mesh", map.patchMaps.flippedMeshTriangles},
+      {"patch_map_flips_polycube", map.patchMaps.flippedPolycubeTriangles},
+      {"grid_vertices", map.grid.domain.positions.size()},
+      {"grid_quads", map.grid.domain.quads.size()},
+      {"smoothing_iterations", map.smoothing.iterations},
+      {"angle_distortion_before_smoothing", map.smoothing.angleBefore},
+      {"angle_distortion", map.metrics.angleDistortion},
+      {"area_distortion", map.metrics.areaDistortion},
+      {"flipped_elements", map.metrics.flippedElements},
+      {"elements", map.metrics.elements},
+      {"hausdorff", map.metrics.hausdorff},
+      {"hausdorff_mesh_to_grid", map.metrics.meshToGrid},
+      {"hausdorff_grid_to_mesh", map.metrics.gridToMesh}};
+  if (options.exportGrid) writeObj(*options.exportGrid, mappedGrid(map.grid, map.map));
 
   timer.begin("base mesh");
   Asset asset = assetFromPolycubeSurface(surface);
@@ -138,16 +171,13 @@ void runBake(const BakeOptions& options) {
   json base = valenceSummary(surface.mesh);
   base["faces"] = surface.mesh.quads.size();
   base["vertices"] = surface.mesh.positions.size();
-  base["source"] = "polycube surface (the polycube map, reverse subdivision and displacement "
-                   "stages are not built yet)";
+  base["source"] = "polycube surface (reverse subdivision and displacement are not built yet)";
   report["base_mesh"] = base;
-  report["stages_not_built"] = {"polycube map", "global smoothing", "metrics",
-                                "reverse subdivision", "displacement"};
+  report["stages_not_built"] = {"reverse subdivision", "displacement"};
 
   if (options.debugDir) {
     timer.begin("debug output");
-    writeDebugOutput(*options.debugDir, loaded.mesh, surface.mesh,
-                     strokes ? &*strokes : nullptr);
+    writeDebugOutput(*options.debugDir, loaded.mesh, surface.mesh, &strokes);
     timer.end();
   }
 
@@ -161,11 +191,13 @@ void runBake(const BakeOptions& options) {
                             {"inputs",
                              {{"mesh", report["mesh"]["content_hash"]},
                               {"polycube", report["polycube"]["content_hash"]},
-                              {"strokes", strokes ? report["strokes"]["content_hash"] : json()}}},
+                              {"strokes", report["strokes"]["content_hash"]}}},
                             {"settings",
                              {{"fill_holes", options.fillHoles},
                               {"largest_component", options.largestComponent},
-                              {"snap_tolerance", options.snapToleranceFraction}}},
+                              {"snap_tolerance", options.snapToleranceFraction},
+                              {"levels", options.levels},
+                              {"smoothing_iterations", options.smoothingIterations}}},
                             {"base_mesh", base}}
                            .dump();
   writeOutputs(options, asset, report);

@@ -29,7 +29,20 @@ int main(int argc, char** argv) {
                  "bounding-box diagonal")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--levels", options.levels, "S_n levels: each base quad becomes a 2^n x 2^n grid")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 7));
+  app.add_option("--smoothing-iterations", options.smoothingIterations,
+                 "most global smoothing steps (0: none); it stops earlier once distortion stalls")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--smoothing-step", options.smoothingStep, "delta of each global smoothing step")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
+  std::string exportGrid;
+  app.add_option("--export-grid", exportGrid, "write S_n mapped onto the mesh as a quad OBJ");
   CLI11_PARSE(app, argc, argv);
+  if (!exportGrid.empty()) options.exportGrid = exportGrid;
 
   if (!strokes.empty()) options.strokesPath = strokes;
   if (!report.empty()) options.reportPath = report;

@@ -36,6 +36,9 @@ public:
 
   // Closest point on M to p, searching outward from triangle `t` (updated in place).
   glm::dvec3 project(const glm::dvec3& p, uint32_t& t) const {
+    // Most steps stay inside their triangle: its closest point is then interior and final.
+    const glm::dvec3 w = barycentricOf(p, t);
+    if (w.x > 0.0 && w.y > 0.0 && w.z > 0.0) return pointAt(t, w);
     double best = distanceTo(p, t);
     for (int walk = 0; walk < 16; ++walk) {
       const uint32_t start = t;
@@ -61,12 +64,15 @@ public:
   }
 
 private:
-  glm::dvec3 pointOn(const glm::dvec3& p, uint32_t t) const {
+  glm::dvec3 barycentricOf(const glm::dvec3& p, uint32_t t) const {
     const auto& f = mesh_.triangles[t];
-    const glm::dvec3 a = mesh_.positions[f[0]], b = mesh_.positions[f[1]], c = mesh_.positions[f[2]];
-    const glm::dvec3 w = closestPointBarycentric(p, a, b, c);
-    return w.x * a + w.y * b + w.z * c;
+    return closestPointBarycentric(p, mesh_.positions[f[0]], mesh_.positions[f[1]], mesh_.positions[f[2]]);
   }
+  glm::dvec3 pointAt(uint32_t t, const glm::dvec3& w) const {
+    const auto& f = mesh_.triangles[t];
+    return w.x * mesh_.positions[f[0]] + w.y * mesh_.positions[f[1]] + w.z * mesh_.positions[f[2]];
+  }
+  glm::dvec3 pointOn(const glm::dvec3& p, uint32_t t) const { return pointAt(t, barycentricOf(p, t)); }
   double distanceTo(const glm::dvec3& p, uint32_t t) const {
     const glm::dvec3 d = pointOn(p, t) - p;
     return glm::dot(d, d);

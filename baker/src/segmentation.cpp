@@ -61,14 +61,14 @@ struct Builder {
   std::unordered_map<uint32_t, uint32_t> sampleOfMeshVertex;
   std::vector<CutEdge> edges;
 
-  uint32_t addSample(uint32_t meshVertex, uint32_t polycubeVertex, std::size_t stroke) {
+  uint32_t addSample(uint32_t meshVertex, uint32_t polycubeVertex, const std::string& stroke) {
     const auto [it, inserted] = sampleOfMeshVertex.try_emplace(meshVertex, uint32_t(meshSample.size()));
     if (inserted) {
       meshSample.push_back(meshVertex);
       polycubeSample.push_back(polycubeVertex);
-      sampleStroke.push_back(strokes[stroke].name);
+      sampleStroke.push_back(stroke);
     } else if (polycubeSample[it->second] != polycubeVertex) {
-      throw InputError("strokes '" + sampleStroke[it->second] + "' and '" + strokes[stroke].name +
+      throw InputError("strokes '" + sampleStroke[it->second] + "' and '" + stroke +
                        "' meet on the mesh but not at the same point on the polycube; make the "
                        "two strokes cross (or end) at corresponding points on both surfaces");
     }
@@ -94,7 +94,7 @@ struct Builder {
         throw InputError("stroke '" + s.name + "' is too short to sample; draw it longer or remove it");
       std::vector<uint32_t> ids;
       for (std::size_t k = 0; k < onMesh.size(); ++k)
-        ids.push_back(addSample(s.meshPath[onMesh[k]], s.polycubePath[onPolycube[k]], i));
+        ids.push_back(addSample(s.meshPath[onMesh[k]], s.polycubePath[onPolycube[k]], s.name));
       const std::size_t segments = s.closed ? onMesh.size() : onMesh.size() - 1;
       for (std::size_t k = 0; k < segments; ++k) {
         const std::size_t k1 = (k + 1) % onMesh.size();
@@ -150,9 +150,18 @@ std::string matchPatches(Segmentation& result, const std::vector<CutEdge>& edges
                          const std::vector<StrokePaths>& strokes);
 
 Segmentation segment(const TriangleMesh& mesh, const TriangleMesh& polycube,
-                     const std::vector<StrokePaths>& strokes, const SegmentationOptions& options) {
+                     const std::vector<StrokePaths>& strokes,
+                     const std::vector<PointSample>& pointSamples, const SegmentationOptions& options) {
   Builder builder{strokes, {}, {}, {}, {}, {}};
   builder.sampleStrokes(mesh, polycube, strokeSpacing(mesh, strokes, options));
+  std::set<uint32_t> polycubeVertexUsed(builder.polycubeSample.begin(), builder.polycubeSample.end());
+  for (const PointSample& p : pointSamples) {
+    if (builder.sampleOfMeshVertex.count(p.meshVertex) || polycubeVertexUsed.count(p.polycubeVertex)) continue;
+    builder.addSample(p.meshVertex, p.polycubeVertex, p.name);
+    polycubeVertexUsed.insert(p.polycubeVertex);
+  }
+  if (builder.meshSample.size() < 3)
+    throw InputError("fewer than three samples to segment with; add strokes");
   CutSurface onMesh(mesh, builder.meshSample), onPolycube(polycube, builder.polycubeSample);
 
   std::set<std::pair<uint32_t, uint32_t>> joined;

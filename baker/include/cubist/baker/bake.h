@@ -16,6 +16,10 @@ struct BakeOptions {
   bool fillHoles = false;
   bool largestComponent = false;
   double snapToleranceFraction = 0.02;
+  int levels = 5;                 // S_n resolution: 2^levels grid quads per base quad side
+  int smoothingIterations = 300;  // 0 turns global smoothing off
+  double smoothingStep = 0.05;    // delta of each explicit smoothing step
+  std::optional<std::filesystem::path> exportGrid;  // S_n on M as a quad OBJ
   bool showProgress = false;  // one line per stage on stderr (only when it is a terminal)
 };
 

@@ -64,7 +64,15 @@ struct Segmentation {
 
 // Throws InputError for strokes that cannot be drawn (overlapping, or meeting on one surface
 // only); differences between the segmentations are returned in `inconsistency`.
+// `pointSamples` are extra corresponding (mesh vertex, polycube vertex) samples that lie on
+// no stroke (the default correspondences of a bake without strokes).
+struct PointSample {
+  uint32_t meshVertex, polycubeVertex;
+  std::string name;
+};
 Segmentation segment(const TriangleMesh& mesh, const TriangleMesh& polycube,
-                     const std::vector<StrokePaths>& strokes, const SegmentationOptions& options = {});
+                     const std::vector<StrokePaths>& strokes,
+                     const std::vector<PointSample>& pointSamples = {},
+                     const SegmentationOptions& options = {});
 
 }  // namespace cubist

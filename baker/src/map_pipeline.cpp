@@ -1,0 +1,80 @@
+#include "cubist/baker/map_pipeline.h"
+
+#include "cubist/baker/debug_output.h"
+#include "cubist/baker/surface_query.h"
+#include "cubist/engine/error.h"
+
+namespace cubist {
+namespace {
+
+uint32_t nearestCorner(const TriangleMesh& surface, const SurfacePoint& p) {
+  const auto& t = surface.triangles[p.triangle];
+  const glm::dvec3& w = p.barycentric;
+  return w.x >= w.y && w.x >= w.z ? t[0] : (w.y >= w.z ? t[1] : t[2]);
+}
+
+std::vector<StrokePaths> strokePaths(const SnappedStrokes& snapped) {
+  std::vector<StrokePaths> paths;
+  for (std::size_t i = 0; i < snapped.meshStrokes.size(); ++i)
+    paths.push_back({snapped.meshStrokes[i].name, snapped.meshStrokes[i].closed, snapped.meshStrokes[i].vertices,
+                     snapped.polycubeStrokes[i].vertices});
+  return paths;
+}
+
+}  // namespace
+
+std::vector<PointSample> latticeVertexSamples(const PolycubeSurface& surface, const TriangleMesh& refinedPolycube,
+                                              const TriangleMesh& mesh) {
+  const SurfaceQuery onPolycube(refinedPolycube), onMesh(mesh);
+  std::vector<PointSample> samples;
+  for (std::size_t v = 0; v < surface.mesh.positions.size(); ++v) {
+    const glm::dvec3& p = surface.mesh.positions[v];
+    const auto pp = onPolycube.closestPoint(p);
+    const auto pm = onMesh.closestPoint(p);
+    samples.push_back({nearestCorner(mesh, *pm), nearestCorner(refinedPolycube, *pp),
+                       "polycube vertex " + std::to_string(v)});
+  }
+  return samples;
+}
+
+PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube& polycube,
+                                   const PolycubeSurface& surface, const PolycubeMapOptions& options,
+                                   const std::string& strokesName, StageTimer* timer) {
+  const auto begin = [&](const char* stage) { if (timer) timer->begin(stage); };
+  const auto end = [&] { if (timer) timer->end(); };
+  PolycubeMapResult result;
+  begin("segmentation");
+  result.defaultCorrespondences = snapped.meshStrokes.empty();
+  const std::vector<PointSample> points = result.defaultCorrespondences
+                                              ? latticeVertexSamples(surface, snapped.polycube, snapped.mesh)
+                                              : std::vector<PointSample>{};
+  result.segmentation = segment(snapped.mesh, snapped.polycube, strokePaths(snapped), points, options.segmentation);
+  result.samples = result.segmentation.mesh.sampleVertex.size();
+  if (options.debugDir) writeSegmentationDebug(*options.debugDir, result.segmentation);
+  if (!result.segmentation.inconsistency.empty()) {
+    std::string message = strokesName + ": " + result.segmentation.inconsistency;
+    if (options.debugDir) message += " (see segmentation-mesh.ply and segmentation-polycube.ply in " + options.debugDir->string() + ")";
+    throw InputError(message);
+  }
+
+  end();
+
+  begin("patch maps");
+  result.grid = refinePolycubeSurface(polycube, surface, options.levels);
+  const SurfaceQuery polycubeQuery(snapped.polycube), meshQuery(snapped.mesh);
+  result.map = composePatchMaps(result.segmentation, polycubeQuery, result.grid, &result.patchMaps);
+  end();
+  if (options.smooth) {
+    begin("global smoothing");
+    result.smoothing = smoothMap(snapped.mesh, result.grid, result.map, options.smoothing);
+    end();
+  }
+  begin("metrics");
+  result.metrics = distortionMetrics(snapped.mesh, result.grid, result.map);
+  measureHausdorff(snapped.mesh, meshQuery, result.grid, result.map, result.metrics);
+  end();
+  if (options.debugDir) writeObj(*options.debugDir / "grid-sn.obj", mappedGrid(result.grid, result.map));
+  return result;
+}
+
+}  // namespace cubist
