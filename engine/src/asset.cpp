@@ -143,10 +143,12 @@ std::optional<Problem> metadataProblem(const std::string& text) {
   // accept() validates without building a document, so deep nesting costs no recursion.
   if (!nlohmann::json::accept(text.begin(), text.end())) {
     std::string reason = "not valid JSON";
-    try {
+    try {  // parsed again only for the parser's account of where it went wrong
       const nlohmann::json document = nlohmann::json::parse(text.begin(), text.end());
     } catch (const nlohmann::json::parse_error& error) {
-      reason = std::string(error.what()).substr(0, 160);
+      const std::string_view message = error.what();  // "[json.exception...] parse error..."
+      const std::size_t prefix = message.find("] ");
+      reason = message.substr(prefix == std::string_view::npos ? 0 : prefix + 2, 160);
     }
     return Problem{"metadata is not valid JSON", reason};
   }

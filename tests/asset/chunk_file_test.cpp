@@ -141,7 +141,8 @@ TEST(ChunkFile, MetadataMustBeAJsonObject) {
                     "metadata is not a JSON object (it starts with '[')");
   expectRefusedWith(replaced(chunkTag("META"), text(" \"text\"")), "not a JSON object");
   expectRefusedWith(replaced(chunkTag("META"), text("")), "metadata is not valid JSON (");
-  expectRefusedWith(replaced(chunkTag("META"), text("{\"a\":}")), "metadata is not valid JSON");
+  expectRefusedWith(replaced(chunkTag("META"), text("{\"a\":}")),
+                    "metadata is not valid JSON (parse error at line 1, column 6:");
   expectRefusedWith(replaced(chunkTag("META"), text("{} {}")), "metadata is not valid JSON");
   expectRefusedWith(replaced(chunkTag("META"), text("{\"\xff\":1}")), "not valid JSON");
   std::vector<uint8_t> withNul = text("{}");
@@ -151,6 +152,7 @@ TEST(ChunkFile, MetadataMustBeAJsonObject) {
   // Deep nesting is validated without recursion.
   const std::string deep = "{\"a\":" + std::string(100000, '[') + std::string(100000, ']') + "}";
   EXPECT_NO_THROW((void)decodeAsset(build(replaced(chunkTag("META"), text(deep))), "deep.cubist"));
+  expectRefusedWith(replaced(chunkTag("META"), text(std::string(100000, '['))), "not valid JSON");
 }
 
 TEST(ChunkFile, ReservedFieldsMustBeZero) {
