@@ -27,9 +27,9 @@ VKAPI_ATTR VkBool32 VKAPI_CALL onDebugMessage(VkDebugUtilsMessageSeverityFlagBit
                                               void* user) {
   auto* log = static_cast<runtime::ValidationLog*>(user);
   const char* level = (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) ? "error" : "warning";
+  // The layer's message already starts with the VUID and the objects involved.
   std::string line = std::string("validation ") + level + ": ";
-  if (data->pMessageIdName) line += std::string("[") + data->pMessageIdName + "] ";
-  line += data->pMessage ? data->pMessage : "";
+  line += data->pMessage ? data->pMessage : "(no message)";
   log->messages.push_back(std::move(line));
   return VK_FALSE;  // never abort the call: the run reports and fails at exit instead
 }

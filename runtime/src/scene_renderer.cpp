@@ -59,6 +59,17 @@ PipelineDesc wireDesc() {
   return desc;
 }
 
+// Towards the light: from the camera, but raised and moved to the left a little, as a
+// key light would be. A light exactly at the eye lights faces turned equally far from the
+// view direction (the two sides of a box seen corner-on) identically.
+glm::vec3 headlightDirection(const runtime::OrbitCamera& camera) {
+  glm::vec3 back = glm::normalize(runtime::eyePosition(camera) - camera.target);
+  glm::vec3 right = glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), back);
+  right = glm::length(right) > 1e-4f ? glm::normalize(right) : glm::vec3(1.0f, 0.0f, 0.0f);
+  glm::vec3 up = glm::cross(back, right);
+  return glm::normalize(back + 0.45f * up - 0.35f * right);
+}
+
 }  // namespace
 
 SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, VkRenderPass pass)
@@ -75,7 +86,7 @@ void SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view) const {
 
   gpu::DrawConstants constants{};
   constants.viewProjection = runtime::viewProjection(camera, aspect, mesh_.radius);
-  constants.headlight = glm::vec4(glm::normalize(runtime::eyePosition(camera) - camera.target), 0.0f);
+  constants.headlight = glm::vec4(headlightDirection(camera), 0.0f);
   constants.wireColor = glm::vec4(0.02f, 0.02f, 0.025f, 1.0f);
   constants.colorMode = view.color == runtime::ColorMode::Patches ? CUBIST_COLOR_PATCHES : CUBIST_COLOR_SHADED;
 
