@@ -135,6 +135,38 @@ void recordFrame(VkCommandBuffer cmd, VkRenderPass pass, const vk::Swapchain& sw
   CUBIST_VK(vkEndCommandBuffer, cmd);
 }
 
+// Submits the recorded frame and presents `image`; true when the swapchain no longer
+// matches the window and must be rebuilt.
+bool submitAndPresent(const vk::Device& device, const FrameSync& frame, const vk::Swapchain& swapchain,
+                      uint32_t image) {
+  VkSemaphore waitSemaphore = frame.imageReady.get();
+  VkSemaphore doneSemaphore = swapchain.renderDone(image);
+  VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  VkSubmitInfo submit{};
+  submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+  submit.waitSemaphoreCount = 1;
+  submit.pWaitSemaphores = &waitSemaphore;
+  submit.pWaitDstStageMask = &waitStage;
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &frame.cmd;
+  submit.signalSemaphoreCount = 1;
+  submit.pSignalSemaphores = &doneSemaphore;
+  CUBIST_VK(vkQueueSubmit, device.queue(), 1, &submit, frame.done.get());
+
+  VkSwapchainKHR swapchainHandle = swapchain.get();
+  VkPresentInfoKHR present{};
+  present.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR;
+  present.waitSemaphoreCount = 1;
+  present.pWaitSemaphores = &doneSemaphore;
+  present.swapchainCount = 1;
+  present.pSwapchains = &swapchainHandle;
+  present.pImageIndices = &image;
+  VkResult result = vkQueuePresentKHR(device.queue(), &present);
+  if (result == VK_ERROR_OUT_OF_DATE_KHR || result == VK_SUBOPTIMAL_KHR) return true;
+  vk::check(result, "vkQueuePresentKHR");
+  return false;
+}
+
 }  // namespace
 
 void runWindow(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu,
@@ -208,33 +240,7 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
                        controls.wireframe, options.color};
     recordFrame(frame.cmd, pass.get(), *swapchain, image, renderer, view);
 
-    VkSemaphore waitSemaphore = frame.imageReady.get();
-    VkSemaphore doneSemaphore = swapchain->renderDone(image);
-    VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-    VkSubmitInfo submit{};
-    submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
-    submit.waitSemaphoreCount = 1;
-    submit.pWaitSemaphores = &waitSemaphore;
-    submit.pWaitDstStageMask = &waitStage;
-    submit.commandBufferCount = 1;
-    submit.pCommandBuffers = &frame.cmd;
-    submit.signalSemaphoreCount = 1;
-    submit.pSignalSemaphores = &doneSemaphore;
-    CUBIST_VK(vkQueueSubmit, device.queue(), 1, &submit, fence);
-
-    VkSwapchainKHR swapchainHandle = swapchain->get();
-    VkPresentInfoKHR present{};
-    present.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR;
-    present.waitSemaphoreCount = 1;
-    present.pWaitSemaphores = &doneSemaphore;
-    present.swapchainCount = 1;
-    present.pSwapchains = &swapchainHandle;
-    present.pImageIndices = &image;
-    VkResult result = vkQueuePresentKHR(device.queue(), &present);
-    if (result == VK_ERROR_OUT_OF_DATE_KHR || result == VK_SUBOPTIMAL_KHR)
-      controls.resized = true;
-    else
-      vk::check(result, "vkQueuePresentKHR");
+    if (submitAndPresent(device, frame, *swapchain, image)) controls.resized = true;
     if (frameLimit && ++presented >= *frameLimit) break;
   }
   CUBIST_VK(vkDeviceWaitIdle, device.get());
