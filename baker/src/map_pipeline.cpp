@@ -45,9 +45,8 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   PolycubeMapResult result;
   begin("segmentation");
   result.defaultCorrespondences = snapped.meshStrokes.empty();
-  const std::vector<PointSample> points = result.defaultCorrespondences
-                                              ? latticeVertexSamples(surface, snapped.polycube, snapped.mesh)
-                                              : std::vector<PointSample>{};
+  const std::vector<PointSample> points =
+      options.latticeSamples || result.defaultCorrespondences ? latticeVertexSamples(surface, snapped.polycube, snapped.mesh) : std::vector<PointSample>{};
   result.segmentation = segment(snapped.mesh, snapped.polycube, strokePaths(snapped), points, options.segmentation);
   result.samples = result.segmentation.mesh.sampleVertex.size();
   if (options.debugDir) writeSegmentationDebug(*options.debugDir, result.segmentation);

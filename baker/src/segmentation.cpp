@@ -137,6 +137,33 @@ std::vector<std::pair<uint32_t, uint32_t>> voronoiNeighbours(const CutSurface& s
   return pairs;
 }
 
+// Keeps an extra sample only if it lies in the same stroke region on both surfaces and at
+// least half the sample spacing from the strokes and from the samples kept before it.
+void addPointSamples(Builder& builder, const TriangleMesh& mesh, const TriangleMesh& polycube,
+                     const std::vector<PointSample>& points, double spacing) {
+  if (points.empty()) return;
+  const std::vector<uint32_t> meshRegion = detail::strokeRegionKeys(mesh, builder.edges, true);
+  const std::vector<uint32_t> polycubeRegion = detail::strokeRegionKeys(polycube, builder.edges, false);
+  std::vector<glm::dvec3> taken;  // on M: stroke vertices and kept samples
+  for (const CutEdge& e : builder.edges)
+    for (uint32_t v : e.meshPath) taken.push_back(mesh.positions[v]);
+  std::vector<glm::dvec3> takenOnPolycube;
+  for (const CutEdge& e : builder.edges)
+    for (uint32_t v : e.polycubePath) takenOnPolycube.push_back(polycube.positions[v]);
+  const double clearance = 0.5 * spacing;
+  const auto clear = [&](const std::vector<glm::dvec3>& near, const glm::dvec3& p) {
+    return std::none_of(near.begin(), near.end(), [&](const glm::dvec3& q) { return glm::length(p - q) < clearance; });
+  };
+  for (const PointSample& p : points) {
+    if (meshRegion[p.meshVertex] != polycubeRegion[p.polycubeVertex] || meshRegion[p.meshVertex] == kNone) continue;
+    if (!clear(taken, mesh.positions[p.meshVertex]) || !clear(takenOnPolycube, polycube.positions[p.polycubeVertex]))
+      continue;
+    builder.addSample(p.meshVertex, p.polycubeVertex, p.name);
+    taken.push_back(mesh.positions[p.meshVertex]);
+    takenOnPolycube.push_back(polycube.positions[p.polycubeVertex]);
+  }
+}
+
 std::vector<uint32_t> freePath(const CutSurface& side, uint32_t a, uint32_t b) {
   std::vector<uint32_t> path = shortestPath(side.graph(), side.sampleVertex()[a], side.sampleVertex()[b],
                                             [&](uint32_t v) { return side.occupied(v); });
@@ -153,13 +180,13 @@ Segmentation segment(const TriangleMesh& mesh, const TriangleMesh& polycube,
                      const std::vector<StrokePaths>& strokes,
                      const std::vector<PointSample>& pointSamples, const SegmentationOptions& options) {
   Builder builder{strokes, {}, {}, {}, {}, {}};
-  builder.sampleStrokes(mesh, polycube, strokeSpacing(mesh, strokes, options));
-  std::set<uint32_t> polycubeVertexUsed(builder.polycubeSample.begin(), builder.polycubeSample.end());
-  for (const PointSample& p : pointSamples) {
-    if (builder.sampleOfMeshVertex.count(p.meshVertex) || polycubeVertexUsed.count(p.polycubeVertex)) continue;
-    builder.addSample(p.meshVertex, p.polycubeVertex, p.name);
-    polycubeVertexUsed.insert(p.polycubeVertex);
-  }
+  const double spacing = strokeSpacing(mesh, strokes, options);
+  builder.sampleStrokes(mesh, polycube, spacing);
+  Segmentation result;
+  const std::size_t strokeSamples = builder.meshSample.size();
+  result.pointSamplesOffered = pointSamples.size();
+  addPointSamples(builder, mesh, polycube, pointSamples, spacing);
+  result.pointSamplesKept = builder.meshSample.size() - strokeSamples;
   if (builder.meshSample.size() < 3)
     throw InputError("fewer than three samples to segment with; add strokes");
   CutSurface onMesh(mesh, builder.meshSample), onPolycube(polycube, builder.polycubeSample);
@@ -175,7 +202,6 @@ Segmentation segment(const TriangleMesh& mesh, const TriangleMesh& polycube,
     joined.insert(std::minmax(edge.from, edge.to));
   }
 
-  Segmentation result;
   result.strokeSegments = builder.edges.size();
   for (const auto& [a, b] : voronoiNeighbours(onMesh)) {
     if (joined.count({a, b})) continue;

@@ -47,6 +47,11 @@ private:
   std::vector<uint32_t> triangleOffsets_, vertexTriangles_;
 };
 
+// Per vertex: the key of the region the stroke edges cut it into (the same key for the same
+// region on M and on P); kNone for vertices on a stroke.
+std::vector<uint32_t> strokeRegionKeys(const TriangleMesh& surface, const std::vector<CutEdge>& strokeEdges,
+                                       bool meshSide);
+
 // Same cyclic sequence up to rotation.
 bool sameCycle(const std::vector<uint32_t>& a, const std::vector<uint32_t>& b);
 

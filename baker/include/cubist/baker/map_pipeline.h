@@ -16,6 +16,11 @@ struct PolycubeMapOptions {
   SegmentationOptions segmentation;
   SmoothingOptions smoothing;
   bool smooth = true;
+  // Pair P's lattice vertices with their nearest mesh points as extra samples (where they
+  // agree with the strokes). Without strokes they are the only correspondences and always
+  // used; with strokes they are off by default: on coarse meshes the many small patches they
+  // make measured worse (bunny-small, level 5: area distortion 11.7 against 1.76 without).
+  bool latticeSamples = false;
   std::optional<std::filesystem::path> debugDir;  // segmentations (PLY) and S_n (OBJ) go here
 };
 

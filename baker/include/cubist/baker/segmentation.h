@@ -55,6 +55,7 @@ struct Segmentation {
   SurfaceSide mesh, polycube;
   std::vector<std::string> sampleStroke;  // name of a stroke each sample lies on
   std::size_t strokeSegments = 0, pathsKept = 0, pathsRejected = 0;
+  std::size_t pointSamplesOffered = 0, pointSamplesKept = 0;
   std::vector<Patch> meshPatches, polycubePatches;  // paired by index when consistent
   std::vector<uint32_t> meshTrianglePatch, polycubeTrianglePatch;  // indices before pairing
   // Empty when the two segmentations match; otherwise one line naming the strokes around the
@@ -65,7 +66,9 @@ struct Segmentation {
 // Throws InputError for strokes that cannot be drawn (overlapping, or meeting on one surface
 // only); differences between the segmentations are returned in `inconsistency`.
 // `pointSamples` are extra corresponding (mesh vertex, polycube vertex) samples that lie on
-// no stroke (the default correspondences of a bake without strokes).
+// no stroke (the polycube's lattice vertices paired with their nearest mesh points). They
+// fill in the regions far from strokes; one is dropped when it lies in a different stroke
+// region on M than on P, or within half the sample spacing of a stroke or another sample.
 struct PointSample {
   uint32_t meshVertex, polycubeVertex;
   std::string name;
