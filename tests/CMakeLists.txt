@@ -22,7 +22,10 @@ endfunction()
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
 
 # One folder per module; each owns its CMakeLists.txt.
-foreach(module layering asset mesh_input inputs polycube_map cli runtime)
+foreach(module layering asset mesh_input inputs polycube_map base_fit cli runtime)
+  if(module STREQUAL "runtime" AND NOT CUBIST_BUILD_RUNTIME)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
