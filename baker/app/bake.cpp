@@ -71,9 +71,21 @@ void writeOutputs(const BakeOptions& options, const Asset& asset, const json& re
   }
 }
 
+// Fails before any work when an output could not be written at the end.
+void checkOutputFolder(const std::optional<std::filesystem::path>& path, const char* flag) {
+  if (!path || path->empty()) return;
+  const std::filesystem::path folder = path->parent_path().empty() ? "." : path->parent_path();
+  std::error_code error;
+  if (!std::filesystem::is_directory(folder, error))
+    throw InputError(path->string() + ": the folder " + folder.string() +
+                     " does not exist; create it or choose another " + flag);
+}
+
 }  // namespace
 
 void runBake(const BakeOptions& options) {
+  checkOutputFolder(options.outputPath, "-o");
+  checkOutputFolder(options.reportPath, "--report");
   StageTimer timer(options.showProgress);
   json report = {{"format", "cubist-report"}, {"version", 1}};
 
@@ -131,6 +143,12 @@ void runBake(const BakeOptions& options) {
                        {"strokes_after_crossing_splits", strokes.meshStrokes.size()},
                        {"crossings", strokes.crossingCount},
                        {"control_points", strokes.controlPoints.size()}};
+
+  if (options.checkInputsOnly) {
+    report["stages_not_built"] = {"(inputs were only checked)"};
+    if (options.reportPath) writeFileAtomically(*options.reportPath, report.dump(2) + "\n");
+    return;
+  }
 
   PolycubeMapOptions mapOptions;
   mapOptions.levels = options.levels;

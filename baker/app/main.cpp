@@ -17,7 +17,10 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--polycube", options.polycubePath, "polycube.json")->required();
   app.add_option("--strokes", strokes, "strokes.json: sketched stroke correspondences");
-  app.add_option("-o,--output", options.outputPath, "the asset to write (.cubist)")->required();
+  auto* output = app.add_option("-o,--output", options.outputPath, "the asset to write (.cubist)");
+  auto* checkOnly = app.add_flag("--check-inputs", options.checkInputsOnly,
+                                 "only load and check the inputs (and write --report); no asset");
+  output->excludes(checkOnly);
   app.add_option("--report", report, "where to write report.json");
   app.add_option("--debug-dir", debugDir, "folder for debug files (OBJ of M, P and the strokes)");
   app.add_flag("--fill-holes", options.fillHoles,
@@ -42,6 +45,10 @@ int main(int argc, char** argv) {
   std::string exportGrid;
   app.add_option("--export-grid", exportGrid, "write S_n mapped onto the mesh as a quad OBJ");
   CLI11_PARSE(app, argc, argv);
+  if (options.outputPath.empty() && !options.checkInputsOnly) {
+    std::fprintf(stderr, "cubist-bake: error: -o is required (or --check-inputs); see --help\n");
+    return 1;
+  }
   if (!exportGrid.empty()) options.exportGrid = exportGrid;
 
   if (!strokes.empty()) options.strokesPath = strokes;
@@ -58,6 +65,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cubist-bake: error: %s\n", error.what());
     return 1;
   }
-  std::printf("cubist-bake: wrote %s\n", options.outputPath.c_str());
+  if (options.checkInputsOnly) std::printf("cubist-bake: inputs are valid\n");
+  else std::printf("cubist-bake: wrote %s\n", options.outputPath.c_str());
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <set>
 #include <unordered_map>
 
@@ -58,6 +59,7 @@ struct Builder {
   const std::vector<StrokePaths>& strokes;
   std::vector<uint32_t> meshSample, polycubeSample;  // per sample: vertex
   std::vector<std::string> sampleStroke;
+  std::vector<std::size_t> samplePoint;  // index into the point samples, or npos for strokes
   std::unordered_map<uint32_t, uint32_t> sampleOfMeshVertex;
   std::vector<CutEdge> edges;
 
@@ -67,6 +69,7 @@ struct Builder {
       meshSample.push_back(meshVertex);
       polycubeSample.push_back(polycubeVertex);
       sampleStroke.push_back(stroke);
+      samplePoint.push_back(std::string::npos);
     } else if (polycubeSample[it->second] != polycubeVertex) {
       throw InputError("strokes '" + sampleStroke[it->second] + "' and '" + stroke +
                        "' meet on the mesh but not at the same point on the polycube; make the "
@@ -155,10 +158,10 @@ void addPointSamples(Builder& builder, const TriangleMesh& mesh, const TriangleM
     return std::none_of(near.begin(), near.end(), [&](const glm::dvec3& q) { return glm::length(p - q) < clearance; });
   };
   for (const PointSample& p : points) {
-    if (meshRegion[p.meshVertex] != polycubeRegion[p.polycubeVertex] || meshRegion[p.meshVertex] == kNone) continue;
+    if (meshRegion[p.meshVertex] != polycubeRegion[p.polycubeVertex] || meshRegion[p.meshVertex] == detail::kOnStroke) continue;
     if (!clear(taken, mesh.positions[p.meshVertex]) || !clear(takenOnPolycube, polycube.positions[p.polycubeVertex]))
       continue;
-    builder.addSample(p.meshVertex, p.polycubeVertex, p.name);
+    builder.samplePoint[builder.addSample(p.meshVertex, p.polycubeVertex, p.name)] = std::size_t(&p - points.data());
     taken.push_back(mesh.positions[p.meshVertex]);
     takenOnPolycube.push_back(polycube.positions[p.polycubeVertex]);
   }
@@ -176,10 +179,40 @@ std::string describePatch(const Patch& patch);
 std::string matchPatches(Segmentation& result, const std::vector<CutEdge>& edges,
                          const std::vector<StrokePaths>& strokes);
 
-Segmentation segment(const TriangleMesh& mesh, const TriangleMesh& polycube,
-                     const std::vector<StrokePaths>& strokes,
-                     const std::vector<PointSample>& pointSamples, const SegmentationOptions& options) {
-  Builder builder{strokes, {}, {}, {}, {}, {}};
+namespace {
+
+// Point samples whose cut edges form a piece of the cut graph apart from the piece with the
+// strokes (or from the largest piece): such a piece makes an annulus, so they are dropped.
+std::vector<std::size_t> strandedPointSamples(const Builder& builder) {
+  const std::size_t n = builder.meshSample.size();
+  std::vector<uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto find = [&](uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const CutEdge& e : builder.edges) parent[find(e.from)] = find(e.to);
+  std::map<uint32_t, std::size_t> size;
+  std::set<uint32_t> withStroke;
+  for (uint32_t s = 0; s < n; ++s) {
+    ++size[find(s)];
+    if (builder.samplePoint[s] == std::string::npos) withStroke.insert(find(s));
+  }
+  uint32_t main = find(0);
+  for (const auto& [root, count] : size)
+    if (count > size[main]) main = root;
+  std::vector<std::size_t> stranded;
+  for (uint32_t s = 0; s < n; ++s) {
+    const uint32_t root = find(s);
+    if (root != main && !withStroke.count(root) && size[root] > 1) stranded.push_back(builder.samplePoint[s]);
+  }
+  return stranded;
+}
+
+Segmentation segmentOnce(const TriangleMesh& mesh, const TriangleMesh& polycube,
+                         const std::vector<StrokePaths>& strokes, const std::vector<PointSample>& pointSamples,
+                         const SegmentationOptions& options, std::vector<std::size_t>& stranded) {
+  Builder builder{strokes, {}, {}, {}, {}, {}, {}};
   const double spacing = strokeSpacing(mesh, strokes, options);
   builder.sampleStrokes(mesh, polycube, spacing);
   Segmentation result;
@@ -233,7 +266,26 @@ Segmentation segment(const TriangleMesh& mesh, const TriangleMesh& polycube,
   result.meshPatches = detail::extractPatches(onMesh, result.meshTrianglePatch);
   result.polycubePatches = detail::extractPatches(onPolycube, result.polycubeTrianglePatch);
   result.inconsistency = matchPatches(result, builder.edges, strokes);
+  stranded = strandedPointSamples(builder);
   return result;
+}
+
+}  // namespace
+
+Segmentation segment(const TriangleMesh& mesh, const TriangleMesh& polycube,
+                     const std::vector<StrokePaths>& strokes,
+                     const std::vector<PointSample>& pointSamples, const SegmentationOptions& options) {
+  std::vector<PointSample> points = pointSamples;
+  for (int attempt = 0;; ++attempt) {
+    std::vector<std::size_t> stranded;
+    Segmentation result = segmentOnce(mesh, polycube, strokes, points, options, stranded);
+    if (result.inconsistency.empty() || stranded.empty() || attempt == 8) {
+      result.pointSamplesOffered = pointSamples.size();
+      return result;
+    }
+    std::sort(stranded.rbegin(), stranded.rend());
+    for (std::size_t i : stranded) points.erase(points.begin() + std::ptrdiff_t(i));
+  }
 }
 
 }  // namespace cubist

@@ -48,7 +48,8 @@ private:
 };
 
 // Per vertex: the key of the region the stroke edges cut it into (the same key for the same
-// region on M and on P); kNone for vertices on a stroke.
+// region on M and on P; kNone for a region no stroke bounds); kOnStroke for stroke vertices.
+inline constexpr uint32_t kOnStroke = kNone - 1;
 std::vector<uint32_t> strokeRegionKeys(const TriangleMesh& surface, const std::vector<CutEdge>& strokeEdges,
                                        bool meshSide);
 

@@ -10,6 +10,9 @@
 
 namespace cubist::detail {
 
+// Stroke keys are small; with no strokes every region key is kNone, so on-stroke vertices
+// need a mark of their own.
+
 std::vector<uint32_t> strokeRegionKeys(const TriangleMesh& surface, const std::vector<CutEdge>& strokeEdges,
                                        bool meshSide) {
   const std::size_t triangleCount = surface.triangles.size();
@@ -52,7 +55,7 @@ std::vector<uint32_t> strokeRegionKeys(const TriangleMesh& surface, const std::v
     if (!inserted) it->second = std::min(it->second, regionKey[t]);
   }
 
-  std::vector<uint32_t> vertexKey(surface.positions.size(), kNone);
+  std::vector<uint32_t> vertexKey(surface.positions.size(), kOnStroke);
   std::vector<bool> onStroke(surface.positions.size(), false);
   for (const CutEdge& e : strokeEdges)
     for (uint32_t v : meshSide ? e.meshPath : e.polycubePath) onStroke[v] = true;

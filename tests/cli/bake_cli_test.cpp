@@ -68,6 +68,15 @@ protected:
       EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
   }
 
+  // Only loads and checks the inputs: for repairs on meshes too small to map.
+  cubist::test::ProcessResult check(const fs::path& mesh, const fs::path& polycube,
+                                    std::vector<std::string> extra = {}) const {
+    std::vector<std::string> args = {CUBIST_BAKE_EXE, "--mesh", mesh.string(), "--polycube",
+                                     polycube.string(), "--check-inputs", "--report", report().string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return runProcess(args);
+  }
+
   nlohmann::json readReport() const {
     std::ifstream in(report());
     return nlohmann::json::parse(in);
@@ -120,9 +129,8 @@ TEST_F(BakeCli, EmptyMeshFile) {
 }
 
 TEST_F(BakeCli, NonFiniteCoordinates) {
-  const std::string mesh =
-      "OFF\n4 4 0\n0 0 0\n1 0 0\n0 nan 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
-  expectRefused(bake(write("nan.off", mesh), write("p.json", kOneCube)), {"nan.off", "finite"});
+  const std::string mesh = "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  expectRefused(bake(write("nan.obj", mesh), write("p.json", kOneCube)), {"nan.obj", "finite", "vertex 2"});
 }
 
 TEST_F(BakeCli, NonManifoldEdge) {
@@ -130,7 +138,7 @@ TEST_F(BakeCli, NonManifoldEdge) {
   const std::string mesh =
       "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";
   expectRefused(bake(write("fan.off", mesh), write("p.json", kOneCube)),
-                {"fan.off", "non-manifold", "vertex"});
+                {"fan.off", "edge-manifold", "vertex"});
 }
 
 TEST_F(BakeCli, NonManifoldVertex) {
@@ -140,7 +148,7 @@ TEST_F(BakeCli, NonManifoldVertex) {
       "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
       "3 0 5 4\n3 0 4 6\n3 0 6 5\n3 4 5 6\n";
   expectRefused(bake(write("bowtie.off", mesh), write("p.json", kOneCube)),
-                {"bowtie.off", "non-manifold", "vertex"});
+                {"bowtie.off", "vertex-manifold", "vertex 0"});
 }
 
 TEST_F(BakeCli, NonOrientable) {
@@ -165,9 +173,10 @@ TEST_F(BakeCli, LargestComponentKeepsOne) {
       "OFF\n8 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n5 0 0\n6 0 0\n5 1 0\n5 0 1\n"
       "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n3 4 6 5\n3 4 5 7\n3 4 7 6\n3 5 6 7\n";
   const auto result =
-      bake(write("two.off", mesh), write("p.json", kOneCube), {"--largest-component"});
+      check(write("two.off", mesh), write("p.json", kOneCube), {"--largest-component"});
   ASSERT_EQ(result.exitCode, 0) << result.output;
   EXPECT_EQ(readReport()["mesh"]["components_dropped"], 1);
+  EXPECT_FALSE(fs::exists(asset()));
 }
 
 TEST_F(BakeCli, OpenBoundary) {
@@ -177,8 +186,8 @@ TEST_F(BakeCli, OpenBoundary) {
 }
 
 TEST_F(BakeCli, FillHolesClosesTheStanfordBunny) {
-  const auto result = bake(kContent / "meshes" / "stanford-bunny.obj",
-                           write("p.json", kOneCube), {"--fill-holes"});
+  const auto result = check(kContent / "meshes" / "stanford-bunny.obj",
+                            write("p.json", kOneCube), {"--fill-holes"});
   ASSERT_EQ(result.exitCode, 0) << result.output;
   const nlohmann::json r = readReport();
   EXPECT_EQ(r["mesh"]["holes_filled"], 5);
@@ -187,11 +196,12 @@ TEST_F(BakeCli, FillHolesClosesTheStanfordBunny) {
 }
 
 TEST_F(BakeCli, PolygonsDegenerateAndUnreferencedAreRepairedAndCounted) {
-  // A cube of quads, one extra unused vertex, and one degenerate triangle.
+  // A cube of quads, one extra unused vertex, and one degenerate triangle. OFF, because
+  // OpenMesh's OBJ reader already drops faces that repeat a corner.
   const std::string mesh =
-      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nv 9 9 9\n"
-      "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\nf 1 1 2\n";
-  const auto result = bake(write("cube.obj", mesh), write("p.json", kOneCube));
+      "OFF\n9 7 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n9 9 9\n"
+      "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n3 0 0 1\n";
+  const auto result = check(write("cube.off", mesh), write("p.json", kOneCube));
   ASSERT_EQ(result.exitCode, 0) << result.output;
   const nlohmann::json r = readReport();
   EXPECT_EQ(r["mesh"]["polygons_triangulated"], 6);
@@ -265,6 +275,16 @@ TEST_F(BakeCli, UnwritableOutputLeavesNothing) {
                                   (dir_ / "no-such-dir" / "a.cubist").string()});
   EXPECT_EQ(result.exitCode, 1) << result.output;
   EXPECT_NE(result.output.find("no-such-dir"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("-o"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(dir_ / "no-such-dir"));
+}
+
+TEST_F(BakeCli, BakesWithoutStrokesFromDefaultCorrespondences) {
+  const auto result = bake(kBunnyMesh, kBunnyPolycube, {"--levels", "3"});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  const nlohmann::json r = readReport();
+  EXPECT_NE(r["polycube_map"]["correspondences"].get<std::string>().find("default"), std::string::npos);
+  EXPECT_GT(r["polycube_map"]["patches"].get<int>(), 20);
 }
 
 }  // namespace

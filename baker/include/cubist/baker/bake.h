@@ -10,7 +10,7 @@ struct BakeOptions {
   std::filesystem::path meshPath;
   std::filesystem::path polycubePath;
   std::optional<std::filesystem::path> strokesPath;
-  std::filesystem::path outputPath;
+  std::filesystem::path outputPath;  // may be empty with checkInputsOnly
   std::optional<std::filesystem::path> reportPath;
   std::optional<std::filesystem::path> debugDir;
   bool fillHoles = false;
@@ -20,6 +20,7 @@ struct BakeOptions {
   int smoothingIterations = 300;  // 0 turns global smoothing off
   double smoothingStep = 0.05;    // delta of each explicit smoothing step
   std::optional<std::filesystem::path> exportGrid;  // S_n on M as a quad OBJ
+  bool checkInputsOnly = false;  // load and validate M, P and S, write the report, no asset
   bool showProgress = false;  // one line per stage on stderr (only when it is a terminal)
 };
 
