@@ -1,5 +1,3 @@
-#include <chrono>
-#include <cstdio>
 // Reverse subdivision: S_0's control positions x minimise |A x - b|^2 + lambda |L x|^2, where
 // row i of A holds the Catmull-Clark limit-surface weights of sample i over S_0's control
 // vertices (an OpenSubdiv limit stencil) and b holds the targets. The normal equations are
@@ -122,7 +120,10 @@ SampleStencils limitStencils(const Far::TopologyRefiner& refiner, int isolationL
   for (std::size_t f = 0; f < faceCount; ++f) {
     const std::size_t begin = result.faceBegin[f], count = result.faceBegin[f + 1] - begin;
     if (count == 0) continue;
-    if (inChunk >= chunkSamples) chunks.emplace_back(), inChunk = 0;
+    if (inChunk >= chunkSamples) {
+      chunks.emplace_back();
+      inChunk = 0;
+    }
     LimitFactory::LocationArray array;
     array.ptexIdx = static_cast<int>(f);  // an all-quad mesh has one ptex face per face
     array.numLocations = static_cast<int>(count);
@@ -140,19 +141,22 @@ SampleStencils limitStencils(const Far::TopologyRefiner& refiner, int isolationL
   std::vector<std::unique_ptr<const LimitStencilTable>> tables(chunks.size());
 #pragma omp parallel for schedule(dynamic)
   for (std::size_t c = 0; c < chunks.size(); ++c)
-    tables[c].reset(LimitFactory::Create(refiner, chunks[c], vertexStencils.get(), patches.get(), limitOptions));
+    tables[c].reset(
+        LimitFactory::Create(refiner, chunks[c], vertexStencils.get(), patches.get(), limitOptions));
 
   result.rowBegin.assign(1, 0);
   for (const auto& table : tables) {
     CUBIST_ASSERT(table != nullptr, "OpenSubdiv did not build limit stencils");
     const std::vector<int>& sizes = table->GetSizes();
     const std::vector<Far::Index>& offsets = table->GetOffsets();
+    const std::vector<Far::Index>& indices = table->GetControlIndices();
+    const std::vector<double>& weights = table->GetWeights();
     for (std::size_t k = 0; k < sizes.size(); ++k) {
-      const auto first = static_cast<std::size_t>(offsets[k]), last = first + static_cast<std::size_t>(sizes[k]);
-      result.vertex.insert(result.vertex.end(), table->GetControlIndices().begin() + static_cast<std::ptrdiff_t>(first),
-                           table->GetControlIndices().begin() + static_cast<std::ptrdiff_t>(last));
-      result.weight.insert(result.weight.end(), table->GetWeights().begin() + static_cast<std::ptrdiff_t>(first),
-                           table->GetWeights().begin() + static_cast<std::ptrdiff_t>(last));
+      const auto first = static_cast<std::size_t>(offsets[k]);
+      for (std::size_t e = first; e < first + static_cast<std::size_t>(sizes[k]); ++e) {
+        result.vertex.push_back(indices[e]);
+        result.weight.push_back(weights[e]);
+      }
       result.rowBegin.push_back(result.vertex.size());
     }
   }
@@ -182,12 +186,12 @@ NormalEquations normalEquations(const SampleStencils& stencils, const std::vecto
     if (begin == end) continue;
     support.clear();
     for (std::size_t e = stencils.rowBegin[begin]; e < stencils.rowBegin[end]; ++e) {
-        const int v = stencils.vertex[e];
-        if (localIndex[static_cast<std::size_t>(v)] < 0) {
-          localIndex[static_cast<std::size_t>(v)] = static_cast<int>(support.size());
-          support.push_back(v);
-        }
+      const int v = stencils.vertex[e];
+      if (localIndex[static_cast<std::size_t>(v)] < 0) {
+        localIndex[static_cast<std::size_t>(v)] = static_cast<int>(support.size());
+        support.push_back(v);
       }
+    }
     const auto rows = static_cast<Eigen::Index>(end - begin);
     const auto cols = static_cast<Eigen::Index>(support.size());
     Eigen::MatrixXd W = Eigen::MatrixXd::Zero(rows, cols);
@@ -217,7 +221,7 @@ NormalEquations normalEquations(const SampleStencils& stencils, const std::vecto
 
 // L x = x_i - mean of x_i's edge neighbours: its kernel is the constants, which no limit
 // stencil row annihilates (each row's weights sum to 1), so A^T A + lambda L^T L is definite
-// as soon as there is one sample.
+// as soon as each connected component has one sample.
 SparseMatrix uniformLaplacian(const QuadMesh& mesh) {
   std::vector<std::vector<uint32_t>> neighbours(mesh.positions.size());
   for (const auto& quad : mesh.quads)
@@ -279,14 +283,11 @@ BaseFitResult fitBaseMesh(const QuadMesh& topology, const std::vector<uint32_t>&
                   "sample (u, v) outside [0, 1]^2");
   }
 
-  auto T0=std::chrono::steady_clock::now(); auto lap=[&](const char* n){auto t=std::chrono::steady_clock::now(); std::fprintf(stderr,"TIME %s %.3f\n",n,std::chrono::duration<double>(t-T0).count()); T0=t;};
   const std::unique_ptr<Far::TopologyRefiner> refiner = adaptiveRefiner(topology, options.isolationLevel);
   const SampleStencils stencils =
       limitStencils(*refiner, options.isolationLevel, topology.quads.size(), sampleFace, sampleUv);
-  lap("stencils");
   NormalEquations equations = normalEquations(stencils, targets, topology.positions.size());
 
-  lap("assemble");
   SparseMatrix system = equations.AtA;
   if (options.smoothness > 0.0) {
     const SparseMatrix laplacian = uniformLaplacian(topology);
@@ -303,7 +304,6 @@ BaseFitResult fitBaseMesh(const QuadMesh& topology, const std::vector<uint32_t>&
   const Eigen::MatrixX3d x = solver.solve(equations.Atb);
   CUBIST_ASSERT(solver.info() == Eigen::Success && x.allFinite(), "base fit solve failed");
 
-  lap("solve");
   BaseFitResult result;
   result.base.quads = topology.quads;
   result.base.positions.resize(topology.positions.size());
@@ -313,7 +313,6 @@ BaseFitResult fitBaseMesh(const QuadMesh& topology, const std::vector<uint32_t>&
   }
   result.samples = sampleFace.size();
   measureResiduals(stencils, result.base.positions, targets, result);
-  lap("residual");
   return result;
 }
 
