@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <system_error>
 
+#include "cubist/baker/base_fit.h"
 #include "cubist/baker/debug_output.h"
 #include "cubist/baker/map_pipeline.h"
 #include "cubist/baker/mesh_input.h"
@@ -48,11 +49,11 @@ json valenceSummary(const QuadMesh& mesh) {
   return {{"irregular_vertices", irregular}, {"valence_histogram", h}};
 }
 
-Asset assetFromPolycubeSurface(const PolycubeSurface& surface) {
+Asset assetFromBaseMesh(const QuadMesh& base, const PolycubeSurface& surface) {
   Asset asset;
-  asset.base.positions.reserve(surface.mesh.positions.size());
-  for (const glm::dvec3& p : surface.mesh.positions) asset.base.positions.emplace_back(p);
-  asset.base.quads = surface.mesh.quads;
+  asset.base.positions.reserve(base.positions.size());
+  for (const glm::dvec3& p : base.positions) asset.base.positions.emplace_back(p);
+  asset.base.quads = base.quads;
   asset.base.quadSquare = surface.quadSquare;
   return asset;
 }
@@ -184,14 +185,20 @@ void runBake(const BakeOptions& options) {
   if (options.exportGrid) writeObj(*options.exportGrid, mappedGrid(map.grid, map.map));
 
   timer.begin("base mesh");
-  Asset asset = assetFromPolycubeSurface(surface);
+  const BaseFitResult fit =
+      fitBaseMesh(surface.mesh, map.grid.vertexBaseFace, map.grid.vertexUv, map.map.position);
+  Asset asset = assetFromBaseMesh(fit.base, surface);
   timer.end();
   json base = valenceSummary(surface.mesh);
   base["faces"] = surface.mesh.quads.size();
   base["vertices"] = surface.mesh.positions.size();
-  base["source"] = "polycube surface (reverse subdivision and displacement are not built yet)";
+  base["source"] = "reverse subdivision: Catmull-Clark limit least-squares fitted to S_n";
+  base["fit_samples"] = fit.samples;
+  base["fit_rms_residual"] = fit.rmsResidual;
+  base["fit_max_residual"] = fit.maxResidual;
   report["base_mesh"] = base;
-  report["stages_not_built"] = {"reverse subdivision", "displacement"};
+  report["stages_not_built"] = {"displacement"};
+  if (options.exportBase) writeObj(*options.exportBase, fit.base);
 
   if (options.debugDir) {
     timer.begin("debug output");

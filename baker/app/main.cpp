@@ -42,14 +42,16 @@ int main(int argc, char** argv) {
   app.add_option("--smoothing-step", options.smoothingStep, "delta of each global smoothing step")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
-  std::string exportGrid;
+  std::string exportGrid, exportBase;
   app.add_option("--export-grid", exportGrid, "write S_n mapped onto the mesh as a quad OBJ");
+  app.add_option("--export-base", exportBase, "write the base mesh S_0 as a quad OBJ");
   CLI11_PARSE(app, argc, argv);
   if (options.outputPath.empty() && !options.checkInputsOnly) {
     std::fprintf(stderr, "cubist-bake: error: -o is required (or --check-inputs); see --help\n");
     return 1;
   }
   if (!exportGrid.empty()) options.exportGrid = exportGrid;
+  if (!exportBase.empty()) options.exportBase = exportBase;
 
   if (!strokes.empty()) options.strokesPath = strokes;
   if (!report.empty()) options.reportPath = report;

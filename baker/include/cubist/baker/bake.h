@@ -20,6 +20,7 @@ struct BakeOptions {
   int smoothingIterations = 300;  // 0 turns global smoothing off
   double smoothingStep = 0.05;    // delta of each explicit smoothing step
   std::optional<std::filesystem::path> exportGrid;  // S_n on M as a quad OBJ
+  std::optional<std::filesystem::path> exportBase;  // S_0 as a quad OBJ
   bool checkInputsOnly = false;  // load and validate M, P and S, write the report, no asset
   bool showProgress = false;  // one line per stage on stderr (only when it is a terminal)
 };
