@@ -1,20 +1,15 @@
 # runtime: the Vulkan viewer. Vulkan, GLFW and OpenImageIO stay inside runtime/src; the
 # public header (cubist/runtime/view.h) names none of them.
-# Debian 12's OpenImageIO package config lists /usr/include/opencv4, which nothing installs,
-# so linking OpenImageIO::OpenImageIO fails at generate time. Link its libraries directly;
-# its headers are under /usr/include anyway. (tests/runtime uses this target too.)
-if(NOT TARGET cubist_openimageio)
-  add_library(cubist_openimageio INTERFACE)
-  target_link_libraries(cubist_openimageio INTERFACE
-    $<TARGET_FILE:OpenImageIO::OpenImageIO> $<TARGET_FILE:OpenImageIO::OpenImageIO_Util>
-    $<TARGET_NAME_IF_EXISTS:Imath::Imath>)
-endif()
+# OpenImageIO through cubist_openimageio (cmake/CubistOpenImageIO.cmake; tests/runtime uses it too).
 
 add_library(cubist_runtime STATIC
+  src/bench.cpp
   src/camera.cpp
   src/context.cpp
   src/draw_mesh.cpp
   src/offscreen.cpp
+  src/patch_mesh.cpp
+  src/patch_renderer.cpp
   src/pipeline.cpp
   src/png.cpp
   src/resources.cpp
@@ -27,7 +22,9 @@ target_include_directories(cubist_runtime
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cubist_runtime
   PUBLIC cubist_engine
-  PRIVATE cubist_shaders Vulkan::Vulkan glfw cubist_openimageio)
+  PRIVATE Vulkan::Vulkan glfw cubist_openimageio)
+# The shaders' C++/GLSL interface headers appear in runtime/src headers that tests include.
+target_link_libraries(cubist_runtime PUBLIC cubist_shaders)
 cubist_target_warnings(cubist_runtime)
 
 add_executable(cubist-view src/main.cpp)

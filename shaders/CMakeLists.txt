@@ -6,11 +6,24 @@
 # Headers under include/ are shared by GLSL and C++ (see draw_interface.h); the engine's
 # include folder is on the GLSL include path too, so shaders that mirror engine code (ACC
 # patch evaluation) can include the engine's C++/GLSL headers directly.
+#
+# A stage file can also be compiled into variants: `<name>=<file>:<DEFINE>,<DEFINE>` makes
+# <name> from <file> with those preprocessor defines (patch_equal.tese is patch.tese with
+# CUBIST_SPACING_EQUAL), reachable as <name>_<stage>() like any other.
 set(CUBIST_SHADER_STAGES
   base.vert
   base.frag
   wire.vert
-  wire.frag)
+  wire.frag
+  patch.vert
+  patch.tesc
+  patch.tese
+  patch.frag
+  patch_wire.frag
+  patch_equal.tese=patch.tese:CUBIST_SPACING_EQUAL
+  patch_capture.tese=patch.tese:CUBIST_CAPTURE
+  patch_capture_equal.tese=patch.tese:CUBIST_CAPTURE,CUBIST_SPACING_EQUAL
+  patch_bilinear_equal.tese=patch.tese:CUBIST_BILINEAR,CUBIST_SPACING_EQUAL)
 
 set(CUBIST_SHADER_INCLUDE_DIRS
   ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -25,13 +38,31 @@ foreach(dir IN LISTS CUBIST_SHADER_INCLUDE_DIRS)
 endforeach()
 
 set(spirv_files "")
-foreach(stage IN LISTS CUBIST_SHADER_STAGES)
+foreach(entry IN LISTS CUBIST_SHADER_STAGES)
+  set(define_flags "")
+  if(entry MATCHES "^([^=]+)=([^:]+):(.+)$")
+    set(stage ${CMAKE_MATCH_1})
+    set(source ${CMAKE_MATCH_2})
+    string(REPLACE "," ";" defines "${CMAKE_MATCH_3}")
+    foreach(define IN LISTS defines)
+      list(APPEND define_flags "-D${define}=1")
+    endforeach()
+  else()
+    set(stage ${entry})
+    set(source ${entry})
+  endif()
+  # glslang takes the stage from the extension of the file it reads, which a variant keeps.
+  get_filename_component(stage_ext ${stage} LAST_EXT)
+  get_filename_component(source_ext ${source} LAST_EXT)
+  if(NOT stage_ext STREQUAL source_ext)
+    message(FATAL_ERROR "shader variant ${stage} must keep the stage extension of ${source}")
+  endif()
   set(spv ${CUBIST_SHADER_OUT}/${stage}.spv)
   add_custom_command(
     OUTPUT ${spv}
-    COMMAND Vulkan::glslangValidator -V --target-env vulkan1.0 ${include_flags}
-            --depfile ${spv}.d -o ${spv} ${CMAKE_CURRENT_SOURCE_DIR}/${stage}
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${stage}
+    COMMAND Vulkan::glslangValidator -V --target-env vulkan1.0 ${include_flags} ${define_flags}
+            --depfile ${spv}.d -o ${spv} ${CMAKE_CURRENT_SOURCE_DIR}/${source}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${source}
     DEPFILE ${spv}.d
     COMMENT "glslang: ${stage}"
     VERBATIM)

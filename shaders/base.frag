@@ -7,11 +7,18 @@ layout(push_constant) uniform Push { DrawConstants draw; };
 
 layout(location = 0) in vec3 inNormal;
 layout(location = 1) flat in uint inPatch;
+layout(location = 2) flat in uint inIrregular;
 
 layout(location = 0) out vec4 outColor;
 
 void main() {
-  vec3 albedo = draw.colorMode == CUBIST_COLOR_PATCHES ? patchColor(inPatch) : vec3(0.80, 0.78, 0.74);
+  if (draw.colorMode == CUBIST_COLOR_NORMALS) {
+    outColor = vec4(0.5 * normalize(inNormal) + 0.5, 1.0);
+    return;
+  }
+  vec3 albedo = vec3(0.80, 0.78, 0.74);
+  if (draw.colorMode == CUBIST_COLOR_PATCHES) albedo = patchColor(inPatch);
+  if (draw.colorMode == CUBIST_COLOR_IRREGULAR) albedo = irregularColor(inIrregular);
   // Linear colour: the sRGB attachment encodes it on store.
   outColor = vec4(shade(albedo, inNormal, draw.headlight.xyz), 1.0);
 }

@@ -199,7 +199,18 @@ Device::Device(const PhysicalDeviceInfo& physical, const std::vector<const char*
   queueInfo.queueCount = 1;
   queueInfo.pQueuePriorities = &priority;
 
-  VkPhysicalDeviceFeatures features{};  // the base-mesh passes need no optional feature
+  // The base-mesh passes need no optional feature; the patch pipelines want tessellation,
+  // fillModeNonSolid (their wireframe) and vertexPipelineStoresAndAtomics (the evaluation
+  // stage's capture buffer in the tests). Each is enabled where the device has it.
+  VkPhysicalDeviceFeatures available{};
+  vkGetPhysicalDeviceFeatures(physical_, &available);
+  features_.tessellationShader = available.tessellationShader;
+  features_.fillModeNonSolid = available.fillModeNonSolid;
+  features_.vertexPipelineStoresAndAtomics = available.vertexPipelineStoresAndAtomics;
+  VkPhysicalDeviceProperties properties;
+  vkGetPhysicalDeviceProperties(physical_, &properties);
+  limits_ = properties.limits;
+  VkPhysicalDeviceFeatures features = features_;
   VkDeviceCreateInfo info{};
   info.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
   info.queueCreateInfoCount = 1;

@@ -47,6 +47,9 @@ const PhysicalDeviceInfo& choosePhysicalDevice(const std::vector<PhysicalDeviceI
 
 class Device {
 public:
+  // Enables the optional features the patch pipelines use (tessellation, wireframe,
+  // storage writes from the evaluation stage) where the device has them; features() says
+  // which it got.
   Device(const PhysicalDeviceInfo& physical, const std::vector<const char*>& extensions);
   Device(const Device&) = delete;
   Device& operator=(const Device&) = delete;
@@ -56,6 +59,8 @@ public:
   VkPhysicalDevice physical() const { return physical_; }
   VkQueue queue() const { return queue_; }
   uint32_t queueFamily() const { return queueFamily_; }
+  const VkPhysicalDeviceFeatures& features() const { return features_; }
+  const VkPhysicalDeviceLimits& limits() const { return limits_; }
   VkCommandPool commandPool() const { return pool_; }
 
   // A memory type allowed by `typeBits` with all of `properties`; throws if none.
@@ -70,6 +75,8 @@ private:
   uint32_t queueFamily_ = 0;
   VkCommandPool pool_ = VK_NULL_HANDLE;
   VkPhysicalDeviceMemoryProperties memory_{};
+  VkPhysicalDeviceFeatures features_{};
+  VkPhysicalDeviceLimits limits_{};
 };
 
 }  // namespace cubist::vk

@@ -51,6 +51,10 @@ DrawMesh buildDrawMesh(const Asset& asset) {
 
   DrawMesh mesh;
   mesh.triangles.reserve(base.quads.size() * 6);
+  // On a closed manifold quad mesh a vertex's valence is the number of quads around it.
+  std::vector<uint32_t> valence(base.positions.size(), 0);
+  for (const auto& quad : base.quads)
+    for (uint32_t v : quad) ++valence[v];
   std::unordered_set<uint64_t> seenEdges;
   glm::vec3 lo(INFINITY), hi(-INFINITY);
   for (std::size_t q = 0; q < base.quads.size(); ++q) {
@@ -62,7 +66,9 @@ DrawMesh buildDrawMesh(const Asset& asset) {
       hi = glm::max(hi, p[i]);
     }
     glm::vec3 n = quadNormal(p);
-    for (std::size_t i : {0u, 1u, 2u, 0u, 2u, 3u}) mesh.triangles.push_back({p[i], n, base.quadSquare[q]});
+    uint32_t irregular = 0;
+    for (uint32_t v : quad) irregular += valence[v] != 4 ? 1u : 0u;
+    for (std::size_t i : {0u, 1u, 2u, 0u, 2u, 3u}) mesh.triangles.push_back({p[i], n, base.quadSquare[q], irregular});
     for (std::size_t i = 0; i < 4; ++i) {
       uint32_t a = quad[i], b = quad[(i + 1) % 4];
       uint64_t key = (uint64_t{std::min(a, b)} << 32) | std::max(a, b);

@@ -15,6 +15,7 @@ struct SurfaceVertex {
   glm::vec3 position;
   glm::vec3 normal;  // the quad's (flat shading: a quad reads as one face)
   uint32_t patch;    // the polycube square it came from
+  uint32_t irregular;  // corners of the quad whose valence is not 4
 };
 
 struct DrawMesh {

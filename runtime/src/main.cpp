@@ -21,6 +21,9 @@ struct Arguments {
   std::optional<uint32_t> width, height;
   std::optional<uint64_t> frames;
   std::string color = "shaded";
+  std::string spacing = "fractional-odd";
+  std::optional<float> tess;
+  bool bench = false;
   cubist::runtime::RenderOptions render;
   cubist::runtime::GpuOptions gpu;
 };
@@ -37,10 +40,26 @@ void defineOptions(CLI::App& app, Arguments& a) {
       ->capture_default_str();
   app.add_option("--distance", a.render.distance, "camera distance from the centre (default: frame the object)")
       ->check(CLI::PositiveNumber);
-  app.add_flag("--wireframe", a.render.wireframe, "overlay the base quads' edges");
-  app.add_option("--color", a.color, "shaded, or patches (one colour per polycube square)")
-      ->check(CLI::IsMember({"shaded", "patches"}))
+  app.add_flag("--wireframe", a.render.wireframe,
+               "overlay the edges of the tessellated triangles (with --base: of the base quads)");
+  app.add_option("--color", a.color,
+                 "shaded, patches (one colour per polycube square), irregular (per base face by its number "
+                 "of extraordinary corners) or normals")
+      ->check(CLI::IsMember({"shaded", "patches", "irregular", "normals"}))
       ->capture_default_str();
+  app.add_flag("--base", a.render.base, "draw the flat base quads instead of the tessellated ACC surface");
+  app.add_option("--tess", a.tess, "uniform tessellation level 1..64 (default: from each edge's length on screen)")
+      ->check(CLI::Range(1.0f, 64.0f));
+  app.add_option("--tess-pixels", a.render.tess.pixelsPerSegment,
+                 "target segment length on screen in pixels, without --tess")
+      ->check(CLI::Range(1.0f, 1000.0f))
+      ->capture_default_str();
+  app.add_option("--spacing", a.spacing, "tessellation spacing: fractional-odd or equal")
+      ->check(CLI::IsMember({"fractional-odd", "equal"}))
+      ->capture_default_str();
+  app.add_flag("--bench", a.bench,
+               "print a Markdown table of frame rates at tessellation levels 4, 8, 16, 32 (ACC, bilinear "
+               "patches, pre-tessellated mesh; default 1280x720) and exit");
   app.add_option("--device", a.gpu.device, "Vulkan device: index or name substring (see --list-devices)");
   app.add_flag("--list-devices", a.listDevices, "print the Vulkan devices and exit");
   app.add_flag("--validate", a.validate,
@@ -60,12 +79,27 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
   if (a.asset.empty()) throw cubist::InputError("no asset given; usage: cubist-view ASSET [--headless -o out.png]");
   if (a.headless && a.output.empty()) throw cubist::InputError("--headless needs -o out.png");
   if (!a.headless && !a.output.empty()) throw cubist::InputError("-o is for --headless rendering");
-  a.render.color = a.color == "patches" ? cubist::runtime::ColorMode::Patches : cubist::runtime::ColorMode::Shaded;
+  using cubist::runtime::ColorMode;
+  a.render.color = a.color == "patches"     ? ColorMode::Patches
+                   : a.color == "irregular" ? ColorMode::Irregular
+                   : a.color == "normals"   ? ColorMode::Normals
+                                            : ColorMode::Shaded;
+  a.render.tess.spacing =
+      a.spacing == "equal" ? cubist::runtime::TessSpacing::Equal : cubist::runtime::TessSpacing::FractionalOdd;
+  a.render.tess.uniformLevel = a.tess;
   a.render.width = a.width.value_or(a.headless ? 512 : 1024);
   a.render.height = a.height.value_or(a.headless ? 512 : 768);
 
   cubist::Asset asset = cubist::readAsset(a.asset);
-  if (a.headless) {
+  if (a.bench) {
+    if (a.headless || !a.output.empty()) throw cubist::InputError("--bench renders offscreen; drop --headless and -o");
+    cubist::runtime::BenchOptions bench;
+    bench.width = a.width.value_or(bench.width);
+    bench.height = a.height.value_or(bench.height);
+    bench.azimuthDegrees = a.render.azimuthDegrees;
+    bench.elevationDegrees = a.render.elevationDegrees;
+    cubist::runtime::runBenchmark(asset, bench, a.gpu, std::cout);
+  } else if (a.headless) {
     cubist::runtime::RgbaImage image = cubist::runtime::renderOffscreen(asset, a.render, a.gpu);
     cubist::runtime::writePng(a.output, image);
     std::cout << a.output << '\n';

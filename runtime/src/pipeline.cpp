@@ -1,5 +1,6 @@
 #include "pipeline.h"
 
+#include "cubist/engine/error.h"
 #include "vk_check.h"
 
 namespace cubist::vk {
@@ -95,16 +96,31 @@ UniqueShaderModule createShaderModule(VkDevice device, std::span<const uint32_t>
 
 UniquePipeline createGraphicsPipeline(VkDevice device, const PipelineDesc& desc,
                                       VkPipelineLayout layout, VkRenderPass pass) {
-  UniqueShaderModule vertex = createShaderModule(device, desc.vertexSpirv);
-  UniqueShaderModule fragment = createShaderModule(device, desc.fragmentSpirv);
-  VkPipelineShaderStageCreateInfo stages[2]{};
-  stages[0].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-  stages[0].module = vertex.get();
-  stages[0].pName = "main";
-  stages[1] = stages[0];
-  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-  stages[1].module = fragment.get();
+  const bool tessellated = !desc.tessControlSpirv.empty();
+  CUBIST_ASSERT(tessellated == !desc.tessEvaluationSpirv.empty(), "tessellation needs both stages");
+  CUBIST_ASSERT(tessellated == (desc.topology == VK_PRIMITIVE_TOPOLOGY_PATCH_LIST && desc.patchControlPoints > 0),
+                "tessellation stages go with a patch list");
+  std::vector<UniqueShaderModule> modules;
+  std::vector<VkPipelineShaderStageCreateInfo> stages;
+  auto addStage = [&](VkShaderStageFlagBits stage, std::span<const uint32_t> spirv) {
+    modules.push_back(createShaderModule(device, spirv));
+    VkPipelineShaderStageCreateInfo info{};
+    info.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    info.stage = stage;
+    info.module = modules.back().get();
+    info.pName = "main";
+    stages.push_back(info);
+  };
+  addStage(VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv);
+  if (tessellated) {
+    addStage(VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv);
+    addStage(VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv);
+  }
+  addStage(VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragmentSpirv);
+
+  VkPipelineTessellationStateCreateInfo tessellation{};
+  tessellation.sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO;
+  tessellation.patchControlPoints = desc.patchControlPoints;
 
   VkPipelineVertexInputStateCreateInfo vertexInput{};
 
@@ -128,7 +144,8 @@ UniquePipeline createGraphicsPipeline(VkDevice device, const PipelineDesc& desc,
   VkPipelineRasterizationStateCreateInfo raster{};
 
   raster.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
-  raster.polygonMode = VK_POLYGON_MODE_FILL;
+  raster.polygonMode = desc.polygonMode;
+  raster.rasterizerDiscardEnable = desc.rasterizerDiscard ? VK_TRUE : VK_FALSE;
   raster.cullMode = desc.cullMode;
   raster.frontFace = desc.frontFace;
   raster.depthBiasEnable = desc.depthBias ? VK_TRUE : VK_FALSE;
@@ -167,10 +184,11 @@ UniquePipeline createGraphicsPipeline(VkDevice device, const PipelineDesc& desc,
   VkGraphicsPipelineCreateInfo info{};
 
   info.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
-  info.stageCount = 2;
-  info.pStages = stages;
+  info.stageCount = static_cast<uint32_t>(stages.size());
+  info.pStages = stages.data();
   info.pVertexInputState = &vertexInput;
   info.pInputAssemblyState = &assembly;
+  info.pTessellationState = tessellated ? &tessellation : nullptr;
   info.pViewportState = &viewport;
   info.pRasterizationState = &raster;
   info.pMultisampleState = &multisample;
@@ -183,6 +201,31 @@ UniquePipeline createGraphicsPipeline(VkDevice device, const PipelineDesc& desc,
   VkPipeline pipeline = VK_NULL_HANDLE;
   CUBIST_VK(vkCreateGraphicsPipelines, device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline);
   return UniquePipeline(device, pipeline);
+}
+
+UniqueDescriptorSetLayout createDescriptorSetLayout(VkDevice device,
+                                                    std::span<const VkDescriptorSetLayoutBinding> bindings) {
+  VkDescriptorSetLayoutCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+  info.bindingCount = static_cast<uint32_t>(bindings.size());
+  info.pBindings = bindings.data();
+  VkDescriptorSetLayout layout = VK_NULL_HANDLE;
+  CUBIST_VK(vkCreateDescriptorSetLayout, device, &info, nullptr, &layout);
+  return UniqueDescriptorSetLayout(device, layout);
+}
+
+UniquePipelineLayout createPipelineLayout(VkDevice device, std::span<const VkDescriptorSetLayout> sets,
+                                          VkShaderStageFlags pushStages, uint32_t pushSize) {
+  VkPushConstantRange range{pushStages, 0, pushSize};
+  VkPipelineLayoutCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+  info.setLayoutCount = static_cast<uint32_t>(sets.size());
+  info.pSetLayouts = sets.data();
+  info.pushConstantRangeCount = 1;
+  info.pPushConstantRanges = &range;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  CUBIST_VK(vkCreatePipelineLayout, device, &info, nullptr, &layout);
+  return UniquePipelineLayout(device, layout);
 }
 
 }  // namespace cubist::vk

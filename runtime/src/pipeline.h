@@ -27,6 +27,12 @@ struct DepthBias {
 struct PipelineDesc {
   std::span<const uint32_t> vertexSpirv;
   std::span<const uint32_t> fragmentSpirv;
+  // Both or neither; with them the topology must be PATCH_LIST with patchControlPoints.
+  std::span<const uint32_t> tessControlSpirv;
+  std::span<const uint32_t> tessEvaluationSpirv;
+  uint32_t patchControlPoints = 0;
+  VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
+  bool rasterizerDiscard = false;
   std::vector<VkVertexInputBindingDescription> bindings;
   std::vector<VkVertexInputAttributeDescription> attributes;
   VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
@@ -39,5 +45,12 @@ struct PipelineDesc {
 
 UniquePipeline createGraphicsPipeline(VkDevice device, const PipelineDesc& desc,
                                       VkPipelineLayout layout, VkRenderPass pass);
+
+UniqueDescriptorSetLayout createDescriptorSetLayout(VkDevice device,
+                                                    std::span<const VkDescriptorSetLayoutBinding> bindings);
+
+// One push-constant range of `pushSize` bytes for `pushStages`, and the given set layouts.
+UniquePipelineLayout createPipelineLayout(VkDevice device, std::span<const VkDescriptorSetLayout> sets,
+                                          VkShaderStageFlags pushStages, uint32_t pushSize);
 
 }  // namespace cubist::vk

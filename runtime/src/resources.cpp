@@ -24,6 +24,7 @@ Buffer createBuffer(const Device& device, VkDeviceSize size, VkBufferUsageFlags 
   VkDeviceMemory memory = VK_NULL_HANDLE;
   CUBIST_VK(vkAllocateMemory, device.get(), &alloc, nullptr, &memory);
   result.memory = UniqueMemory(device.get(), memory);
+  result.allocated = req.size;
   CUBIST_VK(vkBindBufferMemory, device.get(), handle, memory, 0);
   return result;
 }

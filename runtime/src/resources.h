@@ -11,6 +11,7 @@ struct Buffer {
   UniqueBuffer buffer;
   UniqueMemory memory;
   VkDeviceSize size = 0;
+  VkDeviceSize allocated = 0;  // bytes of device memory behind it
 };
 
 Buffer createBuffer(const Device& device, VkDeviceSize size, VkBufferUsageFlags usage,

@@ -6,6 +6,7 @@
 
 #include "camera.h"
 #include "cubist/shaders/draw_interface.h"
+#include "cubist/engine/error.h"
 #include "cubist/shaders/embedded.h"
 
 namespace cubist::vk {
@@ -16,19 +17,14 @@ std::span<const std::byte> bytesOf(const std::vector<T>& v) {
   return std::as_bytes(std::span<const T>(v));
 }
 
-UniquePipelineLayout createLayout(VkDevice device) {
-  VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                            sizeof(gpu::DrawConstants)};
-  VkPipelineLayoutCreateInfo info{};
-  info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
-  info.pushConstantRangeCount = 1;
-  info.pPushConstantRanges = &range;
-  VkPipelineLayout layout = VK_NULL_HANDLE;
-  CUBIST_VK(vkCreatePipelineLayout, device, &info, nullptr, &layout);
-  return UniquePipelineLayout(device, layout);
+}  // namespace
+
+UniquePipelineLayout createBaseLayout(VkDevice device) {
+  return createPipelineLayout(device, {}, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+                              sizeof(gpu::DrawConstants));
 }
 
-PipelineDesc surfaceDesc() {
+PipelineDesc baseSurfaceDesc() {
   using runtime::SurfaceVertex;
   PipelineDesc desc;
   desc.vertexSpirv = shaders::base_vert();
@@ -38,6 +34,7 @@ PipelineDesc surfaceDesc() {
       {CUBIST_ATTRIB_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(SurfaceVertex, position)},
       {CUBIST_ATTRIB_NORMAL, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(SurfaceVertex, normal)},
       {CUBIST_ATTRIB_PATCH, 0, VK_FORMAT_R32_UINT, offsetof(SurfaceVertex, patch)},
+      {CUBIST_ATTRIB_IRREGULAR, 0, VK_FORMAT_R32_UINT, offsetof(SurfaceVertex, irregular)},
   };
   // Push the surface slightly away from the camera so the wire lines, drawn with
   // LESS_OR_EQUAL at their true depth, win on visible faces. The slope term covers faces
@@ -45,6 +42,8 @@ PipelineDesc surfaceDesc() {
   desc.depthBias = DepthBias{1.0f, 1.0f};
   return desc;
 }
+
+namespace {
 
 PipelineDesc wireDesc() {
   PipelineDesc desc;
@@ -70,31 +69,75 @@ glm::vec3 headlightDirection(const runtime::OrbitCamera& camera) {
   return glm::normalize(back + 0.45f * up - 0.35f * right);
 }
 
+uint32_t baseColorMode(runtime::ColorMode mode) {
+  switch (mode) {
+    case runtime::ColorMode::Shaded: return CUBIST_COLOR_SHADED;
+    case runtime::ColorMode::Patches: return CUBIST_COLOR_PATCHES;
+    case runtime::ColorMode::Irregular: return CUBIST_COLOR_IRREGULAR;
+    case runtime::ColorMode::Normals: return CUBIST_COLOR_NORMALS;
+  }
+  return CUBIST_COLOR_SHADED;
+}
+
+uint32_t patchColorMode(runtime::ColorMode mode) {
+  switch (mode) {
+    case runtime::ColorMode::Shaded: return CUBIST_PATCH_COLOR_SHADED;
+    case runtime::ColorMode::Patches: return CUBIST_PATCH_COLOR_PATCHES;
+    case runtime::ColorMode::Irregular: return CUBIST_PATCH_COLOR_IRREGULAR;
+    case runtime::ColorMode::Normals: return CUBIST_PATCH_COLOR_NORMALS;
+  }
+  return CUBIST_PATCH_COLOR_SHADED;
+}
+
 }  // namespace
 
-SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, VkRenderPass pass)
+gpu::PatchConstants patchConstants(const runtime::DrawMesh& framing, const FrameView& view) {
+  float aspect = static_cast<float>(view.extent.width) / static_cast<float>(view.extent.height);
+  runtime::OrbitCamera camera{framing.center, view.azimuthDegrees, view.elevationDegrees, view.distance};
+  gpu::PatchConstants pc{};
+  pc.viewProjection = runtime::viewProjection(camera, aspect, framing.radius);
+  pc.tess = glm::vec4(view.tess.uniformLevel.value_or(0.0f), view.tess.pixelsPerSegment,
+                      static_cast<float>(view.extent.width), static_cast<float>(view.extent.height));
+  pc.headlight = glm::vec4(headlightDirection(camera), 0.0f);
+  pc.list = glm::uvec4(0u, 0u, 0u, patchColorMode(view.color));
+  pc.morphWeights = glm::vec4(0.0f);
+  return pc;
+}
+
+SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, const runtime::PatchMesh* patches,
+                             VkRenderPass pass, runtime::TessSpacing spacing)
     : mesh_(mesh),
       surfaceVertices_(createDeviceBuffer(device, bytesOf(mesh.triangles), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
       edgeVertices_(createDeviceBuffer(device, bytesOf(mesh.edges), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
-      layout_(createLayout(device.get())),
-      surface_(createGraphicsPipeline(device.get(), surfaceDesc(), layout_.get(), pass)),
-      wire_(createGraphicsPipeline(device.get(), wireDesc(), layout_.get(), pass)) {}
+      layout_(createBaseLayout(device.get())),
+      surface_(createGraphicsPipeline(device.get(), baseSurfaceDesc(), layout_.get(), pass)),
+      wire_(createGraphicsPipeline(device.get(), wireDesc(), layout_.get(), pass)) {
+  if (patches) patches_.emplace(device, *patches, pass, spacing, PatchVariant::Acc);
+}
 
-void SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view) const {
+gpu::DrawConstants baseConstants(const runtime::DrawMesh& framing, const FrameView& view) {
   float aspect = static_cast<float>(view.extent.width) / static_cast<float>(view.extent.height);
-  runtime::OrbitCamera camera{mesh_.center, view.azimuthDegrees, view.elevationDegrees, view.distance};
-
+  runtime::OrbitCamera camera{framing.center, view.azimuthDegrees, view.elevationDegrees, view.distance};
   gpu::DrawConstants constants{};
-  constants.viewProjection = runtime::viewProjection(camera, aspect, mesh_.radius);
+  constants.viewProjection = runtime::viewProjection(camera, aspect, framing.radius);
   constants.headlight = glm::vec4(headlightDirection(camera), 0.0f);
   constants.wireColor = glm::vec4(0.02f, 0.02f, 0.025f, 1.0f);
-  constants.colorMode = view.color == runtime::ColorMode::Patches ? CUBIST_COLOR_PATCHES : CUBIST_COLOR_SHADED;
+  constants.colorMode = baseColorMode(view.color);
+  return constants;
+}
+
+PatchDrawStats SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view) const {
+  const gpu::DrawConstants constants = baseConstants(mesh_, view);
 
   VkViewport viewport{0.0f, 0.0f, static_cast<float>(view.extent.width),
                       static_cast<float>(view.extent.height), 0.0f, 1.0f};
   VkRect2D scissor{{0, 0}, view.extent};
   vkCmdSetViewport(cmd, 0, 1, &viewport);
   vkCmdSetScissor(cmd, 0, 1, &scissor);
+  if (!view.base) {
+    CUBIST_ASSERT(patches_.has_value(), "the ACC surface needs the patch renderer");
+    return patches_->record(cmd, patchConstants(mesh_, view), view.wireframe, view.tess.vertexBudget);
+  }
   vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                      sizeof(constants), &constants);
 
@@ -110,6 +153,7 @@ void SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view) const {
     vkCmdBindVertexBuffers(cmd, 0, 1, &edgeBuffer, &offset);
     vkCmdDraw(cmd, static_cast<uint32_t>(mesh_.edges.size()), 1, 0, 0);
   }
+  return PatchDrawStats{};
 }
 
 }  // namespace cubist::vk

@@ -1,8 +1,13 @@
 #pragma once
-// Draws the asset's base mesh into a render pass: the shaded (or patch-coloured) surface,
-// then optionally the quad-edge wireframe. Owns the vertex buffers and both pipelines.
+// Draws the asset into a render pass: the tessellated ACC surface (PatchRenderer), or the
+// flat base mesh (the shaded or patch-coloured quads, optionally their edges). Owns the base
+// vertex buffers and pipelines, and the patch renderer when the device can tessellate.
+#include <optional>
+
 #include "cubist/runtime/view.h"
+#include "cubist/shaders/draw_interface.h"
 #include "draw_mesh.h"
+#include "patch_renderer.h"
 #include "pipeline.h"
 #include "resources.h"
 
@@ -15,17 +20,22 @@ struct FrameView {
   float distance = 1.0f;
   bool wireframe = false;
   runtime::ColorMode color = runtime::ColorMode::Shaded;
+  bool base = false;
+  runtime::TessOptions tess;
 };
 
 class SceneRenderer {
 public:
-  // `pass` must stay alive while the renderer does; pipelines are built for it.
-  SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, VkRenderPass pass);
+  // `pass` must stay alive while the renderer does; pipelines are built for it. Without
+  // `patches` only the base mesh can be drawn.
+  SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, const runtime::PatchMesh* patches,
+                VkRenderPass pass, runtime::TessSpacing spacing);
 
   // Records into `cmd`, inside a render pass begun on a framebuffer of `view.extent`.
-  void record(VkCommandBuffer cmd, const FrameView& view) const;
+  PatchDrawStats record(VkCommandBuffer cmd, const FrameView& view) const;
 
   const runtime::DrawMesh& mesh() const { return mesh_; }
+  bool hasPatches() const { return patches_.has_value(); }
 
 private:
   runtime::DrawMesh mesh_;
@@ -34,7 +44,18 @@ private:
   UniquePipelineLayout layout_;
   UniquePipeline surface_;
   UniquePipeline wire_;
+  std::optional<PatchRenderer> patches_;
 };
+
+// The camera, light, tessellation and colour of a frame as the patch pipelines take them
+// (the list fields are left for PatchRenderer::record).
+gpu::PatchConstants patchConstants(const runtime::DrawMesh& framing, const FrameView& view);
+
+// The base surface pass (base.vert/base.frag: SurfaceVertex triangles, DrawConstants push
+// constants), also used by the benchmark's pre-tessellated mesh, and its pipeline layout.
+PipelineDesc baseSurfaceDesc();
+UniquePipelineLayout createBaseLayout(VkDevice device);
+gpu::DrawConstants baseConstants(const runtime::DrawMesh& framing, const FrameView& view);
 
 // The colour the attachments are cleared to (linear RGBA).
 inline constexpr VkClearColorValue kBackground = {{0.015f, 0.017f, 0.022f, 1.0f}};

@@ -1,14 +1,20 @@
 // The interactive viewer: a GLFW window, a FIFO swapchain, and an orbit camera.
-//   left drag: orbit   wheel: zoom   W: toggle wireframe   Esc: quit
+//   left drag: orbit   wheel: zoom   W: wireframe   +/-: tessellation finer/coarser
+//   C: next colouring   B: base mesh / ACC surface   D: displacement on/off   Esc: quit
+// The title shows the mode, the tessellation and the frame time.
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "camera.h"
+#include "patch_mesh.h"
 #include "cubist/engine/error.h"
 #include "cubist/runtime/view.h"
 #include "scene_renderer.h"
@@ -44,6 +50,11 @@ struct Controls {
   float distance = 1.0f;
   float minDistance = 0.0f;
   bool wireframe = false;
+  ColorMode color = ColorMode::Shaded;
+  bool base = false;
+  bool canTessellate = true;
+  bool displacement = true;
+  TessOptions tess;
   bool dragging = false;
   bool resized = false;
   double lastX = 0.0;
@@ -75,7 +86,20 @@ void installCallbacks(GLFWwindow* window) {
   glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) {
     if (action != GLFW_PRESS) return;
     if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
-    if (key == GLFW_KEY_W) controlsOf(w).wireframe = !controlsOf(w).wireframe;
+    Controls& c = controlsOf(w);
+    if (key == GLFW_KEY_W) c.wireframe = !c.wireframe;
+    if (key == GLFW_KEY_C) c.color = static_cast<ColorMode>((static_cast<int>(c.color) + 1) % 4);
+    if (key == GLFW_KEY_B && c.canTessellate) c.base = !c.base;
+    // Nothing to switch until the asset carries displacement; the flag is kept for the title.
+    if (key == GLFW_KEY_D) c.displacement = !c.displacement;
+    const bool finer = key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD;
+    const bool coarser = key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT;
+    if (finer || coarser) {
+      if (c.tess.uniformLevel)
+        c.tess.uniformLevel = std::clamp(*c.tess.uniformLevel + (finer ? 1.0f : -1.0f), 1.0f, 64.0f);
+      else
+        c.tess.pixelsPerSegment = std::clamp(c.tess.pixelsPerSegment * (finer ? 0.8f : 1.25f), 1.0f, 400.0f);
+    }
   });
   glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { controlsOf(w).resized = true; });
 }
@@ -110,6 +134,30 @@ FrameSync createFrameSync(const vk::Device& device) {
   frame.imageReady = vk::createSemaphore(device.get());
   frame.done = vk::createFence(device.get(), true);
   return frame;
+}
+
+const char* colorName(ColorMode mode) {
+  switch (mode) {
+    case ColorMode::Shaded: return "shaded";
+    case ColorMode::Patches: return "patches";
+    case ColorMode::Irregular: return "irregular";
+    case ColorMode::Normals: return "normals";
+  }
+  return "";
+}
+
+std::string windowTitle(const Controls& c, double milliseconds) {
+  char text[200];
+  if (c.base) {
+    std::snprintf(text, sizeof(text), "cubist-view - base mesh, %s - %.1f ms", colorName(c.color), milliseconds);
+  } else if (c.tess.uniformLevel) {
+    std::snprintf(text, sizeof(text), "cubist-view - ACC level %.0f, %s%s - %.1f ms", static_cast<double>(*c.tess.uniformLevel),
+                  colorName(c.color), c.displacement ? "" : ", no displacement", milliseconds);
+  } else {
+    std::snprintf(text, sizeof(text), "cubist-view - ACC %.1f px/segment, %s%s - %.1f ms", static_cast<double>(c.tess.pixelsPerSegment),
+                  colorName(c.color), c.displacement ? "" : ", no displacement", milliseconds);
+  }
+  return text;
 }
 
 void recordFrame(VkCommandBuffer cmd, VkRenderPass pass, const vk::Swapchain& swapchain, uint32_t image,
@@ -172,6 +220,8 @@ bool submitAndPresent(const vk::Device& device, const FrameSync& frame, const vk
 void runWindow(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu,
                std::optional<uint64_t> frameLimit) {
   DrawMesh mesh = buildDrawMesh(asset);
+  std::optional<PatchMesh> patches;
+  if (!options.base) patches = buildPatchMesh(asset);
   GlfwSession glfw;
   if (!glfwVulkanSupported()) throw InputError("no Vulkan loader or driver usable for windows was found");
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
@@ -191,7 +241,9 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
   VkFormat depthFormat = vk::chooseDepthFormat(device.physical());
   vk::UniqueRenderPass pass =
       vk::createRenderPass(device.get(), format.format, depthFormat, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
-  vk::SceneRenderer renderer(device, mesh, pass.get());
+  if (patches && !device.features().tessellationShader)
+    throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
+  vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, pass.get(), options.tess.spacing);
 
   Controls controls;
   controls.azimuth = options.azimuthDegrees;
@@ -200,6 +252,10 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
       framingDistance(mesh.radius, static_cast<float>(options.width) / static_cast<float>(options.height)));
   controls.minDistance = mesh.radius * 0.05f;
   controls.wireframe = options.wireframe;
+  controls.color = options.color;
+  controls.base = options.base;
+  controls.canTessellate = renderer.hasPatches();
+  controls.tess = options.tess;
   glfwSetWindowUserPointer(window.get(), &controls);
   installCallbacks(window.get());
 
@@ -214,6 +270,9 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
   std::array<FrameSync, 2> frames{createFrameSync(device), createFrameSync(device)};  // frames in flight
 
   uint64_t presented = 0;
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point last = Clock::now(), titled = last;
+  double averageMs = 0.0;
   for (std::size_t frameIndex = 0; !glfwWindowShouldClose(window.get()); frameIndex = (frameIndex + 1) % 2) {
     glfwPollEvents();
     VkExtent2D size = framebufferSize(window.get());
@@ -237,8 +296,18 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
     CUBIST_VK(vkResetFences, device.get(), 1, &fence);  // only now: a skipped frame must not leave it unsignalled
 
     vk::FrameView view{swapchain->extent(), controls.azimuth, controls.elevation, controls.distance,
-                       controls.wireframe, options.color};
+                       controls.wireframe, controls.color, controls.base, controls.tess};
     recordFrame(frame.cmd, pass.get(), *swapchain, image, renderer, view);
+
+    // Frame time: between consecutive frames (FIFO paces them), smoothed; title twice a second.
+    Clock::time_point now = Clock::now();
+    double ms = std::chrono::duration<double, std::milli>(now - last).count();
+    last = now;
+    averageMs = averageMs == 0.0 ? ms : 0.9 * averageMs + 0.1 * ms;
+    if (now - titled > std::chrono::milliseconds(500)) {
+      glfwSetWindowTitle(window.get(), windowTitle(controls, averageMs).c_str());
+      titled = now;
+    }
 
     if (submitAndPresent(device, frame, *swapchain, image)) controls.resized = true;
     if (frameLimit && ++presented >= *frameLimit) break;

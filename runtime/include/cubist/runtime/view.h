@@ -15,7 +15,24 @@ struct Asset;
 
 namespace cubist::runtime {
 
-enum class ColorMode { Shaded, Patches };
+// Patches: one colour per polycube square. Irregular: per base face by its number of
+// extraordinary corners (valence != 4), as the paper's Fig. 12a. Normals: the unit normal.
+enum class ColorMode { Shaded, Patches, Irregular, Normals };
+
+// How the tessellator spaces an edge's vertices for a level (Vulkan's equal_spacing or
+// fractional_odd_spacing).
+enum class TessSpacing { FractionalOdd, Equal };
+
+struct TessOptions {
+  // A uniform level on every edge (1..64); without it each edge's level comes from its
+  // screen-space length over pixelsPerSegment.
+  std::optional<float> uniformLevel;
+  float pixelsPerSegment = 12.0f;
+  TessSpacing spacing = TessSpacing::FractionalOdd;
+  // Evaluated vertices one draw call may emit (estimated from the levels); see DESIGN notes
+  // in patch_mesh.h for why draws are split.
+  uint32_t vertexBudget = 4096;
+};
 
 struct RenderOptions {
   uint32_t width = 512;
@@ -25,8 +42,12 @@ struct RenderOptions {
   float azimuthDegrees = 35.0f;
   float elevationDegrees = 25.0f;
   std::optional<float> distance;
+  // With the ACC surface: the tessellated triangles' edges; with `base`: the quads' edges.
   bool wireframe = false;
   ColorMode color = ColorMode::Shaded;
+  // Draw the flat base quads instead of the tessellated ACC surface.
+  bool base = false;
+  TessOptions tess;
 };
 
 // Warnings and errors from VK_LAYER_KHRONOS_validation (and the loader), as one line each.
@@ -62,5 +83,21 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
 // One line per Vulkan physical device: index, name, type, API version; '*' marks the one
 // that the default selection picks.
 void listDevices(std::ostream& out, const GpuOptions& gpu);
+
+struct BenchOptions {
+  uint32_t width = 1280;
+  uint32_t height = 720;
+  std::vector<uint32_t> levels = {4, 8, 16, 32};
+  uint32_t warmupFrames = 3;  // the first frames compile shaders (lavapipe: at the first draw)
+  uint32_t timedFrames = 15;  // fence-timed, one at a time; the median is reported
+  float azimuthDegrees = 35.0f;
+  float elevationDegrees = 25.0f;
+};
+
+// Renders the asset offscreen at each uniform level (equal spacing, so the triangle counts
+// are exactly 2 N^2 per face) three ways: the ACC pipelines, the same patches through a bare
+// bilinear evaluation stage, and the same triangles pre-tessellated on the CPU as a plain
+// indexed mesh. Prints a Markdown table (fps, triangle rate, device memory) to `out`.
+void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOptions& gpu, std::ostream& out);
 
 }  // namespace cubist::runtime

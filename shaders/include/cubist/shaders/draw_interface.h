@@ -21,10 +21,13 @@ using uint = std::uint32_t;
 #define CUBIST_ATTRIB_POSITION 0
 #define CUBIST_ATTRIB_NORMAL 1
 #define CUBIST_ATTRIB_PATCH 2
+#define CUBIST_ATTRIB_IRREGULAR 3
 
 // DrawConstants::colorMode
 #define CUBIST_COLOR_SHADED 0
 #define CUBIST_COLOR_PATCHES 1
+#define CUBIST_COLOR_IRREGULAR 2
+#define CUBIST_COLOR_NORMALS 3
 
 // Push constants shared by the surface and wire passes. The block uses std430 rules
 // (the Vulkan default for push constants); every member here is 16-byte aligned in both

@@ -19,6 +19,14 @@ vec3 patchColor(uint id) {
   return value * mix(vec3(1.0), rgb, 0.7);
 }
 
+// Colour of a base face by its number of extraordinary corners (valence != 4), as the
+// paper's Fig. 12a: 0 light grey, 1 yellow, 2 orange, 3 red, 4 purple.
+vec3 irregularColor(uint corners) {
+  const vec3 ramp[5] = vec3[5](vec3(0.78, 0.78, 0.76), vec3(0.95, 0.80, 0.15), vec3(0.95, 0.45, 0.08),
+                               vec3(0.80, 0.08, 0.06), vec3(0.45, 0.10, 0.60));
+  return ramp[min(corners, 4u)];
+}
+
 // A directional headlight (along the view direction) plus a sky/ground hemisphere ambient,
 // so faces turned away from the light still read and up/down are told apart. Directional,
 // not a point light: a flat face then has one colour, as a base mesh should look.

@@ -1,0 +1,154 @@
+#include "patch_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "cubist/engine/asset.h"
+#include "cubist/engine/error.h"
+#include "cubist/engine/patch_eval.h"
+
+namespace cubist::runtime {
+namespace {
+
+constexpr uint32_t kGregoryBit = 16u;
+
+QuadMesh quadMeshOf(const AssetBaseMesh& base) {
+  if (base.quads.empty()) throw InputError("asset has no base quads; nothing to draw");
+  if (base.quadSquare.size() != base.quads.size())
+    throw InputError("asset base mesh has " + std::to_string(base.quads.size()) + " quads but " +
+                     std::to_string(base.quadSquare.size()) + " quad-to-square entries");
+  QuadMesh mesh;
+  mesh.positions.reserve(base.positions.size());
+  for (std::size_t v = 0; v < base.positions.size(); ++v) {
+    const glm::vec3& p = base.positions[v];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      throw InputError("asset base vertex " + std::to_string(v) + " has a non-finite position");
+    mesh.positions.emplace_back(p);
+  }
+  mesh.quads = base.quads;
+  return mesh;
+}
+
+void appendList(const AccPatches& acc, const AssetBaseMesh& base, AccPatchKind kind,
+                PatchList& list, std::vector<glm::vec4>& points, std::vector<gpu::PatchRecord>& records) {
+  list.firstRecord = static_cast<uint32_t>(records.size());
+  list.firstPoint = static_cast<uint32_t>(points.size());
+  list.pointsPerPatch = kind == AccPatchKind::Regular ? kAccRegularPointCount : kAccGregoryPointCount;
+  for (uint32_t face = 0; face < acc.patches.size(); ++face) {
+    const AccPatch& patch = acc.patches[face];
+    if (patch.kind != kind) continue;
+    CUBIST_ASSERT(patch.pointCount == list.pointsPerPatch, "ACC patch point count matches its kind");
+    const float* p = acc.controlPoints.data() + patch.firstFloat;
+    for (uint32_t i = 0; i < patch.pointCount; ++i) points.emplace_back(p[3 * i], p[3 * i + 1], p[3 * i + 2], 1.0f);
+    uint32_t irregular = 0;
+    for (uint32_t v : base.quads[face]) irregular += acc.valences[v] != 4 ? 1u : 0u;
+    gpu::PatchRecord record{};
+    record.face = face;
+    record.kindFlags = patch.edgeFlags | (kind == AccPatchKind::Gregory ? kGregoryBit : 0u);
+    record.square = base.quadSquare[face];
+    record.irregular = irregular;
+    records.push_back(record);
+    ++list.count;
+  }
+}
+
+}  // namespace
+
+PatchMesh buildPatchMesh(const Asset& asset) {
+  PatchMesh mesh;
+  mesh.acc = buildAccPatches(quadMeshOf(asset.base));
+  appendList(mesh.acc, asset.base, AccPatchKind::Regular, mesh.regular, mesh.points, mesh.records);
+  appendList(mesh.acc, asset.base, AccPatchKind::Gregory, mesh.gregory, mesh.points, mesh.records);
+
+  for (uint32_t valence : mesh.acc.valences) {
+    if (valence == 0) continue;
+    if (mesh.valenceHistogram.size() <= valence) mesh.valenceHistogram.resize(valence + 1, 0);
+    ++mesh.valenceHistogram[valence];
+  }
+  glm::vec3 lo(INFINITY), hi(-INFINITY);
+  for (const glm::vec4& p : mesh.points) {
+    lo = glm::min(lo, glm::vec3(p));
+    hi = glm::max(hi, glm::vec3(p));
+  }
+  mesh.center = 0.5f * (lo + hi);
+  float radius = 0.0f;
+  for (const glm::vec4& p : mesh.points) radius = std::max(radius, glm::length(glm::vec3(p) - mesh.center));
+  mesh.radius = radius > 0.0f ? radius : 1.0f;
+  glm::vec3 blo(INFINITY), bhi(-INFINITY);
+  for (const glm::vec3& p : asset.base.positions) {
+    blo = glm::min(blo, p);
+    bhi = glm::max(bhi, p);
+  }
+  float diagonal = glm::length(bhi - blo);
+  mesh.diagonal = diagonal > 0.0f ? diagonal : 1.0f;
+  return mesh;
+}
+
+uint32_t effectiveSegments(float level, TessSpacing spacing) {
+  if (spacing == TessSpacing::Equal) return static_cast<uint32_t>(std::ceil(std::clamp(level, 1.0f, 64.0f)));
+  // fractional_odd_spacing: clamped to [1, 63], then the next odd integer.
+  float clamped = std::clamp(level, 1.0f, 63.0f);
+  uint32_t n = static_cast<uint32_t>(std::ceil(clamped));
+  return n % 2 == 1 ? n : n + 1;
+}
+
+uint32_t estimatedVertices(const std::array<float, 4>& levels, TessSpacing spacing) {
+  // Inner 0 runs along u (edges 0 and 2), inner 1 along v (edges 1 and 3), as patch.tesc.
+  uint32_t inner0 = effectiveSegments(std::max(levels[0], levels[2]), spacing);
+  uint32_t inner1 = effectiveSegments(std::max(levels[1], levels[3]), spacing);
+  // The interior grid plus the outer ring; an upper bound on the distinct domain points.
+  uint32_t outer = 0;
+  for (float level : levels) outer += effectiveSegments(level, spacing);
+  return (inner0 + 1) * (inner1 + 1) + outer;
+}
+
+std::array<float, 4> edgeLevels(const PatchMesh& mesh, uint32_t recordIndex, const gpu::PatchConstants& constants) {
+  namespace pe = patch_eval;
+  const gpu::PatchRecord& record = mesh.records[recordIndex];
+  const AccPatch& patch = mesh.acc.patches[record.face];
+  pe::vec3 cp[kAccGregoryPointCount];
+  const float* p = mesh.acc.controlPoints.data() + patch.firstFloat;
+  for (uint32_t i = 0; i < kAccGregoryPointCount; ++i)
+    cp[i] = i < patch.pointCount ? pe::vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]) : pe::vec3(0.0f);
+  std::array<float, 4> levels{};
+  for (int edge = 0; edge < 4; ++edge) {
+    pe::vec3 p0, p1, p2, p3;
+    pe::cubistEdgeControlPoints(static_cast<pe::uint>(patch.kind), edge, cp, p0, p1, p2, p3);
+    levels[static_cast<std::size_t>(edge)] =
+        pe::cubistEdgeReversed(patch.edgeFlags, edge)
+            ? gpu::cubistEdgeLevel(constants.viewProjection, p3, p2, p1, p0, constants.tess)
+            : gpu::cubistEdgeLevel(constants.viewProjection, p0, p1, p2, p3, constants.tess);
+  }
+  return levels;
+}
+
+std::vector<DrawRange> planDraws(std::span<const uint32_t> vertexCounts, uint32_t budget) {
+  std::vector<DrawRange> ranges;
+  DrawRange current;
+  for (uint32_t i = 0; i < vertexCounts.size(); ++i) {
+    if (current.count > 0 && current.estimatedVertices + vertexCounts[i] > budget) {
+      ranges.push_back(current);
+      current = DrawRange{i, 0, 0};
+    }
+    ++current.count;
+    current.estimatedVertices += vertexCounts[i];
+  }
+  if (current.count > 0) ranges.push_back(current);
+  return ranges;
+}
+
+std::vector<DrawRange> planListDraws(const PatchMesh& mesh, const PatchList& list,
+                                     const gpu::PatchConstants& constants, TessSpacing spacing, uint32_t budget) {
+  std::vector<uint32_t> counts(list.count);
+  if (constants.tess.x > 0.0f) {
+    float level = constants.tess.x;
+    std::fill(counts.begin(), counts.end(), estimatedVertices({level, level, level, level}, spacing));
+  } else {
+    for (uint32_t i = 0; i < list.count; ++i)
+      counts[i] = estimatedVertices(edgeLevels(mesh, list.firstRecord + i, constants), spacing);
+  }
+  return planDraws(counts, budget);
+}
+
+}  // namespace cubist::runtime

@@ -1,0 +1,83 @@
+#pragma once
+// The asset's ACC patches laid out for the patch pipelines (no Vulkan here), and the draw
+// batching that works around lavapipe's limits.
+//
+// Layout: two patch lists, Regular faces (16 control points each) then Gregory faces (20),
+// each list's control points unshared and sequential in one vec4 storage buffer, and one
+// PatchRecord per drawn patch (face, edge flags, kind, polycube square, irregular corners).
+// The vertex stage pulls point gl_VertexIndex of its list and derives the record index as
+// gl_VertexIndex / points-per-patch.
+//
+// Batching: lavapipe garbles a draw whose 1024-control-point chunk emits more than 65536
+// evaluated vertices, and its cost grows with the square of the vertices one draw emits
+// (about 4096 per draw was best). So each list is drawn in consecutive ranges of patches
+// whose estimated evaluated vertices (from the same edge levels the control stage computes,
+// see patch_interface.h) stay within a budget; a single patch (at most 65^2 = 4225 vertices)
+// always fits the hard limit.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "cubist/engine/acc_patches.h"
+#include "cubist/runtime/view.h"
+#include "cubist/shaders/patch_interface.h"
+
+namespace cubist {
+struct Asset;
+}
+
+namespace cubist::runtime {
+
+struct PatchList {
+  uint32_t firstRecord = 0;  // index of its first PatchRecord
+  uint32_t firstPoint = 0;   // index of its first control point
+  uint32_t count = 0;        // patches
+  uint32_t pointsPerPatch = 0;
+};
+
+struct PatchMesh {
+  AccPatches acc;  // buildAccPatches of the asset's base mesh, face order kept
+  std::vector<glm::vec4> points;
+  std::vector<gpu::PatchRecord> records;
+  PatchList regular;
+  PatchList gregory;
+  std::vector<uint32_t> valenceHistogram;  // [valence] = vertices
+  glm::vec3 center{0.0f};                  // bounding sphere of the control points
+  float radius = 1.0f;
+  float diagonal = 1.0f;  // of the base vertices' bounding box
+};
+
+// Throws InputError (naming the face or vertex) when the base mesh is not a closed manifold
+// quad mesh that ACC patches can be built for.
+PatchMesh buildPatchMesh(const Asset& asset);
+
+// The tessellator's segment count for a level (Vulkan's clamping and rounding rules).
+uint32_t effectiveSegments(float level, TessSpacing spacing);
+
+// Estimated vertices the evaluation stage runs for a quad patch with these outer levels
+// (patch_eval edge order 0..3) and the inner levels the control stage derives from them.
+uint32_t estimatedVertices(const std::array<float, 4>& edgeLevels, TessSpacing spacing);
+
+// The control stage's four edge levels of record `record` (same formula, same canonical
+// order), for the CPU's batching.
+std::array<float, 4> edgeLevels(const PatchMesh& mesh, uint32_t record, const gpu::PatchConstants& constants);
+
+struct DrawRange {
+  uint32_t first = 0;  // patch index within its list
+  uint32_t count = 0;
+  uint32_t estimatedVertices = 0;
+};
+
+// Consecutive ranges covering all `vertexCounts.size()` patches, each as long as possible
+// with its summed vertex counts within `budget` (and never empty).
+std::vector<DrawRange> planDraws(std::span<const uint32_t> vertexCounts, uint32_t budget);
+
+// planDraws for one list under the given constants (uniform or screen-space levels).
+std::vector<DrawRange> planListDraws(const PatchMesh& mesh, const PatchList& list,
+                                     const gpu::PatchConstants& constants, TessSpacing spacing, uint32_t budget);
+
+}  // namespace cubist::runtime

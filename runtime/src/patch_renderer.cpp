@@ -1,0 +1,200 @@
+#include "patch_renderer.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "cubist/engine/error.h"
+#include "cubist/shaders/embedded.h"
+
+namespace cubist::vk {
+namespace {
+
+constexpr VkShaderStageFlags kPushStages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |
+                                           VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT |
+                                           VK_SHADER_STAGE_FRAGMENT_BIT;
+
+// The capture buffer: a 16-byte header (count, capacity, padding) then the vertices.
+constexpr VkDeviceSize kCaptureHeader = 16;
+
+template <typename T>
+std::span<const std::byte> bytesOf(const std::vector<T>& v) {
+  return std::as_bytes(std::span<const T>(v));
+}
+
+std::span<const uint32_t> evaluationSpirv(PatchVariant variant, runtime::TessSpacing spacing) {
+  const bool equal = spacing == runtime::TessSpacing::Equal;
+  switch (variant) {
+    case PatchVariant::Acc:
+      return equal ? shaders::patch_equal_tese() : shaders::patch_tese();
+    case PatchVariant::Capture:
+      return equal ? shaders::patch_capture_equal_tese() : shaders::patch_capture_tese();
+    case PatchVariant::Bilinear:
+      CUBIST_ASSERT(equal, "the bilinear baseline is built for equal spacing only");
+      return shaders::patch_bilinear_equal_tese();
+  }
+  return {};
+}
+
+}  // namespace
+
+PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mesh, VkRenderPass pass,
+                             runtime::TessSpacing spacing, PatchVariant variant, uint32_t captureCapacity)
+    : device_(&device),
+      mesh_(&mesh),
+      spacing_(spacing),
+      variant_(variant),
+      points_(createDeviceBuffer(device, bytesOf(mesh.points), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)),
+      records_(createDeviceBuffer(device, bytesOf(mesh.records), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)),
+      captureCapacity_(captureCapacity) {
+  const VkPhysicalDeviceFeatures& features = device.features();
+  if (!features.tessellationShader)
+    throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
+  const bool capture = variant == PatchVariant::Capture;
+  if (capture) {
+    CUBIST_ASSERT(features.vertexPipelineStoresAndAtomics, "capture needs vertexPipelineStoresAndAtomics");
+    CUBIST_ASSERT(captureCapacity > 0, "capture needs a capacity");
+    capture_ = createBuffer(device, kCaptureHeader + VkDeviceSize{captureCapacity} * sizeof(gpu::CapturedVertex),
+                            VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                            VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+  }
+
+  std::vector<VkDescriptorSetLayoutBinding> bindings = {
+      {CUBIST_BINDING_POINTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+      {CUBIST_BINDING_PATCHES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT,
+       nullptr},
+  };
+  if (capture)
+    bindings.push_back({CUBIST_BINDING_CAPTURE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                        VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
+  setLayout_ = createDescriptorSetLayout(device.get(), bindings);
+
+  VkDescriptorPoolSize poolSize{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, static_cast<uint32_t>(bindings.size())};
+  VkDescriptorPoolCreateInfo poolInfo{};
+  poolInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+  poolInfo.maxSets = 1;
+  poolInfo.poolSizeCount = 1;
+  poolInfo.pPoolSizes = &poolSize;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  CUBIST_VK(vkCreateDescriptorPool, device.get(), &poolInfo, nullptr, &pool);
+  pool_ = UniqueDescriptorPool(device.get(), pool);
+
+  VkDescriptorSetLayout setLayout = setLayout_.get();
+  VkDescriptorSetAllocateInfo alloc{};
+  alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+  alloc.descriptorPool = pool;
+  alloc.descriptorSetCount = 1;
+  alloc.pSetLayouts = &setLayout;
+  CUBIST_VK(vkAllocateDescriptorSets, device.get(), &alloc, &set_);
+
+  VkDescriptorBufferInfo infos[3] = {{points_.buffer.get(), 0, VK_WHOLE_SIZE},
+                                     {records_.buffer.get(), 0, VK_WHOLE_SIZE},
+                                     {capture ? capture_.buffer.get() : VK_NULL_HANDLE, 0, VK_WHOLE_SIZE}};
+  std::vector<VkWriteDescriptorSet> writes;
+  for (std::size_t i = 0; i < bindings.size(); ++i) {
+    VkWriteDescriptorSet write{};
+    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    write.dstSet = set_;
+    write.dstBinding = bindings[i].binding;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    write.pBufferInfo = &infos[i];
+    writes.push_back(write);
+  }
+  vkUpdateDescriptorSets(device.get(), static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+
+  layout_ = createPipelineLayout(device.get(), std::span<const VkDescriptorSetLayout>(&setLayout, 1), kPushStages,
+                                 sizeof(gpu::PatchConstants));
+
+  const uint32_t pointsPerList[2] = {kAccRegularPointCount, kAccGregoryPointCount};
+  for (int list = 0; list < 2; ++list) {
+    for (int line = 0; line < 2; ++line) {
+      if (line && (capture || !features.fillModeNonSolid)) continue;
+      PipelineDesc desc;
+      desc.vertexSpirv = shaders::patch_vert();
+      desc.tessControlSpirv = shaders::patch_tesc();
+      desc.tessEvaluationSpirv = evaluationSpirv(variant, spacing);
+      desc.fragmentSpirv = line ? shaders::patch_wire_frag() : shaders::patch_frag();
+      desc.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
+      desc.patchControlPoints = pointsPerList[list];
+      desc.rasterizerDiscard = capture;
+      // The evaluation stage emits (u, v) counter-clockwise; with Vulkan's upper-left domain
+      // origin and du x dv pointing outward, front faces come out clockwise on screen.
+      desc.frontFace = VK_FRONT_FACE_CLOCKWISE;
+      if (line) {
+        desc.polygonMode = VK_POLYGON_MODE_LINE;
+        desc.depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
+        desc.depthWrite = false;
+      } else {
+        // As the base pass: pushed back a little so the wireframe lines win on visible faces.
+        desc.depthBias = DepthBias{1.0f, 1.0f};
+      }
+      pipelines_[list][line] = createGraphicsPipeline(device.get(), desc, layout_.get(), pass);
+    }
+  }
+}
+
+PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
+                                     uint32_t vertexBudget) const {
+  PatchDrawStats stats;
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 0, nullptr);
+  const runtime::PatchList* lists[2] = {&mesh_->regular, &mesh_->gregory};
+  std::vector<runtime::DrawRange> ranges[2];
+  for (int list = 0; list < 2; ++list)
+    if (lists[list]->count > 0)
+      ranges[list] = runtime::planListDraws(*mesh_, *lists[list], constants, spacing_, vertexBudget);
+
+  const int passes = wireframe && pipelines_[0][1] ? 2 : 1;
+  for (int line = 0; line < passes; ++line) {
+    for (int list = 0; list < 2; ++list) {
+      const runtime::PatchList& patches = *lists[list];
+      if (patches.count == 0) continue;
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[list][line].get());
+      gpu::PatchConstants pc = constants;
+      pc.list = glm::uvec4(patches.firstPoint, patches.firstRecord, patches.pointsPerPatch, constants.list.w);
+      vkCmdPushConstants(cmd, layout_.get(), kPushStages, 0, sizeof(pc), &pc);
+      for (const runtime::DrawRange& range : ranges[list]) {
+        vkCmdDraw(cmd, range.count * patches.pointsPerPatch, 1, range.first * patches.pointsPerPatch, 0);
+        ++stats.drawCalls;
+        stats.maxVerticesPerDraw = std::max(stats.maxVerticesPerDraw, range.estimatedVertices);
+        stats.estimatedVertices += range.estimatedVertices;
+      }
+    }
+  }
+  return stats;
+}
+
+void PatchRenderer::resetCapture() const {
+  CUBIST_ASSERT(variant_ == PatchVariant::Capture, "not a capture renderer");
+  void* mapped = nullptr;
+  CUBIST_VK(vkMapMemory, device_->get(), capture_.memory.get(), 0, kCaptureHeader, 0, &mapped);
+  const uint32_t header[4] = {0, captureCapacity_, 0, 0};
+  std::memcpy(mapped, header, sizeof(header));
+  vkUnmapMemory(device_->get(), capture_.memory.get());
+}
+
+void PatchRenderer::recordCaptureBarrier(VkCommandBuffer cmd) const {
+  VkMemoryBarrier toHost{};
+  toHost.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+  toHost.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+  toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TESSELLATION_EVALUATION_SHADER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 1,
+                       &toHost, 0, nullptr, 0, nullptr);
+}
+
+std::vector<gpu::CapturedVertex> PatchRenderer::readCapture(uint32_t& written) const {
+  CUBIST_ASSERT(variant_ == PatchVariant::Capture, "not a capture renderer");
+  void* mapped = nullptr;
+  CUBIST_VK(vkMapMemory, device_->get(), capture_.memory.get(), 0, VK_WHOLE_SIZE, 0, &mapped);
+  const auto* bytes = static_cast<const std::byte*>(mapped);
+  std::memcpy(&written, bytes, sizeof(written));
+  std::vector<gpu::CapturedVertex> vertices(std::min(written, captureCapacity_));
+  std::memcpy(vertices.data(), bytes + kCaptureHeader, vertices.size() * sizeof(gpu::CapturedVertex));
+  vkUnmapMemory(device_->get(), capture_.memory.get());
+  return vertices;
+}
+
+VkDeviceSize PatchRenderer::deviceBytes() const {
+  return points_.allocated + records_.allocated + capture_.allocated;
+}
+
+}  // namespace cubist::vk

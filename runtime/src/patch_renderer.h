@@ -1,0 +1,64 @@
+#pragma once
+// The ACC patch pipelines: Regular and Gregory patch lists, each drawn in batches (see
+// patch_mesh.h), filled and optionally as a wireframe of the tessellated triangles. Owns the
+// control-point and record buffers, the descriptor set and the pipelines.
+#include <optional>
+#include <vector>
+
+#include "patch_mesh.h"
+#include "pipeline.h"
+#include "resources.h"
+
+namespace cubist::vk {
+
+enum class PatchVariant {
+  Acc,       // the ACC surface (patch_eval.h)
+  Bilinear,  // the same patches, bilinear through their corners (benchmark baseline; equal spacing)
+  Capture,   // Acc, rasterizer off, every evaluated vertex appended to a host-visible buffer
+};
+
+struct PatchDrawStats {
+  uint32_t drawCalls = 0;
+  uint32_t maxVerticesPerDraw = 0;  // estimated
+  uint64_t estimatedVertices = 0;
+};
+
+class PatchRenderer {
+public:
+  // `captureCapacity`: vertices the capture buffer holds (Capture only).
+  PatchRenderer(const Device& device, const runtime::PatchMesh& mesh, VkRenderPass pass,
+                runtime::TessSpacing spacing, PatchVariant variant, uint32_t captureCapacity = 0);
+
+  // Records the draws inside a render pass whose viewport and scissor are set. `constants`
+  // carries the camera, tessellation and colour; the list fields are filled in here.
+  PatchDrawStats record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
+                        uint32_t vertexBudget) const;
+
+  // Capture: zeroes the counter (call before submitting), and reads what the last frame
+  // wrote (after its fence). `written` is how many vertices the shader tried to append.
+  void resetCapture() const;
+  std::vector<gpu::CapturedVertex> readCapture(uint32_t& written) const;
+  // Capture: makes the evaluation stage's writes visible to the host; after the render pass.
+  void recordCaptureBarrier(VkCommandBuffer cmd) const;
+
+  // Bytes of device memory this renderer's buffers take (control points, records, capture).
+  VkDeviceSize deviceBytes() const;
+
+private:
+  const Device* device_;
+  const runtime::PatchMesh* mesh_;
+  runtime::TessSpacing spacing_;
+  PatchVariant variant_;
+  Buffer points_;
+  Buffer records_;
+  Buffer capture_;
+  uint32_t captureCapacity_ = 0;
+  UniqueDescriptorSetLayout setLayout_;
+  UniqueDescriptorPool pool_;
+  VkDescriptorSet set_ = VK_NULL_HANDLE;  // freed with the pool
+  UniquePipelineLayout layout_;
+  // [list: Regular, Gregory][pass: fill, line]
+  UniquePipeline pipelines_[2][2];
+};
+
+}  // namespace cubist::vk

@@ -1,0 +1,127 @@
+// The interface between the runtime's C++ and the ACC patch pipelines (patch.vert,
+// patch.tesc, patch.tese, patch.frag), written once in the common subset of C++ and GLSL
+// like draw_interface.h: descriptor bindings, colour modes, the push-constant block, the
+// per-patch record, and the edge tessellation-level formula that the control stage runs and
+// the CPU repeats to size its draw batches.
+#ifndef CUBIST_SHADERS_PATCH_INTERFACE_H
+#define CUBIST_SHADERS_PATCH_INTERFACE_H
+
+#ifdef __cplusplus
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <glm/geometric.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+namespace cubist::gpu {
+using mat4 = glm::mat4;
+using vec2 = glm::vec2;
+using vec3 = glm::vec3;
+using vec4 = glm::vec4;
+using uvec4 = glm::uvec4;
+using uint = std::uint32_t;
+using glm::clamp;
+using glm::length;
+using glm::max;
+#define CUBIST_PI_FN inline
+#define CUBIST_PI_IN(T) const T&
+#define CUBIST_PI_PRECISE
+#else
+#define CUBIST_PI_FN
+#define CUBIST_PI_IN(T) in T
+#define CUBIST_PI_PRECISE precise
+#endif
+
+// Descriptor set 0 of the patch pipelines.
+#define CUBIST_BINDING_POINTS 0   // storage buffer: vec4 control points, lists back to back
+#define CUBIST_BINDING_PATCHES 1  // storage buffer: PatchRecord per drawn patch
+#define CUBIST_BINDING_CAPTURE 2  // storage buffer: captured evaluation-stage vertices
+
+// PatchConstants::list.w bits 0..7: the colour mode; bit 8: displacement on.
+#define CUBIST_PATCH_COLOR_SHADED 0u
+#define CUBIST_PATCH_COLOR_PATCHES 1u
+#define CUBIST_PATCH_COLOR_IRREGULAR 2u
+#define CUBIST_PATCH_COLOR_NORMALS 3u
+#define CUBIST_PATCH_FLAG_DISPLACEMENT 256u
+
+// The largest level the pipelines ask for (every Vulkan tessellator supports 64).
+#define CUBIST_MAX_TESS_LEVEL 64.0f
+
+// Push constants of every patch pipeline: 128 bytes, the minimum every device offers.
+// std430, all members 16-byte aligned, so C++ and GLSL agree on the layout.
+struct PatchConstants {
+  mat4 viewProjection;
+  // x: uniform level (> 0), or 0 for screen-space levels; y: target pixels per segment
+  // (screen-space levels); z, w: viewport width and height in pixels.
+  vec4 tess;
+  vec4 headlight;  // xyz: unit vector towards the light; w: displacement scale
+  // x: first control point of the drawn list in the points buffer; y: first PatchRecord
+  // of the list; z: control points per patch (16 or 20); w: colour mode | flags.
+  uvec4 list;
+  vec4 morphWeights;  // weights of up to four morph targets (unused without morph data)
+};
+
+// One drawn patch (std430: 16 bytes).
+struct PatchRecord {
+  uint face;        // base face (index into the asset's quads and into AccPatches)
+  uint kindFlags;   // bits 0..3: ACC edgeFlags; bit 4: Gregory
+  uint square;      // the polycube square the face came from
+  uint irregular;   // corners of the face whose valence is not 4 (0..4)
+};
+
+// One vertex captured from the evaluation stage (tests): std430, 32 bytes.
+struct CapturedVertex {
+  uint face;
+  int edge;   // patch_eval edge index the vertex lies on exactly, or -1 inside
+  float u;
+  float v;
+  float s;    // the canonical edge parameter used on an edge (else -1)
+  float x;
+  float y;
+  float z;
+};
+
+// A point in pixels from the viewport centre (the caller has checked clip.w > 0).
+CUBIST_PI_FN vec2 cubistScreenPoint(CUBIST_PI_IN(mat4) viewProjection, CUBIST_PI_IN(vec3) p,
+                                    CUBIST_PI_IN(vec2) halfViewport) {
+  CUBIST_PI_PRECISE vec4 clip = viewProjection * vec4(p, 1.0f);
+  CUBIST_PI_PRECISE vec2 screen = vec2(clip.x / clip.w, clip.y / clip.w) * halfViewport;
+  return screen;
+}
+
+// Screen-space length, in pixels, of an edge's control polygon p0..p3 (given in the edge's
+// canonical direction, so that both faces of the edge run the identical float expression),
+// over the target segment length: the edge's tessellation level, clamped to [1, 64]. With a
+// uniform level (tess.x > 0) that level. An edge reaching to or behind the eye plane asks
+// for the largest level.
+CUBIST_PI_FN float cubistEdgeLevel(CUBIST_PI_IN(mat4) viewProjection, CUBIST_PI_IN(vec3) p0,
+                                   CUBIST_PI_IN(vec3) p1, CUBIST_PI_IN(vec3) p2,
+                                   CUBIST_PI_IN(vec3) p3, CUBIST_PI_IN(vec4) tess) {
+  if (tess.x > 0.0f) return clamp(tess.x, 1.0f, CUBIST_MAX_TESS_LEVEL);
+  vec4 w = vec4((viewProjection * vec4(p0, 1.0f)).w, (viewProjection * vec4(p1, 1.0f)).w,
+                (viewProjection * vec4(p2, 1.0f)).w, (viewProjection * vec4(p3, 1.0f)).w);
+  if (w.x <= 1e-6f || w.y <= 1e-6f || w.z <= 1e-6f || w.w <= 1e-6f) return CUBIST_MAX_TESS_LEVEL;
+  vec2 halfViewport = 0.5f * vec2(tess.z, tess.w);
+  vec2 s0 = cubistScreenPoint(viewProjection, p0, halfViewport);
+  vec2 s1 = cubistScreenPoint(viewProjection, p1, halfViewport);
+  vec2 s2 = cubistScreenPoint(viewProjection, p2, halfViewport);
+  vec2 s3 = cubistScreenPoint(viewProjection, p3, halfViewport);
+  CUBIST_PI_PRECISE float pixels = length(s1 - s0) + length(s2 - s1) + length(s3 - s2);
+  return clamp(pixels / max(tess.y, 1e-3f), 1.0f, CUBIST_MAX_TESS_LEVEL);
+}
+
+#ifdef __cplusplus
+static_assert(sizeof(PatchConstants) == 128, "push-constant layout must match std430");
+static_assert(sizeof(PatchRecord) == 16, "PatchRecord mirrors a 16-byte std430 struct");
+static_assert(sizeof(CapturedVertex) == 32, "CapturedVertex mirrors a 32-byte std430 struct");
+}  // namespace cubist::gpu
+#undef CUBIST_PI_FN
+#undef CUBIST_PI_IN
+#undef CUBIST_PI_PRECISE
+#endif
+
+#endif  // CUBIST_SHADERS_PATCH_INTERFACE_H

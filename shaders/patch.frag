@@ -1,0 +1,27 @@
+#version 450
+// ACC patch pipelines, fragment stage: shaded, or coloured by polycube square, by the face's
+// number of extraordinary corners (the paper's Fig. 12a), or by the normal.
+#extension GL_GOOGLE_include_directive : require
+#include "cubist/shaders/patch_interface.h"
+#include "cubist/shaders/shading.glsl"
+
+layout(push_constant) uniform Push { PatchConstants pc; };
+
+layout(location = 0) in vec3 inNormal;
+layout(location = 1) flat in uvec4 inRecord;  // face, kind and edge flags, square, irregular corners
+
+layout(location = 0) out vec4 outColor;
+
+void main() {
+  uint mode = pc.list.w & 255u;
+  vec3 n = normalize(inNormal);
+  if (mode == CUBIST_PATCH_COLOR_NORMALS) {
+    outColor = vec4(0.5 * n + 0.5, 1.0);
+    return;
+  }
+  vec3 albedo = vec3(0.80, 0.78, 0.74);
+  if (mode == CUBIST_PATCH_COLOR_PATCHES) albedo = patchColor(inRecord.z);
+  if (mode == CUBIST_PATCH_COLOR_IRREGULAR) albedo = irregularColor(inRecord.w);
+  // Linear colour: the sRGB attachment encodes it on store.
+  outColor = vec4(shade(albedo, n, pc.headlight.xyz), 1.0);
+}

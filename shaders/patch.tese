@@ -1,0 +1,112 @@
+#version 450
+// ACC patch pipelines, evaluation stage: evaluates the face's Regular (bicubic Bezier) or
+// Gregory patch with the engine's patch_eval.h, the same source the CPU evaluator runs.
+//
+// Build variants (shaders/CMakeLists.txt compiles this file once per set of defines):
+//   CUBIST_SPACING_EQUAL  equal_spacing instead of fractional_odd_spacing
+//   CUBIST_CAPTURE        also append every evaluated vertex to the capture buffer (tests)
+//   CUBIST_BILINEAR       a bare bilinear patch through the four corners (benchmark baseline)
+//
+// Watertightness: on a patch edge (u or v exactly 0 or 1) the position comes from
+// cubistEvalEdge at a canonical parameter s that both faces of the edge compute as the same
+// float: with equal spacing from the integer segment index, which both sides recover exactly;
+// with fractional-odd spacing as the mirrored parameter snapped to multiples of 2^-16 (see
+// cubistCanonicalS below). The edge's four control points are identical floats in both
+// faces, and the edge curve is evaluated `precise`, so the two positions are bit-identical.
+#extension GL_GOOGLE_include_directive : require
+#define CUBIST_GLSL 1
+#include "cubist/engine/patch_eval.h"
+#include "cubist/shaders/patch_interface.h"
+
+#ifdef CUBIST_SPACING_EQUAL
+layout(quads, equal_spacing, ccw) in;
+#else
+layout(quads, fractional_odd_spacing, ccw) in;
+#endif
+
+layout(push_constant) uniform Push { PatchConstants pc; };
+
+layout(location = 0) in vec3 inPoint[];
+layout(location = 1) patch in uvec4 inRecord;
+
+layout(location = 0) out vec3 outNormal;
+layout(location = 1) flat out uvec4 outRecord;
+
+#ifdef CUBIST_CAPTURE
+layout(std430, set = 0, binding = CUBIST_BINDING_CAPTURE) buffer Capture {
+  uint captureCount;
+  uint captureCapacity;
+  uint capturePad0;
+  uint capturePad1;
+  CapturedVertex captured[];
+};
+#endif
+
+// The canonical parameter (0 at the edge's lower vertex id) of the tessellator's parameter w
+// along patch edge `edge`.
+//  - Equal spacing: the edge has n = ceil(level) equal segments and w is (up to the
+//    tessellator's rounding, far below 1/2n) i/n; both faces recover their integer i, turn it
+//    into the canonical index (n - i when reversed) and divide: the same two small integers,
+//    the same quotient.
+//  - Fractional-odd spacing: the segments are symmetric about the edge's midpoint, so the
+//    other face's parameter is 1 - w in exact arithmetic. Mesa's tessellator (as the D3D11
+//    reference tessellator it derives from) computes parameters in 16.16 fixed point and
+//    mirrors them exactly, so w and 1 - w are multiples of 2^-16 and the snap below is the
+//    identity: bit-identical. A tessellator whose two parameters differ by a few ulps still
+//    snaps both to the same multiple of 2^-16 unless they straddle a half-step, which a
+//    parameter off the 2^-16 grid can do (there the positions would differ by ~1e-5 of the
+//    edge, not a visible crack); the crack test checks the lavapipe case bit for bit.
+float cubistCanonicalS(uint edgeFlags, int edge, float w) {
+  bool reversed = cubistEdgeReversed(edgeFlags, edge);
+#ifdef CUBIST_SPACING_EQUAL
+  float n = ceil(clamp(gl_TessLevelOuter[(edge + 1) % 4], 1.0, CUBIST_MAX_TESS_LEVEL));
+  float i = round(w * n);
+  return (reversed ? n - i : i) / n;
+#else
+  precise float s = reversed ? 1.0 - w : w;
+  precise float snapped = round(s * 65536.0) * (1.0 / 65536.0);
+  return snapped;
+#endif
+}
+
+void main() {
+  float u = gl_TessCoord.x;
+  float v = gl_TessCoord.y;
+  uint kind = (inRecord.y & 16u) != 0u ? kCubistPatchGregory : kCubistPatchRegular;
+  uint edgeFlags = inRecord.y & 15u;
+  vec3 cp[20];
+  for (int i = 0; i < 20; ++i) cp[i] = inPoint[i];
+
+  vec3 position;
+  vec3 normal;
+  int edge = cubistBoundaryEdge(u, v);
+  float s = -1.0;
+#ifdef CUBIST_BILINEAR
+  bool regular = kind == kCubistPatchRegular;
+  vec3 c0 = cp[0];
+  vec3 c1 = regular ? cp[3] : cp[5];
+  vec3 c2 = regular ? cp[15] : cp[10];
+  vec3 c3 = regular ? cp[12] : cp[15];
+  position = mix(mix(c0, c1, u), mix(c3, c2, u), v);
+  normal = normalize(cross(mix(c1 - c0, c2 - c3, v), mix(c3 - c0, c2 - c1, u)));
+#else
+  vec3 du;
+  vec3 dv;
+  cubistEvalPatch(kind, edgeFlags, cp, u, v, position, normal, du, dv);
+  if (edge >= 0) {
+    s = cubistCanonicalS(edgeFlags, edge, (edge == 0 || edge == 2) ? u : v);
+    position = cubistEvalEdge(kind, edgeFlags, cp, edge, s);
+  }
+#endif
+
+#ifdef CUBIST_CAPTURE
+  uint slot = atomicAdd(captureCount, 1u);
+  if (slot < captureCapacity) {
+    captured[slot] = CapturedVertex(inRecord.x, edge, u, v, s, position.x, position.y, position.z);
+  }
+#endif
+
+  outNormal = normal;
+  outRecord = inRecord;
+  gl_Position = pc.viewProjection * vec4(position, 1.0);
+}
