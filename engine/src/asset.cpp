@@ -107,20 +107,145 @@ void decodeMetadata(const Payload& payload, Asset& asset) {
   asset.metadataJson = std::string(payload.text());
 }
 
+// ---- The displacement chunks: all four or none (Asset::displacement) ----
+bool hasDisplacement(const Asset& asset) { return asset.displacement.has_value(); }
+AssetDisplacement& displacementOf(Asset& asset) {
+  if (!asset.displacement) asset.displacement.emplace();
+  return *asset.displacement;
+}
+
+// DHDR: u32 mode (0 vector, 1 normal), u32 tile size R.
+void encodeDisplacementHeader(const Asset& asset, std::vector<uint8_t>& out) {
+  appendU32(out, static_cast<uint32_t>(asset.displacement->mode));
+  appendU32(out, asset.displacement->tileSize);
+}
+void decodeDisplacementHeader(const Payload& payload, Asset& asset) {
+  if (payload.count(8, "header") != 1) payload.fail("has the wrong size", "expected 8 bytes");
+  AssetDisplacement& d = displacementOf(asset);
+  d.mode = static_cast<DisplacementMode>(loadU32(payload.at(0, 4)));
+  d.tileSize = loadU32(payload.at(4, 4));
+}
+
+// DTIL: per base quad one tile record, 8 x u32 in DisplacementTile's order.
+void encodeTiles(const Asset& asset, std::vector<uint8_t>& out) {
+  for (const DisplacementTile& tile : asset.displacement->tiles) {
+    for (const uint32_t word : {tile.layer, tile.slot, tile.size, tile.levels, tile.edgeFlags,
+                                tile.layerSize, tile.offsetX, tile.offsetY})
+      appendU32(out, word);
+  }
+}
+void decodeTiles(const Payload& payload, Asset& asset) {
+  const std::size_t count = payload.count(32, "8 x uint32 tile record");
+  std::vector<DisplacementTile>& tiles = displacementOf(asset).tiles;
+  tiles.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const uint8_t* w = payload.at(32 * i, 32);
+    tiles[i] = {loadU32(w),      loadU32(w + 4),  loadU32(w + 8),  loadU32(w + 12),
+                loadU32(w + 16), loadU32(w + 20), loadU32(w + 24), loadU32(w + 28)};
+  }
+}
+
+// DMAP / NMAP: u32 layer size, u32 layers, u32 channels, u32 levels, then every level's
+// halves (u16) back to back, level 0 first, in AssetTextureArray's order.
+constexpr uint32_t kMaxLayerSize = 4096;
+constexpr uint32_t kMaxLayers = 2048;
+
+uint32_t levelCountFor(uint32_t layerSize) {
+  uint32_t levels = 1;
+  while ((layerSize >> levels) != 0) ++levels;
+  return levels;
+}
+
+void encodeTextureArray(const AssetTextureArray& array, std::vector<uint8_t>& out) {
+  appendU32(out, array.layerSize);
+  appendU32(out, array.layers);
+  appendU32(out, array.channels);
+  appendU32(out, static_cast<uint32_t>(array.levels.size()));
+  std::size_t total = 0;
+  for (const auto& level : array.levels) total += level.size();
+  out.reserve(out.size() + 2 * total);
+  for (const auto& level : array.levels) {
+    for (const uint16_t h : level) {
+      out.push_back(static_cast<uint8_t>(h & 0xffu));
+      out.push_back(static_cast<uint8_t>(h >> 8));
+    }
+  }
+}
+void decodeTextureArray(const Payload& payload, AssetTextureArray& array) {
+  const std::size_t bytes = payload.count(2, "half float");
+  if (bytes < 8) payload.fail("has no texture header", "expected at least 16 bytes");
+  const uint8_t* h = payload.at(0, 16);
+  array.layerSize = loadU32(h);
+  array.layers = loadU32(h + 4);
+  array.channels = loadU32(h + 8);
+  const uint32_t levels = loadU32(h + 12);
+  const uint32_t size = array.layerSize;
+  if (size == 0 || size > kMaxLayerSize || (size & (size - 1)) != 0)
+    payload.fail("has an invalid layer size",
+                 std::to_string(size) + ", expected a power of two up to 4096");
+  if (array.layers == 0 || array.layers > kMaxLayers)
+    payload.fail("has an invalid layer count", std::to_string(array.layers) + ", expected 1..2048");
+  if (array.channels != 1 && array.channels != 3)
+    payload.fail("has an invalid channel count", std::to_string(array.channels) + ", expected 1 or 3");
+  if (levels != levelCountFor(size))
+    payload.fail("does not hold a full mip chain",
+                 std::to_string(levels) + " levels for layers " + std::to_string(size) + " wide");
+  uint64_t expected = 0;
+  for (uint32_t m = 0; m < levels; ++m)
+    expected += uint64_t(array.layers) * (size >> m) * (size >> m) * array.channels;
+  if (uint64_t(bytes) - 8 != expected)
+    payload.fail("has the wrong size", std::to_string(2 * expected + 16) + " bytes expected, " +
+                                           std::to_string(2 * bytes) + " found");
+  array.levels.assign(levels, {});
+  std::size_t offset = 16;
+  for (uint32_t m = 0; m < levels; ++m) {
+    std::vector<uint16_t>& level = array.levels[m];
+    level.resize(std::size_t(array.layers) * (size >> m) * (size >> m) * array.channels);
+    const uint8_t* data = payload.at(offset, 2 * level.size());
+    for (std::size_t i = 0; i < level.size(); ++i)
+      level[i] = static_cast<uint16_t>(data[2 * i] | (data[2 * i + 1] << 8));
+    offset += 2 * level.size();
+  }
+}
+void encodeDisplacementArray(const Asset& asset, std::vector<uint8_t>& out) {
+  encodeTextureArray(asset.displacement->displacement, out);
+}
+void decodeDisplacementArray(const Payload& payload, Asset& asset) {
+  decodeTextureArray(payload, displacementOf(asset).displacement);
+}
+void encodeNormalArray(const Asset& asset, std::vector<uint8_t>& out) {
+  encodeTextureArray(asset.displacement->normals, out);
+}
+void decodeNormalArray(const Payload& payload, Asset& asset) {
+  decodeTextureArray(payload, displacementOf(asset).normals);
+}
+
 struct ChunkSchema {
   ChunkTag tag;
   const char* contents;  // for messages
   bool required;
   void (*encode)(const Asset&, std::vector<uint8_t>&);
   void (*decode)(const Payload&, Asset&);
+  // Optional chunks: whether the asset has them (written only then), and the group of
+  // chunks that come all together or not at all.
+  bool (*present)(const Asset&);
+  const char* group;
 };
 
 // In file order. Tags not listed here are skipped by readers (after their checksum).
 constexpr ChunkSchema kSchema[] = {
-    {chunkTag("META"), "metadata", true, encodeMetadata, decodeMetadata},
-    {chunkTag("BPOS"), "base mesh positions", true, encodePositions, decodePositions},
-    {chunkTag("BQAD"), "base mesh quads", true, encodeQuads, decodeQuads},
-    {chunkTag("BQSQ"), "base quad squares", true, encodeQuadSquare, decodeQuadSquare},
+    {chunkTag("META"), "metadata", true, encodeMetadata, decodeMetadata, nullptr, nullptr},
+    {chunkTag("BPOS"), "base mesh positions", true, encodePositions, decodePositions, nullptr, nullptr},
+    {chunkTag("BQAD"), "base mesh quads", true, encodeQuads, decodeQuads, nullptr, nullptr},
+    {chunkTag("BQSQ"), "base quad squares", true, encodeQuadSquare, decodeQuadSquare, nullptr, nullptr},
+    {chunkTag("DHDR"), "displacement mode and tile size", false, encodeDisplacementHeader,
+     decodeDisplacementHeader, hasDisplacement, "displacement"},
+    {chunkTag("DTIL"), "displacement tile records", false, encodeTiles, decodeTiles,
+     hasDisplacement, "displacement"},
+    {chunkTag("DMAP"), "displacement texture array", false, encodeDisplacementArray,
+     decodeDisplacementArray, hasDisplacement, "displacement"},
+    {chunkTag("NMAP"), "normal texture array", false, encodeNormalArray, decodeNormalArray,
+     hasDisplacement, "displacement"},
 };
 
 std::string formatVec3(const glm::vec3& p) {
@@ -161,6 +286,99 @@ std::optional<Problem> metadataProblem(const std::string& text) {
   return std::nullopt;
 }
 
+uint32_t edgeFlagsOf(const std::array<uint32_t, 4>& q) {  // = AccPatch::edgeFlags
+  return (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) |
+         (q[0] > q[3] ? 8u : 0u);
+}
+
+std::optional<Problem> textureProblem(const AssetTextureArray& array, const char* name,
+                                      uint32_t channels) {
+  if (array.channels != channels)
+    return Problem{std::string(name) + " has the wrong channel count",
+                   std::to_string(array.channels) + ", expected " + std::to_string(channels)};
+  const uint32_t size = array.layerSize;
+  if (size == 0 || size > kMaxLayerSize || (size & (size - 1)) != 0 || array.layers == 0 ||
+      array.layers > kMaxLayers || array.levels.size() != levelCountFor(size))
+    return Problem{std::string(name) + " has an invalid layout",
+                   std::to_string(array.layers) + " layers " + std::to_string(size) + " wide, " +
+                       std::to_string(array.levels.size()) + " levels"};
+  for (uint32_t m = 0; m < array.levels.size(); ++m) {
+    const std::vector<uint16_t>& level = array.levels[m];
+    if (level.size() != std::size_t(array.layers) * (size >> m) * (size >> m) * channels)
+      return Problem{std::string(name) + " level " + std::to_string(m) + " has the wrong size",
+                     std::to_string(level.size()) + " halves"};
+    for (std::size_t i = 0; i < level.size(); ++i) {
+      if ((level[i] & 0x7c00u) == 0x7c00u)
+        return Problem{std::string(name) + " holds a value that is not finite",
+                       "level " + std::to_string(m) + ", half #" + std::to_string(i) + " = " +
+                           hex(level[i])};
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<Problem> displacementProblem(const Asset& asset) {
+  namespace ds = displacement_sampling;
+  const AssetDisplacement& d = *asset.displacement;
+  if (d.mode != DisplacementMode::Vector && d.mode != DisplacementMode::Normal)
+    return Problem{"displacement mode is unknown",
+                   std::to_string(static_cast<uint32_t>(d.mode)) + ", expected 0 or 1"};
+  const uint32_t r = d.tileSize;
+  if (r == 0 || r > kMaxLayerSize / 2 || (r & (r - 1)) != 0)
+    return Problem{"displacement tile size is invalid",
+                   std::to_string(r) + ", expected a power of two up to 2048"};
+  if (std::optional<Problem> p = textureProblem(
+          d.displacement, "displacement array", d.mode == DisplacementMode::Vector ? 3u : 1u))
+    return p;
+  if (std::optional<Problem> p = textureProblem(d.normals, "normal array", 3u)) return p;
+  if (d.normals.layerSize != d.displacement.layerSize || d.normals.layers != d.displacement.layers)
+    return Problem{"normal and displacement arrays differ in layout",
+                   std::to_string(d.normals.layers) + " x " + std::to_string(d.normals.layerSize) +
+                       " against " + std::to_string(d.displacement.layers) + " x " +
+                       std::to_string(d.displacement.layerSize)};
+  if (d.tiles.size() != asset.base.quads.size())
+    return Problem{"displacement tiles do not match the quads",
+                   std::to_string(d.tiles.size()) + " tiles for " +
+                       std::to_string(asset.base.quads.size()) + " quads"};
+  const uint32_t levels = levelCountFor(r);
+  std::vector<std::vector<bool>> used(d.displacement.layers);
+  for (std::size_t f = 0; f < d.tiles.size(); ++f) {
+    const DisplacementTile& tile = d.tiles[f];
+    const std::string name = "displacement tile " + std::to_string(f);
+    if (tile.size != r || tile.levels != levels || tile.layerSize != d.displacement.layerSize ||
+        tile.layer >= d.displacement.layers)
+      return Problem{name + " does not match the arrays",
+                     "size " + std::to_string(tile.size) + ", levels " + std::to_string(tile.levels) +
+                         ", layer " + std::to_string(tile.layer) + " of a " +
+                         std::to_string(tile.layerSize) + " texel layer"};
+    if (tile.edgeFlags != edgeFlagsOf(asset.base.quads[f]))
+      return Problem{name + " has the wrong edge flags",
+                     hex(tile.edgeFlags) + ", the quad's vertex ids give " +
+                         hex(edgeFlagsOf(asset.base.quads[f]))};
+    for (uint32_t m = 0; m < levels; ++m) {
+      const uint32_t columns = ds::cubistTileColumns(tile.layerSize, r, m);
+      const uint64_t rows = columns == 0 ? 0 : uint64_t(tile.slot) / columns + 1;
+      if (columns == 0 || rows * ds::cubistTilePitch(r, m) > (tile.layerSize >> m))
+        return Problem{name + " does not fit its layer",
+                       "slot " + std::to_string(tile.slot) + " at level " + std::to_string(m)};
+    }
+    uint32_t x = 0;
+    uint32_t y = 0;
+    ds::cubistTileOrigin(tile, 0, x, y);
+    if (tile.offsetX != x || tile.offsetY != y)
+      return Problem{name + " has an offset that does not match its slot",
+                     std::to_string(tile.offsetX) + ", " + std::to_string(tile.offsetY) +
+                         " for slot " + std::to_string(tile.slot)};
+    std::vector<bool>& slots = used[tile.layer];
+    if (slots.size() <= tile.slot) slots.resize(std::size_t(tile.slot) + 1, false);
+    if (slots[tile.slot])
+      return Problem{name + " shares its slot with another tile",
+                     "layer " + std::to_string(tile.layer) + ", slot " + std::to_string(tile.slot)};
+    slots[tile.slot] = true;
+  }
+  return std::nullopt;
+}
+
 // What must hold in every asset, whoever wrote it.
 std::optional<Problem> findInconsistency(const Asset& asset) {
   const AssetBaseMesh& base = asset.base;
@@ -183,6 +401,9 @@ std::optional<Problem> findInconsistency(const Asset& asset) {
     return Problem{"base quad squares do not match the quads",
                    std::to_string(base.quadSquare.size()) + " squares for " +
                        std::to_string(base.quads.size()) + " quads"};
+  }
+  if (asset.displacement) {
+    if (std::optional<Problem> problem = displacementProblem(asset)) return problem;
   }
   return metadataProblem(asset.metadataJson);
 }
@@ -237,6 +458,7 @@ std::vector<uint8_t> encodeAsset(const Asset& asset) {
   ChunkWriter writer;
   std::vector<uint8_t> payload;
   for (const ChunkSchema& schema : kSchema) {
+    if (schema.present && !schema.present(asset)) continue;
     payload.clear();
     schema.encode(asset, payload);
     writer.add(schema.tag, payload);
@@ -265,6 +487,15 @@ Asset decodeAsset(std::span<const uint8_t> bytes, const std::string& sourceName)
     if (kSchema[i].required && !seenAt[i]) {
       throwDamaged(sourceName, "chunk '" + kSchema[i].tag.str() + "' is missing",
                    std::string("it holds the ") + kSchema[i].contents);
+    }
+  }
+  for (std::size_t i = 0; i < std::size(kSchema); ++i) {  // a group comes whole or not at all
+    if (!kSchema[i].group || seenAt[i]) continue;
+    for (std::size_t j = 0; j < std::size(kSchema); ++j) {
+      if (seenAt[j] && kSchema[j].group && std::string_view(kSchema[j].group) == kSchema[i].group)
+        throwDamaged(sourceName, "chunk '" + kSchema[i].tag.str() + "' is missing",
+                     std::string("it holds the ") + kSchema[i].contents + ", and chunk '" +
+                         kSchema[j].tag.str() + "' needs it");
     }
   }
   if (const std::optional<Problem> problem = findInconsistency(asset)) {

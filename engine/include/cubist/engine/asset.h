@@ -5,11 +5,14 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
+
+#include "cubist/engine/displacement_sampling.h"
 
 namespace cubist {
 
@@ -23,10 +26,48 @@ struct AssetBaseMesh {
   std::vector<uint32_t> quadSquare;
 };
 
+// ---- Displacement (displacement_sampling.h documents the tiles, packing and sampling) ----
+
+// One base face's tile: layer, slot, size, levels, edge flags, layer size, level-0 origin.
+using DisplacementTile = displacement_sampling::CubistTile;
+static_assert(sizeof(DisplacementTile) == 32, "DisplacementTile mirrors a 32-byte std430 struct");
+
+enum class DisplacementMode : uint32_t {
+  Vector = displacement_sampling::kCubistDisplacementVector,  // RGB16F d: p + d
+  Normal = displacement_sampling::kCubistDisplacementNormal,  // R16F h: p + h * n
+};
+
+// A 2D texture array of IEEE half floats (as their bit patterns) with a full mip chain.
+struct AssetTextureArray {
+  uint32_t layerSize = 0;  // width = height of a layer at level 0, a power of two
+  uint32_t layers = 0;
+  uint32_t channels = 0;   // 1 or 3
+  // levels[m]: layer by layer, row (y) by row, texel (x) by texel, channel by channel;
+  // layers * (layerSize >> m)^2 * channels halves. levels.size() == log2(layerSize) + 1.
+  std::vector<std::vector<uint16_t>> levels;
+
+  uint32_t levelSize(uint32_t level) const { return layerSize >> level; }
+  // Index of channel 0 of texel (x, y) of `layer` in levels[level].
+  std::size_t texelIndex(uint32_t level, uint32_t layer, uint32_t x, uint32_t y) const {
+    const std::size_t size = levelSize(level);
+    return ((std::size_t(layer) * size + y) * size + x) * channels;
+  }
+};
+
+struct AssetDisplacement {
+  DisplacementMode mode = DisplacementMode::Vector;
+  uint32_t tileSize = 0;                // R, the same for every face
+  std::vector<DisplacementTile> tiles;  // one per base quad, in the quads' order
+  AssetTextureArray displacement;       // 3 channels (Vector) or 1 (Normal)
+  AssetTextureArray normals;            // 3 channels: unit object-space normals of the mesh
+};
+
 struct Asset {
   AssetBaseMesh base;
   // JSON text: inputs' content hashes, bake settings, metrics. Always a JSON object.
   std::string metadataJson = "{}";
+  // Per-face displacement and normal tiles (chunks DHDR, DTIL, DMAP, NMAP, all or none).
+  std::optional<AssetDisplacement> displacement;
 };
 
 // Throws InputError naming `path` on any I/O failure. Atomic: either the whole file appears

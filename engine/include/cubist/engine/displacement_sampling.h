@@ -2,7 +2,7 @@
 #define CUBIST_ENGINE_DISPLACEMENT_SAMPLING_H
 // The one source of truth for addressing and sampling the per-face displacement (and normal)
 // tiles of an asset. Like patch_eval.h it compiles as C++ (engine's CPU reconstruction,
-// sampleDisplacement in displacement.h) and as GLSL (a shader does `#define CUBIST_GLSL 1`
+// sampleDisplacement at the end of this file) and as GLSL (a shader does `#define CUBIST_GLSL 1`
 // and includes it with GL_GOOGLE_include_directive), so the CPU and the GPU compute the
 // same texel coordinates, weights and sums in the same order.
 //
@@ -286,6 +286,30 @@ CUBIST_DS_FN vec3 cubistApplyDisplacement(uint mode, CUBIST_DS_IN(vec3) p, CUBIS
 #undef CUBIST_DS_IN
 #undef CUBIST_DS_OUT
 #undef CUBIST_DS_PRECISE
+
+// ---- The CPU side (engine/src/displacement_sampling.cpp), C++ only ----
+namespace cubist {
+
+struct Asset;
+struct AccPatches;
+
+// IEEE 754 binary16 <-> binary32, round to nearest even (overflow to infinity, subnormals
+// kept, NaN stays NaN).
+uint16_t floatToHalf(float value);
+float halfToFloat(uint16_t half);
+
+// The asset's displacement of `face` at (u, v) and tile level `level` (clamped), through
+// cubistDisplacementTaps and cubistBlendTaps on the stored halves: exactly what the shader
+// computes. Normal mode gives (h, 0, 0). Asserts that the asset has displacement.
+glm::vec3 sampleDisplacement(const Asset& asset, uint32_t face, float u, float v, uint32_t level);
+// The stored normal map at the same taps (not renormalised).
+glm::vec3 sampleNormalMap(const Asset& asset, uint32_t face, float u, float v, uint32_t level);
+// The reconstructed surface point: the ACC patch (patches built from asset.base with
+// buildAccPatches) evaluated at (u, v), plus the sampled displacement by the asset's mode.
+glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint32_t face, float u,
+                            float v, uint32_t level);
+
+}  // namespace cubist
 #endif
 
 #endif  // CUBIST_ENGINE_DISPLACEMENT_SAMPLING_H
