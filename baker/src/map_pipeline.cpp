@@ -2,6 +2,8 @@
 
 #include "cubist/baker/debug_output.h"
 #include "cubist/baker/surface_query.h"
+#include <algorithm>
+
 #include "cubist/engine/error.h"
 
 namespace cubist {
@@ -59,10 +61,26 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   end();
 
   begin("patch maps");
-  result.grid = refinePolycubeSurface(polycube, surface, options.levels);
   const SurfaceQuery polycubeQuery(snapped.polycube), meshQuery(snapped.mesh);
+  int level = options.optimize ? std::min(options.coarseLevel, options.levels) : options.levels;
+  result.grid = refinePolycubeSurface(polycube, surface, level);
   result.map = composePatchMaps(result.segmentation, polycubeQuery, result.grid, &result.patchMaps);
   end();
+  if (options.optimize) {
+    begin("distortion optimisation");
+    result.optimization = optimizeMap(snapped.mesh, result.grid, result.map, options.optimization);
+    while (level < options.levels) {
+      GridSurface finer = refinePolycubeSurface(polycube, surface, ++level);
+      result.map = prolongateMap(snapped.mesh, result.grid, result.map, finer);
+      result.grid = std::move(finer);
+      OptimizationOptions fineOptions = options.optimization;
+      fineOptions.maxSweeps = options.fineSweeps;
+      const OptimizationResult r = optimizeMap(snapped.mesh, result.grid, result.map, fineOptions);
+      result.optimization.sweeps += r.sweeps;
+      result.optimization.energyAfter = r.energyAfter;
+    }
+    end();
+  }
   if (options.smooth) {
     begin("global smoothing");
     result.smoothing = smoothMap(snapped.mesh, result.grid, result.map, options.smoothing);

@@ -1,1 +1,2 @@
 cubist_add_gtest(polycube_map_test SOURCES disc_map_test.cpp LIBS cubist_baker)
+cubist_add_gtest(polycube_map_pipeline_test SOURCES map_pipeline_test.cpp LIBS cubist_baker)

@@ -16,6 +16,17 @@ struct PolycubeMapOptions {
   SegmentationOptions segmentation;
   SmoothingOptions smoothing;
   bool smooth = true;
+  OptimizationOptions optimization;
+  // The distortion optimisation (beyond the paper), off by default: on bunny-small at 5
+  // levels it lowered angle/area distortion from 1.130/1.763 to 1.098/1.451 but moved S_n
+  // off the ear tips (Hausdorff 0.0045 -> 0.0102) and took ten times the map's time.
+  bool optimize = false;
+  // With optimisation, coarse to fine: patch maps composed on S_k, optimised there, then
+  // carried level by level to S_n and optimised again, so that area can move between
+  // distant parts. coarseLevel >= levels (the default) composes on S_n directly. Measured
+  // with coarseLevel 2 on bunny-small: area 1.36, but 118 flips and Hausdorff 0.040.
+  int coarseLevel = 99;
+  int fineSweeps = 10;  // optimisation sweeps on each finer level
   // Pair P's lattice vertices with their nearest mesh points as extra samples (where they
   // agree with the strokes). Without strokes they are the only correspondences and always
   // used; with strokes they are off by default: on coarse meshes the many small patches they
@@ -30,6 +41,7 @@ struct PolycubeMapResult {
   MapSamples map;
   PatchMapStats patchMaps;
   SmoothingResult smoothing;
+  OptimizationResult optimization;
   MapMetrics metrics;
   bool defaultCorrespondences = false;  // no strokes: samples at the polycube's lattice vertices
   std::size_t samples = 0;

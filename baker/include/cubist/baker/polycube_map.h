@@ -56,6 +56,25 @@ struct SmoothingResult {
 SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                           const SmoothingOptions& options = {});
 
+// Beyond the paper: lowers sum over grid triangles of A_P (angle + areaWeight * area
+// distortion) by moving grid vertices along M (see map_optimization.cpp); flip-free moves only.
+struct OptimizationOptions {
+  int maxSweeps = 60;
+  double areaWeight = 1.0;
+  double maxStep = 0.25;         // first trial step, in units of the vertex's mean edge length
+  double minImprovement = 1e-4;  // stop when a sweep lowers the energy by less than this share
+};
+struct OptimizationResult {
+  int sweeps = 0;
+  double energyBefore = 0.0, energyAfter = 0.0;
+};
+OptimizationResult optimizeMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                               const OptimizationOptions& options = {});
+
+// phi on a finer grid (same polycube, more levels) from phi on a coarser one.
+MapSamples prolongateMap(const TriangleMesh& mesh, const GridSurface& coarse, const MapSamples& coarseMap,
+                         const GridSurface& fine);
+
 // Paper's metrics on S_n -> M, each 1 for an isometry (after scaling to equal total area).
 struct MapMetrics {
   double angleDistortion = 0.0;  // area-weighted mean of (s1/s2 + s2/s1) / 2

@@ -1,0 +1,35 @@
+// Carrying phi from S_k to S_{k+1}: each finer grid vertex starts at the bilinear blend of
+// the coarse cell's images, projected onto M from the nearest coarse corner's triangle.
+#include <algorithm>
+#include <cmath>
+
+#include "cubist/baker/polycube_map.h"
+#include "mesh_projector.h"
+
+namespace cubist {
+
+MapSamples prolongateMap(const TriangleMesh& mesh, const GridSurface& coarse, const MapSamples& coarseMap,
+                         const GridSurface& fine) {
+  const detail::MeshProjector projector(mesh);
+  const int r = coarse.resolution;
+  const std::size_t n = fine.domain.positions.size();
+  MapSamples result{std::vector<glm::dvec3>(n), std::vector<uint32_t>(n)};
+#pragma omp parallel for schedule(static)
+  for (std::size_t v = 0; v < n; ++v) {
+    const uint32_t face = fine.vertexBaseFace[v];
+    const glm::dvec2 uv = fine.vertexUv[v] * double(r);
+    const int i = std::clamp(int(std::floor(uv.x)), 0, r - 1), j = std::clamp(int(std::floor(uv.y)), 0, r - 1);
+    const double s = uv.x - i, t = uv.y - j;
+    // Coarse quads are stored face by face, row by row, corners (i,j),(i+1,j),(i+1,j+1),(i,j+1).
+    const auto& quad = coarse.domain.quads[std::size_t(face) * std::size_t(r * r) + std::size_t(j * r + i)];
+    const glm::dvec3 blend = (1 - s) * (1 - t) * coarseMap.position[quad[0]] + s * (1 - t) * coarseMap.position[quad[1]] +
+                             s * t * coarseMap.position[quad[2]] + (1 - s) * t * coarseMap.position[quad[3]];
+    const int nearest = s < 0.5 ? (t < 0.5 ? 0 : 3) : (t < 0.5 ? 1 : 2);
+    uint32_t triangle = coarseMap.meshTriangle[quad[std::size_t(nearest)]];
+    result.position[v] = projector.project(blend, triangle);
+    result.meshTriangle[v] = triangle;
+  }
+  return result;
+}
+
+}  // namespace cubist
