@@ -1,0 +1,137 @@
+#!/usr/bin/env python3
+"""Builds a strokes.json from a stroke recipe: every stroke is made on the mesh (actual
+mesh vertices) and on the polycube (points on cube faces) by the same rule, so that the
+pairs correspond in order and direction.
+
+  make_strokes.py RECIPE.json -o OUT.strokes.json
+
+Recipe: {"mesh": "...", "polycube": "...polycube.json", "strokes": [...]}; a stroke is
+  {"name": N, "type": "loop", "axis": "y", "at": W, "region": [[lo, hi], [lo, hi]],
+   "rect": [[lo, hi], [lo, hi]], "n": 8, "pc_at": W2}
+      closed loop in the plane axis = W (pc_at for the polycube, default W): on the mesh
+      the vertices within a thin band of the plane inside region (world ranges of the
+      two other axes, in x, y, z order), on the polycube the boundary of rect (world
+      ranges: the cross-section of a run of cubes); n points at equal angles around each
+      one's centre.
+  {"name": N, "type": "line", "dir": "-z", "points": [[x, y, z], ...], "radius": R}
+      open stroke: for every point, the outermost surface point in direction dir on the
+      line through it parallel to dir (mesh: the outermost vertex within R of that line).
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pcube  # noqa: E402
+
+
+def others(a):
+    return [b for b in range(3) if b != a]
+
+
+def loop(verts, s):
+    a = 'xyz'.index(s['axis'])
+    b, c = others(a)
+    at = s['at']
+    reg = s['region']
+    band = s.get('band', 0.004)
+    pts = []
+    while len(pts) < 3 * s.get('n', 8):
+        pts = [v for v in verts if abs(v[a] - at) < band and reg[0][0] <= v[b] <= reg[0][1]
+               and reg[1][0] <= v[c] <= reg[1][1]]
+        band *= 1.5
+    cb = sum(v[b] for v in pts) / len(pts)
+    cc = sum(v[c] for v in pts) / len(pts)
+    n = s.get('n', 8)
+    start = s.get('start', 0.0)
+    mesh, poly = [], []
+    rect = s['rect']
+    rb = (rect[0][0] + rect[0][1]) / 2
+    rc = (rect[1][0] + rect[1][1]) / 2
+    hb = (rect[0][1] - rect[0][0]) / 2
+    hc = (rect[1][1] - rect[1][0]) / 2
+    pat = s.get('pc_at', at)
+    for i in range(n):
+        th = start + 2 * math.pi * i / n
+        best = None
+        for v in pts:
+            ang = math.atan2(v[c] - cc, v[b] - cb)
+            d = abs((ang - th + math.pi) % (2 * math.pi) - math.pi)
+            r = math.hypot(v[c] - cc, v[b] - cb)
+            key = (round(d / 0.05), -r)
+            if best is None or key < best[0]:
+                best = (key, v)
+        mesh.append([round(x, 6) for x in best[1]])
+        db, dc = math.cos(th), math.sin(th)
+        t = min(hb / abs(db) if abs(db) > 1e-12 else 1e30, hc / abs(dc) if abs(dc) > 1e-12 else 1e30)
+        p = [0.0, 0.0, 0.0]
+        p[a] = pat
+        p[b] = rb + t * db
+        p[c] = rc + t * dc
+        poly.append([round(x, 6) for x in p])
+    return mesh, poly
+
+
+def line(verts, cells, origin, cell, s):
+    sign = -1 if s['dir'][0] == '-' else 1
+    a = 'xyz'.index(s['dir'][-1])
+    b, c = others(a)
+    r = s.get('radius', 0.01)
+    mesh, poly = [], []
+    for q in s['points']:
+        best = None
+        rr = r
+        while best is None:
+            for v in verts:
+                if math.hypot(v[b] - q[b], v[c] - q[c]) < rr:
+                    if best is None or sign * v[a] > sign * best[a]:
+                        best = v
+            rr *= 1.5
+        mesh.append([round(x, 6) for x in best])
+        ib = int(math.floor((q[b] - origin[b]) / cell))
+        ic = int(math.floor((q[c] - origin[c]) / cell))
+        col = []
+        for cl in cells:
+            if cl[b] == ib and cl[c] == ic:
+                col.append(cl[a])
+        if not col:
+            sys.exit('stroke %s: no polycube cell under point %s' % (s['name'], q))
+        k = max(col) + 1 if sign > 0 else min(col)
+        p = list(q)
+        p[a] = origin[a] + cell * k
+        poly.append([round(x, 6) for x in p])
+    return mesh, poly
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('recipe')
+    ap.add_argument('-o', '--output', required=True)
+    o = ap.parse_args()
+    r = json.load(open(o.recipe))
+    verts, tris = pcube.load_mesh(r['mesh'])
+    used = sorted(set(i for t in tris for i in t))
+    verts = [verts[i] for i in used]
+    d, cells = pcube.load_pc(r['polycube'])
+    out = []
+    for s in r['strokes']:
+        if s['type'] == 'loop':
+            m, p = loop(verts, s)
+        else:
+            m, p = line(verts, cells, d['origin'], d['cell_size'], s)
+        out.append((s['name'], s['type'] == 'loop', m, p))
+    with open(o.output, 'w') as f:
+        f.write('{\n  "format": "cubist-strokes", "version": 1,\n  "strokes": [\n')
+        items = []
+        for name, closed, m, p in out:
+            items.append('    {"name": "%s", "closed": %s,\n     "mesh":     %s,\n     "polycube": %s}' % (
+                name, 'true' if closed else 'false', json.dumps(m), json.dumps(p)))
+        f.write(',\n'.join(items))
+        f.write('\n  ]\n}\n')
+    print('%d strokes written to %s' % (len(out), o.output))
+
+
+if __name__ == '__main__':
+    main()
