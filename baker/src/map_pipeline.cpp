@@ -4,6 +4,7 @@
 #include "cubist/baker/surface_query.h"
 #include <algorithm>
 
+#include "cubist/engine/asset.h"
 #include "cubist/engine/error.h"
 
 namespace cubist {
@@ -21,6 +22,22 @@ std::vector<StrokePaths> strokePaths(const SnappedStrokes& snapped) {
     paths.push_back({snapped.meshStrokes[i].name, snapped.meshStrokes[i].closed, snapped.meshStrokes[i].vertices,
                      snapped.polycubeStrokes[i].vertices});
   return paths;
+}
+
+// S_n on M as an asset whose quads carry their patch id, so that
+// `cubist-view grid-sn.cubist --color patches` shows the map coloured by patch.
+void writeGridAsset(const std::filesystem::path& path, const PolycubeMapResult& result,
+                    const SurfaceQuery& polycubeQuery) {
+  Asset asset;
+  for (const glm::dvec3& p : result.map.position) asset.base.positions.emplace_back(p);
+  asset.base.quads = result.grid.domain.quads;
+  for (const auto& q : result.grid.domain.quads) {
+    const auto& P = result.grid.domain.positions;
+    const auto onP = polycubeQuery.closestPoint(0.25 * (P[q[0]] + P[q[1]] + P[q[2]] + P[q[3]]));
+    asset.base.quadSquare.push_back(result.segmentation.polycubeTrianglePatch[onP->triangle]);
+  }
+  asset.metadataJson = R"({"generator":"cubist-bake --debug-dir","content":"S_n on M, quads by patch"})";
+  writeAsset(path, asset);
 }
 
 }  // namespace
@@ -90,7 +107,10 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   result.metrics = distortionMetrics(snapped.mesh, result.grid, result.map);
   measureHausdorff(snapped.mesh, meshQuery, result.grid, result.map, result.metrics);
   end();
-  if (options.debugDir) writeObj(*options.debugDir / "grid-sn.obj", mappedGrid(result.grid, result.map));
+  if (options.debugDir) {
+    writeObj(*options.debugDir / "grid-sn.obj", mappedGrid(result.grid, result.map));
+    writeGridAsset(*options.debugDir / "grid-sn.cubist", result, polycubeQuery);
+  }
   return result;
 }
 

@@ -209,6 +209,42 @@ std::vector<std::size_t> strandedPointSamples(const Builder& builder) {
   return stranded;
 }
 
+// Sample pairs (nearest first, on M) from different pieces of the cut graph, where a piece
+// counts only if it has a cut edge; empty when the cut graph is in one piece.
+std::vector<std::pair<uint32_t, uint32_t>> nearestUnjoinedPieces(const Builder& builder, const TriangleMesh& mesh) {
+  const std::size_t n = builder.meshSample.size();
+  std::vector<uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto find = [&](uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::vector<bool> hasEdge(n, false);
+  for (const CutEdge& e : builder.edges) {
+    parent[find(e.from)] = find(e.to);
+    hasEdge[e.from] = hasEdge[e.to] = true;
+  }
+  std::vector<uint32_t> members;
+  std::set<uint32_t> pieces;
+  for (uint32_t s = 0; s < n; ++s)
+    if (hasEdge[s]) {
+      members.push_back(s);
+      pieces.insert(find(s));
+    }
+  std::vector<std::pair<double, std::pair<uint32_t, uint32_t>>> candidates;
+  if (pieces.size() < 2) return {};
+  for (std::size_t i = 0; i < members.size(); ++i)
+    for (std::size_t j = i + 1; j < members.size(); ++j) {
+      const uint32_t a = members[i], b = members[j];
+      if (find(a) == find(b)) continue;
+      candidates.push_back({glm::length(mesh.positions[builder.meshSample[a]] - mesh.positions[builder.meshSample[b]]), {a, b}});
+    }
+  std::sort(candidates.begin(), candidates.end());
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;
+  for (const auto& c : candidates) pairs.push_back(c.second);
+  return pairs;
+}
+
 Segmentation segmentOnce(const TriangleMesh& mesh, const TriangleMesh& polycube,
                          const std::vector<StrokePaths>& strokes, const std::vector<PointSample>& pointSamples,
                          const SegmentationOptions& options, std::vector<std::size_t>& stranded) {
@@ -236,28 +272,42 @@ Segmentation segmentOnce(const TriangleMesh& mesh, const TriangleMesh& polycube,
   }
 
   result.strokeSegments = builder.edges.size();
-  for (const auto& [a, b] : voronoiNeighbours(onMesh)) {
-    if (joined.count({a, b})) continue;
+  // A path is kept if it is free on both surfaces and enters its samples in the same cyclic
+  // order among the cut edges already there on both.
+  const auto tryJoin = [&](uint32_t a, uint32_t b) {
     std::vector<uint32_t> meshPath = freePath(onMesh, a, b);
     std::vector<uint32_t> polycubePath = meshPath.empty() ? meshPath : freePath(onPolycube, a, b);
-    if (polycubePath.empty()) {
-      ++result.pathsRejected;
-      continue;
-    }
+    if (polycubePath.empty()) return false;
     builder.edges.push_back({a, b, std::move(meshPath), std::move(polycubePath), -1});
     const bool sameOrder =
         detail::sameCycle(onMesh.rotationAt(a, builder.edges, true), onPolycube.rotationAt(a, builder.edges, false)) &&
         detail::sameCycle(onMesh.rotationAt(b, builder.edges, true), onPolycube.rotationAt(b, builder.edges, false));
     if (!sameOrder) {
       builder.edges.pop_back();
-      ++result.pathsRejected;
-      continue;
+      return false;
     }
     const uint32_t id = uint32_t(builder.edges.size() - 1);
     onMesh.draw(id, builder.edges.back().meshPath);
     onPolycube.draw(id, builder.edges.back().polycubePath);
-    joined.insert({a, b});
+    joined.insert(std::minmax(a, b));
+    return true;
+  };
+  for (const auto& [a, b] : voronoiNeighbours(onMesh)) {
+    if (joined.count({a, b})) continue;
+    if (tryJoin(a, b)) ++result.pathsKept;
+    else ++result.pathsRejected;
+  }
+  // Pieces of the cut graph that no kept path joins leave annuli between them (a body with
+  // several limb loops whose Voronoi paths were all refused): join them by the nearest pairs
+  // of samples that pass the same checks.
+  for (int round = 0; round < 64; ++round) {
+    const auto pair = nearestUnjoinedPieces(builder, mesh);
+    bool connected = false;
+    for (std::size_t k = 0; k < pair.size() && k < 100 && !connected; ++k)
+      connected = tryJoin(pair[k].first, pair[k].second);
+    if (!connected) break;
     ++result.pathsKept;
+    ++result.piecesJoined;
   }
 
   result.mesh = {&mesh, builder.meshSample};

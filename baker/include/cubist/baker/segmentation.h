@@ -56,6 +56,7 @@ struct Segmentation {
   std::vector<std::string> sampleStroke;  // name of a stroke each sample lies on
   std::size_t strokeSegments = 0, pathsKept = 0, pathsRejected = 0;
   std::size_t pointSamplesOffered = 0, pointSamplesKept = 0;
+  std::size_t piecesJoined = 0;  // extra paths that joined separate pieces of the cut graph
   std::vector<Patch> meshPatches, polycubePatches;  // paired by index when consistent
   std::vector<uint32_t> meshTrianglePatch, polycubeTrianglePatch;  // indices before pairing
   // Empty when the two segmentations match; otherwise one line naming the strokes around the
