@@ -10,6 +10,7 @@
 
 #include "cubist/baker/base_fit.h"
 #include "cubist/baker/debug_output.h"
+#include "cubist/baker/displacement.h"
 #include "cubist/baker/map_pipeline.h"
 #include "cubist/baker/mesh_input.h"
 #include "cubist/baker/stage_timer.h"
@@ -197,8 +198,42 @@ void runBake(const BakeOptions& options) {
   base["fit_rms_residual"] = fit.rmsResidual;
   base["fit_max_residual"] = fit.maxResidual;
   report["base_mesh"] = base;
-  report["stages_not_built"] = {"displacement"};
   if (options.exportBase) writeObj(*options.exportBase, fit.base);
+
+  if (options.tileSize != 0 && (options.tileSize & (options.tileSize - 1)) != 0)
+    throw InputError("--tile " + std::to_string(options.tileSize) +
+                     " is not a power of two; choose 8, 16, 32, ...");
+  DisplacementStageOptions displacementOptions;
+  displacementOptions.bake.tileSize = uint32_t(options.tileSize);
+  displacementOptions.bake.mode =
+      options.displacementAlongNormal ? DisplacementMode::Normal : DisplacementMode::Vector;
+  displacementOptions.exportDense = options.exportDense;
+  displacementOptions.exportTextures = options.exportTextures;
+  const DisplacementStageReport disp =
+      runDisplacementStage(asset, strokes.mesh, map.grid, map.map, displacementOptions, &timer);
+  report["displacement"] = {
+      {"mode", options.displacementAlongNormal ? "normal" : "vector"},
+      {"tile_size", disp.tileSize},
+      {"tile_levels", disp.tileLevels},
+      {"layer_size", disp.layerSize},
+      {"layers", disp.layers},
+      {"texture_levels", disp.textureLevels},
+      {"texels", disp.texels},
+      {"fallback_texels", disp.fallbackTexels},
+      {"fallback_share", disp.fallbackShare},
+      {"texels_per_second", disp.texelsPerSecond},
+      {"acc_to_limit_max", disp.accLimitMax},
+      {"acc_to_limit_rms", disp.accLimitRms},
+      {"acc_to_limit_samples", disp.accLimitSamples},
+      {"dense_vertices", disp.denseVertices},
+      {"dense_quads", disp.denseQuads},
+      {"dense_open_edges", disp.denseOpenEdges},
+      {"hausdorff", disp.hausdorff},
+      {"hausdorff_mesh_to_dense", disp.meshToDense},
+      {"hausdorff_dense_to_mesh", disp.denseToMesh},
+      {"hausdorff_grid", map.metrics.hausdorff},
+      {"texture_bytes", disp.displacementBytes},
+      {"dense_mesh_bytes", disp.denseMeshBytes}};
 
   if (options.debugDir) {
     timer.begin("debug output");
@@ -222,7 +257,9 @@ void runBake(const BakeOptions& options) {
                               {"largest_component", options.largestComponent},
                               {"snap_tolerance", options.snapToleranceFraction},
                               {"levels", options.levels},
-                              {"smoothing_iterations", options.smoothingIterations}}},
+                              {"smoothing_iterations", options.smoothingIterations},
+                              {"tile_size", disp.tileSize},
+                              {"displacement", options.displacementAlongNormal ? "normal" : "vector"}}},
                             {"base_mesh", base}}
                            .dump();
   writeOutputs(options, asset, report);

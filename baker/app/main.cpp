@@ -45,7 +45,21 @@ int main(int argc, char** argv) {
   std::string exportGrid, exportBase;
   app.add_option("--export-grid", exportGrid, "write S_n mapped onto the mesh as a quad OBJ");
   app.add_option("--export-base", exportBase, "write the base mesh S_0 as a quad OBJ");
+  std::string exportDense, exportTextures, displacementMode = "vector";
+  app.add_option("--tile", options.tileSize,
+                 "displacement tile resolution per base face (a power of two; default 2^levels)")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--displacement", displacementMode,
+                 "vector (RGB16F, default) or normal (scalar along the ACC normal, R16F)")
+      ->check(CLI::IsMember({"vector", "normal"}));
+  app.add_option("--export-dense", exportDense,
+                 "write the reconstructed dense surface as one welded mesh (.obj or .gltf)");
+  app.add_option("--export-textures", exportTextures,
+                 "write the displacement and normal arrays as EXR into this folder");
   CLI11_PARSE(app, argc, argv);
+  options.displacementAlongNormal = displacementMode == "normal";
+  if (!exportDense.empty()) options.exportDense = exportDense;
+  if (!exportTextures.empty()) options.exportTextures = exportTextures;
   if (options.outputPath.empty() && !options.checkInputsOnly) {
     std::fprintf(stderr, "cubist-bake: error: -o is required (or --check-inputs); see --help\n");
     return 1;

@@ -340,7 +340,7 @@ std::optional<Problem> displacementProblem(const Asset& asset) {
     return Problem{"displacement tiles do not match the quads",
                    std::to_string(d.tiles.size()) + " tiles for " +
                        std::to_string(asset.base.quads.size()) + " quads"};
-  const uint32_t levels = levelCountFor(r);
+  const uint32_t levels = ds::cubistTileLevelCount(r);
   std::vector<std::vector<bool>> used(d.displacement.layers);
   for (std::size_t f = 0; f < d.tiles.size(); ++f) {
     const DisplacementTile& tile = d.tiles[f];

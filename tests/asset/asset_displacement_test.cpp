@@ -48,7 +48,7 @@ Asset displacedAsset(uint32_t n, uint32_t r, uint32_t layerSize, DisplacementMod
   d.mode = mode;
   d.tileSize = r;
   uint32_t perLayer = UINT32_MAX;
-  for (uint32_t m = 0; (r >> m) != 0; ++m) {
+  for (uint32_t m = 0; m < ds::cubistTileLevelCount(r); ++m) {
     const uint32_t side = ds::cubistTileColumns(layerSize, r, m);
     perLayer = std::min(perLayer, side * side);
   }
@@ -56,7 +56,7 @@ Asset displacedAsset(uint32_t n, uint32_t r, uint32_t layerSize, DisplacementMod
   const uint32_t layers = (faces + perLayer - 1) / perLayer;
   for (uint32_t f = 0; f < faces; ++f) {
     const auto& q = asset.base.quads[f];
-    DisplacementTile t{f / perLayer, f % perLayer, r, levelCount(r),
+    DisplacementTile t{f / perLayer, f % perLayer, r, ds::cubistTileLevelCount(r),
                        (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) |
                            (q[0] > q[3] ? 8u : 0u),
                        layerSize, 0, 0};
@@ -255,18 +255,22 @@ TEST(DisplacementSampling, EdgeTapsReadCanonicalPairs) {
       EXPECT_EQ(ta.y1 - ay, tb.y1 - by);
       EXPECT_EQ(ta.x0 - ax, a.size >> m);
       EXPECT_EQ(tb.x0 - bx, 0u);
-      EXPECT_EQ(std::bit_cast<uint32_t>(ta.fx), std::bit_cast<uint32_t>(tb.fx));
-      EXPECT_EQ(ta.fy, 0.0f);
+      EXPECT_EQ(std::bit_cast<uint32_t>(ta.fy), std::bit_cast<uint32_t>(tb.fy));
+      EXPECT_EQ(ta.fx, 0.0f);
+      EXPECT_EQ(tb.fx, 0.0f);
     }
 }
 
 TEST(DisplacementSampling, LevelForTessellation) {
-  const DisplacementTile tile{0, 0, 32, 6, 0, 256, 0, 0};
+  const DisplacementTile tile{0, 0, 32, 4, 0, 256, 0, 0};
   EXPECT_EQ(ds::cubistDisplacementLevelForTessLevel(tile, 64.0f), 0u);
   EXPECT_EQ(ds::cubistDisplacementLevelForTessLevel(tile, 32.0f), 0u);
   EXPECT_EQ(ds::cubistDisplacementLevelForTessLevel(tile, 16.0f), 1u);
   EXPECT_EQ(ds::cubistDisplacementLevelForTessLevel(tile, 9.0f), 1u);
-  EXPECT_EQ(ds::cubistDisplacementLevelForTessLevel(tile, 1.0f), 5u);
+  EXPECT_EQ(ds::cubistDisplacementLevelForTessLevel(tile, 1.0f), 3u);
+  EXPECT_EQ(ds::cubistTileLevelCount(32), 4u);
+  EXPECT_EQ(ds::cubistTileLevelCount(4), 1u);
+  EXPECT_EQ(ds::cubistTileLevelCount(2), 1u);
 }
 
 }  // namespace

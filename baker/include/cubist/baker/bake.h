@@ -21,6 +21,10 @@ struct BakeOptions {
   double smoothingStep = 0.05;    // delta of each explicit smoothing step
   std::optional<std::filesystem::path> exportGrid;  // S_n on M as a quad OBJ
   std::optional<std::filesystem::path> exportBase;  // S_0 as a quad OBJ
+  int tileSize = 0;                     // displacement tile resolution; 0: 2^levels
+  bool displacementAlongNormal = false;  // scalar (R16F) displacement instead of vector
+  std::optional<std::filesystem::path> exportDense;     // reconstructed surface (.obj, .gltf)
+  std::optional<std::filesystem::path> exportTextures;  // folder for the EXR texture arrays
   bool checkInputsOnly = false;  // load and validate M, P and S, write the report, no asset
   bool showProgress = false;  // one line per stage on stderr (only when it is a terminal)
 };

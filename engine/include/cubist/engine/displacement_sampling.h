@@ -13,7 +13,10 @@
 // (corner 0 -> 3), with the face's (u,v) convention of patch_eval.h. So the texels of the
 // boundary row/column lie exactly on the face's edges and corners: those texels are the
 // shared ones, stored bit-identically in every face that has the edge or corner.
-// A tile has levels log2(R) + 1 (R_m = R ... 1; the last one is 2 x 2 texels).
+// A tile has cubistTileLevelCount(R) levels: R_m = R, R/2, ... down to
+// kCubistTileMinResolution (5 x 5 texels), or just level 0 when R is smaller. Coarser levels
+// would cost more than they give: the corner texels' "+1" does not shrink with the level, so
+// 2 x 2 tiles would pack at a quarter of level 0's density and set the layer size.
 //
 // Packing. Tiles sit in the layers of a 2D texture array of square layers, `layerSize`
 // texels wide at level 0 (a power of two, at most 4096), with a full mip chain
@@ -88,7 +91,7 @@ struct CubistTile {
   uint layer;      // texture-array layer
   uint slot;       // slot within the layer (see "Packing")
   uint size;       // R: tile resolution in quads at level 0, a power of two
-  uint levels;     // tile mip levels: log2(R) + 1
+  uint levels;     // tile mip levels: cubistTileLevelCount(size)
   uint edgeFlags;  // bit k: edge k runs from the higher to the lower vertex id (AccPatch)
   uint layerSize;  // layer width and height at texture level 0
   uint offsetX;    // texel of the tile's (0,0) at level 0 (= the level-0 origin, redundant)
@@ -108,7 +111,15 @@ struct CubistTaps {
   float fy;  // weight of the y1 row
 };
 
+const uint kCubistTileMinResolution = 4u;
+
 CUBIST_DS_FN uint cubistTileResolution(uint size, uint level) { return size >> level; }
+
+CUBIST_DS_FN uint cubistTileLevelCount(uint size) {
+  uint levels = 1u;
+  while ((size >> levels) >= kCubistTileMinResolution) levels += 1u;
+  return levels;
+}
 
 CUBIST_DS_FN uint cubistTilePitch(uint size, uint level) {
   return (size >> level) + 1u + 2u * kCubistTileGutter;
@@ -167,7 +178,9 @@ CUBIST_DS_FN bool cubistTileEdgeReversed(uint edgeFlags, int edge) {
 
 // Taps for the point of edge `edge` (0: v = 0, 1: u = 1, 2: v = 1, 3: u = 0) at canonical
 // parameter s (0 at the edge's lower vertex id): a 1D blend of two edge texels in canonical
-// order (fy = 0, both rows the same).
+// order, (x0, y0) then (x1, y0) with weight fx and fy = 0 on edges 0 and 2, (x0, y0) then
+// (x0, y1) with weight fy and fx = 0 on edges 1 and 3. cubistBlendTaps evaluates both with
+// the same cubistLerp, so either face of an edge computes the same expression.
 CUBIST_DS_FN CubistTaps cubistDisplacementEdgeTaps(CUBIST_DS_IN(CubistTile) tile, int edge,
                                                    float s, uint level) {
   CubistTaps taps;
@@ -187,16 +200,17 @@ CUBIST_DS_FN CubistTaps cubistDisplacementEdgeTaps(CUBIST_DS_IN(CubistTile) tile
     taps.x1 = ox + b;
     taps.y0 = y;
     taps.y1 = y;
+    taps.fx = f;
+    taps.fy = 0.0f;
   } else {
     uint x = edge == 3 ? ox : ox + r;
-    // The canonical pair goes into the "x" slots of the blend, so every edge blends alike.
     taps.x0 = x;
     taps.x1 = x;
     taps.y0 = oy + a;
     taps.y1 = oy + b;
+    taps.fx = 0.0f;
+    taps.fy = f;
   }
-  taps.fx = f;
-  taps.fy = 0.0f;
   return taps;
 }
 
@@ -241,11 +255,30 @@ CUBIST_DS_FN CubistTaps cubistDisplacementTaps(CUBIST_DS_IN(CubistTile) tile, fl
   return taps;
 }
 
-// On an edge (fx = f, fy = 0, t01 = t00, t11 = t10) this is (1 - f) t00 + f t10 exactly,
-// whatever the face; at f = 0 or 1 it returns the texel itself.
+// (1 - f) a + f b; a itself at f = 0 and b at f = 1 (bits, signed zeros included, and
+// whatever the other texel holds).
+CUBIST_DS_FN vec3 cubistLerp(CUBIST_DS_IN(vec3) a, CUBIST_DS_IN(vec3) b, float f) {
+  if (f == 0.0f) return a;
+  if (f == 1.0f) return b;
+  CUBIST_DS_PRECISE vec3 value = (1.0f - f) * a + f * b;
+  return value;
+}
+
+CUBIST_DS_FN float cubistLerpScalar(float a, float b, float f) {
+  if (f == 0.0f) return a;
+  if (f == 1.0f) return b;
+  CUBIST_DS_PRECISE float value = (1.0f - f) * a + f * b;
+  return value;
+}
+
+// The bilinear blend of the four taps. Where one weight is exactly 0 (every point on a tile
+// edge, and texel rows / columns inside) it is one cubistLerp of the other pair, so that the
+// two faces of an edge evaluate the same expression on the same texels and weight.
 CUBIST_DS_FN vec3 cubistBlendTaps(CUBIST_DS_IN(vec3) t00, CUBIST_DS_IN(vec3) t10,
                                   CUBIST_DS_IN(vec3) t01, CUBIST_DS_IN(vec3) t11,
                                   CUBIST_DS_IN(CubistTaps) taps) {
+  if (taps.fy == 0.0f) return cubistLerp(t00, t10, taps.fx);
+  if (taps.fx == 0.0f) return cubistLerp(t00, t01, taps.fy);
   CUBIST_DS_PRECISE vec3 row0 = (1.0f - taps.fx) * t00 + taps.fx * t10;
   CUBIST_DS_PRECISE vec3 row1 = (1.0f - taps.fx) * t01 + taps.fx * t11;
   CUBIST_DS_PRECISE vec3 value = (1.0f - taps.fy) * row0 + taps.fy * row1;
@@ -254,6 +287,8 @@ CUBIST_DS_FN vec3 cubistBlendTaps(CUBIST_DS_IN(vec3) t00, CUBIST_DS_IN(vec3) t10
 
 CUBIST_DS_FN float cubistBlendTapsScalar(float t00, float t10, float t01, float t11,
                                          CUBIST_DS_IN(CubistTaps) taps) {
+  if (taps.fy == 0.0f) return cubistLerpScalar(t00, t10, taps.fx);
+  if (taps.fx == 0.0f) return cubistLerpScalar(t00, t01, taps.fy);
   CUBIST_DS_PRECISE float row0 = (1.0f - taps.fx) * t00 + taps.fx * t10;
   CUBIST_DS_PRECISE float row1 = (1.0f - taps.fx) * t01 + taps.fx * t11;
   CUBIST_DS_PRECISE float value = (1.0f - taps.fy) * row0 + taps.fy * row1;

@@ -1,0 +1,79 @@
+// The displacement stage of cubist-bake (displacement.h).
+#include <omp.h>
+
+#include "cubist/baker/dense_export.h"
+#include "cubist/baker/displacement.h"
+#include "cubist/baker/stage_timer.h"
+#include "cubist/baker/surface_query.h"
+#include "cubist/baker/tile_packing.h"
+#include "cubist/engine/error.h"
+#include "cubist/engine/polycube.h"
+
+namespace cubist {
+
+DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& mesh,
+                                             const GridSurface& grid, const MapSamples& map,
+                                             const DisplacementStageOptions& options, StageTimer* timer) {
+  const auto begin = [&](const char* name) {
+    if (timer) timer->begin(name);
+  };
+  const auto end = [&] {
+    if (timer) timer->end();
+  };
+  DisplacementStageReport report;
+  begin("acc patches");
+  QuadMesh base;
+  for (const glm::vec3& p : asset.base.positions) base.positions.emplace_back(p);
+  base.quads = asset.base.quads;
+  const AccPatches patches = buildAccPatches(base);
+  const SurfaceQuery meshQuery(mesh);
+  end();
+
+  begin("displacement texels");
+  const DisplacementBake baked = bakeDisplacement(base, patches, mesh, meshQuery, grid, map, options.bake);
+  end();
+  report.tileSize = baked.displacement.size;
+  report.texels = baked.texels;
+  report.fallbackTexels = baked.fallbackTexels;
+  report.fallbackShare = double(baked.fallbackTexels) / double(baked.texels);
+  report.texelsPerSecond = double(baked.texels) / baked.seconds;
+
+  begin("displacement mips and packing");
+  asset.displacement = packDisplacement(asset.base.quads, options.bake.mode,
+                                        buildTileMips(base, baked.displacement, false),
+                                        buildTileMips(base, baked.normals, true));
+  end();
+  const AssetDisplacement& d = *asset.displacement;
+  report.tileLevels = d.tiles.front().levels;
+  report.layerSize = d.displacement.layerSize;
+  report.layers = d.displacement.layers;
+  report.textureLevels = uint32_t(d.displacement.levels.size());
+  for (const AssetTextureArray* a : {&d.displacement, &d.normals})
+    for (const auto& level : a->levels) report.displacementBytes += 2 * level.size();
+
+  begin("dense surface");
+  const DenseSurface dense = reconstructDenseSurface(asset, patches, 0);
+  report.denseVertices = dense.mesh.positions.size();
+  report.denseQuads = dense.mesh.quads.size();
+  report.denseOpenEdges = dense.openEdges;
+  report.denseMeshBytes = 12 * dense.mesh.positions.size() + 2 * 12 * dense.mesh.quads.size();
+  const SurfaceDistance distance = measureSurfaceDistance(mesh, meshQuery, dense.mesh);
+  report.hausdorff = distance.hausdorff;
+  report.meshToDense = distance.meshToSurface;
+  report.denseToMesh = distance.surfaceToMesh;
+  const AccLimitDistance accLimit = measureAccToLimit(base, patches);
+  report.accLimitMax = accLimit.max;
+  report.accLimitRms = accLimit.rms;
+  report.accLimitSamples = accLimit.samples;
+  end();
+
+  if (options.exportDense) writeDenseSurface(*options.exportDense, dense.mesh);
+  if (options.exportTextures) {
+    begin("texture export");
+    writeTextureArrays(*options.exportTextures, d);
+    end();
+  }
+  return report;
+}
+
+}  // namespace cubist

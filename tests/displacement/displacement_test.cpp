@@ -1,0 +1,295 @@
+// Displacement on the bunny-small bake (levels 3): shared texels bit-identical at every mip
+// level, a crack-free CPU reconstruction, packing limits, and the exports.
+#include <gtest/gtest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include <bit>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cubist/baker/base_fit.h"
+#include "cubist/baker/dense_export.h"
+#include "cubist/baker/displacement.h"
+#include "cubist/baker/map_pipeline.h"
+#include "cubist/baker/mesh_input.h"
+#include "cubist/baker/strokes.h"
+#include "cubist/baker/surface_query.h"
+#include "cubist/baker/tile_packing.h"
+#include "cubist/engine/acc_patches.h"
+#include "cubist/engine/displacement_sampling.h"
+#include "cubist/engine/error.h"
+#include "cubist/engine/polycube.h"
+
+namespace cubist {
+namespace {
+
+namespace ds = displacement_sampling;
+namespace fs = std::filesystem;
+
+struct Bake {
+  SnappedStrokes strokes;
+  PolycubeMapResult map;
+  Asset asset;  // base mesh only
+  QuadMesh base;
+};
+
+const Bake& bunny() {
+  static const std::unique_ptr<Bake> bake = [] {
+    auto b = std::make_unique<Bake>();
+    const fs::path content = CUBIST_CONTENT_DIR;
+    const LoadedMesh loaded = loadMesh(content / "meshes/bunny-small.off");
+    const Polycube polycube = readPolycube(content / "bunny-small.polycube.json");
+    const PolycubeSurface surface = buildPolycubeSurface(polycube, "bunny-small.polycube.json");
+    b->strokes = snapStrokes(readStrokes(content / "bunny-small.strokes.json"), loaded.mesh,
+                             triangulate(surface.mesh));
+    PolycubeMapOptions options;
+    options.levels = 3;
+    options.smoothing.maxIterations = 60;
+    b->map = buildPolycubeMap(b->strokes, polycube, surface, options, "bunny-small.strokes.json");
+    const BaseFitResult fit = fitBaseMesh(surface.mesh, b->map.grid.vertexBaseFace,
+                                          b->map.grid.vertexUv, b->map.map.position);
+    for (const glm::dvec3& p : fit.base.positions) b->asset.base.positions.emplace_back(p);
+    b->asset.base.quads = fit.base.quads;
+    b->asset.base.quadSquare = surface.quadSquare;
+    for (const glm::vec3& p : b->asset.base.positions) b->base.positions.emplace_back(p);
+    b->base.quads = fit.base.quads;
+    return b;
+  }();
+  return *bake;
+}
+
+struct Baked {
+  Asset asset;
+  DisplacementStageReport report;
+};
+
+Baked bakeWith(uint32_t tile, DisplacementMode mode, const DisplacementStageOptions& extra = {}) {
+  const Bake& b = bunny();
+  Baked out{b.asset, {}};
+  DisplacementStageOptions options = extra;
+  options.bake.tileSize = tile;
+  options.bake.mode = mode;
+  out.report = runDisplacementStage(out.asset, b.strokes.mesh, b.map.grid, b.map.map, options);
+  return out;
+}
+
+const Baked& vectorBake() {
+  static const Baked baked = bakeWith(0, DisplacementMode::Vector);
+  return baked;
+}
+
+// Halves of texel (i, j) of face f's tile at level m.
+std::vector<uint16_t> texel(const AssetTextureArray& a, const DisplacementTile& t, uint32_t m,
+                            uint32_t i, uint32_t j) {
+  uint32_t x = 0, y = 0;
+  ds::cubistTileOrigin(t, m, x, y);
+  const std::size_t at = a.texelIndex(m, t.layer, x + i, y + j);
+  return {a.levels[m].begin() + long(at), a.levels[m].begin() + long(at + a.channels)};
+}
+
+void expectSharedTexelsIdentical(const Asset& asset, const QuadMesh& base) {
+  const AssetDisplacement& d = *asset.displacement;
+  const uint32_t levels = d.tiles.front().levels;
+  ASSERT_GT(levels, 1u);
+  for (uint32_t m = 0; m < levels; ++m) {
+    const uint32_t r = d.tileSize >> m;
+    std::size_t checked = 0;
+    for (const auto& group : sharedTexelGroups(base, r)) {
+      for (const AssetTextureArray* a : {&d.displacement, &d.normals}) {
+        const auto first = texel(*a, d.tiles[group[0].face], m, group[0].i, group[0].j);
+        for (const SharedTexel& s : group) {
+          ASSERT_EQ(texel(*a, d.tiles[s.face], m, s.i, s.j), first)
+              << "level " << m << " face " << s.face << " texel " << s.i << "," << s.j;
+          ++checked;
+        }
+      }
+    }
+    EXPECT_GT(checked, 0u);
+  }
+}
+
+TEST(Displacement, SharedEdgeAndCornerTexelsAreBitIdenticalAtEveryLevel) {
+  expectSharedTexelsIdentical(vectorBake().asset, bunny().base);
+}
+
+TEST(Displacement, IrregularVerticesHoldOneValueAtEveryLevel) {
+  const Baked& baked = vectorBake();
+  const AssetDisplacement& d = *baked.asset.displacement;
+  const AccPatches patches = buildAccPatches(bunny().base);
+  std::size_t irregular = 0;
+  std::map<uint32_t, std::vector<uint16_t>> level0;
+  for (uint32_t f = 0; f < bunny().base.quads.size(); ++f)
+    for (int c = 0; c < 4; ++c) {
+      const uint32_t v = bunny().base.quads[f][std::size_t(c)];
+      if (patches.valences[v] == 4) continue;
+      ++irregular;
+      for (uint32_t m = 0; m < d.tiles[f].levels; ++m) {
+        const uint32_t r = d.tileSize >> m;
+        const uint32_t i = (c == 1 || c == 2) ? r : 0, j = c >= 2 ? r : 0;
+        const auto value = texel(d.displacement, d.tiles[f], m, i, j);
+        const auto [it, inserted] = level0.try_emplace(v, value);
+        EXPECT_EQ(it->second, value) << "vertex " << v << " face " << f << " level " << m;
+      }
+    }
+  EXPECT_GT(irregular, 0u);
+}
+
+TEST(Displacement, ReconstructedSurfaceIsClosedAtEveryLevel) {
+  const Baked& baked = vectorBake();
+  const AccPatches patches = buildAccPatches(bunny().base);
+  for (uint32_t m = 0; m < baked.asset.displacement->tiles.front().levels; ++m) {
+    const DenseSurface dense = reconstructDenseSurface(baked.asset, patches, m);
+    EXPECT_EQ(dense.openEdges, 0u) << "level " << m;
+    // Closed genus 0: V - E + F = 2 with E = 2F for quads.
+    EXPECT_EQ(long(dense.mesh.positions.size()) - long(dense.mesh.quads.size()), 2) << "level " << m;
+  }
+}
+
+TEST(Displacement, SharedEdgesGiveTheSamePositionFromBothFacesBetweenTexels) {
+  const Baked& baked = vectorBake();
+  const QuadMesh& base = bunny().base;
+  const AccPatches patches = buildAccPatches(base);
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<std::pair<uint32_t, int>>> edges;
+  for (uint32_t f = 0; f < base.quads.size(); ++f)
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t a = base.quads[f][std::size_t(k)], b = base.quads[f][std::size_t((k + 1) % 4)];
+      edges[{std::min(a, b), std::max(a, b)}].push_back({f, k});
+    }
+  const auto uvOn = [](int edge, float w) {
+    switch (edge) {
+      case 0: return glm::vec2(w, 0.0f);
+      case 1: return glm::vec2(1.0f, w);
+      case 2: return glm::vec2(w, 1.0f);
+      default: return glm::vec2(0.0f, w);
+    }
+  };
+  std::size_t checked = 0;
+  for (const auto& [key, uses] : edges) {
+    ASSERT_EQ(uses.size(), 2u);
+    const auto [fa, ea] = uses[0];
+    const auto [fb, eb] = uses[1];
+    const bool ra = ds::cubistTileEdgeReversed(patches.patches[fa].edgeFlags, ea);
+    const bool rb = ds::cubistTileEdgeReversed(patches.patches[fb].edgeFlags, eb);
+    for (uint32_t m = 0; m < baked.asset.displacement->tiles.front().levels; ++m)
+      for (int k = 0; k <= 64; ++k) {
+        const float s = float(k) / 64.0f;  // canonical; w = s or 1 - s, both exact
+        const glm::vec2 a = uvOn(ea, ra ? 1.0f - s : s), b = uvOn(eb, rb ? 1.0f - s : s);
+        const glm::vec3 pa = displacedPosition(baked.asset, patches, fa, a.x, a.y, m);
+        const glm::vec3 pb = displacedPosition(baked.asset, patches, fb, b.x, b.y, m);
+        const glm::vec3 da = sampleDisplacement(baked.asset, fa, a.x, a.y, m);
+        const glm::vec3 db = sampleDisplacement(baked.asset, fb, b.x, b.y, m);
+        for (int c = 0; c < 3; ++c) {
+          ASSERT_EQ(std::bit_cast<uint32_t>(da[c]), std::bit_cast<uint32_t>(db[c]))
+              << "displacement: faces " << fa << "/" << fb << " s " << s << " level " << m;
+          ASSERT_EQ(std::bit_cast<uint32_t>(pa[c]), std::bit_cast<uint32_t>(pb[c]))
+              << "faces " << fa << "/" << fb << " s " << s << " level " << m;
+        }
+        ++checked;
+      }
+  }
+  EXPECT_GT(checked, 1000u);
+}
+
+TEST(Displacement, DenseSurfaceFollowsTheMesh) {
+  const Baked& baked = vectorBake();
+  const DisplacementStageReport& r = baked.report;
+  EXPECT_EQ(r.tileSize, 8u);
+  EXPECT_EQ(r.texels, bunny().base.quads.size() * 81);
+  EXPECT_LT(r.fallbackShare, 0.25);
+  EXPECT_EQ(r.denseOpenEdges, 0u);
+  // The dense surface is about as close to M as S_n is (it lands on M at the texels).
+  EXPECT_LT(r.hausdorff, 1.5 * bunny().map.metrics.hausdorff + 1e-3);
+  EXPECT_LT(r.accLimitMax, 0.05);
+  EXPECT_GT(r.accLimitSamples, 0u);
+}
+
+TEST(Displacement, AssetRoundTripKeepsTheSampledSurface) {
+  const Baked& baked = vectorBake();
+  const Asset decoded = decodeAsset(encodeAsset(baked.asset), "bunny.cubist");
+  ASSERT_TRUE(decoded.displacement.has_value());
+  const AccPatches patches = buildAccPatches(bunny().base);
+  for (uint32_t f = 0; f < decoded.base.quads.size(); f += 7)
+    for (const float u : {0.0f, 0.3f, 1.0f})
+      for (const float v : {0.0f, 0.55f, 1.0f}) {
+        const glm::vec3 a = displacedPosition(baked.asset, patches, f, u, v, 0);
+        const glm::vec3 b = displacedPosition(decoded, patches, f, u, v, 0);
+        EXPECT_EQ(a, b);
+      }
+}
+
+TEST(Displacement, NormalModeAndOtherTileSizes) {
+  const Baked normal = bakeWith(16, DisplacementMode::Normal);
+  ASSERT_TRUE(normal.asset.displacement.has_value());
+  EXPECT_EQ(normal.asset.displacement->displacement.channels, 1u);
+  EXPECT_EQ(normal.report.tileSize, 16u);
+  expectSharedTexelsIdentical(normal.asset, bunny().base);
+  // Scalar displacement along ACC normals is not bit-watertight, but close to M.
+  EXPECT_LT(normal.report.hausdorff, 2.0 * bunny().map.metrics.hausdorff + 2e-3);
+  const Baked coarse = bakeWith(4, DisplacementMode::Vector);
+  EXPECT_EQ(coarse.report.denseOpenEdges, 0u);
+  EXPECT_EQ(coarse.asset.displacement->tiles.front().levels, 1u);
+  (void)decodeAsset(encodeAsset(normal.asset), "normal.cubist");
+}
+
+TEST(TilePacking, LayoutsRespectTheLimits) {
+  const TileLayout one = chooseTileLayout(200, 16);
+  EXPECT_EQ(one.layers, 1u);
+  EXPECT_GE(one.tilesPerLayer, 200u);
+  EXPECT_LT(slotsPerLayer(one.layerSize / 2, 16), 200u);  // the smallest that fits
+  const TileLayout many = chooseTileLayout(100000, 32);
+  EXPECT_EQ(many.layerSize, 2048u);
+  EXPECT_GT(many.layers, 1u);
+  EXPECT_LE(many.layers, 2048u);
+  EXPECT_GE(std::size_t(many.layers) * many.tilesPerLayer, 100000u);
+  try {
+    (void)chooseTileLayout(100000, 1024);
+    FAIL() << "a layout that cannot exist was accepted";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("--tile"), std::string::npos) << error.what();
+  }
+}
+
+TEST(DisplacementExport, DenseObjGltfAndExrTextures) {
+  const fs::path out = fs::path(CUBIST_TEST_OUTPUT_DIR) / "displacement-export";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  DisplacementStageOptions options;
+  options.exportDense = out / "dense.gltf";
+  options.exportTextures = out / "textures";
+  const Baked baked = bakeWith(8, DisplacementMode::Vector, options);
+  std::ifstream gltfFile(out / "dense.gltf");
+  const nlohmann::json gltf = nlohmann::json::parse(gltfFile);
+  EXPECT_EQ(gltf["asset"]["version"], "2.0");
+  EXPECT_EQ(gltf["accessors"][0]["count"], baked.report.denseVertices);
+  EXPECT_EQ(gltf["accessors"][1]["count"], 6 * baked.report.denseQuads);
+
+  writeDenseSurface(out / "dense.obj", reconstructDenseSurface(baked.asset, buildAccPatches(bunny().base)).mesh);
+  std::ifstream obj(out / "dense.obj");
+  std::size_t vertices = 0;
+  for (std::string line; std::getline(obj, line);) vertices += line.rfind("v ", 0) == 0;
+  EXPECT_EQ(vertices, baked.report.denseVertices);
+  EXPECT_THROW(writeDenseSurface(out / "dense.ply", QuadMesh{}), InputError);
+
+  const AssetDisplacement& d = *baked.asset.displacement;
+  for (const auto& [name, array] : {std::pair{"displacement.exr", &d.displacement}, std::pair{"normals.exr", &d.normals}}) {
+    auto in = OIIO::ImageInput::open((out / "textures" / name).string());
+    ASSERT_TRUE(in) << name << ": " << OIIO::geterror();
+    int subimages = 0;
+    while (in->seek_subimage(subimages, 0)) ++subimages;
+    EXPECT_EQ(subimages, int(array->layers));
+    int levels = 0;
+    while (in->seek_subimage(0, levels)) ++levels;
+    EXPECT_EQ(levels, int(array->levels.size()));
+    ASSERT_TRUE(in->seek_subimage(0, 1));
+    std::vector<uint16_t> pixels(array->levels[1].size() / array->layers);
+    ASSERT_TRUE(in->read_image(0, 1, 0, int(array->channels), OIIO::TypeDesc::HALF, pixels.data()));
+    EXPECT_TRUE(std::equal(pixels.begin(), pixels.end(), array->levels[1].begin()));
+  }
+}
+
+}  // namespace
+}  // namespace cubist
