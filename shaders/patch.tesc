@@ -49,6 +49,7 @@ void main() {
   gl_TessLevelOuter[3] = level[2];
   gl_TessLevelOuter[0] = level[3];
   // Inner 0 subdivides along u (like the v = 0 and v = 1 edges), inner 1 along v.
-  gl_TessLevelInner[0] = max(level[0], level[2]);
-  gl_TessLevelInner[1] = max(level[1], level[3]);
+  float framed = max(max(level[0], level[1]), max(level[2], level[3])) > 1.0 ? CUBIST_MIN_FRAMED_INNER_LEVEL : 1.0;
+  gl_TessLevelInner[0] = max(max(level[0], level[2]), framed);
+  gl_TessLevelInner[1] = max(max(level[1], level[3]), framed);
 }

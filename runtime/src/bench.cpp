@@ -107,13 +107,14 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
   float aspect = static_cast<float>(extent.width) / static_cast<float>(extent.height);
   vk::FrameView view{extent, options.azimuthDegrees, options.elevationDegrees,
                      framingDistance(framing.radius, aspect), false, ColorMode::Shaded, false, TessOptions{}};
+  view.tess.vertexBudget = options.vertexBudget;
   const uint32_t faces = static_cast<uint32_t>(patches.acc.patches.size());
   VkPhysicalDeviceProperties props;
   vkGetPhysicalDeviceProperties(device.physical(), &props);
 
   out << "cubist-view --bench: " << faces << " faces (" << patches.regular.count << " Regular, "
       << patches.gregory.count << " Gregory), " << extent.width << "x" << extent.height << ", " << props.deviceName
-      << ", equal spacing, median of " << options.timedFrames << " fence-timed frames after " << options.warmupFrames
+      << ", equal spacing, " << options.vertexBudget << " vertices per patch draw, median of " << options.timedFrames << " fence-timed frames after " << options.warmupFrames
       << " warm-up frames\n\n";
   out << "| level | triangles | ACC fps | ACC Mtri/s | ACC draws | bilinear fps | bilinear Mtri/s | mesh fps | mesh "
          "Mtri/s | ACC / mesh | memory MiB: ACC / bilinear / mesh |\n";

@@ -54,6 +54,10 @@ void defineOptions(CLI::App& app, Arguments& a) {
                  "target segment length on screen in pixels, without --tess")
       ->check(CLI::Range(1.0f, 1000.0f))
       ->capture_default_str();
+  app.add_option("--vertex-budget", a.render.tess.vertexBudget,
+                 "evaluated vertices one patch draw call may emit (draws are split to stay within it)")
+      ->check(CLI::Range(256u, 32768u))
+      ->capture_default_str();
   app.add_option("--spacing", a.spacing, "tessellation spacing: fractional-odd or equal")
       ->check(CLI::IsMember({"fractional-odd", "equal"}))
       ->capture_default_str();
@@ -98,6 +102,7 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
     bench.height = a.height.value_or(bench.height);
     bench.azimuthDegrees = a.render.azimuthDegrees;
     bench.elevationDegrees = a.render.elevationDegrees;
+    bench.vertexBudget = a.render.tess.vertexBudget;
     cubist::runtime::runBenchmark(asset, bench, a.gpu, std::cout);
   } else if (a.headless) {
     cubist::runtime::RgbaImage image = cubist::runtime::renderOffscreen(asset, a.render, a.gpu);

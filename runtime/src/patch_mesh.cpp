@@ -95,8 +95,10 @@ uint32_t effectiveSegments(float level, TessSpacing spacing) {
 
 uint32_t estimatedVertices(const std::array<float, 4>& levels, TessSpacing spacing) {
   // Inner 0 runs along u (edges 0 and 2), inner 1 along v (edges 1 and 3), as patch.tesc.
-  uint32_t inner0 = effectiveSegments(std::max(levels[0], levels[2]), spacing);
-  uint32_t inner1 = effectiveSegments(std::max(levels[1], levels[3]), spacing);
+  const float framed = std::max({levels[0], levels[1], levels[2], levels[3]}) > 1.0f ? CUBIST_MIN_FRAMED_INNER_LEVEL
+                                                                                      : 1.0f;
+  uint32_t inner0 = effectiveSegments(std::max({levels[0], levels[2], framed}), spacing);
+  uint32_t inner1 = effectiveSegments(std::max({levels[1], levels[3], framed}), spacing);
   // The interior grid plus the outer ring; an upper bound on the distinct domain points.
   uint32_t outer = 0;
   for (float level : levels) outer += effectiveSegments(level, spacing);

@@ -26,6 +26,19 @@ cubist_add_gtest(runtime_unit_test
   PROPERTIES ${render_props})
 target_include_directories(runtime_unit_test PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 
+# The patch pipelines in-process: layout, batching, GPU-vs-CPU evaluation and watertightness.
+cubist_add_gtest(runtime_patch_test
+  SOURCES patch_test.cpp patch_checks.cpp
+  LIBS cubist_runtime cubist_runtime_test_support
+  PROPERTIES ${render_props})
+target_include_directories(runtime_patch_test PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+
+cubist_add_gtest(runtime_patch_sample_test
+  SOURCES patch_sample_test.cpp patch_checks.cpp
+  LIBS cubist_runtime cubist_runtime_test_support
+  PROPERTIES ${render_props} FIXTURES_REQUIRED CubistSampleAsset)
+target_include_directories(runtime_patch_sample_test PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+
 cubist_add_gtest(runtime_cli_test
   SOURCES viewer_cli_test.cpp
   LIBS cubist_runtime_test_support

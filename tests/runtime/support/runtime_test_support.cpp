@@ -11,17 +11,32 @@
 
 namespace cubist::test {
 
-Asset lShapeAsset() {
-  const char* json = R"({"format": "cubist-polycube", "version": 1,
-    "cell_size": 0.5, "origin": [-0.75, -0.75, -0.25], "base_split": 2,
-    "cells": [[0,0,0], [1,0,0], [2,0,0], [0,1,0], [0,2,0]]})";
-  Polycube polycube = parsePolycube(json, "l-shape.polycube.json");
-  PolycubeSurface surface = buildPolycubeSurface(polycube, "l-shape.polycube.json");
+namespace {
+
+Asset assetFromPolycube(const char* json, const char* name) {
+  Polycube polycube = parsePolycube(json, name);
+  PolycubeSurface surface = buildPolycubeSurface(polycube, name);
   Asset asset;
   for (const glm::dvec3& p : surface.mesh.positions) asset.base.positions.emplace_back(glm::vec3(p));
   asset.base.quads = surface.mesh.quads;
   asset.base.quadSquare = surface.quadSquare;
   return asset;
+}
+
+}  // namespace
+
+Asset tripodAsset() {
+  return assetFromPolycube(R"({"format": "cubist-polycube", "version": 1,
+    "cell_size": 0.5, "origin": [-0.5, -0.5, -0.5], "base_split": 2,
+    "cells": [[0,0,0], [1,0,0], [0,1,0], [0,0,1]]})",
+                           "tripod.polycube.json");
+}
+
+Asset lShapeAsset() {
+  const char* json = R"({"format": "cubist-polycube", "version": 1,
+    "cell_size": 0.5, "origin": [-0.75, -0.75, -0.25], "base_split": 2,
+    "cells": [[0,0,0], [1,0,0], [2,0,0], [0,1,0], [0,2,0]]})";
+  return assetFromPolycube(json, "l-shape.polycube.json");
 }
 
 std::filesystem::path runtimeOutputDir() {

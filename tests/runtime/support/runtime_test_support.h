@@ -14,6 +14,10 @@ namespace cubist::test {
 // winding, normal or camera shows up.
 Asset lShapeAsset();
 
+// A tripod polycube (a corner cube with one arm along each axis, base_split 2): its base
+// mesh has extraordinary vertices of valence 3, 5 and 6 beside regular ones.
+Asset tripodAsset();
+
 // CUBIST_TEST_OUTPUT_DIR/runtime, created on first use.
 std::filesystem::path runtimeOutputDir();
 

@@ -92,6 +92,7 @@ struct BenchOptions {
   uint32_t timedFrames = 15;  // fence-timed, one at a time; the median is reported
   float azimuthDegrees = 35.0f;
   float elevationDegrees = 25.0f;
+  uint32_t vertexBudget = TessOptions{}.vertexBudget;
 };
 
 // Renders the asset offscreen at each uniform level (equal spacing, so the triangle counts

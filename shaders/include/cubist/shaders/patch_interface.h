@@ -50,6 +50,12 @@ using glm::max;
 
 // The largest level the pipelines ask for (every Vulkan tessellator supports 64).
 #define CUBIST_MAX_TESS_LEVEL 64.0f
+// The least inner level of a patch with an outer level above 1. A quad whose inner level is
+// 1 while an outer one is not gets a "picture frame" anyway (the tessellator raises the inner
+// level to just above 1); with fractional-odd spacing that frame's inner ring then lies within
+// the fixed-point step of the boundary, i.e. exactly on u or v = 0 or 1, where it is neither
+// needed nor wanted. Just above 1 the ring moves off the boundary and nothing else changes.
+#define CUBIST_MIN_FRAMED_INNER_LEVEL (1.0f + 1.0f / 256.0f)
 
 // Push constants of every patch pipeline: 128 bytes, the minimum every device offers.
 // std430, all members 16-byte aligned, so C++ and GLSL agree on the layout.

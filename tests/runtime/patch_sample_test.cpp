@@ -1,0 +1,80 @@
+// The ACC patch pipelines on the sample asset that the CubistSampleAsset fixture bakes
+// (bunny-small: 200 base faces, most of them Gregory, vertices of valence 3 to 6), in-process
+// on lavapipe with validation on: GPU equals CPU, and no cracks, as in patch_test.cpp.
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "patch_checks.h"
+#include "runtime_test_support.h"
+
+namespace cubist::test {
+namespace {
+
+const std::filesystem::path kSample = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/sample.cubist";
+
+class SamplePatches : public ::testing::Test {
+protected:
+  static void SetUpTestSuite() {
+    static std::string dir = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
+    ASSERT_NE(mkdtemp(dir.data()), nullptr);
+    setenv("XDG_RUNTIME_DIR", dir.c_str(), 1);
+  }
+  void SetUp() override {
+    ASSERT_TRUE(std::filesystem::exists(kSample)) << kSample << " is missing: the CubistSampleAsset fixture makes it";
+    asset_ = readAsset(kSample);
+    mesh_ = runtime::buildPatchMesh(asset_);
+  }
+  static runtime::RenderOptions options(std::optional<float> level, runtime::TessSpacing spacing) {
+    runtime::RenderOptions o;
+    o.width = o.height = 400;
+    o.tess.uniformLevel = level;
+    o.tess.spacing = spacing;
+    return o;
+  }
+  Asset asset_;
+  runtime::PatchMesh mesh_;
+};
+
+TEST_F(SamplePatches, HasExtraordinaryVerticesOfValenceThreeFiveAndSix) {
+  ASSERT_GE(mesh_.valenceHistogram.size(), 7u);
+  EXPECT_GT(mesh_.valenceHistogram[3], 0u);
+  EXPECT_GT(mesh_.valenceHistogram[5], 0u);
+  EXPECT_GT(mesh_.valenceHistogram[6], 0u);
+  EXPECT_GT(mesh_.gregory.count, 0u);
+}
+
+TEST_F(SamplePatches, GpuEvaluationEqualsCpu) {
+  using runtime::TessSpacing;
+  const std::pair<std::optional<float>, TessSpacing> cases[] = {
+      {5.0f, TessSpacing::Equal}, {33.0f, TessSpacing::Equal}, {std::nullopt, TessSpacing::FractionalOdd}};
+  for (const auto& [level, spacing] : cases) {
+    runtime::RenderOptions o = options(level, spacing);
+    SCOPED_TRACE(describe(o.tess));
+    GpuCpuReport report = compareWithCpu(mesh_, captureOnGpu(asset_, mesh_, o), 1e-5);
+    EXPECT_GT(report.edgeVertices, 0u);
+    std::cout << describe(o.tess) << ": " << report.vertices << " vertices, max |GPU - CPU| = "
+              << report.maxRelativeError << " of the diagonal\n";
+  }
+}
+
+TEST_F(SamplePatches, SharedEdgesAreBitIdentical) {
+  using runtime::TessSpacing;
+  const std::pair<std::optional<float>, TessSpacing> cases[] = {
+      {4.0f, TessSpacing::Equal},         {11.0f, TessSpacing::Equal},        {5.0f, TessSpacing::FractionalOdd},
+      {9.4f, TessSpacing::FractionalOdd}, {std::nullopt, TessSpacing::Equal}, {std::nullopt, TessSpacing::FractionalOdd}};
+  for (const auto& [level, spacing] : cases) {
+    runtime::RenderOptions o = options(level, spacing);
+    SCOPED_TRACE(describe(o.tess));
+    WatertightReport report = checkWatertight(asset_, captureOnGpu(asset_, mesh_, o),
+                                              level ? runtime::effectiveSegments(*level, spacing) : 0u);
+    EXPECT_EQ(report.cornerVertices, asset_.base.positions.size());
+    EXPECT_GE(report.edgeVertexPairs, report.sharedEdges);
+    std::cout << describe(o.tess) << ": " << report.sharedEdges << " shared edges, " << report.edgeVertexPairs
+              << " vertex pairs and " << report.cornerVertices << " corners compared, " << report.mismatches
+              << " differ\n";
+  }
+}
+
+}  // namespace
+}  // namespace cubist::test
