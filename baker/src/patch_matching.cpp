@@ -23,7 +23,7 @@ std::string strokesAround(const Patch& patch, const std::vector<CutEdge>& edges,
                           const std::vector<StrokePaths>& strokes,
                           const std::vector<std::string>& sampleStroke) {
   std::set<std::string> names;
-  for (uint32_t e : patch.boundaryCutEdges)
+  for (uint32_t e : patch.allCutEdges)
     if (edges[e].stroke >= 0) names.insert(strokes[std::size_t(edges[e].stroke)].name);
   if (names.empty())
     for (uint32_t s : patch.anchorSamples) names.insert(sampleStroke[s]);

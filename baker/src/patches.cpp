@@ -1,4 +1,5 @@
 // Cutting a surface along the cut graph and re-indexing each patch as a mesh of its own.
+#include <algorithm>
 #include <numeric>
 #include <unordered_map>
 
@@ -105,6 +106,9 @@ std::vector<Patch> extractPatches(const CutSurface& side, std::vector<uint32_t>&
     patch.eulerCharacteristic =
         int(patch.vertexOrigin.size()) - int(edges) + int(patch.triangles.size());
     patch.boundary = boundaryLoop(next, patch.boundaryLoops);
+    for (const auto& [from, cut] : cutAlong) patch.allCutEdges.push_back(cut);
+    std::sort(patch.allCutEdges.begin(), patch.allCutEdges.end());
+    patch.allCutEdges.erase(std::unique(patch.allCutEdges.begin(), patch.allCutEdges.end()), patch.allCutEdges.end());
     for (std::size_t i = 0; i < patch.boundary.size(); ++i) {
       const uint32_t sample = side.sampleAt(patch.vertexOrigin[patch.boundary[i]]);
       if (sample == kNone) continue;

@@ -2,6 +2,7 @@
 // that names the problem, and no output file left behind; good inputs write both outputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -285,6 +286,29 @@ TEST_F(BakeCli, BakesWithoutStrokesFromDefaultCorrespondences) {
   const nlohmann::json r = readReport();
   EXPECT_NE(r["polycube_map"]["correspondences"].get<std::string>().find("default"), std::string::npos);
   EXPECT_GT(r["polycube_map"]["patches"].get<int>(), 20);
+}
+
+}  // namespace
+
+namespace {
+
+// The left-ear loop runs one way round on the mesh and the other way on the polycube, so the
+// ear lies to its left on M but to its right on P: the two segmentations cannot match.
+TEST_F(BakeCli, InconsistentStrokesNameTheStrokesAndWriteDebugFiles) {
+  std::ifstream in(kBunnyStrokes);
+  nlohmann::json strokes = nlohmann::json::parse(in);
+  for (auto& stroke : strokes["strokes"])
+    if (stroke["name"] == "left-ear") {
+      auto points = stroke["polycube"].get<std::vector<std::vector<double>>>();
+      std::reverse(points.begin(), points.end());
+      stroke["polycube"] = points;
+    }
+  const fs::path file = write("reversed.json", strokes.dump());
+  const auto result = bake(kBunnyMesh, kBunnyPolycube,
+                           {"--strokes", file.string(), "--debug-dir", (dir_ / "debug").string()});
+  expectRefused(result, {"reversed.json", "left-ear", "segmentation-mesh.ply"});
+  EXPECT_GT(fs::file_size(dir_ / "debug" / "segmentation-mesh.ply"), 0u);
+  EXPECT_GT(fs::file_size(dir_ / "debug" / "segmentation-polycube.ply"), 0u);
 }
 
 }  // namespace

@@ -3,6 +3,12 @@
 // reaches today, not yet the paper's numbers).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include <glm/geometric.hpp>
+
 #include "cubist/baker/map_pipeline.h"
 #include "cubist/baker/mesh_input.h"
 #include "cubist/baker/surface_query.h"
@@ -39,6 +45,8 @@ TEST(PolycubeMap, SampleBunnyMeetsItsThresholds) {
   EXPECT_EQ(result.patchMaps.flippedPolycubeTriangles, 0u);
   EXPECT_GT(result.patchMaps.patches, 10u);
   EXPECT_EQ(result.metrics.flippedElements, 0u);
+  std::printf("bunny-small: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
+              result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
   EXPECT_LT(result.metrics.angleDistortion, 1.15);
   EXPECT_LT(result.metrics.areaDistortion, 1.80);
   EXPECT_LT(result.metrics.hausdorff, 0.006);
@@ -72,6 +80,57 @@ TEST(PolycubeMap, WithoutStrokesUsesTheLatticeCorrespondences) {
   EXPECT_TRUE(result.defaultCorrespondences);
   EXPECT_GT(result.segmentation.pointSamplesKept, 50u);
   EXPECT_EQ(result.patchMaps.flippedMeshTriangles, 0u);
+}
+
+}  // namespace
+
+namespace {
+
+// An icosphere of radius 1 (5120 triangles), counter-clockwise from outside.
+cubist::TriangleMesh unitSphere() {
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  cubist::TriangleMesh m;
+  m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                 {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  m.triangles = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                 {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                 {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (int level = 0; level < 4; ++level) {
+    std::map<std::pair<uint32_t, uint32_t>, uint32_t> midpoint;
+    std::vector<std::array<uint32_t, 3>> next;
+    const auto mid = [&](uint32_t a, uint32_t b) {
+      auto [it, inserted] = midpoint.try_emplace(std::minmax(a, b), uint32_t(m.positions.size()));
+      if (inserted) m.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
+      return it->second;
+    };
+    for (const auto& f : m.triangles) {
+      const uint32_t ab = mid(f[0], f[1]), bc = mid(f[1], f[2]), ca = mid(f[2], f[0]);
+      next.insert(next.end(), {{f[0], ab, ca}, {f[1], bc, ab}, {f[2], ca, bc}, {ab, bc, ca}});
+    }
+    m.triangles = std::move(next);
+  }
+  for (auto& p : m.positions) p = glm::normalize(p);
+  return m;
+}
+
+TEST(PolycubeMap, CubeOntoSphereIsFlipFreeAndNearlyConformal) {
+  const cubist::TriangleMesh sphere = unitSphere();
+  cubist::Polycube cube;
+  cube.cellSize = 1.2;
+  cube.origin = glm::dvec3(-0.6);
+  cube.cells = {{0, 0, 0}};
+  cube.baseSplit = 2;
+  const cubist::PolycubeSurface surface = cubist::buildPolycubeSurface(cube, "cube");
+  const cubist::SnappedStrokes none = cubist::snapStrokes({}, sphere, cubist::triangulate(surface.mesh));
+  cubist::PolycubeMapOptions options;
+  options.levels = 4;
+  const auto result = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
+  EXPECT_EQ(result.metrics.flippedElements, 0u);
+  EXPECT_EQ(result.patchMaps.flippedMeshTriangles, 0u);
+  std::printf("cube onto sphere: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
+              result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
+  EXPECT_LT(result.metrics.angleDistortion, 1.1);
+  EXPECT_LT(result.metrics.hausdorff, 0.01);
 }
 
 }  // namespace

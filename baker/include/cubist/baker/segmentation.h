@@ -46,6 +46,7 @@ struct Patch {
   std::vector<std::size_t> anchorIndices;         // positions in `boundary` that are samples
   std::vector<uint32_t> anchorSamples;            // the sample at each of those positions
   std::vector<uint32_t> boundaryCutEdges;         // per anchor: the cut edge leaving it along the loop
+  std::vector<uint32_t> allCutEdges;              // every cut edge on any boundary loop (sorted)
   int boundaryLoops = 0;
   int eulerCharacteristic = 0;
   bool isDisc() const { return boundaryLoops == 1 && eulerCharacteristic == 1; }
