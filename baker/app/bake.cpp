@@ -157,6 +157,8 @@ void runBake(const BakeOptions& options) {
   mapOptions.smooth = options.smoothingIterations > 0;
   mapOptions.smoothing.maxIterations = options.smoothingIterations;
   mapOptions.smoothing.step = options.smoothingStep;
+  mapOptions.optimize = options.optimise;
+  mapOptions.latticeSamples = options.latticeSamples;
   mapOptions.debugDir = options.debugDir;
   const PolycubeMapResult map = buildPolycubeMap(strokes, polycube, surface, mapOptions, strokesName, &timer);
   report["polycube_map"] = {
@@ -169,6 +171,9 @@ void runBake(const BakeOptions& options) {
       {"stroke_segments", map.segmentation.strokeSegments},
       {"paths_kept", map.segmentation.pathsKept},
       {"paths_rejected", map.segmentation.pathsRejected},
+      {"pieces_joined", map.segmentation.piecesJoined},
+      {"lattice_samples_offered", map.segmentation.pointSamplesOffered},
+      {"lattice_samples_kept", map.segmentation.pointSamplesKept},
       {"patches", map.patchMaps.patches},
       {"patch_map_flips_mesh", map.patchMaps.flippedMeshTriangles},
       {"patch_map_flips_polycube", map.patchMaps.flippedPolycubeTriangles},
@@ -176,6 +181,10 @@ void runBake(const BakeOptions& options) {
       {"grid_quads", map.grid.domain.quads.size()},
       {"smoothing_iterations", map.smoothing.iterations},
       {"angle_distortion_before_smoothing", map.smoothing.angleBefore},
+      {"angle_distortion_after_smoothing", map.smoothing.angleAfter},
+      {"optimisation_sweeps", map.optimization.sweeps},
+      {"optimisation_energy_before", map.optimization.energyBefore},
+      {"optimisation_energy_after", map.optimization.energyAfter},
       {"angle_distortion", map.metrics.angleDistortion},
       {"area_distortion", map.metrics.areaDistortion},
       {"flipped_elements", map.metrics.flippedElements},

@@ -42,6 +42,12 @@ int main(int argc, char** argv) {
   app.add_option("--smoothing-step", options.smoothingStep, "delta of each global smoothing step")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--optimise", options.optimise,
+               "after the patch maps, lower angle + area distortion by moving S_n along the mesh "
+               "(slower; can pull S_n off thin features)");
+  app.add_flag("--lattice-samples", options.latticeSamples,
+               "also pair the polycube's lattice vertices with their nearest mesh points as samples "
+               "(where they agree with the strokes); always on without --strokes");
   std::string exportGrid, exportBase;
   app.add_option("--export-grid", exportGrid, "write S_n mapped onto the mesh as a quad OBJ");
   app.add_option("--export-base", exportBase, "write the base mesh S_0 as a quad OBJ");
