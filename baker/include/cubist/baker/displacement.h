@@ -38,9 +38,9 @@ struct DisplacementOptions {
   uint32_t tileSize = 0;  // R, a power of two; 0: the grid's resolution 2^levels
   DisplacementMode mode = DisplacementMode::Vector;
   // A ray hit is trusted when it lies within acceptSpacings local texel spacings of phi(u,v)
-  // (bunny-small, tile 32: 2 spacings gave 11% fallback but Hausdorff 0.0068, 0.5 gives 51%
-  // and 0.0048 against S_n's 0.0045)
-  // (plus half the ACC point's distance from phi); rays reach twice that far.
+  // plus half the ACC point's distance from phi; rays reach twice that far. (bunny-small,
+  // tile 32: 2 spacings gave 11% fallback but Hausdorff 0.0068; 0.5 gives 51% and 0.0048,
+  // against S_n's 0.0045.)
   double acceptSpacings = 0.5;
 };
 
