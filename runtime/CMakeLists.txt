@@ -6,6 +6,7 @@ add_library(cubist_runtime STATIC
   src/bench.cpp
   src/camera.cpp
   src/context.cpp
+  src/displacement_textures.cpp
   src/draw_mesh.cpp
   src/offscreen.cpp
   src/patch_mesh.cpp

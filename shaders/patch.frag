@@ -1,20 +1,44 @@
 #version 450
 // ACC patch pipelines, fragment stage: shaded, or coloured by polycube square, by the face's
-// number of extraordinary corners (the paper's Fig. 12a), or by the normal.
+// number of extraordinary corners (the paper's Fig. 12a), or by the normal. With
+// displacement on, the shading normal comes from the asset's normal-map tile of the face
+// (displacement_sampling.h's taps and blend, per pixel, at the tile level whose texels are
+// about a pixel apart); otherwise it is the interpolated ACC normal.
 #extension GL_GOOGLE_include_directive : require
+#define CUBIST_GLSL 1
+#include "cubist/engine/displacement_sampling.h"
 #include "cubist/shaders/patch_interface.h"
 #include "cubist/shaders/shading.glsl"
+
+layout(std430, set = 0, binding = CUBIST_BINDING_TILES) readonly buffer Tiles { CubistTile tiles[]; };
+layout(set = 0, binding = CUBIST_BINDING_NORMALS) uniform sampler2DArray normalMap;
 
 layout(push_constant) uniform Push { PatchConstants pc; };
 
 layout(location = 0) in vec3 inNormal;
 layout(location = 1) flat in uvec4 inRecord;  // face, kind and edge flags, square, irregular corners
+layout(location = 2) in vec2 inUv;
 
 layout(location = 0) out vec4 outColor;
 
 void main() {
   uint mode = pc.list.w & 255u;
   vec3 n = normalize(inNormal);
+  if ((pc.list.w & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0u) {
+    CubistTile tile = tiles[inRecord.x];
+    vec2 footprint = fwidth(inUv) * float(tile.size);
+    float texelsPerPixel = max(max(footprint.x, footprint.y), 1.0);
+    uint level = min(uint(log2(texelsPerPixel)), tile.levels - 1u);
+    vec2 uv = clamp(inUv, vec2(0.0), vec2(1.0));
+    CubistTaps taps = cubistDisplacementTaps(tile, uv.x, uv.y, level);
+    int lod = int(taps.level);
+    int layer = int(tile.layer);
+    vec3 mapped = cubistBlendTaps(texelFetch(normalMap, ivec3(taps.x0, taps.y0, layer), lod).xyz,
+                                  texelFetch(normalMap, ivec3(taps.x1, taps.y0, layer), lod).xyz,
+                                  texelFetch(normalMap, ivec3(taps.x0, taps.y1, layer), lod).xyz,
+                                  texelFetch(normalMap, ivec3(taps.x1, taps.y1, layer), lod).xyz, taps);
+    if (dot(mapped, mapped) > 1e-12) n = normalize(mapped);
+  }
   if (mode == CUBIST_PATCH_COLOR_NORMALS) {
     outColor = vec4(0.5 * n + 0.5, 1.0);
     return;

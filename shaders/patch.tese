@@ -5,7 +5,16 @@
 // Build variants (shaders/CMakeLists.txt compiles this file once per set of defines):
 //   CUBIST_SPACING_EQUAL  equal_spacing instead of fractional_odd_spacing
 //   CUBIST_CAPTURE        also append every evaluated vertex to the capture buffer (tests)
-//   CUBIST_BILINEAR       a bare bilinear patch through the four corners (benchmark baseline)
+//   CUBIST_BILINEAR       a bare bilinear patch through the four corners, no displacement
+//                         (benchmark baseline)
+//
+// Displacement (flag CUBIST_PATCH_FLAG_DISPLACEMENT): the asset's tile of the face, sampled
+// with the engine's displacement_sampling.h (four texelFetch taps, blended in the shader) at
+// the tile level that matches the tessellation density: the edge's own outer level on an
+// edge, the larger inner level inside. Vector displacement adds p + S d, S the displacement
+// scale; the tile's edge texels are shared bit for bit, the edge taps use the canonical s,
+// so displaced shared-edge vertices stay bit-identical (scalar mode, p + S h n, does not:
+// the ACC normal differs across edges).
 //
 // Watertightness: on a patch edge (u or v exactly 0 or 1) the position comes from
 // cubistEvalEdge at a canonical parameter s that both faces of the edge compute as the same
@@ -15,6 +24,7 @@
 // faces, and the edge curve is evaluated `precise`, so the two positions are bit-identical.
 #extension GL_GOOGLE_include_directive : require
 #define CUBIST_GLSL 1
+#include "cubist/engine/displacement_sampling.h"
 #include "cubist/engine/patch_eval.h"
 #include "cubist/shaders/patch_interface.h"
 
@@ -29,8 +39,14 @@ layout(push_constant) uniform Push { PatchConstants pc; };
 layout(location = 0) in vec3 inPoint[];
 layout(location = 1) patch in uvec4 inRecord;
 
+#ifndef CUBIST_BILINEAR
+layout(std430, set = 0, binding = CUBIST_BINDING_TILES) readonly buffer Tiles { CubistTile tiles[]; };
+layout(set = 0, binding = CUBIST_BINDING_DISPLACEMENT) uniform sampler2DArray displacementMap;
+#endif
+
 layout(location = 0) out vec3 outNormal;
 layout(location = 1) flat out uvec4 outRecord;
+layout(location = 2) out vec2 outUv;
 
 #ifdef CUBIST_CAPTURE
 layout(std430, set = 0, binding = CUBIST_BINDING_CAPTURE) buffer Capture {
@@ -81,6 +97,7 @@ void main() {
   vec3 normal;
   int edge = cubistBoundaryEdge(u, v);
   float s = -1.0;
+  uint level = 0u;
 #ifdef CUBIST_BILINEAR
   bool regular = kind == kCubistPatchRegular;
   vec3 c0 = cp[0];
@@ -97,16 +114,34 @@ void main() {
     s = cubistCanonicalS(edgeFlags, edge, (edge == 0 || edge == 2) ? u : v);
     position = cubistEvalEdge(kind, edgeFlags, cp, edge, s);
   }
+  if ((pc.list.w & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0u) {
+    CubistTile tile = tiles[inRecord.x];
+    float density = edge >= 0 ? gl_TessLevelOuter[(edge + 1) % 4] : max(gl_TessLevelInner[0], gl_TessLevelInner[1]);
+    level = cubistDisplacementLevelForTessLevel(tile, density);
+    CubistTaps taps = edge >= 0 ? cubistDisplacementEdgeTaps(tile, edge, s, level) : cubistDisplacementTaps(tile, u, v, level);
+    level = taps.level;
+    int lod = int(taps.level);
+    int layer = int(tile.layer);
+    vec3 t00 = texelFetch(displacementMap, ivec3(taps.x0, taps.y0, layer), lod).xyz;
+    vec3 t10 = texelFetch(displacementMap, ivec3(taps.x1, taps.y0, layer), lod).xyz;
+    vec3 t01 = texelFetch(displacementMap, ivec3(taps.x0, taps.y1, layer), lod).xyz;
+    vec3 t11 = texelFetch(displacementMap, ivec3(taps.x1, taps.y1, layer), lod).xyz;
+    precise vec3 d = pc.headlight.w * cubistBlendTaps(t00, t10, t01, t11, taps);
+    uint mode = (pc.list.w & CUBIST_PATCH_FLAG_NORMAL_MODE) != 0u ? kCubistDisplacementNormal : kCubistDisplacementVector;
+    position = cubistApplyDisplacement(mode, position, normal, d);
+  }
 #endif
 
 #ifdef CUBIST_CAPTURE
   uint slot = atomicAdd(captureCount, 1u);
   if (slot < captureCapacity) {
-    captured[slot] = CapturedVertex(inRecord.x, edge, u, v, s, position.x, position.y, position.z);
+    captured[slot] = CapturedVertex(inRecord.x, edge, u, v, s, position.x, position.y, position.z, level, normal.x,
+                                    normal.y, normal.z);
   }
 #endif
 
   outNormal = normal;
   outRecord = inRecord;
+  outUv = vec2(u, v);
   gl_Position = pc.viewProjection * vec4(position, 1.0);
 }

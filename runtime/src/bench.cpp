@@ -98,8 +98,9 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
   const VkExtent2D extent{options.width, options.height};
   vk::OffscreenTarget target(device, extent);
 
-  vk::PatchRenderer acc(device, patches, target.pass(), TessSpacing::Equal, vk::PatchVariant::Acc);
-  vk::PatchRenderer bilinear(device, patches, target.pass(), TessSpacing::Equal, vk::PatchVariant::Bilinear);
+  vk::PatchRenderer acc(device, patches, asset.displacement, target.pass(), TessSpacing::Equal, vk::PatchVariant::Acc);
+  vk::PatchRenderer bilinear(device, patches, asset.displacement, target.pass(), TessSpacing::Equal,
+                             vk::PatchVariant::Bilinear);
   vk::UniquePipelineLayout baseLayout = vk::createBaseLayout(device.get());
   vk::UniquePipeline basePipeline =
       vk::createGraphicsPipeline(device.get(), vk::baseSurfaceDesc(), baseLayout.get(), target.pass());

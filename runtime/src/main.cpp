@@ -54,6 +54,11 @@ void defineOptions(CLI::App& app, Arguments& a) {
                  "target segment length on screen in pixels, without --tess")
       ->check(CLI::Range(1.0f, 1000.0f))
       ->capture_default_str();
+  app.add_option("--displacement-scale", a.render.displacementScale,
+                 "scale of the asset's displacement on the ACC surface (0: the bare ACC surface)")
+      ->capture_default_str();
+  app.add_flag("!--no-displacement", a.render.displacement,
+               "draw the bare ACC surface, without the asset's displacement and normal map");
   app.add_option("--vertex-budget", a.render.tess.vertexBudget,
                  "evaluated vertices one patch draw call may emit (draws are split to stay within it)")
       ->check(CLI::Range(256u, 32768u))

@@ -103,7 +103,9 @@ vk::FrameView frameView(const RenderOptions& options, const DrawMesh& mesh) {
                        options.wireframe,
                        options.color,
                        options.base,
-                       options.tess};
+                       options.tess,
+                       options.displacement,
+                       options.displacementScale};
 }
 
 }  // namespace
@@ -116,7 +118,8 @@ RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, cons
   vk::HeadlessGpu headless = vk::createHeadlessGpu(gpu);
   const vk::Device& device = *headless.device;
   vk::OffscreenTarget target(device, {options.width, options.height});
-  vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, target.pass(), options.tess.spacing);
+  vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, target.pass(),
+                             options.tess.spacing);
   const vk::FrameView view = frameView(options, mesh);
   device.submitAndWait([&](VkCommandBuffer cmd) {
     target.record(cmd, [&](VkCommandBuffer c) { renderer.record(c, view); }, true);
@@ -130,8 +133,8 @@ TessCapture captureTessellation(const Asset& asset, const PatchMesh& patches, co
   vk::HeadlessGpu headless = vk::createHeadlessGpu(gpu);
   const vk::Device& device = *headless.device;
   vk::OffscreenTarget target(device, {options.width, options.height});
-  vk::PatchRenderer renderer(device, patches, target.pass(), options.tess.spacing, vk::PatchVariant::Capture,
-                             capacity);
+  vk::PatchRenderer renderer(device, patches, asset.displacement, target.pass(), options.tess.spacing,
+                             vk::PatchVariant::Capture, capacity);
   const vk::FrameView view = frameView(options, mesh);
   TessCapture capture;
   renderer.resetCapture();

@@ -37,7 +37,8 @@ std::span<const uint32_t> evaluationSpirv(PatchVariant variant, runtime::TessSpa
 
 }  // namespace
 
-PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mesh, VkRenderPass pass,
+PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mesh,
+                             const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
                              runtime::TessSpacing spacing, PatchVariant variant, uint32_t captureCapacity)
     : device_(&device),
       mesh_(&mesh),
@@ -45,7 +46,8 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
       variant_(variant),
       points_(createDeviceBuffer(device, bytesOf(mesh.points), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)),
       records_(createDeviceBuffer(device, bytesOf(mesh.records), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)),
-      captureCapacity_(captureCapacity) {
+      captureCapacity_(captureCapacity),
+      textures_(uploadDisplacement(device, variant == PatchVariant::Bilinear ? std::nullopt : displacement)) {
   const VkPhysicalDeviceFeatures& features = device.features();
   if (!features.tessellationShader)
     throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
@@ -63,17 +65,24 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
       {CUBIST_BINDING_PATCHES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT,
        nullptr},
   };
+  const VkShaderStageFlags tileStages = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  bindings.push_back({CUBIST_BINDING_TILES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, tileStages, nullptr});
+  bindings.push_back({CUBIST_BINDING_DISPLACEMENT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
+  bindings.push_back({CUBIST_BINDING_NORMALS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                      VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
   if (capture)
     bindings.push_back({CUBIST_BINDING_CAPTURE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                         VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
   setLayout_ = createDescriptorSetLayout(device.get(), bindings);
 
-  VkDescriptorPoolSize poolSize{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, static_cast<uint32_t>(bindings.size())};
+  VkDescriptorPoolSize poolSizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, capture ? 4u : 3u},
+                                       {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2u}};
   VkDescriptorPoolCreateInfo poolInfo{};
   poolInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
   poolInfo.maxSets = 1;
-  poolInfo.poolSizeCount = 1;
-  poolInfo.pPoolSizes = &poolSize;
+  poolInfo.poolSizeCount = 2;
+  poolInfo.pPoolSizes = poolSizes;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   CUBIST_VK(vkCreateDescriptorPool, device.get(), &poolInfo, nullptr, &pool);
   pool_ = UniqueDescriptorPool(device.get(), pool);
@@ -86,18 +95,30 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
   alloc.pSetLayouts = &setLayout;
   CUBIST_VK(vkAllocateDescriptorSets, device.get(), &alloc, &set_);
 
-  VkDescriptorBufferInfo infos[3] = {{points_.buffer.get(), 0, VK_WHOLE_SIZE},
-                                     {records_.buffer.get(), 0, VK_WHOLE_SIZE},
-                                     {capture ? capture_.buffer.get() : VK_NULL_HANDLE, 0, VK_WHOLE_SIZE}};
+  VkDescriptorBufferInfo buffers[4] = {{points_.buffer.get(), 0, VK_WHOLE_SIZE},
+                                       {records_.buffer.get(), 0, VK_WHOLE_SIZE},
+                                       {textures_.tiles.buffer.get(), 0, VK_WHOLE_SIZE},
+                                       {capture ? capture_.buffer.get() : VK_NULL_HANDLE, 0, VK_WHOLE_SIZE}};
+  VkDescriptorImageInfo images[2] = {
+      {textures_.sampler.get(), textures_.displacement.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+      {textures_.sampler.get(), textures_.normals.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
   std::vector<VkWriteDescriptorSet> writes;
-  for (std::size_t i = 0; i < bindings.size(); ++i) {
+  for (const VkDescriptorSetLayoutBinding& binding : bindings) {
     VkWriteDescriptorSet write{};
     write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     write.dstSet = set_;
-    write.dstBinding = bindings[i].binding;
+    write.dstBinding = binding.binding;
     write.descriptorCount = 1;
-    write.descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    write.pBufferInfo = &infos[i];
+    write.descriptorType = binding.descriptorType;
+    switch (binding.binding) {
+      case CUBIST_BINDING_POINTS: write.pBufferInfo = &buffers[0]; break;
+      case CUBIST_BINDING_PATCHES: write.pBufferInfo = &buffers[1]; break;
+      case CUBIST_BINDING_TILES: write.pBufferInfo = &buffers[2]; break;
+      case CUBIST_BINDING_CAPTURE: write.pBufferInfo = &buffers[3]; break;
+      case CUBIST_BINDING_DISPLACEMENT: write.pImageInfo = &images[0]; break;
+      case CUBIST_BINDING_NORMALS: write.pImageInfo = &images[1]; break;
+      default: CUBIST_ASSERT(false, "every binding is written");
+    }
     writes.push_back(write);
   }
   vkUpdateDescriptorSets(device.get(), static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
@@ -150,7 +171,10 @@ PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConsta
       if (patches.count == 0) continue;
       vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[list][line].get());
       gpu::PatchConstants pc = constants;
-      pc.list = glm::uvec4(patches.firstPoint, patches.firstRecord, patches.pointsPerPatch, constants.list.w);
+      uint32_t flags = constants.list.w & ~CUBIST_PATCH_FLAG_NORMAL_MODE;
+      if (!textures_.present) flags &= ~CUBIST_PATCH_FLAG_DISPLACEMENT;
+      if (textures_.mode == DisplacementMode::Normal) flags |= CUBIST_PATCH_FLAG_NORMAL_MODE;
+      pc.list = glm::uvec4(patches.firstPoint, patches.firstRecord, patches.pointsPerPatch, flags);
       vkCmdPushConstants(cmd, layout_.get(), kPushStages, 0, sizeof(pc), &pc);
       for (const runtime::DrawRange& range : ranges[list]) {
         vkCmdDraw(cmd, range.count * patches.pointsPerPatch, 1, range.first * patches.pointsPerPatch, 0);
@@ -194,7 +218,7 @@ std::vector<gpu::CapturedVertex> PatchRenderer::readCapture(uint32_t& written) c
 }
 
 VkDeviceSize PatchRenderer::deviceBytes() const {
-  return points_.allocated + records_.allocated + capture_.allocated;
+  return points_.allocated + records_.allocated + capture_.allocated + textures_.deviceBytes();
 }
 
 }  // namespace cubist::vk

@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "displacement_textures.h"
 #include "patch_mesh.h"
 #include "pipeline.h"
 #include "resources.h"
@@ -25,12 +26,15 @@ struct PatchDrawStats {
 
 class PatchRenderer {
 public:
-  // `captureCapacity`: vertices the capture buffer holds (Capture only).
-  PatchRenderer(const Device& device, const runtime::PatchMesh& mesh, VkRenderPass pass,
+  // `displacement`: the asset's (uploaded here; may be absent). `captureCapacity`: vertices
+  // the capture buffer holds (Capture only).
+  PatchRenderer(const Device& device, const runtime::PatchMesh& mesh,
+                const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
                 runtime::TessSpacing spacing, PatchVariant variant, uint32_t captureCapacity = 0);
 
   // Records the draws inside a render pass whose viewport and scissor are set. `constants`
-  // carries the camera, tessellation and colour; the list fields are filled in here.
+  // carries the camera, tessellation and colour; the list fields are filled in here, and the
+  // displacement flag is dropped where there is none to draw (no data, bilinear variant).
   PatchDrawStats record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
                         uint32_t vertexBudget) const;
 
@@ -41,8 +45,10 @@ public:
   // Capture: makes the evaluation stage's writes visible to the host; after the render pass.
   void recordCaptureBarrier(VkCommandBuffer cmd) const;
 
-  // Bytes of device memory this renderer's buffers take (control points, records, capture).
+  // Bytes of device memory this renderer's buffers and textures take (control points,
+  // records, displacement and normal arrays, tiles, capture).
   VkDeviceSize deviceBytes() const;
+  bool hasDisplacement() const { return textures_.present; }
 
 private:
   const Device* device_;
@@ -53,6 +59,7 @@ private:
   Buffer records_;
   Buffer capture_;
   uint32_t captureCapacity_ = 0;
+  DisplacementTextures textures_;
   UniqueDescriptorSetLayout setLayout_;
   UniqueDescriptorPool pool_;
   VkDescriptorSet set_ = VK_NULL_HANDLE;  // freed with the pool

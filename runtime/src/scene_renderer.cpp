@@ -98,21 +98,22 @@ gpu::PatchConstants patchConstants(const runtime::DrawMesh& framing, const Frame
   pc.viewProjection = runtime::viewProjection(camera, aspect, framing.radius);
   pc.tess = glm::vec4(view.tess.uniformLevel.value_or(0.0f), view.tess.pixelsPerSegment,
                       static_cast<float>(view.extent.width), static_cast<float>(view.extent.height));
-  pc.headlight = glm::vec4(headlightDirection(camera), 0.0f);
-  pc.list = glm::uvec4(0u, 0u, 0u, patchColorMode(view.color));
+  pc.headlight = glm::vec4(headlightDirection(camera), view.displacementScale);
+  pc.list = glm::uvec4(0u, 0u, 0u, patchColorMode(view.color) | (view.displacement ? CUBIST_PATCH_FLAG_DISPLACEMENT : 0u));
   pc.morphWeights = glm::vec4(0.0f);
   return pc;
 }
 
 SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, const runtime::PatchMesh* patches,
-                             VkRenderPass pass, runtime::TessSpacing spacing)
+                             const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
+                             runtime::TessSpacing spacing)
     : mesh_(mesh),
       surfaceVertices_(createDeviceBuffer(device, bytesOf(mesh.triangles), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
       edgeVertices_(createDeviceBuffer(device, bytesOf(mesh.edges), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
       layout_(createBaseLayout(device.get())),
       surface_(createGraphicsPipeline(device.get(), baseSurfaceDesc(), layout_.get(), pass)),
       wire_(createGraphicsPipeline(device.get(), wireDesc(), layout_.get(), pass)) {
-  if (patches) patches_.emplace(device, *patches, pass, spacing, PatchVariant::Acc);
+  if (patches) patches_.emplace(device, *patches, displacement, pass, spacing, PatchVariant::Acc);
 }
 
 gpu::DrawConstants baseConstants(const runtime::DrawMesh& framing, const FrameView& view) {

@@ -22,6 +22,8 @@ struct FrameView {
   runtime::ColorMode color = runtime::ColorMode::Shaded;
   bool base = false;
   runtime::TessOptions tess;
+  bool displacement = true;
+  float displacementScale = 1.0f;
 };
 
 class SceneRenderer {
@@ -29,13 +31,15 @@ public:
   // `pass` must stay alive while the renderer does; pipelines are built for it. Without
   // `patches` only the base mesh can be drawn.
   SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, const runtime::PatchMesh* patches,
-                VkRenderPass pass, runtime::TessSpacing spacing);
+                const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
+                runtime::TessSpacing spacing);
 
   // Records into `cmd`, inside a render pass begun on a framebuffer of `view.extent`.
   PatchDrawStats record(VkCommandBuffer cmd, const FrameView& view) const;
 
   const runtime::DrawMesh& mesh() const { return mesh_; }
   bool hasPatches() const { return patches_.has_value(); }
+  bool hasDisplacement() const { return patches_ && patches_->hasDisplacement(); }
 
 private:
   runtime::DrawMesh mesh_;

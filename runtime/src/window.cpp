@@ -54,6 +54,8 @@ struct Controls {
   bool base = false;
   bool canTessellate = true;
   bool displacement = true;
+  bool hasDisplacement = false;
+  float displacementScale = 1.0f;
   TessOptions tess;
   bool dragging = false;
   bool resized = false;
@@ -90,8 +92,7 @@ void installCallbacks(GLFWwindow* window) {
     if (key == GLFW_KEY_W) c.wireframe = !c.wireframe;
     if (key == GLFW_KEY_C) c.color = static_cast<ColorMode>((static_cast<int>(c.color) + 1) % 4);
     if (key == GLFW_KEY_B && c.canTessellate) c.base = !c.base;
-    // Nothing to switch until the asset carries displacement; the flag is kept for the title.
-    if (key == GLFW_KEY_D) c.displacement = !c.displacement;
+    if (key == GLFW_KEY_D && c.hasDisplacement) c.displacement = !c.displacement;
     const bool finer = key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD;
     const bool coarser = key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT;
     if (finer || coarser) {
@@ -152,10 +153,10 @@ std::string windowTitle(const Controls& c, double milliseconds) {
     std::snprintf(text, sizeof(text), "cubist-view - base mesh, %s - %.1f ms", colorName(c.color), milliseconds);
   } else if (c.tess.uniformLevel) {
     std::snprintf(text, sizeof(text), "cubist-view - ACC level %.0f, %s%s - %.1f ms", static_cast<double>(*c.tess.uniformLevel),
-                  colorName(c.color), c.displacement ? "" : ", no displacement", milliseconds);
+                  colorName(c.color), !c.hasDisplacement ? "" : c.displacement ? ", displaced" : ", no displacement", milliseconds);
   } else {
     std::snprintf(text, sizeof(text), "cubist-view - ACC %.1f px/segment, %s%s - %.1f ms", static_cast<double>(c.tess.pixelsPerSegment),
-                  colorName(c.color), c.displacement ? "" : ", no displacement", milliseconds);
+                  colorName(c.color), !c.hasDisplacement ? "" : c.displacement ? ", displaced" : ", no displacement", milliseconds);
   }
   return text;
 }
@@ -243,7 +244,8 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
       vk::createRenderPass(device.get(), format.format, depthFormat, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
   if (patches && !device.features().tessellationShader)
     throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
-  vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, pass.get(), options.tess.spacing);
+  vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, pass.get(),
+                             options.tess.spacing);
 
   Controls controls;
   controls.azimuth = options.azimuthDegrees;
@@ -256,6 +258,9 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
   controls.base = options.base;
   controls.canTessellate = renderer.hasPatches();
   controls.tess = options.tess;
+  controls.hasDisplacement = renderer.hasDisplacement();
+  controls.displacement = options.displacement;
+  controls.displacementScale = options.displacementScale;
   glfwSetWindowUserPointer(window.get(), &controls);
   installCallbacks(window.get());
 
@@ -296,7 +301,8 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
     CUBIST_VK(vkResetFences, device.get(), 1, &fence);  // only now: a skipped frame must not leave it unsignalled
 
     vk::FrameView view{swapchain->extent(), controls.azimuth, controls.elevation, controls.distance,
-                       controls.wireframe, controls.color, controls.base, controls.tess};
+                       controls.wireframe, controls.color, controls.base, controls.tess,
+                       controls.displacement, controls.displacementScale};
     recordFrame(frame.cmd, pass.get(), *swapchain, image, renderer, view);
 
     // Frame time: between consecutive frames (FIFO paces them), smoothed; title twice a second.

@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "cubist/engine/acc_patches.h"
+#include "cubist/engine/displacement_sampling.h"
 
 namespace cubist::test {
 namespace {
@@ -53,28 +54,42 @@ runtime::TessCapture captureOnGpu(const Asset& asset, const runtime::PatchMesh& 
   return capture;
 }
 
-GpuCpuReport compareWithCpu(const runtime::PatchMesh& patches, const runtime::TessCapture& capture,
-                            double tolerance) {
+GpuCpuReport compareWithCpu(const Asset& asset, const runtime::PatchMesh& patches,
+                            const runtime::TessCapture& capture, double tolerance, bool displaced) {
   GpuCpuReport report;
   std::size_t failures = 0;
   for (const auto& [key, v] : distinct(capture)) {
     ++report.vertices;
     const glm::vec3 gpuPosition(v.x, v.y, v.z);
-    const AccSample cpu = evaluate(patches.acc, v.face, v.u, v.v);
-    double error = glm::length(glm::dvec3(gpuPosition) - glm::dvec3(cpu.position)) / double{patches.diagonal};
+    // On an edge the GPU evaluated at its canonical parameter s, not at the tessellator's w
+    // (they differ by the tessellator's rounding, up to 2^-17 on lavapipe): evaluate the CPU
+    // at the patch parameter that maps to s.
+    float u = v.u, w = v.v;
     if (v.edge >= 0) {
       ++report.edgeVertices;
+      const bool reversed = ((patches.acc.patches[v.face].edgeFlags >> v.edge) & 1u) != 0;
+      const float along = reversed ? 1.0f - v.s : v.s;
+      (v.edge == 0 || v.edge == 2 ? u : w) = along;
+    } else {
+      EXPECT_EQ(v.s, -1.0f);
+    }
+    glm::vec3 cpu = evaluate(patches.acc, v.face, u, w).position;
+    if (displaced) {
+      cpu = displacedPosition(asset, patches.acc, v.face, u, w, v.level);
+    } else {
+      EXPECT_EQ(v.level, 0u);
+    }
+    double error = glm::length(glm::dvec3(gpuPosition) - glm::dvec3(cpu)) / double{patches.diagonal};
+    if (v.edge >= 0 && !displaced) {
       // The same function of the same canonical parameter as on the GPU.
       const glm::vec3 edge = evaluateEdge(patches.acc, v.face, v.edge, v.s);
       error = std::max(error, glm::length(glm::dvec3(gpuPosition) - glm::dvec3(edge)) / double{patches.diagonal});
-    } else {
-      EXPECT_EQ(v.s, -1.0f);
     }
     report.maxRelativeError = std::max(report.maxRelativeError, error);
     if (!(error <= tolerance) && failures++ < 10)
       ADD_FAILURE() << "face " << v.face << " (u, v) = (" << v.u << ", " << v.v << ") edge " << v.edge
-                    << ": GPU " << v.x << " " << v.y << " " << v.z << " vs CPU " << cpu.position.x << " "
-                    << cpu.position.y << " " << cpu.position.z << ", error " << error << " of the diagonal";
+                    << ": GPU " << v.x << " " << v.y << " " << v.z << " vs CPU " << cpu.x << " "
+                    << cpu.y << " " << cpu.z << ", error " << error << " of the diagonal";
   }
   EXPECT_EQ(failures, 0u) << "vertices beyond " << tolerance << " of the diagonal";
   return report;

@@ -22,11 +22,13 @@ struct GpuCpuReport {
   double maxRelativeError = 0.0;  // max |GPU - CPU| / bbox diagonal
 };
 
-// Every captured vertex against engine's evaluate() at the captured (u, v), and, on an edge,
-// against evaluateEdge() at the captured canonical parameter. Adds failures above `tolerance`
-// (relative to the base mesh's bounding-box diagonal) and for repeated (face, u, v) with
-// differing positions.
-GpuCpuReport compareWithCpu(const runtime::PatchMesh& patches, const runtime::TessCapture& capture, double tolerance);
+// Every captured vertex against the CPU at the captured (u, v): engine's evaluate(), and on an
+// edge also evaluateEdge() at the captured canonical parameter; with `displaced` (the asset
+// has displacement and the capture drew it at scale 1) engine's displacedPosition() at the
+// captured tile level instead. Adds failures above `tolerance` (relative to the base mesh's
+// bounding-box diagonal) and for repeated (face, u, v) with differing positions.
+GpuCpuReport compareWithCpu(const Asset& asset, const runtime::PatchMesh& patches,
+                            const runtime::TessCapture& capture, double tolerance, bool displaced);
 
 struct WatertightReport {
   std::size_t sharedEdges = 0;        // edges with tessellated vertices from both faces

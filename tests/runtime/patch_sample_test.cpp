@@ -1,7 +1,10 @@
 // The ACC patch pipelines on the sample asset that the CubistSampleAsset fixture bakes
-// (bunny-small: 200 base faces, most of them Gregory, vertices of valence 3 to 6), in-process
-// on lavapipe with validation on: GPU equals CPU, and no cracks, as in patch_test.cpp.
+// (bunny-small: 200 base faces, most of them Gregory, vertices of valence 3 to 6, vector
+// displacement), in-process on lavapipe with validation on: GPU equals CPU (engine's
+// displacedPosition, and evaluate() with displacement off), and no cracks with the
+// displacement on, as in patch_test.cpp.
 #include <cstdlib>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -44,17 +47,34 @@ TEST_F(SamplePatches, HasExtraordinaryVerticesOfValenceThreeFiveAndSix) {
   EXPECT_GT(mesh_.gregory.count, 0u);
 }
 
+TEST_F(SamplePatches, HasVectorDisplacement) {
+  ASSERT_TRUE(asset_.displacement.has_value());
+  EXPECT_EQ(asset_.displacement->mode, DisplacementMode::Vector);
+  EXPECT_EQ(asset_.displacement->tiles.size(), asset_.base.quads.size());
+}
+
 TEST_F(SamplePatches, GpuEvaluationEqualsCpu) {
+  ASSERT_TRUE(asset_.displacement.has_value());
   using runtime::TessSpacing;
   const std::pair<std::optional<float>, TessSpacing> cases[] = {
       {5.0f, TessSpacing::Equal}, {33.0f, TessSpacing::Equal}, {std::nullopt, TessSpacing::FractionalOdd}};
-  for (const auto& [level, spacing] : cases) {
-    runtime::RenderOptions o = options(level, spacing);
-    SCOPED_TRACE(describe(o.tess));
-    GpuCpuReport report = compareWithCpu(mesh_, captureOnGpu(asset_, mesh_, o), 1e-5);
-    EXPECT_GT(report.edgeVertices, 0u);
-    std::cout << describe(o.tess) << ": " << report.vertices << " vertices, max |GPU - CPU| = "
-              << report.maxRelativeError << " of the diagonal\n";
+  for (bool displaced : {true, false}) {
+    for (const auto& [level, spacing] : cases) {
+      runtime::RenderOptions o = options(level, spacing);
+      o.displacement = displaced;
+      SCOPED_TRACE(describe(o.tess) + (displaced ? ", displaced" : ", bare ACC"));
+      runtime::TessCapture capture = captureOnGpu(asset_, mesh_, o);
+      GpuCpuReport report = compareWithCpu(asset_, mesh_, capture, 1e-5, displaced);
+      EXPECT_GT(report.edgeVertices, 0u);
+      std::set<uint32_t> levels;
+      for (const gpu::CapturedVertex& v : capture.vertices) levels.insert(v.level);
+      if (displaced && !level) {
+        EXPECT_GE(levels.size(), 2u) << "screen-space levels should pick several tile levels";
+      }
+      std::cout << describe(o.tess) << (displaced ? ", displaced: " : ", bare ACC: ") << report.vertices
+                << " vertices, " << levels.size() << " tile level(s), max |GPU - CPU| = " << report.maxRelativeError
+                << " of the diagonal\n";
+    }
   }
 }
 

@@ -152,7 +152,7 @@ TEST_F(PatchPipelines, GpuEvaluationEqualsCpu) {
     runtime::RenderOptions o = options(level, spacing);
     SCOPED_TRACE(describe(o.tess));
     runtime::TessCapture capture = captureOnGpu(asset, mesh, o);
-    GpuCpuReport report = compareWithCpu(mesh, capture, kGpuCpuTolerance);
+    GpuCpuReport report = compareWithCpu(asset, mesh, capture, kGpuCpuTolerance, false);
     EXPECT_GT(report.edgeVertices, 0u);
     if (level) {
       const uint32_t n = runtime::effectiveSegments(*level, spacing);

@@ -48,6 +48,10 @@ struct RenderOptions {
   // Draw the flat base quads instead of the tessellated ACC surface.
   bool base = false;
   TessOptions tess;
+  // The asset's displacement (and normal map) on the ACC surface, when it has them: the
+  // surface is p + scale * d (vector mode) or p + scale * h * n (normal mode).
+  bool displacement = true;
+  float displacementScale = 1.0f;
 };
 
 // Warnings and errors from VK_LAYER_KHRONOS_validation (and the loader), as one line each.

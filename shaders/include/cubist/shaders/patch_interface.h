@@ -40,13 +40,18 @@ using glm::max;
 #define CUBIST_BINDING_POINTS 0   // storage buffer: vec4 control points, lists back to back
 #define CUBIST_BINDING_PATCHES 1  // storage buffer: PatchRecord per drawn patch
 #define CUBIST_BINDING_CAPTURE 2  // storage buffer: captured evaluation-stage vertices
+#define CUBIST_BINDING_TILES 3    // storage buffer: CubistTile per base face (displacement_sampling.h)
+#define CUBIST_BINDING_DISPLACEMENT 4  // sampler2DArray: displacement tiles (texelFetch only)
+#define CUBIST_BINDING_NORMALS 5       // sampler2DArray: normal-map tiles (texelFetch only)
 
-// PatchConstants::list.w bits 0..7: the colour mode; bit 8: displacement on.
+// PatchConstants::list.w bits 0..7: the colour mode; bit 8: displacement (and the normal
+// map) on; bit 9: the asset's displacement is scalar along the normal (else a vector).
 #define CUBIST_PATCH_COLOR_SHADED 0u
 #define CUBIST_PATCH_COLOR_PATCHES 1u
 #define CUBIST_PATCH_COLOR_IRREGULAR 2u
 #define CUBIST_PATCH_COLOR_NORMALS 3u
 #define CUBIST_PATCH_FLAG_DISPLACEMENT 256u
+#define CUBIST_PATCH_FLAG_NORMAL_MODE 512u
 
 // The largest level the pipelines ask for (every Vulkan tessellator supports 64).
 #define CUBIST_MAX_TESS_LEVEL 64.0f
@@ -79,16 +84,20 @@ struct PatchRecord {
   uint irregular;   // corners of the face whose valence is not 4 (0..4)
 };
 
-// One vertex captured from the evaluation stage (tests): std430, 32 bytes.
+// One vertex captured from the evaluation stage (tests): std430, 48 bytes.
 struct CapturedVertex {
   uint face;
   int edge;   // patch_eval edge index the vertex lies on exactly, or -1 inside
   float u;
   float v;
   float s;    // the canonical edge parameter used on an edge (else -1)
-  float x;
+  float x;    // the output position (displaced when displacement is on)
   float y;
   float z;
+  uint level;  // the displacement tile level sampled (0 without displacement)
+  float nx;    // the ACC unit normal
+  float ny;
+  float nz;
 };
 
 // A point in pixels from the viewport centre (the caller has checked clip.w > 0).
@@ -123,7 +132,7 @@ CUBIST_PI_FN float cubistEdgeLevel(CUBIST_PI_IN(mat4) viewProjection, CUBIST_PI_
 #ifdef __cplusplus
 static_assert(sizeof(PatchConstants) == 128, "push-constant layout must match std430");
 static_assert(sizeof(PatchRecord) == 16, "PatchRecord mirrors a 16-byte std430 struct");
-static_assert(sizeof(CapturedVertex) == 32, "CapturedVertex mirrors a 32-byte std430 struct");
+static_assert(sizeof(CapturedVertex) == 48, "CapturedVertex mirrors a 48-byte std430 struct");
 }  // namespace cubist::gpu
 #undef CUBIST_PI_FN
 #undef CUBIST_PI_IN
