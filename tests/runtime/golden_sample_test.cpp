@@ -1,6 +1,9 @@
 // Goldens of the sample asset that the CubistSampleAsset fixture bakes (bunny-small with
-// its polycube). Tolerances as in golden_generated_test.cpp: a pixel fails above 2/255 in
-// any channel; a case fails above 0.5% failing pixels or a mean error above 0.5/255.
+// its polycube): the displaced ACC surface shaded, as a wireframe of its tessellated
+// triangles, and coloured by each base face's number of extraordinary corners (the paper's
+// Fig. 12a); and the flat base mesh (--base). Tolerances as in golden_generated_test.cpp: a
+// pixel fails above 2/255 in any channel; a case fails above 0.5% failing pixels or a mean
+// error above 0.5/255.
 #include <gtest/gtest.h>
 
 #include "golden.h"
@@ -10,15 +13,26 @@ namespace {
 
 const std::filesystem::path kSample = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/sample.cubist";
 
-TEST(SampleGolden, Shaded) {
-  ASSERT_TRUE(std::filesystem::exists(kSample)) << kSample << " is missing: the CubistSampleAsset fixture makes it";
-  checkGolden({"sample-shaded", kSample, {}, {}});
+class SampleGolden : public ::testing::Test {
+protected:
+  void SetUp() override {
+    ASSERT_TRUE(std::filesystem::exists(kSample)) << kSample << " is missing: the CubistSampleAsset fixture makes it";
+  }
+};
+
+TEST_F(SampleGolden, AccShaded) { checkGolden({"sample-acc-shaded", kSample, {}, {}}); }
+
+TEST_F(SampleGolden, AccWireframe) {
+  checkGolden({"sample-acc-wireframe", kSample, {"--wireframe", "--tess", "4", "--width", "640", "--height", "640"}, {}});
 }
 
-TEST(SampleGolden, Wireframe) {
-  ASSERT_TRUE(std::filesystem::exists(kSample)) << kSample << " is missing: the CubistSampleAsset fixture makes it";
-  checkGolden({"sample-wireframe", kSample, {"--wireframe"}, {}});
+TEST_F(SampleGolden, AccIrregular) {
+  checkGolden({"sample-acc-irregular", kSample, {"--color", "irregular", "--azimuth", "-60"}, {}});
 }
+
+TEST_F(SampleGolden, BaseShaded) { checkGolden({"sample-base-shaded", kSample, {"--base"}, {}}); }
+
+TEST_F(SampleGolden, BaseWireframe) { checkGolden({"sample-base-wireframe", kSample, {"--base", "--wireframe"}, {}}); }
 
 }  // namespace
 }  // namespace cubist::test

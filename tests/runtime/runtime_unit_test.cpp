@@ -92,9 +92,12 @@ protected:
 };
 
 TEST_F(Offscreen, ObjectIsFramedOnTheBackground) {
+  for (bool base : {true, false}) {
+  SCOPED_TRACE(base ? "base mesh" : "ACC surface");
   runtime::RenderOptions options;
   options.width = 256;
   options.height = 192;
+  options.base = base;
   runtime::RgbaImage image = render(options);
   ASSERT_EQ(image.pixels.size(), 256u * 192u * 4u);
   const uint32_t background = pixel(image, 0, 0);
@@ -112,11 +115,13 @@ TEST_F(Offscreen, ObjectIsFramedOnTheBackground) {
   EXPECT_GT(maxY - minY, image.height / 3);
   EXPECT_GT(minX, 0u);
   EXPECT_LT(maxX, image.width - 1);
+  }
 }
 
 TEST_F(Offscreen, PatchColoursAndWireframeChangeOnlyWhatTheyShould) {
   runtime::RenderOptions options;
   options.width = options.height = 200;
+  options.base = true;
   runtime::RgbaImage shaded = render(options);
   options.color = runtime::ColorMode::Patches;
   runtime::RgbaImage patches = render(options);
@@ -140,6 +145,68 @@ TEST_F(Offscreen, PatchColoursAndWireframeChangeOnlyWhatTheyShould) {
   // Lines cover some of the object but far from all of it (no triangle diagonals).
   EXPECT_GT(wireChanged, object / 50);
   EXPECT_LT(wireChanged, object / 3);
+}
+
+// The ACC surface of the same asset: smooth (many shades where the base mesh has six), inside
+// the base mesh's silhouette (a Catmull-Clark limit lies inside its control hull), and its
+// colour modes and wireframe change what they should.
+TEST_F(Offscreen, AccSurfaceIsSmoothAndInsideTheBaseMesh) {
+  runtime::RenderOptions options;
+  options.width = options.height = 200;
+  options.base = true;
+  runtime::RgbaImage base = render(options);
+  options.base = false;
+  runtime::RgbaImage shaded = render(options);
+  options.color = runtime::ColorMode::Irregular;
+  runtime::RgbaImage irregular = render(options);
+  options.color = runtime::ColorMode::Normals;
+  runtime::RgbaImage normals = render(options);
+  options.color = runtime::ColorMode::Shaded;
+  options.wireframe = true;
+  runtime::RgbaImage wired = render(options);
+
+  const uint32_t background = pixel(base, 0, 0);
+  std::set<uint32_t> shadedColours, irregularColours;
+  std::size_t baseObject = 0, accObject = 0, outside = 0, wireChanged = 0, normalsDiffer = 0;
+  for (uint32_t y = 0; y < 200; ++y)
+    for (uint32_t x = 0; x < 200; ++x) {
+      const bool inBase = pixel(base, x, y) != background, inAcc = pixel(shaded, x, y) != background;
+      baseObject += inBase;
+      accObject += inAcc;
+      outside += inAcc && !inBase;
+      if (!inAcc) continue;
+      shadedColours.insert(pixel(shaded, x, y));
+      irregularColours.insert(pixel(irregular, x, y) & 0xffffffu);
+      wireChanged += pixel(shaded, x, y) != pixel(wired, x, y);
+      normalsDiffer += pixel(shaded, x, y) != pixel(normals, x, y);
+    }
+  EXPECT_GT(shadedColours.size(), 50u) << "smooth shading";
+  EXPECT_LT(accObject, baseObject);
+  EXPECT_GT(accObject, baseObject / 2);
+  EXPECT_LT(outside, accObject / 200) << "the limit surface stays within the base mesh's silhouette";
+  EXPECT_GT(wireChanged, accObject / 20);
+  EXPECT_GT(normalsDiffer, accObject * 9 / 10);
+  EXPECT_GT(irregularColours.size(), 30u);
+}
+
+TEST_F(Offscreen, UniformLevelsAndSpacingsDrawTheSameSurface) {
+  runtime::RenderOptions options;
+  options.width = options.height = 160;
+  options.tess.uniformLevel = 12.0f;
+  options.tess.spacing = runtime::TessSpacing::Equal;
+  runtime::RgbaImage equal = render(options);
+  options.tess.spacing = runtime::TessSpacing::FractionalOdd;
+  options.tess.uniformLevel = 11.5f;
+  runtime::RgbaImage odd = render(options);
+  options.tess.uniformLevel = 2.0f;
+  runtime::RgbaImage coarse = render(options);
+  std::size_t differ = 0, differCoarse = 0;
+  for (uint32_t y = 0; y < 160; ++y)
+    for (uint32_t x = 0; x < 160; ++x) {
+      differ += pixel(equal, x, y) != pixel(odd, x, y);
+      differCoarse += pixel(equal, x, y) != pixel(coarse, x, y);
+    }
+  EXPECT_GT(differCoarse, 3 * differ) << "level 12 and 11.5 are nearly the same picture; level 2 is not";
 }
 
 }  // namespace
