@@ -13,6 +13,16 @@ Recipe: {"mesh": "...", "polycube": "...polycube.json", "strokes": [...]}; a str
       two other axes, in x, y, z order), on the polycube the boundary of rect (world
       ranges: the cross-section of a run of cubes); n points at equal angles around each
       one's centre.
+  {"name": N, "type": "slice", "axis": "z", "at": W, "region": [[lo, hi], [lo, hi]],
+   "n": 12, "pc_at": W2, "pc_region": [[lo, hi], [lo, hi]], "start": 0.0}
+      closed loop in the plane axis = W like "loop", but the polycube side is the rim of
+      the cells cut by the plane pc_at (within pc_region, default region), whatever their
+      shape; on both sides the n points are at equal angles in coordinates normalised by
+      the cross-section's extent (so a wide section matches a wide section), and the
+      polycube point is where the ray from the section's centroid leaves the cells.
+  {"name": N, "type": "meridian", "loops": [L1, L2, ...], "at": F}
+      open stroke through the point at turn fraction F (0..1, rounded to a point index) of
+      each named slice/loop, in order: it crosses every one of them at one of their points.
   {"name": N, "type": "line", "dir": "-z", "points": [[x, y, z], ...], "radius": R}
       open stroke: for every point, the outermost surface point in direction dir on the
       line through it parallel to dir (mesh: the outermost vertex within R of that line).
@@ -74,6 +84,83 @@ def loop(verts, s):
     return mesh, poly
 
 
+def slice_loop(verts, cells, origin, cell, s):
+    a = 'xyz'.index(s['axis'])
+    b, c = others(a)
+    at = s['at']
+    reg = s['region']
+    n = s.get('n', 12)
+    band = s.get('band', 0.004)
+    pts = []
+    while len(pts) < 3 * n:
+        pts = [v for v in verts if abs(v[a] - at) < band and reg[0][0] <= v[b] <= reg[0][1]
+               and reg[1][0] <= v[c] <= reg[1][1]]
+        band *= 1.5
+    cb = sum(v[b] for v in pts) / len(pts)
+    cc = sum(v[c] for v in pts) / len(pts)
+    hb = max(abs(v[b] - cb) for v in pts)
+    hc = max(abs(v[c] - cc) for v in pts)
+    # polycube section
+    pat = s.get('pc_at', at)
+    k = int(math.floor((pat - origin[a]) / cell))
+    preg = s.get('pc_region', reg)
+    sq = set()
+    for cl in cells:
+        if cl[a] != k:
+            continue
+        xb = origin[b] + cell * (cl[b] + 0.5)
+        xc = origin[c] + cell * (cl[c] + 0.5)
+        if preg[0][0] <= xb <= preg[0][1] and preg[1][0] <= xc <= preg[1][1]:
+            sq.add((cl[b], cl[c]))
+    if not sq:
+        sys.exit('stroke %s: no polycube cells in its section' % s['name'])
+    pb = origin[b] + cell * (sum(q[0] for q in sq) / len(sq) + 0.5)
+    pc = origin[c] + cell * (sum(q[1] for q in sq) / len(sq) + 0.5)
+    phb = max(abs(origin[b] + cell * (q[0] + e) - pb) for q in sq for e in (0, 1))
+    phc = max(abs(origin[c] + cell * (q[1] + e) - pc) for q in sq for e in (0, 1))
+
+    def inside(xb, xc):
+        return (int(math.floor((xb - origin[b]) / cell)), int(math.floor((xc - origin[c]) / cell))) in sq
+
+    if not inside(pb, pc):
+        sys.exit('stroke %s: the polycube section is not star-shaped around its centroid' % s['name'])
+    start = s.get('start', 0.0)
+    mesh, poly = [], []
+    for i in range(n):
+        th = start + 2 * math.pi * i / n
+        best = None
+        for v in pts:
+            ang = math.atan2((v[c] - cc) / hc, (v[b] - cb) / hb)
+            d = abs((ang - th + math.pi) % (2 * math.pi) - math.pi)
+            r = math.hypot((v[c] - cc) / hc, (v[b] - cb) / hb)
+            key = (round(d / 0.04), -r)
+            if best is None or key < best[0]:
+                best = (key, v)
+        mesh.append([round(x, 6) for x in best[1]])
+        db, dc = math.cos(th) * phb, math.sin(th) * phc
+        t0, step = 0.0, 0.02 * cell / math.hypot(db, dc)
+        while inside(pb + (t0 + step) * db, pc + (t0 + step) * dc):
+            t0 += step
+        t1 = t0 + step
+        for _ in range(40):
+            tm = (t0 + t1) / 2
+            if inside(pb + tm * db, pc + tm * dc):
+                t0 = tm
+            else:
+                t1 = tm
+        p = [0.0, 0.0, 0.0]
+        p[a] = origin[a] + cell * (k + 0.5) if s.get('pc_mid', False) else pat
+        p[b] = pb + t0 * db
+        p[c] = pc + t0 * dc
+        # snap the exit onto the lattice line it crossed
+        for ax, val in ((b, p[b]), (c, p[c])):
+            g = (val - origin[ax]) / cell
+            if abs(g - round(g)) < 1e-6:
+                p[ax] = origin[ax] + cell * round(g)
+        poly.append([round(x, 6) for x in p])
+    return mesh, poly
+
+
 def line(verts, cells, origin, cell, s):
     sign = -1 if s['dir'][0] == '-' else 1
     a = 'xyz'.index(s['dir'][-1])
@@ -116,12 +203,23 @@ def main():
     verts = [verts[i] for i in used]
     d, cells = pcube.load_pc(r['polycube'])
     out = []
+    made = {}
     for s in r['strokes']:
         if s['type'] == 'loop':
             m, p = loop(verts, s)
+        elif s['type'] == 'slice':
+            m, p = slice_loop(verts, cells, d['origin'], d['cell_size'], s)
+        elif s['type'] == 'meridian':
+            m, p = [], []
+            for name in s['loops']:
+                lm, lp = made[name]
+                j = int(round(s['at'] * len(lm))) % len(lm)
+                m.append(lm[j])
+                p.append(lp[j])
         else:
             m, p = line(verts, cells, d['origin'], d['cell_size'], s)
-        out.append((s['name'], s['type'] == 'loop', m, p))
+        made[s['name']] = (m, p)
+        out.append((s['name'], s['type'] in ('loop', 'slice'), m, p))
     with open(o.output, 'w') as f:
         f.write('{\n  "format": "cubist-strokes", "version": 1,\n  "strokes": [\n')
         items = []
