@@ -7,6 +7,7 @@
 
 #include "camera.h"
 #include "cubist/engine/asset.h"
+#include "cubist/engine/displacement_sampling.h"
 #include "draw_mesh.h"
 #include "offscreen.h"
 #include "patch_mesh.h"
@@ -24,6 +25,7 @@ struct PlainMesh {
 };
 
 PlainMesh pretessellate(const PatchMesh& patches, const Asset& asset, uint32_t level) {
+  namespace ds = displacement_sampling;
   PlainMesh mesh;
   const uint32_t faces = static_cast<uint32_t>(patches.acc.patches.size());
   const uint32_t side = level + 1;
@@ -35,8 +37,16 @@ PlainMesh pretessellate(const PatchMesh& patches, const Asset& asset, uint32_t l
     const uint32_t first = static_cast<uint32_t>(mesh.vertices.size());
     for (uint32_t j = 0; j <= level; ++j)
       for (uint32_t i = 0; i <= level; ++i) {
-        AccSample s = evaluate(patches.acc, face, static_cast<float>(i) / static_cast<float>(level),
-                               static_cast<float>(j) / static_cast<float>(level));
+        const float u = static_cast<float>(i) / static_cast<float>(level);
+        const float v = static_cast<float>(j) / static_cast<float>(level);
+        AccSample s = evaluate(patches.acc, face, u, v);
+        if (asset.displacement) {  // as the ACC pipeline draws it: displaced, normal-mapped
+          const uint32_t tileLevel =
+              ds::cubistDisplacementLevelForTessLevel(asset.displacement->tiles[face], static_cast<float>(level));
+          s.position = displacedPosition(asset, patches.acc, face, u, v, tileLevel);
+          const glm::vec3 n = sampleNormalMap(asset, face, u, v, tileLevel);
+          if (glm::dot(n, n) > 1e-12f) s.normal = glm::normalize(n);
+        }
         mesh.vertices.push_back({s.position, s.normal, asset.base.quadSquare[face], irregular[face]});
       }
     for (uint32_t j = 0; j < level; ++j)
@@ -53,26 +63,48 @@ std::span<const std::byte> bytesOf(const std::vector<T>& v) {
   return std::as_bytes(std::span<const T>(v));
 }
 
-struct Timing {
-  double fps = 0.0;
-  uint32_t drawCalls = 0;
+using FrameFn = std::function<uint32_t(VkCommandBuffer)>;
+
+// One frame: submitted alone and waited for on its fence; seconds of wall time.
+double timeFrame(const vk::Device& device, const vk::OffscreenTarget& target, const FrameFn& draw,
+                 uint32_t& drawCalls) {
+  auto start = std::chrono::steady_clock::now();
+  device.submitAndWait([&](VkCommandBuffer cmd) {
+    target.record(cmd, [&](VkCommandBuffer c) { drawCalls = draw(c); }, false);
+  });
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+struct Timings {
+  std::vector<double> fps;       // median per variant
+  std::vector<uint32_t> drawCalls;
+  double accOverMesh = 0.0;      // median over rounds of the ACC / mesh frame-rate ratio
 };
 
-// Median frame rate of `timed` fence-timed frames after `warmup` untimed ones.
-Timing timeFrames(const vk::Device& device, const vk::OffscreenTarget& target, const BenchOptions& options,
-                  const std::function<uint32_t(VkCommandBuffer)>& draw) {
-  std::vector<double> seconds;
-  uint32_t drawCalls = 0;
-  for (uint32_t frame = 0; frame < options.warmupFrames + options.timedFrames; ++frame) {
-    auto start = std::chrono::steady_clock::now();
-    device.submitAndWait([&](VkCommandBuffer cmd) {
-      target.record(cmd, [&](VkCommandBuffer c) { drawCalls = draw(c); }, false);
-    });
-    double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (frame >= options.warmupFrames) seconds.push_back(elapsed);
+// Warm-up frames of every variant, then rounds of one frame of each in turn, so that the
+// variants share whatever else the machine is doing; medians over the rounds.
+Timings timeInterleaved(const vk::Device& device, const vk::OffscreenTarget& target, const BenchOptions& options,
+                        const std::vector<FrameFn>& variants, std::size_t acc, std::size_t mesh) {
+  Timings result;
+  result.drawCalls.resize(variants.size());
+  for (uint32_t frame = 0; frame < options.warmupFrames; ++frame)
+    for (std::size_t v = 0; v < variants.size(); ++v) timeFrame(device, target, variants[v], result.drawCalls[v]);
+  std::vector<std::vector<double>> seconds(variants.size());
+  std::vector<double> ratios;
+  for (uint32_t round = 0; round < options.timedFrames; ++round) {
+    for (std::size_t v = 0; v < variants.size(); ++v)
+      seconds[v].push_back(timeFrame(device, target, variants[v], result.drawCalls[v]));
+    ratios.push_back(seconds[mesh].back() / seconds[acc].back());
   }
-  std::sort(seconds.begin(), seconds.end());
-  return {1.0 / seconds[seconds.size() / 2], drawCalls};
+  for (const std::vector<double>& s : seconds) result.fps.push_back(1.0 / median(s));
+  result.accOverMesh = median(ratios);
+  return result;
 }
 
 void setViewport(VkCommandBuffer cmd, VkExtent2D extent) {
@@ -113,49 +145,63 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
   VkPhysicalDeviceProperties props;
   vkGetPhysicalDeviceProperties(device.physical(), &props);
 
+  const bool displaced = acc.hasDisplacement();
   out << "cubist-view --bench: " << faces << " faces (" << patches.regular.count << " Regular, "
       << patches.gregory.count << " Gregory), " << extent.width << "x" << extent.height << ", " << props.deviceName
-      << ", equal spacing, " << options.vertexBudget << " vertices per patch draw, median of " << options.timedFrames << " fence-timed frames after " << options.warmupFrames
-      << " warm-up frames\n\n";
+      << "; equal spacing, uniform levels, " << options.vertexBudget << " evaluated vertices per patch draw; ACC "
+      << (displaced ? "with displacement and normal map" : "(the asset has no displacement)")
+      << ", bilinear without, mesh = the same triangles pre-tessellated on the CPU"
+      << (displaced ? " (displaced, normal-mapped normals per vertex)" : "") << "; median of " << options.timedFrames
+      << " rounds of one fence-timed frame per variant, after " << options.warmupFrames
+      << " warm-up rounds; ACC / mesh is the median of the per-round frame-rate ratios\n\n";
   out << "| level | triangles | ACC fps | ACC Mtri/s | ACC draws | bilinear fps | bilinear Mtri/s | mesh fps | mesh "
-         "Mtri/s | ACC / mesh | memory MiB: ACC / bilinear / mesh |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "Mtri/s | ACC / mesh | ACC without displacement fps | memory MiB: ACC / bilinear / mesh |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (uint32_t level : options.levels) {
     view.tess.uniformLevel = static_cast<float>(level);
     const double triangles = 2.0 * faces * level * level;
     gpu::PatchConstants constants = vk::patchConstants(framing, view);
 
-    Timing accTime = timeFrames(device, target, options, [&](VkCommandBuffer cmd) {
-      setViewport(cmd, extent);
-      return acc.record(cmd, constants, false, view.tess.vertexBudget).drawCalls;
-    });
-    Timing bilinearTime = timeFrames(device, target, options, [&](VkCommandBuffer cmd) {
-      setViewport(cmd, extent);
-      return bilinear.record(cmd, constants, false, view.tess.vertexBudget).drawCalls;
-    });
-
     PlainMesh plain = pretessellate(patches, asset, level);
     vk::Buffer vertices = vk::createDeviceBuffer(device, bytesOf(plain.vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     vk::Buffer indices = vk::createDeviceBuffer(device, bytesOf(plain.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
     const gpu::DrawConstants baseConstants = vk::baseConstants(framing, view);
-    Timing meshTime = timeFrames(device, target, options, [&](VkCommandBuffer cmd) {
-      setViewport(cmd, extent);
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, basePipeline.get());
-      vkCmdPushConstants(cmd, baseLayout.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                         sizeof(baseConstants), &baseConstants);
-      VkDeviceSize offset = 0;
-      VkBuffer vertexBuffer = vertices.buffer.get();
-      vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
-      vkCmdBindIndexBuffer(cmd, indices.buffer.get(), 0, VK_INDEX_TYPE_UINT32);
-      vkCmdDrawIndexed(cmd, static_cast<uint32_t>(plain.indices.size()), 1, 0, 0, 0);
-      return 1u;
-    });
+    gpu::PatchConstants bare = constants;
+    bare.list.w &= ~CUBIST_PATCH_FLAG_DISPLACEMENT;
+    const std::vector<FrameFn> variants = {
+        [&](VkCommandBuffer cmd) {
+          setViewport(cmd, extent);
+          return acc.record(cmd, constants, false, view.tess.vertexBudget).drawCalls;
+        },
+        [&](VkCommandBuffer cmd) {
+          setViewport(cmd, extent);
+          return bilinear.record(cmd, bare, false, view.tess.vertexBudget).drawCalls;
+        },
+        [&](VkCommandBuffer cmd) {
+          setViewport(cmd, extent);
+          return acc.record(cmd, bare, false, view.tess.vertexBudget).drawCalls;
+        },
+        [&](VkCommandBuffer cmd) {
+          setViewport(cmd, extent);
+          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, basePipeline.get());
+          vkCmdPushConstants(cmd, baseLayout.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                             sizeof(baseConstants), &baseConstants);
+          VkDeviceSize offset = 0;
+          VkBuffer vertexBuffer = vertices.buffer.get();
+          vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+          vkCmdBindIndexBuffer(cmd, indices.buffer.get(), 0, VK_INDEX_TYPE_UINT32);
+          vkCmdDrawIndexed(cmd, static_cast<uint32_t>(plain.indices.size()), 1, 0, 0, 0);
+          return 1u;
+        }};
+    const Timings t = timeInterleaved(device, target, options, variants, 0, 3);
 
     char row[512];
-    std::snprintf(row, sizeof(row), "| %u | %.0f | %.2f | %.2f | %u | %.2f | %.2f | %.2f | %.2f | %.2f | %s / %s / %s |\n",
-                  level, triangles, accTime.fps, triangles * accTime.fps * 1e-6, accTime.drawCalls, bilinearTime.fps,
-                  triangles * bilinearTime.fps * 1e-6, meshTime.fps, triangles * meshTime.fps * 1e-6,
-                  accTime.fps / meshTime.fps, mib(acc.deviceBytes()).c_str(), mib(bilinear.deviceBytes()).c_str(),
+    std::snprintf(row, sizeof(row),
+                  "| %u | %.0f | %.2f | %.2f | %u | %.2f | %.2f | %.2f | %.2f | %.2f | %s | %s / %s / %s |\n", level,
+                  triangles, t.fps[0], triangles * t.fps[0] * 1e-6, t.drawCalls[0], t.fps[1],
+                  triangles * t.fps[1] * 1e-6, t.fps[3], triangles * t.fps[3] * 1e-6, t.accOverMesh,
+                  displaced ? std::to_string(t.fps[2]).substr(0, std::to_string(t.fps[2]).find('.') + 3).c_str() : "-",
+                  mib(acc.deviceBytes()).c_str(), mib(bilinear.deviceBytes()).c_str(),
                   mib(vertices.allocated + indices.allocated).c_str());
     out << row << std::flush;
   }

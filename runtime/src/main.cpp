@@ -3,6 +3,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -24,6 +25,8 @@ struct Arguments {
   std::string spacing = "fractional-odd";
   std::optional<float> tess;
   bool bench = false;
+  std::vector<uint32_t> benchLevels = {4, 8, 16, 32};
+  uint32_t benchFrames = 15;
   cubist::runtime::RenderOptions render;
   cubist::runtime::GpuOptions gpu;
 };
@@ -69,6 +72,13 @@ void defineOptions(CLI::App& app, Arguments& a) {
   app.add_flag("--bench", a.bench,
                "print a Markdown table of frame rates at tessellation levels 4, 8, 16, 32 (ACC, bilinear "
                "patches, pre-tessellated mesh; default 1280x720) and exit");
+  app.add_option("--bench-levels", a.benchLevels, "the uniform levels --bench measures")
+      ->delimiter(',')
+      ->check(CLI::Range(1u, 64u))
+      ->capture_default_str();
+  app.add_option("--bench-frames", a.benchFrames, "timed frames per variant and level for --bench")
+      ->check(CLI::Range(1u, 1000u))
+      ->capture_default_str();
   app.add_option("--device", a.gpu.device, "Vulkan device: index or name substring (see --list-devices)");
   app.add_flag("--list-devices", a.listDevices, "print the Vulkan devices and exit");
   app.add_flag("--validate", a.validate,
@@ -108,6 +118,8 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
     bench.azimuthDegrees = a.render.azimuthDegrees;
     bench.elevationDegrees = a.render.elevationDegrees;
     bench.vertexBudget = a.render.tess.vertexBudget;
+    bench.levels = a.benchLevels;
+    bench.timedFrames = a.benchFrames;
     cubist::runtime::runBenchmark(asset, bench, a.gpu, std::cout);
   } else if (a.headless) {
     cubist::runtime::RgbaImage image = cubist::runtime::renderOffscreen(asset, a.render, a.gpu);

@@ -68,6 +68,53 @@ TEST(ViewerCli, UsageErrorsAreOneLine) {
                      "no-such-gpu");
 }
 
+TEST(ViewerCli, TessellationOptionsAreChecked) {
+  const std::filesystem::path asset = writeTestAsset("cli-tess.cubist", lShapeAsset());
+  expectOneLineError(runViewer({asset.string(), "--headless", "-o", "x.png", "--tess", "0"}), "--tess");
+  expectOneLineError(runViewer({asset.string(), "--headless", "-o", "x.png", "--tess", "65"}), "--tess");
+  expectOneLineError(runViewer({asset.string(), "--headless", "-o", "x.png", "--spacing", "even"}), "even");
+  expectOneLineError(runViewer({asset.string(), "--headless", "-o", "x.png", "--color", "valence"}), "valence");
+  expectOneLineError(runViewer({asset.string(), "--headless", "-o", "x.png", "--vertex-budget", "10"}),
+                     "--vertex-budget");
+  expectOneLineError(runViewer({asset.string(), "--bench", "--headless", "-o", "x.png"}), "--bench");
+}
+
+TEST(ViewerCli, EveryColourModeRenders) {
+  const std::filesystem::path asset = writeTestAsset("cli-colours.cubist", lShapeAsset());
+  for (const char* color : {"shaded", "patches", "irregular", "normals"}) {
+    for (bool base : {false, true}) {
+      const std::filesystem::path png = runtimeOutputDir() / (std::string("cli-") + color + (base ? "-base" : "") + ".png");
+      std::vector<std::string> args = {asset.string(), "--headless", "--validate", "-o", png.string(), "--color", color,
+                                       "--width", "96", "--height", "96"};
+      if (base) args.push_back("--base");
+      ProcessResult run = runViewer(args);
+      EXPECT_EQ(run.exitCode, 0) << color << (base ? " --base: " : ": ") << run.err;
+      EXPECT_EQ(run.err, "");
+      EXPECT_TRUE(std::filesystem::exists(png)) << png;
+    }
+  }
+}
+
+// --bench prints its Markdown table: a header, a separator and one row per level, with the
+// three variants' frame rates.
+TEST(ViewerCli, BenchPrintsAMarkdownTable) {
+  const std::filesystem::path asset = writeTestAsset("cli-bench.cubist", lShapeAsset());
+  ProcessResult run = runViewer({asset.string(), "--bench", "--validate", "--bench-levels", "2,5", "--bench-frames",
+                                 "2", "--width", "160", "--height", "90"});
+  ASSERT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  std::istringstream lines(run.out);
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("|", 0) == 0) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 4u) << run.out;
+  EXPECT_NE(rows[0].find("ACC fps"), std::string::npos);
+  EXPECT_NE(rows[0].find("bilinear fps"), std::string::npos);
+  EXPECT_NE(rows[0].find("mesh fps"), std::string::npos);
+  EXPECT_EQ(rows[2].rfind("| 2 | 704 |", 0), 0u) << rows[2];  // 88 faces x 2 x 2^2 triangles
+  EXPECT_EQ(rows[3].rfind("| 5 | 4400 |", 0), 0u) << rows[3];
+}
+
 TEST(ViewerCli, ListsDevicesAndMarksTheDefault) {
   ProcessResult run = runViewer({"--list-devices", "--validate"});
   ASSERT_EQ(run.exitCode, 0) << run.err;
