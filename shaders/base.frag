@@ -4,6 +4,8 @@
 #include "cubist/shaders/shading.glsl"
 
 layout(push_constant) uniform Push { DrawConstants draw; };
+// The colour mode picks the pipeline (see draw_interface.h).
+layout(constant_id = CUBIST_SPEC_BASE_COLOR_MODE) const uint kColorMode = CUBIST_COLOR_SHADED;
 
 layout(location = 0) in vec3 inNormal;
 layout(location = 1) flat in uint inPatch;
@@ -12,13 +14,14 @@ layout(location = 2) flat in uint inIrregular;
 layout(location = 0) out vec4 outColor;
 
 void main() {
-  if (draw.colorMode == CUBIST_COLOR_NORMALS) {
+  const uint colorMode = kColorMode;
+  if (colorMode == CUBIST_COLOR_NORMALS) {
     outColor = vec4(0.5 * normalize(inNormal) + 0.5, 1.0);
     return;
   }
   vec3 albedo = vec3(0.80, 0.78, 0.74);
-  if (draw.colorMode == CUBIST_COLOR_PATCHES) albedo = patchColor(inPatch);
-  if (draw.colorMode == CUBIST_COLOR_IRREGULAR) albedo = irregularColor(inIrregular);
+  if (colorMode == CUBIST_COLOR_PATCHES) albedo = patchColor(inPatch);
+  if (colorMode == CUBIST_COLOR_IRREGULAR) albedo = irregularColor(inIrregular);
   // Linear colour: the sRGB attachment encodes it on store.
   outColor = vec4(shade(albedo, inNormal, draw.headlight.xyz), 1.0);
 }

@@ -14,6 +14,8 @@ layout(std430, set = 0, binding = CUBIST_BINDING_TILES) readonly buffer Tiles { 
 layout(set = 0, binding = CUBIST_BINDING_NORMALS) uniform sampler2DArray normalMap;
 
 layout(push_constant) uniform Push { PatchConstants pc; };
+layout(constant_id = CUBIST_SPEC_NORMAL_MAP) const bool kNormalMap = false;
+layout(constant_id = CUBIST_SPEC_COLOR_MODE) const uint kColorMode = CUBIST_PATCH_COLOR_SHADED;
 
 layout(location = 0) in vec3 inNormal;
 layout(location = 1) flat in uvec4 inRecord;  // face, kind and edge flags, square, irregular corners
@@ -22,9 +24,9 @@ layout(location = 2) in vec2 inUv;
 layout(location = 0) out vec4 outColor;
 
 void main() {
-  uint mode = pc.list.w & 255u;
+  const uint mode = kColorMode;
   vec3 n = normalize(inNormal);
-  if ((pc.list.w & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0u) {
+  if (kNormalMap) {
     CubistTile tile = tiles[inRecord.x];
     vec2 footprint = fwidth(inUv) * float(tile.size);
     float texelsPerPixel = max(max(footprint.x, footprint.y), 1.0);

@@ -8,7 +8,7 @@
 //   CUBIST_BILINEAR       a bare bilinear patch through the four corners, no displacement
 //                         (benchmark baseline)
 //
-// Displacement (flag CUBIST_PATCH_FLAG_DISPLACEMENT): the asset's tile of the face, sampled
+// Displacement (specialization constant kDisplacement): the asset's tile of the face, sampled
 // with the engine's displacement_sampling.h (four texelFetch taps, blended in the shader) at
 // the tile level that matches the tessellation density: the edge's own outer level on an
 // edge, the larger inner level inside. Vector displacement adds p + S d, S the displacement
@@ -35,6 +35,10 @@ layout(quads, fractional_odd_spacing, ccw) in;
 #endif
 
 layout(push_constant) uniform Push { PatchConstants pc; };
+layout(constant_id = CUBIST_SPEC_DISPLACEMENT) const bool kDisplacement = false;
+// With displacement: the shading normal from the normal map at the vertex, with the
+// displacement's taps (else patch.frag samples it per pixel, or the ACC normal is used).
+layout(constant_id = CUBIST_SPEC_VERTEX_NORMAL_MAP) const bool kVertexNormalMap = false;
 
 layout(location = 0) in vec3 inPoint[];
 layout(location = 1) patch in uvec4 inRecord;
@@ -42,6 +46,7 @@ layout(location = 1) patch in uvec4 inRecord;
 #ifndef CUBIST_BILINEAR
 layout(std430, set = 0, binding = CUBIST_BINDING_TILES) readonly buffer Tiles { CubistTile tiles[]; };
 layout(set = 0, binding = CUBIST_BINDING_DISPLACEMENT) uniform sampler2DArray displacementMap;
+layout(set = 0, binding = CUBIST_BINDING_NORMALS) uniform sampler2DArray normalMap;
 #endif
 
 layout(location = 0) out vec3 outNormal;
@@ -95,6 +100,7 @@ void main() {
 
   vec3 position;
   vec3 normal;
+  vec3 shadingNormal;
   int edge = cubistBoundaryEdge(u, v);
   float s = -1.0;
   uint level = 0u;
@@ -106,15 +112,17 @@ void main() {
   vec3 c3 = regular ? cp[12] : cp[15];
   position = mix(mix(c0, c1, u), mix(c3, c2, u), v);
   normal = normalize(cross(mix(c1 - c0, c2 - c3, v), mix(c3 - c0, c2 - c1, u)));
+  shadingNormal = normal;
 #else
   vec3 du;
   vec3 dv;
   cubistEvalPatch(kind, edgeFlags, cp, u, v, position, normal, du, dv);
+  shadingNormal = normal;
   if (edge >= 0) {
     s = cubistCanonicalS(edgeFlags, edge, (edge == 0 || edge == 2) ? u : v);
     position = cubistEvalEdge(kind, edgeFlags, cp, edge, s);
   }
-  if ((pc.list.w & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0u) {
+  if (kDisplacement) {
     CubistTile tile = tiles[inRecord.x];
     float density = edge >= 0 ? gl_TessLevelOuter[(edge + 1) % 4] : max(gl_TessLevelInner[0], gl_TessLevelInner[1]);
     level = cubistDisplacementLevelForTessLevel(tile, density);
@@ -129,6 +137,13 @@ void main() {
     precise vec3 d = pc.headlight.w * cubistBlendTaps(t00, t10, t01, t11, taps);
     uint mode = (pc.list.w & CUBIST_PATCH_FLAG_NORMAL_MODE) != 0u ? kCubistDisplacementNormal : kCubistDisplacementVector;
     position = cubistApplyDisplacement(mode, position, normal, d);
+    if (kVertexNormalMap) {
+      vec3 mapped = cubistBlendTaps(texelFetch(normalMap, ivec3(taps.x0, taps.y0, layer), lod).xyz,
+                                    texelFetch(normalMap, ivec3(taps.x1, taps.y0, layer), lod).xyz,
+                                    texelFetch(normalMap, ivec3(taps.x0, taps.y1, layer), lod).xyz,
+                                    texelFetch(normalMap, ivec3(taps.x1, taps.y1, layer), lod).xyz, taps);
+      if (dot(mapped, mapped) > 1e-12) shadingNormal = normalize(mapped);
+    }
   }
 #endif
 
@@ -140,7 +155,7 @@ void main() {
   }
 #endif
 
-  outNormal = normal;
+  outNormal = shadingNormal;
   outRecord = inRecord;
   outUv = vec2(u, v);
   gl_Position = pc.viewProjection * vec4(position, 1.0);

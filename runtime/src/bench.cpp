@@ -135,7 +135,7 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
                              vk::PatchVariant::Bilinear);
   vk::UniquePipelineLayout baseLayout = vk::createBaseLayout(device.get());
   vk::UniquePipeline basePipeline =
-      vk::createGraphicsPipeline(device.get(), vk::baseSurfaceDesc(), baseLayout.get(), target.pass());
+      vk::createGraphicsPipeline(device.get(), vk::baseSurfaceDesc(CUBIST_COLOR_SHADED), baseLayout.get(), target.pass());
 
   float aspect = static_cast<float>(extent.width) / static_cast<float>(extent.height);
   vk::FrameView view{extent, options.azimuthDegrees, options.elevationDegrees,
@@ -149,7 +149,9 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
   out << "cubist-view --bench: " << faces << " faces (" << patches.regular.count << " Regular, "
       << patches.gregory.count << " Gregory), " << extent.width << "x" << extent.height << ", " << props.deviceName
       << "; equal spacing, uniform levels, " << options.vertexBudget << " evaluated vertices per patch draw; ACC "
-      << (displaced ? "with displacement and normal map" : "(the asset has no displacement)")
+      << (displaced ? (options.normalMap == NormalMapSampling::Pixel ? "with displacement and normal map per pixel"
+                                                                      : "with displacement and normal map per vertex")
+                    : "(the asset has no displacement)")
       << ", bilinear without, mesh = the same triangles pre-tessellated on the CPU"
       << (displaced ? " (displaced, normal-mapped normals per vertex)" : "") << "; median of " << options.timedFrames
       << " rounds of one fence-timed frame per variant, after " << options.warmupFrames
@@ -171,7 +173,7 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
     const std::vector<FrameFn> variants = {
         [&](VkCommandBuffer cmd) {
           setViewport(cmd, extent);
-          return acc.record(cmd, constants, false, view.tess.vertexBudget).drawCalls;
+          return acc.record(cmd, constants, false, view.tess.vertexBudget, options.normalMap).drawCalls;
         },
         [&](VkCommandBuffer cmd) {
           setViewport(cmd, extent);

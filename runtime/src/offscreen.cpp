@@ -105,7 +105,8 @@ vk::FrameView frameView(const RenderOptions& options, const DrawMesh& mesh) {
                        options.base,
                        options.tess,
                        options.displacement,
-                       options.displacementScale};
+                       options.displacementScale,
+                       options.normalMap};
 }
 
 }  // namespace

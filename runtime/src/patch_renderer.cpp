@@ -70,7 +70,7 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
   bindings.push_back({CUBIST_BINDING_DISPLACEMENT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
                       VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
   bindings.push_back({CUBIST_BINDING_NORMALS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                      VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
+                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
   if (capture)
     bindings.push_back({CUBIST_BINDING_CAPTURE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                         VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
@@ -126,36 +126,48 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
   layout_ = createPipelineLayout(device.get(), std::span<const VkDescriptorSetLayout>(&setLayout, 1), kPushStages,
                                  sizeof(gpu::PatchConstants));
 
+  pass_ = pass;
+  lineMode_ = !capture && features.fillModeNonSolid;
+}
+
+VkPipeline PatchRenderer::pipeline(int list, bool line, uint32_t colorMode, bool displaced,
+                                   runtime::NormalMapSampling normals) const {
+  const bool perPixel = displaced && normals == runtime::NormalMapSampling::Pixel;
+  const bool perVertex = displaced && normals == runtime::NormalMapSampling::Vertex;
+  const uint32_t key = static_cast<uint32_t>(list) | (line ? 2u : 0u) | (perPixel ? 4u : 0u) |
+                       (perVertex ? 8u : 0u) | (displaced ? 16u : 0u) | (colorMode << 5);
+  auto found = pipelines_.find(key);
+  if (found != pipelines_.end()) return found->second.get();
   const uint32_t pointsPerList[2] = {kAccRegularPointCount, kAccGregoryPointCount};
-  for (int list = 0; list < 2; ++list) {
-    for (int line = 0; line < 2; ++line) {
-      if (line && (capture || !features.fillModeNonSolid)) continue;
-      PipelineDesc desc;
-      desc.vertexSpirv = shaders::patch_vert();
-      desc.tessControlSpirv = shaders::patch_tesc();
-      desc.tessEvaluationSpirv = evaluationSpirv(variant, spacing);
-      desc.fragmentSpirv = line ? shaders::patch_wire_frag() : shaders::patch_frag();
-      desc.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
-      desc.patchControlPoints = pointsPerList[list];
-      desc.rasterizerDiscard = capture;
-      // The evaluation stage emits (u, v) counter-clockwise; with Vulkan's upper-left domain
-      // origin and du x dv pointing outward, front faces come out clockwise on screen.
-      desc.frontFace = VK_FRONT_FACE_CLOCKWISE;
-      if (line) {
-        desc.polygonMode = VK_POLYGON_MODE_LINE;
-        desc.depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
-        desc.depthWrite = false;
-      } else {
-        // As the base pass: pushed back a little so the wireframe lines win on visible faces.
-        desc.depthBias = DepthBias{1.0f, 1.0f};
-      }
-      pipelines_[list][line] = createGraphicsPipeline(device.get(), desc, layout_.get(), pass);
-    }
+  PipelineDesc desc;
+  desc.vertexSpirv = shaders::patch_vert();
+  desc.tessControlSpirv = shaders::patch_tesc();
+  desc.tessEvaluationSpirv = evaluationSpirv(variant_, spacing_);
+  desc.fragmentSpirv = line ? shaders::patch_wire_frag() : shaders::patch_frag();
+  desc.tessEvaluationConstants = {{CUBIST_SPEC_DISPLACEMENT, displaced ? 1u : 0u},
+                                  {CUBIST_SPEC_VERTEX_NORMAL_MAP, perVertex ? 1u : 0u}};
+  if (!line)
+    desc.fragmentConstants = {{CUBIST_SPEC_NORMAL_MAP, perPixel ? 1u : 0u}, {CUBIST_SPEC_COLOR_MODE, colorMode}};
+  desc.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
+  desc.patchControlPoints = pointsPerList[list];
+  desc.rasterizerDiscard = variant_ == PatchVariant::Capture;
+  // The evaluation stage emits (u, v) counter-clockwise; with Vulkan's upper-left domain
+  // origin and du x dv pointing outward, front faces come out clockwise on screen.
+  desc.frontFace = VK_FRONT_FACE_CLOCKWISE;
+  if (line) {
+    desc.polygonMode = VK_POLYGON_MODE_LINE;
+    desc.depthCompare = VK_COMPARE_OP_LESS_OR_EQUAL;
+    desc.depthWrite = false;
+  } else {
+    // As the base pass: pushed back a little so the wireframe lines win on visible faces.
+    desc.depthBias = DepthBias{1.0f, 1.0f};
   }
+  return pipelines_.emplace(key, createGraphicsPipeline(device_->get(), desc, layout_.get(), pass_))
+      .first->second.get();
 }
 
 PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
-                                     uint32_t vertexBudget) const {
+                                     uint32_t vertexBudget, runtime::NormalMapSampling normals) const {
   PatchDrawStats stats;
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 0, nullptr);
   const runtime::PatchList* lists[2] = {&mesh_->regular, &mesh_->gregory};
@@ -164,16 +176,17 @@ PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConsta
     if (lists[list]->count > 0)
       ranges[list] = runtime::planListDraws(*mesh_, *lists[list], constants, spacing_, vertexBudget);
 
-  const int passes = wireframe && pipelines_[0][1] ? 2 : 1;
+  uint32_t flags = constants.list.w & ~CUBIST_PATCH_FLAG_NORMAL_MODE;
+  if (!textures_.present) flags &= ~CUBIST_PATCH_FLAG_DISPLACEMENT;
+  if (textures_.mode == DisplacementMode::Normal) flags |= CUBIST_PATCH_FLAG_NORMAL_MODE;
+  const bool displaced = (flags & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
+  const int passes = wireframe && lineMode_ ? 2 : 1;
   for (int line = 0; line < passes; ++line) {
     for (int list = 0; list < 2; ++list) {
       const runtime::PatchList& patches = *lists[list];
       if (patches.count == 0) continue;
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[list][line].get());
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline(list, line != 0, flags & 255u, displaced, normals));
       gpu::PatchConstants pc = constants;
-      uint32_t flags = constants.list.w & ~CUBIST_PATCH_FLAG_NORMAL_MODE;
-      if (!textures_.present) flags &= ~CUBIST_PATCH_FLAG_DISPLACEMENT;
-      if (textures_.mode == DisplacementMode::Normal) flags |= CUBIST_PATCH_FLAG_NORMAL_MODE;
       pc.list = glm::uvec4(patches.firstPoint, patches.firstRecord, patches.pointsPerPatch, flags);
       vkCmdPushConstants(cmd, layout_.get(), kPushStages, 0, sizeof(pc), &pc);
       for (const runtime::DrawRange& range : ranges[list]) {

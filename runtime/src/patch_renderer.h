@@ -2,6 +2,7 @@
 // The ACC patch pipelines: Regular and Gregory patch lists, each drawn in batches (see
 // patch_mesh.h), filled and optionally as a wireframe of the tessellated triangles. Owns the
 // control-point and record buffers, the descriptor set and the pipelines.
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -36,7 +37,8 @@ public:
   // carries the camera, tessellation and colour; the list fields are filled in here, and the
   // displacement flag is dropped where there is none to draw (no data, bilinear variant).
   PatchDrawStats record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
-                        uint32_t vertexBudget) const;
+                        uint32_t vertexBudget,
+                        runtime::NormalMapSampling normals = runtime::NormalMapSampling::Pixel) const;
 
   // Capture: zeroes the counter (call before submitting), and reads what the last frame
   // wrote (after its fence). `written` is how many vertices the shader tried to append.
@@ -64,8 +66,13 @@ private:
   UniqueDescriptorPool pool_;
   VkDescriptorSet set_ = VK_NULL_HANDLE;  // freed with the pool
   UniquePipelineLayout layout_;
-  // [list: Regular, Gregory][pass: fill, line]
-  UniquePipeline pipelines_[2][2];
+  VkRenderPass pass_ = VK_NULL_HANDLE;
+  bool lineMode_ = false;  // the wireframe pass is available
+  // Built on first use, one per list (Regular, Gregory), pass (fill, line), colour mode and
+  // displacement on/off (specialization constants; see patch_interface.h).
+  VkPipeline pipeline(int list, bool line, uint32_t colorMode, bool displaced,
+                      runtime::NormalMapSampling normals) const;
+  mutable std::map<uint32_t, UniquePipeline> pipelines_;
 };
 
 }  // namespace cubist::vk

@@ -102,21 +102,42 @@ UniquePipeline createGraphicsPipeline(VkDevice device, const PipelineDesc& desc,
                 "tessellation stages go with a patch list");
   std::vector<UniqueShaderModule> modules;
   std::vector<VkPipelineShaderStageCreateInfo> stages;
-  auto addStage = [&](VkShaderStageFlagBits stage, std::span<const uint32_t> spirv) {
+  // Stable storage for the specialization data the stage infos point to.
+  struct Specialization {
+    std::vector<VkSpecializationMapEntry> entries;
+    std::vector<uint32_t> data;
+    VkSpecializationInfo info{};
+  };
+  std::vector<Specialization> specializations;
+  specializations.reserve(4);
+  auto addStage = [&](VkShaderStageFlagBits stage, std::span<const uint32_t> spirv,
+                      const SpecializationConstants& constants) {
     modules.push_back(createShaderModule(device, spirv));
     VkPipelineShaderStageCreateInfo info{};
     info.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
     info.stage = stage;
     info.module = modules.back().get();
     info.pName = "main";
+    if (!constants.empty()) {
+      Specialization& s = specializations.emplace_back();
+      for (const auto& [id, value] : constants) {
+        s.entries.push_back({id, static_cast<uint32_t>(s.data.size() * sizeof(uint32_t)), sizeof(uint32_t)});
+        s.data.push_back(value);
+      }
+      s.info.mapEntryCount = static_cast<uint32_t>(s.entries.size());
+      s.info.pMapEntries = s.entries.data();
+      s.info.dataSize = s.data.size() * sizeof(uint32_t);
+      s.info.pData = s.data.data();
+      info.pSpecializationInfo = &s.info;
+    }
     stages.push_back(info);
   };
-  addStage(VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv);
+  addStage(VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv, {});
   if (tessellated) {
-    addStage(VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv);
-    addStage(VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv);
+    addStage(VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv, {});
+    addStage(VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv, desc.tessEvaluationConstants);
   }
-  addStage(VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragmentSpirv);
+  addStage(VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragmentSpirv, desc.fragmentConstants);
 
   VkPipelineTessellationStateCreateInfo tessellation{};
   tessellation.sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO;

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "vk_handles.h"
@@ -16,6 +17,9 @@ UniqueRenderPass createRenderPass(VkDevice device, VkFormat colorFormat, VkForma
 
 UniqueFramebuffer createFramebuffer(VkDevice device, VkRenderPass pass, VkImageView color,
                                     VkImageView depth, VkExtent2D extent);
+
+// 32-bit specialization constants of one stage: (constant_id, value) pairs.
+using SpecializationConstants = std::vector<std::pair<uint32_t, uint32_t>>;
 
 struct DepthBias {
   float constantFactor = 0.0f;
@@ -31,6 +35,8 @@ struct PipelineDesc {
   std::span<const uint32_t> tessControlSpirv;
   std::span<const uint32_t> tessEvaluationSpirv;
   uint32_t patchControlPoints = 0;
+  SpecializationConstants tessEvaluationConstants;
+  SpecializationConstants fragmentConstants;
   VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
   bool rasterizerDiscard = false;
   std::vector<VkVertexInputBindingDescription> bindings;

@@ -24,11 +24,12 @@ UniquePipelineLayout createBaseLayout(VkDevice device) {
                               sizeof(gpu::DrawConstants));
 }
 
-PipelineDesc baseSurfaceDesc() {
+PipelineDesc baseSurfaceDesc(uint32_t colorMode) {
   using runtime::SurfaceVertex;
   PipelineDesc desc;
   desc.vertexSpirv = shaders::base_vert();
   desc.fragmentSpirv = shaders::base_frag();
+  desc.fragmentConstants = {{CUBIST_SPEC_BASE_COLOR_MODE, colorMode}};
   desc.bindings = {{0, sizeof(SurfaceVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
   desc.attributes = {
       {CUBIST_ATTRIB_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(SurfaceVertex, position)},
@@ -111,7 +112,8 @@ SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh
       surfaceVertices_(createDeviceBuffer(device, bytesOf(mesh.triangles), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
       edgeVertices_(createDeviceBuffer(device, bytesOf(mesh.edges), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
       layout_(createBaseLayout(device.get())),
-      surface_(createGraphicsPipeline(device.get(), baseSurfaceDesc(), layout_.get(), pass)),
+      device_(device.get()),
+      pass_(pass),
       wire_(createGraphicsPipeline(device.get(), wireDesc(), layout_.get(), pass)) {
   if (patches) patches_.emplace(device, *patches, displacement, pass, spacing, PatchVariant::Acc);
 }
@@ -137,14 +139,20 @@ PatchDrawStats SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view)
   vkCmdSetScissor(cmd, 0, 1, &scissor);
   if (!view.base) {
     CUBIST_ASSERT(patches_.has_value(), "the ACC surface needs the patch renderer");
-    return patches_->record(cmd, patchConstants(mesh_, view), view.wireframe, view.tess.vertexBudget);
+    return patches_->record(cmd, patchConstants(mesh_, view), view.wireframe, view.tess.vertexBudget, view.normalMap);
   }
   vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                      sizeof(constants), &constants);
 
   VkDeviceSize offset = 0;
   VkBuffer surfaceBuffer = surfaceVertices_.buffer.get();
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, surface_.get());
+  auto surface = surfaces_.find(constants.colorMode);
+  if (surface == surfaces_.end())
+    surface = surfaces_
+                  .emplace(constants.colorMode, createGraphicsPipeline(device_, baseSurfaceDesc(constants.colorMode),
+                                                                       layout_.get(), pass_))
+                  .first;
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, surface->second.get());
   vkCmdBindVertexBuffers(cmd, 0, 1, &surfaceBuffer, &offset);
   vkCmdDraw(cmd, static_cast<uint32_t>(mesh_.triangles.size()), 1, 0, 0);
 

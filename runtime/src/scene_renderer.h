@@ -2,6 +2,7 @@
 // Draws the asset into a render pass: the tessellated ACC surface (PatchRenderer), or the
 // flat base mesh (the shaded or patch-coloured quads, optionally their edges). Owns the base
 // vertex buffers and pipelines, and the patch renderer when the device can tessellate.
+#include <map>
 #include <optional>
 
 #include "cubist/runtime/view.h"
@@ -24,6 +25,7 @@ struct FrameView {
   runtime::TessOptions tess;
   bool displacement = true;
   float displacementScale = 1.0f;
+  runtime::NormalMapSampling normalMap = runtime::NormalMapSampling::Pixel;
 };
 
 class SceneRenderer {
@@ -46,7 +48,10 @@ private:
   Buffer surfaceVertices_;
   Buffer edgeVertices_;
   UniquePipelineLayout layout_;
-  UniquePipeline surface_;
+  VkDevice device_ = VK_NULL_HANDLE;
+  VkRenderPass pass_ = VK_NULL_HANDLE;
+  // The base surface pass per colour mode (a specialization constant), built on first use.
+  mutable std::map<uint32_t, UniquePipeline> surfaces_;
   UniquePipeline wire_;
   std::optional<PatchRenderer> patches_;
 };
@@ -57,7 +62,7 @@ gpu::PatchConstants patchConstants(const runtime::DrawMesh& framing, const Frame
 
 // The base surface pass (base.vert/base.frag: SurfaceVertex triangles, DrawConstants push
 // constants), also used by the benchmark's pre-tessellated mesh, and its pipeline layout.
-PipelineDesc baseSurfaceDesc();
+PipelineDesc baseSurfaceDesc(uint32_t colorMode);
 UniquePipelineLayout createBaseLayout(VkDevice device);
 gpu::DrawConstants baseConstants(const runtime::DrawMesh& framing, const FrameView& view);
 

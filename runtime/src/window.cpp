@@ -302,7 +302,7 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
 
     vk::FrameView view{swapchain->extent(), controls.azimuth, controls.elevation, controls.distance,
                        controls.wireframe, controls.color, controls.base, controls.tess,
-                       controls.displacement, controls.displacementScale};
+                       controls.displacement, controls.displacementScale, options.normalMap};
     recordFrame(frame.cmd, pass.get(), *swapchain, image, renderer, view);
 
     // Frame time: between consecutive frames (FIFO paces them), smoothed; title twice a second.

@@ -3,6 +3,7 @@
 // displacement), in-process on lavapipe with validation on: GPU equals CPU (engine's
 // displacedPosition, and evaluate() with displacement off), and no cracks with the
 // displacement on, as in patch_test.cpp.
+#include <cmath>
 #include <cstdlib>
 #include <set>
 
@@ -94,6 +95,31 @@ TEST_F(SamplePatches, SharedEdgesAreBitIdentical) {
               << " vertex pairs and " << report.cornerVertices << " corners compared, " << report.mismatches
               << " differ\n";
   }
+}
+
+// The normal map per pixel or per vertex: the same lighting up to the detail that the
+// tessellation cannot carry; displacement off differs far more (the bare ACC surface).
+TEST_F(SamplePatches, NormalMapPerVertexApproximatesPerPixel) {
+  runtime::ValidationLog log;
+  runtime::GpuOptions gpu;
+  gpu.validation = true;
+  gpu.log = &log;
+  runtime::RenderOptions o = options(8.0f, runtime::TessSpacing::FractionalOdd);
+  o.width = o.height = 200;
+  const runtime::RgbaImage pixel = runtime::renderOffscreen(asset_, o, gpu);
+  o.normalMap = runtime::NormalMapSampling::Vertex;
+  const runtime::RgbaImage vertex = runtime::renderOffscreen(asset_, o, gpu);
+  o.displacement = false;
+  const runtime::RgbaImage bare = runtime::renderOffscreen(asset_, o, gpu);
+  for (const std::string& m : log.messages) ADD_FAILURE() << m;
+  auto meanDifference = [](const runtime::RgbaImage& a, const runtime::RgbaImage& b) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) sum += std::abs(int(a.pixels[i]) - int(b.pixels[i]));
+    return sum / static_cast<double>(a.pixels.size());
+  };
+  const double vertexVsPixel = meanDifference(pixel, vertex), bareVsPixel = meanDifference(pixel, bare);
+  EXPECT_GT(vertexVsPixel, 0.0);
+  EXPECT_LT(vertexVsPixel, 0.5 * bareVsPixel) << vertexVsPixel << " vs " << bareVsPixel;
 }
 
 }  // namespace

@@ -19,6 +19,12 @@ namespace cubist::runtime {
 // extraordinary corners (valence != 4), as the paper's Fig. 12a. Normals: the unit normal.
 enum class ColorMode { Shaded, Patches, Irregular, Normals };
 
+// Where the normal map is sampled for the shading normal of the displaced surface: per
+// pixel in the fragment stage (the detail finer than the tessellation stays), or per
+// evaluated vertex (fewer fetches where pixels outnumber vertices; on lavapipe slower,
+// because texel fetches in its evaluation stage cost far more than in its fragment stage).
+enum class NormalMapSampling { Pixel, Vertex };
+
 // How the tessellator spaces an edge's vertices for a level (Vulkan's equal_spacing or
 // fractional_odd_spacing).
 enum class TessSpacing { FractionalOdd, Equal };
@@ -52,6 +58,7 @@ struct RenderOptions {
   // surface is p + scale * d (vector mode) or p + scale * h * n (normal mode).
   bool displacement = true;
   float displacementScale = 1.0f;
+  NormalMapSampling normalMap = NormalMapSampling::Pixel;
 };
 
 // Warnings and errors from VK_LAYER_KHRONOS_validation (and the loader), as one line each.
@@ -97,6 +104,7 @@ struct BenchOptions {
   float azimuthDegrees = 35.0f;
   float elevationDegrees = 25.0f;
   uint32_t vertexBudget = TessOptions{}.vertexBudget;
+  NormalMapSampling normalMap = NormalMapSampling::Pixel;  // of the ACC pipelines
 };
 
 // Renders the asset offscreen at each uniform level (equal spacing, so the triangle counts

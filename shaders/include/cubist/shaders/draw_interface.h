@@ -28,6 +28,10 @@ using uint = std::uint32_t;
 #define CUBIST_COLOR_PATCHES 1
 #define CUBIST_COLOR_IRREGULAR 2
 #define CUBIST_COLOR_NORMALS 3
+// base.frag's specialization constant for the colour mode: a shader compiler for a SIMD CPU
+// (lavapipe's) runs both sides of a branch under a mask, so every mode would otherwise cost
+// what all of them do. DrawConstants::colorMode keeps the same value.
+#define CUBIST_SPEC_BASE_COLOR_MODE 2
 
 // Push constants shared by the surface and wire passes. The block uses std430 rules
 // (the Vulkan default for push constants); every member here is 16-byte aligned in both

@@ -46,6 +46,14 @@ using glm::max;
 
 // PatchConstants::list.w bits 0..7: the colour mode; bit 8: displacement (and the normal
 // map) on; bit 9: the asset's displacement is scalar along the normal (else a vector).
+// The colour mode and displacement also pick the pipeline: they are specialization
+// constants of the evaluation and fragment stages (a shader compiler for a SIMD CPU, as
+// lavapipe's, runs both sides of a branch under a mask, so a disabled normal map would
+// otherwise still cost its texel fetches on every pixel).
+#define CUBIST_SPEC_DISPLACEMENT 0  // patch.tese: bool, displacement on
+#define CUBIST_SPEC_NORMAL_MAP 1    // patch.frag: bool, shading normal from the normal map
+#define CUBIST_SPEC_COLOR_MODE 2    // patch.frag: uint, the colour mode
+#define CUBIST_SPEC_VERTEX_NORMAL_MAP 3  // patch.tese: bool, shading normal from the normal map per vertex
 #define CUBIST_PATCH_COLOR_SHADED 0u
 #define CUBIST_PATCH_COLOR_PATCHES 1u
 #define CUBIST_PATCH_COLOR_IRREGULAR 2u
