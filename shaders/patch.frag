@@ -31,14 +31,28 @@ void main() {
     vec2 footprint = fwidth(inUv) * float(tile.size);
     float texelsPerPixel = max(max(footprint.x, footprint.y), 1.0);
     uint level = min(uint(log2(texelsPerPixel)), tile.levels - 1u);
-    vec2 uv = clamp(inUv, vec2(0.0), vec2(1.0));
-    CubistTaps taps = cubistDisplacementTaps(tile, uv.x, uv.y, level);
-    int lod = int(taps.level);
+    // The tile's bilinear taps (displacement_sampling.h's addressing, cubistTileAxis), without
+    // cubistDisplacementTaps' exact edge path: a shading normal needs no bit-identical edges,
+    // and this stage runs for every pixel.
+    uint ox;
+    uint oy;
+    cubistTileOrigin(tile, level, ox, oy);
+    uint r = cubistTileResolution(tile.size, level);
+    uint i0;
+    uint i1;
+    uint j0;
+    uint j1;
+    float fx;
+    float fy;
+    cubistTileAxis(inUv.x, r, false, i0, i1, fx);
+    cubistTileAxis(inUv.y, r, false, j0, j1, fy);
+    int lod = int(level);
     int layer = int(tile.layer);
-    vec3 mapped = cubistBlendTaps(texelFetch(normalMap, ivec3(taps.x0, taps.y0, layer), lod).xyz,
-                                  texelFetch(normalMap, ivec3(taps.x1, taps.y0, layer), lod).xyz,
-                                  texelFetch(normalMap, ivec3(taps.x0, taps.y1, layer), lod).xyz,
-                                  texelFetch(normalMap, ivec3(taps.x1, taps.y1, layer), lod).xyz, taps);
+    vec3 t00 = texelFetch(normalMap, ivec3(ox + i0, oy + j0, layer), lod).xyz;
+    vec3 t10 = texelFetch(normalMap, ivec3(ox + i1, oy + j0, layer), lod).xyz;
+    vec3 t01 = texelFetch(normalMap, ivec3(ox + i0, oy + j1, layer), lod).xyz;
+    vec3 t11 = texelFetch(normalMap, ivec3(ox + i1, oy + j1, layer), lod).xyz;
+    vec3 mapped = mix(mix(t00, t10, fx), mix(t01, t11, fx), fy);
     if (dot(mapped, mapped) > 1e-12) n = normalize(mapped);
   }
   if (mode == CUBIST_PATCH_COLOR_NORMALS) {
