@@ -5,22 +5,10 @@
 
 #include "cubist/engine/error.h"
 #include "segmentation_graph.h"
+#include "union_find.h"
 
 namespace cubist::detail {
 namespace {
-
-class UnionFind {
-public:
-  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
-  uint32_t find(uint32_t x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  void unite(uint32_t a, uint32_t b) { parent_[find(a)] = find(b); }
-
-private:
-  std::vector<uint32_t> parent_;
-};
 
 int cornerOf(const std::array<uint32_t, 3>& t, uint32_t v) {
   return t[0] == v ? 0 : (t[1] == v ? 1 : 2);

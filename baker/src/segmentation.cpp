@@ -11,6 +11,7 @@
 
 #include "cubist/engine/error.h"
 #include "segmentation_graph.h"
+#include "union_find.h"
 
 namespace cubist {
 namespace {
@@ -185,13 +186,9 @@ namespace {
 // strokes (or from the largest piece): such a piece makes an annulus, so they are dropped.
 std::vector<std::size_t> strandedPointSamples(const Builder& builder) {
   const std::size_t n = builder.meshSample.size();
-  std::vector<uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  const auto find = [&](uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (const CutEdge& e : builder.edges) parent[find(e.from)] = find(e.to);
+  detail::UnionFind pieces(n);
+  const auto find = [&](uint32_t x) { return pieces.find(x); };
+  for (const CutEdge& e : builder.edges) pieces.unite(e.from, e.to);
   std::map<uint32_t, std::size_t> size;
   std::set<uint32_t> withStroke;
   for (uint32_t s = 0; s < n; ++s) {
@@ -213,26 +210,22 @@ std::vector<std::size_t> strandedPointSamples(const Builder& builder) {
 // counts only if it has a cut edge; empty when the cut graph is in one piece.
 std::vector<std::pair<uint32_t, uint32_t>> nearestUnjoinedPieces(const Builder& builder, const TriangleMesh& mesh) {
   const std::size_t n = builder.meshSample.size();
-  std::vector<uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  const auto find = [&](uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  detail::UnionFind pieces(n);
+  const auto find = [&](uint32_t x) { return pieces.find(x); };
   std::vector<bool> hasEdge(n, false);
   for (const CutEdge& e : builder.edges) {
-    parent[find(e.from)] = find(e.to);
+    pieces.unite(e.from, e.to);
     hasEdge[e.from] = hasEdge[e.to] = true;
   }
   std::vector<uint32_t> members;
-  std::set<uint32_t> pieces;
+  std::set<uint32_t> roots;
   for (uint32_t s = 0; s < n; ++s)
     if (hasEdge[s]) {
       members.push_back(s);
-      pieces.insert(find(s));
+      roots.insert(find(s));
     }
   std::vector<std::pair<double, std::pair<uint32_t, uint32_t>>> candidates;
-  if (pieces.size() < 2) return {};
+  if (roots.size() < 2) return {};
   for (std::size_t i = 0; i < members.size(); ++i)
     for (std::size_t j = i + 1; j < members.size(); ++j) {
       const uint32_t a = members[i], b = members[j];

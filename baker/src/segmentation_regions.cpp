@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "segmentation_graph.h"
+#include "union_find.h"
 
 namespace cubist::detail {
 
@@ -27,12 +28,8 @@ std::vector<uint32_t> strokeRegionKeys(const TriangleMesh& surface, const std::v
     }
   }
 
-  std::vector<uint32_t> parent(triangleCount);
-  std::iota(parent.begin(), parent.end(), 0u);
-  const auto find = [&](uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  detail::UnionFind pieces(triangleCount);
+  const auto find = [&](uint32_t x) { return pieces.find(x); };
   std::unordered_map<uint64_t, uint32_t> triangleOfDirected;
   triangleOfDirected.reserve(3 * triangleCount);
   for (uint32_t t = 0; t < triangleCount; ++t)
@@ -47,7 +44,7 @@ std::vector<uint32_t> strokeRegionKeys(const TriangleMesh& surface, const std::v
         continue;
       }
       const auto other = triangleOfDirected.find(directed(b, a));
-      if (other != triangleOfDirected.end()) parent[find(t)] = find(other->second);
+      if (other != triangleOfDirected.end()) pieces.unite(t, other->second);
     }
   std::unordered_map<uint32_t, uint32_t> keyOfRoot;
   for (uint32_t t = 0; t < triangleCount; ++t) {

@@ -5,6 +5,8 @@
 // and (when it refers to other chunks) its checks in findInconsistency.
 #include "cubist/engine/asset.h"
 
+#include "cubist/engine/atomic_file.h"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -48,6 +50,8 @@ public:
   std::string_view text() const {
     return {reinterpret_cast<const char*>(chunk_.payload.data()), chunk_.payload.size()};
   }
+  const Chunk& chunk() const { return chunk_; }
+  const std::string& sourceName() const { return sourceName_; }
   [[noreturn]] void fail(const std::string& what, const std::string& detail) const {
     throwDamaged(sourceName_, "chunk '" + chunk_.tag.str() + "' " + what, detail);
   }
@@ -220,6 +224,68 @@ void decodeNormalArray(const Payload& payload, Asset& asset) {
   decodeTextureArray(payload, displacementOf(asset).normals);
 }
 
+// ---- MTGT: morph targets. u32 count; per target u32 name length and the name's bytes;
+// then per target u64 byte length and a texture array encoded as in DMAP. ----
+bool hasMorphTargets(const Asset& asset) { return !asset.morphTargets.empty(); }
+void encodeMorphTargets(const Asset& asset, std::vector<uint8_t>& out) {
+  appendU32(out, static_cast<uint32_t>(asset.morphTargets.size()));
+  for (const AssetMorphTarget& target : asset.morphTargets) {
+    appendU32(out, static_cast<uint32_t>(target.name.size()));
+    out.insert(out.end(), target.name.begin(), target.name.end());
+  }
+  std::vector<uint8_t> array;
+  for (const AssetMorphTarget& target : asset.morphTargets) {
+    array.clear();
+    encodeTextureArray(target.displacement, array);
+    const uint64_t size = array.size();
+    appendU32(out, static_cast<uint32_t>(size & 0xffffffffu));
+    appendU32(out, static_cast<uint32_t>(size >> 32));
+    out.insert(out.end(), array.begin(), array.end());
+  }
+}
+void decodeMorphTargets(const Payload& payload, Asset& asset) {
+  const std::size_t total = payload.count(1, "byte");
+  std::size_t offset = 0;
+  const auto need = [&](std::size_t bytes, const char* what) {
+    if (bytes > total - offset)
+      payload.fail("is truncated", std::string("no room for ") + what + " at byte " +
+                                       std::to_string(offset));
+  };
+  need(4, "the target count");
+  const uint32_t count = loadU32(payload.at(0, 4));
+  offset = 4;
+  if (count == 0 || count > kMaxMorphTargets)
+    payload.fail("has an invalid target count",
+                 std::to_string(count) + ", expected 1.." + std::to_string(kMaxMorphTargets));
+  asset.morphTargets.assign(count, {});
+  for (AssetMorphTarget& target : asset.morphTargets) {
+    need(4, "a name length");
+    const uint32_t length = loadU32(payload.at(offset, 4));
+    offset += 4;
+    if (length > kMaxMorphTargetName)
+      payload.fail("has a target name that is too long", std::to_string(length) + " bytes");
+    need(length, "a name");
+    target.name.assign(reinterpret_cast<const char*>(payload.at(offset, length)), length);
+    offset += length;
+  }
+  const Chunk& chunk = payload.chunk();
+  for (AssetMorphTarget& target : asset.morphTargets) {
+    need(8, "an array length");
+    const uint8_t* s = payload.at(offset, 8);
+    const uint64_t size = uint64_t(loadU32(s)) | (uint64_t(loadU32(s + 4)) << 32);
+    offset += 8;
+    if (size > total - offset)
+      payload.fail("is truncated", "the array of target '" + target.name + "' needs " +
+                                       std::to_string(size) + " bytes, " +
+                                       std::to_string(total - offset) + " left");
+    const Chunk part{chunk.tag, chunk.payload.subspan(offset, std::size_t(size)), chunk.offset};
+    decodeTextureArray(Payload(part, payload.sourceName()), target.displacement);
+    offset += std::size_t(size);
+  }
+  if (offset != total)
+    payload.fail("has trailing bytes", std::to_string(total - offset) + " after the last target");
+}
+
 struct ChunkSchema {
   ChunkTag tag;
   const char* contents;  // for messages
@@ -246,6 +312,8 @@ constexpr ChunkSchema kSchema[] = {
      decodeDisplacementArray, hasDisplacement, "displacement"},
     {chunkTag("NMAP"), "normal texture array", false, encodeNormalArray, decodeNormalArray,
      hasDisplacement, "displacement"},
+    {chunkTag("MTGT"), "morph targets", false, encodeMorphTargets, decodeMorphTargets,
+     hasMorphTargets, nullptr},
 };
 
 std::string formatVec3(const glm::vec3& p) {
@@ -379,6 +447,38 @@ std::optional<Problem> displacementProblem(const Asset& asset) {
   return std::nullopt;
 }
 
+std::optional<Problem> morphTargetProblem(const Asset& asset) {
+  if (asset.morphTargets.size() > kMaxMorphTargets)
+    return Problem{"too many morph targets", std::to_string(asset.morphTargets.size()) +
+                                                 ", at most " + std::to_string(kMaxMorphTargets)};
+  if (!asset.displacement || asset.displacement->mode != DisplacementMode::Vector)
+    return Problem{"morph targets need vector displacement",
+                   asset.displacement ? "the displacement is along the normal" : "the asset has none"};
+  const AssetTextureArray& d = asset.displacement->displacement;
+  for (std::size_t t = 0; t < asset.morphTargets.size(); ++t) {
+    const AssetMorphTarget& target = asset.morphTargets[t];
+    const std::string name = "morph target " + std::to_string(t);
+    if (target.name.empty() || target.name.size() > kMaxMorphTargetName)
+      return Problem{name + " has an invalid name", std::to_string(target.name.size()) + " bytes"};
+    for (const char c : target.name)
+      if (c == '=' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        return Problem{name + " has an invalid name",
+                       "it holds the byte " + hex(static_cast<unsigned char>(c))};
+    for (std::size_t u = 0; u < t; ++u)
+      if (asset.morphTargets[u].name == target.name)
+        return Problem{"morph target name '" + target.name + "' appears twice",
+                       "targets " + std::to_string(u) + " and " + std::to_string(t)};
+    const std::string arrayName = "morph target '" + target.name + "' array";
+    if (std::optional<Problem> p = textureProblem(target.displacement, arrayName.c_str(), 3u)) return p;
+    if (target.displacement.layerSize != d.layerSize || target.displacement.layers != d.layers)
+      return Problem{"morph target '" + target.name + "' does not match the displacement layout",
+                     std::to_string(target.displacement.layers) + " x " +
+                         std::to_string(target.displacement.layerSize) + " against " +
+                         std::to_string(d.layers) + " x " + std::to_string(d.layerSize)};
+  }
+  return std::nullopt;
+}
+
 // What must hold in every asset, whoever wrote it.
 std::optional<Problem> findInconsistency(const Asset& asset) {
   const AssetBaseMesh& base = asset.base;
@@ -404,6 +504,9 @@ std::optional<Problem> findInconsistency(const Asset& asset) {
   }
   if (asset.displacement) {
     if (std::optional<Problem> problem = displacementProblem(asset)) return problem;
+  }
+  if (!asset.morphTargets.empty()) {
+    if (std::optional<Problem> problem = morphTargetProblem(asset)) return problem;
   }
   return metadataProblem(asset.metadataJson);
 }
@@ -436,18 +539,6 @@ std::vector<uint8_t> readWholeFile(const std::filesystem::path& path) {
   }
   ::close(fd);
   return bytes;
-}
-
-// Writes `bytes` to `fd` and flushes them to disk; returns 0 or the errno of the failure.
-int writeAndSync(int fd, std::span<const uint8_t> bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) return errno;
-    done += static_cast<std::size_t>(n);
-  }
-  return ::fsync(fd) == 0 ? 0 : errno;
 }
 
 }  // namespace
@@ -509,27 +600,7 @@ Asset readAsset(const std::filesystem::path& path) {
 }
 
 void writeAsset(const std::filesystem::path& path, const Asset& asset) {
-  const std::vector<uint8_t> bytes = encodeAsset(asset);
-  // Beside the target, so that the rename stays within one filesystem and is atomic.
-  const std::filesystem::path temporary =
-      path.string() + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throwSystem(path, "create the asset's temporary file", errno);
-  int error = writeAndSync(fd, bytes);
-  if (::close(fd) != 0 && error == 0) error = errno;
-  if (error == 0 && ::rename(temporary.c_str(), path.c_str()) != 0) error = errno;
-  if (error != 0) {
-    ::unlink(temporary.c_str());
-    throwSystem(path, "write the asset", error);
-  }
-  // Make the rename itself durable. The asset is already complete at `path`, so a
-  // filesystem that cannot sync directories is no reason to fail.
-  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
-  const int dir = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dir >= 0) {
-    (void)::fsync(dir);
-    ::close(dir);
-  }
+  writeFileAtomically(path, encodeAsset(asset));
 }
 
 }  // namespace cubist
