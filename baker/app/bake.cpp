@@ -83,75 +83,62 @@ void checkOutputFolder(const std::optional<std::filesystem::path>& path, const c
                      " does not exist; create it or choose another " + flag);
 }
 
-}  // namespace
-
-void runBake(const BakeOptions& options) {
-  checkOutputFolder(options.outputPath, "-o");
-  checkOutputFolder(options.reportPath, "--report");
-  StageTimer timer(options.showProgress);
-  json report = {{"format", "cubist-report"}, {"version", 1}};
-
-  timer.begin("load mesh");
-  const LoadedMesh loaded =
-      loadMesh(options.meshPath, {.fillHoles = options.fillHoles,
-                                  .largestComponent = options.largestComponent});
-  timer.end();
+// The mesh report of one loaded input mesh.
+json meshReport(const std::filesystem::path& path, const LoadedMesh& loaded) {
   const MeshLoadReport& m = loaded.report;
-  report["mesh"] = {{"path", options.meshPath.string()},
-                    {"content_hash", contentHash(options.meshPath)},
-                    {"input_vertices", m.inputVertices},
-                    {"input_faces", m.inputFaces},
-                    {"vertices", loaded.mesh.positions.size()},
-                    {"triangles", loaded.mesh.triangles.size()},
-                    {"genus", m.genus},
-                    {"polygons_triangulated", m.polygonsTriangulated},
-                    {"degenerate_faces_dropped", m.degenerateFacesDropped},
-                    {"unreferenced_vertices_dropped", m.unreferencedVerticesDropped},
-                    {"components_dropped", m.componentsDropped},
-                    {"holes_filled", m.holesFilled},
-                    {"hole_triangles_added", m.holeTrianglesAdded}};
+  return {{"path", path.string()},
+          {"content_hash", contentHash(path)},
+          {"input_vertices", m.inputVertices},
+          {"input_faces", m.inputFaces},
+          {"vertices", loaded.mesh.positions.size()},
+          {"triangles", loaded.mesh.triangles.size()},
+          {"genus", m.genus},
+          {"polygons_triangulated", m.polygonsTriangulated},
+          {"degenerate_faces_dropped", m.degenerateFacesDropped},
+          {"unreferenced_vertices_dropped", m.unreferencedVerticesDropped},
+          {"components_dropped", m.componentsDropped},
+          {"holes_filled", m.holesFilled},
+          {"hole_triangles_added", m.holeTrianglesAdded}};
+}
 
-  timer.begin("load polycube");
-  const Polycube polycube = readPolycube(options.polycubePath);
-  const PolycubeSurface surface =
-      buildPolycubeSurface(polycube, options.polycubePath.filename().string());
-  timer.end();
-  if (surface.genus != m.genus) {
+LoadedMesh loadInputMesh(const BakeOptions& options, const std::filesystem::path& path) {
+  return loadMesh(path, {.fillHoles = options.fillHoles, .largestComponent = options.largestComponent});
+}
+
+void checkGenus(const BakeOptions& options, const PolycubeSurface& surface,
+                const std::filesystem::path& meshPath, int genus) {
+  if (surface.genus != genus) {
     throw InputError(options.polycubePath.string() + ": the polycube has genus " +
                      std::to_string(surface.genus) + " but the mesh " +
-                     options.meshPath.filename().string() + " has genus " +
-                     std::to_string(m.genus) +
+                     meshPath.filename().string() + " has genus " + std::to_string(genus) +
                      "; add or remove tunnels in the polycube so the two genera match");
   }
-  report["polycube"] = {{"path", options.polycubePath.string()},
-                        {"content_hash", contentHash(options.polycubePath)},
-                        {"cells", polycube.cells.size()},
-                        {"squares", surface.squareAxis.size()},
-                        {"base_split", polycube.baseSplit},
-                        {"genus", surface.genus}};
+}
 
-  const TriangleMesh polycubeTriangles = triangulate(surface.mesh);
-  timer.begin("load strokes");
-  const StrokeFile strokeFile = options.strokesPath ? readStrokes(*options.strokesPath) : StrokeFile{};
-  const std::string strokesName =
-      options.strokesPath ? options.strokesPath->filename().string() : std::string("default strokes");
-  const SnappedStrokes strokes =
-      snapStrokes(strokeFile, loaded.mesh, polycubeTriangles,
-                  {.snapToleranceFraction = options.snapToleranceFraction}, strokesName);
-  timer.end();
-  report["strokes"] = {{"path", options.strokesPath ? options.strokesPath->string() : ""},
-                       {"content_hash", options.strokesPath ? contentHash(*options.strokesPath) : ""},
-                       {"strokes_in_file", strokeFile.strokes.size()},
-                       {"strokes_after_crossing_splits", strokes.meshStrokes.size()},
-                       {"crossings", strokes.crossingCount},
-                       {"control_points", strokes.controlPoints.size()}};
+struct StrokeInput {
+  std::string name;
+  SnappedStrokes snapped;
+  json report;
+};
 
-  if (options.checkInputsOnly) {
-    report["stages_not_built"] = {"(inputs were only checked)"};
-    if (options.reportPath) writeFileAtomically(*options.reportPath, report.dump(2) + "\n");
-    return;
-  }
+StrokeInput loadStrokeInput(const BakeOptions& options,
+                            const std::optional<std::filesystem::path>& path,
+                            const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles) {
+  const StrokeFile file = path ? readStrokes(*path) : StrokeFile{};
+  StrokeInput in;
+  in.name = path ? path->filename().string() : std::string("default strokes");
+  in.snapped = snapStrokes(file, mesh, polycubeTriangles,
+                           {.snapToleranceFraction = options.snapToleranceFraction}, in.name);
+  in.report = {{"path", path ? path->string() : ""},
+               {"content_hash", path ? contentHash(*path) : ""},
+               {"strokes_in_file", file.strokes.size()},
+               {"strokes_after_crossing_splits", in.snapped.meshStrokes.size()},
+               {"crossings", in.snapped.crossingCount},
+               {"control_points", in.snapped.controlPoints.size()}};
+  return in;
+}
 
+PolycubeMapOptions mapOptionsOf(const BakeOptions& options) {
   PolycubeMapOptions mapOptions;
   mapOptions.levels = options.levels;
   mapOptions.smooth = options.smoothingIterations > 0;
@@ -159,9 +146,11 @@ void runBake(const BakeOptions& options) {
   mapOptions.smoothing.step = options.smoothingStep;
   mapOptions.optimize = options.optimise;
   mapOptions.latticeSamples = options.latticeSamples;
-  mapOptions.debugDir = options.debugDir;
-  const PolycubeMapResult map = buildPolycubeMap(strokes, polycube, surface, mapOptions, strokesName, &timer);
-  report["polycube_map"] = {
+  return mapOptions;
+}
+
+json mapReport(const BakeOptions& options, const PolycubeMapResult& map) {
+  return {
       {"levels", options.levels},
       {"correspondences", map.defaultCorrespondences
                               ? "default: no strokes were given, so the polycube's lattice vertices were "
@@ -192,6 +181,111 @@ void runBake(const BakeOptions& options) {
       {"hausdorff", map.metrics.hausdorff},
       {"hausdorff_mesh_to_grid", map.metrics.meshToGrid},
       {"hausdorff_grid_to_mesh", map.metrics.gridToMesh}};
+}
+
+// A morph target is named by its mesh file's stem.
+std::string morphName(const MorphInput& input) { return input.meshPath.stem().string(); }
+
+struct MorphState {
+  std::string name;
+  LoadedMesh loaded;
+  StrokeInput strokes;
+  json report;
+};
+
+// Fails before any work on morph inputs the asset could not hold.
+void validateMorphInputs(const BakeOptions& options) {
+  if (options.morphTargets.empty()) return;
+  if (options.displacementAlongNormal)
+    throw InputError("--displacement normal: morph targets (a second --mesh) need vector "
+                     "displacement; leave out --displacement normal");
+  if (options.morphTargets.size() > kMaxMorphTargets)
+    throw InputError(std::to_string(options.morphTargets.size()) +
+                     " morph target meshes given, an asset holds at most " +
+                     std::to_string(kMaxMorphTargets) + "; give fewer --mesh");
+  for (std::size_t i = 0; i < options.morphTargets.size(); ++i) {
+    const MorphInput& input = options.morphTargets[i];
+    const std::string name = morphName(input);
+    if (name.empty() || name.size() > kMaxMorphTargetName)
+      throw InputError(input.meshPath.string() + ": the morph target is named by the file's stem, "
+                       "which must be 1 to " + std::to_string(kMaxMorphTargetName) + " bytes; rename the file");
+    for (const char c : name)
+      if (c == '=' || static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+        throw InputError(input.meshPath.string() + ": the morph target name '" + name +
+                         "' (the file's stem) holds '=' or a control character; rename the file");
+    for (std::size_t k = 0; k < i; ++k)
+      if (morphName(options.morphTargets[k]) == name)
+        throw InputError(input.meshPath.string() + ": the morph target name '" + name +
+                         "' (the file's stem) is used by " + options.morphTargets[k].meshPath.string() +
+                         " too; rename one of the files");
+  }
+}
+
+}  // namespace
+
+void runBake(const BakeOptions& options) {
+  checkOutputFolder(options.outputPath, "-o");
+  checkOutputFolder(options.reportPath, "--report");
+  StageTimer timer(options.showProgress);
+  json report = {{"format", "cubist-report"}, {"version", 1}};
+
+  validateMorphInputs(options);
+  timer.begin("load mesh");
+  const LoadedMesh loaded = loadInputMesh(options, options.meshPath);
+  timer.end();
+  const MeshLoadReport& m = loaded.report;
+  report["mesh"] = meshReport(options.meshPath, loaded);
+
+  timer.begin("load polycube");
+  const Polycube polycube = readPolycube(options.polycubePath);
+  const PolycubeSurface surface =
+      buildPolycubeSurface(polycube, options.polycubePath.filename().string());
+  timer.end();
+  checkGenus(options, surface, options.meshPath, m.genus);
+  report["polycube"] = {{"path", options.polycubePath.string()},
+                        {"content_hash", contentHash(options.polycubePath)},
+                        {"cells", polycube.cells.size()},
+                        {"squares", surface.squareAxis.size()},
+                        {"base_split", polycube.baseSplit},
+                        {"genus", surface.genus}};
+
+  const TriangleMesh polycubeTriangles = triangulate(surface.mesh);
+  timer.begin("load strokes");
+  const StrokeInput strokeInput =
+      loadStrokeInput(options, options.strokesPath, loaded.mesh, polycubeTriangles);
+  const SnappedStrokes& strokes = strokeInput.snapped;
+  const std::string& strokesName = strokeInput.name;
+  timer.end();
+  report["strokes"] = strokeInput.report;
+
+  // Morph targets' inputs are checked as the first mesh's are, before any map is built.
+  std::vector<MorphState> morphs;
+  for (const MorphInput& input : options.morphTargets) {
+    timer.begin("load morph target");
+    MorphState& state = morphs.emplace_back(MorphState{
+        morphName(input), loadInputMesh(options, input.meshPath), {}, {}});
+    checkGenus(options, surface, input.meshPath, state.loaded.report.genus);
+    state.strokes = loadStrokeInput(options, input.strokesPath, state.loaded.mesh, polycubeTriangles);
+    state.report = {{"name", state.name},
+                    {"mesh", meshReport(input.meshPath, state.loaded)},
+                    {"strokes", state.strokes.report}};
+    timer.end();
+  }
+
+  if (options.checkInputsOnly) {
+    if (!morphs.empty()) {
+      report["morph_targets"] = json::array();
+      for (const MorphState& state : morphs) report["morph_targets"].push_back(state.report);
+    }
+    report["stages_not_built"] = {"(inputs were only checked)"};
+    if (options.reportPath) writeFileAtomically(*options.reportPath, report.dump(2) + "\n");
+    return;
+  }
+
+  PolycubeMapOptions mapOptions = mapOptionsOf(options);
+  mapOptions.debugDir = options.debugDir;
+  const PolycubeMapResult map = buildPolycubeMap(strokes, polycube, surface, mapOptions, strokesName, &timer);
+  report["polycube_map"] = mapReport(options, map);
   if (options.exportGrid) writeObj(*options.exportGrid, mappedGrid(map.grid, map.map));
 
   timer.begin("base mesh");
@@ -244,6 +338,24 @@ void runBake(const BakeOptions& options) {
       {"texture_bytes", disp.displacementBytes},
       {"dense_mesh_bytes", disp.denseMeshBytes}};
 
+  // The morph targets: each mesh's own map on the same polycube and levels, its
+  // displacement taken on the first mesh's S_0 and tiles (addMorphTarget).
+  if (!morphs.empty()) {
+    json targets = json::array();
+    for (MorphState& state : morphs) {
+      const PolycubeMapResult morphMap = buildPolycubeMap(state.strokes.snapped, polycube, surface,
+                                                          mapOptionsOf(options), state.strokes.name, &timer);
+      timer.begin("morph target displacement");
+      const double largest =
+          addMorphTarget(asset, state.name, state.strokes.snapped.mesh, morphMap.grid, morphMap.map);
+      timer.end();
+      state.report["polycube_map"] = mapReport(options, morphMap);
+      state.report["largest_offset"] = largest;
+      targets.push_back(state.report);
+    }
+    report["morph_targets"] = targets;
+  }
+
   if (options.debugDir) {
     timer.begin("debug output");
     writeDebugOutput(*options.debugDir, loaded.mesh, surface.mesh, &strokes);
@@ -271,6 +383,16 @@ void runBake(const BakeOptions& options) {
                               {"displacement", options.displacementAlongNormal ? "normal" : "vector"}}},
                             {"base_mesh", base}}
                            .dump();
+  if (!morphs.empty()) {
+    json metadata = json::parse(asset.metadataJson);
+    json targets = json::array();
+    for (const MorphState& state : morphs)
+      targets.push_back({{"name", state.name},
+                         {"mesh", state.report["mesh"]["content_hash"]},
+                         {"strokes", state.report["strokes"]["content_hash"]}});
+    metadata["morph_targets"] = targets;
+    asset.metadataJson = metadata.dump();
+  }
   writeOutputs(options, asset, report);
 }
 

@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <string>
+#include <vector>
 #include <exception>
 
 #include "cubist/baker/bake.h"
@@ -12,11 +14,18 @@ int main(int argc, char** argv) {
   CLI::App app{"cubist-bake: turns a dense triangle mesh and a coarse polycube (with optional "
                "sketched strokes) into a Cubist subdivision asset"};
   cubist::BakeOptions options;
-  std::string strokes, report, debugDir;
-  app.add_option("--mesh", options.meshPath, "input triangle mesh (.obj, .ply, .off, .stl)")
-      ->required();
+  std::string report, debugDir;
+  std::vector<std::string> meshes, strokes;
+  app.add_option("--mesh", meshes,
+                 "input triangle mesh (.obj, .ply, .off, .stl); repeat for morph targets: every "
+                 "further mesh is baked against the first one's base mesh, named by its file stem")
+      ->required()
+      ->take_all();
   app.add_option("--polycube", options.polycubePath, "polycube.json")->required();
-  app.add_option("--strokes", strokes, "strokes.json: sketched stroke correspondences");
+  app.add_option("--strokes", strokes,
+                 "strokes.json: sketched stroke correspondences; with several --mesh, one per "
+                 "mesh in the same order (or none)")
+      ->take_all();
   auto* output = app.add_option("-o,--output", options.outputPath, "the asset to write (.cubist)");
   auto* checkOnly = app.add_flag("--check-inputs", options.checkInputsOnly,
                                  "only load and check the inputs (and write --report); no asset");
@@ -73,7 +82,20 @@ int main(int argc, char** argv) {
   if (!exportGrid.empty()) options.exportGrid = exportGrid;
   if (!exportBase.empty()) options.exportBase = exportBase;
 
-  if (!strokes.empty()) options.strokesPath = strokes;
+  if (!strokes.empty() && strokes.size() != meshes.size()) {
+    std::fprintf(stderr,
+                 "cubist-bake: error: %zu --mesh but %zu --strokes; give one --strokes per --mesh "
+                 "(in the same order) or none\n",
+                 meshes.size(), strokes.size());
+    return 1;
+  }
+  options.meshPath = meshes.front();
+  if (!strokes.empty()) options.strokesPath = strokes.front();
+  for (std::size_t i = 1; i < meshes.size(); ++i) {
+    cubist::MorphInput input{meshes[i], std::nullopt};
+    if (!strokes.empty()) input.strokesPath = strokes[i];
+    options.morphTargets.push_back(input);
+  }
   if (!report.empty()) options.reportPath = report;
   if (!debugDir.empty()) options.debugDir = debugDir;
   options.showProgress = ::isatty(STDERR_FILENO) != 0;

@@ -189,4 +189,37 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
   return out;
 }
 
+FaceTiles bakeMapDifference(const QuadMesh& base, const AccPatches& patches,
+                            const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
+                            const GridSurface& grid, const MapSamples& map, uint32_t tileSize) {
+  const std::size_t faces = base.quads.size();
+  const uint32_t R = tileSize;
+  CUBIST_ASSERT(R >= 1 && (R & (R - 1)) == 0, "tile size is a power of two");
+  CUBIST_ASSERT(patches.patches.size() == faces, "one ACC patch per base face");
+  CUBIST_ASSERT(grid.domain.quads.size() == faces * std::size_t(grid.resolution) * grid.resolution,
+                "S_n holds resolution^2 quads per base face");
+  const PhiLookup phi(mesh, meshQuery, grid, map);
+  FaceTiles out;
+  out.size = R;
+  out.channels = 3;
+  const std::size_t perFace = std::size_t(R + 1) * (R + 1);
+  out.data.assign(faces * perFace * 3, 0.0f);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t f = 0; f < faces; ++f) {
+    for (uint32_t j = 0; j <= R; ++j)
+      for (uint32_t i = 0; i <= R; ++i) {
+        const glm::dvec3 target = phi.at(uint32_t(f), i, j, R).point;
+        // Relative to the float position the runtime evaluates, as in bakeDisplacement.
+        const glm::dvec3 p(evaluate(patches, uint32_t(f), float(i) / float(R), float(j) / float(R)).position);
+        const glm::dvec3 delta = target - p;
+        float* d = out.at(f, i, j);
+        d[0] = float(delta.x);
+        d[1] = float(delta.y);
+        d[2] = float(delta.z);
+      }
+  }
+  shareTexels(base, out, false);
+  return out;
+}
+
 }  // namespace cubist

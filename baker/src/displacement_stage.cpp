@@ -1,6 +1,9 @@
 // The displacement stage of cubist-bake (displacement.h).
 #include <omp.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "cubist/baker/dense_export.h"
 #include "cubist/baker/displacement.h"
 #include "cubist/baker/stage_timer.h"
@@ -74,6 +77,29 @@ DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& m
     end();
   }
   return report;
+}
+
+double addMorphTarget(Asset& asset, const std::string& name, const TriangleMesh& mesh,
+                      const GridSurface& grid, const MapSamples& map) {
+  CUBIST_ASSERT(asset.displacement && asset.displacement->mode == DisplacementMode::Vector,
+                "morph targets go with vector displacement");
+  const AssetDisplacement& d = *asset.displacement;
+  QuadMesh base;
+  for (const glm::vec3& p : asset.base.positions) base.positions.emplace_back(p);
+  base.quads = asset.base.quads;
+  const AccPatches patches = buildAccPatches(base);
+  const SurfaceQuery meshQuery(mesh);
+  const FaceTiles tiles = bakeMapDifference(base, patches, mesh, meshQuery, grid, map, d.tileSize);
+  double largest = 0.0;
+  for (std::size_t k = 0; k + 2 < tiles.data.size(); k += 3)
+    largest = std::max(largest, double(std::sqrt(tiles.data[k] * tiles.data[k] +
+                                                 tiles.data[k + 1] * tiles.data[k + 1] +
+                                                 tiles.data[k + 2] * tiles.data[k + 2])));
+  const TileLayout layout = chooseTileLayout(asset.base.quads.size(), d.tileSize);
+  CUBIST_ASSERT(layout.layerSize == d.displacement.layerSize && layout.layers == d.displacement.layers,
+                "the displacement was packed with the same layout");
+  asset.morphTargets.push_back({name, packTileArray(buildTileMips(base, tiles, false), layout)});
+  return largest;
 }
 
 }  // namespace cubist

@@ -2,6 +2,7 @@
 // Sample assets and comparison helpers shared by the asset tests.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "cubist/engine/asset.h"
+#include "cubist/engine/displacement_sampling.h"
 #include "cubist/engine/error.h"
 
 namespace cubist::test {
@@ -69,6 +71,54 @@ inline void expectWellFormedMessage(const std::string& message,
   EXPECT_EQ(message.rfind(source + ": ", 0), 0u) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   EXPECT_NE(message.find("re-bake"), std::string::npos) << message;
+}
+
+inline uint32_t levelCount(uint32_t size) {
+  uint32_t levels = 1;
+  while ((size >> levels) != 0) ++levels;
+  return levels;
+}
+
+inline AssetTextureArray patternArray(uint32_t layerSize, uint32_t layers, uint32_t channels, float scale) {
+  AssetTextureArray a;
+  a.layerSize = layerSize;
+  a.layers = layers;
+  a.channels = channels;
+  for (uint32_t m = 0; m < levelCount(layerSize); ++m) {
+    std::vector<uint16_t>& level = a.levels.emplace_back();
+    const std::size_t n = std::size_t(layers) * (layerSize >> m) * (layerSize >> m) * channels;
+    for (std::size_t i = 0; i < n; ++i)
+      level.push_back(floatToHalf(scale * std::sin(0.37f * float(i) + float(m))));
+  }
+  return a;
+}
+
+// gridAsset(n) with tiles of resolution r in layers `layerSize` wide.
+inline Asset displacedAsset(uint32_t n, uint32_t r, uint32_t layerSize, DisplacementMode mode) {
+  Asset asset = gridAsset(n);
+  AssetDisplacement d;
+  d.mode = mode;
+  d.tileSize = r;
+  uint32_t perLayer = UINT32_MAX;
+  for (uint32_t m = 0; m < displacement_sampling::cubistTileLevelCount(r); ++m) {
+    const uint32_t side = displacement_sampling::cubistTileColumns(layerSize, r, m);
+    perLayer = std::min(perLayer, side * side);
+  }
+  const auto faces = uint32_t(asset.base.quads.size());
+  const uint32_t layers = (faces + perLayer - 1) / perLayer;
+  for (uint32_t f = 0; f < faces; ++f) {
+    const auto& q = asset.base.quads[f];
+    DisplacementTile t{f / perLayer, f % perLayer, r, displacement_sampling::cubistTileLevelCount(r),
+                       (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) |
+                           (q[0] > q[3] ? 8u : 0u),
+                       layerSize, 0, 0};
+    displacement_sampling::cubistTileOrigin(t, 0, t.offsetX, t.offsetY);
+    d.tiles.push_back(t);
+  }
+  d.displacement = patternArray(layerSize, layers, mode == DisplacementMode::Vector ? 3 : 1, 0.01f);
+  d.normals = patternArray(layerSize, layers, 3, 1.0f);
+  asset.displacement = d;
+  return asset;
 }
 
 }  // namespace cubist::test

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -309,6 +311,98 @@ TEST_F(BakeCli, InconsistentStrokesNameTheStrokesAndWriteDebugFiles) {
   expectRefused(result, {"reversed.json", "left-ear", "segmentation-mesh.ply"});
   EXPECT_GT(fs::file_size(dir_ / "debug" / "segmentation-mesh.ply"), 0u);
   EXPECT_GT(fs::file_size(dir_ / "debug" / "segmentation-polycube.ply"), 0u);
+}
+
+}  // namespace
+
+namespace {
+
+// bunny-small stretched by 1.25 along x about its middle: a real mesh file (and its strokes,
+// with the same deformation applied to their mesh points) that the polycube still fits.
+// (Stretching along y or z, or bending, moves the snapped strokes' paths so much that the
+// body loops no longer cut the surfaces alike.)
+std::array<double, 3> deform(std::array<double, 3> p) {
+  const double middle = -0.017;
+  return {middle + 1.25 * (p[0] - middle), p[1], p[2]};
+}
+
+class MorphBake : public BakeCli {
+protected:
+  // Writes bunny-wide.off and bunny-wide.strokes.json into the test folder.
+  void writeWideBunny() {
+    std::ifstream in(kBunnyMesh);
+    std::string header;
+    std::size_t vertices = 0, faces = 0, edges = 0;
+    in >> header >> vertices >> faces >> edges;
+    std::ostringstream off;
+    off.precision(9);
+    off << "OFF\n" << vertices << ' ' << faces << " 0\n";
+    for (std::size_t v = 0; v < vertices; ++v) {
+      std::array<double, 3> p{};
+      in >> p[0] >> p[1] >> p[2];
+      const std::array<double, 3> q = deform(p);
+      off << q[0] << ' ' << q[1] << ' ' << q[2] << '\n';
+    }
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) off << line << '\n';
+    wideMesh_ = write("bunny-wide.off", off.str());
+
+    std::ifstream strokesIn(kBunnyStrokes);
+    nlohmann::json strokes = nlohmann::json::parse(strokesIn);
+    for (auto& stroke : strokes["strokes"]) {
+      auto points = stroke["mesh"].get<std::vector<std::array<double, 3>>>();
+      for (auto& p : points) p = deform(p);
+      stroke["mesh"] = points;
+    }
+    wideStrokes_ = write("bunny-wide.strokes.json", strokes.dump());
+  }
+
+  cubist::test::ProcessResult bakeMorph(std::vector<std::string> extra = {}) const {
+    std::vector<std::string> args = {"--strokes", kBunnyStrokes.string(), "--mesh", wideMesh_.string(),
+                                     "--strokes", wideStrokes_.string(), "--levels", "3"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return bake(kBunnyMesh, kBunnyPolycube, args);
+  }
+
+  fs::path wideMesh_, wideStrokes_;
+};
+
+TEST_F(MorphBake, TwoMeshesGiveOneNamedTarget) {
+  writeWideBunny();
+  const auto result = bakeMorph();
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  std::ifstream in(report());
+  const nlohmann::json r = nlohmann::json::parse(in);
+  ASSERT_EQ(r["morph_targets"].size(), 1u);
+  const nlohmann::json& target = r["morph_targets"][0];
+  EXPECT_EQ(target["name"], "bunny-wide");
+  EXPECT_EQ(target["mesh"]["triangles"], r["mesh"]["triangles"]);
+  // Its own map onto the stretched mesh (relative Hausdorff 0.044 at --levels 3 when written).
+  EXPECT_LT(target["polycube_map"]["hausdorff"].get<double>(), 0.06);
+  // The stretch moves the ends by 0.25 * 0.078 ~ 0.02: the target's offsets hold that on
+  // top of the base displacement.
+  EXPECT_GT(target["largest_offset"].get<double>(), 0.015);
+  EXPECT_LT(target["largest_offset"].get<double>(), 0.05);
+  std::ifstream file(asset(), std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  EXPECT_NE(bytes.find("MTGT"), std::string::npos);
+  EXPECT_NE(bytes.find("bunny-wide"), std::string::npos);
+}
+
+TEST_F(MorphBake, StrokesForSomeMeshesOnlyAreRefused) {
+  writeWideBunny();
+  expectRefused(bake(kBunnyMesh, kBunnyPolycube,
+                     {"--strokes", kBunnyStrokes.string(), "--mesh", wideMesh_.string()}),
+                {"2 --mesh but 1 --strokes"});
+}
+
+TEST_F(MorphBake, TargetsNeedVectorDisplacementAndDistinctNames) {
+  writeWideBunny();
+  expectRefused(bakeMorph({"--displacement", "normal"}), {"vector displacement"});
+  expectRefused(bake(kBunnyMesh, kBunnyPolycube,
+                     {"--mesh", wideMesh_.string(), "--mesh", wideMesh_.string()}),
+                {"bunny-wide", "used by", "rename"});
 }
 
 }  // namespace

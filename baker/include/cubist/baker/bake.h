@@ -3,8 +3,17 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace cubist {
+
+// A further mesh of the same polycube, baked as a morph target (DESIGN.md, "morph-target
+// blending"): its own polycube map phi_i (same polycube, same levels), and the vector
+// displacement B_i = phi_i - p on the FIRST mesh's S_0 and tiles. Named by the file's stem.
+struct MorphInput {
+  std::filesystem::path meshPath;
+  std::optional<std::filesystem::path> strokesPath;
+};
 
 struct BakeOptions {
   std::filesystem::path meshPath;
@@ -28,6 +37,7 @@ struct BakeOptions {
   std::optional<std::filesystem::path> exportDense;     // reconstructed surface (.obj, .gltf)
   std::optional<std::filesystem::path> exportTextures;  // folder for the EXR texture arrays
   bool checkInputsOnly = false;  // load and validate M, P and S, write the report, no asset
+  std::vector<MorphInput> morphTargets;  // after the first mesh, in order
   bool showProgress = false;  // one line per stage on stderr (only when it is a terminal)
 };
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "cubist/baker/polycube_map.h"
@@ -61,6 +62,16 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
                                   const GridSurface& grid, const MapSamples& map,
                                   const DisplacementOptions& options);
 
+// A morph target's level-0 tiles (3 channels) on the same S_0 and tiles as the base
+// displacement: B(u, v) = phi(u, v) - p(u, v) at every texel, phi the target mesh's map
+// (grid/map: the same polycube and levels as the base mesh's, so the same grid domain) and
+// p the ACC point of `patches`. No rays: the map is the target's correspondence, which a
+// blend between displacements needs at every texel. Shared texels are averaged as in
+// bakeDisplacement.
+FaceTiles bakeMapDifference(const QuadMesh& base, const AccPatches& patches,
+                            const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
+                            const GridSurface& grid, const MapSamples& map, uint32_t tileSize);
+
 // Tile level 0 (shared texels already identical) -> levels 0..log2(R): tent filter, then
 // every edge's texels recomputed once in canonical order and every vertex's texel set to
 // its level-0 value, in all faces. `normalise`: renormalise the 3-vectors (normal maps).
@@ -111,5 +122,13 @@ DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& m
                                              const GridSurface& grid, const MapSamples& map,
                                              const DisplacementStageOptions& options,
                                              StageTimer* timer = nullptr);
+
+// Appends the morph target `name` to asset.morphTargets: bakeMapDifference on asset.base's
+// S_0 (patches from its float positions, as the runtime builds them) at the displacement's
+// tile size, the same mips as the displacement (buildTileMips) and the same packing, so the
+// array has the displacement array's layout. Needs vector displacement in `asset`.
+// Returns the largest |B| (object units) for the report.
+double addMorphTarget(Asset& asset, const std::string& name, const TriangleMesh& mesh,
+                      const GridSurface& grid, const MapSamples& map);
 
 }  // namespace cubist

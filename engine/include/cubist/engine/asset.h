@@ -62,12 +62,26 @@ struct AssetDisplacement {
   AssetTextureArray normals;            // 3 channels: unit object-space normals of the mesh
 };
 
+// A morph target (DESIGN.md, "morph-target blending"): a vector displacement set B_i with the
+// layout of the displacement array (same layer size, layers and tiles). The targets share the
+// base mesh S_0 and its tiles: B_i is the difference between phi_i (the polycube map of the
+// target's mesh) and the ACC surface of this asset's S_0, so the displaced point is
+// p + (1 - sum w) D + sum w_i B_i for the base displacement D.
+inline constexpr std::size_t kMaxMorphTargets = 64;      // in an asset
+inline constexpr std::size_t kMaxMorphTargetName = 128;  // bytes of UTF-8
+struct AssetMorphTarget {
+  std::string name;                  // the target mesh's file stem: non-empty, no '=', no controls
+  AssetTextureArray displacement;    // 3 channels, the layout of AssetDisplacement::displacement
+};
+
 struct Asset {
   AssetBaseMesh base;
   // JSON text: inputs' content hashes, bake settings, metrics. Always a JSON object.
   std::string metadataJson = "{}";
   // Per-face displacement and normal tiles (chunks DHDR, DTIL, DMAP, NMAP, all or none).
   std::optional<AssetDisplacement> displacement;
+  // Morph targets (chunk MTGT; needs vector displacement). Names are unique.
+  std::vector<AssetMorphTarget> morphTargets;
 };
 
 // Throws InputError naming `path` on any I/O failure. Atomic: either the whole file appears
