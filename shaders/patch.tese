@@ -14,7 +14,8 @@
 // edge, the larger inner level inside. Vector displacement adds p + S d, S the displacement
 // scale; the tile's edge texels are shared bit for bit, the edge taps use the canonical s,
 // so displaced shared-edge vertices stay bit-identical (scalar mode, p + S h n, does not:
-// the ACC normal differs across edges).
+// the ACC normal differs across edges). Morph targets (PatchConstants::morphWeights not all
+// 0; vector mode): p + S ((1 - sum w) D + sum w_i B_i), every B_i through the same taps.
 //
 // Watertightness: on a patch edge (u or v exactly 0 or 1) the position comes from
 // cubistEvalEdge at a canonical parameter s that both faces of the edge compute as the same
@@ -47,6 +48,7 @@ layout(location = 1) patch in uvec4 inRecord;
 layout(std430, set = 0, binding = CUBIST_BINDING_TILES) readonly buffer Tiles { CubistTile tiles[]; };
 layout(set = 0, binding = CUBIST_BINDING_DISPLACEMENT) uniform sampler2DArray displacementMap;
 layout(set = 0, binding = CUBIST_BINDING_NORMALS) uniform sampler2DArray normalMap;
+layout(set = 0, binding = CUBIST_BINDING_MORPH) uniform sampler2DArray morphMap;
 #endif
 
 layout(location = 0) out vec3 outNormal;
@@ -134,7 +136,25 @@ void main() {
     vec3 t10 = texelFetch(displacementMap, ivec3(taps.x1, taps.y0, layer), lod).xyz;
     vec3 t01 = texelFetch(displacementMap, ivec3(taps.x0, taps.y1, layer), lod).xyz;
     vec3 t11 = texelFetch(displacementMap, ivec3(taps.x1, taps.y1, layer), lod).xyz;
-    precise vec3 d = pc.headlight.w * cubistBlendTaps(t00, t10, t01, t11, taps);
+    precise vec3 d;
+    if (pc.morphWeights != vec4(0.0)) {
+      // Morph targets: the same four taps in each target's copy of the tile (a slot whose
+      // weight is 0 reads a valid layer and adds nothing), blended with the base displacement.
+      int layers = textureSize(displacementMap, 0).z;
+      int lastMorphLayer = textureSize(morphMap, 0).z - 1;
+      vec3 b[CUBIST_MAX_MORPH_TARGETS];
+      for (int t = 0; t < CUBIST_MAX_MORPH_TARGETS; ++t) {
+        int ml = min(t * layers + layer, lastMorphLayer);
+        b[t] = cubistBlendTaps(texelFetch(morphMap, ivec3(taps.x0, taps.y0, ml), lod).xyz,
+                               texelFetch(morphMap, ivec3(taps.x1, taps.y0, ml), lod).xyz,
+                               texelFetch(morphMap, ivec3(taps.x0, taps.y1, ml), lod).xyz,
+                               texelFetch(morphMap, ivec3(taps.x1, taps.y1, ml), lod).xyz, taps);
+      }
+      d = pc.headlight.w *
+          cubistMorphBlend(cubistBlendTaps(t00, t10, t01, t11, taps), pc.morphWeights, b[0], b[1], b[2], b[3]);
+    } else {
+      d = pc.headlight.w * cubistBlendTaps(t00, t10, t01, t11, taps);
+    }
     uint mode = (pc.list.w & CUBIST_PATCH_FLAG_NORMAL_MODE) != 0u ? kCubistDisplacementNormal : kCubistDisplacementVector;
     position = cubistApplyDisplacement(mode, position, normal, d);
     if (kVertexNormalMap) {

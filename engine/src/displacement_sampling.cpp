@@ -107,4 +107,22 @@ glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint3
       static_cast<uint32_t>(asset.displacement->mode), s.position, s.normal, d);
 }
 
+glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint32_t face, float u,
+                            float v, uint32_t level, const MorphBlend& morph) {
+  CUBIST_ASSERT(asset.displacement && asset.displacement->mode == DisplacementMode::Vector,
+                "morph targets blend vector displacement");
+  CUBIST_ASSERT(morph.count <= 4, "at most four morph targets");
+  const AccSample s = evaluate(patches, face, u, v);
+  const glm::vec3 d = sampleDisplacement(asset, face, u, v, level);
+  glm::vec3 b[4] = {glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
+  glm::vec4 w(0.0f);
+  for (uint32_t t = 0; t < morph.count; ++t) {
+    CUBIST_ASSERT(morph.targets[t] < asset.morphTargets.size(), "morph target index in range");
+    b[t] = sampleArray(asset, asset.morphTargets[morph.targets[t]].displacement, face, u, v, level);
+    w[int(t)] = morph.weights[int(t)];
+  }
+  return displacement_sampling::cubistApplyVectorDisplacement(
+      s.position, displacement_sampling::cubistMorphBlend(d, w, b[0], b[1], b[2], b[3]));
+}
+
 }  // namespace cubist

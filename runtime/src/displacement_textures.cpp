@@ -1,6 +1,9 @@
 #include "displacement_textures.h"
 
+#include <algorithm>
 #include <cstring>
+
+#include "cubist/shaders/patch_interface.h"
 
 #include "cubist/engine/error.h"
 
@@ -116,7 +119,36 @@ SampledArray uploadArray(const Device& device, uint32_t size, uint32_t layers, u
 
 }  // namespace
 
-DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement) {
+MorphSelection selectMorphTargets(const Asset& asset, const std::vector<runtime::MorphWeight>& morph,
+                                  const std::string& source) {
+  MorphSelection selection;
+  if (morph.empty()) return selection;
+  if (morph.size() > CUBIST_MAX_MORPH_TARGETS)
+    throw InputError("--morph: at most " + std::to_string(CUBIST_MAX_MORPH_TARGETS) +
+                     " morph targets can be blended at once, " + std::to_string(morph.size()) +
+                     " were given");
+  std::string names;
+  for (const AssetMorphTarget& target : asset.morphTargets) names += (names.empty() ? "" : ", ") + target.name;
+  for (std::size_t i = 0; i < morph.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (morph[k].name == morph[i].name)
+        throw InputError("--morph " + morph[i].name + ": the target is given twice; give each once");
+  for (std::size_t i = 0; i < morph.size(); ++i) {
+    const auto found = std::find_if(asset.morphTargets.begin(), asset.morphTargets.end(),
+                                    [&](const AssetMorphTarget& t) { return t.name == morph[i].name; });
+    if (found == asset.morphTargets.end())
+      throw InputError(source + ": has no morph target '" + morph[i].name + "'" +
+                       (names.empty() ? std::string("; it has none (bake it with a second --mesh)")
+                                      : "; it has: " + names));
+    selection.arrays.push_back(&found->displacement);
+    selection.weights[static_cast<int>(i)] = morph[i].weight;
+  }
+  return selection;
+}
+
+DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement,
+                                        const std::vector<const AssetTextureArray*>& morphs) {
+  CUBIST_ASSERT(morphs.size() <= CUBIST_MAX_MORPH_TARGETS, "at most four morph targets are drawn");
   DisplacementTextures result;
   if (displacement) {
     result.present = true;
@@ -127,6 +159,19 @@ DisplacementTextures uploadDisplacement(const Device& device, const std::optiona
     result.normals = uploadArray(device, n.layerSize, n.layers, n.channels, n.levels);
     result.tiles = createDeviceBuffer(device, std::as_bytes(std::span<const DisplacementTile>(displacement->tiles)),
                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+    if (!morphs.empty()) {
+      // The targets' layers back to back: level m of the whole array is every target's level
+      // m in turn (each is layer by layer).
+      std::vector<std::vector<uint16_t>> levels(d.levels.size());
+      for (const AssetTextureArray* morph : morphs) {
+        CUBIST_ASSERT(morph->layerSize == d.layerSize && morph->layers == d.layers && morph->channels == 3,
+                      "morph targets have the displacement's layout");
+        for (std::size_t m = 0; m < levels.size(); ++m)
+          levels[m].insert(levels[m].end(), morph->levels[m].begin(), morph->levels[m].end());
+      }
+      result.morph = uploadArray(device, d.layerSize, d.layers * static_cast<uint32_t>(morphs.size()), 3, levels);
+      result.morphTargets = static_cast<uint32_t>(morphs.size());
+    }
   } else {
     const std::vector<std::vector<uint16_t>> zero = {{0, 0, 0}};
     result.displacement = uploadArray(device, 1, 1, 3, zero);
@@ -135,6 +180,8 @@ DisplacementTextures uploadDisplacement(const Device& device, const std::optiona
     result.tiles = createDeviceBuffer(device, std::as_bytes(std::span<const DisplacementTile>(&none, 1)),
                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   }
+
+  if (result.morphTargets == 0) result.morph = uploadArray(device, 1, 1, 3, {{0, 0, 0}});
 
   VkSamplerCreateInfo samplerInfo{};
   samplerInfo.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO;

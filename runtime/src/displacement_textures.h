@@ -6,7 +6,13 @@
 // placeholders keep the descriptor set complete; the shaders then never read them.
 #include <optional>
 
+#include <string>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
 #include "cubist/engine/asset.h"
+#include "cubist/runtime/view.h"
 #include "resources.h"
 
 namespace cubist::vk {
@@ -23,12 +29,32 @@ struct DisplacementTextures {
   SampledArray normals;
   UniqueSampler sampler;
   Buffer tiles;
+  // The selected morph targets' arrays, target t in layers [t L, (t + 1) L); a 1x1
+  // placeholder without targets.
+  SampledArray morph;
+  uint32_t morphTargets = 0;
   bool present = false;  // the asset has displacement
   DisplacementMode mode = DisplacementMode::Vector;
 
-  VkDeviceSize deviceBytes() const { return displacement.allocated + normals.allocated + tiles.allocated; }
+  VkDeviceSize deviceBytes() const {
+    return displacement.allocated + normals.allocated + tiles.allocated + morph.allocated;
+  }
 };
 
-DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement);
+// `morphs`: up to CUBIST_MAX_MORPH_TARGETS arrays in the displacement's layout (asset.h
+// checks that), in the order of the weights.
+DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement,
+                                        const std::vector<const AssetTextureArray*>& morphs = {});
+
+// The morph targets and weights that --morph NAME=W asks for, resolved against the asset.
+struct MorphSelection {
+  std::vector<const AssetTextureArray*> arrays;  // into the asset, in the order given
+  glm::vec4 weights{0.0f};
+};
+// Throws InputError (one line, naming `source`) for more than CUBIST_MAX_MORPH_TARGETS
+// entries, a name the asset does not have (listing those it has), a name given twice, or
+// targets without vector displacement.
+MorphSelection selectMorphTargets(const Asset& asset, const std::vector<runtime::MorphWeight>& morph,
+                                  const std::string& source);
 
 }  // namespace cubist::vk

@@ -1,4 +1,5 @@
 // cubist-view: draw a .cubist asset in a window, or headless into a PNG.
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <optional>
@@ -10,6 +11,7 @@
 #include "cubist/engine/asset.h"
 #include "cubist/engine/error.h"
 #include "cubist/runtime/view.h"
+#include "displacement_textures.h"
 
 namespace {
 
@@ -25,6 +27,7 @@ struct Arguments {
   std::string spacing = "fractional-odd";
   std::string normalMap = "pixel";
   std::optional<float> tess;
+  std::vector<std::string> morph;
   bool bench = false;
   std::vector<uint32_t> benchLevels = {4, 8, 16, 32};
   uint32_t benchFrames = 15;
@@ -61,6 +64,10 @@ void defineOptions(CLI::App& app, Arguments& a) {
   app.add_option("--displacement-scale", a.render.displacementScale,
                  "scale of the asset's displacement on the ACC surface (0: the bare ACC surface)")
       ->capture_default_str();
+  app.add_option("--morph", a.morph,
+                 "NAME=W: blend the asset's morph target NAME with weight W (repeatable, up to 4): the "
+                 "displacement becomes (1 - sum W) D + sum W_i B_i")
+      ->take_all();
   app.add_flag("!--no-displacement", a.render.displacement,
                "draw the bare ACC surface, without the asset's displacement and normal map");
   app.add_option("--normal-map", a.normalMap,
@@ -117,7 +124,26 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
   a.render.width = a.width.value_or(a.headless ? 512 : 1024);
   a.render.height = a.height.value_or(a.headless ? 512 : 768);
 
+  for (const std::string& entry : a.morph) {
+    const std::size_t equals = entry.rfind('=');
+    std::size_t used = 0;
+    float weight = 0.0f;
+    bool parsed = false;
+    if (equals != std::string::npos && equals > 0 && equals + 1 < entry.size()) {
+      try {
+        weight = std::stof(entry.substr(equals + 1), &used);
+        parsed = used == entry.size() - equals - 1 && std::isfinite(weight);
+      } catch (const std::exception&) {
+        parsed = false;
+      }
+    }
+    if (!parsed)
+      throw cubist::InputError("--morph " + entry + ": expected NAME=WEIGHT with a finite number, e.g. --morph smile=0.5");
+    a.render.morph.push_back({entry.substr(0, equals), weight});
+  }
+
   cubist::Asset asset = cubist::readAsset(a.asset);
+  (void)cubist::vk::selectMorphTargets(asset, a.render.morph, a.asset);  // names the file on a bad --morph
   if (a.bench) {
     if (a.headless || !a.output.empty()) throw cubist::InputError("--bench renders offscreen; drop --headless and -o");
     cubist::runtime::BenchOptions bench;

@@ -94,7 +94,7 @@ runtime::RgbaImage OffscreenTarget::pixels() const {
 namespace cubist::runtime {
 namespace {
 
-vk::FrameView frameView(const RenderOptions& options, const DrawMesh& mesh) {
+vk::FrameView frameView(const RenderOptions& options, const DrawMesh& mesh, const glm::vec4& morphWeights) {
   float aspect = static_cast<float>(options.width) / static_cast<float>(options.height);
   return vk::FrameView{{options.width, options.height},
                        options.azimuthDegrees,
@@ -106,7 +106,8 @@ vk::FrameView frameView(const RenderOptions& options, const DrawMesh& mesh) {
                        options.tess,
                        options.displacement,
                        options.displacementScale,
-                       options.normalMap};
+                       options.normalMap,
+                       morphWeights};
 }
 
 }  // namespace
@@ -116,12 +117,13 @@ RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, cons
   DrawMesh mesh = buildDrawMesh(asset);
   std::optional<PatchMesh> patches;
   if (!options.base) patches = buildPatchMesh(asset);
+  const vk::MorphSelection morph = vk::selectMorphTargets(asset, options.morph, "the asset");
   vk::HeadlessGpu headless = vk::createHeadlessGpu(gpu);
   const vk::Device& device = *headless.device;
   vk::OffscreenTarget target(device, {options.width, options.height});
   vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, target.pass(),
-                             options.tess.spacing);
-  const vk::FrameView view = frameView(options, mesh);
+                             options.tess.spacing, morph.arrays);
+  const vk::FrameView view = frameView(options, mesh, morph.weights);
   device.submitAndWait([&](VkCommandBuffer cmd) {
     target.record(cmd, [&](VkCommandBuffer c) { renderer.record(c, view); }, true);
   });
@@ -131,12 +133,13 @@ RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, cons
 TessCapture captureTessellation(const Asset& asset, const PatchMesh& patches, const RenderOptions& options,
                                 const GpuOptions& gpu, uint32_t capacity) {
   DrawMesh mesh = buildDrawMesh(asset);
+  const vk::MorphSelection morph = vk::selectMorphTargets(asset, options.morph, "the asset");
   vk::HeadlessGpu headless = vk::createHeadlessGpu(gpu);
   const vk::Device& device = *headless.device;
   vk::OffscreenTarget target(device, {options.width, options.height});
   vk::PatchRenderer renderer(device, patches, asset.displacement, target.pass(), options.tess.spacing,
-                             vk::PatchVariant::Capture, capacity);
-  const vk::FrameView view = frameView(options, mesh);
+                             vk::PatchVariant::Capture, capacity, morph.arrays);
+  const vk::FrameView view = frameView(options, mesh, morph.weights);
   TessCapture capture;
   renderer.resetCapture();
   device.submitAndWait([&](VkCommandBuffer cmd) {

@@ -101,13 +101,13 @@ gpu::PatchConstants patchConstants(const runtime::DrawMesh& framing, const Frame
                       static_cast<float>(view.extent.width), static_cast<float>(view.extent.height));
   pc.headlight = glm::vec4(headlightDirection(camera), view.displacementScale);
   pc.list = glm::uvec4(0u, 0u, 0u, patchColorMode(view.color) | (view.displacement ? CUBIST_PATCH_FLAG_DISPLACEMENT : 0u));
-  pc.morphWeights = glm::vec4(0.0f);
+  pc.morphWeights = view.morphWeights;
   return pc;
 }
 
 SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, const runtime::PatchMesh* patches,
                              const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
-                             runtime::TessSpacing spacing)
+                             runtime::TessSpacing spacing, const std::vector<const AssetTextureArray*>& morphs)
     : mesh_(mesh),
       surfaceVertices_(createDeviceBuffer(device, bytesOf(mesh.triangles), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
       edgeVertices_(createDeviceBuffer(device, bytesOf(mesh.edges), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
@@ -115,7 +115,7 @@ SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh
       device_(device.get()),
       pass_(pass),
       wire_(createGraphicsPipeline(device.get(), wireDesc(), layout_.get(), pass)) {
-  if (patches) patches_.emplace(device, *patches, displacement, pass, spacing, PatchVariant::Acc);
+  if (patches) patches_.emplace(device, *patches, displacement, pass, spacing, PatchVariant::Acc, 0, morphs);
 }
 
 gpu::DrawConstants baseConstants(const runtime::DrawMesh& framing, const FrameView& view) {

@@ -26,6 +26,7 @@ struct FrameView {
   bool displacement = true;
   float displacementScale = 1.0f;
   runtime::NormalMapSampling normalMap = runtime::NormalMapSampling::Pixel;
+  glm::vec4 morphWeights{0.0f};  // of the morph targets the renderer was built with
 };
 
 class SceneRenderer {
@@ -34,7 +35,7 @@ public:
   // `patches` only the base mesh can be drawn.
   SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, const runtime::PatchMesh* patches,
                 const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
-                runtime::TessSpacing spacing);
+                runtime::TessSpacing spacing, const std::vector<const AssetTextureArray*>& morphs = {});
 
   // Records into `cmd`, inside a render pass begun on a framebuffer of `view.extent`.
   PatchDrawStats record(VkCommandBuffer cmd, const FrameView& view) const;

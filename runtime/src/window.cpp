@@ -244,8 +244,9 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
       vk::createRenderPass(device.get(), format.format, depthFormat, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
   if (patches && !device.features().tessellationShader)
     throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
+  const vk::MorphSelection morph = vk::selectMorphTargets(asset, options.morph, "the asset");
   vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, pass.get(),
-                             options.tess.spacing);
+                             options.tess.spacing, morph.arrays);
 
   Controls controls;
   controls.azimuth = options.azimuthDegrees;
@@ -302,7 +303,7 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
 
     vk::FrameView view{swapchain->extent(), controls.azimuth, controls.elevation, controls.distance,
                        controls.wireframe, controls.color, controls.base, controls.tess,
-                       controls.displacement, controls.displacementScale, options.normalMap};
+                       controls.displacement, controls.displacementScale, options.normalMap, morph.weights};
     recordFrame(frame.cmd, pass.get(), *swapchain, image, renderer, view);
 
     // Frame time: between consecutive frames (FIFO paces them), smoothed; title twice a second.

@@ -14,3 +14,9 @@ add_test(NAME bake_sample_asset
     -o ${PROJECT_BINARY_DIR}/test-output/sample.cubist
     --report ${PROJECT_BINARY_DIR}/test-output/sample.report.json)
 set_tests_properties(bake_sample_asset PROPERTIES FIXTURES_SETUP CubistSampleAsset)
+
+# The morph sample asset (bunny-small plus the stretched copy that the test writes) that the
+# runtime's morph tests and goldens draw: a second setup test of the same fixture.
+add_test(NAME bake_morph_asset
+  COMMAND bake_cli_test --gtest_filter=MorphBake.WritesTheMorphSampleAsset)
+set_tests_properties(bake_morph_asset PROPERTIES FIXTURES_SETUP CubistSampleAsset)

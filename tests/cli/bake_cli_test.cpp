@@ -390,6 +390,19 @@ TEST_F(MorphBake, TwoMeshesGiveOneNamedTarget) {
   EXPECT_NE(bytes.find("bunny-wide"), std::string::npos);
 }
 
+// The morph sample asset the runtime's morph tests draw (ctest fixture CubistMorphAsset):
+// bunny-small with bunny-wide as its one target, at the default levels as sample.cubist.
+TEST_F(MorphBake, WritesTheMorphSampleAsset) {
+  writeWideBunny();
+  const fs::path out = fs::path(CUBIST_TEST_OUTPUT_DIR) / "morph.cubist";
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", kBunnyMesh.string(), "--polycube",
+                                  kBunnyPolycube.string(), "--strokes", kBunnyStrokes.string(),
+                                  "--mesh", wideMesh_.string(), "--strokes", wideStrokes_.string(),
+                                  "-o", out.string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_GT(fs::file_size(out), 0u);
+}
+
 TEST_F(MorphBake, StrokesForSomeMeshesOnlyAreRefused) {
   writeWideBunny();
   expectRefused(bake(kBunnyMesh, kBunnyPolycube,

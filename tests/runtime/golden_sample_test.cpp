@@ -34,5 +34,13 @@ TEST_F(SampleGolden, BaseShaded) { checkGolden({"sample-base-shaded", kSample, {
 
 TEST_F(SampleGolden, BaseWireframe) { checkGolden({"sample-base-wireframe", kSample, {"--base", "--wireframe"}, {}}); }
 
+// The morph sample (the same fixture): bunny-small blended 50/50 with its stretched copy.
+const std::filesystem::path kMorph = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/morph.cubist";
+
+TEST(MorphGolden, HalfWayToTheTarget) {
+  ASSERT_TRUE(std::filesystem::exists(kMorph)) << kMorph << " is missing: the CubistSampleAsset fixture makes it";
+  checkGolden({"morph-half", kMorph, {"--morph", "bunny-wide=0.5"}, {}});
+}
+
 }  // namespace
 }  // namespace cubist::test

@@ -55,7 +55,8 @@ runtime::TessCapture captureOnGpu(const Asset& asset, const runtime::PatchMesh& 
 }
 
 GpuCpuReport compareWithCpu(const Asset& asset, const runtime::PatchMesh& patches,
-                            const runtime::TessCapture& capture, double tolerance, bool displaced) {
+                            const runtime::TessCapture& capture, double tolerance, bool displaced,
+                            const MorphBlend* morph) {
   GpuCpuReport report;
   std::size_t failures = 0;
   for (const auto& [key, v] : distinct(capture)) {
@@ -75,7 +76,8 @@ GpuCpuReport compareWithCpu(const Asset& asset, const runtime::PatchMesh& patche
     }
     glm::vec3 cpu = evaluate(patches.acc, v.face, u, w).position;
     if (displaced) {
-      cpu = displacedPosition(asset, patches.acc, v.face, u, w, v.level);
+      cpu = morph ? displacedPosition(asset, patches.acc, v.face, u, w, v.level, *morph)
+                  : displacedPosition(asset, patches.acc, v.face, u, w, v.level);
     } else {
       EXPECT_EQ(v.level, 0u);
     }

@@ -28,7 +28,8 @@ struct GpuCpuReport {
 // captured tile level instead. Adds failures above `tolerance` (relative to the base mesh's
 // bounding-box diagonal) and for repeated (face, u, v) with differing positions.
 GpuCpuReport compareWithCpu(const Asset& asset, const runtime::PatchMesh& patches,
-                            const runtime::TessCapture& capture, double tolerance, bool displaced);
+                            const runtime::TessCapture& capture, double tolerance, bool displaced,
+                            const MorphBlend* morph = nullptr);
 
 struct WatertightReport {
   std::size_t sharedEdges = 0;        // edges with tessellated vertices from both faces

@@ -122,5 +122,67 @@ TEST_F(SamplePatches, NormalMapPerVertexApproximatesPerPixel) {
   EXPECT_LT(vertexVsPixel, 0.5 * bareVsPixel) << vertexVsPixel << " vs " << bareVsPixel;
 }
 
+// The morph sample (CubistSampleAsset fixture, bake_morph_asset): bunny-small with the
+// stretched bunny-wide as its target, blended 50/50.
+const std::filesystem::path kMorph = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/morph.cubist";
+
+class MorphPatches : public SamplePatches {
+protected:
+  void SetUp() override {
+    ASSERT_TRUE(std::filesystem::exists(kMorph)) << kMorph << " is missing: the CubistSampleAsset fixture makes it";
+    asset_ = readAsset(kMorph);
+    mesh_ = runtime::buildPatchMesh(asset_);
+    ASSERT_EQ(asset_.morphTargets.size(), 1u);
+    ASSERT_EQ(asset_.morphTargets[0].name, "bunny-wide");
+  }
+  static MorphBlend half() {
+    MorphBlend blend;
+    blend.count = 1;
+    blend.weights = glm::vec4(0.5f, 0.0f, 0.0f, 0.0f);
+    return blend;
+  }
+};
+
+TEST_F(MorphPatches, GpuEvaluationEqualsCpuAtHalfWeight) {
+  using runtime::TessSpacing;
+  const MorphBlend blend = half();
+  const std::pair<std::optional<float>, TessSpacing> cases[] = {{7.0f, TessSpacing::Equal},
+                                                                {std::nullopt, TessSpacing::FractionalOdd}};
+  for (const auto& [level, spacing] : cases) {
+    runtime::RenderOptions o = options(level, spacing);
+    o.morph = {{"bunny-wide", 0.5f}};
+    SCOPED_TRACE(describe(o.tess));
+    runtime::TessCapture capture = captureOnGpu(asset_, mesh_, o);
+    GpuCpuReport report = compareWithCpu(asset_, mesh_, capture, 1e-5, true, &blend);
+    EXPECT_GT(report.edgeVertices, 0u);
+    // The blend really moves the surface: half of the stretch (about 0.01 at the ends).
+    double moved = 0.0;
+    for (const gpu::CapturedVertex& v : capture.vertices) {
+      const glm::vec3 plain = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, v.level);
+      const glm::vec3 morphed = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, v.level, blend);
+      moved = std::max(moved, double(glm::length(morphed - plain)) / double(mesh_.diagonal));
+    }
+    EXPECT_GT(moved, 0.02);
+    std::cout << describe(o.tess) << ", morph bunny-wide=0.5: " << report.vertices
+              << " vertices, max |GPU - CPU| = " << report.maxRelativeError
+              << " of the diagonal; the blend moves vertices by up to " << moved << " of it\n";
+  }
+}
+
+TEST_F(MorphPatches, SharedEdgesAreBitIdenticalWhenBlended) {
+  using runtime::TessSpacing;
+  const std::pair<std::optional<float>, TessSpacing> cases[] = {
+      {5.0f, TessSpacing::FractionalOdd}, {std::nullopt, TessSpacing::FractionalOdd}, {11.0f, TessSpacing::Equal}};
+  for (const auto& [level, spacing] : cases) {
+    runtime::RenderOptions o = options(level, spacing);
+    o.morph = {{"bunny-wide", 0.5f}};
+    SCOPED_TRACE(describe(o.tess));
+    WatertightReport report = checkWatertight(asset_, captureOnGpu(asset_, mesh_, o),
+                                              level ? runtime::effectiveSegments(*level, spacing) : 0u);
+    EXPECT_EQ(report.cornerVertices, asset_.base.positions.size());
+    EXPECT_EQ(report.mismatches, 0u);
+  }
+}
+
 }  // namespace
 }  // namespace cubist::test

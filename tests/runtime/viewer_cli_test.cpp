@@ -68,6 +68,28 @@ TEST(ViewerCli, UsageErrorsAreOneLine) {
                      "no-such-gpu");
 }
 
+TEST(ViewerCli, MorphOptionsAreChecked) {
+  const std::filesystem::path asset = writeTestAsset("cli-morph.cubist", lShapeAsset());
+  const std::filesystem::path png = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/cli-morph.png";
+  std::filesystem::remove(png);
+  const auto view = [&](std::vector<std::string> morph) {
+    std::vector<std::string> args = {asset.string(), "--headless", "-o", png.string()};
+    for (const std::string& m : morph) {
+      args.push_back("--morph");
+      args.push_back(m);
+    }
+    return runViewer(args);
+  };
+  expectOneLineError(view({"smile=0.5"}), "no morph target 'smile'");
+  expectOneLineError(view({"smile=0.5"}), asset.string());
+  expectOneLineError(view({"a=0.1", "b=0.1", "c=0.1", "d=0.1", "e=0.1"}), "at most 4 morph targets");
+  expectOneLineError(view({"smile"}), "NAME=WEIGHT");
+  expectOneLineError(view({"smile=half"}), "NAME=WEIGHT");
+  expectOneLineError(view({"=0.5"}), "NAME=WEIGHT");
+  expectOneLineError(view({"a=0.5", "a=0.2"}), "given twice");
+  EXPECT_FALSE(std::filesystem::exists(png));
+}
+
 TEST(ViewerCli, TessellationOptionsAreChecked) {
   const std::filesystem::path asset = writeTestAsset("cli-tess.cubist", lShapeAsset());
   expectOneLineError(runViewer({asset.string(), "--headless", "-o", "x.png", "--tess", "0"}), "--tess");

@@ -69,6 +69,7 @@
 #include <cstdint>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #define CUBIST_DS_FN inline
 #define CUBIST_DS_IN(T) const T&
@@ -77,6 +78,7 @@
 
 namespace cubist::displacement_sampling {
 using vec3 = glm::vec3;
+using vec4 = glm::vec4;
 using uint = std::uint32_t;
 using std::floor;
 #endif
@@ -315,6 +317,18 @@ CUBIST_DS_FN vec3 cubistApplyDisplacement(uint mode, CUBIST_DS_IN(vec3) p, CUBIS
   return cubistApplyVectorDisplacement(p, d);
 }
 
+// Morph-target blending (DESIGN.md): with the base displacement d (= B_0) and up to four
+// targets' displacements b0..b3 sampled at the same taps, and weights w (0 for unused
+// targets), (1 - sum w) d + sum w_i b_i: the weights blend between the base mesh's
+// displacement and the targets'. One float expression in a fixed order, the same on both
+// faces of an edge, so shared-edge vertices stay bit-identical.
+CUBIST_DS_FN vec3 cubistMorphBlend(CUBIST_DS_IN(vec3) d, CUBIST_DS_IN(vec4) w, CUBIST_DS_IN(vec3) b0,
+                                   CUBIST_DS_IN(vec3) b1, CUBIST_DS_IN(vec3) b2, CUBIST_DS_IN(vec3) b3) {
+  CUBIST_DS_PRECISE float rest = 1.0f - (((w.x + w.y) + w.z) + w.w);
+  CUBIST_DS_PRECISE vec3 q = (((rest * d + w.x * b0) + w.y * b1) + w.z * b2) + w.w * b3;
+  return q;
+}
+
 #ifndef CUBIST_GLSL
 }  // namespace cubist::displacement_sampling
 #undef CUBIST_DS_FN
@@ -343,6 +357,19 @@ glm::vec3 sampleNormalMap(const Asset& asset, uint32_t face, float u, float v, u
 // buildAccPatches) evaluated at (u, v), plus the sampled displacement by the asset's mode.
 glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint32_t face, float u,
                             float v, uint32_t level);
+
+// Morph weights for up to four of the asset's morph targets (by index into
+// Asset::morphTargets); unused slots have weight 0.
+struct MorphBlend {
+  uint32_t count = 0;
+  uint32_t targets[4] = {0, 0, 0, 0};
+  glm::vec4 weights{0.0f};
+};
+// displacedPosition with the displacement cubistMorphBlend(D, w, B_0..B_3), every array at
+// the same taps: what the evaluation shader computes with morph weights (scale 1). Needs
+// vector displacement.
+glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint32_t face, float u,
+                            float v, uint32_t level, const MorphBlend& morph);
 
 }  // namespace cubist
 #endif

@@ -25,6 +25,12 @@ enum class ColorMode { Shaded, Patches, Irregular, Normals };
 // because texel fetches in its evaluation stage cost far more than in its fragment stage).
 enum class NormalMapSampling { Pixel, Vertex };
 
+// One morph target to blend (--morph NAME=W): the target's name in the asset and its weight.
+struct MorphWeight {
+  std::string name;
+  float weight = 0.0f;
+};
+
 // How the tessellator spaces an edge's vertices for a level (Vulkan's equal_spacing or
 // fractional_odd_spacing).
 enum class TessSpacing { FractionalOdd, Equal };
@@ -59,6 +65,9 @@ struct RenderOptions {
   bool displacement = true;
   float displacementScale = 1.0f;
   NormalMapSampling normalMap = NormalMapSampling::Pixel;
+  // Up to four of the asset's morph targets: the displacement becomes
+  // (1 - sum w) D + sum w_i B_i (with vector displacement).
+  std::vector<MorphWeight> morph;
 };
 
 // Warnings and errors from VK_LAYER_KHRONOS_validation (and the loader), as one line each.

@@ -43,6 +43,10 @@ using glm::max;
 #define CUBIST_BINDING_TILES 3    // storage buffer: CubistTile per base face (displacement_sampling.h)
 #define CUBIST_BINDING_DISPLACEMENT 4  // sampler2DArray: displacement tiles (texelFetch only)
 #define CUBIST_BINDING_NORMALS 5       // sampler2DArray: normal-map tiles (texelFetch only)
+// sampler2DArray: the blended morph targets' vector displacement (texelFetch only), target t
+// of the drawn selection in layers [t L, (t + 1) L) for the displacement's L layers.
+#define CUBIST_BINDING_MORPH 6
+#define CUBIST_MAX_MORPH_TARGETS 4  // blended at once (PatchConstants::morphWeights)
 
 // PatchConstants::list.w bits 0..7: the colour mode; bit 8: displacement (and the normal
 // map) on; bit 9: the asset's displacement is scalar along the normal (else a vector).
@@ -81,7 +85,9 @@ struct PatchConstants {
   // x: first control point of the drawn list in the points buffer; y: first PatchRecord
   // of the list; z: control points per patch (16 or 20); w: colour mode | flags.
   uvec4 list;
-  vec4 morphWeights;  // weights of up to four morph targets (unused without morph data)
+  // Weights of up to four morph targets (0 for unused slots): the displacement is
+  // (1 - sum w) D + sum w_i B_i (cubistMorphBlend); all 0: D alone, as without targets.
+  vec4 morphWeights;
 };
 
 // One drawn patch (std430: 16 bytes).
