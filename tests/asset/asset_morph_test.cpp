@@ -131,7 +131,8 @@ TEST(AssetMorph, TargetsAreCheckedAgainstTheDisplacement) {
     for (AssetMorphTarget& t : bigger.morphTargets)
       t.displacement = patternArray(d.layerSize, d.layers + 1, 3, 0.02f);
     std::vector<uint8_t> mtgt;
-    for (const Chunk& chunk : parseChunkFile(encodeAsset(bigger), "b.cubist", kAssetFormatVersion))
+    const std::vector<uint8_t> biggerBytes = encodeAsset(bigger);  // the chunks' payloads point into it
+    for (const Chunk& chunk : parseChunkFile(biggerBytes, "b.cubist", kAssetFormatVersion))
       if (chunk.tag.str() == "MTGT") mtgt.assign(chunk.payload.begin(), chunk.payload.end());
     ASSERT_FALSE(mtgt.empty());
     const std::string message = refused(morphAsset(), [&](const ChunkTag& tag, std::vector<uint8_t>& p) {
