@@ -5,6 +5,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "cubist/baker/dense_export.h"
 #include "cubist/baker/polycube_map.h"
 #include "cubist/baker/surface_query.h"
 
@@ -81,40 +82,11 @@ MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, 
 
 void measureHausdorff(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const GridSurface& grid,
                       const MapSamples& map, MapMetrics& metrics) {
-  const double diagonal = boundingBox(mesh.positions).diagonal();
-  TriangleMesh mapped;
-  mapped.positions = map.position;
-  forEachGridTriangle(grid, [&](uint32_t a, uint32_t b, uint32_t c) { mapped.triangles.push_back({a, b, c}); });
-  const SurfaceQuery gridQuery(mapped);
-
-  // M -> S_n at M's vertices and triangle centroids.
-  double toGrid = 0.0;
-  const std::size_t meshSamples = mesh.positions.size() + mesh.triangles.size();
-#pragma omp parallel for reduction(max : toGrid)
-  for (std::size_t i = 0; i < meshSamples; ++i) {
-    glm::dvec3 p;
-    if (i < mesh.positions.size()) {
-      p = mesh.positions[i];
-    } else {
-      const auto& f = mesh.triangles[i - mesh.positions.size()];
-      p = (mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3.0;
-    }
-    toGrid = std::max(toGrid, gridQuery.closestPoint(p)->distance);
-  }
-  // S_n -> M at quad centres and edge midpoints (its vertices lie on M by construction).
-  double toMesh = 0.0;
-  const auto& quads = grid.domain.quads;
-#pragma omp parallel for reduction(max : toMesh)
-  for (std::size_t i = 0; i < quads.size(); ++i) {
-    const auto& q = quads[i];
-    const glm::dvec3 samples[3] = {0.25 * (map.position[q[0]] + map.position[q[1]] + map.position[q[2]] + map.position[q[3]]),
-                                   0.5 * (map.position[q[0]] + map.position[q[1]]),
-                                   0.5 * (map.position[q[1]] + map.position[q[2]])};
-    for (const glm::dvec3& p : samples) toMesh = std::max(toMesh, meshQuery.closestPoint(p)->distance);
-  }
-  metrics.meshToGrid = toGrid / diagonal;
-  metrics.gridToMesh = toMesh / diagonal;
-  metrics.hausdorff = std::max(metrics.meshToGrid, metrics.gridToMesh);
+  // The same two-sided sampling as the dense surface's distance, so the two can be compared.
+  const SurfaceDistance d = measureSurfaceDistance(mesh, meshQuery, mappedGrid(grid, map));
+  metrics.meshToGrid = d.meshToSurface;
+  metrics.gridToMesh = d.surfaceToMesh;
+  metrics.hausdorff = d.hausdorff;
 }
 
 }  // namespace cubist

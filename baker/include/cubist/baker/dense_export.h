@@ -32,8 +32,8 @@ struct SurfaceDistance {
   double surfaceToMesh = 0.0;
   double hausdorff = 0.0;      // the larger
 };
-// M -> dense at M's vertices and triangle centroids; dense -> M at the dense quads' vertices,
-// centres and edge midpoints (as the S_n Hausdorff of map_metrics measures S_n).
+// M -> surface at M's vertices and triangle centroids; surface -> M at the quads' vertices,
+// centres and edge midpoints. Measures the dense surface here and S_n in map_metrics.
 SurfaceDistance measureSurfaceDistance(const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
                                        const QuadMesh& dense);
 
