@@ -17,6 +17,7 @@
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
+#include "catmark_refiner.h"
 #include "cubist/engine/error.h"
 
 namespace cubist {
@@ -39,25 +40,7 @@ Far::PatchTableFactory::Options patchOptions(int isolationLevel) {
 }
 
 std::unique_ptr<Far::TopologyRefiner> adaptiveRefiner(const QuadMesh& mesh, int isolationLevel) {
-  std::vector<int> vertsPerFace(mesh.quads.size(), 4);
-  std::vector<int> indices;
-  indices.reserve(4 * mesh.quads.size());
-  for (const auto& quad : mesh.quads)
-    for (uint32_t v : quad) indices.push_back(static_cast<int>(v));
-
-  Far::TopologyDescriptor descriptor;
-  descriptor.numVertices = static_cast<int>(mesh.positions.size());
-  descriptor.numFaces = static_cast<int>(mesh.quads.size());
-  descriptor.numVertsPerFace = vertsPerFace.data();
-  descriptor.vertIndicesPerFace = indices.data();
-
-  // S_0 is closed, so the boundary rule never applies; it is set only because one is required.
-  Sdc::Options sdc;
-  sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  std::unique_ptr<Far::TopologyRefiner> refiner(
-      Factory::Create(descriptor, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
-  CUBIST_ASSERT(refiner != nullptr, "OpenSubdiv rejected the base topology");
+  std::unique_ptr<Far::TopologyRefiner> refiner = detail::catmarkRefiner(mesh);
   // Regular faces are exact bicubic patches at level 0; only faces at irregular vertices
   // are refined, and the factory needs that refinement before it can build patches.
   refiner->RefineAdaptive(patchOptions(isolationLevel).GetRefineAdaptiveOptions());

@@ -11,6 +11,7 @@
 #include <opensubdiv/far/topologyDescriptor.h>
 
 #include "cubist/baker/dense_export.h"
+#include "catmark_refiner.h"
 #include "cubist/engine/error.h"
 
 namespace cubist {
@@ -29,21 +30,7 @@ struct OsdPoint {
 
 AccLimitDistance measureAccToLimit(const QuadMesh& base, const AccPatches& patches, int samplesPerSide) {
   CUBIST_ASSERT(samplesPerSide >= 2, "at least the corners");
-  std::vector<int> counts(base.quads.size(), 4);
-  std::vector<Far::Index> indices;
-  for (const auto& q : base.quads)
-    for (uint32_t v : q) indices.push_back(Far::Index(v));
-  Far::TopologyDescriptor descriptor;
-  descriptor.numVertices = int(base.positions.size());
-  descriptor.numFaces = int(base.quads.size());
-  descriptor.numVertsPerFace = counts.data();
-  descriptor.vertIndicesPerFace = indices.data();
-  Sdc::Options sdc;
-  sdc.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  std::unique_ptr<Far::TopologyRefiner> refiner(
-      Factory::Create(descriptor, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
-  CUBIST_ASSERT(refiner != nullptr, "OpenSubdiv accepts the checked base mesh");
+  const std::unique_ptr<Far::TopologyRefiner> refiner = detail::catmarkRefiner(base);
   Far::PatchTableFactory::Options options(6);
   options.SetEndCapType(Far::PatchTableFactory::Options::ENDCAP_GREGORY_BASIS);
   options.SetPatchPrecision<double>();
