@@ -39,15 +39,9 @@ SampledArray uploadArray(const Device& device, uint32_t size, uint32_t layers, u
   result.image = UniqueImage(device.get(), image);
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(device.get(), image, &req);
-  VkMemoryAllocateInfo alloc{};
-  alloc.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-  alloc.allocationSize = req.size;
-  alloc.memoryTypeIndex = device.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VkDeviceMemory memory = VK_NULL_HANDLE;
-  CUBIST_VK(vkAllocateMemory, device.get(), &alloc, nullptr, &memory);
-  result.memory = UniqueMemory(device.get(), memory);
+  result.memory = allocateMemory(device, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   result.allocated = req.size;
-  CUBIST_VK(vkBindImageMemory, device.get(), image, memory, 0);
+  CUBIST_VK(vkBindImageMemory, device.get(), image, result.memory.get(), 0);
 
   // Every level into one staging buffer, widened to the upload format.
   std::vector<VkBufferImageCopy> regions;

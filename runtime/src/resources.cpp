@@ -4,6 +4,17 @@
 
 namespace cubist::vk {
 
+UniqueMemory allocateMemory(const Device& device, const VkMemoryRequirements& requirements,
+                            VkMemoryPropertyFlags properties) {
+  VkMemoryAllocateInfo alloc{};
+  alloc.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
+  alloc.allocationSize = requirements.size;
+  alloc.memoryTypeIndex = device.memoryType(requirements.memoryTypeBits, properties);
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  CUBIST_VK(vkAllocateMemory, device.get(), &alloc, nullptr, &memory);
+  return UniqueMemory(device.get(), memory);
+}
+
 Buffer createBuffer(const Device& device, VkDeviceSize size, VkBufferUsageFlags usage,
                     VkMemoryPropertyFlags properties) {
   VkBufferCreateInfo info{};
@@ -17,15 +28,9 @@ Buffer createBuffer(const Device& device, VkDeviceSize size, VkBufferUsageFlags 
 
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(device.get(), handle, &req);
-  VkMemoryAllocateInfo alloc{};
-  alloc.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-  alloc.allocationSize = req.size;
-  alloc.memoryTypeIndex = device.memoryType(req.memoryTypeBits, properties);
-  VkDeviceMemory memory = VK_NULL_HANDLE;
-  CUBIST_VK(vkAllocateMemory, device.get(), &alloc, nullptr, &memory);
-  result.memory = UniqueMemory(device.get(), memory);
+  result.memory = allocateMemory(device, req, properties);
   result.allocated = req.size;
-  CUBIST_VK(vkBindBufferMemory, device.get(), handle, memory, 0);
+  CUBIST_VK(vkBindBufferMemory, device.get(), handle, result.memory.get(), 0);
   return result;
 }
 
@@ -84,14 +89,8 @@ Image createAttachment(const Device& device, VkFormat format, VkExtent2D extent,
 
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(device.get(), handle, &req);
-  VkMemoryAllocateInfo alloc{};
-  alloc.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-  alloc.allocationSize = req.size;
-  alloc.memoryTypeIndex = device.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  VkDeviceMemory memory = VK_NULL_HANDLE;
-  CUBIST_VK(vkAllocateMemory, device.get(), &alloc, nullptr, &memory);
-  result.memory = UniqueMemory(device.get(), memory);
-  CUBIST_VK(vkBindImageMemory, device.get(), handle, memory, 0);
+  result.memory = allocateMemory(device, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  CUBIST_VK(vkBindImageMemory, device.get(), handle, result.memory.get(), 0);
   result.view = createImageView(device.get(), handle, format, aspect);
   return result;
 }

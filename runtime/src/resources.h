@@ -7,6 +7,10 @@
 
 namespace cubist::vk {
 
+// Device memory of the given properties for `requirements` (allocated, not yet bound).
+UniqueMemory allocateMemory(const Device& device, const VkMemoryRequirements& requirements,
+                            VkMemoryPropertyFlags properties);
+
 struct Buffer {
   UniqueBuffer buffer;
   UniqueMemory memory;
