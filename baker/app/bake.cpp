@@ -145,6 +145,7 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options) {
   mapOptions.smoothing.maxIterations = options.smoothingIterations;
   mapOptions.smoothing.step = options.smoothingStep;
   mapOptions.optimize = options.optimise;
+  mapOptions.relax = options.relax;
   mapOptions.latticeSamples = options.latticeSamples;
   return mapOptions;
 }
@@ -169,6 +170,10 @@ json mapReport(const BakeOptions& options, const PolycubeMapResult& map) {
       {"grid_vertices", map.grid.domain.positions.size()},
       {"grid_quads", map.grid.domain.quads.size()},
       {"smoothing_iterations", map.smoothing.iterations},
+      {"relaxation_iterations", map.relaxation.iterations},
+      {"relaxation_pinned_vertices", map.relaxation.pinned},
+      {"relaxation_energy_before", map.relaxation.energyBefore},
+      {"relaxation_energy_after", map.relaxation.energyAfter},
       {"angle_distortion_before_smoothing", map.smoothing.angleBefore},
       {"angle_distortion_after_smoothing", map.smoothing.angleAfter},
       {"optimisation_sweeps", map.optimization.sweeps},

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
   app.add_option("--smoothing-step", options.smoothingStep, "delta of each global smoothing step")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--relax", options.relax,
+               "relax phi toward an isometry P -> M (as-rigid-as-possible, stroke samples held by springs) "
+               "before the smoothing: much lower area distortion (beyond the paper)");
   app.add_flag("--optimise", options.optimise,
                "after the patch maps, lower angle + area distortion by moving S_n along the mesh "
                "(slower; can pull S_n off thin features)");

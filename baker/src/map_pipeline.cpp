@@ -79,17 +79,47 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
 
   begin("patch maps");
   const SurfaceQuery polycubeQuery(snapped.polycube), meshQuery(snapped.mesh);
-  int level = options.optimize ? std::min(options.coarseLevel, options.levels) : options.levels;
+  // Relaxation and optimisation both start on a coarser grid, so that area can move between
+  // distant parts cheaply, and carry phi level by level to S_n.
+  int level = options.levels;
+  if (options.relax) level = std::min(options.relaxation.coarseLevel, level);
+  if (options.optimize) level = std::min(options.coarseLevel, level);
   result.grid = refinePolycubeSurface(polycube, surface, level);
   result.map = composePatchMaps(result.segmentation, polycubeQuery, result.grid, &result.patchMaps);
   end();
+  const auto refineOnce = [&] {
+    GridSurface finer = refinePolycubeSurface(polycube, surface, ++level);
+    result.map = prolongateMap(snapped.mesh, result.grid, result.map, finer);
+    result.grid = std::move(finer);
+  };
+  if (options.relax) {
+    begin("ARAP relaxation");
+    std::vector<glm::dvec3> samplePoints;
+    for (uint32_t v : result.segmentation.polycube.sampleVertex) samplePoints.push_back(snapped.polycube.positions[v]);
+    const int firstLevel = level;
+    for (;;) {
+      RelaxationOptions levelOptions = options.relaxation;
+      if (level > firstLevel) levelOptions.maxIterations = options.relaxation.fineIterations;
+      const RelaxationResult r = relaxMap(snapped.mesh, meshQuery, result.grid, result.map,
+                                          nearestGridVertices(result.grid, samplePoints), levelOptions);
+      if (level == firstLevel) {
+        result.relaxation = r;
+      } else {
+        result.relaxation.iterations += r.iterations;
+        result.relaxation.energyAfter = r.energyAfter;
+        result.relaxation.flipsAfter = r.flipsAfter;
+      }
+      if (level >= std::min(options.levels, options.relaxation.finestLevel) || options.optimize) break;
+      refineOnce();
+    }
+    while (level < options.levels && !options.optimize) refineOnce();  // the smoothing cleans up after it
+    end();
+  }
   if (options.optimize) {
     begin("distortion optimisation");
     result.optimization = optimizeMap(snapped.mesh, result.grid, result.map, options.optimization);
     while (level < options.levels) {
-      GridSurface finer = refinePolycubeSurface(polycube, surface, ++level);
-      result.map = prolongateMap(snapped.mesh, result.grid, result.map, finer);
-      result.grid = std::move(finer);
+      refineOnce();
       OptimizationOptions fineOptions = options.optimization;
       fineOptions.maxSweeps = options.fineSweeps;
       const OptimizationResult r = optimizeMap(snapped.mesh, result.grid, result.map, fineOptions);

@@ -61,6 +61,25 @@ TEST(PolycubeMap, SampleBunnyMeetsItsThresholds) {
     EXPECT_LT(onMesh.closestPoint(result.map.position[v])->distance, 1e-9 * diagonal);
 }
 
+TEST(PolycubeMap, RelaxedSampleBunnyMeetsItsThresholds) {
+  const Inputs in = loadSample(true);
+  cubist::PolycubeMapOptions options;
+  options.levels = 5;
+  options.relax = true;  // measured: angle 1.070, area 1.103, 2 flipped, Hausdorff 0.0047 (paper's Bunny: 1.01 / 1.13 / 0.0072)
+  const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
+  std::printf("bunny-small relaxed: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
+              result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
+  EXPECT_GT(result.relaxation.iterations, 10);
+  EXPECT_LT(result.relaxation.energyAfter, 0.5 * result.relaxation.energyBefore);
+  EXPECT_EQ(result.relaxation.pinned, result.samples);
+  // Not yet the zero: carrying phi from S_4 to S_5 folds a few triangles next to the
+  // ear loops' samples that the smoothing does not undo.
+  EXPECT_LE(result.metrics.flippedElements, 4u);
+  EXPECT_LT(result.metrics.angleDistortion, 1.09);
+  EXPECT_LT(result.metrics.areaDistortion, 1.13);
+  EXPECT_LT(result.metrics.hausdorff, 0.0072);
+}
+
 TEST(PolycubeMap, OptimisationLowersItsEnergy) {
   const Inputs in = loadSample(true);
   cubist::PolycubeMapOptions options;

@@ -28,6 +28,7 @@ struct BakeOptions {
   int levels = 5;                 // S_n resolution: 2^levels grid quads per base quad side
   int smoothingIterations = 300;  // 0 turns global smoothing off
   double smoothingStep = 0.05;    // delta of each explicit smoothing step
+  bool relax = false;             // ARAP relaxation of phi before the smoothing
   bool optimise = false;          // the distortion optimisation after the patch maps
   bool latticeSamples = false;    // add the polycube's lattice vertices as samples beside strokes
   std::optional<std::filesystem::path> exportGrid;  // S_n on M as a quad OBJ

@@ -16,6 +16,9 @@ struct PolycubeMapOptions {
   SegmentationOptions segmentation;
   SmoothingOptions smoothing;
   bool smooth = true;
+  // ARAP relaxation (beyond the paper) after the patch maps, stroke samples held by springs.
+  RelaxationOptions relaxation;
+  bool relax = false;
   OptimizationOptions optimization;
   // The distortion optimisation (beyond the paper), off by default: on bunny-small at 5
   // levels it lowered angle/area distortion from 1.130/1.763 to 1.098/1.451 but moved S_n
@@ -41,6 +44,7 @@ struct PolycubeMapResult {
   MapSamples map;
   PatchMapStats patchMaps;
   SmoothingResult smoothing;
+  RelaxationResult relaxation;
   OptimizationResult optimization;
   MapMetrics metrics;
   bool defaultCorrespondences = false;  // no strokes: samples at the polycube's lattice vertices

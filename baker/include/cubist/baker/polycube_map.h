@@ -56,6 +56,34 @@ struct SmoothingResult {
 SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                           const SmoothingOptions& options = {});
 
+// Beyond the paper: phi relaxed toward an isometry of P onto M (as-rigid-as-possible energy)
+// by damped Gauss-Newton steps in M's tangent planes, each solved for the whole grid at once
+// and projected back onto M; `pinned` grid vertices are held by springs where they are.
+// Steps that raise the energy are refused (see map_relaxation.cpp).
+struct RelaxationOptions {
+  // The pipeline relaxes on S_coarseLevel, then on each finer level up to S_finestLevel, and
+  // carries phi on to S_n, where the paper's smoothing cleans up after the carrying. A
+  // Gauss-Newton step costs about a second per 50k grid vertices on 2 cores.
+  int coarseLevel = 3;
+  int finestLevel = 4;
+  int maxIterations = 40;   // on S_coarseLevel
+  int fineIterations = 5;   // on each finer level
+  double initialDamping = 1e-3;  // times the diagonal: pulls each vertex toward where it was
+  double maxDamping = 1e4;
+  double pinStiffness = 0.1;     // of each stroke sample's spring, relative to a grid vertex's
+  double tolerance = 1e-4;       // stop when an iteration lowers the energy by less than this share
+};
+struct RelaxationResult {
+  int iterations = 0;
+  std::size_t pinned = 0, flipsBefore = 0, flipsAfter = 0;
+  double energyBefore = 0.0, energyAfter = 0.0;
+};
+RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const GridSurface& grid,
+                          MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options = {});
+
+// The grid vertex nearest to each point on P (duplicates removed).
+std::vector<uint32_t> nearestGridVertices(const GridSurface& grid, const std::vector<glm::dvec3>& points);
+
 // Beyond the paper: lowers sum over grid triangles of A_P (angle + areaWeight * area
 // distortion) by moving grid vertices along M (see map_optimization.cpp); flip-free moves only.
 struct OptimizationOptions {
