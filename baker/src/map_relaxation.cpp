@@ -132,9 +132,8 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
                           MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options) {
   const std::size_t n = map.position.size();
   const auto triangles = arapTriangles(grid, map.position);
-  std::vector<int> unknown(n, 0);  // first of the vertex's two unknowns
-  int unknowns = 0;
-  for (std::size_t v = 0; v < n; ++v) unknown[v] = unknowns, unknowns += 2;
+  const int unknowns = int(2 * n);  // vertex v's tangent move is (2v, 2v + 1)
+  const auto unknown = [](std::size_t v) { return int(2 * v); };
   // Pins are springs to where the patch maps put the stroke samples, as stiff as the grid's
   // average vertex: hard pins leave their neighbours to fold around them.
   std::vector<glm::dvec3> pinTarget;
@@ -181,16 +180,14 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
       const glm::dvec3 du = j.du - r.du, dv = j.dv - r.dv;
       for (int k = 0; k < 3; ++k) {
         const uint32_t a = t.v[k];
-        if (unknown[a] < 0) continue;
         const glm::dvec3 residual = du * t.gradient[k].x + dv * t.gradient[k].y;
         for (int row = 0; row < 2; ++row) {
-          rhs[unknown[a] + row] -= t.area * glm::dot(basis[a][row], residual);
+          rhs[unknown(a) + row] -= t.area * glm::dot(basis[a][row], residual);
           for (int m = 0; m < 3; ++m) {
             const uint32_t b = t.v[m];
-            if (unknown[b] < 0) continue;
             const double weight = t.area * glm::dot(t.gradient[k], t.gradient[m]);
             for (int col = 0; col < 2; ++col)
-              entries.emplace_back(unknown[a] + row, unknown[b] + col, weight * glm::dot(basis[a][row], basis[b][col]));
+              entries.emplace_back(unknown(a) + row, unknown(b) + col, weight * glm::dot(basis[a][row], basis[b][col]));
           }
         }
       }
@@ -198,8 +195,8 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
     for (std::size_t p = 0; p < pinned.size(); ++p) {
       const uint32_t v = pinned[p];
       for (int row = 0; row < 2; ++row) {
-        rhs[unknown[v] + row] -= pinWeight * glm::dot(basis[v][row], map.position[v] - pinTarget[p]);
-        entries.emplace_back(unknown[v] + row, unknown[v] + row, pinWeight);
+        rhs[unknown(v) + row] -= pinWeight * glm::dot(basis[v][row], map.position[v] - pinTarget[p]);
+        entries.emplace_back(unknown(v) + row, unknown(v) + row, pinWeight);
       }
     }
     system.setFromTriplets(entries.begin(), entries.end());
@@ -216,7 +213,7 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
       trial = map;
 #pragma omp parallel for schedule(static)
       for (std::size_t v = 0; v < n; ++v) {
-        const glm::dvec3 move = step[unknown[v]] * basis[v][0] + step[unknown[v] + 1] * basis[v][1];
+        const glm::dvec3 move = step[unknown(v)] * basis[v][0] + step[unknown(v) + 1] * basis[v][1];
         const glm::dvec3 target = map.position[v] + move;
         glm::dvec3 projected = projector.project(target, trial.meshTriangle[v]);
         // The walk follows the surface from the old triangle; a long move can leave it stuck in a
