@@ -150,8 +150,7 @@ OptimizationResult optimizeMap(const TriangleMesh& mesh, const GridSurface& grid
           for (uint32_t w : triangles[trianglesOf.items[slot]].v)
             if (w != v) edge += glm::length(map.position[w] - x), ++edges;
         edge /= std::max(edges, 1);
-        const glm::dvec3 t1 = glm::normalize(glm::cross(up, std::abs(up.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
-        const glm::dvec3 t2 = glm::cross(up, t1);
+        const auto [t1, t2] = detail::tangentBasis(up);
         const double h = 1e-3 * edge, e0 = localEnergy(v, x, up);
         const glm::dvec2 g((localEnergy(v, x + h * t1, up) - localEnergy(v, x - h * t1, up)) / (2 * h),
                            (localEnergy(v, x + h * t2, up) - localEnergy(v, x - h * t2, up)) / (2 * h));

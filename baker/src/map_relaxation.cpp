@@ -30,6 +30,7 @@ namespace cubist {
 namespace {
 
 using detail::MeshProjector;
+using detail::tangentBasis;
 
 // One grid triangle of S_n: its corners and the gradients of their hat functions in the
 // triangle's own frame on P, scaled so that P's total area equals M's; phi's Jacobian there
@@ -64,13 +65,6 @@ std::vector<ArapTriangle> arapTriangles(const GridSurface& grid, const std::vect
       triangles.push_back({t, {-r1 - r2, r1, r2}, 0.5 * u1 * v2});
     }
   return triangles;
-}
-
-// An orthonormal basis (t1, t2) of the plane with unit normal n.
-std::array<glm::dvec3, 2> tangentBasis(const glm::dvec3& n) {
-  const glm::dvec3 helper = std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-  const glm::dvec3 t1 = glm::normalize(glm::cross(n, helper));
-  return {t1, glm::cross(n, t1)};
 }
 
 struct Jacobian {

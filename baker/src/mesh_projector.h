@@ -3,6 +3,8 @@
 // from a vertex's previous triangle: a step moves a point by a fraction of a grid edge, so
 // the new closest triangle is almost always within one ring of the old one, and a BVH query
 // per vertex per step would cost ten times more.
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -25,6 +27,13 @@ struct Adjacency {
     each([&](uint32_t a, uint32_t b) { items[fill[a]++] = b; });
   }
 };
+
+// An orthonormal basis (t1, t2) of the plane with unit normal n.
+inline std::array<glm::dvec3, 2> tangentBasis(const glm::dvec3& n) {
+  const glm::dvec3 helper = std::abs(n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+  const glm::dvec3 t1 = glm::normalize(glm::cross(n, helper));
+  return {t1, glm::cross(n, t1)};
+}
 
 class MeshProjector {
 public:
