@@ -2,8 +2,11 @@
 
 #include <xxhash.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
+
+#include <glm/common.hpp>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <system_error>
@@ -15,6 +18,7 @@
 #include "cubist/baker/mesh_input.h"
 #include "cubist/baker/stage_timer.h"
 #include "cubist/baker/strokes.h"
+#include "cubist/baker/tunnel_loops.h"
 #include "cubist/engine/asset.h"
 #include "cubist/engine/atomic_file.h"
 #include "cubist/engine/error.h"
@@ -121,17 +125,45 @@ struct StrokeInput {
   json report;
 };
 
+int cubesAlongLongestAxis(const Polycube& polycube) {
+  glm::ivec3 lo = polycube.cells.front(), hi = lo;
+  for (const glm::ivec3& c : polycube.cells) {
+    lo = glm::min(lo, c);
+    hi = glm::max(hi, c);
+  }
+  const glm::ivec3 extent = hi - lo + 1;
+  return std::max({extent.x, extent.y, extent.z});
+}
+
+json tunnelReport(const std::vector<TunnelLoopPair>& loops) {
+  json tunnels = json::array();
+  for (std::size_t t = 0; t < loops.size(); ++t)
+    tunnels.push_back({{"name", "tunnel-" + std::to_string(t + 1)},
+                       {"mesh_field_value", loops[t].mesh.level},
+                       {"polycube_field_value", loops[t].polycube.level},
+                       {"mesh_length", loops[t].mesh.length},
+                       {"polycube_length", loops[t].polycube.length}});
+  return tunnels;
+}
+
 StrokeInput loadStrokeInput(const BakeOptions& options,
                             const std::optional<std::filesystem::path>& path,
-                            const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles) {
-  const StrokeFile file = path ? readStrokes(*path) : StrokeFile{};
+                            const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles,
+                            int genus, const Polycube& polycube) {
+  StrokeFile file = path ? readStrokes(*path) : StrokeFile{};
   StrokeInput in;
   in.name = path ? path->filename().string() : std::string("default strokes");
+  const std::size_t sketched = file.strokes.size();
+  TunnelStrokeOptions tunnelOptions;
+  tunnelOptions.snapToleranceFraction = options.snapToleranceFraction;
+  const std::vector<TunnelLoopPair> tunnels =
+      addTunnelStrokes(file, mesh, polycubeTriangles, genus, cubesAlongLongestAxis(polycube), in.name, tunnelOptions);
   in.snapped = snapStrokes(file, mesh, polycubeTriangles,
                            {.snapToleranceFraction = options.snapToleranceFraction}, in.name);
   in.report = {{"path", path ? path->string() : ""},
                {"content_hash", path ? contentHash(*path) : ""},
-               {"strokes_in_file", file.strokes.size()},
+               {"strokes_in_file", sketched},
+               {"tunnel_loops", tunnelReport(tunnels)},
                {"strokes_after_crossing_splits", in.snapped.meshStrokes.size()},
                {"crossings", in.snapped.crossingCount},
                {"control_points", in.snapped.controlPoints.size()}};
@@ -257,7 +289,7 @@ void runBake(const BakeOptions& options) {
   const TriangleMesh polycubeTriangles = triangulate(surface.mesh);
   timer.begin("load strokes");
   const StrokeInput strokeInput =
-      loadStrokeInput(options, options.strokesPath, loaded.mesh, polycubeTriangles);
+      loadStrokeInput(options, options.strokesPath, loaded.mesh, polycubeTriangles, m.genus, polycube);
   const SnappedStrokes& strokes = strokeInput.snapped;
   const std::string& strokesName = strokeInput.name;
   timer.end();
@@ -270,7 +302,8 @@ void runBake(const BakeOptions& options) {
     MorphState& state = morphs.emplace_back(MorphState{
         morphName(input), loadInputMesh(options, input.meshPath), {}, {}});
     checkGenus(options, surface, input.meshPath, state.loaded.report.genus);
-    state.strokes = loadStrokeInput(options, input.strokesPath, state.loaded.mesh, polycubeTriangles);
+    state.strokes = loadStrokeInput(options, input.strokesPath, state.loaded.mesh, polycubeTriangles,
+                                    state.loaded.report.genus, polycube);
     state.report = {{"name", state.name},
                     {"mesh", meshReport(input.meshPath, state.loaded)},
                     {"strokes", state.strokes.report}};

@@ -63,7 +63,9 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   const auto end = [&] { if (timer) timer->end(); };
   PolycubeMapResult result;
   begin("segmentation");
-  result.defaultCorrespondences = snapped.meshStrokes.empty();
+  // Tunnel loops cut the handles but say nothing about the rest of the surface.
+  result.defaultCorrespondences = std::none_of(snapped.meshStrokes.begin(), snapped.meshStrokes.end(),
+                                               [](const SurfaceStroke& s) { return !s.generated; });
   const std::vector<PointSample> points =
       options.latticeSamples || result.defaultCorrespondences ? latticeVertexSamples(surface, snapped.polycube, snapped.mesh) : std::vector<PointSample>{};
   result.segmentation = segment(snapped.mesh, snapped.polycube, strokePaths(snapped), points, options.segmentation);

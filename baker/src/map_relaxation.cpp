@@ -17,6 +17,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/Dense>
 #include <glm/geometric.hpp>
@@ -157,6 +158,10 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   entries.reserve(triangles.size() * 36 + std::size_t(unknowns));
   Eigen::SparseMatrix<double> system(unknowns, unknowns);
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> iterative;
+  const bool direct = unknowns <= options.directSolveLimit;
+  iterative.setMaxIterations(options.cgIterations);
+  iterative.setTolerance(options.cgTolerance);
   std::vector<std::array<glm::dvec3, 2>> basis(n);
   Eigen::VectorXd rhs(unknowns);
   double damping = options.initialDamping;
@@ -194,15 +199,21 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
       }
     }
     system.setFromTriplets(entries.begin(), entries.end());
-    if (!analysed) solver.analyzePattern(system), analysed = true;
+    if (direct && !analysed) solver.analyzePattern(system), analysed = true;
     const Eigen::VectorXd diagonal = system.diagonal();
     bool accepted = false;
     while (!accepted && damping <= options.maxDamping) {
       Eigen::SparseMatrix<double> damped = system;
       for (int k = 0; k < unknowns; ++k) damped.coeffRef(k, k) += damping * diagonal[k];
-      solver.factorize(damped);
-      CUBIST_ASSERT(solver.info() == Eigen::Success, "the relaxation system is symmetric positive definite by construction");
-      const Eigen::VectorXd step = solver.solve(rhs);
+      Eigen::VectorXd step;
+      if (direct) {
+        solver.factorize(damped);
+        CUBIST_ASSERT(solver.info() == Eigen::Success, "the relaxation system is symmetric positive definite by construction");
+        step = solver.solve(rhs);
+      } else {
+        iterative.compute(damped);
+        step = iterative.solve(rhs);  // not converging in the budget still gives a descent direction
+      }
 
       trial = map;
 #pragma omp parallel for schedule(static)

@@ -320,6 +320,7 @@ void addPieces(std::vector<SurfaceStroke>& out, const TracedStrokes& traced, std
     if (pieces.size() > 1) stroke.name += std::string("/") + std::to_string(k + 1);
     stroke.closed = pieces[k].second;
     stroke.sourceStroke = s;
+    stroke.generated = spec.generated;
     stroke.vertices = pieces[k].first;
     for (uint32_t v : stroke.vertices) stroke.points.push_back(traced.mesh.positions[v]);
     out.push_back(std::move(stroke));

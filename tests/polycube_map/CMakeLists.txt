@@ -1,2 +1,3 @@
 cubist_add_gtest(polycube_map_test SOURCES disc_map_test.cpp LIBS cubist_baker)
 cubist_add_gtest(polycube_map_pipeline_test SOURCES map_pipeline_test.cpp LIBS cubist_baker)
+cubist_add_gtest(tunnel_loops_test SOURCES tunnel_loops_test.cpp ../support/generated_meshes.cpp LIBS cubist_baker)

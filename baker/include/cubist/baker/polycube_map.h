@@ -72,6 +72,13 @@ struct RelaxationOptions {
   double maxDamping = 1e4;
   double pinStiffness = 0.1;     // of each stroke sample's spring, relative to a grid vertex's
   double tolerance = 1e-4;       // stop when an iteration lowers the energy by less than this share
+  // Above this many unknowns (two per grid vertex) a step is solved by conjugate gradients
+  // instead of a sparse Cholesky factorisation, which costs a second at 70k unknowns. On
+  // the finer levels phi is already right at large scales, so the step is mostly local and
+  // a few hundred CG iterations resolve it.
+  int directSolveLimit = 40000;
+  int cgIterations = 300;
+  double cgTolerance = 1e-4;
 };
 struct RelaxationResult {
   int iterations = 0;

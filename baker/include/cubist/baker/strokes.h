@@ -33,6 +33,7 @@ struct StrokeControlPoint {
 struct StrokeSpec {
   std::string name;  // may be empty
   bool closed = false;
+  bool generated = false;  // made by the baker (a tunnel loop), not read from strokes.json
   std::vector<glm::dvec3> meshPoints;
   std::vector<glm::dvec3> polycubePoints;  // the count may differ from meshPoints
 };
@@ -57,6 +58,7 @@ struct SurfaceStroke {
   std::string name;               // the stroke's name, with "/k" for the k-th piece of a split
   bool closed = false;            // a closed stroke's last vertex connects to its first
   std::size_t sourceStroke = 0;   // index into StrokeFile::strokes
+  bool generated = false;         // StrokeSpec::generated of the source stroke
   std::vector<uint32_t> vertices; // path over the returned surface's vertices
   std::vector<glm::dvec3> points; // their positions
 };
