@@ -20,3 +20,21 @@ set_tests_properties(bake_sample_asset PROPERTIES FIXTURES_SETUP CubistSampleAss
 add_test(NAME bake_morph_asset
   COMMAND bake_cli_test --gtest_filter=MorphBake.WritesTheMorphSampleAsset)
 set_tests_properties(bake_morph_asset PROPERTIES FIXTURES_SETUP CubistSampleAsset)
+
+# Meshes with handles: generated genus 1 and 2 meshes and the sample 3holes, baked by the
+# command line; the Writes* cases and the 3holes bake make the assets the genus goldens draw.
+cubist_add_gtest(genus_bake_test
+  SOURCES genus_bake_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/../support/generated_meshes.cpp
+  LIBS cubist_baker nlohmann_json::nlohmann_json)
+target_compile_definitions(genus_bake_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
+add_dependencies(genus_bake_test cubist-bake)
+add_test(NAME bake_genus_assets COMMAND genus_bake_test --gtest_filter=GenusBake.Writes*)
+set_tests_properties(bake_genus_assets PROPERTIES FIXTURES_SETUP CubistSampleAsset)
+add_test(NAME bake_3holes_asset
+  COMMAND cubist-bake
+    --mesh ${PROJECT_SOURCE_DIR}/content/meshes/3holes.off
+    --polycube ${PROJECT_SOURCE_DIR}/content/3holes.polycube.json
+    --strokes ${PROJECT_SOURCE_DIR}/content/3holes.strokes.json
+    -o ${PROJECT_BINARY_DIR}/test-output/3holes.cubist)
+set_tests_properties(bake_3holes_asset PROPERTIES FIXTURES_SETUP CubistSampleAsset)

@@ -113,6 +113,17 @@ TEST(TunnelLoops, DoubleTorusAndThreeHolesGiveMatchedLoopsInFieldOrder) {
   }
 }
 
+TEST(TunnelLoops, TooFewTunnelsForTheGenusIsAnError) {
+  const TriangleMesh torus = test::torusMesh(1.0, 0.35, 64, 24);
+  const TunnelLoopInput side{&torus, nearest(torus, {-1.35, 0, 0}), nearest(torus, {1.35, 0, 0})};
+  try {
+    findTunnelLoops(side, side, 2, 3, {.initialLevels = 64, .maxLevels = 256, .pointsPerLoop = 32});
+    FAIL() << "a torus was taken for genus 2";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("shows 1 tunnels on the mesh but its genus is 2"), std::string::npos) << e.what();
+  }
+}
+
 TEST(TunnelLoops, OrderErrorsNameTheTunnels) {
   LevelContour a, b;
   a.level = 0.3;

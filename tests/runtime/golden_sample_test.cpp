@@ -42,5 +42,24 @@ TEST(MorphGolden, HalfWayToTheTarget) {
   checkGolden({"morph-half", kMorph, {"--morph", "bunny-wide=0.5"}, {}});
 }
 
+// Meshes with handles (the same fixture): the generated torus and double torus and the
+// sample 3holes, each baked from control points alone.
+class GenusGolden : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(GenusGolden, AccShaded) {
+  const std::filesystem::path asset = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output" / (std::string(GetParam()) + ".cubist");
+  ASSERT_TRUE(std::filesystem::exists(asset)) << asset << " is missing: the CubistSampleAsset fixture makes it";
+  checkGolden({std::string(GetParam()) + "-acc-shaded", asset, {"--azimuth", "20", "--elevation", "35"}, {}});
+}
+
+INSTANTIATE_TEST_SUITE_P(Genus, GenusGolden, ::testing::Values("genus1", "genus2", "3holes"));
+
+TEST(GenusBaseGolden, ThreeHolesPatches) {
+  const std::filesystem::path asset = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/3holes.cubist";
+  ASSERT_TRUE(std::filesystem::exists(asset)) << asset << " is missing: the CubistSampleAsset fixture makes it";
+  checkGolden({"3holes-base-patches", asset, {"--base", "--color", "patches", "--wireframe", "--azimuth", "20",
+                                              "--elevation", "35"}, {}});
+}
+
 }  // namespace
 }  // namespace cubist::test

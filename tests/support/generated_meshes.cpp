@@ -53,9 +53,9 @@ TriangleMesh roundedPolycubeMesh(const Polycube& polycube, int levels, int smoot
   return m;
 }
 
-std::string slabWithHolesJson(int holes, int depth, double cellSize, const glm::dvec3& origin) {
+std::string slabWithHolesJson(int holes, int depth, double cellSize, const glm::dvec3& origin, int baseSplit) {
   std::ostringstream out;
-  out << "{\"format\": \"cubist-polycube\", \"version\": 1, \"cell_size\": " << cellSize << ", \"origin\": ["
+  out << "{\"format\": \"cubist-polycube\", \"version\": 1, \"base_split\": " << baseSplit << ", \"cell_size\": " << cellSize << ", \"origin\": ["
       << origin.x << ", " << origin.y << ", " << origin.z << "], \"cells\": [";
   bool first = true;
   for (int i = 0; i < 2 * holes + 1; ++i)

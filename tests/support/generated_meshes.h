@@ -17,7 +17,7 @@ TriangleMesh roundedPolycubeMesh(const Polycube& polycube, int levels, int smoot
 
 // polycube.json text for a slab of `holes` holes in a row along x (cells 2*holes+1 by 3 by
 // `depth`), each hole one cell through the slab along z.
-std::string slabWithHolesJson(int holes, int depth, double cellSize, const glm::dvec3& origin);
+std::string slabWithHolesJson(int holes, int depth, double cellSize, const glm::dvec3& origin, int baseSplit = 1);
 
 // strokes.json text with the two control points and no strokes.
 std::string controlPointsJson(const glm::dvec3& meshFirst, const glm::dvec3& polycubeFirst,
