@@ -12,6 +12,7 @@
 #include "cubist/baker/map_pipeline.h"
 #include "cubist/baker/mesh_input.h"
 #include "cubist/baker/surface_query.h"
+#include "cubist/baker/tunnel_loops.h"
 
 namespace {
 
@@ -99,6 +100,47 @@ TEST(PolycubeMap, WithoutStrokesUsesTheLatticeCorrespondences) {
   EXPECT_TRUE(result.defaultCorrespondences);
   EXPECT_GT(result.segmentation.pointSamplesKept, 50u);
   EXPECT_EQ(result.patchMaps.flippedMeshTriangles, 0u);
+}
+
+// 3holes (genus 3) from its two control points alone: the tunnel loops become strokes and
+// the lattice vertices fill in the rest.
+Inputs loadThreeHoles() {
+  Inputs in;
+  in.mesh = cubist::loadMesh(kContent / "meshes" / "3holes.off");
+  in.polycube = cubist::readPolycube(kContent / "3holes.polycube.json");
+  in.surface = cubist::buildPolycubeSurface(in.polycube, "3holes.polycube.json");
+  cubist::StrokeFile file = cubist::readStrokes(kContent / "3holes.strokes.json");
+  const cubist::TriangleMesh polycubeTriangles = cubist::triangulate(in.surface.mesh);
+  const auto loops = cubist::addTunnelStrokes(file, in.mesh.mesh, polycubeTriangles, 3, 7, "3holes.strokes.json");
+  EXPECT_EQ(loops.size(), 3u);
+  in.strokes = cubist::snapStrokes(file, in.mesh.mesh, polycubeTriangles);
+  return in;
+}
+
+TEST(PolycubeMap, ThreeHolesRelaxedMeetsThePapersHoles3Row) {
+  const Inputs in = loadThreeHoles();
+  cubist::PolycubeMapOptions options;
+  options.levels = 5;
+  options.relax = true;  // measured: angle 1.037, area 1.009, 0 flipped, Hausdorff 0.0010
+  const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
+  std::printf("3holes relaxed: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
+              result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
+  EXPECT_TRUE(result.defaultCorrespondences);  // the tunnel loops are not the artist's strokes
+  EXPECT_EQ(result.metrics.flippedElements, 0u);
+  EXPECT_LE(result.metrics.angleDistortion, 1.10);  // the paper's Holes 3: 1.10 / 1.18 / 0.0045
+  EXPECT_LE(result.metrics.areaDistortion, 1.18);
+  EXPECT_LE(result.metrics.hausdorff, 0.0045);
+}
+
+TEST(PolycubeMap, ThreeHolesWithTheDefaultsIsFlipFree) {
+  const Inputs in = loadThreeHoles();
+  cubist::PolycubeMapOptions options;
+  options.levels = 5;  // measured: angle 1.153, area 1.062, 0 flipped, Hausdorff 0.0014
+  const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
+  EXPECT_EQ(result.metrics.flippedElements, 0u);
+  EXPECT_LT(result.metrics.angleDistortion, 1.17);  // not the paper's 1.10 without --relax
+  EXPECT_LT(result.metrics.areaDistortion, 1.08);
+  EXPECT_LT(result.metrics.hausdorff, 0.0025);
 }
 
 }  // namespace
