@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <system_error>
 
+#include "cubist/baker/auto_polycube.h"
 #include "cubist/baker/base_fit.h"
 #include "cubist/baker/debug_output.h"
 #include "cubist/baker/displacement.h"
@@ -18,6 +19,7 @@
 #include "cubist/baker/mesh_input.h"
 #include "cubist/baker/stage_timer.h"
 #include "cubist/baker/strokes.h"
+#include "cubist/baker/surface_query.h"
 #include "cubist/baker/tunnel_loops.h"
 #include "cubist/engine/asset.h"
 #include "cubist/engine/atomic_file.h"
@@ -29,13 +31,16 @@ namespace {
 
 using nlohmann::json;
 
-std::string contentHash(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+std::string textHash(const std::string& bytes) {
   char text[17];
   std::snprintf(text, sizeof text, "%016llx",
                 static_cast<unsigned long long>(XXH3_64bits(bytes.data(), bytes.size())));
   return std::string("xxh3:") + text;
+}
+
+std::string contentHash(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return textHash(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
 }
 
 // Vertex valence = number of quads around it (the surface is closed).
@@ -74,6 +79,19 @@ void writeOutputs(const BakeOptions& options, const Asset& asset, const json& re
     std::error_code ignored;
     std::filesystem::remove(options.outputPath, ignored);
     throw;
+  }
+}
+
+// The automatic polycube.json and strokes.json; all or none.
+void writeGeneratedFiles(const std::vector<std::pair<std::filesystem::path, std::string>>& files) {
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    try {
+      writeFileAtomically(files[i].first, files[i].second);
+    } catch (...) {
+      std::error_code ignored;
+      for (std::size_t k = 0; k < i; ++k) std::filesystem::remove(files[k].first, ignored);
+      throw;
+    }
   }
 }
 
@@ -146,13 +164,21 @@ json tunnelReport(const std::vector<TunnelLoopPair>& loops) {
   return tunnels;
 }
 
-StrokeInput loadStrokeInput(const BakeOptions& options,
-                            const std::optional<std::filesystem::path>& path,
+// Strokes from a file (or none), or the automatic ones (`generated` holds their text).
+struct StrokeSource {
+  std::optional<std::filesystem::path> path;
+  const std::string* generated = nullptr;
+};
+
+StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& source,
                             const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles,
                             int genus, const Polycube& polycube) {
-  StrokeFile file = path ? readStrokes(*path) : StrokeFile{};
+  const std::optional<std::filesystem::path>& path = source.path;
+  StrokeFile file = source.generated ? parseStrokes(*source.generated, "automatic strokes")
+                                     : (path ? readStrokes(*path) : StrokeFile{});
   StrokeInput in;
-  in.name = path ? path->filename().string() : std::string("default strokes");
+  in.name = source.generated ? std::string("automatic strokes")
+                             : (path ? path->filename().string() : std::string("default strokes"));
   const std::size_t sketched = file.strokes.size();
   TunnelStrokeOptions tunnelOptions;
   tunnelOptions.snapToleranceFraction = options.snapToleranceFraction;
@@ -161,7 +187,8 @@ StrokeInput loadStrokeInput(const BakeOptions& options,
   in.snapped = snapStrokes(file, mesh, polycubeTriangles,
                            {.snapToleranceFraction = options.snapToleranceFraction}, in.name);
   in.report = {{"path", path ? path->string() : ""},
-               {"content_hash", path ? contentHash(*path) : ""},
+               {"source", source.generated ? "automatic" : (path ? "file" : "none")},
+               {"content_hash", source.generated ? textHash(*source.generated) : (path ? contentHash(*path) : "")},
                {"strokes_in_file", sketched},
                {"tunnel_loops", tunnelReport(tunnels)},
                {"strokes_after_crossing_splits", in.snapped.meshStrokes.size()},
@@ -260,6 +287,14 @@ void validateMorphInputs(const BakeOptions& options) {
 
 }  // namespace
 
+std::filesystem::path automaticPolycubePath(const std::filesystem::path& asset) {
+  return asset.parent_path() / (asset.stem().string() + ".polycube.json");
+}
+
+std::filesystem::path automaticStrokesPath(const std::filesystem::path& asset) {
+  return asset.parent_path() / (asset.stem().string() + ".strokes.json");
+}
+
 void runBake(const BakeOptions& options) {
   checkOutputFolder(options.outputPath, "-o");
   checkOutputFolder(options.reportPath, "--report");
@@ -267,29 +302,54 @@ void runBake(const BakeOptions& options) {
   json report = {{"format", "cubist-report"}, {"version", 1}};
 
   validateMorphInputs(options);
+  if (options.polycubePath.empty()) {
+    if (options.strokesPath)
+      throw InputError("--strokes needs the --polycube its strokes were drawn on; give both, or neither for "
+                       "an automatic polycube");
+    if (!options.morphTargets.empty())
+      throw InputError("morph targets (a second --mesh) need a --polycube shared by all meshes; give one");
+    if (options.outputPath.empty())
+      throw InputError("an automatic polycube is written beside the asset; give -o");
+  } else if (options.polycubeOnly) {
+    throw InputError("--polycube-only writes the automatic polycube; leave out --polycube");
+  }
   timer.begin("load mesh");
   const LoadedMesh loaded = loadInputMesh(options, options.meshPath);
   timer.end();
   const MeshLoadReport& m = loaded.report;
   report["mesh"] = meshReport(options.meshPath, loaded);
 
-  timer.begin("load polycube");
-  const Polycube polycube = readPolycube(options.polycubePath);
-  const PolycubeSurface surface =
-      buildPolycubeSurface(polycube, options.polycubePath.filename().string());
+  const bool automatic = options.polycubePath.empty();
+  timer.begin(automatic ? "automatic polycube" : "load polycube");
+  AutoPolycube autoPolycube;
+  if (automatic) {
+    const SurfaceQuery meshQuery(loaded.mesh);
+    autoPolycube = buildAutomaticPolycube(loaded.mesh, meshQuery, m.genus, {.targetSquares = options.automaticBaseFaces});
+  }
+  const Polycube polycube = automatic ? autoPolycube.polycube : readPolycube(options.polycubePath);
+  const std::string polycubeName = automatic ? "automatic polycube" : options.polycubePath.filename().string();
+  const PolycubeSurface surface = buildPolycubeSurface(polycube, polycubeName);
   timer.end();
-  checkGenus(options, surface, options.meshPath, m.genus);
-  report["polycube"] = {{"path", options.polycubePath.string()},
-                        {"content_hash", contentHash(options.polycubePath)},
+  if (!automatic) checkGenus(options, surface, options.meshPath, m.genus);
+  report["polycube"] = {{"path", automatic ? automaticPolycubePath(options.outputPath).string() : options.polycubePath.string()},
+                        {"source", automatic ? "automatic" : "file"},
+                        {"content_hash", automatic ? textHash(autoPolycube.json) : contentHash(options.polycubePath)},
                         {"cells", polycube.cells.size()},
                         {"squares", surface.squareAxis.size()},
                         {"base_split", polycube.baseSplit},
                         {"genus", surface.genus}};
+  if (automatic) {
+    report["polycube"]["cell_size"] = polycube.cellSize;
+    report["polycube"]["target_squares"] = options.automaticBaseFaces;
+    report["polycube"]["voxelisation_attempts"] = autoPolycube.attempts;
+  }
 
   const TriangleMesh polycubeTriangles = triangulate(surface.mesh);
   timer.begin("load strokes");
+  const AutoStrokes autoStrokes = automatic ? automaticStrokes(loaded.mesh, polycubeTriangles, m.genus) : AutoStrokes{};
   const StrokeInput strokeInput =
-      loadStrokeInput(options, options.strokesPath, loaded.mesh, polycubeTriangles, m.genus, polycube);
+      loadStrokeInput(options, {options.strokesPath, automatic ? &autoStrokes.json : nullptr}, loaded.mesh,
+                      polycubeTriangles, m.genus, polycube);
   const SnappedStrokes& strokes = strokeInput.snapped;
   const std::string& strokesName = strokeInput.name;
   timer.end();
@@ -302,7 +362,7 @@ void runBake(const BakeOptions& options) {
     MorphState& state = morphs.emplace_back(MorphState{
         morphName(input), loadInputMesh(options, input.meshPath), {}, {}});
     checkGenus(options, surface, input.meshPath, state.loaded.report.genus);
-    state.strokes = loadStrokeInput(options, input.strokesPath, state.loaded.mesh, polycubeTriangles,
+    state.strokes = loadStrokeInput(options, {input.strokesPath, nullptr}, state.loaded.mesh, polycubeTriangles,
                                     state.loaded.report.genus, polycube);
     state.report = {{"name", state.name},
                     {"mesh", meshReport(input.meshPath, state.loaded)},
@@ -310,6 +370,17 @@ void runBake(const BakeOptions& options) {
     timer.end();
   }
 
+  const std::vector<std::pair<std::filesystem::path, std::string>> generatedFiles =
+      automatic ? std::vector<std::pair<std::filesystem::path, std::string>>{
+                      {automaticPolycubePath(options.outputPath), autoPolycube.json},
+                      {automaticStrokesPath(options.outputPath), autoStrokes.json}}
+                : std::vector<std::pair<std::filesystem::path, std::string>>{};
+  if (options.polycubeOnly) {
+    report["stages_not_built"] = {"(--polycube-only: the polycube and strokes were written)"};
+    writeGeneratedFiles(generatedFiles);
+    if (options.reportPath) writeFileAtomically(*options.reportPath, report.dump(2) + "\n");
+    return;
+  }
   if (options.checkInputsOnly) {
     if (!morphs.empty()) {
       report["morph_targets"] = json::array();
@@ -431,7 +502,14 @@ void runBake(const BakeOptions& options) {
     metadata["morph_targets"] = targets;
     asset.metadataJson = metadata.dump();
   }
-  writeOutputs(options, asset, report);
+  writeGeneratedFiles(generatedFiles);
+  try {
+    writeOutputs(options, asset, report);
+  } catch (...) {
+    std::error_code ignored;
+    for (const auto& [path, text] : generatedFiles) std::filesystem::remove(path, ignored);
+    throw;
+  }
 }
 
 }  // namespace cubist

@@ -21,7 +21,14 @@ int main(int argc, char** argv) {
                  "further mesh is baked against the first one's base mesh, named by its file stem")
       ->required()
       ->take_all();
-  app.add_option("--polycube", options.polycubePath, "polycube.json")->required();
+  app.add_option("--polycube", options.polycubePath,
+                 "polycube.json; without it the mesh is voxelised into one, written beside the asset "
+                 "as NAME.polycube.json (and NAME.strokes.json) for editing");
+  app.add_option("--base-faces", options.automaticBaseFaces,
+                 "without --polycube: about this many polycube squares (base faces)")
+      ->check(CLI::Range(6, 100000));
+  app.add_flag("--polycube-only", options.polycubeOnly,
+               "without --polycube: write NAME.polycube.json and NAME.strokes.json beside -o, then stop");
   app.add_option("--strokes", strokes,
                  "strokes.json: sketched stroke correspondences; with several --mesh, one per "
                  "mesh in the same order (or none)")
@@ -113,6 +120,9 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (options.checkInputsOnly) std::printf("cubist-bake: inputs are valid\n");
+  else if (options.polycubeOnly)
+    std::printf("cubist-bake: wrote %s and %s\n", cubist::automaticPolycubePath(options.outputPath).c_str(),
+                cubist::automaticStrokesPath(options.outputPath).c_str());
   else std::printf("cubist-bake: wrote %s\n", options.outputPath.c_str());
   return 0;
 }

@@ -38,3 +38,11 @@ add_test(NAME bake_3holes_asset
     --strokes ${PROJECT_SOURCE_DIR}/content/3holes.strokes.json
     -o ${PROJECT_BINARY_DIR}/test-output/3holes.cubist)
 set_tests_properties(bake_3holes_asset PROPERTIES FIXTURES_SETUP CubistSampleAsset)
+
+# Zero-input bakes: an automatic polycube and control points, written beside the asset.
+cubist_add_gtest(auto_bake_test
+  SOURCES auto_bake_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/../support/generated_meshes.cpp
+  LIBS cubist_baker nlohmann_json::nlohmann_json)
+target_compile_definitions(auto_bake_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
+add_dependencies(auto_bake_test cubist-bake)

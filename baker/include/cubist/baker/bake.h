@@ -17,7 +17,9 @@ struct MorphInput {
 
 struct BakeOptions {
   std::filesystem::path meshPath;
-  std::filesystem::path polycubePath;
+  std::filesystem::path polycubePath;  // empty: an automatic polycube (and strokes)
+  int automaticBaseFaces = 500;        // the automatic polycube's target square count
+  bool polycubeOnly = false;           // write the automatic polycube.json and strokes.json, then stop
   std::optional<std::filesystem::path> strokesPath;
   std::filesystem::path outputPath;  // may be empty with checkInputsOnly
   std::optional<std::filesystem::path> reportPath;
@@ -41,6 +43,10 @@ struct BakeOptions {
   std::vector<MorphInput> morphTargets;  // after the first mesh, in order
   bool showProgress = false;  // one line per stage on stderr (only when it is a terminal)
 };
+
+// Where an automatic bake writes its polycube and strokes: beside the asset, named by its stem.
+std::filesystem::path automaticPolycubePath(const std::filesystem::path& asset);
+std::filesystem::path automaticStrokesPath(const std::filesystem::path& asset);
 
 // Runs every stage that exists, then writes the asset (and the report) atomically.
 // Throws InputError for bad input; on any error nothing is left at the output paths.

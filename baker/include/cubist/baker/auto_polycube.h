@@ -1,0 +1,56 @@
+#pragma once
+// Zero-input bakes: a polycube and correspondences made from the mesh alone, written out as
+// polycube.json and strokes.json for the artist to edit (beyond the paper).
+//
+// The polycube is M voxelised: a cell is filled when its centre is inside M by a majority
+// of three ray-parity votes (one column of Embree rays along each axis). The voxel set is
+// then made a valid polycube: one face-connected piece, no enclosed cavities, and no two
+// cells (filled or empty) that meet only along an edge or at a corner, which is mended by
+// filling an empty cell there. The cell size starts from the target square count and the
+// mesh's area and is adjusted until the surface has the mesh's genus and about the target
+// number of squares. Not yet done: simplifying the voxels toward fewer, larger runs, and a
+// rotation into the mesh's principal axes (the format has no rotation).
+#include <cstddef>
+#include <string>
+
+#include "cubist/baker/surface_query.h"
+#include "cubist/baker/strokes.h"
+#include "cubist/engine/mesh.h"
+#include "cubist/engine/polycube.h"
+
+namespace cubist {
+
+struct AutoPolycubeOptions {
+  int targetSquares = 500;  // base faces at base_split 1
+  int maxAttempts = 10;
+};
+
+struct AutoPolycube {
+  Polycube polycube;   // what parsing `json` gives, bit for bit
+  std::string json;    // polycube.json
+  std::size_t squares = 0;
+  int attempts = 0;
+};
+
+// Throws InputError when no cell size within the attempts gives a valid polycube of the
+// mesh's genus (naming the genus it got and suggesting --base-faces).
+AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, int genus,
+                                    const AutoPolycubeOptions& options = {});
+
+// The filled cells of M at the given lattice (exposed for tests): dims cells from origin.
+std::vector<uint8_t> voxelise(const SurfaceQuery& meshQuery, const glm::dvec3& origin, double cellSize,
+                              const glm::ivec3& dims);
+
+// polycube.json text that parses back to exactly `polycube`.
+std::string polycubeJson(const Polycube& polycube);
+
+// Correspondences for a mesh with no strokes: none for genus 0 (the lattice vertices serve),
+// and for genus > 0 two control points at the ends of M's longest bounding-box axis with
+// their nearest points on P. Returned with its strokes.json text (which parses to it).
+struct AutoStrokes {
+  StrokeFile file;
+  std::string json;
+};
+AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus);
+
+}  // namespace cubist

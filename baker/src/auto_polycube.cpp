@@ -1,0 +1,330 @@
+#include "cubist/baker/auto_polycube.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+#include "cubist/engine/error.h"
+
+namespace cubist {
+namespace {
+
+// Filled cells on a lattice with an empty border at least one cell wide.
+struct Voxels {
+  glm::ivec3 dims{0};
+  std::vector<uint8_t> filled;
+
+  std::size_t index(const glm::ivec3& c) const { return (std::size_t(c.z) * std::size_t(dims.y) + std::size_t(c.y)) * std::size_t(dims.x) + std::size_t(c.x); }
+  bool inside(const glm::ivec3& c) const { return glm::all(glm::greaterThanEqual(c, glm::ivec3(0))) && glm::all(glm::lessThan(c, dims)); }
+  bool at(const glm::ivec3& c) const { return inside(c) && filled[index(c)] != 0; }
+  glm::ivec3 cell(std::size_t i) const {
+    const int x = int(i % std::size_t(dims.x)), y = int((i / std::size_t(dims.x)) % std::size_t(dims.y));
+    return {x, y, int(i / (std::size_t(dims.x) * std::size_t(dims.y)))};
+  }
+};
+
+constexpr std::array<glm::ivec3, 6> kFaceSteps = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0), glm::ivec3(0, 1, 0),
+                                                  glm::ivec3(0, -1, 0), glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)};
+
+// Labels the face-connected components of cells whose filled state is `state`.
+std::vector<int> components(const Voxels& v, bool state, int& count) {
+  std::vector<int> label(v.filled.size(), -1);
+  count = 0;
+  std::vector<std::size_t> stack;
+  for (std::size_t s = 0; s < v.filled.size(); ++s) {
+    if ((v.filled[s] != 0) != state || label[s] >= 0) continue;
+    label[s] = count;
+    stack.push_back(s);
+    while (!stack.empty()) {
+      const glm::ivec3 c = v.cell(stack.back());
+      stack.pop_back();
+      for (const glm::ivec3& step : kFaceSteps) {
+        const glm::ivec3 n = c + step;
+        if (!v.inside(n)) continue;
+        const std::size_t ni = v.index(n);
+        if ((v.filled[ni] != 0) != state || label[ni] >= 0) continue;
+        label[ni] = count;
+        stack.push_back(ni);
+      }
+    }
+    ++count;
+  }
+  return label;
+}
+
+// Keeps the largest filled piece and fills every empty region that does not reach the border.
+void keepOnePieceWithoutCavities(Voxels& v) {
+  int count = 0;
+  std::vector<int> label = components(v, true, count);
+  std::vector<std::size_t> size(std::size_t(count), 0);
+  for (int l : label)
+    if (l >= 0) ++size[std::size_t(l)];
+  const int largest = int(std::max_element(size.begin(), size.end()) - size.begin());
+  for (std::size_t i = 0; i < v.filled.size(); ++i) v.filled[i] = label[i] == largest ? 1 : 0;
+  label = components(v, false, count);
+  const int outside = label[0];  // cell (0,0,0) is in the empty border
+  for (std::size_t i = 0; i < v.filled.size(); ++i)
+    if (label[i] >= 0 && label[i] != outside) v.filled[i] = 1;
+}
+
+// One pass over every 2x2x2 block: where the filled cells or the empty cells of a block are
+// not face-connected inside it, the surface is non-manifold at the block's centre vertex (or
+// along one of its edges). Fills an empty cell joining two filled pieces, or else the
+// smallest empty piece. Returns whether anything changed.
+bool mendContacts(Voxels& v) {
+  bool changed = false;
+  for (int z = 0; z + 1 < v.dims.z; ++z)
+    for (int y = 0; y + 1 < v.dims.y; ++y)
+      for (int x = 0; x + 1 < v.dims.x; ++x) {
+        std::array<glm::ivec3, 8> cells;
+        std::array<bool, 8> full;
+        for (int b = 0; b < 8; ++b) {
+          cells[std::size_t(b)] = glm::ivec3(x + (b & 1), y + ((b >> 1) & 1), z + ((b >> 2) & 1));
+          full[std::size_t(b)] = v.at(cells[std::size_t(b)]);
+        }
+        // Components inside the block: cells b and b ^ (1 << axis) are face neighbours.
+        std::array<int, 8> label;
+        label.fill(-1);
+        std::array<int, 2> pieces{0, 0};
+        for (int b = 0; b < 8; ++b) {
+          if (label[std::size_t(b)] >= 0) continue;
+          const int state = full[std::size_t(b)] ? 1 : 0;
+          const int id = pieces[std::size_t(state)]++;
+          std::array<int, 8> stack{b};
+          int top = 1;
+          label[std::size_t(b)] = id;
+          while (top > 0) {
+            const int c = stack[std::size_t(--top)];
+            for (int axis = 0; axis < 3; ++axis) {
+              const int n = c ^ (1 << axis);
+              if (label[std::size_t(n)] < 0 && full[std::size_t(n)] == full[std::size_t(c)]) {
+                label[std::size_t(n)] = id;
+                stack[std::size_t(top++)] = n;
+              }
+            }
+          }
+        }
+        if (pieces[1] <= 1 && pieces[0] <= 1) continue;
+        int fill = -1;
+        if (pieces[1] > 1) {
+          for (int b = 0; b < 8 && fill < 0; ++b) {
+            if (full[std::size_t(b)]) continue;
+            int first = -1;
+            for (int axis = 0; axis < 3; ++axis) {
+              const int n = b ^ (1 << axis);
+              if (!full[std::size_t(n)]) continue;
+              if (first < 0) first = label[std::size_t(n)];
+              else if (label[std::size_t(n)] != first) fill = b;
+            }
+          }
+          if (fill >= 0) {
+            v.filled[v.index(cells[std::size_t(fill)])] = 1;
+            changed = true;
+            continue;
+          }
+        }
+        // Diagonal filled cells with no empty cell between two of them, or split empties:
+        // fill the smallest empty piece of the block.
+        std::array<int, 8> size{};
+        for (int b = 0; b < 8; ++b)
+          if (!full[std::size_t(b)]) ++size[std::size_t(label[std::size_t(b)])];
+        int smallest = -1;
+        for (int id = 0; id < pieces[0]; ++id)
+          if (smallest < 0 || size[std::size_t(id)] < size[std::size_t(smallest)]) smallest = id;
+        for (int b = 0; b < 8; ++b)
+          if (!full[std::size_t(b)] && label[std::size_t(b)] == smallest) v.filled[v.index(cells[std::size_t(b)])] = 1;
+        changed = true;
+      }
+  return changed;
+}
+
+// Thin parts (ears, fingers) can fall between the cell centres: every vertex of M that has no
+// filled cell among the 27 around it gets the cell it lies in, so the voxels reach it.
+void coverVertices(Voxels& v, const TriangleMesh& mesh, const glm::dvec3& origin, double cellSize) {
+  for (const glm::dvec3& p : mesh.positions) {
+    const glm::ivec3 c = glm::clamp(glm::ivec3(glm::floor((p - origin) / cellSize)), glm::ivec3(1), v.dims - 2);
+    bool covered = false;
+    for (int dz = -1; dz <= 1 && !covered; ++dz)
+      for (int dy = -1; dy <= 1 && !covered; ++dy)
+        for (int dx = -1; dx <= 1 && !covered; ++dx) covered = v.at(c + glm::ivec3(dx, dy, dz));
+    if (!covered) v.filled[v.index(c)] = 1;
+  }
+}
+
+double surfaceArea(const TriangleMesh& m) {
+  double area = 0.0;
+  for (const auto& t : m.triangles)
+    area += 0.5 * glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
+  return area;
+}
+
+struct Attempt {
+  bool valid = false;
+  int genus = -1;
+  std::size_t squares = 0;
+  Polycube polycube;
+};
+
+Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, double cellSize) {
+  const BoundingBox box = boundingBox(mesh.positions);
+  Voxels v;
+  v.dims = glm::ivec3(glm::ceil((box.max - box.min) / cellSize)) + 2;
+  const glm::dvec3 centre = 0.5 * (box.min + box.max);
+  const glm::dvec3 origin = centre - 0.5 * cellSize * glm::dvec3(v.dims);
+  v.filled = voxelise(query, origin, cellSize, v.dims);
+  coverVertices(v, mesh, origin, cellSize);
+  // Mending first joins the covering cells to the body through their edge and corner contacts.
+  for (int pass = 0; pass < 64 && mendContacts(v); ++pass) {}
+  keepOnePieceWithoutCavities(v);
+  for (int pass = 0; pass < 64 && mendContacts(v); ++pass) keepOnePieceWithoutCavities(v);
+
+  Attempt attempt;
+  attempt.polycube.cellSize = cellSize;
+  attempt.polycube.origin = origin;
+  for (std::size_t i = 0; i < v.filled.size(); ++i)
+    if (v.filled[i]) attempt.polycube.cells.push_back(v.cell(i));
+  if (attempt.polycube.cells.empty()) return attempt;
+  // Round-trip through the file format, so that a re-bake from the written file is identical.
+  attempt.polycube = parsePolycube(polycubeJson(attempt.polycube), "automatic polycube");
+  try {
+    const PolycubeSurface surface = buildPolycubeSurface(attempt.polycube, "automatic polycube");
+    attempt.valid = true;
+    attempt.genus = surface.genus;
+    attempt.squares = surface.squareAxis.size();
+  } catch (const InputError&) {
+    attempt.valid = false;  // contacts the mending could not remove at this size
+  }
+  return attempt;
+}
+
+}  // namespace
+
+std::vector<uint8_t> voxelise(const SurfaceQuery& query, const glm::dvec3& origin, double cellSize,
+                              const glm::ivec3& dims) {
+  const std::size_t count = std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z);
+  std::vector<uint8_t> votes(count, 0);
+  // Offsets off the cell centres, so that columns miss the edges of lattice-aligned meshes.
+  const std::array<double, 2> jitter = {0.0123 * cellSize, 0.0071 * cellSize};
+  for (int axis = 0; axis < 3; ++axis) {
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    glm::dvec3 direction(0.0);
+    direction[axis] = 1.0;
+    std::vector<double> hits;
+    for (int j = 0; j < dims[a]; ++j)
+      for (int k = 0; k < dims[b]; ++k) {
+        glm::dvec3 start = origin;
+        start[a] += (j + 0.5) * cellSize + jitter[0];
+        start[b] += (k + 0.5) * cellSize + jitter[1];
+        start[axis] -= cellSize;
+        hits.clear();
+        double t = 0.0;
+        while (const auto hit = query.intersect(start, direction, t)) {
+          hits.push_back(hit->t);
+          // Past this crossing (once, also where the ray grazes an edge): Embree intersects in
+          // float, so the step must exceed float precision at this distance.
+          t = hit->t + 1e-5 * (cellSize + hit->t);
+          CUBIST_ASSERT(hits.size() < 100000, "a voxel column crossed the mesh implausibly often");
+        }
+        std::size_t crossed = 0;
+        for (int i = 0; i < dims[axis]; ++i) {
+          const double at = (i + 1.5) * cellSize;  // the cell centre, from `start`
+          while (crossed < hits.size() && hits[crossed] < at) ++crossed;
+          if (crossed % 2 == 0) continue;
+          glm::ivec3 c;
+          c[axis] = i;
+          c[a] = j;
+          c[b] = k;
+          ++votes[(std::size_t(c.z) * std::size_t(dims.y) + std::size_t(c.y)) * std::size_t(dims.x) + std::size_t(c.x)];
+        }
+      }
+  }
+  for (uint8_t& vote : votes) vote = vote >= 2 ? 1 : 0;
+  return votes;
+}
+
+std::string polycubeJson(const Polycube& polycube) {
+  char head[256];
+  std::snprintf(head, sizeof head, "{\n  \"format\": \"cubist-polycube\", \"version\": 1,\n  \"cell_size\": %.17g, \"origin\": [%.17g, %.17g, %.17g],\n",
+                polycube.cellSize, polycube.origin.x, polycube.origin.y, polycube.origin.z);
+  std::string out = head;
+  if (polycube.baseSplit != 1) out += "  \"base_split\": " + std::to_string(polycube.baseSplit) + ",\n";
+  out += "  \"cells\": [";
+  for (std::size_t i = 0; i < polycube.cells.size(); ++i) {
+    const glm::ivec3& c = polycube.cells[i];
+    char text[48];
+    std::snprintf(text, sizeof text, "%s[%d,%d,%d]", i == 0 ? "\n    " : (i % 8 == 0 ? ",\n    " : ", "), c.x, c.y, c.z);
+    out += text;
+  }
+  out += "\n  ]\n}\n";
+  return out;
+}
+
+AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery& query, int genus,
+                                    const AutoPolycubeOptions& options) {
+  if (options.targetSquares < 6)
+    throw InputError("--base-faces " + std::to_string(options.targetSquares) + " is too few; give at least 6");
+  // A voxel surface has about 1.4 times the area of the smooth one it approximates.
+  double cellSize = std::sqrt(1.4 * surfaceArea(mesh) / double(options.targetSquares));
+  AutoPolycube best;
+  double bestError = std::numeric_limits<double>::infinity();
+  int lastGenus = -1;
+  for (int attempt = 1; attempt <= options.maxAttempts; ++attempt) {
+    const Attempt a = tryCellSize(mesh, query, cellSize);
+    lastGenus = a.genus;
+    if (!a.valid || a.genus != genus) {
+      cellSize *= 0.85;  // finer cells keep thin parts and narrow tunnels
+      continue;
+    }
+    const double ratio = double(a.squares) / double(options.targetSquares);
+    const double error = std::abs(std::log(ratio));
+    if (error < bestError) {
+      bestError = error;
+      best = {a.polycube, polycubeJson(a.polycube), a.squares, attempt};
+    }
+    if (error < std::log(1.25)) break;
+    cellSize *= std::sqrt(ratio);
+  }
+  if (best.polycube.cells.empty())
+    throw InputError("could not build a polycube of the mesh's genus " + std::to_string(genus) +
+                     " by voxelising it (the last try had genus " + std::to_string(lastGenus) +
+                     "); give more --base-faces so that thin parts and narrow tunnels survive, or give --polycube");
+  return best;
+}
+
+AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus) {
+  AutoStrokes out;
+  std::string controls;
+  if (genus > 0) {
+    const BoundingBox box = boundingBox(mesh.positions);
+    const glm::dvec3 extent = box.max - box.min;
+    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
+    uint32_t low = 0, high = 0;
+    for (uint32_t v = 1; v < mesh.positions.size(); ++v) {
+      if (mesh.positions[v][axis] < mesh.positions[low][axis]) low = v;
+      if (mesh.positions[v][axis] > mesh.positions[high][axis]) high = v;
+    }
+    const SurfaceQuery onPolycube(polycubeTriangles);
+    for (uint32_t v : {low, high}) {
+      const glm::dvec3 m = mesh.positions[v];
+      const glm::dvec3 p = onPolycube.closestPoint(m)->point;
+      out.file.controlPoints.push_back({m, p});
+      const auto point = [](const glm::dvec3& q) {
+        char text[128];
+        std::snprintf(text, sizeof text, "[%.17g, %.17g, %.17g]", q.x, q.y, q.z);
+        return std::string(text);
+      };
+      controls += std::string(controls.empty() ? "\n    " : ",\n    ") + "{\"mesh\": " + point(m) +
+                  ", \"polycube\": " + point(p) + "}";
+    }
+  }
+  out.json = "{\n  \"format\": \"cubist-strokes\", \"version\": 1,\n  \"control_points\": [" + controls +
+             (controls.empty() ? "" : "\n  ") + "],\n  \"strokes\": []\n}\n";
+  out.file = parseStrokes(out.json, "automatic strokes");
+  return out;
+}
+
+}  // namespace cubist

@@ -1,0 +1,115 @@
+// Zero-input bakes: cubist-bake with a mesh and nothing else builds its own polycube (and
+// control points for a mesh with handles), bakes, and writes both beside the asset; a second
+// bake from the written files gives the same asset byte for byte.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "generated_meshes.h"
+#include "run_process.h"
+
+namespace fs = std::filesystem;
+using cubist::test::runProcess;
+
+namespace {
+
+const fs::path kMeshes = fs::path(CUBIST_CONTENT_DIR) / "meshes";
+
+std::string bytesOf(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class AutomaticBake : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = fs::path(CUBIST_TEST_OUTPUT_DIR) / "auto" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+
+  // Small settings keep the tests quick: about 200 base faces, 4 levels.
+  nlohmann::json bake(const fs::path& mesh, std::vector<std::string> extra = {}) {
+    std::vector<std::string> args = {CUBIST_BAKE_EXE, "--mesh", mesh.string(), "--base-faces", "200", "--levels",
+                                     "4", "-o", (dir_ / "out.cubist").string(), "--report", (dir_ / "report.json").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto result = runProcess(args);
+    EXPECT_EQ(result.exitCode, 0) << result.output;
+    std::ifstream in(dir_ / "report.json");
+    return nlohmann::json::parse(in);
+  }
+
+  void expectAutomaticAndFlipFree(const nlohmann::json& r, int genus) {
+    EXPECT_EQ(r["polycube"]["source"], "automatic");
+    EXPECT_EQ(r["strokes"]["source"], "automatic");
+    EXPECT_EQ(r["polycube"]["genus"], genus);
+    EXPECT_EQ(r["strokes"]["tunnel_loops"].size(), std::size_t(genus));
+    EXPECT_GT(r["polycube"]["squares"].get<int>(), 100);
+    EXPECT_LT(r["polycube"]["squares"].get<int>(), 400);
+    EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
+    std::printf("automatic genus %d: %d squares, angle %.4f area %.4f hausdorff %.5f\n", genus,
+                r["polycube"]["squares"].get<int>(), r["polycube_map"]["angle_distortion"].get<double>(),
+                r["polycube_map"]["area_distortion"].get<double>(), r["polycube_map"]["hausdorff"].get<double>());
+    EXPECT_TRUE(fs::exists(dir_ / "out.polycube.json"));
+    EXPECT_TRUE(fs::exists(dir_ / "out.strokes.json"));
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(AutomaticBake, TorusIsFlipFreeAndRebakesBitIdentical) {
+  cubist::test::writeOff((dir_ / "torus.off").string(), cubist::test::torusMesh(1.0, 0.35, 96, 32));
+  const auto r = bake(dir_ / "torus.off");
+  expectAutomaticAndFlipFree(r, 1);
+  EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.002);  // measured 0.0006
+
+  fs::rename(dir_ / "out.cubist", dir_ / "first.cubist");
+  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (dir_ / "torus.off").string(), "--polycube",
+                                 (dir_ / "out.polycube.json").string(), "--strokes", (dir_ / "out.strokes.json").string(),
+                                 "--levels", "4", "-o", (dir_ / "second.cubist").string()});
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  const std::string first = bytesOf(dir_ / "first.cubist"), second = bytesOf(dir_ / "second.cubist");
+  EXPECT_GT(first.size(), 1000u);
+  EXPECT_TRUE(first == second) << "the re-bake from the written polycube and strokes differs";
+}
+
+TEST_F(AutomaticBake, ThreeHolesIsFlipFree) {
+  const auto r = bake(kMeshes / "3holes.off");
+  expectAutomaticAndFlipFree(r, 3);
+  EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.006);  // measured 0.0028
+}
+
+TEST_F(AutomaticBake, SpotIsFlipFree) {
+  const auto r = bake(kMeshes / "spot.obj");
+  expectAutomaticAndFlipFree(r, 0);
+  // Measured 0.049: at 200 squares the horns and ears are a cell or less, not yet the
+  // issue's 0.006.
+  EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.06);
+}
+
+TEST_F(AutomaticBake, PolycubeOnlyWritesTheInputsAndNoAsset) {
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "3holes.off").string(), "--base-faces", "200",
+                                  "--polycube-only", "-o", (dir_ / "out.cubist").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out.cubist"));
+  const auto polycube = nlohmann::json::parse(bytesOf(dir_ / "out.polycube.json"));
+  EXPECT_EQ(polycube["format"], "cubist-polycube");
+  EXPECT_GT(polycube["cells"].size(), 20u);
+  const auto strokes = nlohmann::json::parse(bytesOf(dir_ / "out.strokes.json"));
+  EXPECT_EQ(strokes["control_points"].size(), 2u);  // genus 3 needs them
+}
+
+TEST_F(AutomaticBake, StrokesWithoutTheirPolycubeAreRefused) {
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "bunny-small.off").string(), "--strokes",
+                                  (fs::path(CUBIST_CONTENT_DIR) / "bunny-small.strokes.json").string(), "-o",
+                                  (dir_ / "out.cubist").string()});
+  EXPECT_EQ(result.exitCode, 1) << result.output;
+  EXPECT_NE(result.output.find("--strokes needs the --polycube"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out.cubist"));
+  EXPECT_FALSE(fs::exists(dir_ / "out.polycube.json"));
+}
+
+}  // namespace
