@@ -17,7 +17,8 @@ add_library(cubist_runtime STATIC
   src/scene_renderer.cpp
   src/swapchain.cpp
   src/vk_check.cpp
-  src/window.cpp)
+  src/window.cpp
+  src/window_controls.cpp)
 target_include_directories(cubist_runtime
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

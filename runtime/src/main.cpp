@@ -172,6 +172,10 @@ int main(int argc, char** argv) {
   CLI::App app("cubist-view: draw a .cubist asset (window, or --headless into a PNG)", "cubist-view");
   Arguments arguments;
   defineOptions(app, arguments);
+  app.footer("Window keys: left drag orbit, wheel zoom, W wireframe, C next colouring, B base mesh / ACC,\n"
+             "D displacement on/off, + / - tessellation finer / coarser, 1-4 pick a morph target,\n"
+             "[ / ] its weight down / up by 0.1 (every target of the asset is offered; --morph sets the start),\n"
+             "Esc quit. The title shows the mode, the morph weights and the frame time.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,7 +1,8 @@
 // The interactive viewer: a GLFW window, a FIFO swapchain, and an orbit camera.
 //   left drag: orbit   wheel: zoom   W: wireframe   +/-: tessellation finer/coarser
 //   C: next colouring   B: base mesh / ACC surface   D: displacement on/off   Esc: quit
-// The title shows the mode, the tessellation and the frame time.
+//   1-4: pick a morph target   [ / ]: its weight down / up by 0.1
+// The title shows the mode, the tessellation, the morph weights and the frame time.
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
@@ -19,6 +20,7 @@
 #include "cubist/runtime/view.h"
 #include "scene_renderer.h"
 #include "swapchain.h"
+#include "window_controls.h"
 
 namespace cubist::runtime {
 namespace {
@@ -43,25 +45,23 @@ struct WindowDeleter {
   void operator()(GLFWwindow* window) const { glfwDestroyWindow(window); }
 };
 
-// What the input callbacks change; read by the frame loop.
-struct Controls {
-  float azimuth = 0.0f;
-  float elevation = 0.0f;
-  float distance = 1.0f;
-  float minDistance = 0.0f;
-  bool wireframe = false;
-  ColorMode color = ColorMode::Shaded;
-  bool base = false;
-  bool canTessellate = true;
-  bool displacement = true;
-  bool hasDisplacement = false;
-  float displacementScale = 1.0f;
-  TessOptions tess;
-  bool dragging = false;
-  bool resized = false;
-  double lastX = 0.0;
-  double lastY = 0.0;
-};
+std::optional<ControlKey> controlKeyOf(int key) {
+  switch (key) {
+    case GLFW_KEY_W: return ControlKey::Wireframe;
+    case GLFW_KEY_C: return ControlKey::NextColor;
+    case GLFW_KEY_B: return ControlKey::BaseMesh;
+    case GLFW_KEY_D: return ControlKey::Displacement;
+    case GLFW_KEY_EQUAL: case GLFW_KEY_KP_ADD: return ControlKey::Finer;
+    case GLFW_KEY_MINUS: case GLFW_KEY_KP_SUBTRACT: return ControlKey::Coarser;
+    case GLFW_KEY_1: return ControlKey::MorphTarget1;
+    case GLFW_KEY_2: return ControlKey::MorphTarget2;
+    case GLFW_KEY_3: return ControlKey::MorphTarget3;
+    case GLFW_KEY_4: return ControlKey::MorphTarget4;
+    case GLFW_KEY_LEFT_BRACKET: return ControlKey::MorphLess;
+    case GLFW_KEY_RIGHT_BRACKET: return ControlKey::MorphMore;
+    default: return std::nullopt;
+  }
+}
 
 Controls& controlsOf(GLFWwindow* window) { return *static_cast<Controls*>(glfwGetWindowUserPointer(window)); }
 
@@ -88,19 +88,7 @@ void installCallbacks(GLFWwindow* window) {
   glfwSetKeyCallback(window, [](GLFWwindow* w, int key, int, int action, int) {
     if (action != GLFW_PRESS) return;
     if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
-    Controls& c = controlsOf(w);
-    if (key == GLFW_KEY_W) c.wireframe = !c.wireframe;
-    if (key == GLFW_KEY_C) c.color = static_cast<ColorMode>((static_cast<int>(c.color) + 1) % 4);
-    if (key == GLFW_KEY_B && c.canTessellate) c.base = !c.base;
-    if (key == GLFW_KEY_D && c.hasDisplacement) c.displacement = !c.displacement;
-    const bool finer = key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD;
-    const bool coarser = key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT;
-    if (finer || coarser) {
-      if (c.tess.uniformLevel)
-        c.tess.uniformLevel = std::clamp(*c.tess.uniformLevel + (finer ? 1.0f : -1.0f), 1.0f, 64.0f);
-      else
-        c.tess.pixelsPerSegment = std::clamp(c.tess.pixelsPerSegment * (finer ? 0.8f : 1.25f), 1.0f, 400.0f);
-    }
+    if (const std::optional<ControlKey> control = controlKeyOf(key)) applyKey(controlsOf(w), *control);
   });
   glfwSetFramebufferSizeCallback(window, [](GLFWwindow* w, int, int) { controlsOf(w).resized = true; });
 }
@@ -135,30 +123,6 @@ FrameSync createFrameSync(const vk::Device& device) {
   frame.imageReady = vk::createSemaphore(device.get());
   frame.done = vk::createFence(device.get(), true);
   return frame;
-}
-
-const char* colorName(ColorMode mode) {
-  switch (mode) {
-    case ColorMode::Shaded: return "shaded";
-    case ColorMode::Patches: return "patches";
-    case ColorMode::Irregular: return "irregular";
-    case ColorMode::Normals: return "normals";
-  }
-  return "";
-}
-
-std::string windowTitle(const Controls& c, double milliseconds) {
-  char text[200];
-  if (c.base) {
-    std::snprintf(text, sizeof(text), "cubist-view - base mesh, %s - %.1f ms", colorName(c.color), milliseconds);
-  } else if (c.tess.uniformLevel) {
-    std::snprintf(text, sizeof(text), "cubist-view - ACC level %.0f, %s%s - %.1f ms", static_cast<double>(*c.tess.uniformLevel),
-                  colorName(c.color), !c.hasDisplacement ? "" : c.displacement ? ", displaced" : ", no displacement", milliseconds);
-  } else {
-    std::snprintf(text, sizeof(text), "cubist-view - ACC %.1f px/segment, %s%s - %.1f ms", static_cast<double>(c.tess.pixelsPerSegment),
-                  colorName(c.color), !c.hasDisplacement ? "" : c.displacement ? ", displaced" : ", no displacement", milliseconds);
-  }
-  return text;
 }
 
 void recordFrame(VkCommandBuffer cmd, VkRenderPass pass, const vk::Swapchain& swapchain, uint32_t image,
@@ -244,7 +208,8 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
       vk::createRenderPass(device.get(), format.format, depthFormat, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
   if (patches && !device.features().tessellationShader)
     throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
-  const vk::MorphSelection morph = vk::selectMorphTargets(asset, options.morph, "the asset");
+  const std::vector<MorphWeight> morphTargets = windowMorphTargets(asset, options.morph);
+  const vk::MorphSelection morph = vk::selectMorphTargets(asset, morphTargets, "the asset");
   vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, pass.get(),
                              options.tess.spacing, morph.arrays);
 
@@ -262,6 +227,8 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
   controls.hasDisplacement = renderer.hasDisplacement();
   controls.displacement = options.displacement;
   controls.displacementScale = options.displacementScale;
+  for (const MorphWeight& target : morphTargets) controls.morphNames.push_back(target.name);
+  controls.morphWeights = morph.weights;
   glfwSetWindowUserPointer(window.get(), &controls);
   installCallbacks(window.get());
 
@@ -303,7 +270,7 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
 
     vk::FrameView view{swapchain->extent(), controls.azimuth, controls.elevation, controls.distance,
                        controls.wireframe, controls.color, controls.base, controls.tess,
-                       controls.displacement, controls.displacementScale, options.normalMap, morph.weights};
+                       controls.displacement, controls.displacementScale, options.normalMap, controls.morphWeights};
     recordFrame(frame.cmd, pass.get(), *swapchain, image, renderer, view);
 
     // Frame time: between consecutive frames (FIFO paces them), smoothed; title twice a second.

@@ -13,6 +13,7 @@
 #include "cubist/runtime/view.h"
 #include "draw_mesh.h"
 #include "runtime_test_support.h"
+#include "window_controls.h"
 
 namespace cubist::test {
 namespace {
@@ -211,3 +212,58 @@ TEST_F(Offscreen, UniformLevelsAndSpacingsDrawTheSameSurface) {
 
 }  // namespace
 }  // namespace cubist::test
+
+namespace cubist::runtime {
+namespace {
+
+TEST(WindowControls, MorphKeysPickATargetAndStepItsWeight) {
+  Asset asset;
+  for (const char* name : {"wide", "tall", "thin"}) asset.morphTargets.push_back({name, {}});
+  const std::vector<MorphWeight> targets = windowMorphTargets(asset, {{"tall", 0.5f}});
+  ASSERT_EQ(targets.size(), 3u);  // --morph's first, then the others at 0
+  EXPECT_EQ(targets[0].name, "tall");
+  EXPECT_EQ(targets[1].name, "wide");
+  EXPECT_EQ(targets[2].name, "thin");
+  EXPECT_EQ(targets[1].weight, 0.0f);
+
+  Controls c;
+  for (const MorphWeight& t : targets) c.morphNames.push_back(t.name);
+  c.morphWeights = {0.5f, 0.0f, 0.0f, 0.0f};
+  applyKey(c, ControlKey::MorphMore);
+  EXPECT_FLOAT_EQ(c.morphWeights[0], 0.6f);
+  applyKey(c, ControlKey::MorphTarget2);
+  EXPECT_EQ(c.activeMorph, 1);
+  for (int i = 0; i < 15; ++i) applyKey(c, ControlKey::MorphMore);
+  EXPECT_EQ(c.morphWeights[1], 1.0f);  // clamped, and exactly 1 after the rounding
+  applyKey(c, ControlKey::MorphLess);
+  EXPECT_FLOAT_EQ(c.morphWeights[1], 0.9f);
+  applyKey(c, ControlKey::MorphTarget4);  // there is no fourth target
+  EXPECT_EQ(c.activeMorph, 1);
+  const std::string title = windowTitle(c, 12.0);
+  EXPECT_NE(title.find("tall=0.6 *wide=0.9 thin=0.0"), std::string::npos) << title;
+  EXPECT_NE(title.find("12.0 ms"), std::string::npos) << title;
+}
+
+TEST(WindowControls, ToggleKeysRespectWhatTheAssetHas) {
+  Controls c;
+  c.hasDisplacement = false;
+  applyKey(c, ControlKey::Displacement);
+  EXPECT_TRUE(c.displacement);  // nothing to switch off
+  c.canTessellate = false;
+  applyKey(c, ControlKey::BaseMesh);
+  EXPECT_FALSE(c.base);
+  applyKey(c, ControlKey::Wireframe);
+  EXPECT_TRUE(c.wireframe);
+  c.tess.uniformLevel = 64.0f;
+  applyKey(c, ControlKey::Finer);
+  EXPECT_EQ(*c.tess.uniformLevel, 64.0f);
+  applyKey(c, ControlKey::Coarser);
+  EXPECT_EQ(*c.tess.uniformLevel, 63.0f);
+  Controls none;
+  applyKey(none, ControlKey::MorphMore);  // no targets: no weight changes
+  EXPECT_EQ(none.morphWeights, glm::vec4(0.0f));
+  EXPECT_EQ(windowTitle(none, 1.0).find('='), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cubist::runtime
