@@ -205,6 +205,7 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options) {
   mapOptions.smoothing.step = options.smoothingStep;
   mapOptions.optimize = options.optimise;
   mapOptions.relax = options.relax;
+  mapOptions.relaxation.patchScaleBlend = options.relaxPatchScale;
   mapOptions.latticeSamples = options.latticeSamples;
   return mapOptions;
 }

@@ -61,6 +61,10 @@ int main(int argc, char** argv) {
   app.add_flag("--relax", options.relax,
                "relax phi toward an isometry P -> M (as-rigid-as-possible, stroke samples held by springs) "
                "before the smoothing: much lower area distortion (beyond the paper)");
+  app.add_option("--relax-patch-scale", options.relaxPatchScale,
+                 "with --relax: 0 pulls phi toward one isometry of P scaled to M's area; 1 scales each "
+                 "patch of P to its patch of M instead (keeps short runs of cubes from pulling off limb tips)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--optimise", options.optimise,
                "after the patch maps, lower angle + area distortion by moving S_n along the mesh "
                "(slower; can pull S_n off thin features)");

@@ -3,6 +3,9 @@
 #include "cubist/baker/debug_output.h"
 #include "cubist/baker/surface_query.h"
 #include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
 
 #include "cubist/engine/asset.h"
 #include "cubist/engine/error.h"
@@ -38,6 +41,35 @@ void writeGridAsset(const std::filesystem::path& path, const PolycubeMapResult& 
   }
   asset.metadataJson = R"({"generator":"cubist-bake --debug-dir","content":"S_n on M, quads by patch"})";
   writeAsset(path, asset);
+}
+
+double triangleArea(const TriangleMesh& m, const std::array<uint32_t, 3>& t) {
+  return 0.5 * glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
+}
+
+// Per grid quad, (A_M / A_P of its patch pair over the global ratio)^(blend / 2): the factor
+// relaxMap applies to its target scale there. Empty when blend is 0.
+std::vector<double> patchScales(const GridSurface& grid, const SurfaceQuery& polycubeQuery, const Segmentation& s,
+                                const TriangleMesh& mesh, const TriangleMesh& polycube, double blend) {
+  if (blend == 0.0) return {};
+  std::vector<double> meshArea(s.meshPatches.size(), 0.0), polycubeArea(s.meshPatches.size(), 0.0);
+  double meshTotal = 0.0, polycubeTotal = 0.0;
+  for (std::size_t p = 0; p < s.meshPatches.size(); ++p) {
+    for (uint32_t t : s.meshPatches[p].triangleOrigin) meshArea[p] += triangleArea(mesh, mesh.triangles[t]);
+    for (uint32_t t : s.polycubePatches[p].triangleOrigin) polycubeArea[p] += triangleArea(polycube, polycube.triangles[t]);
+    meshTotal += meshArea[p];
+    polycubeTotal += polycubeArea[p];
+  }
+  std::vector<double> scale;
+  scale.reserve(grid.domain.quads.size());
+  const auto& P = grid.domain.positions;
+  for (const auto& q : grid.domain.quads) {
+    const auto onP = polycubeQuery.closestPoint(0.25 * (P[q[0]] + P[q[1]] + P[q[2]] + P[q[3]]));
+    const uint32_t patch = s.polycubeTrianglePatch[onP->triangle];
+    const double ratio = (meshArea[patch] / polycubeArea[patch]) / (meshTotal / polycubeTotal);
+    scale.push_back(std::pow(ratio, 0.5 * blend));
+  }
+  return scale;
 }
 
 }  // namespace
@@ -102,8 +134,10 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
     for (;;) {
       RelaxationOptions levelOptions = options.relaxation;
       if (level > firstLevel) levelOptions.maxIterations = options.relaxation.fineIterations;
-      const RelaxationResult r = relaxMap(snapped.mesh, meshQuery, result.grid, result.map,
-                                          nearestGridVertices(result.grid, samplePoints), levelOptions);
+      const RelaxationResult r =
+          relaxMap(snapped.mesh, meshQuery, result.grid, result.map, nearestGridVertices(result.grid, samplePoints),
+                   levelOptions, patchScales(result.grid, polycubeQuery, result.segmentation, snapped.mesh,
+                                             snapped.polycube, options.relaxation.patchScaleBlend));
       if (level == firstLevel) {
         result.relaxation = r;
       } else {

@@ -42,7 +42,9 @@ struct ArapTriangle {
   double area;
 };
 
-std::vector<ArapTriangle> arapTriangles(const GridSurface& grid, const std::vector<glm::dvec3>& image) {
+// `quadScale` (optional) multiplies the global scale per grid quad: see RelaxationOptions.
+std::vector<ArapTriangle> arapTriangles(const GridSurface& grid, const std::vector<glm::dvec3>& image,
+                                        const std::vector<double>& quadScale) {
   const auto& P = grid.domain.positions;
   double domainArea = 0.0, imageArea = 0.0;
   const auto triangleArea = [](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
@@ -53,10 +55,12 @@ std::vector<ArapTriangle> arapTriangles(const GridSurface& grid, const std::vect
       domainArea += triangleArea(P[t[0]], P[t[1]], P[t[2]]);
       imageArea += triangleArea(image[t[0]], image[t[1]], image[t[2]]);
     }
-  const double scale = std::sqrt(imageArea / domainArea);
+  const double globalScale = std::sqrt(imageArea / domainArea);
   std::vector<ArapTriangle> triangles;
   triangles.reserve(grid.domain.quads.size() * 2);
-  for (const auto& q : grid.domain.quads)
+  for (std::size_t quad = 0; quad < grid.domain.quads.size(); ++quad) {
+    const auto& q = grid.domain.quads[quad];
+    const double scale = globalScale * (quadScale.empty() ? 1.0 : quadScale[quad]);
     for (const auto& t : {std::array<uint32_t, 3>{q[0], q[1], q[2]}, std::array<uint32_t, 3>{q[0], q[2], q[3]}}) {
       const glm::dvec3 e1 = P[t[1]] - P[t[0]], e2 = P[t[2]] - P[t[0]];
       const glm::dvec3 x = glm::normalize(e1);
@@ -65,6 +69,7 @@ std::vector<ArapTriangle> arapTriangles(const GridSurface& grid, const std::vect
       const glm::dvec2 r1(1.0 / u1, -u2 / (u1 * v2)), r2(0.0, 1.0 / v2);  // rows of [e1 e2]^-1
       triangles.push_back({t, {-r1 - r2, r1, r2}, 0.5 * u1 * v2});
     }
+  }
   return triangles;
 }
 
@@ -124,9 +129,10 @@ private:
 }  // namespace
 
 RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const GridSurface& grid,
-                          MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options) {
+                          MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options,
+                          const std::vector<double>& quadScale) {
   const std::size_t n = map.position.size();
-  const auto triangles = arapTriangles(grid, map.position);
+  const auto triangles = arapTriangles(grid, map.position, quadScale);
   const int unknowns = int(2 * n);  // vertex v's tangent move is (2v, 2v + 1)
   const auto unknown = [](std::size_t v) { return int(2 * v); };
   // Pins are springs to where the patch maps put the stroke samples, as stiff as the grid's

@@ -77,6 +77,11 @@ struct RelaxationOptions {
   // the finer levels phi is already right at large scales, so the step is mostly local and
   // a few hundred CG iterations resolve it.
   int directSolveLimit = 40000;
+  // How far each patch pair's own area ratio replaces the global one in the isometry's
+  // target (0: one global scale; 1: each patch of P scaled to its patch of M). With one
+  // global scale, a part of P smaller than its part of M (a short run of cubes for a long
+  // limb) pulls the grid off the part's tip, beyond the last stroke.
+  double patchScaleBlend = 0.0;
   int cgIterations = 300;
   double cgTolerance = 1e-4;
 };
@@ -85,8 +90,12 @@ struct RelaxationResult {
   std::size_t pinned = 0, flipsBefore = 0, flipsAfter = 0;
   double energyBefore = 0.0, energyAfter = 0.0;
 };
+// `quadScale` (per grid quad, optional) scales the isometry's target there relative to the
+// global scale that makes P's area M's; the pipeline gives each quad its patch pair's
+// (A_M / A_P)^(patchScaleBlend / 2) over the same power of the global ratio.
 RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const GridSurface& grid,
-                          MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options = {});
+                          MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options = {},
+                          const std::vector<double>& quadScale = {});
 
 // The grid vertex nearest to each point on P (duplicates removed).
 std::vector<uint32_t> nearestGridVertices(const GridSurface& grid, const std::vector<glm::dvec3>& points);
