@@ -218,6 +218,8 @@ json mapReport(const BakeOptions& options, const PolycubeMapResult& map) {
                                 "paired with their nearest mesh vertices"
                               : "strokes"},
       {"samples", map.samples},
+      {"untangle_rounds", map.untangle.rounds},
+      {"untangle_flips_before", map.untangle.flipsBefore},
       {"stroke_segments", map.segmentation.strokeSegments},
       {"paths_kept", map.segmentation.pathsKept},
       {"paths_rejected", map.segmentation.pathsRejected},

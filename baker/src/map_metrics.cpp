@@ -46,9 +46,19 @@ void forEachGridTriangle(const GridSurface& grid, Each each) {
   }
 }
 
-}  // namespace
+// The image of grid triangle (a, b, c) faces against M there, or is degenerate.
+bool isFlipped(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map, uint32_t a, uint32_t b,
+               uint32_t c, double scale) {
+  const auto& P = grid.domain.positions;
+  const auto& M = map.position;
+  const glm::dvec3 imageNormal = glm::cross(M[b] - M[a], M[c] - M[a]);
+  const glm::dvec3 surfaceNormal = faceNormal(mesh, map.meshTriangle[a]) + faceNormal(mesh, map.meshTriangle[b]) +
+                                   faceNormal(mesh, map.meshTriangle[c]);
+  const glm::dvec2 s = singularValues(P[a], P[b], P[c], M[a], M[b], M[c]) / scale;
+  return !(glm::dot(imageNormal, surfaceNormal) > 0.0) || !(s.y > 1e-12);
+}
 
-MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
+double areaScale(const GridSurface& grid, const MapSamples& map) {
   const auto& P = grid.domain.positions;
   const auto& M = map.position;
   double domainArea = 0.0, imageArea = 0.0;
@@ -56,18 +66,33 @@ MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, 
     domainArea += area(P[a], P[b], P[c]);
     imageArea += area(M[a], M[b], M[c]);
   });
-  const double scale = std::sqrt(imageArea / domainArea);  // so both total areas match
+  return std::sqrt(imageArea / domainArea);  // so both total areas match
+}
 
+}  // namespace
+
+std::vector<uint32_t> flippedGridTriangles(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
+  const double scale = areaScale(grid, map);
+  std::vector<uint32_t> flipped;
+  uint32_t index = 0;
+  forEachGridTriangle(grid, [&](uint32_t a, uint32_t b, uint32_t c) {
+    if (isFlipped(mesh, grid, map, a, b, c, scale)) flipped.push_back(index);
+    ++index;
+  });
+  return flipped;
+}
+
+MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
+  const auto& P = grid.domain.positions;
+  const auto& M = map.position;
+  const double scale = areaScale(grid, map);
   MapMetrics metrics;
   double angleSum = 0.0, areaSum = 0.0, weightSum = 0.0;
   forEachGridTriangle(grid, [&](uint32_t a, uint32_t b, uint32_t c) {
     ++metrics.elements;
-    const glm::dvec3 imageNormal = glm::cross(M[b] - M[a], M[c] - M[a]);
-    const glm::dvec3 surfaceNormal = faceNormal(mesh, map.meshTriangle[a]) + faceNormal(mesh, map.meshTriangle[b]) +
-                                     faceNormal(mesh, map.meshTriangle[c]);
     const glm::dvec2 s = singularValues(P[a], P[b], P[c], M[a], M[b], M[c]) / scale;
     const double weight = area(P[a], P[b], P[c]);
-    if (!(glm::dot(imageNormal, surfaceNormal) > 0.0) || !(s.y > 1e-12)) {
+    if (isFlipped(mesh, grid, map, a, b, c, scale)) {
       ++metrics.flippedElements;
       return;  // a flipped element has no finite distortion; it is counted, not averaged
     }

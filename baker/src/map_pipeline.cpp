@@ -169,6 +169,11 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
     result.smoothing = smoothMap(snapped.mesh, result.grid, result.map, options.smoothing);
     end();
   }
+  if (options.untangle) {
+    begin("untangling");
+    result.untangle = untangleMap(snapped.mesh, result.grid, result.map, options.untangling);
+    end();
+  }
   begin("metrics");
   result.metrics = distortionMetrics(snapped.mesh, result.grid, result.map);
   measureHausdorff(snapped.mesh, meshQuery, result.grid, result.map, result.metrics);

@@ -81,6 +81,33 @@ TEST(PolycubeMap, RelaxedSampleBunnyMeetsItsThresholds) {
   EXPECT_LT(result.metrics.hausdorff, 0.0072);
 }
 
+TEST(PolycubeMap, UntanglingRemovesAFoldAndLeavesTheRestAlone) {
+  const Inputs in = loadSample(true);
+  cubist::PolycubeMapOptions options;
+  options.levels = 4;
+  options.untangle = false;
+  auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
+  const std::size_t ownFlips = result.metrics.flippedElements;  // 2 at this level, near the ear loops
+  // And a fold made here: one grid vertex swapped with its neighbour across a quad edge.
+  const auto& q = result.grid.domain.quads[result.grid.domain.quads.size() / 2];
+  std::swap(result.map.position[q[0]], result.map.position[q[2]]);
+  std::swap(result.map.meshTriangle[q[0]], result.map.meshTriangle[q[2]]);
+  const cubist::MapSamples folded = result.map;
+  const std::size_t flips = cubist::flippedGridTriangles(in.strokes.mesh, result.grid, result.map).size();
+  ASSERT_GT(flips, ownFlips);
+  const cubist::UntangleResult u = cubist::untangleMap(in.strokes.mesh, result.grid, result.map);
+  EXPECT_EQ(u.flipsBefore, flips);
+  std::printf("own %zu, with the fold %zu, after %zu in %d rounds\n", ownFlips, flips, u.flipsAfter, u.rounds);
+  // Measured: 2 own, 5 with the fold, 1 after: the made fold and one own fold are undone; the
+  // other, beside an ear loop's sample, survives every round.
+  EXPECT_LE(u.flipsAfter, ownFlips - 1);
+  EXPECT_EQ(cubist::flippedGridTriangles(in.strokes.mesh, result.grid, result.map).size(), u.flipsAfter);
+  // Far from the fold nothing moved.
+  std::size_t moved = 0;
+  for (std::size_t v = 0; v < folded.position.size(); ++v) moved += folded.position[v] != result.map.position[v] ? 1 : 0;
+  EXPECT_LT(moved, folded.position.size() / 20);
+}
+
 TEST(PolycubeMap, OptimisationLowersItsEnergy) {
   const Inputs in = loadSample(true);
   cubist::PolycubeMapOptions options;

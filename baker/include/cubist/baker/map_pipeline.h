@@ -16,6 +16,9 @@ struct PolycubeMapOptions {
   SegmentationOptions segmentation;
   SmoothingOptions smoothing;
   bool smooth = true;
+  // Local untangling of folds the smoothing left (beyond the paper; polycube_map.h).
+  UntangleOptions untangling;
+  bool untangle = true;
   // ARAP relaxation (beyond the paper) after the patch maps, stroke samples held by springs.
   RelaxationOptions relaxation;
   bool relax = false;
@@ -44,6 +47,7 @@ struct PolycubeMapResult {
   MapSamples map;
   PatchMapStats patchMaps;
   SmoothingResult smoothing;
+  UntangleResult untangle;
   RelaxationResult relaxation;
   OptimizationResult optimization;
   MapMetrics metrics;

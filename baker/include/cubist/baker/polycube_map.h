@@ -56,6 +56,28 @@ struct SmoothingResult {
 SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                           const SmoothingOptions& options = {});
 
+// Folds left after the smoothing (beyond the paper): the vertices of flipped grid triangles
+// and a few rings around them take stronger uniform-Laplacian steps (projected onto M, the
+// rest of the grid held), the region growing by a ring each round until no element is
+// flipped. The round with the fewest flips is kept (none if no round has fewer); few rounds,
+// because wide regions of strong smoothing slide the grid off small features.
+struct UntangleOptions {
+  int maxRounds = 4;
+  int firstRings = 2;
+  int stepsPerRound = 40;
+  double step = 0.5;
+};
+struct UntangleResult {
+  int rounds = 0;  // of the kept map
+  std::size_t flipsBefore = 0, flipsAfter = 0;
+};
+UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                           const UntangleOptions& options = {});
+
+// Indices of the flipped grid triangles (two per quad: (q0, q1, q2), (q0, q2, q3)), by the
+// test the metrics count.
+std::vector<uint32_t> flippedGridTriangles(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map);
+
 // Beyond the paper: phi relaxed toward an isometry of P onto M (as-rigid-as-possible energy)
 // by damped Gauss-Newton steps in M's tangent planes, each solved for the whole grid at once
 // and projected back onto M; `pinned` grid vertices are held by springs where they are.
