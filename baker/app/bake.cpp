@@ -313,6 +313,12 @@ void runBake(const BakeOptions& options) {
       throw InputError("morph targets (a second --mesh) need a --polycube shared by all meshes; give one");
     if (options.outputPath.empty())
       throw InputError("an automatic polycube is written beside the asset; give -o");
+    // Never over an artist's edits: a file there is most likely the last automatic one, edited.
+    for (const std::filesystem::path& written : {automaticPolycubePath(options.outputPath), automaticStrokesPath(options.outputPath)})
+      if (std::filesystem::exists(written))
+        throw InputError(written.string() + " exists; bake with it (--polycube " +
+                         automaticPolycubePath(options.outputPath).string() + " --strokes " +
+                         automaticStrokesPath(options.outputPath).string() + "), or remove it for a new automatic polycube");
   } else if (options.polycubeOnly) {
     throw InputError("--polycube-only writes the automatic polycube; leave out --polycube");
   }

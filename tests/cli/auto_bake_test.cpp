@@ -102,6 +102,17 @@ TEST_F(AutomaticBake, PolycubeOnlyWritesTheInputsAndNoAsset) {
   EXPECT_EQ(strokes["control_points"].size(), 2u);  // genus 3 needs them
 }
 
+TEST_F(AutomaticBake, AnEarlierPolycubeBesideTheAssetIsNotOverwritten) {
+  std::ofstream(dir_ / "out.polycube.json") << "{\"edited\": true}";
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "3holes.off").string(), "-o",
+                                  (dir_ / "out.cubist").string()});
+  EXPECT_EQ(result.exitCode, 1) << result.output;
+  EXPECT_NE(result.output.find("out.polycube.json exists; bake with it (--polycube"), std::string::npos) << result.output;
+  EXPECT_EQ(bytesOf(dir_ / "out.polycube.json"), "{\"edited\": true}");
+  EXPECT_FALSE(fs::exists(dir_ / "out.cubist"));
+  EXPECT_FALSE(fs::exists(dir_ / "out.strokes.json"));
+}
+
 TEST_F(AutomaticBake, StrokesWithoutTheirPolycubeAreRefused) {
   const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "bunny-small.off").string(), "--strokes",
                                   (fs::path(CUBIST_CONTENT_DIR) / "bunny-small.strokes.json").string(), "-o",
