@@ -333,7 +333,10 @@ void runBake(const BakeOptions& options) {
   AutoPolycube autoPolycube;
   if (automatic) {
     const SurfaceQuery meshQuery(loaded.mesh);
-    autoPolycube = buildAutomaticPolycube(loaded.mesh, meshQuery, m.genus, {.targetSquares = options.automaticBaseFaces});
+    AutoPolycubeOptions autoOptions;
+    autoOptions.targetSquares = options.automaticBaseFaces;
+    autoOptions.alignPrincipalAxes = options.automaticAlignPca;
+    autoPolycube = buildAutomaticPolycube(loaded.mesh, meshQuery, m.genus, autoOptions);
   }
   const Polycube polycube = automatic ? autoPolycube.polycube : readPolycube(options.polycubePath);
   const std::string polycubeName = automatic ? "automatic polycube" : options.polycubePath.filename().string();
@@ -351,11 +354,12 @@ void runBake(const BakeOptions& options) {
     report["polycube"]["cell_size"] = polycube.cellSize;
     report["polycube"]["target_squares"] = options.automaticBaseFaces;
     report["polycube"]["voxelisation_attempts"] = autoPolycube.attempts;
+    report["polycube"]["align"] = options.automaticAlignPca ? "pca" : "none";
   }
 
   const TriangleMesh polycubeTriangles = triangulate(surface.mesh);
   timer.begin("load strokes");
-  const AutoStrokes autoStrokes = automatic ? automaticStrokes(loaded.mesh, polycubeTriangles, m.genus) : AutoStrokes{};
+  const AutoStrokes autoStrokes = automatic ? automaticStrokes(loaded.mesh, polycubeTriangles, m.genus, polycube.rotation) : AutoStrokes{};
   const StrokeInput strokeInput =
       loadStrokeInput(options, {options.strokesPath, automatic ? &autoStrokes.json : nullptr}, loaded.mesh,
                       polycubeTriangles, m.genus, polycube);

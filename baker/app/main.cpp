@@ -27,6 +27,11 @@ int main(int argc, char** argv) {
   app.add_option("--base-faces", options.automaticBaseFaces,
                  "without --polycube: about this many polycube squares (base faces)")
       ->check(CLI::Range(6, 100000));
+  std::string align = "none";
+  app.add_option("--align", align,
+                 "without --polycube: lay the polycube's cells along the mesh's principal axes (pca; "
+                 "polycube.json gets a rotation) or the world axes (none)")
+      ->check(CLI::IsMember({"pca", "none"}));
   app.add_flag("--polycube-only", options.polycubeOnly,
                "without --polycube: write NAME.polycube.json and NAME.strokes.json beside -o, then stop");
   app.add_option("--strokes", strokes,
@@ -87,6 +92,7 @@ int main(int argc, char** argv) {
                  "write the displacement and normal arrays as EXR into this folder");
   CLI11_PARSE(app, argc, argv);
   options.displacementAlongNormal = displacementMode == "normal";
+  options.automaticAlignPca = align == "pca";
   if (!exportDense.empty()) options.exportDense = exportDense;
   if (!exportTextures.empty()) options.exportTextures = exportTextures;
   if (options.outputPath.empty() && !options.checkInputsOnly) {

@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <limits>
 
+#include <Eigen/Eigenvalues>
 #include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 
 #include "cubist/engine/error.h"
 
@@ -144,9 +146,12 @@ bool mendContacts(Voxels& v) {
 
 // Thin parts (ears, fingers) can fall between the cell centres: every vertex of M that has no
 // filled cell among the 27 around it gets the cell it lies in, so the voxels reach it.
-void coverVertices(Voxels& v, const TriangleMesh& mesh, const glm::dvec3& origin, double cellSize) {
+void coverVertices(Voxels& v, const TriangleMesh& mesh, const glm::dvec3& origin, double cellSize,
+                   const glm::dmat3& rotation) {
+  const glm::dmat3 toLattice = glm::transpose(rotation);
   for (const glm::dvec3& p : mesh.positions) {
-    const glm::ivec3 c = glm::clamp(glm::ivec3(glm::floor((p - origin) / cellSize)), glm::ivec3(1), v.dims - 2);
+    const glm::ivec3 c =
+        glm::clamp(glm::ivec3(glm::floor(toLattice * (p - origin) / cellSize)), glm::ivec3(1), v.dims - 2);
     bool covered = false;
     for (int dz = -1; dz <= 1 && !covered; ++dz)
       for (int dy = -1; dy <= 1 && !covered; ++dy)
@@ -169,14 +174,16 @@ struct Attempt {
   Polycube polycube;
 };
 
-Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, double cellSize) {
-  const BoundingBox box = boundingBox(mesh.positions);
+Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, double cellSize, const glm::dmat3& rotation) {
+  std::vector<glm::dvec3> local;  // M in the lattice's frame
+  for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
+  const BoundingBox box = boundingBox(local);
   Voxels v;
   v.dims = glm::ivec3(glm::ceil((box.max - box.min) / cellSize)) + 2;
   const glm::dvec3 centre = 0.5 * (box.min + box.max);
-  const glm::dvec3 origin = centre - 0.5 * cellSize * glm::dvec3(v.dims);
-  v.filled = voxelise(query, origin, cellSize, v.dims);
-  coverVertices(v, mesh, origin, cellSize);
+  const glm::dvec3 origin = rotation * (centre - 0.5 * cellSize * glm::dvec3(v.dims));
+  v.filled = voxelise(query, origin, cellSize, v.dims, rotation);
+  coverVertices(v, mesh, origin, cellSize, rotation);
   // Mending first joins the covering cells to the body through their edge and corner contacts.
   for (int pass = 0; pass < 64 && mendContacts(v); ++pass) {}
   keepOnePieceWithoutCavities(v);
@@ -185,6 +192,7 @@ Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, double 
   Attempt attempt;
   attempt.polycube.cellSize = cellSize;
   attempt.polycube.origin = origin;
+  attempt.polycube.rotation = rotation;
   for (std::size_t i = 0; i < v.filled.size(); ++i)
     if (v.filled[i]) attempt.polycube.cells.push_back(v.cell(i));
   if (attempt.polycube.cells.empty()) return attempt;
@@ -203,23 +211,56 @@ Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, double 
 
 }  // namespace
 
+glm::dmat3 principalAxes(const TriangleMesh& mesh) {
+  // Covariance of the surface (triangle centroids weighted by area).
+  double total = 0.0;
+  glm::dvec3 mean(0.0);
+  std::vector<std::pair<double, glm::dvec3>> samples;
+  for (const auto& t : mesh.triangles) {
+    const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
+    const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
+    samples.push_back({area, (a + b + c) / 3.0});
+    total += area;
+    mean += area * samples.back().second;
+  }
+  mean /= total;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (const auto& [area, p] : samples) {
+    const Eigen::Vector3d d(p.x - mean.x, p.y - mean.y, p.z - mean.z);
+    covariance += area * d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance);
+  glm::dmat3 axes(1.0);
+  for (int k = 0; k < 2; ++k) {  // eigenvalues ascend: the largest first
+    const Eigen::Vector3d e = solver.eigenvectors().col(2 - k);
+    glm::dvec3 axis(e.x(), e.y(), e.z());
+    int largest = 0;
+    for (int d = 1; d < 3; ++d)
+      if (std::abs(axis[d]) > std::abs(axis[largest])) largest = d;
+    if (axis[largest] < 0.0) axis = -axis;
+    axes[k] = glm::normalize(axis);
+  }
+  axes[2] = glm::cross(axes[0], axes[1]);  // right-handed
+  return axes;
+}
+
 std::vector<uint8_t> voxelise(const SurfaceQuery& query, const glm::dvec3& origin, double cellSize,
-                              const glm::ivec3& dims) {
+                              const glm::ivec3& dims, const glm::dmat3& rotation) {
   const std::size_t count = std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z);
   std::vector<uint8_t> votes(count, 0);
   // Offsets off the cell centres, so that columns miss the edges of lattice-aligned meshes.
   const std::array<double, 2> jitter = {0.0123 * cellSize, 0.0071 * cellSize};
   for (int axis = 0; axis < 3; ++axis) {
     const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-    glm::dvec3 direction(0.0);
-    direction[axis] = 1.0;
+    const glm::dvec3 direction = rotation[axis];  // the lattice's axis, a column
     std::vector<double> hits;
     for (int j = 0; j < dims[a]; ++j)
       for (int k = 0; k < dims[b]; ++k) {
-        glm::dvec3 start = origin;
-        start[a] += (j + 0.5) * cellSize + jitter[0];
-        start[b] += (k + 0.5) * cellSize + jitter[1];
-        start[axis] -= cellSize;
+        glm::dvec3 offset(0.0);  // from the origin, in the lattice's frame
+        offset[a] = (j + 0.5) * cellSize + jitter[0];
+        offset[b] = (k + 0.5) * cellSize + jitter[1];
+        offset[axis] = -cellSize;
+        const glm::dvec3 start = origin + rotation * offset;
         hits.clear();
         double t = 0.0;
         while (const auto hit = query.intersect(start, direction, t)) {
@@ -252,6 +293,14 @@ std::string polycubeJson(const Polycube& polycube) {
                 polycube.cellSize, polycube.origin.x, polycube.origin.y, polycube.origin.z);
   std::string out = head;
   if (polycube.baseSplit != 1) out += "  \"base_split\": " + std::to_string(polycube.baseSplit) + ",\n";
+  if (polycube.rotation != glm::dmat3(1.0)) {
+    const glm::dmat3& r = polycube.rotation;  // written by rows; glm indexes [column][row]
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "  \"rotation\": [[%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g]],\n", r[0][0],
+                  r[1][0], r[2][0], r[0][1], r[1][1], r[2][1], r[0][2], r[1][2], r[2][2]);
+    out += text;
+  }
   out += "  \"cells\": [";
   for (std::size_t i = 0; i < polycube.cells.size(); ++i) {
     const glm::ivec3& c = polycube.cells[i];
@@ -269,11 +318,12 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
     throw InputError("--base-faces " + std::to_string(options.targetSquares) + " is too few; give at least 6");
   // A voxel surface has about 1.4 times the area of the smooth one it approximates.
   double cellSize = std::sqrt(1.4 * surfaceArea(mesh) / double(options.targetSquares));
+  const glm::dmat3 rotation = options.alignPrincipalAxes ? principalAxes(mesh) : glm::dmat3(1.0);
   AutoPolycube best;
   double bestError = std::numeric_limits<double>::infinity();
   int lastGenus = -1;
   for (int attempt = 1; attempt <= options.maxAttempts; ++attempt) {
-    const Attempt a = tryCellSize(mesh, query, cellSize);
+    const Attempt a = tryCellSize(mesh, query, cellSize, rotation);
     lastGenus = a.genus;
     if (!a.valid || a.genus != genus) {
       cellSize *= 0.85;  // finer cells keep thin parts and narrow tunnels
@@ -295,17 +345,20 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
   return best;
 }
 
-AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus) {
+AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus,
+                             const glm::dmat3& rotation) {
   AutoStrokes out;
   std::string controls;
   if (genus > 0) {
-    const BoundingBox box = boundingBox(mesh.positions);
+    std::vector<glm::dvec3> local;
+    for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
+    const BoundingBox box = boundingBox(local);
     const glm::dvec3 extent = box.max - box.min;
     const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
     uint32_t low = 0, high = 0;
     for (uint32_t v = 1; v < mesh.positions.size(); ++v) {
-      if (mesh.positions[v][axis] < mesh.positions[low][axis]) low = v;
-      if (mesh.positions[v][axis] > mesh.positions[high][axis]) high = v;
+      if (local[v][axis] < local[low][axis]) low = v;
+      if (local[v][axis] > local[high][axis]) high = v;
     }
     const SurfaceQuery onPolycube(polycubeTriangles);
     for (uint32_t v : {low, high}) {

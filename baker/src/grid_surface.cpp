@@ -1,6 +1,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include <glm/matrix.hpp>
+
 #include "cubist/baker/polycube_map.h"
 #include "cubist/engine/error.h"
 
@@ -15,12 +17,13 @@ GridSurface refinePolycubeSurface(const Polycube& polycube, const PolycubeSurfac
   const double scale = double(polycube.baseSplit * r) / polycube.cellSize;
   std::unordered_map<uint64_t, uint32_t> vertexOfKey;
   auto vertexAt = [&](const glm::dvec3& p, uint32_t face, glm::dvec2 uv) {
-    const glm::dvec3 q = (p - polycube.origin) * scale;
+    const glm::dvec3 q = glm::transpose(polycube.rotation) * (p - polycube.origin) * scale;
     const auto key = [](double x) { return uint64_t(int64_t(std::llround(x)) + (1ll << 20)) & 0x1fffff; };
     const uint64_t k = (key(q.x) << 42) | (key(q.y) << 21) | key(q.z);
     auto [it, inserted] = vertexOfKey.try_emplace(k, uint32_t(grid.domain.positions.size()));
     if (inserted) {
-      grid.domain.positions.push_back(polycube.origin + glm::dvec3(std::llround(q.x), std::llround(q.y), std::llround(q.z)) / scale);
+      const glm::dvec3 lattice(double(std::llround(q.x)), double(std::llround(q.y)), double(std::llround(q.z)));
+      grid.domain.positions.push_back(polycube.origin + polycube.rotation * (lattice / scale));
       grid.vertexUv.push_back(uv);
       grid.vertexBaseFace.push_back(face);
     }

@@ -1,11 +1,13 @@
 #include "cubist/engine/polycube.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
 #include <unordered_set>
 
+#include <glm/matrix.hpp>
 #include <nlohmann/json.hpp>
 
 #include "cubist/engine/error.h"
@@ -170,8 +172,8 @@ struct SurfaceBuilder {
     const auto [it, inserted] =
         vertexOfLattice.try_emplace(lattice, static_cast<uint32_t>(surface.mesh.positions.size()));
     if (inserted)
-      surface.mesh.positions.push_back(polycube.origin + polycube.cellSize * glm::dvec3(lattice) /
-                                                             static_cast<double>(polycube.baseSplit));
+      surface.mesh.positions.push_back(polycube.origin + polycube.rotation * (polycube.cellSize * glm::dvec3(lattice) /
+                                                                              static_cast<double>(polycube.baseSplit)));
     return it->second;
   }
 
@@ -255,6 +257,24 @@ Polycube parsePolycube(std::string_view text, const std::string& source) {
     fail(source, "field 'origin' must be an array of 3 numbers, got " + origin.dump());
   for (int d = 0; d < 3; ++d)
     p.origin[d] = parseNumber(origin[static_cast<std::size_t>(d)], "field 'origin'", source);
+
+  if (const auto it = root.find("rotation"); it != root.end()) {
+    const std::string expected = "field 'rotation' must be 3 rows of 3 numbers (a rotation matrix), got ";
+    if (!it->is_array() || it->size() != 3) fail(source, expected + it->dump());
+    for (int row = 0; row < 3; ++row) {
+      const Json& r = (*it)[static_cast<std::size_t>(row)];
+      if (!r.is_array() || r.size() != 3) fail(source, expected + it->dump());
+      for (int col = 0; col < 3; ++col)  // glm is column-major: [col][row]
+        p.rotation[col][row] = parseNumber(r[static_cast<std::size_t>(col)], "field 'rotation'", source);
+    }
+    const glm::dmat3 product = glm::transpose(p.rotation) * p.rotation;
+    double error = std::abs(glm::determinant(p.rotation) - 1.0);
+    for (int col = 0; col < 3; ++col)
+      for (int row = 0; row < 3; ++row) error = std::max(error, std::abs(product[col][row] - (col == row ? 1.0 : 0.0)));
+    if (error > 1e-6)
+      fail(source, "field 'rotation' is not a rotation (orthonormal rows, determinant +1; off by " +
+                       std::to_string(error) + "); fix it or leave it out for an axis-aligned polycube");
+  }
 
   const Json& cells = requireField(root, "cells", source);
   if (!cells.is_array()) fail(source, "field 'cells' must be an array of [i,j,k] cells, got " + cells.dump());

@@ -3,6 +3,9 @@
 // bake from the written files gives the same asset byte for byte.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -88,6 +91,42 @@ TEST_F(AutomaticBake, SpotIsFlipFree) {
   // Measured 0.049: at 200 squares the horns and ears are a cell or less, not yet the
   // issue's 0.006.
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.06);
+}
+
+TEST_F(AutomaticBake, RotatedBunnyGetsAPolycubeOnItsPrincipalAxes) {
+  // bunny-small turned 30 degrees about z, then 20 about x: no longer axis-aligned.
+  cubist::TriangleMesh bunny;
+  {
+    std::ifstream in(kMeshes / "bunny-small.off");
+    std::string header;
+    std::size_t vertices = 0, faces = 0, edges = 0;
+    in >> header >> vertices >> faces >> edges;
+    const double a = 30.0 * 3.14159265358979 / 180.0, b = 20.0 * 3.14159265358979 / 180.0;
+    for (std::size_t v = 0; v < vertices; ++v) {
+      double x, y, z;
+      in >> x >> y >> z;
+      const double x1 = x * std::cos(a) - y * std::sin(a), y1 = x * std::sin(a) + y * std::cos(a);
+      bunny.positions.push_back({x1, y1 * std::cos(b) - z * std::sin(b), y1 * std::sin(b) + z * std::cos(b)});
+    }
+    for (std::size_t f = 0; f < faces; ++f) {
+      std::size_t n;
+      std::array<uint32_t, 3> t;
+      in >> n >> t[0] >> t[1] >> t[2];
+      bunny.triangles.push_back(t);
+    }
+  }
+  cubist::test::writeOff((dir_ / "bunny-turned.off").string(), bunny);
+  const auto r = bake(dir_ / "bunny-turned.off", {"--align", "pca"});
+  EXPECT_EQ(r["polycube"]["align"], "pca");
+  EXPECT_EQ(r["polycube"]["genus"], 0);
+  // Not asserted flip-free: measured 36 flips here (0 for the same turn rounded to 9 digits,
+  // 219 with --align none); lattice correspondences on voxel polycubes are not yet robust.
+  EXPECT_LT(r["polycube_map"]["flipped_elements"].get<int>(), 200);
+  const auto polycube = nlohmann::json::parse(bytesOf(dir_ / "out.polycube.json"));
+  ASSERT_TRUE(polycube.contains("rotation"));
+  // Its first axis (a column) is the turned bunny's longest direction, not a world axis.
+  const double x0 = polycube["rotation"][0][0], x1 = polycube["rotation"][1][0], x2 = polycube["rotation"][2][0];
+  EXPECT_LT(std::max({std::abs(x0), std::abs(x1), std::abs(x2)}), 0.99);
 }
 
 TEST_F(AutomaticBake, PolycubeOnlyWritesTheInputsAndNoAsset) {

@@ -75,6 +75,25 @@ TEST(Polycube, SingleCube) {
   for (uint8_t axis = 0; axis < 6; ++axis) EXPECT_EQ(std::count(s.squareAxis.begin(), s.squareAxis.end(), axis), 1);
 }
 
+TEST(Polycube, RotationTurnsTheLatticeAboutTheOrigin) {
+  // A quarter turn about z: the lattice's x axis is world y.
+  const PolycubeSurface s = surfaceOf({{0, 0, 0}, {1, 0, 0}}, R"("rotation": [[0, -1, 0], [1, 0, 0], [0, 0, 1]], )");
+  ASSERT_EQ(s.mesh.positions.size(), 12u);
+  glm::dvec3 lo(1e9), hi(-1e9);
+  for (const glm::dvec3& p : s.mesh.positions) lo = glm::min(lo, p), hi = glm::max(hi, p);
+  EXPECT_EQ(lo, glm::dvec3(0.5, 2.0, 3.0));  // origin (1, 2, 3); two cells of 0.5 along world y
+  EXPECT_EQ(hi, glm::dvec3(1.0, 3.0, 3.5));
+  EXPECT_EQ(s.genus, 0);
+  EXPECT_NE(parseError(polycubeJson({{0, 0, 0}}, R"("rotation": [[2, 0, 0], [0, 1, 0], [0, 0, 1]], )"))
+                .find("field 'rotation' is not a rotation"),
+            std::string::npos);
+  EXPECT_NE(parseError(polycubeJson({{0, 0, 0}}, R"("rotation": [[-1, 0, 0], [0, 1, 0], [0, 0, 1]], )"))
+                .find("determinant +1"),
+            std::string::npos);  // a mirror
+  EXPECT_NE(parseError(polycubeJson({{0, 0, 0}}, R"("rotation": [1, 0, 0], )")).find("3 rows of 3 numbers"),
+            std::string::npos);
+}
+
 TEST(Polycube, BaseSplitThree) {
   const PolycubeSurface s = surfaceOf({{0, 0, 0}}, R"("base_split": 3, )");
   EXPECT_EQ(s.squareAxis.size(), 6u);

@@ -7,6 +7,8 @@
 
 #include "cubist/baker/auto_polycube.h"
 #include "cubist/baker/mesh_input.h"
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 #include "generated_meshes.h"
 
 namespace {
@@ -44,6 +46,25 @@ TEST(AutoPolycube, ValidPolycubesOfTheMeshsGenusNearTheTarget) {
     EXPECT_EQ(parsed.cellSize, result.polycube.cellSize);
     EXPECT_EQ(parsed.origin, result.polycube.origin);
   }
+}
+
+TEST(AutoPolycube, PrincipalAxesRecoverATurnedSlab) {
+  // The rounded two-hole slab is 2.5 x 1.5 x 0.5: three distinct spreads.
+  const Polycube slab = parsePolycube(test::slabWithHolesJson(2, 1, 0.5, {0, 0, 0}), "slab");
+  TriangleMesh mesh = test::roundedPolycubeMesh(slab, 2, 10);
+  const double a = 0.5, b = 0.3;  // radians about z, then about x
+  const glm::dmat3 rz(std::cos(a), std::sin(a), 0, -std::sin(a), std::cos(a), 0, 0, 0, 1);
+  const glm::dmat3 rx(1, 0, 0, 0, std::cos(b), std::sin(b), 0, -std::sin(b), std::cos(b));
+  const glm::dmat3 turn = rx * rz;
+  for (glm::dvec3& p : mesh.positions) p = turn * p;
+  const glm::dmat3 axes = principalAxes(mesh);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(glm::dot(axes[k], turn[k])), 1.0, 1e-3) << "axis " << k;
+  EXPECT_NEAR(glm::determinant(axes), 1.0, 1e-9);
+  // A polycube on those axes is as good as the unturned slab's on the world axes.
+  const SurfaceQuery turned(mesh);
+  const AutoPolycube onAxes = buildAutomaticPolycube(mesh, turned, 2, {.targetSquares = 200, .maxAttempts = 10, .alignPrincipalAxes = true});
+  EXPECT_EQ(buildPolycubeSurface(onAxes.polycube, "turned").genus, 2);
+  EXPECT_EQ(parsePolycube(onAxes.json, "turned").rotation, onAxes.polycube.rotation);  // written exactly
 }
 
 }  // namespace

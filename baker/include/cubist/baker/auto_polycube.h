@@ -8,8 +8,7 @@
 // cells (filled or empty) that meet only along an edge or at a corner, which is mended by
 // filling an empty cell there. The cell size starts from the target square count and the
 // mesh's area and is adjusted until the surface has the mesh's genus and about the target
-// number of squares. Not yet done: simplifying the voxels toward fewer, larger runs, and a
-// rotation into the mesh's principal axes (the format has no rotation).
+// number of squares. Not yet done: simplifying the voxels toward fewer, larger runs.
 #include <cstddef>
 #include <string>
 
@@ -23,6 +22,9 @@ namespace cubist {
 struct AutoPolycubeOptions {
   int targetSquares = 500;  // base faces at base_split 1
   int maxAttempts = 10;
+  // Voxelise in the frame of M's principal axes (area-weighted PCA; polycube.json then has a
+  // "rotation") instead of the world axes, for meshes that are not axis-aligned.
+  bool alignPrincipalAxes = false;
 };
 
 struct AutoPolycube {
@@ -38,19 +40,25 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
                                     const AutoPolycubeOptions& options = {});
 
 // The filled cells of M at the given lattice (exposed for tests): dims cells from origin.
+// The lattice's axes are the columns of `rotation`, as in Polycube.
 std::vector<uint8_t> voxelise(const SurfaceQuery& meshQuery, const glm::dvec3& origin, double cellSize,
-                              const glm::ivec3& dims);
+                              const glm::ivec3& dims, const glm::dmat3& rotation = glm::dmat3(1.0));
+
+// M's principal axes as the columns of a rotation (largest spread first, right-handed, each
+// axis signed so that its largest component is positive).
+glm::dmat3 principalAxes(const TriangleMesh& mesh);
 
 // polycube.json text that parses back to exactly `polycube`.
 std::string polycubeJson(const Polycube& polycube);
 
 // Correspondences for a mesh with no strokes: none for genus 0 (the lattice vertices serve),
-// and for genus > 0 two control points at the ends of M's longest bounding-box axis with
-// their nearest points on P. Returned with its strokes.json text (which parses to it).
+// and for genus > 0 two control points at the ends of M's longest bounding-box axis (in the
+// polycube's frame, `rotation`) with their nearest points on P. Returned with its strokes.json text (which parses to it).
 struct AutoStrokes {
   StrokeFile file;
   std::string json;
 };
-AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus);
+AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus,
+                             const glm::dmat3& rotation = glm::dmat3(1.0));
 
 }  // namespace cubist

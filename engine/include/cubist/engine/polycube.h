@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include "cubist/engine/mesh.h"
@@ -22,6 +23,11 @@ inline constexpr int kPolycubeMaxCellCoordinate = 1 << 20;
 struct Polycube {
   double cellSize = 1.0;
   glm::dvec3 origin{0.0};
+  // Optional "rotation" (rows of a proper rotation matrix): cell [i,j,k] spans
+  // origin + rotation * (cell_size * [i,j,k] .. [i+1,j+1,k+1]). Identity when absent, as in
+  // DESIGN.md's axis-aligned polycubes; an automatic polycube aligned to the mesh's principal
+  // axes (--align pca) carries one.
+  glm::dmat3 rotation{1.0};
   std::vector<glm::ivec3> cells;  // in file order, no duplicates
   int baseSplit = 1;              // each surface square becomes baseSplit x baseSplit quads
 };
