@@ -139,6 +139,7 @@ void checkGenus(const BakeOptions& options, const PolycubeSurface& surface,
 
 struct StrokeInput {
   std::string name;
+  bool latticeAlongNormals = false;  // StrokeFile::latticeAlongNormals
   SnappedStrokes snapped;
   json report;
 };
@@ -184,12 +185,14 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
   tunnelOptions.snapToleranceFraction = options.snapToleranceFraction;
   const std::vector<TunnelLoopPair> tunnels =
       addTunnelStrokes(file, mesh, polycubeTriangles, genus, cubesAlongLongestAxis(polycube), in.name, tunnelOptions);
+  in.latticeAlongNormals = file.latticeAlongNormals;
   in.snapped = snapStrokes(file, mesh, polycubeTriangles,
                            {.snapToleranceFraction = options.snapToleranceFraction}, in.name);
   in.report = {{"path", path ? path->string() : ""},
                {"source", source.generated ? "automatic" : (path ? "file" : "none")},
                {"content_hash", source.generated ? textHash(*source.generated) : (path ? contentHash(*path) : "")},
                {"strokes_in_file", sketched},
+               {"lattice_pairing", file.latticeAlongNormals ? "normal" : "closest"},
                {"tunnel_loops", tunnelReport(tunnels)},
                {"strokes_after_crossing_splits", in.snapped.meshStrokes.size()},
                {"crossings", in.snapped.crossingCount},
@@ -405,6 +408,7 @@ void runBake(const BakeOptions& options) {
   }
 
   PolycubeMapOptions mapOptions = mapOptionsOf(options);
+  mapOptions.latticeAlongNormals = strokeInput.latticeAlongNormals;
   mapOptions.debugDir = options.debugDir;
   const PolycubeMapResult map = buildPolycubeMap(strokes, polycube, surface, mapOptions, strokesName, &timer);
   report["polycube_map"] = mapReport(options, map);
@@ -465,8 +469,10 @@ void runBake(const BakeOptions& options) {
   if (!morphs.empty()) {
     json targets = json::array();
     for (MorphState& state : morphs) {
-      const PolycubeMapResult morphMap = buildPolycubeMap(state.strokes.snapped, polycube, surface,
-                                                          mapOptionsOf(options), state.strokes.name, &timer);
+      PolycubeMapOptions morphOptions = mapOptionsOf(options);
+      morphOptions.latticeAlongNormals = state.strokes.latticeAlongNormals;
+      const PolycubeMapResult morphMap =
+          buildPolycubeMap(state.strokes.snapped, polycube, surface, morphOptions, state.strokes.name, &timer);
       timer.begin("morph target displacement");
       const double largest =
           addMorphTarget(asset, state.name, state.strokes.snapped.mesh, morphMap.grid, morphMap.map);

@@ -374,7 +374,8 @@ AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polyc
                   ", \"polycube\": " + point(p) + "}";
     }
   }
-  out.json = "{\n  \"format\": \"cubist-strokes\", \"version\": 1,\n  \"control_points\": [" + controls +
+  // The lattice vertices of a voxel polycube lie within a cell of M: pair them along normals.
+  out.json = "{\n  \"format\": \"cubist-strokes\", \"version\": 1,\n  \"lattice_pairing\": \"normal\",\n  \"control_points\": [" + controls +
              (controls.empty() ? "" : "\n  ") + "],\n  \"strokes\": []\n}\n";
   out.file = parseStrokes(out.json, "automatic strokes");
   return out;

@@ -75,13 +75,32 @@ std::vector<double> patchScales(const GridSurface& grid, const SurfaceQuery& pol
 }  // namespace
 
 std::vector<PointSample> latticeVertexSamples(const PolycubeSurface& surface, const TriangleMesh& refinedPolycube,
-                                              const TriangleMesh& mesh) {
+                                              const TriangleMesh& mesh, bool alongNormals) {
   const SurfaceQuery onPolycube(refinedPolycube), onMesh(mesh);
+  // Each lattice vertex's normal: the sum of its quads' (a corner's points diagonally out).
+  std::vector<glm::dvec3> normal(surface.mesh.positions.size(), glm::dvec3(0.0));
+  for (const auto& q : surface.mesh.quads) {
+    const auto& P = surface.mesh.positions;
+    const glm::dvec3 n = glm::cross(P[q[2]] - P[q[0]], P[q[3]] - P[q[1]]);
+    for (uint32_t v : q) normal[v] += n;
+  }
   std::vector<PointSample> samples;
   for (std::size_t v = 0; v < surface.mesh.positions.size(); ++v) {
     const glm::dvec3& p = surface.mesh.positions[v];
     const auto pp = onPolycube.closestPoint(p);
-    const auto pm = onMesh.closestPoint(p);
+    auto pm = onMesh.closestPoint(p);
+    // Along the normal (PolycubeMapOptions::latticeAlongNormals).
+    const glm::dvec3 n = glm::normalize(normal[v]);
+    std::optional<RayHit> best;
+    if (alongNormals)
+      for (const glm::dvec3& d : {n, -n}) {
+        const auto hit = onMesh.intersect(p, d);
+        if (hit && glm::dot(hit->geometricNormal, n) > 0.0 && (!best || hit->t < best->t)) best = hit;
+      }
+    if (best && best->t < 2.0 * pm->distance + 1e-12) {
+      pm->triangle = best->triangle;
+      pm->barycentric = best->barycentric;
+    }
     samples.push_back({nearestCorner(mesh, *pm), nearestCorner(refinedPolycube, *pp),
                        "polycube vertex " + std::to_string(v)});
   }
@@ -99,7 +118,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   result.defaultCorrespondences = std::none_of(snapped.meshStrokes.begin(), snapped.meshStrokes.end(),
                                                [](const SurfaceStroke& s) { return !s.generated; });
   const std::vector<PointSample> points =
-      options.latticeSamples || result.defaultCorrespondences ? latticeVertexSamples(surface, snapped.polycube, snapped.mesh) : std::vector<PointSample>{};
+      options.latticeSamples || result.defaultCorrespondences ? latticeVertexSamples(surface, snapped.polycube, snapped.mesh, options.latticeAlongNormals) : std::vector<PointSample>{};
   result.segmentation = segment(snapped.mesh, snapped.polycube, strokePaths(snapped), points, options.segmentation);
   result.samples = result.segmentation.mesh.sampleVertex.size();
   if (options.debugDir) writeSegmentationDebug(*options.debugDir, result.segmentation);

@@ -104,6 +104,11 @@ StrokeFile parseStrokes(std::string_view text, const std::string& source) {
                                     parsePoint(cp["polycube"], what + ".polycube'", source)});
     }
   }
+  if (const auto pairing = root.find("lattice_pairing"); pairing != root.end()) {
+    if (!pairing->is_string() || (*pairing != "closest" && *pairing != "normal"))
+      fail(source, "field 'lattice_pairing' must be \"closest\" or \"normal\", got " + pairing->dump());
+    file.latticeAlongNormals = *pairing == "normal";
+  }
   if (const auto strokes = root.find("strokes"); strokes != root.end() && !strokes->is_null()) {
     if (!strokes->is_array()) fail(source, "field 'strokes' must be an array, got " + strokes->dump());
     for (std::size_t i = 0; i < strokes->size(); ++i) file.strokes.push_back(parseStroke((*strokes)[i], i, source));

@@ -60,6 +60,17 @@ std::string parseError(const std::string& json) {
   return errorOf([&] { parseStrokes(json, "strokes.json"); });
 }
 
+TEST(Strokes, LatticePairingIsClosestUnlessTheFileSaysNormal) {
+  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").latticeAlongNormals);
+  EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "lattice_pairing": "normal"})", "s.json")
+                  .latticeAlongNormals);
+  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "lattice_pairing": "closest"})", "s.json")
+                   .latticeAlongNormals);
+  EXPECT_NE(parseError(R"({"format": "cubist-strokes", "version": 1, "lattice_pairing": "nearest"})")
+                .find("field 'lattice_pairing' must be \"closest\" or \"normal\""),
+            std::string::npos);
+}
+
 TEST(Strokes, ParseErrors) {
   EXPECT_EQ(parseError(strokeJson("")), "(no error)");
   EXPECT_EQ(parseError(R"({"format": "cubist-strokes", "version": 1})"), "(no error)");

@@ -38,6 +38,13 @@ struct PolycubeMapOptions {
   // used; with strokes they are off by default: on coarse meshes the many small patches they
   // make measured worse (bunny-small, level 5: area distortion 11.7 against 1.76 without).
   bool latticeSamples = false;
+  // Pair each lattice vertex with M where a ray along the vertex's normal meets it (front
+  // facing, at most twice the closest point's distance) instead of with the closest point.
+  // For automatic polycubes, which lie within a cell of M: there the closest point jumps
+  // across thin parts and narrow holes (spot from the mesh alone: 153 flips -> 0). On hand-made
+  // polycubes, far from M's shape, the closest point is better (a square ring on a round
+  // torus: angle 1.15 against 1.28). Set from strokes.json's "lattice_pairing".
+  bool latticeAlongNormals = false;
   std::optional<std::filesystem::path> debugDir;  // segmentations (PLY) and S_n (OBJ) go here
 };
 
@@ -64,8 +71,9 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
                                    const std::string& strokesName, StageTimer* timer = nullptr);
 
 // Default correspondences for a bake without strokes: each vertex of P's base surface paired
-// with the mesh vertex nearest to it.
+// with the mesh vertex nearest to it, or nearest to where its normal meets M
+// (PolycubeMapOptions::latticeAlongNormals).
 std::vector<PointSample> latticeVertexSamples(const PolycubeSurface& surface, const TriangleMesh& refinedPolycube,
-                                              const TriangleMesh& mesh);
+                                              const TriangleMesh& mesh, bool alongNormals = false);
 
 }  // namespace cubist

@@ -41,6 +41,10 @@ struct StrokeSpec {
 struct StrokeFile {
   std::vector<StrokeControlPoint> controlPoints;  // none or exactly two
   std::vector<StrokeSpec> strokes;
+  // Optional "lattice_pairing": "closest" (the default) or "normal": how the polycube's lattice
+  // vertices are paired with M where they serve as samples (PolycubeMapOptions::
+  // latticeAlongNormals). Automatic bakes write "normal"; an addition to DESIGN.md's contract.
+  bool latticeAlongNormals = false;
 };
 
 // Parse and validate strokes.json. Throws InputError naming the file, the stroke (index and
