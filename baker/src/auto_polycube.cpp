@@ -163,7 +163,7 @@ void coverVertices(Voxels& v, const TriangleMesh& mesh, const glm::dvec3& origin
 double surfaceArea(const TriangleMesh& m) {
   double area = 0.0;
   for (const auto& t : m.triangles)
-    area += 0.5 * glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
+    area += triangleArea(m, t);
   return area;
 }
 
@@ -218,7 +218,7 @@ glm::dmat3 principalAxes(const TriangleMesh& mesh) {
   std::vector<std::pair<double, glm::dvec3>> samples;
   for (const auto& t : mesh.triangles) {
     const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
-    const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
+    const double area = triangleArea(a, b, c);
     samples.push_back({area, (a + b + c) / 3.0});
     total += area;
     mean += area * samples.back().second;

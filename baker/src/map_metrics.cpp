@@ -29,10 +29,6 @@ glm::dvec2 singularValues(const glm::dvec3& a, const glm::dvec3& b, const glm::d
   return {std::sqrt(mean + spread), std::sqrt(std::max(0.0, mean - spread))};
 }
 
-double area(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
-  return 0.5 * glm::length(glm::cross(b - a, c - a));
-}
-
 glm::dvec3 faceNormal(const TriangleMesh& mesh, uint32_t t) {
   const auto& f = mesh.triangles[t];
   return glm::cross(mesh.positions[f[1]] - mesh.positions[f[0]], mesh.positions[f[2]] - mesh.positions[f[0]]);
@@ -63,8 +59,8 @@ double areaScale(const GridSurface& grid, const MapSamples& map) {
   const auto& M = map.position;
   double domainArea = 0.0, imageArea = 0.0;
   forEachGridTriangle(grid, [&](uint32_t a, uint32_t b, uint32_t c) {
-    domainArea += area(P[a], P[b], P[c]);
-    imageArea += area(M[a], M[b], M[c]);
+    domainArea += triangleArea(P[a], P[b], P[c]);
+    imageArea += triangleArea(M[a], M[b], M[c]);
   });
   return std::sqrt(imageArea / domainArea);  // so both total areas match
 }
@@ -91,7 +87,7 @@ MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, 
   forEachGridTriangle(grid, [&](uint32_t a, uint32_t b, uint32_t c) {
     ++metrics.elements;
     const glm::dvec2 s = singularValues(P[a], P[b], P[c], M[a], M[b], M[c]) / scale;
-    const double weight = area(P[a], P[b], P[c]);
+    const double weight = triangleArea(P[a], P[b], P[c]);
     if (isFlipped(mesh, grid, map, a, b, c, scale)) {
       ++metrics.flippedElements;
       return;  // a flipped element has no finite distortion; it is counted, not averaged

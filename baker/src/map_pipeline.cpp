@@ -43,10 +43,6 @@ void writeGridAsset(const std::filesystem::path& path, const PolycubeMapResult& 
   writeAsset(path, asset);
 }
 
-double triangleArea(const TriangleMesh& m, const std::array<uint32_t, 3>& t) {
-  return 0.5 * glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
-}
-
 // Per grid quad, (A_M / A_P of its patch pair over the global ratio)^(blend / 2): the factor
 // relaxMap applies to its target scale there. Empty when blend is 0.
 std::vector<double> patchScales(const GridSurface& grid, const SurfaceQuery& polycubeQuery, const Segmentation& s,

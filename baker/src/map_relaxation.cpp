@@ -47,9 +47,6 @@ std::vector<ArapTriangle> arapTriangles(const GridSurface& grid, const std::vect
                                         const std::vector<double>& quadScale) {
   const auto& P = grid.domain.positions;
   double domainArea = 0.0, imageArea = 0.0;
-  const auto triangleArea = [](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
-    return 0.5 * glm::length(glm::cross(b - a, c - a));
-  };
   for (const auto& q : grid.domain.quads)
     for (const auto& t : {std::array<uint32_t, 3>{q[0], q[1], q[2]}, std::array<uint32_t, 3>{q[0], q[2], q[3]}}) {
       domainArea += triangleArea(P[t[0]], P[t[1]], P[t[2]]);

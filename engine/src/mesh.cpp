@@ -20,6 +20,10 @@ BoundingBox boundingBox(const std::vector<glm::dvec3>& positions) {
   return box;
 }
 
+double triangleArea(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  return 0.5 * glm::length(glm::cross(b - a, c - a));
+}
+
 int eulerCharacteristic(std::size_t vertexCount, std::size_t edgeCount, std::size_t faceCount) {
   return static_cast<int>(vertexCount) - static_cast<int>(edgeCount) + static_cast<int>(faceCount);
 }

@@ -20,6 +20,8 @@ namespace ds = displacement_sampling;
 using test::expectWellFormedMessage;
 using test::gridAsset;
 using test::refusal;
+using test::rewrite;
+using test::storeU32;
 
 using test::displacedAsset;
 
@@ -38,21 +40,6 @@ void expectSameDisplacement(const Asset& a, const Asset& b) {
     EXPECT_EQ(s->channels, t->channels);
     EXPECT_EQ(s->levels, t->levels);
   }
-}
-
-// Re-lays out `bytes` with `edit` applied to each chunk (return false to drop it).
-std::vector<uint8_t> rewrite(const std::vector<uint8_t>& bytes,
-                             const std::function<bool(const ChunkTag&, std::vector<uint8_t>&)>& edit) {
-  ChunkWriter writer;
-  for (const Chunk& chunk : parseChunkFile(bytes, "sample.cubist", kAssetFormatVersion)) {
-    std::vector<uint8_t> payload(chunk.payload.begin(), chunk.payload.end());
-    if (edit(chunk.tag, payload)) writer.add(chunk.tag, payload);
-  }
-  return writer.finish(kAssetFormatVersion);
-}
-
-void storeU32(std::vector<uint8_t>& p, std::size_t at, uint32_t v) {
-  for (int b = 0; b < 4; ++b) p[at + std::size_t(b)] = uint8_t(v >> (8 * b));
 }
 
 TEST(AssetDisplacement, RoundTripVectorAndNormal) {

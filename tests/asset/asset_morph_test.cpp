@@ -16,6 +16,8 @@ using test::displacedAsset;
 using test::expectWellFormedMessage;
 using test::patternArray;
 using test::refusal;
+using test::rewrite;
+using test::storeU32;
 
 // displacedAsset with two morph targets in the displacement's layout.
 Asset morphAsset() {
@@ -24,20 +26,6 @@ Asset morphAsset() {
   asset.morphTargets.push_back({"bunny-bent", patternArray(d.layerSize, d.layers, 3, 0.02f)});
   asset.morphTargets.push_back({"bunny-fat", patternArray(d.layerSize, d.layers, 3, -0.03f)});
   return asset;
-}
-
-std::vector<uint8_t> rewrite(const std::vector<uint8_t>& bytes,
-                             const std::function<bool(const ChunkTag&, std::vector<uint8_t>&)>& edit) {
-  ChunkWriter writer;
-  for (const Chunk& chunk : parseChunkFile(bytes, "sample.cubist", kAssetFormatVersion)) {
-    std::vector<uint8_t> payload(chunk.payload.begin(), chunk.payload.end());
-    if (edit(chunk.tag, payload)) writer.add(chunk.tag, payload);
-  }
-  return writer.finish(kAssetFormatVersion);
-}
-
-void storeU32(std::vector<uint8_t>& p, std::size_t at, uint32_t v) {
-  for (int b = 0; b < 4; ++b) p[at + std::size_t(b)] = uint8_t(v >> (8 * b));
 }
 
 TEST(AssetMorph, RoundTrip) {

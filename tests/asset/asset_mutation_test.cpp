@@ -17,12 +17,10 @@ namespace {
 using test::expectWellFormedMessage;
 using test::gridAsset;
 using test::refusal;
+using test::storeU32;
 
 constexpr uint64_t kMax64 = std::numeric_limits<uint64_t>::max();
 
-void storeU32(std::vector<uint8_t>& bytes, std::size_t offset, uint32_t value) {
-  for (int i = 0; i < 4; ++i) bytes[offset + i] = static_cast<uint8_t>(value >> (8 * i));
-}
 void storeU64(std::vector<uint8_t>& bytes, std::size_t offset, uint64_t value) {
   for (int i = 0; i < 8; ++i) bytes[offset + i] = static_cast<uint8_t>(value >> (8 * i));
 }

@@ -6,11 +6,13 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "cubist/engine/asset.h"
+#include "cubist/engine/chunk_file.h"
 #include "cubist/engine/displacement_sampling.h"
 #include "cubist/engine/error.h"
 
@@ -71,6 +73,22 @@ inline void expectWellFormedMessage(const std::string& message,
   EXPECT_EQ(message.rfind(source + ": ", 0), 0u) << message;
   EXPECT_EQ(message.find('\n'), std::string::npos) << message;
   EXPECT_NE(message.find("re-bake"), std::string::npos) << message;
+}
+
+// Writes `value` little-endian at `at`.
+inline void storeU32(std::vector<uint8_t>& bytes, std::size_t at, uint32_t value) {
+  for (int b = 0; b < 4; ++b) bytes[at + std::size_t(b)] = static_cast<uint8_t>(value >> (8 * b));
+}
+
+// Re-lays out `bytes` with `edit` applied to each chunk (return false to drop it).
+inline std::vector<uint8_t> rewrite(const std::vector<uint8_t>& bytes,
+                                    const std::function<bool(const ChunkTag&, std::vector<uint8_t>&)>& edit) {
+  ChunkWriter writer;
+  for (const Chunk& chunk : parseChunkFile(bytes, "sample.cubist", kAssetFormatVersion)) {
+    std::vector<uint8_t> payload(chunk.payload.begin(), chunk.payload.end());
+    if (edit(chunk.tag, payload)) writer.add(chunk.tag, payload);
+  }
+  return writer.finish(kAssetFormatVersion);
 }
 
 inline uint32_t levelCount(uint32_t size) {

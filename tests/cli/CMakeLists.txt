@@ -21,14 +21,19 @@ add_test(NAME bake_morph_asset
   COMMAND bake_cli_test --gtest_filter=MorphBake.WritesTheMorphSampleAsset)
 set_tests_properties(bake_morph_asset PROPERTIES FIXTURES_SETUP CubistSampleAsset)
 
+# A test that runs cubist-bake on meshes it generates (tests/support/generated_meshes).
+function(cubist_add_generated_bake_test name)
+  cubist_add_gtest(${name}
+    SOURCES ${name}.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
+            ${CMAKE_CURRENT_SOURCE_DIR}/../support/generated_meshes.cpp
+    LIBS cubist_baker nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
+  add_dependencies(${name} cubist-bake)
+endfunction()
+
 # Meshes with handles: generated genus 1 and 2 meshes and the sample 3holes, baked by the
 # command line; the Writes* cases and the 3holes bake make the assets the genus goldens draw.
-cubist_add_gtest(genus_bake_test
-  SOURCES genus_bake_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
-          ${CMAKE_CURRENT_SOURCE_DIR}/../support/generated_meshes.cpp
-  LIBS cubist_baker nlohmann_json::nlohmann_json)
-target_compile_definitions(genus_bake_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
-add_dependencies(genus_bake_test cubist-bake)
+cubist_add_generated_bake_test(genus_bake_test)
 add_test(NAME bake_genus_assets COMMAND genus_bake_test --gtest_filter=GenusBake.Writes*)
 set_tests_properties(bake_genus_assets PROPERTIES FIXTURES_SETUP CubistSampleAsset)
 add_test(NAME bake_3holes_asset
@@ -40,9 +45,4 @@ add_test(NAME bake_3holes_asset
 set_tests_properties(bake_3holes_asset PROPERTIES FIXTURES_SETUP CubistSampleAsset)
 
 # Zero-input bakes: an automatic polycube and control points, written beside the asset.
-cubist_add_gtest(auto_bake_test
-  SOURCES auto_bake_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
-          ${CMAKE_CURRENT_SOURCE_DIR}/../support/generated_meshes.cpp
-  LIBS cubist_baker nlohmann_json::nlohmann_json)
-target_compile_definitions(auto_bake_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
-add_dependencies(auto_bake_test cubist-bake)
+cubist_add_generated_bake_test(auto_bake_test)

@@ -28,6 +28,11 @@ struct BoundingBox {
 
 BoundingBox boundingBox(const std::vector<glm::dvec3>& positions);
 
+double triangleArea(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c);
+inline double triangleArea(const TriangleMesh& mesh, const std::array<uint32_t, 3>& t) {
+  return triangleArea(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]);
+}
+
 // Euler characteristic V - E + F of a closed surface and its genus (2 - chi) / 2.
 // The counts are of the welded mesh; every edge must be shared by exactly two faces.
 int eulerCharacteristic(std::size_t vertexCount, std::size_t edgeCount, std::size_t faceCount);
