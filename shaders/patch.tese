@@ -15,7 +15,8 @@
 // scale; the tile's edge texels are shared bit for bit, the edge taps use the canonical s,
 // so displaced shared-edge vertices stay bit-identical (scalar mode, p + S h n, does not:
 // the ACC normal differs across edges). Morph targets (PatchConstants::morphWeights not all
-// 0; vector mode): p + S ((1 - sum w) D + sum w_i B_i), every B_i through the same taps.
+// 0; vector mode): p + S ((1 - sum w) D + sum w_i B_i), every B_i through the same taps, each
+// w_i scaled by the target's per-texel weights at those taps where it has them.
 //
 // Watertightness: on a patch edge (u or v exactly 0 or 1) the position comes from
 // cubistEvalEdge at a canonical parameter s that both faces of the edge compute as the same
@@ -49,6 +50,7 @@ layout(std430, set = 0, binding = CUBIST_BINDING_TILES) readonly buffer Tiles { 
 layout(set = 0, binding = CUBIST_BINDING_DISPLACEMENT) uniform sampler2DArray displacementMap;
 layout(set = 0, binding = CUBIST_BINDING_NORMALS) uniform sampler2DArray normalMap;
 layout(set = 0, binding = CUBIST_BINDING_MORPH) uniform sampler2DArray morphMap;
+layout(set = 0, binding = CUBIST_BINDING_MORPH_WEIGHTS) uniform sampler2DArray morphWeightMap;
 #endif
 
 layout(location = 0) out vec3 outNormal;
@@ -143,15 +145,28 @@ void main() {
       int layers = textureSize(displacementMap, 0).z;
       int lastMorphLayer = textureSize(morphMap, 0).z - 1;
       vec3 b[CUBIST_MAX_MORPH_TARGETS];
+      vec4 weights = pc.morphWeights;
+      bool perTexel = (pc.list.w & CUBIST_PATCH_FLAG_MORPH_WEIGHTS) != 0u;
+      vec4 painted = vec4(1.0);
       for (int t = 0; t < CUBIST_MAX_MORPH_TARGETS; ++t) {
         int ml = min(t * layers + layer, lastMorphLayer);
         b[t] = cubistBlendTaps(texelFetch(morphMap, ivec3(taps.x0, taps.y0, ml), lod).xyz,
                                texelFetch(morphMap, ivec3(taps.x1, taps.y0, ml), lod).xyz,
                                texelFetch(morphMap, ivec3(taps.x0, taps.y1, ml), lod).xyz,
                                texelFetch(morphMap, ivec3(taps.x1, taps.y1, ml), lod).xyz, taps);
+        if (perTexel) {
+          // The target's painted weights at the same taps (1 where it has none), as the CPU
+          // samples them: vec3 blends of (m, 0, 0) texels.
+          painted[t] = cubistBlendTaps(vec3(texelFetch(morphWeightMap, ivec3(taps.x0, taps.y0, ml), lod).x, 0.0, 0.0),
+                                       vec3(texelFetch(morphWeightMap, ivec3(taps.x1, taps.y0, ml), lod).x, 0.0, 0.0),
+                                       vec3(texelFetch(morphWeightMap, ivec3(taps.x0, taps.y1, ml), lod).x, 0.0, 0.0),
+                                       vec3(texelFetch(morphWeightMap, ivec3(taps.x1, taps.y1, ml), lod).x, 0.0, 0.0),
+                                       taps).x;
+        }
       }
+      if (perTexel) weights = cubistMaskedMorphWeights(weights, painted);
       d = pc.headlight.w *
-          cubistMorphBlend(cubistBlendTaps(t00, t10, t01, t11, taps), pc.morphWeights, b[0], b[1], b[2], b[3]);
+          cubistMorphBlend(cubistBlendTaps(t00, t10, t01, t11, taps), weights, b[0], b[1], b[2], b[3]);
     } else {
       d = pc.headlight.w * cubistBlendTaps(t00, t10, t01, t11, taps);
     }

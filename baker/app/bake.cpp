@@ -257,11 +257,17 @@ json mapReport(const BakeOptions& options, const PolycubeMapResult& map) {
 std::string morphName(const MorphInput& input) { return input.meshPath.stem().string(); }
 
 struct MorphState {
+  MorphInput input;
   std::string name;
   LoadedMesh loaded;
   StrokeInput strokes;
+  std::optional<PaintedSurface> painted;
   json report;
 };
+
+// The painted weights must lie on the target's surface: a texel farther than this (relative to
+// the mesh's diagonal) from them means another mesh was painted.
+constexpr double kMaxWeightsDistance = 0.01;
 
 // Fails before any work on morph inputs the asset could not hold.
 void validateMorphInputs(const BakeOptions& options) {
@@ -376,7 +382,8 @@ void runBake(const BakeOptions& options) {
   for (const MorphInput& input : options.morphTargets) {
     timer.begin("load morph target");
     MorphState& state = morphs.emplace_back(MorphState{
-        morphName(input), loadInputMesh(options, input.meshPath), {}, {}});
+        input, morphName(input), loadInputMesh(options, input.meshPath), {}, std::nullopt, {}});
+    if (input.weightsPath) state.painted = loadPaintedSurface(*input.weightsPath);
     checkGenus(options, surface, input.meshPath, state.loaded.report.genus);
     state.strokes = loadStrokeInput(options, {input.strokesPath, nullptr}, state.loaded.mesh, polycubeTriangles,
                                     state.loaded.report.genus, polycube);
@@ -474,11 +481,22 @@ void runBake(const BakeOptions& options) {
       const PolycubeMapResult morphMap =
           buildPolycubeMap(state.strokes.snapped, polycube, surface, morphOptions, state.strokes.name, &timer);
       timer.begin("morph target displacement");
-      const double largest =
-          addMorphTarget(asset, state.name, state.strokes.snapped.mesh, morphMap.grid, morphMap.map);
+      const MorphTargetReport added = addMorphTarget(asset, state.name, state.strokes.snapped.mesh, morphMap.grid,
+                                                     morphMap.map, state.painted ? &*state.painted : nullptr);
       timer.end();
+      if (state.painted && added.weightsDistance > kMaxWeightsDistance)
+        throw InputError("--morph-weights " + state.name + "=" + state.input.weightsPath->string() +
+                         ": the painted mesh lies up to " + std::to_string(added.weightsDistance) +
+                         " of the diagonal away from " + state.input.meshPath.string() +
+                         " (at most " + std::to_string(kMaxWeightsDistance) +
+                         "); paint a copy of that mesh, in its place");
       state.report["polycube_map"] = mapReport(options, morphMap);
-      state.report["largest_offset"] = largest;
+      state.report["largest_offset"] = added.largestOffset;
+      if (state.painted)
+        state.report["weights"] = {{"file", state.input.weightsPath->string()},
+                                   {"content_hash", contentHash(*state.input.weightsPath)},
+                                   {"farthest_texel", added.weightsDistance},
+                                   {"mean", added.meanWeight}};
       targets.push_back(state.report);
     }
     report["morph_targets"] = targets;
@@ -514,10 +532,13 @@ void runBake(const BakeOptions& options) {
   if (!morphs.empty()) {
     json metadata = json::parse(asset.metadataJson);
     json targets = json::array();
-    for (const MorphState& state : morphs)
-      targets.push_back({{"name", state.name},
-                         {"mesh", state.report["mesh"]["content_hash"]},
-                         {"strokes", state.report["strokes"]["content_hash"]}});
+    for (const MorphState& state : morphs) {
+      json target = {{"name", state.name},
+                     {"mesh", state.report["mesh"]["content_hash"]},
+                     {"strokes", state.report["strokes"]["content_hash"]}};
+      if (state.painted) target["weights"] = state.report["weights"]["content_hash"];
+      targets.push_back(target);
+    }
     metadata["morph_targets"] = targets;
     asset.metadataJson = metadata.dump();
   }

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -76,6 +77,11 @@ int main(int argc, char** argv) {
   app.add_flag("--lattice-samples", options.latticeSamples,
                "also pair the polycube's lattice vertices with their nearest mesh points as samples "
                "(where they agree with the strokes); always on without --strokes");
+  std::vector<std::string> morphWeights;
+  app.add_option("--morph-weights", morphWeights,
+                 "NAME=FILE: per-texel weights for morph target NAME (a further --mesh's file stem), "
+                 "painted as vertex colours (white 1, black 0) on a copy of that mesh (.ply, .off, .obj); "
+                 "the viewer's weight for NAME then scales them");
   std::string exportGrid, exportBase;
   app.add_option("--export-grid", exportGrid, "write S_n mapped onto the mesh as a quad OBJ");
   app.add_option("--export-base", exportBase, "write the base mesh S_0 as a quad OBJ");
@@ -112,9 +118,29 @@ int main(int argc, char** argv) {
   options.meshPath = meshes.front();
   if (!strokes.empty()) options.strokesPath = strokes.front();
   for (std::size_t i = 1; i < meshes.size(); ++i) {
-    cubist::MorphInput input{meshes[i], std::nullopt};
+    cubist::MorphInput input{meshes[i], std::nullopt, std::nullopt};
     if (!strokes.empty()) input.strokesPath = strokes[i];
     options.morphTargets.push_back(input);
+  }
+  for (const std::string& entry : morphWeights) {
+    const std::size_t equals = entry.find('=');
+    const std::string name = entry.substr(0, equals);
+    const auto target = std::find_if(options.morphTargets.begin(), options.morphTargets.end(),
+                                     [&](const cubist::MorphInput& m) { return m.meshPath.stem().string() == name; });
+    std::string error;
+    if (equals == std::string::npos || equals == 0 || equals + 1 == entry.size())
+      error = "--morph-weights " + entry + ": give NAME=FILE (NAME a morph target's file stem)";
+    else if (target == options.morphTargets.end())
+      error = "--morph-weights " + entry + ": no morph target '" + name + "'" +
+              (options.morphTargets.empty() ? std::string("; targets are the meshes after the first --mesh")
+                                            : "; the targets are the file stems of the meshes after the first --mesh");
+    else if (target->weightsPath)
+      error = "--morph-weights " + entry + ": target '" + name + "' has weights already; give them once";
+    if (!error.empty()) {
+      std::fprintf(stderr, "cubist-bake: error: %s\n", error.c_str());
+      return 1;
+    }
+    target->weightsPath = entry.substr(equals + 1);
   }
   if (!report.empty()) options.reportPath = report;
   if (!debugDir.empty()) options.debugDir = debugDir;

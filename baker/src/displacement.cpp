@@ -2,6 +2,7 @@
 // against phi, vector fallback (displacement.h).
 #include "cubist/baker/displacement.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -218,6 +219,40 @@ FaceTiles bakeMapDifference(const QuadMesh& base, const AccPatches& patches,
         d[2] = float(delta.z);
       }
   }
+  shareTexels(base, out, false);
+  return out;
+}
+
+FaceTiles bakeWeightTiles(const QuadMesh& base, const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
+                          const GridSurface& grid, const MapSamples& map, const TriangleMesh& painted,
+                          const std::vector<float>& paintedWeights, const SurfaceQuery& paintedQuery,
+                          uint32_t tileSize, double& farthest) {
+  const std::size_t faces = base.quads.size();
+  const uint32_t R = tileSize;
+  CUBIST_ASSERT(R >= 1 && (R & (R - 1)) == 0, "tile size is a power of two");
+  CUBIST_ASSERT(paintedWeights.size() == painted.positions.size(), "one weight per painted vertex");
+  const PhiLookup phi(mesh, meshQuery, grid, map);
+  FaceTiles out;
+  out.size = R;
+  out.channels = 1;
+  out.data.assign(faces * std::size_t(R + 1) * (R + 1), 0.0f);
+  double far = 0.0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : far)
+  for (std::size_t f = 0; f < faces; ++f) {
+    for (uint32_t j = 0; j <= R; ++j)
+      for (uint32_t i = 0; i <= R; ++i) {
+        const glm::dvec3 target = phi.at(uint32_t(f), i, j, R).point;
+        const std::optional<SurfacePoint> c = paintedQuery.closestPoint(target);
+        CUBIST_ASSERT(c.has_value(), "the painted surface is not empty");
+        far = std::max(far, glm::distance(c->point, target));
+        const auto& t = painted.triangles[c->triangle];
+        const double w = c->barycentric.x * double(paintedWeights[t[0]]) +
+                         c->barycentric.y * double(paintedWeights[t[1]]) +
+                         c->barycentric.z * double(paintedWeights[t[2]]);
+        *out.at(f, i, j) = float(std::clamp(w, 0.0, 1.0));
+      }
+  }
+  farthest = far;
   shareTexels(base, out, false);
   return out;
 }

@@ -6,6 +6,7 @@
 
 #include "cubist/baker/dense_export.h"
 #include "cubist/baker/displacement.h"
+#include "cubist/baker/mesh_input.h"
 #include "cubist/baker/stage_timer.h"
 #include "cubist/baker/surface_query.h"
 #include "cubist/baker/tile_packing.h"
@@ -79,8 +80,8 @@ DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& m
   return report;
 }
 
-double addMorphTarget(Asset& asset, const std::string& name, const TriangleMesh& mesh,
-                      const GridSurface& grid, const MapSamples& map) {
+MorphTargetReport addMorphTarget(Asset& asset, const std::string& name, const TriangleMesh& mesh,
+                                 const GridSurface& grid, const MapSamples& map, const PaintedSurface* painted) {
   CUBIST_ASSERT(asset.displacement && asset.displacement->mode == DisplacementMode::Vector,
                 "morph targets go with vector displacement");
   const AssetDisplacement& d = *asset.displacement;
@@ -90,16 +91,28 @@ double addMorphTarget(Asset& asset, const std::string& name, const TriangleMesh&
   const AccPatches patches = buildAccPatches(base);
   const SurfaceQuery meshQuery(mesh);
   const FaceTiles tiles = bakeMapDifference(base, patches, mesh, meshQuery, grid, map, d.tileSize);
-  double largest = 0.0;
+  MorphTargetReport report;
   for (std::size_t k = 0; k + 2 < tiles.data.size(); k += 3)
-    largest = std::max(largest, double(std::sqrt(tiles.data[k] * tiles.data[k] +
-                                                 tiles.data[k + 1] * tiles.data[k + 1] +
-                                                 tiles.data[k + 2] * tiles.data[k + 2])));
+    report.largestOffset = std::max(report.largestOffset, double(std::sqrt(tiles.data[k] * tiles.data[k] +
+                                                                         tiles.data[k + 1] * tiles.data[k + 1] +
+                                                                         tiles.data[k + 2] * tiles.data[k + 2])));
   const TileLayout layout = chooseTileLayout(asset.base.quads.size(), d.tileSize);
   CUBIST_ASSERT(layout.layerSize == d.displacement.layerSize && layout.layers == d.displacement.layers,
                 "the displacement was packed with the same layout");
-  asset.morphTargets.push_back({name, packTileArray(buildTileMips(base, tiles, false), layout)});
-  return largest;
+  AssetMorphTarget target{name, packTileArray(buildTileMips(base, tiles, false), layout), std::nullopt};
+  if (painted) {
+    const SurfaceQuery paintedQuery(painted->mesh);
+    double farthest = 0.0;
+    const FaceTiles weights = bakeWeightTiles(base, mesh, meshQuery, grid, map, painted->mesh, painted->weights,
+                                              paintedQuery, d.tileSize, farthest);
+    report.weightsDistance = farthest / boundingBox(mesh.positions).diagonal();
+    double sum = 0.0;
+    for (const float w : weights.data) sum += double(w);
+    report.meanWeight = sum / double(weights.data.size());
+    target.weights = packTileArray(buildTileMips(base, weights, false), layout);
+  }
+  asset.morphTargets.push_back(std::move(target));
+  return report;
 }
 
 }  // namespace cubist

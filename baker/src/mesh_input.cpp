@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <exception>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include <OpenMesh/Core/IO/IOManager.hh>
@@ -34,17 +35,19 @@ using OpenMesh::HalfedgeHandle;
 using OpenMesh::VertexHandle;
 using OpenMesh::Attributes::StatusInfo;
 
-// Collects what a reader sends: positions and face index lists. Everything else
-// (normals, colours, texture coordinates, status) is accepted and ignored.
+// Collects what a reader sends: positions and face index lists, and with `greys` the mean of
+// each vertex colour's red, green and blue in [0, 1] (NaN where a vertex has none). Everything
+// else (normals, texture coordinates, status) is accepted and ignored.
 class SoupImporter final : public OpenMesh::IO::BaseImporter {
 public:
-  explicit SoupImporter(PolygonSoup& soup) : soup_(soup) {}
+  explicit SoupImporter(PolygonSoup& soup, std::vector<float>* greys = nullptr) : soup_(soup), greys_(greys) {}
 
   VertexHandle add_vertex(const OpenMesh::Vec3f& p) override {
     return add_vertex(OpenMesh::Vec3d(double(p[0]), double(p[1]), double(p[2])));
   }
   VertexHandle add_vertex(const OpenMesh::Vec3d& p) override {
     soup_.positions.emplace_back(p[0], p[1], p[2]);
+    if (greys_) greys_->push_back(std::numeric_limits<float>::quiet_NaN());
     return VertexHandle(static_cast<int>(soup_.positions.size() - 1));
   }
   VertexHandle add_vertex() override { return add_vertex(OpenMesh::Vec3d(0.0, 0.0, 0.0)); }
@@ -83,10 +86,14 @@ public:
   void set_halfedge(VertexHandle, HalfedgeHandle) override {}
   void set_normal(VertexHandle, const OpenMesh::Vec3f&) override {}
   void set_normal(VertexHandle, const OpenMesh::Vec3d&) override {}
-  void set_color(VertexHandle, const OpenMesh::Vec3uc&) override {}
-  void set_color(VertexHandle, const OpenMesh::Vec4uc&) override {}
-  void set_color(VertexHandle, const OpenMesh::Vec3f&) override {}
-  void set_color(VertexHandle, const OpenMesh::Vec4f&) override {}
+  void set_color(VertexHandle vh, const OpenMesh::Vec3uc& c) override {
+    setGrey(vh, (float(c[0]) + float(c[1]) + float(c[2])) / (3.0f * 255.0f));
+  }
+  void set_color(VertexHandle vh, const OpenMesh::Vec4uc& c) override {
+    setGrey(vh, (float(c[0]) + float(c[1]) + float(c[2])) / (3.0f * 255.0f));
+  }
+  void set_color(VertexHandle vh, const OpenMesh::Vec3f& c) override { setGrey(vh, (c[0] + c[1] + c[2]) / 3.0f); }
+  void set_color(VertexHandle vh, const OpenMesh::Vec4f& c) override { setGrey(vh, (c[0] + c[1] + c[2]) / 3.0f); }
   void set_texcoord(VertexHandle, const OpenMesh::Vec2f&) override {}
   void set_status(VertexHandle, const StatusInfo&) override {}
   void set_next(HalfedgeHandle, HalfedgeHandle) override {}
@@ -115,7 +122,13 @@ public:
   size_t n_edges() const override { return 0; }
 
 private:
+  void setGrey(VertexHandle vh, float grey) {
+    if (greys_ && vh.is_valid() && static_cast<std::size_t>(vh.idx()) < greys_->size())
+      (*greys_)[static_cast<std::size_t>(vh.idx())] = std::clamp(grey, 0.0f, 1.0f);
+  }
+
   PolygonSoup& soup_;
+  std::vector<float>* greys_;
   std::size_t rejectedFaces_ = 0;
   long badIndexFace_ = -1;
   int badIndex_ = 0;
@@ -176,7 +189,7 @@ void checkObjVertexLines(const std::filesystem::path& path) {
   }
 }
 
-PolygonSoup readSoup(const std::filesystem::path& path) {
+PolygonSoup readSoup(const std::filesystem::path& path, std::vector<float>* greys = nullptr) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) cannotRead(path, "no such file; check the path");
   std::string extension = path.extension().string();
@@ -185,8 +198,9 @@ PolygonSoup readSoup(const std::filesystem::path& path) {
   if (extension != ".obj" && extension != ".ply" && extension != ".off" && extension != ".stl")
     cannotRead(path, "unknown extension '" + path.extension().string() + "'; use .obj, .ply, .off or .stl");
   PolygonSoup soup;
-  SoupImporter importer(soup);
+  SoupImporter importer(soup, greys);
   OpenMesh::IO::Options options;
+  if (greys) options += OpenMesh::IO::Options::VertexColor;
   bool ok = false;
   {
     MutedOpenMeshLog muted;
@@ -281,6 +295,29 @@ LoadedMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& op
   const std::size_t edgeCount = triangles.size() * 3 / 2;  // closed: every edge has two faces
   report.genus = genusFromEuler(eulerCharacteristic(positions.size(), edgeCount, triangles.size()));
   return result;
+}
+
+PaintedSurface loadPaintedSurface(const std::filesystem::path& path) {
+  std::vector<float> greys;
+  PolygonSoup soup = readSoup(path, &greys);
+  const std::string where = "weights '" + path.string() + "'";
+  if (soup.faceCount() == 0)
+    throw InputError(where + ": has no faces; give the painted mesh itself, with its triangles");
+  const auto uncoloured = std::find_if(greys.begin(), greys.end(), [](float g) { return std::isnan(g); });
+  if (uncoloured != greys.end())
+    throw InputError(where + ": vertex " + std::to_string(uncoloured - greys.begin()) +
+                     " has no colour (the weights are the vertex colours: white 1, black 0); paint every "
+                     "vertex and export with vertex colours (PLY, OFF or OBJ)");
+  mesh_checks::checkFinite({path.string(), &soup.positions, nullptr}, soup.positions);
+  std::size_t triangulated = 0;
+  PaintedSurface painted;
+  painted.mesh.triangles = mesh_checks::triangulatePolygons(soup, triangulated);
+  painted.mesh.positions = std::move(soup.positions);
+  mesh_checks::dropDegenerateTriangles(painted.mesh.positions, painted.mesh.triangles);
+  if (painted.mesh.triangles.empty())
+    throw InputError(where + ": has only degenerate faces; give the painted mesh itself");
+  painted.weights = std::move(greys);
+  return painted;
 }
 
 }  // namespace cubist

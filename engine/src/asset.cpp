@@ -224,6 +224,36 @@ void decodeNormalArray(const Payload& payload, Asset& asset) {
   decodeTextureArray(payload, displacementOf(asset).normals);
 }
 
+// A u64 byte length, then the array encoded as in DMAP; length 0 for none.
+void appendSizedArray(const AssetTextureArray* array, std::vector<uint8_t>& out) {
+  std::vector<uint8_t> bytes;
+  if (array) encodeTextureArray(*array, bytes);
+  const uint64_t size = bytes.size();
+  appendU32(out, static_cast<uint32_t>(size & 0xffffffffu));
+  appendU32(out, static_cast<uint32_t>(size >> 32));
+  out.insert(out.end(), bytes.begin(), bytes.end());
+}
+// Reads what appendSizedArray wrote at `offset` (advanced past it); `what` names it in messages.
+std::optional<AssetTextureArray> decodeSizedArray(const Payload& payload, std::size_t& offset,
+                                                  const std::string& what) {
+  const std::size_t total = payload.chunk().payload.size();
+  if (8 > total - offset)
+    payload.fail("is truncated", "no room for the length of " + what + " at byte " + std::to_string(offset));
+  const uint8_t* s = payload.at(offset, 8);
+  const uint64_t size = uint64_t(loadU32(s)) | (uint64_t(loadU32(s + 4)) << 32);
+  offset += 8;
+  if (size > total - offset)
+    payload.fail("is truncated", what + " needs " + std::to_string(size) + " bytes, " +
+                                     std::to_string(total - offset) + " left");
+  if (size == 0) return std::nullopt;
+  const Chunk& chunk = payload.chunk();
+  const Chunk part{chunk.tag, chunk.payload.subspan(offset, std::size_t(size)), chunk.offset};
+  AssetTextureArray array;
+  decodeTextureArray(Payload(part, payload.sourceName()), array);
+  offset += std::size_t(size);
+  return array;
+}
+
 // ---- MTGT: morph targets. u32 count; per target u32 name length and the name's bytes;
 // then per target u64 byte length and a texture array encoded as in DMAP. ----
 bool hasMorphTargets(const Asset& asset) { return !asset.morphTargets.empty(); }
@@ -233,15 +263,7 @@ void encodeMorphTargets(const Asset& asset, std::vector<uint8_t>& out) {
     appendU32(out, static_cast<uint32_t>(target.name.size()));
     out.insert(out.end(), target.name.begin(), target.name.end());
   }
-  std::vector<uint8_t> array;
-  for (const AssetMorphTarget& target : asset.morphTargets) {
-    array.clear();
-    encodeTextureArray(target.displacement, array);
-    const uint64_t size = array.size();
-    appendU32(out, static_cast<uint32_t>(size & 0xffffffffu));
-    appendU32(out, static_cast<uint32_t>(size >> 32));
-    out.insert(out.end(), array.begin(), array.end());
-  }
+  for (const AssetMorphTarget& target : asset.morphTargets) appendSizedArray(&target.displacement, out);
 }
 void decodeMorphTargets(const Payload& payload, Asset& asset) {
   const std::size_t total = payload.count(1, "byte");
@@ -268,20 +290,38 @@ void decodeMorphTargets(const Payload& payload, Asset& asset) {
     target.name.assign(reinterpret_cast<const char*>(payload.at(offset, length)), length);
     offset += length;
   }
-  const Chunk& chunk = payload.chunk();
   for (AssetMorphTarget& target : asset.morphTargets) {
-    need(8, "an array length");
-    const uint8_t* s = payload.at(offset, 8);
-    const uint64_t size = uint64_t(loadU32(s)) | (uint64_t(loadU32(s + 4)) << 32);
-    offset += 8;
-    if (size > total - offset)
-      payload.fail("is truncated", "the array of target '" + target.name + "' needs " +
-                                       std::to_string(size) + " bytes, " +
-                                       std::to_string(total - offset) + " left");
-    const Chunk part{chunk.tag, chunk.payload.subspan(offset, std::size_t(size)), chunk.offset};
-    decodeTextureArray(Payload(part, payload.sourceName()), target.displacement);
-    offset += std::size_t(size);
+    std::optional<AssetTextureArray> array = decodeSizedArray(payload, offset, "target '" + target.name + "'");
+    if (!array) payload.fail("has an empty array", "target '" + target.name + "' has no displacement");
+    target.displacement = std::move(*array);
   }
+  if (offset != total)
+    payload.fail("has trailing bytes", std::to_string(total - offset) + " after the last target");
+}
+
+// ---- MWGT: per-texel morph weights, after MTGT. u32 count (= MTGT's); per target a u64 byte
+// length (0: the target has none) and a 1-channel texture array encoded as in DMAP. ----
+bool hasMorphWeights(const Asset& asset) {
+  return std::any_of(asset.morphTargets.begin(), asset.morphTargets.end(),
+                     [](const AssetMorphTarget& t) { return t.weights.has_value(); });
+}
+void encodeMorphWeights(const Asset& asset, std::vector<uint8_t>& out) {
+  appendU32(out, static_cast<uint32_t>(asset.morphTargets.size()));
+  for (const AssetMorphTarget& target : asset.morphTargets)
+    appendSizedArray(target.weights ? &*target.weights : nullptr, out);
+}
+void decodeMorphWeights(const Payload& payload, Asset& asset) {
+  const std::size_t total = payload.count(1, "byte");
+  if (asset.morphTargets.empty())
+    payload.fail("comes before chunk 'MTGT' or without it", "the weights belong to its morph targets");
+  if (total < 4) payload.fail("is truncated", "no room for the target count");
+  const uint32_t count = loadU32(payload.at(0, 4));
+  if (count != asset.morphTargets.size())
+    payload.fail("has the wrong target count", std::to_string(count) + ", chunk 'MTGT' has " +
+                                                   std::to_string(asset.morphTargets.size()));
+  std::size_t offset = 4;
+  for (AssetMorphTarget& target : asset.morphTargets)
+    target.weights = decodeSizedArray(payload, offset, "the weights of target '" + target.name + "'");
   if (offset != total)
     payload.fail("has trailing bytes", std::to_string(total - offset) + " after the last target");
 }
@@ -314,6 +354,8 @@ constexpr ChunkSchema kSchema[] = {
      hasDisplacement, "displacement"},
     {chunkTag("MTGT"), "morph targets", false, encodeMorphTargets, decodeMorphTargets,
      hasMorphTargets, nullptr},
+    {chunkTag("MWGT"), "per-texel morph weights", false, encodeMorphWeights, decodeMorphWeights,
+     hasMorphWeights, nullptr},
 };
 
 std::string formatVec3(const glm::vec3& p) {
@@ -447,6 +489,25 @@ std::optional<Problem> displacementProblem(const Asset& asset) {
   return std::nullopt;
 }
 
+// Per-texel weights: one channel, the displacement's layout, every value in [0, 1].
+std::optional<Problem> morphWeightsProblem(const AssetTextureArray& weights, const std::string& target,
+                                           const AssetTextureArray& d) {
+  const std::string arrayName = "morph target '" + target + "' weights";
+  if (std::optional<Problem> p = textureProblem(weights, arrayName.c_str(), 1u)) return p;
+  if (weights.layerSize != d.layerSize || weights.layers != d.layers)
+    return Problem{arrayName + " do not match the displacement layout",
+                   std::to_string(weights.layers) + " x " + std::to_string(weights.layerSize) + " against " +
+                       std::to_string(d.layers) + " x " + std::to_string(d.layerSize)};
+  for (std::size_t m = 0; m < weights.levels.size(); ++m)
+    for (std::size_t i = 0; i < weights.levels[m].size(); ++i) {
+      const uint16_t h = weights.levels[m][i];
+      if (h > 0x3c00u && h != 0x8000u)  // above 1.0, or negative (but -0)
+        return Problem{arrayName + " hold a value outside [0, 1]",
+                       "level " + std::to_string(m) + ", texel #" + std::to_string(i) + " = " + hex(h)};
+    }
+  return std::nullopt;
+}
+
 std::optional<Problem> morphTargetProblem(const Asset& asset) {
   if (asset.morphTargets.size() > kMaxMorphTargets)
     return Problem{"too many morph targets", std::to_string(asset.morphTargets.size()) +
@@ -475,6 +536,9 @@ std::optional<Problem> morphTargetProblem(const Asset& asset) {
                      std::to_string(target.displacement.layers) + " x " +
                          std::to_string(target.displacement.layerSize) + " against " +
                          std::to_string(d.layers) + " x " + std::to_string(d.layerSize)};
+    if (target.weights) {
+      if (std::optional<Problem> p = morphWeightsProblem(*target.weights, target.name, d)) return p;
+    }
   }
   return std::nullopt;
 }

@@ -116,11 +116,15 @@ glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint3
   const glm::vec3 d = sampleDisplacement(asset, face, u, v, level);
   glm::vec3 b[4] = {glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
   glm::vec4 w(0.0f);
+  glm::vec4 m(1.0f);
   for (uint32_t t = 0; t < morph.count; ++t) {
     CUBIST_ASSERT(morph.targets[t] < asset.morphTargets.size(), "morph target index in range");
-    b[t] = sampleArray(asset, asset.morphTargets[morph.targets[t]].displacement, face, u, v, level);
+    const AssetMorphTarget& target = asset.morphTargets[morph.targets[t]];
+    b[t] = sampleArray(asset, target.displacement, face, u, v, level);
     w[int(t)] = morph.weights[int(t)];
+    if (target.weights) m[int(t)] = sampleArray(asset, *target.weights, face, u, v, level).x;
   }
+  w = displacement_sampling::cubistMaskedMorphWeights(w, m);
   return displacement_sampling::cubistApplyVectorDisplacement(
       s.position, displacement_sampling::cubistMorphBlend(d, w, b[0], b[1], b[2], b[3]));
 }

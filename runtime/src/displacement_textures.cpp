@@ -134,14 +134,14 @@ MorphSelection selectMorphTargets(const Asset& asset, const std::vector<runtime:
       throw InputError(source + ": has no morph target '" + morph[i].name + "'" +
                        (names.empty() ? std::string("; it has none (bake it with a second --mesh)")
                                       : "; it has: " + names));
-    selection.arrays.push_back(&found->displacement);
+    selection.targets.push_back(&*found);
     selection.weights[static_cast<int>(i)] = morph[i].weight;
   }
   return selection;
 }
 
 DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement,
-                                        const std::vector<const AssetTextureArray*>& morphs) {
+                                        const std::vector<const AssetMorphTarget*>& morphs) {
   CUBIST_ASSERT(morphs.size() <= CUBIST_MAX_MORPH_TARGETS, "at most four morph targets are drawn");
   DisplacementTextures result;
   if (displacement) {
@@ -155,16 +155,35 @@ DisplacementTextures uploadDisplacement(const Device& device, const std::optiona
                                       VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
     if (!morphs.empty()) {
       // The targets' layers back to back: level m of the whole array is every target's level
-      // m in turn (each is layer by layer).
-      std::vector<std::vector<uint16_t>> levels(d.levels.size());
-      for (const AssetTextureArray* morph : morphs) {
-        CUBIST_ASSERT(morph->layerSize == d.layerSize && morph->layers == d.layers && morph->channels == 3,
+      // m in turn (each is layer by layer); their weights the same way, 1 (half 0x3c00) for a
+      // target without any, when one of them has weights.
+      const bool weighted = std::any_of(morphs.begin(), morphs.end(),
+                                        [](const AssetMorphTarget* t) { return t->weights.has_value(); });
+      std::vector<std::vector<uint16_t>> levels(d.levels.size()), weightLevels(weighted ? d.levels.size() : 0);
+      for (const AssetMorphTarget* morph : morphs) {
+        const AssetTextureArray& b = morph->displacement;
+        CUBIST_ASSERT(b.layerSize == d.layerSize && b.layers == d.layers && b.channels == 3,
                       "morph targets have the displacement's layout");
-        for (std::size_t m = 0; m < levels.size(); ++m)
-          levels[m].insert(levels[m].end(), morph->levels[m].begin(), morph->levels[m].end());
+        for (std::size_t m = 0; m < levels.size(); ++m) levels[m].insert(levels[m].end(), b.levels[m].begin(), b.levels[m].end());
+        for (std::size_t m = 0; m < weightLevels.size(); ++m) {
+          if (morph->weights) {
+            CUBIST_ASSERT(morph->weights->layerSize == d.layerSize && morph->weights->layers == d.layers &&
+                              morph->weights->channels == 1,
+                          "morph weights have the displacement's layout");
+            weightLevels[m].insert(weightLevels[m].end(), morph->weights->levels[m].begin(), morph->weights->levels[m].end());
+          } else {
+            weightLevels[m].resize(weightLevels[m].size() + std::size_t(d.layers) * (d.layerSize >> m) * (d.layerSize >> m),
+                                   uint16_t{0x3c00});
+          }
+        }
       }
-      result.morph = uploadArray(device, d.layerSize, d.layers * static_cast<uint32_t>(morphs.size()), 3, levels);
+      const uint32_t layers = d.layers * static_cast<uint32_t>(morphs.size());
+      result.morph = uploadArray(device, d.layerSize, layers, 3, levels);
       result.morphTargets = static_cast<uint32_t>(morphs.size());
+      if (weighted) {
+        result.morphWeights = uploadArray(device, d.layerSize, layers, 1, weightLevels);
+        result.hasMorphWeights = true;
+      }
     }
   } else {
     const std::vector<std::vector<uint16_t>> zero = {{0, 0, 0}};
@@ -176,6 +195,7 @@ DisplacementTextures uploadDisplacement(const Device& device, const std::optiona
   }
 
   if (result.morphTargets == 0) result.morph = uploadArray(device, 1, 1, 3, {{0, 0, 0}});
+  if (!result.hasMorphWeights) result.morphWeights = uploadArray(device, 1, 1, 1, {{0x3c00}});
 
   VkSamplerCreateInfo samplerInfo{};
   samplerInfo.sType = VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO;

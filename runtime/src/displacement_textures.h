@@ -33,22 +33,26 @@ struct DisplacementTextures {
   // placeholder without targets.
   SampledArray morph;
   uint32_t morphTargets = 0;
+  // Their per-texel weights (R16F) in the same layers, 1 for a target without any; a 1x1
+  // placeholder when none of them has weights (hasMorphWeights false).
+  SampledArray morphWeights;
+  bool hasMorphWeights = false;
   bool present = false;  // the asset has displacement
   DisplacementMode mode = DisplacementMode::Vector;
 
   VkDeviceSize deviceBytes() const {
-    return displacement.allocated + normals.allocated + tiles.allocated + morph.allocated;
+    return displacement.allocated + normals.allocated + tiles.allocated + morph.allocated + morphWeights.allocated;
   }
 };
 
-// `morphs`: up to CUBIST_MAX_MORPH_TARGETS arrays in the displacement's layout (asset.h
+// `morphs`: up to CUBIST_MAX_MORPH_TARGETS targets in the displacement's layout (asset.h
 // checks that), in the order of the weights.
 DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement,
-                                        const std::vector<const AssetTextureArray*>& morphs = {});
+                                        const std::vector<const AssetMorphTarget*>& morphs = {});
 
 // The morph targets and weights that --morph NAME=W asks for, resolved against the asset.
 struct MorphSelection {
-  std::vector<const AssetTextureArray*> arrays;  // into the asset, in the order given
+  std::vector<const AssetMorphTarget*> targets;  // into the asset, in the order given
   glm::vec4 weights{0.0f};
 };
 // Throws InputError (one line, naming `source`) for more than CUBIST_MAX_MORPH_TARGETS

@@ -122,7 +122,7 @@ RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, cons
   const vk::Device& device = *headless.device;
   vk::OffscreenTarget target(device, {options.width, options.height});
   vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, target.pass(),
-                             options.tess.spacing, morph.arrays);
+                             options.tess.spacing, morph.targets);
   const vk::FrameView view = frameView(options, mesh, morph.weights);
   device.submitAndWait([&](VkCommandBuffer cmd) {
     target.record(cmd, [&](VkCommandBuffer c) { renderer.record(c, view); }, true);
@@ -138,7 +138,7 @@ TessCapture captureTessellation(const Asset& asset, const PatchMesh& patches, co
   const vk::Device& device = *headless.device;
   vk::OffscreenTarget target(device, {options.width, options.height});
   vk::PatchRenderer renderer(device, patches, asset.displacement, target.pass(), options.tess.spacing,
-                             vk::PatchVariant::Capture, capacity, morph.arrays);
+                             vk::PatchVariant::Capture, capacity, morph.targets);
   const vk::FrameView view = frameView(options, mesh, morph.weights);
   TessCapture capture;
   renderer.resetCapture();

@@ -40,7 +40,7 @@ std::span<const uint32_t> evaluationSpirv(PatchVariant variant, runtime::TessSpa
 PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mesh,
                              const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
                              runtime::TessSpacing spacing, PatchVariant variant, uint32_t captureCapacity,
-                             const std::vector<const AssetTextureArray*>& morphs)
+                             const std::vector<const AssetMorphTarget*>& morphs)
     : device_(&device),
       mesh_(&mesh),
       spacing_(spacing),
@@ -49,7 +49,7 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
       records_(createDeviceBuffer(device, bytesOf(mesh.records), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)),
       captureCapacity_(captureCapacity),
       textures_(uploadDisplacement(device, variant == PatchVariant::Bilinear ? std::nullopt : displacement,
-                                   variant == PatchVariant::Bilinear ? std::vector<const AssetTextureArray*>{} : morphs)) {
+                                   variant == PatchVariant::Bilinear ? std::vector<const AssetMorphTarget*>{} : morphs)) {
   const VkPhysicalDeviceFeatures& features = device.features();
   if (!features.tessellationShader)
     throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
@@ -75,13 +75,15 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
                       VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
   bindings.push_back({CUBIST_BINDING_MORPH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
                       VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
+  bindings.push_back({CUBIST_BINDING_MORPH_WEIGHTS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
   if (capture)
     bindings.push_back({CUBIST_BINDING_CAPTURE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                         VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
   setLayout_ = createDescriptorSetLayout(device.get(), bindings);
 
   VkDescriptorPoolSize poolSizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, capture ? 4u : 3u},
-                                       {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3u}};
+                                       {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4u}};
   VkDescriptorPoolCreateInfo poolInfo{};
   poolInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
   poolInfo.maxSets = 1;
@@ -103,10 +105,11 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
                                        {records_.buffer.get(), 0, VK_WHOLE_SIZE},
                                        {textures_.tiles.buffer.get(), 0, VK_WHOLE_SIZE},
                                        {capture ? capture_.buffer.get() : VK_NULL_HANDLE, 0, VK_WHOLE_SIZE}};
-  VkDescriptorImageInfo images[3] = {
+  VkDescriptorImageInfo images[4] = {
       {textures_.sampler.get(), textures_.displacement.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
       {textures_.sampler.get(), textures_.normals.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {textures_.sampler.get(), textures_.morph.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+      {textures_.sampler.get(), textures_.morph.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+      {textures_.sampler.get(), textures_.morphWeights.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
   std::vector<VkWriteDescriptorSet> writes;
   for (const VkDescriptorSetLayoutBinding& binding : bindings) {
     VkWriteDescriptorSet write{};
@@ -123,6 +126,7 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
       case CUBIST_BINDING_DISPLACEMENT: write.pImageInfo = &images[0]; break;
       case CUBIST_BINDING_NORMALS: write.pImageInfo = &images[1]; break;
       case CUBIST_BINDING_MORPH: write.pImageInfo = &images[2]; break;
+      case CUBIST_BINDING_MORPH_WEIGHTS: write.pImageInfo = &images[3]; break;
       default: CUBIST_ASSERT(false, "every binding is written");
     }
     writes.push_back(write);
@@ -182,9 +186,10 @@ PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConsta
     if (lists[list]->count > 0)
       ranges[list] = runtime::planListDraws(*mesh_, *lists[list], constants, spacing_, vertexBudget);
 
-  uint32_t flags = constants.list.w & ~CUBIST_PATCH_FLAG_NORMAL_MODE;
+  uint32_t flags = constants.list.w & ~(CUBIST_PATCH_FLAG_NORMAL_MODE | CUBIST_PATCH_FLAG_MORPH_WEIGHTS);
   if (!textures_.present) flags &= ~CUBIST_PATCH_FLAG_DISPLACEMENT;
   if (textures_.mode == DisplacementMode::Normal) flags |= CUBIST_PATCH_FLAG_NORMAL_MODE;
+  if (textures_.hasMorphWeights) flags |= CUBIST_PATCH_FLAG_MORPH_WEIGHTS;
   const bool displaced = (flags & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
   const int passes = wireframe && lineMode_ ? 2 : 1;
   for (int line = 0; line < passes; ++line) {

@@ -32,7 +32,7 @@ public:
   PatchRenderer(const Device& device, const runtime::PatchMesh& mesh,
                 const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
                 runtime::TessSpacing spacing, PatchVariant variant, uint32_t captureCapacity = 0,
-                const std::vector<const AssetTextureArray*>& morphs = {});
+                const std::vector<const AssetMorphTarget*>& morphs = {});
 
   // Records the draws inside a render pass whose viewport and scissor are set. `constants`
   // carries the camera, tessellation and colour; the list fields are filled in here, and the

@@ -107,7 +107,7 @@ gpu::PatchConstants patchConstants(const runtime::DrawMesh& framing, const Frame
 
 SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, const runtime::PatchMesh* patches,
                              const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
-                             runtime::TessSpacing spacing, const std::vector<const AssetTextureArray*>& morphs)
+                             runtime::TessSpacing spacing, const std::vector<const AssetMorphTarget*>& morphs)
     : mesh_(mesh),
       surfaceVertices_(createDeviceBuffer(device, bytesOf(mesh.triangles), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
       edgeVertices_(createDeviceBuffer(device, bytesOf(mesh.edges), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),

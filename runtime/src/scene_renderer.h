@@ -35,7 +35,7 @@ public:
   // `patches` only the base mesh can be drawn.
   SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, const runtime::PatchMesh* patches,
                 const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
-                runtime::TessSpacing spacing, const std::vector<const AssetTextureArray*>& morphs = {});
+                runtime::TessSpacing spacing, const std::vector<const AssetMorphTarget*>& morphs = {});
 
   // Records into `cmd`, inside a render pass begun on a framebuffer of `view.extent`.
   PatchDrawStats record(VkCommandBuffer cmd, const FrameView& view) const;

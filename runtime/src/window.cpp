@@ -211,7 +211,7 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
   const std::vector<MorphWeight> morphTargets = windowMorphTargets(asset, options.morph);
   const vk::MorphSelection morph = vk::selectMorphTargets(asset, morphTargets, "the asset");
   vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, pass.get(),
-                             options.tess.spacing, morph.arrays);
+                             options.tess.spacing, morph.targets);
 
   Controls controls;
   controls.azimuth = options.azimuthDegrees;

@@ -1,5 +1,5 @@
-// The morph-target chunk (MTGT): round trips, and refusal of damaged targets or targets that
-// do not match the displacement's tile layout.
+// The morph-target chunks (MTGT, and MWGT for per-texel weights): round trips, and refusal of
+// damaged targets or weights, or of either when they do not match the displacement's layout.
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -23,8 +23,8 @@ using test::storeU32;
 Asset morphAsset() {
   Asset asset = displacedAsset(3, 4, 32, DisplacementMode::Vector);
   const AssetTextureArray& d = asset.displacement->displacement;
-  asset.morphTargets.push_back({"bunny-bent", patternArray(d.layerSize, d.layers, 3, 0.02f)});
-  asset.morphTargets.push_back({"bunny-fat", patternArray(d.layerSize, d.layers, 3, -0.03f)});
+  asset.morphTargets.push_back({"bunny-bent", patternArray(d.layerSize, d.layers, 3, 0.02f), std::nullopt});
+  asset.morphTargets.push_back({"bunny-fat", patternArray(d.layerSize, d.layers, 3, -0.03f), std::nullopt});
   return asset;
 }
 
@@ -143,6 +143,91 @@ TEST(AssetMorph, TargetsAreCheckedAgainstTheDisplacement) {
     expectWellFormedMessage(message);
     EXPECT_NE(message.find("appears twice"), std::string::npos) << message;
   }
+}
+
+// Weights in [0, 1]: 0.5 + 0.5 sin, as halves.
+AssetTextureArray weightArray(uint32_t layerSize, uint32_t layers) {
+  AssetTextureArray a = patternArray(layerSize, layers, 1, 1.0f);
+  for (std::vector<uint16_t>& level : a.levels)
+    for (uint16_t& h : level) h = floatToHalf(0.5f + 0.5f * halfToFloat(h));
+  return a;
+}
+
+// morphAsset with per-texel weights on its second target only.
+Asset weightedAsset() {
+  Asset asset = morphAsset();
+  const AssetTextureArray& d = asset.displacement->displacement;
+  asset.morphTargets[1].weights = weightArray(d.layerSize, d.layers);
+  return asset;
+}
+
+TEST(AssetMorphWeights, RoundTrip) {
+  const Asset asset = weightedAsset();
+  const Asset decoded = decodeAsset(encodeAsset(asset), "morph.cubist");
+  ASSERT_EQ(decoded.morphTargets.size(), 2u);
+  EXPECT_FALSE(decoded.morphTargets[0].weights.has_value());
+  ASSERT_TRUE(decoded.morphTargets[1].weights.has_value());
+  EXPECT_EQ(decoded.morphTargets[1].weights->channels, 1u);
+  EXPECT_EQ(decoded.morphTargets[1].weights->levels, asset.morphTargets[1].weights->levels);
+  // Without weights the chunk is not written at all.
+  for (const Chunk& chunk : parseChunkFile(encodeAsset(morphAsset()), "m.cubist", kAssetFormatVersion))
+    EXPECT_NE(chunk.tag.str(), "MWGT");
+}
+
+TEST(AssetMorphWeights, DamagedOrInconsistentWeightsAreRefused) {
+  const std::vector<uint8_t> bytes = encodeAsset(weightedAsset());
+  // MWGT: u32 count; target 0: u64 0; target 1: u64 length, then the array's 16-byte header
+  // (layer size, layers, channels, levels) and its halves.
+  const std::size_t secondHeader = 4 + 8 + 8;
+  const std::size_t firstHalf = secondHeader + 16;
+  struct Case {
+    std::function<bool(const ChunkTag&, std::vector<uint8_t>&)> edit;
+    const char* expected;
+  };
+  const auto mwgt = [](std::function<void(std::vector<uint8_t>&)> f) {
+    return [f](const ChunkTag& tag, std::vector<uint8_t>& p) {
+      if (tag.str() == "MWGT") f(p);
+      return true;
+    };
+  };
+  const Case cases[] = {
+      {mwgt([](auto& p) { storeU32(p, 0, 3); }), "wrong target count"},
+      {mwgt([](auto& p) { p.resize(p.size() - 2); }), "is truncated"},
+      {mwgt([](auto& p) { p.resize(6); }), "is truncated"},
+      {mwgt([](auto& p) { p.push_back(0); }), "trailing bytes"},
+      {mwgt([&](auto& p) { p[firstHalf] = 0x01; p[firstHalf + 1] = 0x3c; }), "outside [0, 1]"},  // 1.0009765625
+      {mwgt([&](auto& p) { p[firstHalf] = 0x00; p[firstHalf + 1] = 0xb8; }), "outside [0, 1]"},  // -0.5
+      {mwgt([&](auto& p) { p[firstHalf] = 0x00; p[firstHalf + 1] = 0x7e; }), "not finite"},
+      {mwgt([&](auto& p) { storeU32(p, secondHeader + 8, 3); }), "has the wrong size"},
+      // Without the targets, the weights belong to nothing.
+      {[](const ChunkTag& tag, std::vector<uint8_t>&) { return tag.str() != "MTGT"; }, "without it"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = refusal(rewrite(bytes, c.edit));
+    expectWellFormedMessage(message);
+    EXPECT_NE(message.find(c.expected), std::string::npos) << c.expected << ": " << message;
+  }
+}
+
+TEST(AssetMorphWeights, WeightsOfAnotherLayoutAreRefused) {
+  // The MWGT of a consistent asset whose arrays have one layer more, put into weightedAsset's file.
+  Asset bigger = weightedAsset();
+  const AssetTextureArray d = bigger.displacement->displacement;
+  bigger.displacement->displacement = patternArray(d.layerSize, d.layers + 1, 3, 0.01f);
+  bigger.displacement->normals = patternArray(d.layerSize, d.layers + 1, 3, 1.0f);
+  for (AssetMorphTarget& t : bigger.morphTargets) t.displacement = patternArray(d.layerSize, d.layers + 1, 3, 0.02f);
+  bigger.morphTargets[1].weights = weightArray(d.layerSize, d.layers + 1);
+  const std::vector<uint8_t> biggerBytes = encodeAsset(bigger);
+  std::vector<uint8_t> mwgt;
+  for (const Chunk& chunk : parseChunkFile(biggerBytes, "b.cubist", kAssetFormatVersion))
+    if (chunk.tag.str() == "MWGT") mwgt.assign(chunk.payload.begin(), chunk.payload.end());
+  ASSERT_FALSE(mwgt.empty());
+  const std::string message = refusal(rewrite(encodeAsset(weightedAsset()), [&](const ChunkTag& tag, std::vector<uint8_t>& p) {
+    if (tag.str() == "MWGT") p = mwgt;
+    return true;
+  }));
+  expectWellFormedMessage(message);
+  EXPECT_NE(message.find("do not match the displacement layout"), std::string::npos) << message;
 }
 
 }  // namespace

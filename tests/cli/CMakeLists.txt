@@ -1,7 +1,7 @@
 # cubist-bake as a user runs it: bad inputs give a one-line error, exit 1 and no output.
 cubist_add_gtest(bake_cli_test
   SOURCES bake_cli_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
-  LIBS nlohmann_json::nlohmann_json)
+  LIBS cubist_engine nlohmann_json::nlohmann_json)
 target_compile_definitions(bake_cli_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
 add_dependencies(bake_cli_test cubist-bake)
 
@@ -18,7 +18,7 @@ set_tests_properties(bake_sample_asset PROPERTIES FIXTURES_SETUP CubistSampleAss
 # The morph sample asset (bunny-small plus the stretched copy that the test writes) that the
 # runtime's morph tests and goldens draw: a second setup test of the same fixture.
 add_test(NAME bake_morph_asset
-  COMMAND bake_cli_test --gtest_filter=MorphBake.WritesTheMorphSampleAsset)
+  COMMAND bake_cli_test --gtest_filter=MorphBake.WritesTheMorphSampleAsset:MorphBake.WritesThePaintedMorphSampleAsset)
 set_tests_properties(bake_morph_asset PROPERTIES FIXTURES_SETUP CubistSampleAsset)
 
 # A test that runs cubist-bake on meshes it generates (tests/support/generated_meshes).

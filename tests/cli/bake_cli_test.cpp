@@ -7,9 +7,17 @@
 #include <sstream>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include <glm/geometric.hpp>
+
+#include "cubist/engine/acc_patches.h"
+#include "cubist/engine/asset.h"
+#include "cubist/engine/displacement_sampling.h"
+#include "cubist/engine/mesh.h"
 #include "run_process.h"
 
 namespace fs = std::filesystem;
@@ -337,16 +345,19 @@ protected:
     std::ostringstream off;
     off.precision(9);
     off << "OFF\n" << vertices << ' ' << faces << " 0\n";
+    std::vector<std::array<double, 3>> wide;
     for (std::size_t v = 0; v < vertices; ++v) {
       std::array<double, 3> p{};
       in >> p[0] >> p[1] >> p[2];
-      const std::array<double, 3> q = deform(p);
+      const std::array<double, 3> q = wide.emplace_back(deform(p));
       off << q[0] << ' ' << q[1] << ' ' << q[2] << '\n';
     }
-    std::string line;
+    std::string line, faceLines;
     std::getline(in, line);
-    while (std::getline(in, line)) off << line << '\n';
+    while (std::getline(in, line)) faceLines += line + '\n';
+    off << faceLines;
     wideMesh_ = write("bunny-wide.off", off.str());
+    writePaintedCopy(wide, faces, faceLines);
 
     std::ifstream strokesIn(kBunnyStrokes);
     nlohmann::json strokes = nlohmann::json::parse(strokesIn);
@@ -358,6 +369,28 @@ protected:
     wideStrokes_ = write("bunny-wide.strokes.json", strokes.dump());
   }
 
+  // The per-texel weights the painted tests use: linear in x across the wide bunny, 0 to 1.
+  static double paintedWeight(double x) { return std::clamp((x - kPaintedFrom) / (kPaintedTo - kPaintedFrom), 0.0, 1.0); }
+  static constexpr double kPaintedFrom = -0.115, kPaintedTo = 0.08;  // about the wide bunny's x extent
+
+  // bunny-wide-painted.ply: the wide bunny with paintedWeight as grey vertex colours (uchar),
+  // as a paint program exports a painted copy of the target mesh.
+  void writePaintedCopy(const std::vector<std::array<double, 3>>& positions, std::size_t faces,
+                        const std::string& offFaceLines) {
+    std::ostringstream ply;
+    ply.precision(9);
+    ply << "ply\nformat ascii 1.0\nelement vertex " << positions.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+           "property uchar blue\nelement face "
+        << faces << "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (const auto& p : positions) {
+      const int grey = int(std::lround(255.0 * paintedWeight(p[0])));
+      ply << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << grey << ' ' << grey << ' ' << grey << '\n';
+    }
+    ply << offFaceLines;  // "3 a b c" lines: the same in PLY's ASCII face list
+    paintedMesh_ = write("bunny-wide-painted.ply", ply.str());
+  }
+
   cubist::test::ProcessResult bakeMorph(std::vector<std::string> extra = {}) const {
     std::vector<std::string> args = {"--strokes", kBunnyStrokes.string(), "--mesh", wideMesh_.string(),
                                      "--strokes", wideStrokes_.string(), "--levels", "3"};
@@ -365,7 +398,7 @@ protected:
     return bake(kBunnyMesh, kBunnyPolycube, args);
   }
 
-  fs::path wideMesh_, wideStrokes_;
+  fs::path wideMesh_, wideStrokes_, paintedMesh_;
 };
 
 TEST_F(MorphBake, TwoMeshesGiveOneNamedTarget) {
@@ -401,6 +434,98 @@ TEST_F(MorphBake, WritesTheMorphSampleAsset) {
                                   "-o", out.string()});
   ASSERT_EQ(result.exitCode, 0) << result.output;
   EXPECT_GT(fs::file_size(out), 0u);
+}
+
+// The painted sample (ctest fixture CubistSampleAsset): morph.cubist's target with the
+// linear paintedWeight over it, for the runtime's per-texel weight tests and golden.
+TEST_F(MorphBake, WritesThePaintedMorphSampleAsset) {
+  writeWideBunny();
+  const fs::path out = fs::path(CUBIST_TEST_OUTPUT_DIR) / "morph-painted.cubist";
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", kBunnyMesh.string(), "--polycube",
+                                  kBunnyPolycube.string(), "--strokes", kBunnyStrokes.string(),
+                                  "--mesh", wideMesh_.string(), "--strokes", wideStrokes_.string(),
+                                  "--morph-weights", "bunny-wide=" + paintedMesh_.string(), "-o", out.string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_TRUE(cubist::readAsset(out).morphTargets.at(0).weights.has_value());
+}
+
+// The painted weights reach the asset through the target's own map: at every texel where the
+// target moves, the blend at weight 1 moves the surface by the painted weight at the target's
+// point, the linear paintedWeight there (to the colours' 8 bits and the halves' precision).
+TEST_F(MorphBake, PaintedWeightsFollowTheTargetsMap) {
+  writeWideBunny();
+  const auto result = bakeMorph({"--morph-weights", "bunny-wide=" + paintedMesh_.string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  std::ifstream in(report());
+  const nlohmann::json target = nlohmann::json::parse(in)["morph_targets"][0];
+  EXPECT_LT(target["weights"]["farthest_texel"].get<double>(), 1e-3);
+  EXPECT_GT(target["weights"]["mean"].get<double>(), 0.2);
+  EXPECT_LT(target["weights"]["mean"].get<double>(), 0.8);
+
+  const cubist::Asset painted = cubist::readAsset(asset());
+  cubist::Asset plain = painted;
+  plain.morphTargets[0].weights.reset();
+  cubist::QuadMesh base;
+  for (const glm::vec3& p : painted.base.positions) base.positions.emplace_back(p);
+  base.quads = painted.base.quads;
+  const cubist::AccPatches patches = cubist::buildAccPatches(base);
+  cubist::MorphBlend full;
+  full.count = 1;
+  full.weights = glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
+  const uint32_t r = painted.displacement->tileSize;
+  std::size_t checked = 0;
+  double worst = 0.0;
+  for (uint32_t f = 0; f < painted.base.quads.size(); ++f)
+    for (uint32_t j = 0; j <= r; ++j)
+      for (uint32_t i = 0; i <= r; ++i) {
+        const float u = float(i) / float(r), v = float(j) / float(r);
+        const glm::dvec3 rest(cubist::displacedPosition(plain, patches, f, u, v, 0));
+        const glm::dvec3 moved(cubist::displacedPosition(plain, patches, f, u, v, 0, full));
+        const glm::dvec3 blended(cubist::displacedPosition(painted, patches, f, u, v, 0, full));
+        const glm::dvec3 step = moved - rest;
+        if (glm::length(step) < 0.004) continue;  // too short a move to read its weight from
+        const double weight = glm::dot(blended - rest, step) / glm::dot(step, step);
+        worst = std::max(worst, std::abs(weight - paintedWeight(moved.x)));
+        ++checked;
+      }
+  EXPECT_GT(checked, 1000u);
+  EXPECT_LT(worst, 0.01) << checked << " texels";
+  std::cout << checked << " texels checked, largest weight error " << worst << "\n";
+}
+
+TEST_F(MorphBake, BadPaintedWeightsAreRefused) {
+  writeWideBunny();
+  expectRefused(bakeMorph({"--morph-weights", "bunny-tall=" + paintedMesh_.string()}),
+                {"no morph target 'bunny-tall'"});
+  expectRefused(bakeMorph({"--morph-weights", "bunny-wide"}), {"NAME=FILE"});
+  expectRefused(bakeMorph({"--morph-weights", "bunny-wide=" + paintedMesh_.string(), "--morph-weights",
+                           "bunny-wide=" + paintedMesh_.string()}),
+                {"has weights already"});
+  expectRefused(bakeMorph({"--morph-weights", "bunny-wide=" + wideMesh_.string()}),
+                {"bunny-wide.off", "has no colour", "vertex colours"});
+  // The rest mesh painted instead of the target: its surface is not the wide bunny's.
+  std::ifstream plyIn(paintedMesh_);
+  std::string ply((std::istreambuf_iterator<char>(plyIn)), std::istreambuf_iterator<char>());
+  const fs::path shifted = write("shifted.ply", [&] {
+    std::istringstream lines(ply);
+    std::ostringstream out;
+    out.precision(9);
+    std::string line;
+    bool body = false;
+    while (std::getline(lines, line)) {
+      std::istringstream fields(line);
+      double x = 0, y = 0, z = 0;
+      int rgb[3];
+      if (body && (fields >> x >> y >> z >> rgb[0] >> rgb[1] >> rgb[2]) && fields.eof())
+        out << x << ' ' << y + 0.02 << ' ' << z << ' ' << rgb[0] << ' ' << rgb[1] << ' ' << rgb[2] << '\n';
+      else
+        out << line << '\n';
+      if (line == "end_header") body = true;
+    }
+    return out.str();
+  }());
+  expectRefused(bakeMorph({"--morph-weights", "bunny-wide=" + shifted.string()}),
+                {"shifted.ply", "away from", "paint a copy"});
 }
 
 TEST_F(MorphBake, StrokesForSomeMeshesOnlyAreRefused) {

@@ -42,6 +42,14 @@ TEST(MorphGolden, HalfWayToTheTarget) {
   checkGolden({"morph-half", kMorph, {"--morph", "bunny-wide=0.5"}, {}});
 }
 
+// The painted morph sample: the whole target, scaled by weights painted from 0 at its left
+// end to 1 at its right end, so only the right half stretches.
+TEST(MorphGolden, PaintedWeightsAtFullWeight) {
+  const std::filesystem::path painted = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/morph-painted.cubist";
+  ASSERT_TRUE(std::filesystem::exists(painted)) << painted << " is missing: the CubistSampleAsset fixture makes it";
+  checkGolden({"morph-painted", painted, {"--morph", "bunny-wide=1"}, {}});
+}
+
 // Meshes with handles (the same fixture): the generated torus and double torus and the
 // sample 3holes, each baked from control points alone.
 class GenusGolden : public ::testing::TestWithParam<const char*> {};

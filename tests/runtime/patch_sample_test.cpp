@@ -20,8 +20,12 @@ const std::filesystem::path kSample = std::filesystem::path(CUBIST_BINARY_DIR) /
 class SamplePatches : public ::testing::Test {
 protected:
   static void SetUpTestSuite() {
-    static std::string dir = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
-    ASSERT_NE(mkdtemp(dir.data()), nullptr);
+    // Once per process, for every suite derived from this one.
+    static const std::string dir = [] {
+      std::string d = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
+      return mkdtemp(d.data()) ? d : std::string();
+    }();
+    ASSERT_FALSE(dir.empty()) << "cannot make a runtime folder";
     setenv("XDG_RUNTIME_DIR", dir.c_str(), 1);
   }
   void SetUp() override {
@@ -128,9 +132,10 @@ const std::filesystem::path kMorph = std::filesystem::path(CUBIST_BINARY_DIR) / 
 
 class MorphPatches : public SamplePatches {
 protected:
-  void SetUp() override {
-    ASSERT_TRUE(std::filesystem::exists(kMorph)) << kMorph << " is missing: the CubistSampleAsset fixture makes it";
-    asset_ = readAsset(kMorph);
+  void SetUp() override { load(kMorph); }
+  void load(const std::filesystem::path& path) {
+    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing: the CubistSampleAsset fixture makes it";
+    asset_ = readAsset(path);
     mesh_ = runtime::buildPatchMesh(asset_);
     ASSERT_EQ(asset_.morphTargets.size(), 1u);
     ASSERT_EQ(asset_.morphTargets[0].name, "bunny-wide");
@@ -176,6 +181,73 @@ TEST_F(MorphPatches, SharedEdgesAreBitIdenticalWhenBlended) {
   for (const auto& [level, spacing] : cases) {
     runtime::RenderOptions o = options(level, spacing);
     o.morph = {{"bunny-wide", 0.5f}};
+    SCOPED_TRACE(describe(o.tess));
+    WatertightReport report = checkWatertight(asset_, captureOnGpu(asset_, mesh_, o),
+                                              level ? runtime::effectiveSegments(*level, spacing) : 0u);
+    EXPECT_EQ(report.cornerVertices, asset_.base.positions.size());
+    EXPECT_EQ(report.mismatches, 0u);
+  }
+}
+
+// The painted morph sample (bake_morph_asset): the same target with per-texel weights painted
+// over bunny-wide, rising linearly from 0 at its left end to 1 at its right end.
+const std::filesystem::path kPaintedMorph = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/morph-painted.cubist";
+
+class PaintedMorphPatches : public MorphPatches {
+protected:
+  void SetUp() override {
+    load(kPaintedMorph);
+    ASSERT_TRUE(asset_.morphTargets[0].weights.has_value());
+  }
+};
+
+TEST_F(PaintedMorphPatches, GpuEvaluationEqualsCpuWithPerTexelWeights) {
+  using runtime::TessSpacing;
+  MorphBlend blend;
+  blend.count = 1;
+  blend.weights = glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
+  Asset unpainted = asset_;
+  unpainted.morphTargets[0].weights.reset();
+  const std::pair<std::optional<float>, TessSpacing> cases[] = {{7.0f, TessSpacing::Equal},
+                                                                {std::nullopt, TessSpacing::FractionalOdd}};
+  for (const auto& [level, spacing] : cases) {
+    runtime::RenderOptions o = options(level, spacing);
+    o.morph = {{"bunny-wide", 1.0f}};
+    SCOPED_TRACE(describe(o.tess));
+    runtime::TessCapture capture = captureOnGpu(asset_, mesh_, o);
+    GpuCpuReport report = compareWithCpu(asset_, mesh_, capture, 1e-5, true, &blend);
+    EXPECT_GT(report.edgeVertices, 0u);
+    // The painted weights hold the left end back: there the full blend moves the surface by
+    // far less than the unpainted target's full blend.
+    double leftPainted = 0.0, leftFull = 0.0, rightPainted = 0.0;
+    for (const gpu::CapturedVertex& v : capture.vertices) {
+      const glm::vec3 rest = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, v.level);
+      const glm::vec3 full = displacedPosition(unpainted, mesh_.acc, v.face, v.u, v.v, v.level, blend);
+      const glm::vec3 painted = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, v.level, blend);
+      const double movedFull = glm::length(full - rest), movedPainted = glm::length(painted - rest);
+      if (full.x < -0.09f) {
+        leftFull = std::max(leftFull, movedFull);
+        leftPainted = std::max(leftPainted, movedPainted);
+      }
+      if (full.x > 0.06f) rightPainted = std::max(rightPainted, movedPainted);
+    }
+    EXPECT_GT(leftFull, 0.015);
+    EXPECT_LT(leftPainted, 0.3 * leftFull);
+    EXPECT_GT(rightPainted, 0.015);
+    std::cout << describe(o.tess) << ", painted bunny-wide=1: " << report.vertices
+              << " vertices, max |GPU - CPU| = " << report.maxRelativeError << " of the diagonal; left end moved "
+              << leftPainted << " (unpainted " << leftFull << "), right end " << rightPainted << "\n";
+  }
+}
+
+TEST_F(PaintedMorphPatches, SharedEdgesAreBitIdenticalWithPerTexelWeights) {
+  using runtime::TessSpacing;
+  const std::pair<std::optional<float>, TessSpacing> cases[] = {{5.0f, TessSpacing::FractionalOdd},
+                                                                {std::nullopt, TessSpacing::FractionalOdd},
+                                                                {11.0f, TessSpacing::Equal}};
+  for (const auto& [level, spacing] : cases) {
+    runtime::RenderOptions o = options(level, spacing);
+    o.morph = {{"bunny-wide", 0.8f}};
     SCOPED_TRACE(describe(o.tess));
     WatertightReport report = checkWatertight(asset_, captureOnGpu(asset_, mesh_, o),
                                               level ? runtime::effectiveSegments(*level, spacing) : 0u);

@@ -218,7 +218,7 @@ namespace {
 
 TEST(WindowControls, MorphKeysPickATargetAndStepItsWeight) {
   Asset asset;
-  for (const char* name : {"wide", "tall", "thin"}) asset.morphTargets.push_back({name, {}});
+  for (const char* name : {"wide", "tall", "thin"}) asset.morphTargets.push_back({name, {}, std::nullopt});
   const std::vector<MorphWeight> targets = windowMorphTargets(asset, {{"tall", 0.5f}});
   ASSERT_EQ(targets.size(), 3u);  // --morph's first, then the others at 0
   EXPECT_EQ(targets[0].name, "tall");

@@ -13,6 +13,9 @@ namespace cubist {
 struct MorphInput {
   std::filesystem::path meshPath;
   std::optional<std::filesystem::path> strokesPath;
+  // The target's per-texel weights (asset.h), painted as vertex colours over a copy of its
+  // mesh (--morph-weights NAME=FILE; mesh_input.h, loadPaintedSurface).
+  std::optional<std::filesystem::path> weightsPath;
 };
 
 struct BakeOptions {

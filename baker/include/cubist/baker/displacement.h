@@ -72,6 +72,16 @@ FaceTiles bakeMapDifference(const QuadMesh& base, const AccPatches& patches,
                             const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
                             const GridSurface& grid, const MapSamples& map, uint32_t tileSize);
 
+// A morph target's per-texel weights (asset.h), level 0, 1 channel: at every texel the
+// painted weight at the point of `painted` closest to phi(u, v) (barycentric between its
+// vertices' weights, clamped to [0, 1]), phi the target mesh's map as in bakeMapDifference.
+// Shared texels are averaged. `farthest` gets the largest distance from phi(u, v) to the
+// painted surface (how well it covers the target mesh).
+FaceTiles bakeWeightTiles(const QuadMesh& base, const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
+                          const GridSurface& grid, const MapSamples& map, const TriangleMesh& painted,
+                          const std::vector<float>& paintedWeights, const SurfaceQuery& paintedQuery,
+                          uint32_t tileSize, double& farthest);
+
 // Tile level 0 (shared texels already identical) -> levels 0..log2(R): tent filter, then
 // every edge's texels recomputed once in canonical order and every vertex's texel set to
 // its level-0 value, in all faces. `normalise`: renormalise the 3-vectors (normal maps).
@@ -126,9 +136,16 @@ DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& m
 // Appends the morph target `name` to asset.morphTargets: bakeMapDifference on asset.base's
 // S_0 (patches from its float positions, as the runtime builds them) at the displacement's
 // tile size, the same mips as the displacement (buildTileMips) and the same packing, so the
-// array has the displacement array's layout. Needs vector displacement in `asset`.
-// Returns the largest |B| (object units) for the report.
-double addMorphTarget(Asset& asset, const std::string& name, const TriangleMesh& mesh,
-                      const GridSurface& grid, const MapSamples& map);
+// array has the displacement array's layout; with `painted`, its per-texel weights
+// (bakeWeightTiles) the same way. Needs vector displacement in `asset`.
+struct PaintedSurface;
+struct MorphTargetReport {
+  double largestOffset = 0.0;     // the largest |B|, object units
+  double weightsDistance = 0.0;   // with painted weights: the farthest texel from them, relative to M's diagonal
+  double meanWeight = 0.0;        // with painted weights: over the level-0 texels
+};
+MorphTargetReport addMorphTarget(Asset& asset, const std::string& name, const TriangleMesh& mesh,
+                                 const GridSurface& grid, const MapSamples& map,
+                                 const PaintedSurface* painted = nullptr);
 
 }  // namespace cubist

@@ -9,6 +9,7 @@
 // and the option or repair that helps.
 #include <cstddef>
 #include <filesystem>
+#include <vector>
 
 #include "cubist/engine/mesh.h"
 
@@ -36,5 +37,16 @@ struct LoadedMesh {
 // contract above, or throws InputError. Vertices keep their input order (minus dropped
 // ones); vertices and triangles added by hole filling come last.
 LoadedMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& options = {});
+
+// Per-vertex weights painted over a mesh (a morph target's per-texel weights, asset.h): the
+// file's triangles as they are (polygons triangulated, degenerate faces dropped; no other
+// checks, it is only looked up) and each vertex's colour as a weight, the mean of red, green
+// and blue in [0, 1] (white 1, black 0). Reads PLY, OFF or OBJ with vertex colours; throws
+// InputError naming the file for one without them (naming the first uncoloured vertex).
+struct PaintedSurface {
+  TriangleMesh mesh;
+  std::vector<float> weights;  // per vertex of mesh
+};
+PaintedSurface loadPaintedSurface(const std::filesystem::path& path);
 
 }  // namespace cubist

@@ -67,11 +67,17 @@ struct AssetDisplacement {
 // base mesh S_0 and its tiles: B_i is the difference between phi_i (the polycube map of the
 // target's mesh) and the ACC surface of this asset's S_0, so the displaced point is
 // p + (1 - sum w) D + sum w_i B_i for the base displacement D.
+//
+// A target may carry per-texel weights m_i (painted over its mesh, carried through its map):
+// the blend then uses w_i m_i(u, v) in place of w_i, so the global weight scales a painted
+// mask (displacement_sampling.h, cubistMaskedMorphWeights). Without them m_i = 1.
 inline constexpr std::size_t kMaxMorphTargets = 64;      // in an asset
 inline constexpr std::size_t kMaxMorphTargetName = 128;  // bytes of UTF-8
 struct AssetMorphTarget {
   std::string name;                  // the target mesh's file stem: non-empty, no '=', no controls
   AssetTextureArray displacement;    // 3 channels, the layout of AssetDisplacement::displacement
+  // Chunk MWGT: 1 channel, every value in [0, 1], the same layout; shared texels identical.
+  std::optional<AssetTextureArray> weights;
 };
 
 struct Asset {
@@ -80,7 +86,8 @@ struct Asset {
   std::string metadataJson = "{}";
   // Per-face displacement and normal tiles (chunks DHDR, DTIL, DMAP, NMAP, all or none).
   std::optional<AssetDisplacement> displacement;
-  // Morph targets (chunk MTGT; needs vector displacement). Names are unique.
+  // Morph targets (chunk MTGT, and MWGT after it for per-texel weights; needs vector
+  // displacement). Names are unique.
   std::vector<AssetMorphTarget> morphTargets;
 };
 

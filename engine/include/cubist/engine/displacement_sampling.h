@@ -329,6 +329,15 @@ CUBIST_DS_FN vec3 cubistMorphBlend(CUBIST_DS_IN(vec3) d, CUBIST_DS_IN(vec4) w, C
   return q;
 }
 
+// Per-texel morph weights (asset.h): the global weights w scaled by the targets' painted
+// weights m, sampled at the same taps as the displacements (1 for a target without any), so
+// the blend above gets w_i m_i(u, v). One exact product per target: shared-edge vertices stay
+// bit-identical, and a target whose m is 1 keeps w_i exactly.
+CUBIST_DS_FN vec4 cubistMaskedMorphWeights(CUBIST_DS_IN(vec4) w, CUBIST_DS_IN(vec4) m) {
+  CUBIST_DS_PRECISE vec4 q = w * m;
+  return q;
+}
+
 #ifndef CUBIST_GLSL
 }  // namespace cubist::displacement_sampling
 #undef CUBIST_DS_FN
@@ -366,8 +375,9 @@ struct MorphBlend {
   glm::vec4 weights{0.0f};
 };
 // displacedPosition with the displacement cubistMorphBlend(D, w, B_0..B_3), every array at
-// the same taps: what the evaluation shader computes with morph weights (scale 1). Needs
-// vector displacement.
+// the same taps, w scaled by the targets' per-texel weights where they have them
+// (cubistMaskedMorphWeights): what the evaluation shader computes with morph weights (scale
+// 1). Needs vector displacement.
 glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint32_t face, float u,
                             float v, uint32_t level, const MorphBlend& morph);
 

@@ -46,10 +46,14 @@ using glm::max;
 // sampler2DArray: the blended morph targets' vector displacement (texelFetch only), target t
 // of the drawn selection in layers [t L, (t + 1) L) for the displacement's L layers.
 #define CUBIST_BINDING_MORPH 6
+// sampler2DArray: the same targets' per-texel weights (R16F, texelFetch only) in the same
+// layers, 1 for a target without any (asset.h); read only with CUBIST_PATCH_FLAG_MORPH_WEIGHTS.
+#define CUBIST_BINDING_MORPH_WEIGHTS 7
 #define CUBIST_MAX_MORPH_TARGETS 4  // blended at once (PatchConstants::morphWeights)
 
 // PatchConstants::list.w bits 0..7: the colour mode; bit 8: displacement (and the normal
-// map) on; bit 9: the asset's displacement is scalar along the normal (else a vector).
+// map) on; bit 9: the asset's displacement is scalar along the normal (else a vector); bit
+// 10: a drawn morph target has per-texel weights.
 // The colour mode and displacement also pick the pipeline: they are specialization
 // constants of the evaluation and fragment stages (a shader compiler for a SIMD CPU, as
 // lavapipe's, runs both sides of a branch under a mask, so a disabled normal map would
@@ -64,6 +68,7 @@ using glm::max;
 #define CUBIST_PATCH_COLOR_NORMALS 3u
 #define CUBIST_PATCH_FLAG_DISPLACEMENT 256u
 #define CUBIST_PATCH_FLAG_NORMAL_MODE 512u
+#define CUBIST_PATCH_FLAG_MORPH_WEIGHTS 1024u
 
 // The largest level the pipelines ask for (every Vulkan tessellator supports 64).
 #define CUBIST_MAX_TESS_LEVEL 64.0f
