@@ -66,7 +66,8 @@ void defineOptions(CLI::App& app, Arguments& a) {
       ->capture_default_str();
   app.add_option("--morph", a.morph,
                  "NAME=W: blend the asset's morph target NAME with weight W (repeatable, up to 4): the "
-                 "displacement becomes (1 - sum W) D + sum W_i B_i")
+                 "displacement becomes (1 - sum W) D + sum W_i B_i, each W_i scaled by the target's painted "
+                 "per-texel weights where it has them")
       ->take_all();
   app.add_flag("!--no-displacement", a.render.displacement,
                "draw the bare ACC surface, without the asset's displacement and normal map");

@@ -26,7 +26,9 @@ namespace fs = std::filesystem;
 using cubist::InputError;
 using cubist::loadMesh;
 using cubist::LoadedMesh;
+using cubist::loadPaintedSurface;
 using cubist::MeshLoadOptions;
+using cubist::PaintedSurface;
 using cubist::TriangleMesh;
 
 namespace {
@@ -114,6 +116,42 @@ const char* kTetraVertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
 const char* kTetraFaces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";  // outward
 
 std::string tetraOff() { return std::string("OFF\n4 4 0\n") + kTetraVertices + kTetraFaces; }
+
+// Painted weights (a morph target's per-texel weights): vertex colours as the mean of red,
+// green and blue, from each format a paint program exports.
+TEST(PaintedSurface, VertexColoursOfPlyOffAndObjBecomeWeights) {
+  const std::string ply = std::string("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                      "property float z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+                                      "element face 4\nproperty list uchar int vertex_indices\nend_header\n") +
+                          "0 0 0 0 0 0\n1 0 0 255 255 255\n0 1 0 255 0 0\n0 0 1 51 102 153\n" + kTetraFaces;
+  const std::string off = std::string("COFF\n4 4 0\n0 0 0 0 0 0 255\n1 0 0 255 255 255 255\n0 1 0 255 0 0 255\n"
+                                      "0 0 1 51 102 153 255\n") + kTetraFaces;
+  const std::string obj = "v 0 0 0 0 0 0\nv 1 0 0 1 1 1\nv 0 1 0 1 0 0\nv 0 0 1 0.2 0.4 0.6\n"
+                          "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  for (const auto& [name, text] : {std::pair{"painted.ply", ply}, std::pair{"painted.off", off}, std::pair{"painted.obj", obj}}) {
+    SCOPED_TRACE(name);
+    const PaintedSurface painted = loadPaintedSurface(writeText(name, text));
+    ASSERT_EQ(painted.mesh.positions.size(), 4u);
+    EXPECT_EQ(painted.mesh.triangles.size(), 4u);
+    ASSERT_EQ(painted.weights.size(), 4u);
+    EXPECT_NEAR(painted.weights[0], 0.0f, 1e-6f);
+    EXPECT_NEAR(painted.weights[1], 1.0f, 1e-6f);
+    EXPECT_NEAR(painted.weights[2], 1.0f / 3.0f, 1e-6f);
+    EXPECT_NEAR(painted.weights[3], 0.4f, 1e-6f);
+  }
+}
+
+TEST(PaintedSurface, AMeshWithoutColoursIsRefused) {
+  const fs::path plain = writeText("plain.off", std::string("OFF\n4 4 0\n") + kTetraVertices + kTetraFaces);
+  try {
+    (void)loadPaintedSurface(plain);
+    FAIL() << "a mesh without vertex colours was accepted";
+  } catch (const InputError& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("plain.off"), std::string::npos) << message;
+    EXPECT_NE(message.find("vertex 0 has no colour"), std::string::npos) << message;
+  }
+}
 
 }  // namespace
 
