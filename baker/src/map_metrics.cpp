@@ -34,68 +34,110 @@ glm::dvec3 faceNormal(const TriangleMesh& mesh, uint32_t t) {
   return glm::cross(mesh.positions[f[1]] - mesh.positions[f[0]], mesh.positions[f[2]] - mesh.positions[f[0]]);
 }
 
-template <typename Each>
-void forEachGridTriangle(const GridSurface& grid, Each each) {
-  for (const auto& q : grid.domain.quads) {
-    each(q[0], q[1], q[2]);
-    each(q[0], q[2], q[3]);
-  }
-}
+// What the metrics need of one grid triangle: its singular values (before the area scale),
+// its domain area, and whether its image faces against M there.
+struct TriangleMeasure {
+  glm::dvec2 singular{0.0};
+  double domainArea = 0.0;
+  bool againstM = false;
+};
 
-// The image of grid triangle (a, b, c) faces against M there, or is degenerate.
-bool isFlipped(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map, uint32_t a, uint32_t b,
-               uint32_t c, double scale) {
+TriangleMeasure measureTriangle(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
+                                uint32_t a, uint32_t b, uint32_t c) {
   const auto& P = grid.domain.positions;
   const auto& M = map.position;
   const glm::dvec3 imageNormal = glm::cross(M[b] - M[a], M[c] - M[a]);
   const glm::dvec3 surfaceNormal = faceNormal(mesh, map.meshTriangle[a]) + faceNormal(mesh, map.meshTriangle[b]) +
                                    faceNormal(mesh, map.meshTriangle[c]);
-  const glm::dvec2 s = singularValues(P[a], P[b], P[c], M[a], M[b], M[c]) / scale;
-  return !(glm::dot(imageNormal, surfaceNormal) > 0.0) || !(s.y > 1e-12);
+  TriangleMeasure m;
+  m.singular = singularValues(P[a], P[b], P[c], M[a], M[b], M[c]);
+  m.domainArea = triangleArea(P[a], P[b], P[c]);
+  m.againstM = !(glm::dot(imageNormal, surfaceNormal) > 0.0);
+  return m;
 }
 
+bool isFlipped(const TriangleMeasure& t, double scale) { return t.againstM || !(t.singular.y / scale > 1e-12); }
+
+// Grid triangles in fixed blocks of quads (quad q's triangles are 2q and 2q + 1), the blocks
+// in parallel: each block's sums run in triangle order and the blocks' sums in block order,
+// so results do not depend on the thread count. each(block, triangle index, a, b, c).
+constexpr std::size_t kQuadsPerBlock = 4096;
+
+template <typename Each>
+void forEachBlock(const GridSurface& grid, std::size_t blocks, Each each) {
+  const auto& quads = grid.domain.quads;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t block = 0; block < blocks; ++block) {
+    const std::size_t last = std::min(quads.size(), (block + 1) * kQuadsPerBlock);
+    for (std::size_t q = block * kQuadsPerBlock; q < last; ++q) {
+      each(block, 2 * q, quads[q][0], quads[q][1], quads[q][2]);
+      each(block, 2 * q + 1, quads[q][0], quads[q][2], quads[q][3]);
+    }
+  }
+}
+
+std::size_t blockCount(const GridSurface& grid) {
+  return (grid.domain.quads.size() + kQuadsPerBlock - 1) / kQuadsPerBlock;
+}
+
+// The scale that makes the total areas of S_n and its image match.
 double areaScale(const GridSurface& grid, const MapSamples& map) {
   const auto& P = grid.domain.positions;
   const auto& M = map.position;
-  double domainArea = 0.0, imageArea = 0.0;
-  forEachGridTriangle(grid, [&](uint32_t a, uint32_t b, uint32_t c) {
-    domainArea += triangleArea(P[a], P[b], P[c]);
-    imageArea += triangleArea(M[a], M[b], M[c]);
+  const std::size_t blocks = blockCount(grid);
+  std::vector<glm::dvec2> areas(blocks, glm::dvec2(0.0));  // domain, image
+  forEachBlock(grid, blocks, [&](std::size_t block, std::size_t, uint32_t a, uint32_t b, uint32_t c) {
+    areas[block] += glm::dvec2(triangleArea(P[a], P[b], P[c]), triangleArea(M[a], M[b], M[c]));
   });
-  return std::sqrt(imageArea / domainArea);  // so both total areas match
+  glm::dvec2 total(0.0);
+  for (const glm::dvec2& area : areas) total += area;
+  return std::sqrt(total.y / total.x);
 }
 
 }  // namespace
 
 std::vector<uint32_t> flippedGridTriangles(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
   const double scale = areaScale(grid, map);
-  std::vector<uint32_t> flipped;
-  uint32_t index = 0;
-  forEachGridTriangle(grid, [&](uint32_t a, uint32_t b, uint32_t c) {
-    if (isFlipped(mesh, grid, map, a, b, c, scale)) flipped.push_back(index);
-    ++index;
+  const std::size_t blocks = blockCount(grid);
+  std::vector<std::vector<uint32_t>> perBlock(blocks);
+  forEachBlock(grid, blocks, [&](std::size_t block, std::size_t index, uint32_t a, uint32_t b, uint32_t c) {
+    if (isFlipped(measureTriangle(mesh, grid, map, a, b, c), scale)) perBlock[block].push_back(uint32_t(index));
   });
+  std::vector<uint32_t> flipped;
+  for (const std::vector<uint32_t>& b : perBlock) flipped.insert(flipped.end(), b.begin(), b.end());
   return flipped;
 }
 
 MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
-  const auto& P = grid.domain.positions;
-  const auto& M = map.position;
   const double scale = areaScale(grid, map);
-  MapMetrics metrics;
-  double angleSum = 0.0, areaSum = 0.0, weightSum = 0.0;
-  forEachGridTriangle(grid, [&](uint32_t a, uint32_t b, uint32_t c) {
-    ++metrics.elements;
-    const glm::dvec2 s = singularValues(P[a], P[b], P[c], M[a], M[b], M[c]) / scale;
-    const double weight = triangleArea(P[a], P[b], P[c]);
-    if (isFlipped(mesh, grid, map, a, b, c, scale)) {
-      ++metrics.flippedElements;
+  struct Sums {
+    std::size_t elements = 0, flipped = 0;
+    double angle = 0.0, area = 0.0, weight = 0.0;
+  };
+  const std::size_t blocks = blockCount(grid);
+  std::vector<Sums> perBlock(blocks);
+  forEachBlock(grid, blocks, [&](std::size_t block, std::size_t, uint32_t a, uint32_t b, uint32_t c) {
+    const TriangleMeasure t = measureTriangle(mesh, grid, map, a, b, c);
+    Sums& sums = perBlock[block];
+    ++sums.elements;
+    if (isFlipped(t, scale)) {
+      ++sums.flipped;
       return;  // a flipped element has no finite distortion; it is counted, not averaged
     }
-    angleSum += weight * 0.5 * (s.x / s.y + s.y / s.x);
-    areaSum += weight * 0.5 * (s.x * s.y + 1.0 / (s.x * s.y));
-    weightSum += weight;
+    const glm::dvec2 s = t.singular / scale;
+    sums.angle += t.domainArea * 0.5 * (s.x / s.y + s.y / s.x);
+    sums.area += t.domainArea * 0.5 * (s.x * s.y + 1.0 / (s.x * s.y));
+    sums.weight += t.domainArea;
   });
+  MapMetrics metrics;
+  double angleSum = 0.0, areaSum = 0.0, weightSum = 0.0;
+  for (const Sums& sums : perBlock) {
+    metrics.elements += sums.elements;
+    metrics.flippedElements += sums.flipped;
+    angleSum += sums.angle;
+    areaSum += sums.area;
+    weightSum += sums.weight;
+  }
   metrics.angleDistortion = weightSum > 0.0 ? angleSum / weightSum : 0.0;
   metrics.areaDistortion = weightSum > 0.0 ? areaSum / weightSum : 0.0;
   return metrics;

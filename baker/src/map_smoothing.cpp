@@ -22,11 +22,17 @@ SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, Map
         add(q[(c + 1) % 4], q[c]);
       }
   });
-  // Each interior grid edge is shared by two quads; count it once per vertex.
+  // Each interior grid edge is shared by two quads; keep it once per vertex.
+  Adjacency unique;
+  unique.offsets.assign(n + 1, 0);
   for (std::size_t v = 0; v < n; ++v) {
     auto begin = neighbours.items.begin() + neighbours.offsets[v], end = neighbours.items.begin() + neighbours.offsets[v + 1];
     std::sort(begin, end);
+    const auto last = std::unique(begin, end);
+    unique.items.insert(unique.items.end(), begin, last);
+    unique.offsets[v + 1] = uint32_t(unique.items.size());
   }
+  neighbours = std::move(unique);
 
   const MeshProjector projector(mesh);
   SmoothingResult result;
@@ -37,14 +43,10 @@ SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, Map
 #pragma omp parallel for schedule(static)
     for (std::size_t v = 0; v < n; ++v) {
       glm::dvec3 sum(0.0);
-      int count = 0;
-      for (uint32_t slot = neighbours.offsets[v]; slot < neighbours.offsets[v + 1]; ++slot) {
-        if (slot > neighbours.offsets[v] && neighbours.items[slot] == neighbours.items[slot - 1]) continue;
+      for (uint32_t slot = neighbours.offsets[v]; slot < neighbours.offsets[v + 1]; ++slot)
         sum += map.position[neighbours.items[slot]];
-        ++count;
-      }
-      const glm::dvec3 laplacian = map.position[v] - sum / double(count);
-      const glm::dvec3 normal = projector.normal(map.meshTriangle[v]);
+      const glm::dvec3 laplacian = map.position[v] - sum / double(neighbours.offsets[v + 1] - neighbours.offsets[v]);
+      const glm::dvec3& normal = projector.normal(map.meshTriangle[v]);
       const glm::dvec3 tangential = laplacian - glm::dot(laplacian, normal) * normal;
       next[v] = projector.project(map.position[v] - options.step * tangential, map.meshTriangle[v]);
     }

@@ -42,6 +42,13 @@ public:
       for (uint32_t t = 0; t < mesh.triangles.size(); ++t)
         for (uint32_t v : mesh.triangles[t]) add(v, t);
     });
+    normals_.resize(mesh.triangles.size());
+    for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+      const auto& f = mesh.triangles[t];
+      const glm::dvec3 n = glm::cross(mesh.positions[f[1]] - mesh.positions[f[0]], mesh.positions[f[2]] - mesh.positions[f[0]]);
+      const double length = glm::length(n);
+      normals_[t] = length > 0.0 ? n / length : n;
+    }
   }
 
   // Closest point on M to p, searching outward from triangle `t` (updated in place).
@@ -66,12 +73,8 @@ public:
     return pointOn(p, t);
   }
 
-  glm::dvec3 normal(uint32_t t) const {
-    const auto& f = mesh_.triangles[t];
-    const glm::dvec3 n = glm::cross(mesh_.positions[f[1]] - mesh_.positions[f[0]], mesh_.positions[f[2]] - mesh_.positions[f[0]]);
-    const double length = glm::length(n);
-    return length > 0.0 ? n / length : n;
-  }
+  // Unit normal of triangle t (zero for a degenerate one).
+  const glm::dvec3& normal(uint32_t t) const { return normals_[t]; }
 
 private:
   glm::dvec3 barycentricOf(const glm::dvec3& p, uint32_t t) const {
@@ -90,6 +93,7 @@ private:
 
   const TriangleMesh& mesh_;
   Adjacency trianglesOfVertex_;
+  std::vector<glm::dvec3> normals_;
 };
 
 }  // namespace cubist::detail
