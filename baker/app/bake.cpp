@@ -209,6 +209,7 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options) {
   mapOptions.optimize = options.optimise;
   mapOptions.relax = options.relax;
   mapOptions.relaxation.patchScaleBlend = options.relaxPatchScale;
+  mapOptions.discs.stretchIterations = options.stretchIterations;
   mapOptions.latticeSamples = options.latticeSamples;
   return mapOptions;
 }
@@ -525,6 +526,7 @@ void runBake(const BakeOptions& options) {
                               {"snap_tolerance", options.snapToleranceFraction},
                               {"levels", options.levels},
                               {"smoothing_iterations", options.smoothingIterations},
+                              {"stretch_iterations", options.stretchIterations},
                               {"tile_size", disp.tileSize},
                               {"displacement", options.displacementAlongNormal ? "normal" : "vector"}}},
                             {"base_mesh", base}}

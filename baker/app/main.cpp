@@ -71,6 +71,12 @@ int main(int argc, char** argv) {
                  "with --relax: 0 pulls phi toward one isometry of P scaled to M's area; 1 scales each "
                  "patch of P to its patch of M instead (keeps short runs of cubes from pulling off limb tips)")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--stretch", options.stretchIterations,
+                 "stretch-minimising reweightings of the patch maps' discs (beyond the paper): limb ends "
+                 "the harmonic maps compress get more of the grid (lower area distortion and Hausdorff "
+                 "distance, higher angle distortion); 0 keeps the mean-value maps")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 20));
   app.add_flag("--optimise", options.optimise,
                "after the patch maps, lower angle + area distortion by moving S_n along the mesh "
                "(slower; can pull S_n off thin features)");

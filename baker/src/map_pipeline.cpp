@@ -134,7 +134,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   if (options.relax) level = std::min(options.relaxation.coarseLevel, level);
   if (options.optimize) level = std::min(options.coarseLevel, level);
   result.grid = refinePolycubeSurface(polycube, surface, level);
-  result.map = composePatchMaps(result.segmentation, polycubeQuery, result.grid, &result.patchMaps);
+  result.map = composePatchMaps(result.segmentation, polycubeQuery, result.grid, &result.patchMaps, options.discs);
   end();
   const auto refineOnce = [&] {
     GridSurface finer = refinePolycubeSurface(polycube, surface, ++level);

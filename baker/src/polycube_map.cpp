@@ -59,7 +59,8 @@ struct PatchPairMap {
 
 // Both discs put the pair's samples at the same angles: each span between two samples gets
 // the mean of its share of the perimeter on M and on P.
-PatchPairMap mapPatchPair(const TriangleMesh& mesh, const TriangleMesh& polycube, const Patch& m, const Patch& p) {
+PatchPairMap mapPatchPair(const TriangleMesh& mesh, const TriangleMesh& polycube, const Patch& m, const Patch& p,
+                          const DiscMapOptions& options) {
   const std::vector<glm::dvec3> pm = localPositions(mesh, m), pp = localPositions(polycube, p);
   const std::size_t anchors = m.anchorIndices.size(), shift = anchorShift(m, p);
   const std::vector<double> spanM = anchorSpanFractions(pm, m), spanP = anchorSpanFractions(pp, p);
@@ -71,14 +72,14 @@ PatchPairMap mapPatchPair(const TriangleMesh& mesh, const TriangleMesh& polycube
     anchorsP.push_back({p.anchorIndices[jp], angle});
     angle += std::numbers::pi * (spanM[j] + spanP[jp]);
   }
-  return {harmonicDiscMap(pm, m.triangles, m.boundary, circleBoundary(pm, m.boundary, anchorsM)),
-          harmonicDiscMap(pp, p.triangles, p.boundary, circleBoundary(pp, p.boundary, anchorsP))};
+  return {harmonicDiscMap(pm, m.triangles, m.boundary, circleBoundary(pm, m.boundary, anchorsM), options),
+          harmonicDiscMap(pp, p.triangles, p.boundary, circleBoundary(pp, p.boundary, anchorsP), options)};
 }
 
 }  // namespace
 
 MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery& polycubeQuery,
-                            const GridSurface& grid, PatchMapStats* stats) {
+                            const GridSurface& grid, PatchMapStats* stats, const DiscMapOptions& discs) {
   const TriangleMesh& mesh = *segmentation.mesh.surface;
   const TriangleMesh& polycube = *segmentation.polycube.surface;
   const std::size_t patchCount = segmentation.meshPatches.size();
@@ -88,7 +89,7 @@ MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery
   for (std::size_t k = 0; k < patchCount; ++k) {
     const Patch& m = segmentation.meshPatches[k];
     const Patch& p = segmentation.polycubePatches[k];
-    maps[k] = mapPatchPair(mesh, polycube, m, p);
+    maps[k] = mapPatchPair(mesh, polycube, m, p, discs);
     flippedOnMesh += countFlippedTriangles(maps[k].meshUv, m.triangles);
     flippedOnPolycube += countFlippedTriangles(maps[k].polycubeUv, p.triangles);
   }

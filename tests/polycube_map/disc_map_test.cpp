@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 
@@ -127,6 +129,50 @@ TEST(DiscMap, AnchorsLandAtTheirAngles) {
   EXPECT_NEAR(turned, 2 * std::numbers::pi, 1e-9);
   const auto uv = cubist::harmonicDiscMap(sphere.positions, upper, loop, boundaryUv);
   EXPECT_EQ(cubist::countFlippedTriangles(uv, upper), 0u);
+}
+
+// The spread of the map's area ratio (3D over disc area, both normalised by their totals):
+// the 95th percentile over the 5th, over the triangles.
+double areaRatioSpread(const TriangleMesh& mesh, const std::vector<std::array<uint32_t, 3>>& triangles,
+                       const std::vector<glm::dvec2>& uv) {
+  std::vector<double> ratio;
+  double total3 = 0.0, totalUv = 0.0;
+  for (const auto& t : triangles) {
+    total3 += cubist::triangleArea(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]);
+    const glm::dvec2 a = uv[t[1]] - uv[t[0]], b = uv[t[2]] - uv[t[0]];
+    totalUv += 0.5 * (a.x * b.y - a.y * b.x);
+  }
+  for (const auto& t : triangles) {
+    const glm::dvec2 a = uv[t[1]] - uv[t[0]], b = uv[t[2]] - uv[t[0]];
+    const double areaUv = 0.5 * (a.x * b.y - a.y * b.x) / totalUv;
+    ratio.push_back(cubist::triangleArea(mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]) / total3 / areaUv);
+  }
+  std::sort(ratio.begin(), ratio.end());
+  return ratio[ratio.size() * 95 / 100] / ratio[ratio.size() * 5 / 100];
+}
+
+// Stretch minimisation on a sphere opened at a small hole, which a mean-value map squeezes
+// into the middle of the disc: the reweighted maps spread the area far more evenly, and each
+// is still an embedding.
+TEST(DiscMap, StretchMinimisationEvensOutAreaAndStaysEmbedded) {
+  const TriangleMesh sphere = icosphere(4);
+  std::vector<std::array<uint32_t, 3>> patch;
+  for (const auto& t : sphere.triangles) {
+    const glm::dvec3 c = (sphere.positions[t[0]] + sphere.positions[t[1]] + sphere.positions[t[2]]) / 3.0;
+    if (c.z > -0.85) patch.push_back(t);
+  }
+  const auto loop = boundaryLoop(patch);
+  const auto boundaryUv = cubist::circleBoundary(sphere.positions, loop);
+  const auto meanValue = cubist::harmonicDiscMap(sphere.positions, patch, loop, boundaryUv);
+  cubist::DiscMapOptions options;
+  options.stretchIterations = 10;
+  const auto stretched = cubist::harmonicDiscMap(sphere.positions, patch, loop, boundaryUv, options);
+  EXPECT_EQ(cubist::countFlippedTriangles(meanValue, patch), 0u);
+  EXPECT_EQ(cubist::countFlippedTriangles(stretched, patch), 0u);
+  for (std::size_t i = 0; i < loop.size(); ++i) EXPECT_EQ(stretched[loop[i]], boundaryUv[i]);
+  const double before = areaRatioSpread(sphere, patch, meanValue), after = areaRatioSpread(sphere, patch, stretched);
+  std::printf("area ratio spread (95th / 5th percentile): mean-value %.2f, stretch-minimised %.2f\n", before, after);
+  EXPECT_LT(after, 0.5 * before);
 }
 
 }  // namespace

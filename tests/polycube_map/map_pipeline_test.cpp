@@ -81,6 +81,24 @@ TEST(PolycubeMap, RelaxedSampleBunnyMeetsItsThresholds) {
   EXPECT_LT(result.metrics.hausdorff, 0.0072);
 }
 
+TEST(PolycubeMap, StretchMinimisedSampleBunnyTradesAngleForAreaAndDistance) {
+  const Inputs in = loadSample(true);
+  cubist::PolycubeMapOptions options;
+  options.levels = 5;
+  options.discs.stretchIterations = 3;  // measured: angle 1.178, area 1.405, 0 flipped, Hausdorff 0.0041
+  const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
+  std::printf("bunny-small stretch-minimised: angle %.4f area %.4f flipped %zu hausdorff %.5f\n",
+              result.metrics.angleDistortion, result.metrics.areaDistortion, result.metrics.flippedElements,
+              result.metrics.hausdorff);
+  EXPECT_EQ(result.patchMaps.flippedMeshTriangles, 0u);  // the reweighted maps are still embeddings
+  EXPECT_EQ(result.patchMaps.flippedPolycubeTriangles, 0u);
+  EXPECT_EQ(result.metrics.flippedElements, 0u);
+  // Against the mean-value maps' 1.130 / 1.763 / 0.0045 (SampleBunnyMeetsItsThresholds).
+  EXPECT_LT(result.metrics.areaDistortion, 1.45);
+  EXPECT_LT(result.metrics.hausdorff, 0.0043);
+  EXPECT_LT(result.metrics.angleDistortion, 1.20);
+}
+
 TEST(PolycubeMap, UntanglingRemovesAFoldAndLeavesTheRestAlone) {
   const Inputs in = loadSample(true);
   cubist::PolycubeMapOptions options;

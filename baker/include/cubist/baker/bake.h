@@ -36,6 +36,7 @@ struct BakeOptions {
   double smoothingStep = 0.05;    // delta of each explicit smoothing step
   bool relax = false;             // ARAP relaxation of phi before the smoothing
   double relaxPatchScale = 0.0;   // RelaxationOptions::patchScaleBlend
+  int stretchIterations = 0;      // DiscMapOptions::stretchIterations (--stretch)
   bool optimise = false;          // the distortion optimisation after the patch maps
   bool latticeSamples = false;    // add the polycube's lattice vertices as samples beside strokes
   std::optional<std::filesystem::path> exportGrid;  // S_n on M as a quad OBJ

@@ -27,6 +27,18 @@ std::vector<glm::dvec2> circleBoundary(const std::vector<glm::dvec3>& positions,
                                        const std::vector<uint32_t>& boundaryLoop,
                                        const std::vector<DiscBoundaryAnchor>& anchors = {});
 
+// Stretch minimisation (Yoshizawa, Belyaev and Seidel, "A fast and simple stretch-minimizing
+// mesh parameterization", SMI 2004), beyond the paper: after the mean-value map, each weight
+// toward vertex j is divided by the map's L2 stretch around j to a power, and the map solved
+// again, as long as the patch's L2 stretch falls. The weights stay positive, so every
+// iteration is still an embedding. A full power (1) over 5 iterations measured best for
+// Hausdorff distance on bunny-small (0.0037) but angle distortion 1.63 and 162 flips of S_n;
+// 0.25 is the default.
+struct DiscMapOptions {
+  int stretchIterations = 0;  // 0: the mean-value map only
+  double stretchExponent = 0.25;
+};
+
 // Solves for every vertex used by `triangles` a position in the plane such that boundary
 // vertices sit at `boundaryUv` and interior vertices are the mean-value-weighted average of
 // their neighbours. The patch must be a topological disc whose only boundary is
@@ -35,7 +47,8 @@ std::vector<glm::dvec2> circleBoundary(const std::vector<glm::dvec3>& positions,
 std::vector<glm::dvec2> harmonicDiscMap(const std::vector<glm::dvec3>& positions,
                                         const std::vector<std::array<uint32_t, 3>>& triangles,
                                         const std::vector<uint32_t>& boundaryLoop,
-                                        const std::vector<glm::dvec2>& boundaryUv);
+                                        const std::vector<glm::dvec2>& boundaryUv,
+                                        const DiscMapOptions& options = {});
 
 // Triangles whose image has non-positive signed area (flipped or degenerate).
 std::size_t countFlippedTriangles(const std::vector<glm::dvec2>& uv,

@@ -14,6 +14,9 @@ namespace cubist {
 struct PolycubeMapOptions {
   int levels = 5;  // S_n: each base quad becomes a 2^n x 2^n grid
   SegmentationOptions segmentation;
+  // The patch maps' discs (disc_map.h). stretchIterations > 0 (beyond the paper, off by
+  // default): fewer compressed limb ends, for more angle distortion; README has measurements.
+  DiscMapOptions discs;
   SmoothingOptions smoothing;
   bool smooth = true;
   // Local untangling of folds the smoothing left (beyond the paper; polycube_map.h).

@@ -6,6 +6,7 @@
 
 #include <glm/vec2.hpp>
 
+#include "cubist/baker/disc_map.h"
 #include "cubist/baker/segmentation.h"
 #include "cubist/engine/mesh.h"
 #include "cubist/engine/polycube.h"
@@ -38,8 +39,10 @@ struct MapSamples {
 struct PatchMapStats {
   std::size_t patches = 0, flippedMeshTriangles = 0, flippedPolycubeTriangles = 0;
 };
+// `discs`: both discs of every pair with the same options (disc_map.h).
 MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery& polycubeQuery,
-                            const GridSurface& grid, PatchMapStats* stats = nullptr);
+                            const GridSurface& grid, PatchMapStats* stats = nullptr,
+                            const DiscMapOptions& discs = {});
 
 // Global smoothing (paper 3.2.5): explicit steps p <- p - delta (Laplacian p) tangential to M
 // with the uniform grid Laplacian, each step projected back onto M.
