@@ -266,9 +266,22 @@ struct MorphState {
   json report;
 };
 
-// The painted weights must lie on the target's surface: a texel farther than this (relative to
-// the mesh's diagonal) from them means another mesh was painted.
+// The painted weights must lie on the target's surface: a target vertex farther than this
+// from them (relative to the mesh's diagonal) means another mesh was painted. Checked when the
+// inputs are loaded, before any map is built.
 constexpr double kMaxWeightsDistance = 0.01;
+
+void checkPaintedCopy(const PaintedSurface& painted, const TriangleMesh& target, const std::string& name,
+                      const std::filesystem::path& paintedPath, const std::filesystem::path& targetPath) {
+  const SurfaceQuery query(painted.mesh);
+  const double diagonal = boundingBox(target.positions).diagonal();
+  double farthest = 0.0;
+  for (const glm::dvec3& p : target.positions) farthest = std::max(farthest, query.closestPoint(p)->distance);
+  if (farthest > kMaxWeightsDistance * diagonal)
+    throw InputError("--morph-weights " + name + "=" + paintedPath.string() + ": the painted mesh lies up to " +
+                     std::to_string(farthest / diagonal) + " of the diagonal away from " + targetPath.string() +
+                     " (at most " + std::to_string(kMaxWeightsDistance) + "); paint a copy of that mesh, in its place");
+}
 
 // Fails before any work on morph inputs the asset could not hold.
 void validateMorphInputs(const BakeOptions& options) {
@@ -384,7 +397,10 @@ void runBake(const BakeOptions& options) {
     timer.begin("load morph target");
     MorphState& state = morphs.emplace_back(MorphState{
         input, morphName(input), loadInputMesh(options, input.meshPath), {}, std::nullopt, {}});
-    if (input.weightsPath) state.painted = loadPaintedSurface(*input.weightsPath);
+    if (input.weightsPath) {
+      state.painted = loadPaintedSurface(*input.weightsPath);
+      checkPaintedCopy(*state.painted, state.loaded.mesh, state.name, *input.weightsPath, input.meshPath);
+    }
     checkGenus(options, surface, input.meshPath, state.loaded.report.genus);
     state.strokes = loadStrokeInput(options, {input.strokesPath, nullptr}, state.loaded.mesh, polycubeTriangles,
                                     state.loaded.report.genus, polycube);
@@ -485,12 +501,6 @@ void runBake(const BakeOptions& options) {
       const MorphTargetReport added = addMorphTarget(asset, state.name, state.strokes.snapped.mesh, morphMap.grid,
                                                      morphMap.map, state.painted ? &*state.painted : nullptr);
       timer.end();
-      if (state.painted && added.weightsDistance > kMaxWeightsDistance)
-        throw InputError("--morph-weights " + state.name + "=" + state.input.weightsPath->string() +
-                         ": the painted mesh lies up to " + std::to_string(added.weightsDistance) +
-                         " of the diagonal away from " + state.input.meshPath.string() +
-                         " (at most " + std::to_string(kMaxWeightsDistance) +
-                         "); paint a copy of that mesh, in its place");
       state.report["polycube_map"] = mapReport(options, morphMap);
       state.report["largest_offset"] = added.largestOffset;
       if (state.painted)
