@@ -67,6 +67,17 @@ layout(std430, set = 0, binding = CUBIST_BINDING_CAPTURE) buffer Capture {
 };
 #endif
 
+#ifndef CUBIST_BILINEAR
+// An array's four texels at the taps (a 1-channel array's as (m, 0, 0), as the CPU fetches
+// them), blended with displacement_sampling.h's cubistBlendTaps.
+vec3 cubistSampleTaps(sampler2DArray map, CubistTaps taps, int layer, int lod) {
+  return cubistBlendTaps(texelFetch(map, ivec3(taps.x0, taps.y0, layer), lod).xyz,
+                         texelFetch(map, ivec3(taps.x1, taps.y0, layer), lod).xyz,
+                         texelFetch(map, ivec3(taps.x0, taps.y1, layer), lod).xyz,
+                         texelFetch(map, ivec3(taps.x1, taps.y1, layer), lod).xyz, taps);
+}
+#endif
+
 // The canonical parameter (0 at the edge's lower vertex id) of the tessellator's parameter w
 // along patch edge `edge`.
 //  - Equal spacing: the edge has n = ceil(level) equal segments and w is (up to the
@@ -134,10 +145,7 @@ void main() {
     level = taps.level;
     int lod = int(taps.level);
     int layer = int(tile.layer);
-    vec3 t00 = texelFetch(displacementMap, ivec3(taps.x0, taps.y0, layer), lod).xyz;
-    vec3 t10 = texelFetch(displacementMap, ivec3(taps.x1, taps.y0, layer), lod).xyz;
-    vec3 t01 = texelFetch(displacementMap, ivec3(taps.x0, taps.y1, layer), lod).xyz;
-    vec3 t11 = texelFetch(displacementMap, ivec3(taps.x1, taps.y1, layer), lod).xyz;
+    vec3 sampled = cubistSampleTaps(displacementMap, taps, layer, lod);
     precise vec3 d;
     if (pc.morphWeights != vec4(0.0)) {
       // Morph targets: the same four taps in each target's copy of the tile (a slot whose
@@ -150,33 +158,20 @@ void main() {
       vec4 painted = vec4(1.0);
       for (int t = 0; t < CUBIST_MAX_MORPH_TARGETS; ++t) {
         int ml = min(t * layers + layer, lastMorphLayer);
-        b[t] = cubistBlendTaps(texelFetch(morphMap, ivec3(taps.x0, taps.y0, ml), lod).xyz,
-                               texelFetch(morphMap, ivec3(taps.x1, taps.y0, ml), lod).xyz,
-                               texelFetch(morphMap, ivec3(taps.x0, taps.y1, ml), lod).xyz,
-                               texelFetch(morphMap, ivec3(taps.x1, taps.y1, ml), lod).xyz, taps);
-        if (perTexel) {
-          // The target's painted weights at the same taps (1 where it has none), as the CPU
-          // samples them: vec3 blends of (m, 0, 0) texels.
-          painted[t] = cubistBlendTaps(vec3(texelFetch(morphWeightMap, ivec3(taps.x0, taps.y0, ml), lod).x, 0.0, 0.0),
-                                       vec3(texelFetch(morphWeightMap, ivec3(taps.x1, taps.y0, ml), lod).x, 0.0, 0.0),
-                                       vec3(texelFetch(morphWeightMap, ivec3(taps.x0, taps.y1, ml), lod).x, 0.0, 0.0),
-                                       vec3(texelFetch(morphWeightMap, ivec3(taps.x1, taps.y1, ml), lod).x, 0.0, 0.0),
-                                       taps).x;
-        }
+        b[t] = cubistSampleTaps(morphMap, taps, ml, lod);
+        // The target's painted weights at the same taps (1 where it has none).
+        if (perTexel) painted[t] = cubistSampleTaps(morphWeightMap, taps, ml, lod).x;
       }
       if (perTexel) weights = cubistMaskedMorphWeights(weights, painted);
       d = pc.headlight.w *
-          cubistMorphBlend(cubistBlendTaps(t00, t10, t01, t11, taps), weights, b[0], b[1], b[2], b[3]);
+          cubistMorphBlend(sampled, weights, b[0], b[1], b[2], b[3]);
     } else {
-      d = pc.headlight.w * cubistBlendTaps(t00, t10, t01, t11, taps);
+      d = pc.headlight.w * sampled;
     }
     uint mode = (pc.list.w & CUBIST_PATCH_FLAG_NORMAL_MODE) != 0u ? kCubistDisplacementNormal : kCubistDisplacementVector;
     position = cubistApplyDisplacement(mode, position, normal, d);
     if (kVertexNormalMap) {
-      vec3 mapped = cubistBlendTaps(texelFetch(normalMap, ivec3(taps.x0, taps.y0, layer), lod).xyz,
-                                    texelFetch(normalMap, ivec3(taps.x1, taps.y0, layer), lod).xyz,
-                                    texelFetch(normalMap, ivec3(taps.x0, taps.y1, layer), lod).xyz,
-                                    texelFetch(normalMap, ivec3(taps.x1, taps.y1, layer), lod).xyz, taps);
+      vec3 mapped = cubistSampleTaps(normalMap, taps, layer, lod);
       if (dot(mapped, mapped) > 1e-12) shadingNormal = normalize(mapped);
     }
   }

@@ -263,6 +263,7 @@ struct MorphState {
   LoadedMesh loaded;
   StrokeInput strokes;
   std::optional<PaintedSurface> painted;
+  std::optional<SurfaceQuery> paintedQuery;  // over painted's surface
   json report;
 };
 
@@ -271,9 +272,8 @@ struct MorphState {
 // inputs are loaded, before any map is built.
 constexpr double kMaxWeightsDistance = 0.01;
 
-void checkPaintedCopy(const PaintedSurface& painted, const TriangleMesh& target, const std::string& name,
+void checkPaintedCopy(const SurfaceQuery& query, const TriangleMesh& target, const std::string& name,
                       const std::filesystem::path& paintedPath, const std::filesystem::path& targetPath) {
-  const SurfaceQuery query(painted.mesh);
   const double diagonal = boundingBox(target.positions).diagonal();
   double farthest = 0.0;
   for (const glm::dvec3& p : target.positions) farthest = std::max(farthest, query.closestPoint(p)->distance);
@@ -396,10 +396,11 @@ void runBake(const BakeOptions& options) {
   for (const MorphInput& input : options.morphTargets) {
     timer.begin("load morph target");
     MorphState& state = morphs.emplace_back(MorphState{
-        input, morphName(input), loadInputMesh(options, input.meshPath), {}, std::nullopt, {}});
+        input, morphName(input), loadInputMesh(options, input.meshPath), {}, std::nullopt, std::nullopt, {}});
     if (input.weightsPath) {
       state.painted = loadPaintedSurface(*input.weightsPath);
-      checkPaintedCopy(*state.painted, state.loaded.mesh, state.name, *input.weightsPath, input.meshPath);
+      state.paintedQuery.emplace(state.painted->mesh);
+      checkPaintedCopy(*state.paintedQuery, state.loaded.mesh, state.name, *input.weightsPath, input.meshPath);
     }
     checkGenus(options, surface, input.meshPath, state.loaded.report.genus);
     state.strokes = loadStrokeInput(options, {input.strokesPath, nullptr}, state.loaded.mesh, polycubeTriangles,
@@ -498,8 +499,10 @@ void runBake(const BakeOptions& options) {
       const PolycubeMapResult morphMap =
           buildPolycubeMap(state.strokes.snapped, polycube, surface, morphOptions, state.strokes.name, &timer);
       timer.begin("morph target displacement");
+      const std::optional<PaintedWeights> painted =
+          state.painted ? std::optional<PaintedWeights>(PaintedWeights{*state.painted, *state.paintedQuery}) : std::nullopt;
       const MorphTargetReport added = addMorphTarget(asset, state.name, state.strokes.snapped.mesh, morphMap.grid,
-                                                     morphMap.map, state.painted ? &*state.painted : nullptr);
+                                                     morphMap.map, painted ? &*painted : nullptr);
       timer.end();
       state.report["polycube_map"] = mapReport(options, morphMap);
       state.report["largest_offset"] = added.largestOffset;

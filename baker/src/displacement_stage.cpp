@@ -81,7 +81,7 @@ DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& m
 }
 
 MorphTargetReport addMorphTarget(Asset& asset, const std::string& name, const TriangleMesh& mesh,
-                                 const GridSurface& grid, const MapSamples& map, const PaintedSurface* painted) {
+                                 const GridSurface& grid, const MapSamples& map, const PaintedWeights* painted) {
   CUBIST_ASSERT(asset.displacement && asset.displacement->mode == DisplacementMode::Vector,
                 "morph targets go with vector displacement");
   const AssetDisplacement& d = *asset.displacement;
@@ -101,10 +101,9 @@ MorphTargetReport addMorphTarget(Asset& asset, const std::string& name, const Tr
                 "the displacement was packed with the same layout");
   AssetMorphTarget target{name, packTileArray(buildTileMips(base, tiles, false), layout), std::nullopt};
   if (painted) {
-    const SurfaceQuery paintedQuery(painted->mesh);
     double farthest = 0.0;
-    const FaceTiles weights = bakeWeightTiles(base, mesh, meshQuery, grid, map, painted->mesh, painted->weights,
-                                              paintedQuery, d.tileSize, farthest);
+    const FaceTiles weights = bakeWeightTiles(base, mesh, meshQuery, grid, map, painted->surface.mesh,
+                                              painted->surface.weights, painted->query, d.tileSize, farthest);
     report.weightsDistance = farthest / boundingBox(mesh.positions).diagonal();
     double sum = 0.0;
     for (const float w : weights.data) sum += double(w);

@@ -398,6 +398,17 @@ protected:
     return bake(kBunnyMesh, kBunnyPolycube, args);
   }
 
+  // The morph sample at the default levels into `out` (outside the test folder, for the
+  // runtime's tests), with `extra` arguments.
+  cubist::test::ProcessResult bakeMorphSample(const fs::path& out, std::vector<std::string> extra = {}) const {
+    std::vector<std::string> args = {CUBIST_BAKE_EXE, "--mesh", kBunnyMesh.string(), "--polycube",
+                                     kBunnyPolycube.string(), "--strokes", kBunnyStrokes.string(),
+                                     "--mesh", wideMesh_.string(), "--strokes", wideStrokes_.string(),
+                                     "-o", out.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return runProcess(args);
+  }
+
   fs::path wideMesh_, wideStrokes_, paintedMesh_;
 };
 
@@ -428,10 +439,7 @@ TEST_F(MorphBake, TwoMeshesGiveOneNamedTarget) {
 TEST_F(MorphBake, WritesTheMorphSampleAsset) {
   writeWideBunny();
   const fs::path out = fs::path(CUBIST_TEST_OUTPUT_DIR) / "morph.cubist";
-  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", kBunnyMesh.string(), "--polycube",
-                                  kBunnyPolycube.string(), "--strokes", kBunnyStrokes.string(),
-                                  "--mesh", wideMesh_.string(), "--strokes", wideStrokes_.string(),
-                                  "-o", out.string()});
+  const auto result = bakeMorphSample(out);
   ASSERT_EQ(result.exitCode, 0) << result.output;
   EXPECT_GT(fs::file_size(out), 0u);
 }
@@ -441,10 +449,7 @@ TEST_F(MorphBake, WritesTheMorphSampleAsset) {
 TEST_F(MorphBake, WritesThePaintedMorphSampleAsset) {
   writeWideBunny();
   const fs::path out = fs::path(CUBIST_TEST_OUTPUT_DIR) / "morph-painted.cubist";
-  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", kBunnyMesh.string(), "--polycube",
-                                  kBunnyPolycube.string(), "--strokes", kBunnyStrokes.string(),
-                                  "--mesh", wideMesh_.string(), "--strokes", wideStrokes_.string(),
-                                  "--morph-weights", "bunny-wide=" + paintedMesh_.string(), "-o", out.string()});
+  const auto result = bakeMorphSample(out, {"--morph-weights", "bunny-wide=" + paintedMesh_.string()});
   ASSERT_EQ(result.exitCode, 0) << result.output;
   EXPECT_TRUE(cubist::readAsset(out).morphTargets.at(0).weights.has_value());
 }

@@ -140,6 +140,39 @@ protected:
     ASSERT_EQ(asset_.morphTargets.size(), 1u);
     ASSERT_EQ(asset_.morphTargets[0].name, "bunny-wide");
   }
+  // Every tessellated shared-edge vertex bit-identical from both patches with bunny-wide
+  // blended at `weight`, at three tessellations.
+  void expectSharedEdgesBitIdentical(float weight) {
+    using runtime::TessSpacing;
+    const std::pair<std::optional<float>, TessSpacing> cases[] = {
+        {5.0f, TessSpacing::FractionalOdd}, {std::nullopt, TessSpacing::FractionalOdd}, {11.0f, TessSpacing::Equal}};
+    for (const auto& [level, spacing] : cases) {
+      runtime::RenderOptions o = options(level, spacing);
+      o.morph = {{"bunny-wide", weight}};
+      SCOPED_TRACE(describe(o.tess));
+      WatertightReport report = checkWatertight(asset_, captureOnGpu(asset_, mesh_, o),
+                                                level ? runtime::effectiveSegments(*level, spacing) : 0u);
+      EXPECT_EQ(report.cornerVertices, asset_.base.positions.size());
+      EXPECT_EQ(report.mismatches, 0u);
+    }
+  }
+  // The tessellations the GPU-vs-CPU cases run, each captured with bunny-wide at blend's
+  // weight and compared with the CPU (within 1e-5 of the diagonal); `check` gets each capture.
+  template <typename Check>
+  void compareBlendWithCpu(const MorphBlend& blend, Check check) {
+    using runtime::TessSpacing;
+    const std::pair<std::optional<float>, TessSpacing> cases[] = {{7.0f, TessSpacing::Equal},
+                                                                  {std::nullopt, TessSpacing::FractionalOdd}};
+    for (const auto& [level, spacing] : cases) {
+      runtime::RenderOptions o = options(level, spacing);
+      o.morph = {{"bunny-wide", blend.weights.x}};
+      SCOPED_TRACE(describe(o.tess));
+      const runtime::TessCapture capture = captureOnGpu(asset_, mesh_, o);
+      const GpuCpuReport report = compareWithCpu(asset_, mesh_, capture, 1e-5, true, &blend);
+      EXPECT_GT(report.edgeVertices, 0u);
+      check(o, capture, report);
+    }
+  }
   static MorphBlend half() {
     MorphBlend blend;
     blend.count = 1;
@@ -149,17 +182,9 @@ protected:
 };
 
 TEST_F(MorphPatches, GpuEvaluationEqualsCpuAtHalfWeight) {
-  using runtime::TessSpacing;
   const MorphBlend blend = half();
-  const std::pair<std::optional<float>, TessSpacing> cases[] = {{7.0f, TessSpacing::Equal},
-                                                                {std::nullopt, TessSpacing::FractionalOdd}};
-  for (const auto& [level, spacing] : cases) {
-    runtime::RenderOptions o = options(level, spacing);
-    o.morph = {{"bunny-wide", 0.5f}};
-    SCOPED_TRACE(describe(o.tess));
-    runtime::TessCapture capture = captureOnGpu(asset_, mesh_, o);
-    GpuCpuReport report = compareWithCpu(asset_, mesh_, capture, 1e-5, true, &blend);
-    EXPECT_GT(report.edgeVertices, 0u);
+  compareBlendWithCpu(blend, [&](const runtime::RenderOptions& o, const runtime::TessCapture& capture,
+                                 const GpuCpuReport& report) {
     // The blend really moves the surface: half of the stretch (about 0.01 at the ends).
     double moved = 0.0;
     for (const gpu::CapturedVertex& v : capture.vertices) {
@@ -171,23 +196,10 @@ TEST_F(MorphPatches, GpuEvaluationEqualsCpuAtHalfWeight) {
     std::cout << describe(o.tess) << ", morph bunny-wide=0.5: " << report.vertices
               << " vertices, max |GPU - CPU| = " << report.maxRelativeError
               << " of the diagonal; the blend moves vertices by up to " << moved << " of it\n";
-  }
+  });
 }
 
-TEST_F(MorphPatches, SharedEdgesAreBitIdenticalWhenBlended) {
-  using runtime::TessSpacing;
-  const std::pair<std::optional<float>, TessSpacing> cases[] = {
-      {5.0f, TessSpacing::FractionalOdd}, {std::nullopt, TessSpacing::FractionalOdd}, {11.0f, TessSpacing::Equal}};
-  for (const auto& [level, spacing] : cases) {
-    runtime::RenderOptions o = options(level, spacing);
-    o.morph = {{"bunny-wide", 0.5f}};
-    SCOPED_TRACE(describe(o.tess));
-    WatertightReport report = checkWatertight(asset_, captureOnGpu(asset_, mesh_, o),
-                                              level ? runtime::effectiveSegments(*level, spacing) : 0u);
-    EXPECT_EQ(report.cornerVertices, asset_.base.positions.size());
-    EXPECT_EQ(report.mismatches, 0u);
-  }
-}
+TEST_F(MorphPatches, SharedEdgesAreBitIdenticalWhenBlended) { expectSharedEdgesBitIdentical(0.5f); }
 
 // The painted morph sample (bake_morph_asset): the same target with per-texel weights painted
 // over bunny-wide, rising linearly from 0 at its left end to 1 at its right end.
@@ -202,21 +214,13 @@ protected:
 };
 
 TEST_F(PaintedMorphPatches, GpuEvaluationEqualsCpuWithPerTexelWeights) {
-  using runtime::TessSpacing;
   MorphBlend blend;
   blend.count = 1;
   blend.weights = glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
   Asset unpainted = asset_;
   unpainted.morphTargets[0].weights.reset();
-  const std::pair<std::optional<float>, TessSpacing> cases[] = {{7.0f, TessSpacing::Equal},
-                                                                {std::nullopt, TessSpacing::FractionalOdd}};
-  for (const auto& [level, spacing] : cases) {
-    runtime::RenderOptions o = options(level, spacing);
-    o.morph = {{"bunny-wide", 1.0f}};
-    SCOPED_TRACE(describe(o.tess));
-    runtime::TessCapture capture = captureOnGpu(asset_, mesh_, o);
-    GpuCpuReport report = compareWithCpu(asset_, mesh_, capture, 1e-5, true, &blend);
-    EXPECT_GT(report.edgeVertices, 0u);
+  compareBlendWithCpu(blend, [&](const runtime::RenderOptions& o, const runtime::TessCapture& capture,
+                                 const GpuCpuReport& report) {
     // The painted weights hold the left end back: there the full blend moves the surface by
     // far less than the unpainted target's full blend.
     double leftPainted = 0.0, leftFull = 0.0, rightPainted = 0.0;
@@ -237,24 +241,10 @@ TEST_F(PaintedMorphPatches, GpuEvaluationEqualsCpuWithPerTexelWeights) {
     std::cout << describe(o.tess) << ", painted bunny-wide=1: " << report.vertices
               << " vertices, max |GPU - CPU| = " << report.maxRelativeError << " of the diagonal; left end moved "
               << leftPainted << " (unpainted " << leftFull << "), right end " << rightPainted << "\n";
-  }
+  });
 }
 
-TEST_F(PaintedMorphPatches, SharedEdgesAreBitIdenticalWithPerTexelWeights) {
-  using runtime::TessSpacing;
-  const std::pair<std::optional<float>, TessSpacing> cases[] = {{5.0f, TessSpacing::FractionalOdd},
-                                                                {std::nullopt, TessSpacing::FractionalOdd},
-                                                                {11.0f, TessSpacing::Equal}};
-  for (const auto& [level, spacing] : cases) {
-    runtime::RenderOptions o = options(level, spacing);
-    o.morph = {{"bunny-wide", 0.8f}};
-    SCOPED_TRACE(describe(o.tess));
-    WatertightReport report = checkWatertight(asset_, captureOnGpu(asset_, mesh_, o),
-                                              level ? runtime::effectiveSegments(*level, spacing) : 0u);
-    EXPECT_EQ(report.cornerVertices, asset_.base.positions.size());
-    EXPECT_EQ(report.mismatches, 0u);
-  }
-}
+TEST_F(PaintedMorphPatches, SharedEdgesAreBitIdenticalWithPerTexelWeights) { expectSharedEdgesBitIdentical(0.8f); }
 
 }  // namespace
 }  // namespace cubist::test

@@ -139,6 +139,11 @@ DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& m
 // array has the displacement array's layout; with `painted`, its per-texel weights
 // (bakeWeightTiles) the same way. Needs vector displacement in `asset`.
 struct PaintedSurface;
+// Painted per-texel weights with the query over their surface (built once by the caller).
+struct PaintedWeights {
+  const PaintedSurface& surface;
+  const SurfaceQuery& query;
+};
 struct MorphTargetReport {
   double largestOffset = 0.0;     // the largest |B|, object units
   double weightsDistance = 0.0;   // with painted weights: the farthest texel from them, relative to M's diagonal
@@ -146,6 +151,6 @@ struct MorphTargetReport {
 };
 MorphTargetReport addMorphTarget(Asset& asset, const std::string& name, const TriangleMesh& mesh,
                                  const GridSurface& grid, const MapSamples& map,
-                                 const PaintedSurface* painted = nullptr);
+                                 const PaintedWeights* painted = nullptr);
 
 }  // namespace cubist
