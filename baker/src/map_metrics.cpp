@@ -80,8 +80,10 @@ std::size_t blockCount(const GridSurface& grid) {
   return (grid.domain.quads.size() + kQuadsPerBlock - 1) / kQuadsPerBlock;
 }
 
+}  // namespace
+
 // The scale that makes the total areas of S_n and its image match.
-double areaScale(const GridSurface& grid, const MapSamples& map) {
+double gridAreaScale(const GridSurface& grid, const MapSamples& map) {
   const auto& P = grid.domain.positions;
   const auto& M = map.position;
   const std::size_t blocks = blockCount(grid);
@@ -94,10 +96,18 @@ double areaScale(const GridSurface& grid, const MapSamples& map) {
   return std::sqrt(total.y / total.x);
 }
 
-}  // namespace
+GridTriangleQuality gridTriangleQuality(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
+                                        uint32_t triangle, double scale) {
+  const auto& q = grid.domain.quads[triangle / 2];
+  const TriangleMeasure t = triangle % 2 == 0 ? measureTriangle(mesh, grid, map, q[0], q[1], q[2])
+                                              : measureTriangle(mesh, grid, map, q[0], q[2], q[3]);
+  if (isFlipped(t, scale)) return {true, 0.0};
+  const glm::dvec2 s = t.singular / scale;
+  return {false, 0.5 * (s.x / s.y + s.y / s.x)};
+}
 
 std::vector<uint32_t> flippedGridTriangles(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
-  const double scale = areaScale(grid, map);
+  const double scale = gridAreaScale(grid, map);
   const std::size_t blocks = blockCount(grid);
   std::vector<std::vector<uint32_t>> perBlock(blocks);
   forEachBlock(grid, blocks, [&](std::size_t block, std::size_t index, uint32_t a, uint32_t b, uint32_t c) {
@@ -109,7 +119,7 @@ std::vector<uint32_t> flippedGridTriangles(const TriangleMesh& mesh, const GridS
 }
 
 MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
-  const double scale = areaScale(grid, map);
+  const double scale = gridAreaScale(grid, map);
   struct Sums {
     std::size_t elements = 0, flipped = 0;
     double angle = 0.0, area = 0.0, weight = 0.0;

@@ -1,5 +1,6 @@
 // Local untangling of the folds the smoothing leaves (see polycube_map.h).
 #include <algorithm>
+#include <array>
 
 #include <glm/geometric.hpp>
 
@@ -10,6 +11,227 @@ namespace cubist {
 
 using detail::Adjacency;
 using detail::MeshProjector;
+
+namespace {
+
+std::array<uint32_t, 3> triangleCorners(const GridSurface& grid, uint32_t t) {
+  const auto& q = grid.domain.quads[t / 2];
+  return t % 2 == 0 ? std::array<uint32_t, 3>{q[0], q[1], q[2]} : std::array<uint32_t, 3>{q[0], q[2], q[3]};
+}
+
+// A repair move may not trade a flipped triangle for one this distorted: the flip count would
+// fall while the mean angle distortion jumped.
+constexpr double kSliverDistortion = 1000.0;
+
+// How one vertex's grid triangles sit on M: how many are flipped or slivers, and the sum of
+// the others' angle distortion.
+struct VertexFit {
+  std::size_t flipped = 0;
+  double distortion = 0.0;
+  bool betterThan(const VertexFit& o) const {
+    return flipped < o.flipped || (flipped == o.flipped && distortion < o.distortion * (1.0 - 1e-6));
+  }
+};
+
+class VertexRepair {
+public:
+  VertexRepair(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map, const MeshProjector& projector,
+               const Adjacency& neighbours)
+      : mesh_(mesh), grid_(grid), map_(map), projector_(projector), neighbours_(neighbours),
+        scale_(gridAreaScale(grid, map)) {
+    // Quad q's triangles are 2q = (q0, q1, q2) and 2q + 1 = (q0, q2, q3).
+    triangles_.build(map.position.size(), [&](auto add) {
+      for (uint32_t q = 0; q < grid.domain.quads.size(); ++q) {
+        const auto& c = grid.domain.quads[q];
+        add(c[0], 2 * q), add(c[0], 2 * q + 1), add(c[1], 2 * q), add(c[2], 2 * q), add(c[2], 2 * q + 1),
+            add(c[3], 2 * q + 1);
+      }
+    });
+  }
+
+  // Moves v to the best of a few candidate positions if that fits its triangles better.
+  bool improve(uint32_t v) {
+    const VertexFit current = fit(v);
+    const glm::dvec3 start = map_.position[v];
+    const uint32_t startTriangle = map_.meshTriangle[v];
+    const glm::dvec3 centroid = neighbourCentroid(v);
+    const uint32_t first = neighbours_.offsets[v], last = neighbours_.offsets[v + 1];
+    // Each target is projected from v's own triangle and, toward a neighbour, from the
+    // neighbour's too: across a claw thinner than a grid edge, v may sit on the wrong side.
+    std::vector<std::pair<glm::dvec3, uint32_t>> targets;
+    for (double t : {0.25, 0.5, 0.75, 1.0}) targets.emplace_back(start + t * (centroid - start), startTriangle);
+    for (uint32_t slot = first; slot < last; ++slot) {
+      const uint32_t w = neighbours_.items[slot];
+      for (double t : {0.25, 0.5, 0.9}) {
+        targets.emplace_back(start + t * (map_.position[w] - start), startTriangle);
+        targets.emplace_back(start + t * (map_.position[w] - start), map_.meshTriangle[w]);
+      }
+    }
+    VertexFit best = current;
+    glm::dvec3 bestPosition = start;
+    uint32_t bestTriangle = startTriangle;
+    for (const auto& [target, from] : targets) {
+      uint32_t triangle = from;
+      map_.position[v] = projector_.project(target, triangle);
+      map_.meshTriangle[v] = triangle;
+      if (const VertexFit f = fit(v); f.betterThan(best)) best = f, bestPosition = map_.position[v], bestTriangle = triangle;
+    }
+    map_.position[v] = bestPosition;
+    map_.meshTriangle[v] = bestTriangle;
+    return bestPosition != start;
+  }
+
+  // Moves a few grid vertices together, for folds no single vertex can undo: each toward its
+  // neighbours' centroid, or all by the same step toward one of the first one's neighbours.
+  bool improveGroup(const std::vector<uint32_t>& group) {
+    const auto groupFit = [&] {
+      VertexFit total;
+      for (uint32_t v : group) {
+        const VertexFit f = fit(v);
+        total.flipped += f.flipped;
+        total.distortion += f.distortion;
+      }
+      return total;
+    };
+    const std::size_t size = group.size();
+    std::vector<glm::dvec3> start(size), centroid(size);
+    std::vector<uint32_t> startTriangle(size);
+    for (std::size_t e = 0; e < size; ++e)
+      start[e] = map_.position[group[e]], startTriangle[e] = map_.meshTriangle[group[e]],
+      centroid[e] = neighbourCentroid(group[e]);
+    std::vector<std::vector<glm::dvec3>> targets;
+    for (double t : {0.5, 1.0}) {
+      targets.emplace_back(size);
+      for (std::size_t e = 0; e < size; ++e) targets.back()[e] = start[e] + t * (centroid[e] - start[e]);
+    }
+    for (uint32_t slot = neighbours_.offsets[group[0]]; slot < neighbours_.offsets[group[0] + 1]; ++slot)
+      for (double t : {0.5, 0.9}) {
+        const glm::dvec3 step = t * (map_.position[neighbours_.items[slot]] - start[0]);
+        targets.emplace_back(size);
+        for (std::size_t e = 0; e < size; ++e) targets.back()[e] = start[e] + step;
+      }
+    VertexFit best = groupFit();
+    std::vector<glm::dvec3> bestPosition = start;
+    std::vector<uint32_t> bestTriangle = startTriangle;
+    for (const auto& target : targets) {
+      for (std::size_t e = 0; e < size; ++e) {
+        uint32_t triangle = startTriangle[e];
+        map_.position[group[e]] = projector_.project(target[e], triangle);
+        map_.meshTriangle[group[e]] = triangle;
+      }
+      if (const VertexFit f = groupFit(); f.betterThan(best)) {
+        best = f;
+        for (std::size_t e = 0; e < size; ++e)
+          bestPosition[e] = map_.position[group[e]], bestTriangle[e] = map_.meshTriangle[group[e]];
+      }
+    }
+    for (std::size_t e = 0; e < size; ++e)
+      map_.position[group[e]] = bestPosition[e], map_.meshTriangle[group[e]] = bestTriangle[e];
+    return bestPosition != start;
+  }
+
+  // The flipped triangles among those around `vertices`.
+  std::vector<uint32_t> flippedAround(const std::vector<uint32_t>& vertices) const {
+    std::vector<uint32_t> around;
+    for (uint32_t v : vertices)
+      around.insert(around.end(), triangles_.items.begin() + triangles_.offsets[v],
+                    triangles_.items.begin() + triangles_.offsets[v + 1]);
+    std::sort(around.begin(), around.end());
+    around.erase(std::unique(around.begin(), around.end()), around.end());
+    std::erase_if(around, [&](uint32_t t) { return !gridTriangleQuality(mesh_, grid_, map_, t, scale_).flipped; });
+    return around;
+  }
+
+private:
+  glm::dvec3 neighbourCentroid(uint32_t v) const {
+    glm::dvec3 sum(0.0);
+    const uint32_t first = neighbours_.offsets[v], last = neighbours_.offsets[v + 1];
+    for (uint32_t slot = first; slot < last; ++slot) sum += map_.position[neighbours_.items[slot]];
+    return sum / double(last - first);
+  }
+
+  VertexFit fit(uint32_t v) const {
+    VertexFit f;
+    for (uint32_t slot = triangles_.offsets[v]; slot < triangles_.offsets[v + 1]; ++slot) {
+      const GridTriangleQuality q = gridTriangleQuality(mesh_, grid_, map_, triangles_.items[slot], scale_);
+      // Unfolding a triangle into a sliver only moves the problem into the mean distortion.
+      if (q.flipped || q.angleDistortion > kSliverDistortion) ++f.flipped;
+      else f.distortion += q.angleDistortion;
+    }
+    return f;
+  }
+
+  const TriangleMesh& mesh_;
+  const GridSurface& grid_;
+  MapSamples& map_;
+  const MeshProjector& projector_;
+  const Adjacency& neighbours_;
+  const double scale_;
+  Adjacency triangles_;
+};
+
+// The corners of the flipped triangles and `rings` rings of neighbours around them.
+std::vector<uint32_t> foldRegion(const GridSurface& grid, const Adjacency& neighbours,
+                                 const std::vector<uint32_t>& flipped, int rings, std::vector<uint8_t>& inRegion) {
+  std::vector<uint32_t> region;
+  for (uint32_t t : flipped)
+    for (uint32_t v : triangleCorners(grid, t))
+      if (!inRegion[v]) inRegion[v] = 1, region.push_back(v);
+  for (int ring = 0; ring < rings; ++ring) {
+    const std::size_t size = region.size();
+    for (std::size_t i = 0; i < size; ++i)
+      for (uint32_t slot = neighbours.offsets[region[i]]; slot < neighbours.offsets[region[i] + 1]; ++slot)
+        if (const uint32_t w = neighbours.items[slot]; !inRegion[w]) inRegion[w] = 1, region.push_back(w);
+  }
+  for (uint32_t v : region) inRegion[v] = 0;
+  return region;
+}
+
+// Stronger projected uniform-Laplacian steps on `region`, the rest of the grid held.
+void laplacianSteps(MapSamples& map, const MeshProjector& projector, const Adjacency& neighbours,
+                    const std::vector<uint32_t>& region, const UntangleOptions& options) {
+  std::vector<glm::dvec3> next(region.size());
+  for (int step = 0; step < options.stepsPerRound; ++step) {
+    for (std::size_t i = 0; i < region.size(); ++i) {
+      const uint32_t v = region[i];
+      glm::dvec3 sum(0.0);
+      for (uint32_t slot = neighbours.offsets[v]; slot < neighbours.offsets[v + 1]; ++slot)
+        sum += map.position[neighbours.items[slot]];
+      const double count = double(neighbours.offsets[v + 1] - neighbours.offsets[v]);
+      const glm::dvec3 laplacian = map.position[v] - sum / count;
+      const glm::dvec3 normal = projector.normal(map.meshTriangle[v]);
+      next[i] = map.position[v] - options.step * (laplacian - glm::dot(laplacian, normal) * normal);
+    }
+    for (std::size_t i = 0; i < region.size(); ++i)
+      map.position[region[i]] = projector.project(next[i], map.meshTriangle[region[i]]);
+  }
+}
+
+// Sweeps of VertexRepair over the corners of the flipped triangles and their neighbours, pairs
+// of corners and then whole quads once single vertices are stuck. A move never raises the
+// count of flipped and sliver triangles around what it moves and touches no other triangle.
+void repairByVertexMoves(VertexRepair& repair, const GridSurface& grid, const Adjacency& neighbours,
+                         std::vector<uint32_t> flipped, std::vector<uint8_t>& inRegion, const UntangleOptions& options) {
+  for (int sweep = 0; sweep < options.vertexSweeps && !flipped.empty(); ++sweep) {
+    const std::vector<uint32_t> region = foldRegion(grid, neighbours, flipped, 1, inRegion);
+    bool moved = false;
+    for (uint32_t v : region) moved |= repair.improve(v);
+    if (!moved)  // pairs of corners
+      for (uint32_t t : flipped) {
+        const auto c = triangleCorners(grid, t);
+        for (int e = 0; e < 3; ++e) moved |= repair.improveGroup({c[e], c[(e + 1) % 3]});
+      }
+    if (!moved)  // whole quads
+      for (uint32_t t : flipped) {
+        const auto& q = grid.domain.quads[t / 2];
+        moved |= repair.improveGroup({q[0], q[1], q[2], q[3]});
+      }
+    if (!moved) break;
+    flipped = repair.flippedAround(region);  // only the region's triangles changed
+  }
+}
+
+}  // namespace
 
 UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                            const UntangleOptions& options) {
@@ -24,47 +246,25 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
     for (const auto& q : grid.domain.quads)
       for (int c = 0; c < 4; ++c) add(q[c], q[(c + 1) % 4]), add(q[(c + 1) % 4], q[c]);
   });
-  const auto triangleCorners = [&](uint32_t t) {
-    const auto& q = grid.domain.quads[t / 2];
-    return t % 2 == 0 ? std::array<uint32_t, 3>{q[0], q[1], q[2]} : std::array<uint32_t, 3>{q[0], q[2], q[3]};
-  };
   const MeshProjector projector(mesh);
+  VertexRepair repair(mesh, grid, map, projector, neighbours);
   MapSamples best = map;  // the fewest flips so far
   std::vector<uint8_t> inRegion(n, 0);
-  std::vector<glm::dvec3> next;
-  for (int round = 0; round < options.maxRounds && !flipped.empty(); ++round) {
-    // The region: the flipped triangles' corners and `rings` rings of neighbours around them.
-    std::vector<uint32_t> region;
-    for (uint32_t t : flipped)
-      for (uint32_t v : triangleCorners(t))
-        if (!inRegion[v]) inRegion[v] = 1, region.push_back(v);
-    for (int ring = 0; ring < options.firstRings + round; ++ring) {
-      const std::size_t size = region.size();
-      for (std::size_t i = 0; i < size; ++i)
-        for (uint32_t slot = neighbours.offsets[region[i]]; slot < neighbours.offsets[region[i] + 1]; ++slot)
-          if (const uint32_t w = neighbours.items[slot]; !inRegion[w]) inRegion[w] = 1, region.push_back(w);
+  // Round 0 only repairs vertex by vertex; each later round first smooths a wider region.
+  for (int round = 0; round <= options.maxRounds && !flipped.empty(); ++round) {
+    if (round > 0) {
+      laplacianSteps(map, projector, neighbours,
+                     foldRegion(grid, neighbours, flipped, options.firstRings + round - 1, inRegion), options);
+      flipped = flippedGridTriangles(mesh, grid, map);
     }
-    next.resize(region.size());
-    for (int step = 0; step < options.stepsPerRound; ++step) {
-      for (std::size_t i = 0; i < region.size(); ++i) {
-        const uint32_t v = region[i];
-        glm::dvec3 sum(0.0);
-        for (uint32_t slot = neighbours.offsets[v]; slot < neighbours.offsets[v + 1]; ++slot)
-          sum += map.position[neighbours.items[slot]];
-        const double count = double(neighbours.offsets[v + 1] - neighbours.offsets[v]);
-        const glm::dvec3 laplacian = map.position[v] - sum / count;
-        const glm::dvec3 normal = projector.normal(map.meshTriangle[v]);
-        next[i] = map.position[v] - options.step * (laplacian - glm::dot(laplacian, normal) * normal);
-      }
-      for (std::size_t i = 0; i < region.size(); ++i)
-        map.position[region[i]] = projector.project(next[i], map.meshTriangle[region[i]]);
+    if (options.vertexSweeps > 0) {
+      repairByVertexMoves(repair, grid, neighbours, flipped, inRegion, options);
+      flipped = flippedGridTriangles(mesh, grid, map);
     }
-    for (uint32_t v : region) inRegion[v] = 0;
-    flipped = flippedGridTriangles(mesh, grid, map);
     if (flipped.size() < result.flipsAfter) {
       best = map;
       result.flipsAfter = flipped.size();
-      result.rounds = round + 1;
+      result.rounds = round;
     }
   }
   map = std::move(best);

@@ -113,12 +113,19 @@ TEST(PolycubeMap, UntanglingRemovesAFoldAndLeavesTheRestAlone) {
   const cubist::MapSamples folded = result.map;
   const std::size_t flips = cubist::flippedGridTriangles(in.strokes.mesh, result.grid, result.map).size();
   ASSERT_GT(flips, ownFlips);
+  // The Laplacian rounds alone (no vertex repair), as the untangling was first built.
+  cubist::MapSamples laplacianOnly = folded;
+  cubist::UntangleOptions noRepair;
+  noRepair.vertexSweeps = 0;
+  const cubist::UntangleResult l = cubist::untangleMap(in.strokes.mesh, result.grid, laplacianOnly, noRepair);
   const cubist::UntangleResult u = cubist::untangleMap(in.strokes.mesh, result.grid, result.map);
   EXPECT_EQ(u.flipsBefore, flips);
-  std::printf("own %zu, with the fold %zu, after %zu in %d rounds\n", ownFlips, flips, u.flipsAfter, u.rounds);
-  // Measured: 2 own, 5 with the fold, 1 after: the made fold and one own fold are undone; the
-  // other, beside an ear loop's sample, survives every round.
-  EXPECT_LE(u.flipsAfter, ownFlips - 1);
+  std::printf("own %zu, with the fold %zu, after %zu in %d rounds (%zu by Laplacian rounds alone)\n", ownFlips, flips,
+              u.flipsAfter, u.rounds, l.flipsAfter);
+  // Measured: 2 own, 5 with the fold; the Laplacian rounds alone leave 1, beside an ear loop's
+  // sample; the vertex-by-vertex repair undoes that one too.
+  EXPECT_GE(l.flipsAfter, 1u);
+  EXPECT_EQ(u.flipsAfter, 0u);
   EXPECT_EQ(cubist::flippedGridTriangles(in.strokes.mesh, result.grid, result.map).size(), u.flipsAfter);
   // Far from the fold nothing moved.
   std::size_t moved = 0;

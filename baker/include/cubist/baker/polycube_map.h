@@ -59,16 +59,21 @@ struct SmoothingResult {
 SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                           const SmoothingOptions& options = {});
 
-// Folds left after the smoothing (beyond the paper): the vertices of flipped grid triangles
-// and a few rings around them take stronger uniform-Laplacian steps (projected onto M, the
-// rest of the grid held), the region growing by a ring each round until no element is
-// flipped. The round with the fewest flips is kept (none if no round has fewer); few rounds,
-// because wide regions of strong smoothing slide the grid off small features.
+// Folds left after the smoothing (beyond the paper), in rounds. Each round first repairs
+// vertex by vertex: a corner of a flipped grid triangle (or its neighbour) moves to the best of
+// a few projected positions toward its neighbours when that leaves fewer flipped or sliver
+// triangles around it, else less angle distortion; then pairs of corners and whole quads move
+// together. Folds that survive (crumpled caps at claw and toe tips, where M turns within a grid
+// edge) get, in the next round, stronger uniform-Laplacian steps on the flipped triangles and a
+// few rings around them (projected onto M, the rest of the grid held), a ring more each round,
+// before the repair runs again. The round with the fewest flips is kept (none if no round has
+// fewer); few rounds, because wide regions of strong smoothing slide the grid off small features.
 struct UntangleOptions {
   int maxRounds = 4;
   int firstRings = 2;
   int stepsPerRound = 40;
   double step = 0.5;
+  int vertexSweeps = 20;  // per round; 0: the Laplacian steps only
 };
 struct UntangleResult {
   int rounds = 0;  // of the kept map
@@ -80,6 +85,15 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
 // Indices of the flipped grid triangles (two per quad: (q0, q1, q2), (q0, q2, q3)), by the
 // test the metrics count.
 std::vector<uint32_t> flippedGridTriangles(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map);
+// The same test and the angle distortion for one grid triangle, for local repairs; `scale`
+// makes the total areas of S_n and its image match (gridAreaScale).
+double gridAreaScale(const GridSurface& grid, const MapSamples& map);
+struct GridTriangleQuality {
+  bool flipped = false;
+  double angleDistortion = 0.0;  // 0 when flipped
+};
+GridTriangleQuality gridTriangleQuality(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
+                                        uint32_t triangle, double scale);
 
 // Beyond the paper: phi relaxed toward an isometry of P onto M (as-rigid-as-possible energy)
 // by damped Gauss-Newton steps in M's tangent planes, each solved for the whole grid at once
