@@ -208,8 +208,10 @@ void laplacianSteps(MapSamples& map, const MeshProjector& projector, const Adjac
 }
 
 // Sweeps of VertexRepair over the corners of the flipped triangles and their neighbours, pairs
-// of corners and then whole quads once single vertices are stuck. A move never raises the
-// count of flipped and sliver triangles around what it moves and touches no other triangle.
+// of corners and then whole quads once single vertices are stuck. A single vertex's move never
+// raises the count of flipped and sliver triangles around it and touches no other triangle (a
+// group's counts a triangle two of its vertices share twice, so it only nearly holds there);
+// untangleMap counts the whole grid after every round and keeps the best.
 void repairByVertexMoves(VertexRepair& repair, const GridSurface& grid, const Adjacency& neighbours,
                          std::vector<uint32_t> flipped, std::vector<uint8_t>& inRegion, const UntangleOptions& options) {
   for (int sweep = 0; sweep < options.vertexSweeps && !flipped.empty(); ++sweep) {
