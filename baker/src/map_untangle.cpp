@@ -51,83 +51,39 @@ public:
 
   // Moves v to the best of a few candidate positions if that fits its triangles better.
   bool improve(uint32_t v) {
-    const VertexFit current = fit(v);
-    const glm::dvec3 start = map_.position[v];
+    const glm::dvec3 start = map_.position[v], centroid = neighbourCentroid(v);
     const uint32_t startTriangle = map_.meshTriangle[v];
-    const glm::dvec3 centroid = neighbourCentroid(v);
-    const uint32_t first = neighbours_.offsets[v], last = neighbours_.offsets[v + 1];
     // Each target is projected from v's own triangle and, toward a neighbour, from the
     // neighbour's too: across a claw thinner than a grid edge, v may sit on the wrong side.
-    std::vector<std::pair<glm::dvec3, uint32_t>> targets;
-    for (double t : {0.25, 0.5, 0.75, 1.0}) targets.emplace_back(start + t * (centroid - start), startTriangle);
-    for (uint32_t slot = first; slot < last; ++slot) {
+    std::vector<std::vector<Target>> moves;
+    for (double t : {0.25, 0.5, 0.75, 1.0}) moves.push_back({{start + t * (centroid - start), startTriangle}});
+    for (uint32_t slot = neighbours_.offsets[v]; slot < neighbours_.offsets[v + 1]; ++slot) {
       const uint32_t w = neighbours_.items[slot];
       for (double t : {0.25, 0.5, 0.9}) {
-        targets.emplace_back(start + t * (map_.position[w] - start), startTriangle);
-        targets.emplace_back(start + t * (map_.position[w] - start), map_.meshTriangle[w]);
+        moves.push_back({{start + t * (map_.position[w] - start), startTriangle}});
+        moves.push_back({{start + t * (map_.position[w] - start), map_.meshTriangle[w]}});
       }
     }
-    VertexFit best = current;
-    glm::dvec3 bestPosition = start;
-    uint32_t bestTriangle = startTriangle;
-    for (const auto& [target, from] : targets) {
-      uint32_t triangle = from;
-      map_.position[v] = projector_.project(target, triangle);
-      map_.meshTriangle[v] = triangle;
-      if (const VertexFit f = fit(v); f.betterThan(best)) best = f, bestPosition = map_.position[v], bestTriangle = triangle;
-    }
-    map_.position[v] = bestPosition;
-    map_.meshTriangle[v] = bestTriangle;
-    return bestPosition != start;
+    return takeBestMove({v}, moves);
   }
 
   // Moves a few grid vertices together, for folds no single vertex can undo: each toward its
   // neighbours' centroid, or all by the same step toward one of the first one's neighbours.
   bool improveGroup(const std::vector<uint32_t>& group) {
-    const auto groupFit = [&] {
-      VertexFit total;
-      for (uint32_t v : group) {
-        const VertexFit f = fit(v);
-        total.flipped += f.flipped;
-        total.distortion += f.distortion;
-      }
-      return total;
-    };
-    const std::size_t size = group.size();
-    std::vector<glm::dvec3> start(size), centroid(size);
-    std::vector<uint32_t> startTriangle(size);
-    for (std::size_t e = 0; e < size; ++e)
-      start[e] = map_.position[group[e]], startTriangle[e] = map_.meshTriangle[group[e]],
-      centroid[e] = neighbourCentroid(group[e]);
-    std::vector<std::vector<glm::dvec3>> targets;
+    std::vector<std::vector<Target>> moves;
     for (double t : {0.5, 1.0}) {
-      targets.emplace_back(size);
-      for (std::size_t e = 0; e < size; ++e) targets.back()[e] = start[e] + t * (centroid[e] - start[e]);
+      moves.emplace_back();
+      for (uint32_t v : group)
+        moves.back().push_back({map_.position[v] + t * (neighbourCentroid(v) - map_.position[v]), map_.meshTriangle[v]});
     }
+    const glm::dvec3 lead = map_.position[group[0]];
     for (uint32_t slot = neighbours_.offsets[group[0]]; slot < neighbours_.offsets[group[0] + 1]; ++slot)
       for (double t : {0.5, 0.9}) {
-        const glm::dvec3 step = t * (map_.position[neighbours_.items[slot]] - start[0]);
-        targets.emplace_back(size);
-        for (std::size_t e = 0; e < size; ++e) targets.back()[e] = start[e] + step;
+        const glm::dvec3 step = t * (map_.position[neighbours_.items[slot]] - lead);
+        moves.emplace_back();
+        for (uint32_t v : group) moves.back().push_back({map_.position[v] + step, map_.meshTriangle[v]});
       }
-    VertexFit best = groupFit();
-    std::vector<glm::dvec3> bestPosition = start;
-    std::vector<uint32_t> bestTriangle = startTriangle;
-    for (const auto& target : targets) {
-      for (std::size_t e = 0; e < size; ++e) {
-        uint32_t triangle = startTriangle[e];
-        map_.position[group[e]] = projector_.project(target[e], triangle);
-        map_.meshTriangle[group[e]] = triangle;
-      }
-      if (const VertexFit f = groupFit(); f.betterThan(best)) {
-        best = f;
-        for (std::size_t e = 0; e < size; ++e)
-          bestPosition[e] = map_.position[group[e]], bestTriangle[e] = map_.meshTriangle[group[e]];
-      }
-    }
-    for (std::size_t e = 0; e < size; ++e)
-      map_.position[group[e]] = bestPosition[e], map_.meshTriangle[group[e]] = bestTriangle[e];
-    return bestPosition != start;
+    return takeBestMove(group, moves);
   }
 
   // The flipped triangles among those around `vertices`.
@@ -143,6 +99,47 @@ public:
   }
 
 private:
+  // Where one vertex of a move goes: a point to project onto M, and the triangle to start from.
+  struct Target {
+    glm::dvec3 point;
+    uint32_t fromTriangle;
+  };
+
+  // Tries each move (a target per vertex of `group`) and keeps the one that fits the group's
+  // triangles best, if any fits better than where they are. Whether anything moved.
+  bool takeBestMove(const std::vector<uint32_t>& group, const std::vector<std::vector<Target>>& moves) {
+    const auto groupFit = [&] {
+      VertexFit total;
+      for (uint32_t v : group) {
+        const VertexFit f = fit(v);
+        total.flipped += f.flipped;
+        total.distortion += f.distortion;
+      }
+      return total;
+    };
+    const std::size_t size = group.size();
+    std::vector<glm::dvec3> start(size), bestPosition(size);
+    std::vector<uint32_t> bestTriangle(size);
+    for (std::size_t e = 0; e < size; ++e)
+      start[e] = bestPosition[e] = map_.position[group[e]], bestTriangle[e] = map_.meshTriangle[group[e]];
+    VertexFit best = groupFit();
+    for (const std::vector<Target>& move : moves) {
+      for (std::size_t e = 0; e < size; ++e) {
+        uint32_t triangle = move[e].fromTriangle;
+        map_.position[group[e]] = projector_.project(move[e].point, triangle);
+        map_.meshTriangle[group[e]] = triangle;
+      }
+      if (const VertexFit f = groupFit(); f.betterThan(best)) {
+        best = f;
+        for (std::size_t e = 0; e < size; ++e)
+          bestPosition[e] = map_.position[group[e]], bestTriangle[e] = map_.meshTriangle[group[e]];
+      }
+    }
+    for (std::size_t e = 0; e < size; ++e)
+      map_.position[group[e]] = bestPosition[e], map_.meshTriangle[group[e]] = bestTriangle[e];
+    return bestPosition != start;
+  }
+
   glm::dvec3 neighbourCentroid(uint32_t v) const {
     glm::dvec3 sum(0.0);
     const uint32_t first = neighbours_.offsets[v], last = neighbours_.offsets[v + 1];
