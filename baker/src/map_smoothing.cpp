@@ -10,6 +10,7 @@ namespace cubist {
 
 using detail::Adjacency;
 using detail::MeshProjector;
+using detail::tangentialLaplacianStep;
 
 SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                           const SmoothingOptions& options) {
@@ -41,15 +42,10 @@ SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, Map
   std::vector<glm::dvec3> next(n);
   for (int iteration = 1; iteration <= options.maxIterations; ++iteration) {
 #pragma omp parallel for schedule(static)
-    for (std::size_t v = 0; v < n; ++v) {
-      glm::dvec3 sum(0.0);
-      for (uint32_t slot = neighbours.offsets[v]; slot < neighbours.offsets[v + 1]; ++slot)
-        sum += map.position[neighbours.items[slot]];
-      const glm::dvec3 laplacian = map.position[v] - sum / double(neighbours.offsets[v + 1] - neighbours.offsets[v]);
-      const glm::dvec3& normal = projector.normal(map.meshTriangle[v]);
-      const glm::dvec3 tangential = laplacian - glm::dot(laplacian, normal) * normal;
-      next[v] = projector.project(map.position[v] - options.step * tangential, map.meshTriangle[v]);
-    }
+    for (std::size_t v = 0; v < n; ++v)
+      next[v] = projector.project(
+          tangentialLaplacianStep(map.position, neighbours, projector, uint32_t(v), map.meshTriangle[v], options.step),
+          map.meshTriangle[v]);
     map.position.swap(next);
     if (iteration % options.checkEvery == 0 || iteration == options.maxIterations) {
       const double angle = distortionMetrics(mesh, grid, map).angleDistortion;

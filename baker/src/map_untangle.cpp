@@ -11,6 +11,7 @@ namespace cubist {
 
 using detail::Adjacency;
 using detail::MeshProjector;
+using detail::tangentialLaplacianStep;
 
 namespace {
 
@@ -189,16 +190,9 @@ void laplacianSteps(MapSamples& map, const MeshProjector& projector, const Adjac
                     const std::vector<uint32_t>& region, const UntangleOptions& options) {
   std::vector<glm::dvec3> next(region.size());
   for (int step = 0; step < options.stepsPerRound; ++step) {
-    for (std::size_t i = 0; i < region.size(); ++i) {
-      const uint32_t v = region[i];
-      glm::dvec3 sum(0.0);
-      for (uint32_t slot = neighbours.offsets[v]; slot < neighbours.offsets[v + 1]; ++slot)
-        sum += map.position[neighbours.items[slot]];
-      const double count = double(neighbours.offsets[v + 1] - neighbours.offsets[v]);
-      const glm::dvec3 laplacian = map.position[v] - sum / count;
-      const glm::dvec3 normal = projector.normal(map.meshTriangle[v]);
-      next[i] = map.position[v] - options.step * (laplacian - glm::dot(laplacian, normal) * normal);
-    }
+    for (std::size_t i = 0; i < region.size(); ++i)
+      next[i] = tangentialLaplacianStep(map.position, neighbours, projector, region[i], map.meshTriangle[region[i]],
+                                        options.step);
     for (std::size_t i = 0; i < region.size(); ++i)
       map.position[region[i]] = projector.project(next[i], map.meshTriangle[region[i]]);
   }

@@ -96,4 +96,18 @@ private:
   std::vector<glm::dvec3> normals_;
 };
 
+// Where one explicit smoothing step takes grid vertex v before it is projected back onto M:
+// its uniform Laplacian, restricted to the tangent plane of the triangle it lies on, scaled by
+// `step`. Shared by the global smoothing and the untangling.
+inline glm::dvec3 tangentialLaplacianStep(const std::vector<glm::dvec3>& position, const Adjacency& neighbours,
+                                          const MeshProjector& projector, uint32_t v, uint32_t triangle,
+                                          double step) {
+  glm::dvec3 sum(0.0);
+  for (uint32_t slot = neighbours.offsets[v]; slot < neighbours.offsets[v + 1]; ++slot)
+    sum += position[neighbours.items[slot]];
+  const glm::dvec3 laplacian = position[v] - sum / double(neighbours.offsets[v + 1] - neighbours.offsets[v]);
+  const glm::dvec3& normal = projector.normal(triangle);
+  return position[v] - step * (laplacian - glm::dot(laplacian, normal) * normal);
+}
+
 }  // namespace cubist::detail
