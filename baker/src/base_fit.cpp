@@ -156,45 +156,67 @@ struct NormalEquations {
 
 // Face by face: a face's samples only see the control vertices around that face, so their
 // rows form a small dense block W whose Gram matrix W^T W is formed densely (fast) and then
-// scattered into the global sparse A^T A.
+// scattered into the global sparse A^T A. The faces run in parallel, each product on one
+// thread: Eigen does not split a product inside a parallel region, and splitting every small
+// one spun its threads badly whenever other bakes shared the cores (two armadillo bakes on
+// 2 cores: 20 s each for this stage, now 5 s; alone 1.9 s, now 1.6 s). The blocks are
+// scattered in face order, so the sums do not depend on the thread count.
+struct FaceBlock {
+  std::vector<int> support;  // the face's control vertices
+  Eigen::MatrixXd gram;
+  Eigen::MatrixX3d projected;
+};
+
+FaceBlock faceBlock(const SampleStencils& stencils, const std::vector<glm::dvec3>& targets, std::size_t f,
+                    std::vector<int>& localIndex) {
+  FaceBlock block;
+  const std::size_t begin = stencils.faceBegin[f], end = stencils.faceBegin[f + 1];
+  for (std::size_t e = stencils.rowBegin[begin]; e < stencils.rowBegin[end]; ++e) {
+    const int v = stencils.vertex[e];
+    if (localIndex[static_cast<std::size_t>(v)] < 0) {
+      localIndex[static_cast<std::size_t>(v)] = static_cast<int>(block.support.size());
+      block.support.push_back(v);
+    }
+  }
+  const auto rows = static_cast<Eigen::Index>(end - begin);
+  const auto cols = static_cast<Eigen::Index>(block.support.size());
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(rows, cols);
+  Eigen::MatrixX3d B(rows, 3);
+  for (std::size_t k = begin; k < end; ++k) {
+    const auto row = static_cast<Eigen::Index>(k - begin);
+    for (std::size_t e = stencils.rowBegin[k]; e < stencils.rowBegin[k + 1]; ++e)
+      W(row, localIndex[static_cast<std::size_t>(stencils.vertex[e])]) += stencils.weight[e];
+    const glm::dvec3& target = targets[stencils.order[k]];
+    B.row(row) << target.x, target.y, target.z;
+  }
+  block.gram = W.transpose() * W;
+  block.projected = W.transpose() * B;
+  for (int v : block.support) localIndex[static_cast<std::size_t>(v)] = -1;
+  return block;
+}
+
 NormalEquations normalEquations(const SampleStencils& stencils, const std::vector<glm::dvec3>& targets,
                                 std::size_t vertexCount) {
+  const std::size_t faces = stencils.faceBegin.size() - 1;
+  std::vector<FaceBlock> blocks(faces);
+#pragma omp parallel
+  {
+    std::vector<int> localIndex(vertexCount, -1);
+#pragma omp for schedule(dynamic, 4)
+    for (std::size_t f = 0; f < faces; ++f)
+      if (stencils.faceBegin[f] != stencils.faceBegin[f + 1]) blocks[f] = faceBlock(stencils, targets, f, localIndex);
+  }
   NormalEquations result;
   result.Atb = Eigen::MatrixX3d::Zero(static_cast<Eigen::Index>(vertexCount), 3);
   std::vector<Eigen::Triplet<double>> triplets;
-  std::vector<int> localIndex(vertexCount, -1);
-  std::vector<int> support;
-  for (std::size_t f = 0; f + 1 < stencils.faceBegin.size(); ++f) {
-    const std::size_t begin = stencils.faceBegin[f], end = stencils.faceBegin[f + 1];
-    if (begin == end) continue;
-    support.clear();
-    for (std::size_t e = stencils.rowBegin[begin]; e < stencils.rowBegin[end]; ++e) {
-      const int v = stencils.vertex[e];
-      if (localIndex[static_cast<std::size_t>(v)] < 0) {
-        localIndex[static_cast<std::size_t>(v)] = static_cast<int>(support.size());
-        support.push_back(v);
-      }
-    }
-    const auto rows = static_cast<Eigen::Index>(end - begin);
-    const auto cols = static_cast<Eigen::Index>(support.size());
-    Eigen::MatrixXd W = Eigen::MatrixXd::Zero(rows, cols);
-    Eigen::MatrixX3d B(rows, 3);
-    for (std::size_t k = begin; k < end; ++k) {
-      const auto row = static_cast<Eigen::Index>(k - begin);
-      for (std::size_t e = stencils.rowBegin[k]; e < stencils.rowBegin[k + 1]; ++e)
-        W(row, localIndex[static_cast<std::size_t>(stencils.vertex[e])]) += stencils.weight[e];
-      const glm::dvec3& target = targets[stencils.order[k]];
-      B.row(row) << target.x, target.y, target.z;
-    }
-    const Eigen::MatrixXd gram = W.transpose() * W;
-    const Eigen::MatrixX3d projected = W.transpose() * B;
+  for (const FaceBlock& block : blocks) {
+    const auto cols = static_cast<Eigen::Index>(block.support.size());
     for (Eigen::Index a = 0; a < cols; ++a) {
-      result.Atb.row(support[static_cast<std::size_t>(a)]) += projected.row(a);
+      result.Atb.row(block.support[static_cast<std::size_t>(a)]) += block.projected.row(a);
       for (Eigen::Index c = 0; c < cols; ++c)
-        triplets.emplace_back(support[static_cast<std::size_t>(a)], support[static_cast<std::size_t>(c)],
-                              gram(a, c));
+        triplets.emplace_back(block.support[static_cast<std::size_t>(a)], block.support[static_cast<std::size_t>(c)],
+                              block.gram(a, c));
     }
-    for (int v : support) localIndex[static_cast<std::size_t>(v)] = -1;
   }
   const auto n = static_cast<Eigen::Index>(vertexCount);
   result.AtA.resize(n, n);
