@@ -144,29 +144,37 @@ void writeDenseSurface(const std::filesystem::path& path, const QuadMesh& mesh) 
 SurfaceDistance measureSurfaceDistance(const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
                                        const QuadMesh& dense) {
   const double diagonal = boundingBox(mesh.positions).diagonal();
-  const SurfaceQuery denseQuery(triangulate(dense));
+  const SurfaceQuery denseQuery(triangulate(dense), BvhQuality::quick);
   double toDense = 0.0;
   const std::size_t meshSamples = mesh.positions.size() + mesh.triangles.size();
-#pragma omp parallel for reduction(max : toDense)
-  for (std::size_t i = 0; i < meshSamples; ++i) {
-    glm::dvec3 p;
-    if (i < mesh.positions.size()) {
-      p = mesh.positions[i];
-    } else {
-      const auto& f = mesh.triangles[i - mesh.positions.size()];
-      p = (mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3.0;
+#pragma omp parallel reduction(max : toDense)
+  {
+    CoherentClosestPoint closest(denseQuery, diagonal);
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < meshSamples; ++i) {
+      glm::dvec3 p;
+      if (i < mesh.positions.size()) {
+        p = mesh.positions[i];
+      } else {
+        const auto& f = mesh.triangles[i - mesh.positions.size()];
+        p = (mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3.0;
+      }
+      toDense = std::max(toDense, closest(p).distance);
     }
-    toDense = std::max(toDense, denseQuery.closestPoint(p)->distance);
   }
   double toMesh = 0.0;
   const auto& quads = dense.quads;
   const auto& x = dense.positions;
-#pragma omp parallel for reduction(max : toMesh)
-  for (std::size_t i = 0; i < quads.size(); ++i) {
-    const auto& q = quads[i];
-    const glm::dvec3 samples[4] = {x[q[0]], 0.25 * (x[q[0]] + x[q[1]] + x[q[2]] + x[q[3]]),
-                                   0.5 * (x[q[0]] + x[q[1]]), 0.5 * (x[q[1]] + x[q[2]])};
-    for (const glm::dvec3& p : samples) toMesh = std::max(toMesh, meshQuery.closestPoint(p)->distance);
+#pragma omp parallel reduction(max : toMesh)
+  {
+    CoherentClosestPoint closest(meshQuery, diagonal);
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < quads.size(); ++i) {
+      const auto& q = quads[i];
+      const glm::dvec3 samples[4] = {x[q[0]], 0.25 * (x[q[0]] + x[q[1]] + x[q[2]] + x[q[3]]),
+                                     0.5 * (x[q[0]] + x[q[1]]), 0.5 * (x[q[1]] + x[q[2]])};
+      for (const glm::dvec3& p : samples) toMesh = std::max(toMesh, closest(p).distance);
+    }
   }
   SurfaceDistance d;
   d.meshToSurface = toDense / diagonal;

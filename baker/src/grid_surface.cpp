@@ -15,29 +15,41 @@ GridSurface refinePolycubeSurface(const Polycube& polycube, const PolycubeSurfac
   grid.resolution = r;
   // Grid vertices sit on the lattice refined baseSplit * r times: weld on integer keys.
   const double scale = double(polycube.baseSplit * r) / polycube.cellSize;
+  // Only a base quad's border can be shared with another quad, so only border vertices go
+  // through the weld table; interior ones are new by construction.
   std::unordered_map<uint64_t, uint32_t> vertexOfKey;
-  auto vertexAt = [&](const glm::dvec3& p, uint32_t face, glm::dvec2 uv) {
+  vertexOfKey.reserve(surface.mesh.quads.size() * std::size_t(2 * r));
+  const std::size_t perQuad = std::size_t((r + 1) * (r + 1));
+  grid.domain.positions.reserve(surface.mesh.quads.size() * std::size_t(r * r) + 2);  // V = F + 2 - 2g
+  grid.vertexUv.reserve(grid.domain.positions.capacity());
+  grid.vertexBaseFace.reserve(grid.domain.positions.capacity());
+  grid.domain.quads.reserve(surface.mesh.quads.size() * std::size_t(r * r));
+  grid.quadBaseFace.reserve(grid.domain.quads.capacity());
+  auto vertexAt = [&](const glm::dvec3& p, uint32_t face, glm::dvec2 uv, bool border) {
     const glm::dvec3 q = glm::transpose(polycube.rotation) * (p - polycube.origin) * scale;
-    const auto key = [](double x) { return uint64_t(int64_t(std::llround(x)) + (1ll << 20)) & 0x1fffff; };
-    const uint64_t k = (key(q.x) << 42) | (key(q.y) << 21) | key(q.z);
-    auto [it, inserted] = vertexOfKey.try_emplace(k, uint32_t(grid.domain.positions.size()));
-    if (inserted) {
-      const glm::dvec3 lattice(double(std::llround(q.x)), double(std::llround(q.y)), double(std::llround(q.z)));
-      grid.domain.positions.push_back(polycube.origin + polycube.rotation * (lattice / scale));
-      grid.vertexUv.push_back(uv);
-      grid.vertexBaseFace.push_back(face);
+    const uint32_t next = uint32_t(grid.domain.positions.size());
+    if (border) {
+      const auto key = [](double x) { return uint64_t(int64_t(std::llround(x)) + (1ll << 20)) & 0x1fffff; };
+      const uint64_t k = (key(q.x) << 42) | (key(q.y) << 21) | key(q.z);
+      const auto [it, inserted] = vertexOfKey.try_emplace(k, next);
+      if (!inserted) return it->second;
     }
-    return it->second;
+    const glm::dvec3 lattice(double(std::llround(q.x)), double(std::llround(q.y)), double(std::llround(q.z)));
+    grid.domain.positions.push_back(polycube.origin + polycube.rotation * (lattice / scale));
+    grid.vertexUv.push_back(uv);
+    grid.vertexBaseFace.push_back(face);
+    return next;
   };
   for (uint32_t f = 0; f < surface.mesh.quads.size(); ++f) {
     const auto& quad = surface.mesh.quads[f];
     const glm::dvec3 a = surface.mesh.positions[quad[0]], b = surface.mesh.positions[quad[1]],
                      d = surface.mesh.positions[quad[3]];
-    std::vector<uint32_t> ids(std::size_t((r + 1) * (r + 1)));
+    std::vector<uint32_t> ids(perQuad);
     for (int j = 0; j <= r; ++j)
       for (int i = 0; i <= r; ++i) {
         const glm::dvec2 uv(double(i) / r, double(j) / r);
-        ids[std::size_t(j * (r + 1) + i)] = vertexAt(a + (b - a) * uv.x + (d - a) * uv.y, f, uv);
+        const bool border = i == 0 || j == 0 || i == r || j == r;
+        ids[std::size_t(j * (r + 1) + i)] = vertexAt(a + (b - a) * uv.x + (d - a) * uv.y, f, uv, border);
       }
     for (int j = 0; j < r; ++j)
       for (int i = 0; i < r; ++i) {

@@ -42,20 +42,46 @@ public:
       for (uint32_t t = 0; t < mesh.triangles.size(); ++t)
         for (uint32_t v : mesh.triangles[t]) add(v, t);
     });
-    normals_.resize(mesh.triangles.size());
+    frames_.resize(mesh.triangles.size());
     for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
       const auto& f = mesh.triangles[t];
-      const glm::dvec3 n = glm::cross(mesh.positions[f[1]] - mesh.positions[f[0]], mesh.positions[f[2]] - mesh.positions[f[0]]);
+      const glm::dvec3 a = mesh.positions[f[0]], e1 = mesh.positions[f[1]] - a, e2 = mesh.positions[f[2]] - a;
+      const glm::dvec3 n = glm::cross(e1, e2);
       const double length = glm::length(n);
-      normals_[t] = length > 0.0 ? n / length : n;
+      TriangleFrame& frame = frames_[t];
+      frame.origin = a;
+      if (!(length > 0.0)) continue;  // degenerate: zero normal and duals, so every point walks
+      frame.normal = n / length;
+      // Dual vectors in the plane: dot(e1, firstDual) = 1, dot(e2, firstDual) = 0, and so on.
+      frame.firstDual = glm::cross(e2, frame.normal) / length;
+      frame.secondDual = glm::cross(frame.normal, e1) / length;
     }
   }
 
   // Closest point on M to p, searching outward from triangle `t` (updated in place).
   glm::dvec3 project(const glm::dvec3& p, uint32_t& t) const {
-    // Most steps stay inside their triangle: its closest point is then interior and final.
-    const glm::dvec3 w = barycentricOf(p, t);
-    if (w.x > 0.0 && w.y > 0.0 && w.z > 0.0) return pointAt(t, w);
+    // Most steps stay inside their triangle: its closest point is then the point's foot on
+    // the triangle's plane, and final. Precomputed dual vectors make that test a few dot
+    // products; the walk below does the general closest-point search.
+    glm::dvec3 weights;
+    if (footInside(p, t, weights)) return foot(p, t);
+    // It left t across one edge: then its foot most often lies in the triangle across that edge.
+    const int below = int(weights.x <= 0.0) + int(weights.y <= 0.0) + int(weights.z <= 0.0);
+    if (below == 1) {
+      const int corner = weights.x <= 0.0 ? 0 : weights.y <= 0.0 ? 1 : 2;
+      const auto& f = mesh_.triangles[t];
+      const uint32_t a = f[std::size_t(corner + 1) % 3], b = f[std::size_t(corner + 2) % 3];
+      for (uint32_t slot = trianglesOfVertex_.offsets[a]; slot < trianglesOfVertex_.offsets[a + 1]; ++slot) {
+        const uint32_t across = trianglesOfVertex_.items[slot];
+        const auto& g = mesh_.triangles[across];
+        if (across == t || (g[0] != b && g[1] != b && g[2] != b)) continue;
+        if (footInside(p, across, weights)) {
+          t = across;
+          return foot(p, t);
+        }
+        break;
+      }
+    }
     double best = distanceTo(p, t);
     for (int walk = 0; walk < 16; ++walk) {
       const uint32_t start = t;
@@ -74,9 +100,22 @@ public:
   }
 
   // Unit normal of triangle t (zero for a degenerate one).
-  const glm::dvec3& normal(uint32_t t) const { return normals_[t]; }
+  const glm::dvec3& normal(uint32_t t) const { return frames_[t].normal; }
 
 private:
+  // Whether p's foot on triangle t's plane lies inside t; `weights` are its barycentric ones.
+  bool footInside(const glm::dvec3& p, uint32_t t, glm::dvec3& weights) const {
+    const TriangleFrame& frame = frames_[t];
+    const glm::dvec3 offset = p - frame.origin;
+    weights.y = glm::dot(offset, frame.firstDual);
+    weights.z = glm::dot(offset, frame.secondDual);
+    weights.x = 1.0 - weights.y - weights.z;
+    return weights.x > 0.0 && weights.y > 0.0 && weights.z > 0.0;
+  }
+  glm::dvec3 foot(const glm::dvec3& p, uint32_t t) const {
+    const TriangleFrame& frame = frames_[t];
+    return p - glm::dot(p - frame.origin, frame.normal) * frame.normal;
+  }
   glm::dvec3 barycentricOf(const glm::dvec3& p, uint32_t t) const {
     const auto& f = mesh_.triangles[t];
     return closestPointBarycentric(p, mesh_.positions[f[0]], mesh_.positions[f[1]], mesh_.positions[f[2]]);
@@ -91,9 +130,13 @@ private:
     return glm::dot(d, d);
   }
 
+  struct TriangleFrame {
+    glm::dvec3 origin{0.0}, firstDual{0.0}, secondDual{0.0}, normal{0.0};
+  };
+
   const TriangleMesh& mesh_;
   Adjacency trianglesOfVertex_;
-  std::vector<glm::dvec3> normals_;
+  std::vector<TriangleFrame> frames_;
 };
 
 // Where one explicit smoothing step takes grid vertex v before it is projected back onto M:

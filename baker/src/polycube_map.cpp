@@ -108,22 +108,26 @@ MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery
 
   const std::size_t n = grid.domain.positions.size();
   MapSamples samples{std::vector<glm::dvec3>(n), std::vector<uint32_t>(n)};
-#pragma omp parallel for schedule(static)
-  for (std::size_t v = 0; v < n; ++v) {
-    const auto onP = polycubeQuery.closestPoint(grid.domain.positions[v]);
-    CUBIST_ASSERT(onP.has_value(), "an unbounded query always finds a point");
-    const auto [k, local] = localOf[onP->triangle];
-    const auto& corners = segmentation.polycubePatches[k].triangles[local];
-    const glm::dvec2 uv = onP->barycentric.x * maps[k].polycubeUv[corners[0]] +
-                          onP->barycentric.y * maps[k].polycubeUv[corners[1]] +
-                          onP->barycentric.z * maps[k].polycubeUv[corners[2]];
-    const auto found = locators[k].locate(uv);
-    const uint32_t t = segmentation.meshPatches[k].triangleOrigin[found.triangle];
-    const auto& tri = mesh.triangles[t];
-    samples.position[v] = found.barycentric.x * mesh.positions[tri[0]] +
-                          found.barycentric.y * mesh.positions[tri[1]] +
-                          found.barycentric.z * mesh.positions[tri[2]];
-    samples.meshTriangle[v] = t;
+  const double scale = boundingBox(polycube.positions).diagonal();
+#pragma omp parallel
+  {
+    CoherentClosestPoint closestOnP(polycubeQuery, scale);
+#pragma omp for schedule(static)
+    for (std::size_t v = 0; v < n; ++v) {
+      const SurfacePoint onP = closestOnP(grid.domain.positions[v]);
+      const auto [k, local] = localOf[onP.triangle];
+      const auto& corners = segmentation.polycubePatches[k].triangles[local];
+      const glm::dvec2 uv = onP.barycentric.x * maps[k].polycubeUv[corners[0]] +
+                            onP.barycentric.y * maps[k].polycubeUv[corners[1]] +
+                            onP.barycentric.z * maps[k].polycubeUv[corners[2]];
+      const auto found = locators[k].locate(uv);
+      const uint32_t t = segmentation.meshPatches[k].triangleOrigin[found.triangle];
+      const auto& tri = mesh.triangles[t];
+      samples.position[v] = found.barycentric.x * mesh.positions[tri[0]] +
+                            found.barycentric.y * mesh.positions[tri[1]] +
+                            found.barycentric.z * mesh.positions[tri[2]];
+      samples.meshTriangle[v] = t;
+    }
   }
   return samples;
 }

@@ -79,7 +79,7 @@ glm::dvec3 closestPointBarycentric(const glm::dvec3& p, const glm::dvec3& a, con
   return {va / sum, vb / sum, vc / sum};
 }
 
-SurfaceQuery::SurfaceQuery(const TriangleMesh& mesh) : mesh_(mesh) {
+SurfaceQuery::SurfaceQuery(TriangleMesh mesh, BvhQuality quality) : mesh_(std::move(mesh)) {
   CUBIST_ASSERT(!mesh_.triangles.empty(), "SurfaceQuery over an empty mesh");
   for (const glm::dvec3& p : mesh_.positions)
     CUBIST_ASSERT(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z), "non-finite mesh position");
@@ -90,7 +90,7 @@ SurfaceQuery::SurfaceQuery(const TriangleMesh& mesh) : mesh_(mesh) {
   device_ = device;
   RTCScene scene = rtcNewScene(device);
   scene_ = scene;
-  rtcSetSceneBuildQuality(scene, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneBuildQuality(scene, quality == BvhQuality::thorough ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_LOW);
   RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                                3 * sizeof(float), mesh_.positions.size()));
@@ -157,6 +157,16 @@ std::optional<SurfacePoint> SurfaceQuery::closestPoint(const glm::dvec3& p, doub
   state.best.distance = glm::length(state.best.point - p);
   if (state.best.distance > maxDistance) return std::nullopt;
   return state.best;
+}
+
+SurfacePoint CoherentClosestPoint::operator()(const glm::dvec3& p) {
+  std::optional<SurfacePoint> found;
+  if (havePrevious_) found = query_.closestPoint(p, glm::distance(p, previous_) + slack_);
+  if (!found) found = query_.closestPoint(p);
+  CUBIST_ASSERT(found.has_value(), "an unbounded query always finds a point");
+  previous_ = found->point;
+  havePrevious_ = true;
+  return *found;
 }
 
 std::optional<RayHit> SurfaceQuery::intersect(const glm::dvec3& origin, const glm::dvec3& direction, double tMin,

@@ -12,6 +12,7 @@
 #include "cubist/engine/error.h"
 #include "cubist/runtime/view.h"
 #include "draw_mesh.h"
+#include "image_compare.h"
 #include "runtime_test_support.h"
 #include "window_controls.h"
 
@@ -208,6 +209,36 @@ TEST_F(Offscreen, UniformLevelsAndSpacingsDrawTheSameSurface) {
       differCoarse += pixel(equal, x, y) != pixel(coarse, x, y);
     }
   EXPECT_GT(differCoarse, 3 * differ) << "level 12 and 11.5 are nearly the same picture; level 2 is not";
+}
+
+
+// The golden comparison applies the tolerance it states: a few stray pixels pass, more than
+// the failing fraction fails, and so does a faint tint over the whole image.
+TEST(GoldenComparison, AppliesTheFailingFractionAndTheMeanError) {
+  using runtime::RgbaImage, runtime::writePng;
+  RgbaImage golden{100, 100, std::vector<uint8_t>(100 * 100 * 4, 128)};
+  for (std::size_t i = 3; i < golden.pixels.size(); i += 4) golden.pixels[i] = 255;  // opaque: PNG stores it as is
+  const std::filesystem::path dir = runtimeOutputDir() / "golden-comparison";
+  std::filesystem::create_directories(dir);
+  writePng(dir / "golden.png", golden);
+  int run = 0;  // a new file each time: OpenImageIO caches images by name
+  const auto compareWith = [&](const RgbaImage& actual) {
+    const std::filesystem::path path = dir / ("actual-" + std::to_string(++run) + ".png");
+    writePng(path, actual);
+    return compareToGolden(path, dir / "golden.png", ImageTolerance{}, dir, "comparison");
+  };
+  RgbaImage actual = golden;
+  EXPECT_TRUE(compareWith(actual).passed);
+  for (int pixel = 0; pixel < 40; ++pixel) actual.pixels[std::size_t(pixel) * 4 * 97] = 255;  // 0.4% of the pixels
+  const ImageComparison stray = compareWith(actual);
+  EXPECT_TRUE(stray.passed) << stray.summary;
+  for (int pixel = 40; pixel < 60; ++pixel) actual.pixels[std::size_t(pixel) * 4 * 97] = 255;  // 0.6%
+  EXPECT_FALSE(compareWith(actual).passed);
+  RgbaImage tinted = golden;
+  for (std::size_t i = 0; i < tinted.pixels.size(); ++i)
+    if (i % 4 != 3) tinted.pixels[i] += 2;  // each channel under the pixel threshold
+  const ImageComparison tint = compareWith(tinted);
+  EXPECT_FALSE(tint.passed) << tint.summary;
 }
 
 }  // namespace

@@ -62,7 +62,9 @@ ImageComparison compareToGolden(const std::filesystem::path& actualPath, const s
       OIIO::ImageBufAlgo::compare(actual, golden, tolerance.pixelThreshold, tolerance.pixelThreshold);
   const double pixels = static_cast<double>(a.width) * a.height;
   const double failingFraction = static_cast<double>(c.nfail) / pixels;
-  result.passed = !c.error && failingFraction <= tolerance.maxFailingFraction && c.meanerror <= tolerance.maxMeanError;
+  // OIIO sets c.error as soon as one pixel passes the fail threshold, which would make the
+  // failing-pixel fraction below dead; the sizes were checked above, so the tolerance decides.
+  result.passed = failingFraction <= tolerance.maxFailingFraction && c.meanerror <= tolerance.maxMeanError;
   std::ostringstream s;
   s << name << ": " << c.nfail << " of " << static_cast<long>(pixels) << " pixels differ by more than "
     << tolerance.pixelThreshold * 255.0f << "/255 (" << failingFraction * 100.0 << "%, allowed "

@@ -27,12 +27,17 @@ struct RayHit {
   glm::dvec3 geometricNormal{0.0};  // unit, from the triangle's CCW winding
 };
 
-// Move-only owner of an Embree device and scene built over a copy of `mesh`.
+// How much work Embree puts into the BVH: `thorough` (spatial splits) pays off over millions
+// of queries on one mesh; `quick` builds several times faster for a surface that is queried
+// about as many times as it has triangles.
+enum class BvhQuality { thorough, quick };
+
+// Move-only owner of an Embree device and scene built over its own copy of `mesh`.
 class SurfaceQuery {
 public:
   // Asserts that the mesh is non-empty with finite positions and valid indices (the loaders
   // check those). Throws InputError if Embree cannot start.
-  explicit SurfaceQuery(const TriangleMesh& mesh);
+  explicit SurfaceQuery(TriangleMesh mesh, BvhQuality quality = BvhQuality::thorough);
   ~SurfaceQuery();
   SurfaceQuery(SurfaceQuery&& other) noexcept;
   SurfaceQuery& operator=(SurfaceQuery&& other) noexcept;
@@ -55,6 +60,23 @@ private:
   TriangleMesh mesh_;
   void* device_ = nullptr;  // RTCDevice, kept opaque so that users need no Embree headers
   void* scene_ = nullptr;   // RTCScene
+};
+
+// Exact closest points for a run of nearby query points (one per thread). The previous
+// answer is a point of the surface, so its distance to the next query point bounds that
+// point's distance: the BVH search starts with that radius instead of an unbounded one, which
+// prunes most of the tree. The slack (relative to `scale`, the surface's size) covers the
+// float rounding of Embree's query point; the answer is the one an unbounded query gives.
+class CoherentClosestPoint {
+public:
+  CoherentClosestPoint(const SurfaceQuery& query, double scale) : query_(query), slack_(1e-6 * scale) {}
+  SurfacePoint operator()(const glm::dvec3& p);
+
+private:
+  const SurfaceQuery& query_;
+  double slack_;
+  glm::dvec3 previous_{0.0};
+  bool havePrevious_ = false;
 };
 
 // Closest point on triangle (a, b, c) to p, as barycentric weights of a, b, c.
