@@ -140,6 +140,7 @@ void checkGenus(const BakeOptions& options, const PolycubeSurface& surface,
 struct StrokeInput {
   std::string name;
   bool latticeAlongNormals = false;  // StrokeFile::latticeAlongNormals
+  bool relax = false;                // StrokeFile::relax, then --relax / --no-relax
   SnappedStrokes snapped;
   json report;
 };
@@ -186,6 +187,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
   const std::vector<TunnelLoopPair> tunnels =
       addTunnelStrokes(file, mesh, polycubeTriangles, genus, cubesAlongLongestAxis(polycube), in.name, tunnelOptions);
   in.latticeAlongNormals = file.latticeAlongNormals;
+  in.relax = !options.noRelax && (options.relax || file.relax);
   in.snapped = snapStrokes(file, mesh, polycubeTriangles,
                            {.snapToleranceFraction = options.snapToleranceFraction}, in.name);
   in.report = {{"path", path ? path->string() : ""},
@@ -193,6 +195,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
                {"content_hash", source.generated ? textHash(*source.generated) : (path ? contentHash(*path) : "")},
                {"strokes_in_file", sketched},
                {"lattice_pairing", file.latticeAlongNormals ? "normal" : "closest"},
+               {"relax", file.relax},
                {"tunnel_loops", tunnelReport(tunnels)},
                {"strokes_after_crossing_splits", in.snapped.meshStrokes.size()},
                {"crossings", in.snapped.crossingCount},
@@ -207,7 +210,6 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options) {
   mapOptions.smoothing.maxIterations = options.smoothingIterations;
   mapOptions.smoothing.step = options.smoothingStep;
   mapOptions.optimize = options.optimise;
-  mapOptions.relax = options.relax;
   mapOptions.relaxation.patchScaleBlend = options.relaxPatchScale;
   mapOptions.discs.stretchIterations = options.stretchIterations;
   mapOptions.latticeSamples = options.latticeSamples;
@@ -434,6 +436,7 @@ void runBake(const BakeOptions& options) {
 
   PolycubeMapOptions mapOptions = mapOptionsOf(options);
   mapOptions.latticeAlongNormals = strokeInput.latticeAlongNormals;
+  mapOptions.relax = strokeInput.relax;
   mapOptions.debugDir = options.debugDir;
   const PolycubeMapResult map = buildPolycubeMap(strokes, polycube, surface, mapOptions, strokesName, &timer);
   report["polycube_map"] = mapReport(options, map);
@@ -496,6 +499,7 @@ void runBake(const BakeOptions& options) {
     for (MorphState& state : morphs) {
       PolycubeMapOptions morphOptions = mapOptionsOf(options);
       morphOptions.latticeAlongNormals = state.strokes.latticeAlongNormals;
+      morphOptions.relax = state.strokes.relax;
       const PolycubeMapResult morphMap =
           buildPolycubeMap(state.strokes.snapped, polycube, surface, morphOptions, state.strokes.name, &timer);
       timer.begin("morph target displacement");

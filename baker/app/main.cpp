@@ -66,7 +66,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--relax", options.relax,
                "relax phi toward an isometry P -> M (as-rigid-as-possible, stroke samples held by springs) "
-               "before the smoothing: much lower area distortion (beyond the paper)");
+               "before the smoothing: much lower area distortion (beyond the paper); the default where "
+               "strokes.json says \"relax\": true, as automatic strokes do");
+  app.add_flag("--no-relax", options.noRelax, "no relaxation, even where strokes.json asks for it")
+      ->excludes("--relax");
   app.add_option("--relax-patch-scale", options.relaxPatchScale,
                  "with --relax: 0 pulls phi toward one isometry of P scaled to M's area; 1 scales each "
                  "patch of P to its patch of M instead (keeps short runs of cubes from pulling off limb tips)")

@@ -374,8 +374,9 @@ AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polyc
                   ", \"polycube\": " + point(p) + "}";
     }
   }
-  // The lattice vertices of a voxel polycube lie within a cell of M: pair them along normals.
-  out.json = "{\n  \"format\": \"cubist-strokes\", \"version\": 1,\n  \"lattice_pairing\": \"normal\",\n  \"control_points\": [" + controls +
+  // The lattice vertices of a voxel polycube lie within a cell of M: pair them along normals,
+  // and relax the map (nothing to slide off).
+  out.json = "{\n  \"format\": \"cubist-strokes\", \"version\": 1,\n  \"lattice_pairing\": \"normal\", \"relax\": true,\n  \"control_points\": [" + controls +
              (controls.empty() ? "" : "\n  ") + "],\n  \"strokes\": []\n}\n";
   out.file = parseStrokes(out.json, "automatic strokes");
   return out;

@@ -109,6 +109,10 @@ StrokeFile parseStrokes(std::string_view text, const std::string& source) {
       fail(source, "field 'lattice_pairing' must be \"closest\" or \"normal\", got " + pairing->dump());
     file.latticeAlongNormals = *pairing == "normal";
   }
+  if (const auto relax = root.find("relax"); relax != root.end()) {
+    if (!relax->is_boolean()) fail(source, "field 'relax' must be true or false, got " + relax->dump());
+    file.relax = relax->get<bool>();
+  }
   if (const auto strokes = root.find("strokes"); strokes != root.end() && !strokes->is_null()) {
     if (!strokes->is_array()) fail(source, "field 'strokes' must be an array, got " + strokes->dump());
     for (std::size_t i = 0; i < strokes->size(); ++i) file.strokes.push_back(parseStroke((*strokes)[i], i, source));

@@ -53,6 +53,12 @@ protected:
     EXPECT_GT(r["polycube"]["squares"].get<int>(), 100);
     EXPECT_LT(r["polycube"]["squares"].get<int>(), 400);
     EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
+    // Automatic strokes ask for the relaxation; with it the distortion is inside the issue's
+    // bounds (angle 1.15, area 1.25) even at these small settings (measured 1.04-1.07 for both).
+    EXPECT_EQ(r["strokes"]["relax"], true);
+    EXPECT_GT(r["polycube_map"]["relaxation_iterations"].get<int>(), 0);
+    EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.1);
+    EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.12);
     std::printf("automatic genus %d: %d squares, angle %.4f area %.4f hausdorff %.5f\n", genus,
                 r["polycube"]["squares"].get<int>(), r["polycube_map"]["angle_distortion"].get<double>(),
                 r["polycube_map"]["area_distortion"].get<double>(), r["polycube_map"]["hausdorff"].get<double>());
@@ -88,9 +94,19 @@ TEST_F(AutomaticBake, ThreeHolesIsFlipFree) {
 TEST_F(AutomaticBake, SpotIsFlipFree) {
   const auto r = bake(kMeshes / "spot.obj");
   expectAutomaticAndFlipFree(r, 0);
-  // Measured 0.049: at 200 squares the horns and ears are a cell or less, not yet the
-  // issue's 0.006.
+  // Measured 0.045: at 200 squares the horns and ears are a cell or less, not yet the
+  // issue's 0.006 (500 squares, 5 levels reach 0.0009).
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.06);
+}
+
+TEST_F(AutomaticBake, NoRelaxOverridesTheAutomaticStrokes) {
+  const auto r = bake(kMeshes / "3holes.off", {"--no-relax"});
+  EXPECT_EQ(r["strokes"]["relax"], true);  // what the file asks for ...
+  EXPECT_EQ(r["polycube_map"]["relaxation_iterations"], 0);  // ... and what the bake did
+  const auto both = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "3holes.off").string(), "--relax", "--no-relax",
+                                "-o", (dir_ / "both.cubist").string()});
+  EXPECT_NE(both.exitCode, 0);
+  EXPECT_NE(both.output.find("excludes"), std::string::npos) << both.output;
 }
 
 TEST_F(AutomaticBake, RotatedBunnyGetsAPolycubeOnItsPrincipalAxes) {
@@ -119,9 +135,8 @@ TEST_F(AutomaticBake, RotatedBunnyGetsAPolycubeOnItsPrincipalAxes) {
   const auto r = bake(dir_ / "bunny-turned.off", {"--align", "pca"});
   EXPECT_EQ(r["polycube"]["align"], "pca");
   EXPECT_EQ(r["polycube"]["genus"], 0);
-  // Not asserted flip-free: measured 36 flips here (0 for the same turn rounded to 9 digits,
-  // 219 with --align none); lattice correspondences on voxel polycubes are not yet robust.
-  EXPECT_LT(r["polycube_map"]["flipped_elements"].get<int>(), 200);
+  // Measured 0 flips with the relaxation (36 before it; 219 with --align none).
+  EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
   const auto polycube = nlohmann::json::parse(bytesOf(dir_ / "out.polycube.json"));
   ASSERT_TRUE(polycube.contains("rotation"));
   // Its first axis (a column) is the turned bunny's longest direction, not a world axis.

@@ -71,6 +71,14 @@ TEST(Strokes, LatticePairingIsClosestUnlessTheFileSaysNormal) {
             std::string::npos);
 }
 
+TEST(Strokes, RelaxIsOffUnlessTheFileAsks) {
+  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").relax);
+  EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "relax": true})", "s.json").relax);
+  EXPECT_NE(parseError(R"({"format": "cubist-strokes", "version": 1, "relax": "yes"})")
+                .find("strokes.json: field 'relax' must be true or false, got \"yes\""),
+            std::string::npos);
+}
+
 TEST(Strokes, ParseErrors) {
   EXPECT_EQ(parseError(strokeJson("")), "(no error)");
   EXPECT_EQ(parseError(R"({"format": "cubist-strokes", "version": 1})"), "(no error)");

@@ -45,6 +45,10 @@ struct StrokeFile {
   // vertices are paired with M where they serve as samples (PolycubeMapOptions::
   // latticeAlongNormals). Automatic bakes write "normal"; an addition to DESIGN.md's contract.
   bool latticeAlongNormals = false;
+  // Optional "relax": true asks the bake to relax phi toward an isometry (cubist-bake --relax;
+  // --no-relax overrides it). Automatic bakes write true: their polycube lies within a cell of
+  // M, so there is nothing for the relaxation to slide off. An addition to DESIGN.md's contract.
+  bool relax = false;
 };
 
 // Parse and validate strokes.json. Throws InputError naming the file, the stroke (index and
