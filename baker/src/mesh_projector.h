@@ -148,7 +148,11 @@ inline glm::dvec3 tangentialLaplacianStep(const std::vector<glm::dvec3>& positio
   glm::dvec3 sum(0.0);
   for (uint32_t slot = neighbours.offsets[v]; slot < neighbours.offsets[v + 1]; ++slot)
     sum += position[neighbours.items[slot]];
-  const glm::dvec3 laplacian = position[v] - sum / double(neighbours.offsets[v + 1] - neighbours.offsets[v]);
+  // Most grid vertices have four neighbours: a product by 1/4 is the same number as the
+  // quotient by 4, without a division's latency in the smoothing's innermost loop.
+  const uint32_t count = neighbours.offsets[v + 1] - neighbours.offsets[v];
+  const glm::dvec3 mean = count == 4 ? sum * 0.25 : sum / double(count);
+  const glm::dvec3 laplacian = position[v] - mean;
   const glm::dvec3& normal = projector.normal(triangle);
   return position[v] - step * (laplacian - glm::dot(laplacian, normal) * normal);
 }
