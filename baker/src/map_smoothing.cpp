@@ -12,6 +12,11 @@ using detail::Adjacency;
 using detail::MeshProjector;
 using detail::tangentialLaplacianStep;
 
+// The step waits mostly on loading the vertex's triangle frame (M's triangles are visited in
+// grid order, not in their own); asking for it this many vertices ahead overlaps the loads
+// (armadillo: 6.4 -> 5.0 s on two threads, 8.5 -> 6.5 s on one; 64 or more was slower).
+constexpr std::size_t kPrefetchDistance = 32;
+
 SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                           const SmoothingOptions& options) {
   const std::size_t n = map.position.size();
@@ -42,10 +47,12 @@ SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, Map
   std::vector<glm::dvec3> next(n);
   for (int iteration = 1; iteration <= options.maxIterations; ++iteration) {
 #pragma omp parallel for schedule(static)
-    for (std::size_t v = 0; v < n; ++v)
+    for (std::size_t v = 0; v < n; ++v) {
+      if (v + kPrefetchDistance < n) projector.prefetch(map.meshTriangle[v + kPrefetchDistance]);
       next[v] = projector.project(
           tangentialLaplacianStep(map.position, neighbours, projector, uint32_t(v), map.meshTriangle[v], options.step),
           map.meshTriangle[v]);
+    }
     map.position.swap(next);
     if (iteration % options.checkEvery == 0 || iteration == options.maxIterations) {
       const double angle = distortionMetrics(mesh, grid, map).angleDistortion;

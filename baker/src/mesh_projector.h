@@ -99,6 +99,15 @@ public:
     return pointOn(p, t);
   }
 
+  // Starts loading triangle t's frame (each cache line it touches), for a caller that knows t
+  // ahead of its project() call.
+  void prefetch(uint32_t t) const {
+    const char* frame = reinterpret_cast<const char*>(&frames_[t]);
+    __builtin_prefetch(frame);
+    __builtin_prefetch(frame + 64);
+    __builtin_prefetch(frame + sizeof(TriangleFrame) - 1);
+  }
+
   // Unit normal of triangle t (zero for a degenerate one).
   const glm::dvec3& normal(uint32_t t) const { return frames_[t].normal; }
 
