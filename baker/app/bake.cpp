@@ -141,6 +141,7 @@ struct StrokeInput {
   std::string name;
   bool latticeAlongNormals = false;  // StrokeFile::latticeAlongNormals
   bool relax = false;                // StrokeFile::relax, then --relax / --no-relax
+  int stretch = 0;                   // --stretch, else StrokeFile::stretch, else 0
   SnappedStrokes snapped;
   json report;
 };
@@ -188,6 +189,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
       addTunnelStrokes(file, mesh, polycubeTriangles, genus, cubesAlongLongestAxis(polycube), in.name, tunnelOptions);
   in.latticeAlongNormals = file.latticeAlongNormals;
   in.relax = !options.noRelax && (options.relax || file.relax);
+  in.stretch = options.stretchIterations.value_or(file.stretch.value_or(0));
   in.snapped = snapStrokes(file, mesh, polycubeTriangles,
                            {.snapToleranceFraction = options.snapToleranceFraction}, in.name);
   in.report = {{"path", path ? path->string() : ""},
@@ -196,6 +198,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
                {"strokes_in_file", sketched},
                {"lattice_pairing", file.latticeAlongNormals ? "normal" : "closest"},
                {"relax", file.relax},
+               {"stretch", file.stretch ? json(*file.stretch) : json(nullptr)},
                {"tunnel_loops", tunnelReport(tunnels)},
                {"strokes_after_crossing_splits", in.snapped.meshStrokes.size()},
                {"crossings", in.snapped.crossingCount},
@@ -211,7 +214,6 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options) {
   mapOptions.smoothing.step = options.smoothingStep;
   mapOptions.optimize = options.optimise;
   mapOptions.relaxation.patchScaleBlend = options.relaxPatchScale;
-  mapOptions.discs.stretchIterations = options.stretchIterations;
   mapOptions.latticeSamples = options.latticeSamples;
   return mapOptions;
 }
@@ -437,9 +439,12 @@ void runBake(const BakeOptions& options) {
   PolycubeMapOptions mapOptions = mapOptionsOf(options);
   mapOptions.latticeAlongNormals = strokeInput.latticeAlongNormals;
   mapOptions.relax = strokeInput.relax;
+  mapOptions.discs.stretchIterations = strokeInput.stretch;
   mapOptions.debugDir = options.debugDir;
   const PolycubeMapResult map = buildPolycubeMap(strokes, polycube, surface, mapOptions, strokesName, &timer);
   report["polycube_map"] = mapReport(options, map);
+  report["polycube_map"]["stretch_iterations"] = mapOptions.discs.stretchIterations;  // the file's or --stretch
+  report["polycube_map"]["relaxed"] = mapOptions.relax;
   if (options.exportGrid) writeObj(*options.exportGrid, mappedGrid(map.grid, map.map));
 
   timer.begin("base mesh");
@@ -500,6 +505,7 @@ void runBake(const BakeOptions& options) {
       PolycubeMapOptions morphOptions = mapOptionsOf(options);
       morphOptions.latticeAlongNormals = state.strokes.latticeAlongNormals;
       morphOptions.relax = state.strokes.relax;
+      morphOptions.discs.stretchIterations = state.strokes.stretch;
       const PolycubeMapResult morphMap =
           buildPolycubeMap(state.strokes.snapped, polycube, surface, morphOptions, state.strokes.name, &timer);
       timer.begin("morph target displacement");
@@ -543,7 +549,7 @@ void runBake(const BakeOptions& options) {
                               {"snap_tolerance", options.snapToleranceFraction},
                               {"levels", options.levels},
                               {"smoothing_iterations", options.smoothingIterations},
-                              {"stretch_iterations", options.stretchIterations},
+                              {"stretch_iterations", strokeInput.stretch},
                               {"tile_size", disp.tileSize},
                               {"displacement", options.displacementAlongNormal ? "normal" : "vector"}}},
                             {"base_mesh", base}}

@@ -77,8 +77,8 @@ int main(int argc, char** argv) {
   app.add_option("--stretch", options.stretchIterations,
                  "stretch-minimising reweightings of the patch maps' discs (beyond the paper): limb ends "
                  "the harmonic maps compress get more of the grid (lower area distortion and Hausdorff "
-                 "distance, higher angle distortion); 0 keeps the mean-value maps")
-      ->capture_default_str()
+                 "distance, higher angle distortion); 0 keeps the mean-value maps; default: strokes.json's "
+                 "\"stretch\", else 0")
       ->check(CLI::Range(0, 20));
   app.add_flag("--optimise", options.optimise,
                "after the patch maps, lower angle + area distortion by moving S_n along the mesh "

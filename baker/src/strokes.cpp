@@ -113,6 +113,11 @@ StrokeFile parseStrokes(std::string_view text, const std::string& source) {
     if (!relax->is_boolean()) fail(source, "field 'relax' must be true or false, got " + relax->dump());
     file.relax = relax->get<bool>();
   }
+  if (const auto stretch = root.find("stretch"); stretch != root.end()) {
+    if (!stretch->is_number_integer() || *stretch < 0 || *stretch > 20)
+      fail(source, "field 'stretch' must be a whole number of reweightings from 0 to 20, got " + stretch->dump());
+    file.stretch = stretch->get<int>();
+  }
   if (const auto strokes = root.find("strokes"); strokes != root.end() && !strokes->is_null()) {
     if (!strokes->is_array()) fail(source, "field 'strokes' must be an array, got " + strokes->dump());
     for (std::size_t i = 0; i < strokes->size(); ++i) file.strokes.push_back(parseStroke((*strokes)[i], i, source));

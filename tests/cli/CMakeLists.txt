@@ -5,6 +5,14 @@ cubist_add_gtest(bake_cli_test
 target_compile_definitions(bake_cli_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
 add_dependencies(bake_cli_test cubist-bake)
 
+# The content models baked as tools/bench bakes them (the armadillo: about 15 s).
+cubist_add_gtest(content_bake_test
+  SOURCES content_bake_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
+  LIBS cubist_engine nlohmann_json::nlohmann_json
+  PROPERTIES TIMEOUT 300)
+target_compile_definitions(content_bake_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
+add_dependencies(content_bake_test cubist-bake)
+
 # The sample asset that the golden-image tests render: bunny-small on its hand-made polycube.
 add_test(NAME bake_sample_asset
   COMMAND cubist-bake

@@ -71,6 +71,16 @@ TEST(Strokes, LatticePairingIsClosestUnlessTheFileSaysNormal) {
             std::string::npos);
 }
 
+TEST(Strokes, StretchIsUnsetUnlessTheFileGivesIt) {
+  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").stretch.has_value());
+  EXPECT_EQ(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "stretch": 9})", "s.json").stretch, 9);
+  for (const char* bad : {R"("stretch": 2.5)", R"("stretch": -1)", R"("stretch": 21)", R"("stretch": "9")"})
+    EXPECT_NE(parseError(std::string(R"({"format": "cubist-strokes", "version": 1, )") + bad + "}")
+                  .find("strokes.json: field 'stretch' must be a whole number of reweightings from 0 to 20"),
+              std::string::npos)
+        << bad;
+}
+
 TEST(Strokes, RelaxIsOffUnlessTheFileAsks) {
   EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").relax);
   EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "relax": true})", "s.json").relax);

@@ -5,7 +5,8 @@ pairs correspond in order and direction.
 
   make_strokes.py RECIPE.json -o OUT.strokes.json
 
-Recipe: {"mesh": "...", "polycube": "...polycube.json", "strokes": [...]}; a stroke is
+Recipe: {"mesh": "...", "polycube": "...polycube.json", "stretch": N (optional, copied into
+the output: the --stretch these strokes were placed for), "strokes": [...]}; a stroke is
   {"name": N, "type": "loop", "axis": "y", "at": W, "region": [[lo, hi], [lo, hi]],
    "rect": [[lo, hi], [lo, hi]], "n": 8, "pc_at": W2}
       closed loop in the plane axis = W (pc_at for the polycube, default W): on the mesh
@@ -221,7 +222,10 @@ def main():
         made[s['name']] = (m, p)
         out.append((s['name'], s['type'] in ('loop', 'slice'), m, p))
     with open(o.output, 'w') as f:
-        f.write('{\n  "format": "cubist-strokes", "version": 1,\n  "strokes": [\n')
+        f.write('{\n  "format": "cubist-strokes", "version": 1,\n')
+        if 'stretch' in r:
+            f.write('  "stretch": %d,\n' % r['stretch'])
+        f.write('  "strokes": [\n')
         items = []
         for name, closed, m, p in out:
             items.append('    {"name": "%s", "closed": %s,\n     "mesh":     %s,\n     "polycube": %s}' % (

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -49,6 +50,10 @@ struct StrokeFile {
   // --no-relax overrides it). Automatic bakes write true: their polycube lies within a cell of
   // M, so there is nothing for the relaxation to slide off. An addition to DESIGN.md's contract.
   bool relax = false;
+  // Optional "stretch": N asks for N stretch-minimising reweightings of the patch maps' discs
+  // (cubist-bake --stretch, which overrides it): strokes placed for a stretched map carry the
+  // setting they were placed for. An addition to DESIGN.md's contract.
+  std::optional<int> stretch;
 };
 
 // Parse and validate strokes.json. Throws InputError naming the file, the stroke (index and

@@ -1,0 +1,70 @@
+// The content models as tools/bench bakes them: the armadillo's strokes ask for the stretched
+// disc maps they were placed for, and its map and dense surface then stay within the paper's
+// armadillo distance (Garcia et al. 2013, Table 2: 0.0054 of the diagonal), flip-free.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+#include <nlohmann/json.hpp>
+
+#include "run_process.h"
+
+namespace fs = std::filesystem;
+using cubist::test::runProcess;
+
+namespace {
+
+const fs::path kContent = fs::path(CUBIST_CONTENT_DIR);
+
+TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersDistance) {
+  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "content" / "armadillo";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kContent / "meshes" / "armadillo.obj").string(),
+                                  "--polycube", (kContent / "armadillo.polycube.json").string(), "--strokes",
+                                  (kContent / "armadillo.strokes.json").string(), "--levels", "5", "-o",
+                                  (dir / "armadillo.cubist").string(), "--report", (dir / "report.json").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  std::ifstream in(dir / "report.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  EXPECT_EQ(r["strokes"]["stretch"], 9);
+  const auto& map = r["polycube_map"];
+  EXPECT_EQ(map["flipped_elements"], 0);
+  // Measured 2026-12-17: map 0.0043, dense surface 0.0049, area 1.184, angle 1.394.
+  EXPECT_LT(map["hausdorff"].get<double>(), 0.0054);
+  EXPECT_LT(map["area_distortion"].get<double>(), 1.2);
+  EXPECT_LT(map["angle_distortion"].get<double>(), 1.45);
+  const auto& displacement = r["displacement"];
+  EXPECT_LT(displacement["hausdorff"].get<double>(), 0.0054);
+  EXPECT_EQ(displacement["dense_open_edges"], 0);
+}
+
+// strokes.json's "stretch" is the default; --stretch overrides it (bunny-small, 3 levels).
+TEST(ContentBake, StretchComesFromTheStrokesUnlessGiven) {
+  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "content" / "stretch";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  nlohmann::json strokes;
+  std::ifstream(kContent / "bunny-small.strokes.json") >> strokes;
+  strokes["stretch"] = 3;
+  std::ofstream(dir / "stretched.strokes.json") << strokes.dump(1);
+  const auto stretchOf = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {CUBIST_BAKE_EXE, "--mesh", (kContent / "meshes" / "bunny-small.off").string(),
+                                     "--polycube", (kContent / "bunny-small.polycube.json").string(), "--strokes",
+                                     (dir / "stretched.strokes.json").string(), "--levels", "3", "-o",
+                                     (dir / "out.cubist").string(), "--report", (dir / "report.json").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto result = runProcess(args);
+    EXPECT_EQ(result.exitCode, 0) << result.output;
+    std::ifstream in(dir / "report.json");
+    const nlohmann::json r = nlohmann::json::parse(in);
+    EXPECT_EQ(r["strokes"]["stretch"], 3);
+    return r["polycube_map"]["stretch_iterations"].get<int>();
+  };
+  EXPECT_EQ(stretchOf({}), 3);
+  EXPECT_EQ(stretchOf({"--stretch", "0"}), 0);
+}
+
+}  // namespace
