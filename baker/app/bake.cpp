@@ -206,7 +206,9 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
   return in;
 }
 
-PolycubeMapOptions mapOptionsOf(const BakeOptions& options) {
+// The command line's map settings, and those the strokes file carries (which the command line
+// may override; StrokeInput has the outcome).
+PolycubeMapOptions mapOptionsOf(const BakeOptions& options, const StrokeInput& strokes) {
   PolycubeMapOptions mapOptions;
   mapOptions.levels = options.levels;
   mapOptions.smooth = options.smoothingIterations > 0;
@@ -215,12 +217,17 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options) {
   mapOptions.optimize = options.optimise;
   mapOptions.relaxation.patchScaleBlend = options.relaxPatchScale;
   mapOptions.latticeSamples = options.latticeSamples;
+  mapOptions.latticeAlongNormals = strokes.latticeAlongNormals;
+  mapOptions.relax = strokes.relax;
+  mapOptions.discs.stretchIterations = strokes.stretch;
   return mapOptions;
 }
 
-json mapReport(const BakeOptions& options, const PolycubeMapResult& map) {
+json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) {
   return {
       {"levels", options.levels},
+      {"relaxed", options.relax},
+      {"stretch_iterations", options.discs.stretchIterations},  // the strokes file's or --stretch
       {"correspondences", map.defaultCorrespondences
                               ? "default: no strokes were given, so the polycube's lattice vertices were "
                                 "paired with their nearest mesh vertices"
@@ -436,15 +443,10 @@ void runBake(const BakeOptions& options) {
     return;
   }
 
-  PolycubeMapOptions mapOptions = mapOptionsOf(options);
-  mapOptions.latticeAlongNormals = strokeInput.latticeAlongNormals;
-  mapOptions.relax = strokeInput.relax;
-  mapOptions.discs.stretchIterations = strokeInput.stretch;
+  PolycubeMapOptions mapOptions = mapOptionsOf(options, strokeInput);
   mapOptions.debugDir = options.debugDir;
   const PolycubeMapResult map = buildPolycubeMap(strokes, polycube, surface, mapOptions, strokesName, &timer);
-  report["polycube_map"] = mapReport(options, map);
-  report["polycube_map"]["stretch_iterations"] = mapOptions.discs.stretchIterations;  // the file's or --stretch
-  report["polycube_map"]["relaxed"] = mapOptions.relax;
+  report["polycube_map"] = mapReport(mapOptions, map);
   if (options.exportGrid) writeObj(*options.exportGrid, mappedGrid(map.grid, map.map));
 
   timer.begin("base mesh");
@@ -502,10 +504,7 @@ void runBake(const BakeOptions& options) {
   if (!morphs.empty()) {
     json targets = json::array();
     for (MorphState& state : morphs) {
-      PolycubeMapOptions morphOptions = mapOptionsOf(options);
-      morphOptions.latticeAlongNormals = state.strokes.latticeAlongNormals;
-      morphOptions.relax = state.strokes.relax;
-      morphOptions.discs.stretchIterations = state.strokes.stretch;
+      const PolycubeMapOptions morphOptions = mapOptionsOf(options, state.strokes);
       const PolycubeMapResult morphMap =
           buildPolycubeMap(state.strokes.snapped, polycube, surface, morphOptions, state.strokes.name, &timer);
       timer.begin("morph target displacement");
@@ -514,7 +513,7 @@ void runBake(const BakeOptions& options) {
       const MorphTargetReport added = addMorphTarget(asset, state.name, state.strokes.snapped.mesh, morphMap.grid,
                                                      morphMap.map, painted ? &*painted : nullptr);
       timer.end();
-      state.report["polycube_map"] = mapReport(options, morphMap);
+      state.report["polycube_map"] = mapReport(morphOptions, morphMap);
       state.report["largest_offset"] = added.largestOffset;
       if (state.painted)
         state.report["weights"] = {{"file", state.input.weightsPath->string()},

@@ -60,6 +60,7 @@ public:
     for (double t : {0.25, 0.5, 0.75, 1.0}) moves.push_back({{start + t * (centroid - start), startTriangle}});
     for (uint32_t slot = neighbours_.offsets[v]; slot < neighbours_.offsets[v + 1]; ++slot) {
       const uint32_t w = neighbours_.items[slot];
+      if (listedBefore(v, slot)) continue;
       for (double t : {0.25, 0.5, 0.9}) {
         moves.push_back({{start + t * (map_.position[w] - start), startTriangle}});
         moves.push_back({{start + t * (map_.position[w] - start), map_.meshTriangle[w]}});
@@ -78,12 +79,14 @@ public:
         moves.back().push_back({map_.position[v] + t * (neighbourCentroid(v) - map_.position[v]), map_.meshTriangle[v]});
     }
     const glm::dvec3 lead = map_.position[group[0]];
-    for (uint32_t slot = neighbours_.offsets[group[0]]; slot < neighbours_.offsets[group[0] + 1]; ++slot)
+    for (uint32_t slot = neighbours_.offsets[group[0]]; slot < neighbours_.offsets[group[0] + 1]; ++slot) {
+      if (listedBefore(group[0], slot)) continue;
       for (double t : {0.5, 0.9}) {
         const glm::dvec3 step = t * (map_.position[neighbours_.items[slot]] - lead);
         moves.emplace_back();
         for (uint32_t v : group) moves.back().push_back({map_.position[v] + step, map_.meshTriangle[v]});
       }
+    }
     return takeBestMove(group, moves);
   }
 
@@ -139,6 +142,14 @@ private:
     for (std::size_t e = 0; e < size; ++e)
       map_.position[group[e]] = bestPosition[e], map_.meshTriangle[group[e]] = bestTriangle[e];
     return bestPosition != start;
+  }
+
+  // Whether v's neighbour at `slot` is also at an earlier slot (the grid lists an interior
+  // edge once per quad): the same move again can only tie, and a tie never wins.
+  bool listedBefore(uint32_t v, uint32_t slot) const {
+    for (uint32_t earlier = neighbours_.offsets[v]; earlier < slot; ++earlier)
+      if (neighbours_.items[earlier] == neighbours_.items[slot]) return true;
+    return false;
   }
 
   glm::dvec3 neighbourCentroid(uint32_t v) const {
@@ -234,7 +245,10 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
   if (flipped.empty()) return result;
 
   const std::size_t n = map.position.size();
-  Adjacency neighbours;  // grid edges, each once per direction
+  // Grid edges per quad that has them: an interior edge's two quads list it twice each way, so
+  // a neighbour appears twice (the mean is the same; the repair's measured results depend on
+  // this order and count, so it stays so).
+  Adjacency neighbours;
   neighbours.build(n, [&](auto add) {
     for (const auto& q : grid.domain.quads)
       for (int c = 0; c < 4; ++c) add(q[c], q[(c + 1) % 4]), add(q[(c + 1) % 4], q[c]);
