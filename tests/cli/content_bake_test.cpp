@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 #include <nlohmann/json.hpp>
 
@@ -50,7 +51,8 @@ TEST(ContentBake, StretchComesFromTheStrokesUnlessGiven) {
   std::ifstream(kContent / "bunny-small.strokes.json") >> strokes;
   strokes["stretch"] = 3;
   std::ofstream(dir / "stretched.strokes.json") << strokes.dump(1);
-  const auto stretchOf = [&](std::vector<std::string> extra) {
+  // The stretch used, and the area distortion it gave (the reweighting lowers it).
+  const auto bakeWith = [&](std::vector<std::string> extra) {
     std::vector<std::string> args = {CUBIST_BAKE_EXE, "--mesh", (kContent / "meshes" / "bunny-small.off").string(),
                                      "--polycube", (kContent / "bunny-small.polycube.json").string(), "--strokes",
                                      (dir / "stretched.strokes.json").string(), "--levels", "3", "-o",
@@ -61,10 +63,15 @@ TEST(ContentBake, StretchComesFromTheStrokesUnlessGiven) {
     std::ifstream in(dir / "report.json");
     const nlohmann::json r = nlohmann::json::parse(in);
     EXPECT_EQ(r["strokes"]["stretch"], 3);
-    return r["polycube_map"]["stretch_iterations"].get<int>();
+    return std::make_pair(r["polycube_map"]["stretch_iterations"].get<int>(),
+                          r["polycube_map"]["area_distortion"].get<double>());
   };
-  EXPECT_EQ(stretchOf({}), 3);
-  EXPECT_EQ(stretchOf({"--stretch", "0"}), 0);
+  const auto [fromFile, areaFromFile] = bakeWith({});
+  const auto [overridden, areaOverridden] = bakeWith({"--stretch", "0"});
+  EXPECT_EQ(fromFile, 3);
+  EXPECT_EQ(overridden, 0);
+  // Measured 1.325 with the file's 3 against 1.628 with none: the setting reached the map.
+  EXPECT_LT(areaFromFile, areaOverridden - 0.1);
 }
 
 }  // namespace
