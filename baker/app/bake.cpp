@@ -142,6 +142,7 @@ struct StrokeInput {
   bool latticeAlongNormals = false;  // StrokeFile::latticeAlongNormals
   bool relax = false;                // StrokeFile::relax, then --relax / --no-relax
   int stretch = 0;                   // --stretch, else StrokeFile::stretch, else 0
+  double relaxConformal = 0.0;       // --relax-conformal, else StrokeFile::relaxConformal, else 0
   SnappedStrokes snapped;
   json report;
 };
@@ -190,6 +191,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
   in.latticeAlongNormals = file.latticeAlongNormals;
   in.relax = !options.noRelax && (options.relax || file.relax);
   in.stretch = options.stretchIterations.value_or(file.stretch.value_or(0));
+  in.relaxConformal = options.relaxConformal.value_or(file.relaxConformal.value_or(0.0));
   in.snapped = snapStrokes(file, mesh, polycubeTriangles,
                            {.snapToleranceFraction = options.snapToleranceFraction}, in.name);
   in.report = {{"path", path ? path->string() : ""},
@@ -198,6 +200,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
                {"strokes_in_file", sketched},
                {"lattice_pairing", file.latticeAlongNormals ? "normal" : "closest"},
                {"relax", file.relax},
+               {"relax_conformal", file.relaxConformal ? json(*file.relaxConformal) : json(nullptr)},
                {"stretch", file.stretch ? json(*file.stretch) : json(nullptr)},
                {"tunnel_loops", tunnelReport(tunnels)},
                {"strokes_after_crossing_splits", in.snapped.meshStrokes.size()},
@@ -220,6 +223,7 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options, const StrokeInput& s
   mapOptions.latticeAlongNormals = strokes.latticeAlongNormals;
   mapOptions.relax = strokes.relax;
   mapOptions.discs.stretchIterations = strokes.stretch;
+  mapOptions.relaxation.conformalBlend = strokes.relaxConformal;
   return mapOptions;
 }
 
@@ -228,6 +232,7 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
       {"levels", options.levels},
       {"relaxed", options.relax},
       {"stretch_iterations", options.discs.stretchIterations},  // the strokes file's or --stretch
+      {"relax_conformal", options.relax ? json(options.relaxation.conformalBlend) : json(nullptr)},
       {"correspondences", map.defaultCorrespondences
                               ? "default: no strokes were given, so the polycube's lattice vertices were "
                                 "paired with their nearest mesh vertices"

@@ -74,6 +74,11 @@ int main(int argc, char** argv) {
                  "with --relax: 0 pulls phi toward one isometry of P scaled to M's area; 1 scales each "
                  "patch of P to its patch of M instead (keeps short runs of cubes from pulling off limb tips)")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--relax-conformal", options.relaxConformal,
+                 "with a relaxation: 0 pulls phi toward an isometry (low area distortion); 1 toward a "
+                 "conformal map (low angle distortion, each grid triangle free to scale; can slide off thin "
+                 "parts); between, a blend; default: strokes.json's \"relax_conformal\", else 0")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--stretch", options.stretchIterations,
                  "stretch-minimising reweightings of the patch maps' discs (beyond the paper): limb ends "
                  "the harmonic maps compress get more of the grid (lower area distortion and Hausdorff "

@@ -5,7 +5,9 @@
 // map compressed them, and their fixed point is the harmonic (nearly conformal) map, which does
 // nothing for area. Here phi is pulled toward an isometry of P (scaled to M's area) instead:
 // the ARAP energy sum_t A_t |J_t - R_t|^2, with R_t the rotation in M's tangent plane nearest
-// to the grid triangle's Jacobian J_t (the local step). Each iteration solves for the whole
+// to the grid triangle's Jacobian J_t (the local step), or that rotation scaled toward the
+// nearest similarity's scale (RelaxationOptions::conformalBlend: the paper measures angle
+// distortion, which an isometry trades for area). Each iteration solves for the whole
 // grid at once: every vertex moves in M's tangent plane at its image (two unknowns per vertex),
 // the energy linearised there (a Gauss-Newton step) with a Levenberg-Marquardt damping that
 // keeps moves short where the tangent planes are poor; then each vertex is projected back onto
@@ -18,7 +20,6 @@
 #include <limits>
 
 #include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCholesky>
 #include <Eigen/Dense>
 #include <glm/geometric.hpp>
 
@@ -84,19 +85,27 @@ Jacobian jacobianOf(const ArapTriangle& t, const std::vector<glm::dvec3>& x) {
 }
 
 // The local step: the rotation nearest to J among those that keep M's orientation, as two
-// orthonormal columns in M's tangent plane there (normal `n`).
-Jacobian nearestRotation(const Jacobian& j, const glm::dvec3& n) {
+// orthonormal columns in M's tangent plane there (normal `n`), scaled by
+// (1 - conformalBlend) + conformalBlend * s, s the scale of the similarity nearest to J:
+// 0 is ARAP's isometry, 1 the as-similar-as-possible (conformal) fit.
+Jacobian nearestTarget(const Jacobian& j, const glm::dvec3& n, double conformalBlend) {
   const auto [t1, t2] = tangentBasis(n);
   const double a = glm::dot(t1, j.du), b = glm::dot(t1, j.dv), c = glm::dot(t2, j.du), d = glm::dot(t2, j.dv);
   const double angle = std::atan2(c - b, a + d);  // maximises trace(R^T J) over rotations R
   const double cs = std::cos(angle), sn = std::sin(angle);
-  return {cs * t1 + sn * t2, -sn * t1 + cs * t2};
+  const double similarityScale = 0.5 * ((a + d) * cs + (c - b) * sn);
+  const double scale = (1.0 - conformalBlend) + conformalBlend * similarityScale;
+  return {scale * (cs * t1 + sn * t2), scale * (-sn * t1 + cs * t2)};
 }
 
 class ArapEnergy {
 public:
-  ArapEnergy(const MeshProjector& projector, const std::vector<ArapTriangle>& triangles)
-      : projector_(projector), triangles_(triangles) {}
+  ArapEnergy(const MeshProjector& projector, const std::vector<ArapTriangle>& triangles, double conformalBlend)
+      : projector_(projector), triangles_(triangles), conformalBlend_(conformalBlend) {}
+
+  Jacobian target(const ArapTriangle& t, const Jacobian& j, const MapSamples& map) const {
+    return nearestTarget(j, surfaceNormal(t, map), conformalBlend_);
+  }
 
   glm::dvec3 surfaceNormal(const ArapTriangle& t, const MapSamples& map) const {
     const glm::dvec3 n = projector_.normal(map.meshTriangle[t.v[0]]) + projector_.normal(map.meshTriangle[t.v[1]]) +
@@ -111,7 +120,7 @@ public:
     for (std::size_t i = 0; i < triangles_.size(); ++i) {
       const ArapTriangle& t = triangles_[i];
       const Jacobian j = jacobianOf(t, map.position);
-      const Jacobian r = nearestRotation(j, surfaceNormal(t, map));
+      const Jacobian r = target(t, j, map);
       const glm::dvec3 du = j.du - r.du, dv = j.dv - r.dv;
       energy += t.area * (glm::dot(du, du) + glm::dot(dv, dv));
     }
@@ -121,6 +130,7 @@ public:
 private:
   const MeshProjector& projector_;
   const std::vector<ArapTriangle>& triangles_;
+  double conformalBlend_;
 };
 
 }  // namespace
@@ -142,7 +152,7 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   const double pinWeight = options.pinStiffness * meanVertexStiffness / double(n);
 
   const MeshProjector projector(mesh);
-  const ArapEnergy arapEnergy(projector, triangles);
+  const ArapEnergy arapEnergy(projector, triangles, options.conformalBlend);
   const auto energyOf = [&](const MapSamples& m) {
     double e = arapEnergy(m);
     for (std::size_t p = 0; p < pinned.size(); ++p) {
@@ -160,15 +170,12 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(triangles.size() * 36 + std::size_t(unknowns));
   Eigen::SparseMatrix<double> system(unknowns, unknowns);
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> iterative;
-  const bool direct = unknowns <= options.directSolveLimit;
   iterative.setMaxIterations(options.cgIterations);
   iterative.setTolerance(options.cgTolerance);
   std::vector<std::array<glm::dvec3, 2>> basis(n);
   Eigen::VectorXd rhs(unknowns);
   double damping = options.initialDamping;
-  bool analysed = false;
   MapSamples trial;
   for (int iteration = 0; iteration < options.maxIterations; ++iteration) {
     for (std::size_t v = 0; v < n; ++v) basis[v] = tangentBasis(projector.normal(map.meshTriangle[v]));
@@ -178,7 +185,7 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
     // Gauss-Newton blocks A (g_k . g_m) T_k^T T_m and gradient A T_k^T (J - R) g_k.
     for (const ArapTriangle& t : triangles) {
       const Jacobian j = jacobianOf(t, map.position);
-      const Jacobian r = nearestRotation(j, arapEnergy.surfaceNormal(t, map));
+      const Jacobian r = arapEnergy.target(t, j, map);
       const glm::dvec3 du = j.du - r.du, dv = j.dv - r.dv;
       for (int k = 0; k < 3; ++k) {
         const uint32_t a = t.v[k];
@@ -202,21 +209,13 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
       }
     }
     system.setFromTriplets(entries.begin(), entries.end());
-    if (direct && !analysed) solver.analyzePattern(system), analysed = true;
     const Eigen::VectorXd diagonal = system.diagonal();
     bool accepted = false;
     while (!accepted && damping <= options.maxDamping) {
       Eigen::SparseMatrix<double> damped = system;
       for (int k = 0; k < unknowns; ++k) damped.coeffRef(k, k) += damping * diagonal[k];
-      Eigen::VectorXd step;
-      if (direct) {
-        solver.factorize(damped);
-        CUBIST_ASSERT(solver.info() == Eigen::Success, "the relaxation system is symmetric positive definite by construction");
-        step = solver.solve(rhs);
-      } else {
-        iterative.compute(damped);
-        step = iterative.solve(rhs);  // not converging in the budget still gives a descent direction
-      }
+      iterative.compute(damped);
+      const Eigen::VectorXd step = iterative.solve(rhs);  // short of converging, still a descent direction
 
       trial = map;
 #pragma omp parallel for schedule(static)

@@ -113,6 +113,12 @@ StrokeFile parseStrokes(std::string_view text, const std::string& source) {
     if (!relax->is_boolean()) fail(source, "field 'relax' must be true or false, got " + relax->dump());
     file.relax = relax->get<bool>();
   }
+  if (const auto blend = root.find("relax_conformal"); blend != root.end()) {
+    if (!blend->is_number() || *blend < 0.0 || *blend > 1.0)
+      fail(source, "field 'relax_conformal' must be a number from 0 (an isometry) to 1 (a conformal map), got " +
+                       blend->dump());
+    file.relaxConformal = blend->get<double>();
+  }
   if (const auto stretch = root.find("stretch"); stretch != root.end()) {
     if (!stretch->is_number_integer() || *stretch < 0 || *stretch > 20)
       fail(source, "field 'stretch' must be a whole number of reweightings from 0 to 20, got " + stretch->dump());

@@ -42,6 +42,34 @@ TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersDistance) {
   EXPECT_EQ(displacement["dense_open_edges"], 0);
 }
 
+// The Stanford bunny's strokes ask for a relaxation 0.6 of the way from an isometry to a
+// conformal map: within the paper's bunny row for area distortion and distance (Table 2: angle
+// 1.01, area 1.13, Hausdorff 0.0072), flip-free; the angle is not (see README).
+TEST(ContentBake, StanfordBunnyIsFlipFreeAndWithinThePapersAreaAndDistance) {
+  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "content" / "stanford-bunny";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kContent / "meshes" / "stanford-bunny.obj").string(),
+                                  "--fill-holes", "--polycube", (kContent / "stanford-bunny.polycube.json").string(),
+                                  "--strokes", (kContent / "stanford-bunny.strokes.json").string(), "--levels", "5",
+                                  "-o", (dir / "bunny.cubist").string(), "--report", (dir / "report.json").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  std::ifstream in(dir / "report.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  const auto& map = r["polycube_map"];
+  EXPECT_EQ(map["relaxed"], true);
+  EXPECT_EQ(map["relax_conformal"], 0.6);
+  EXPECT_EQ(map["flipped_elements"], 0);
+  // Measured 2026-12-17: angle 1.044, area 1.102, map 0.0040, dense surface 0.0055. Without the
+  // relaxation: 1.181, 1.276, 0.0035; with an isometry's target (0): 1.064, 1.054.
+  EXPECT_LT(map["area_distortion"].get<double>(), 1.13);
+  EXPECT_LT(map["angle_distortion"].get<double>(), 1.055);
+  EXPECT_LT(map["hausdorff"].get<double>(), 0.0072);
+  const auto& displacement = r["displacement"];
+  EXPECT_LT(displacement["hausdorff"].get<double>(), 0.0072);
+  EXPECT_EQ(displacement["dense_open_edges"], 0);
+}
+
 // strokes.json's "stretch" is the default; --stretch overrides it (bunny-small, 3 levels).
 TEST(ContentBake, StretchComesFromTheStrokesUnlessGiven) {
   const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "content" / "stretch";

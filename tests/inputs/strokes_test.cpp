@@ -81,6 +81,19 @@ TEST(Strokes, StretchIsUnsetUnlessTheFileGivesIt) {
         << bad;
 }
 
+TEST(Strokes, RelaxConformalIsUnsetUnlessTheFileGivesIt) {
+  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").relaxConformal.has_value());
+  EXPECT_EQ(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "relax_conformal": 0.6})", "s.json").relaxConformal,
+            0.6);
+  EXPECT_EQ(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "relax_conformal": 1})", "s.json").relaxConformal,
+            1.0);
+  for (const char* bad : {R"("relax_conformal": -0.1)", R"("relax_conformal": 1.5)", R"("relax_conformal": "0.5")"})
+    EXPECT_NE(parseError(std::string(R"({"format": "cubist-strokes", "version": 1, )") + bad + "}")
+                  .find("strokes.json: field 'relax_conformal' must be a number from 0 (an isometry) to 1"),
+              std::string::npos)
+        << bad;
+}
+
 TEST(Strokes, RelaxIsOffUnlessTheFileAsks) {
   EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").relax);
   EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "relax": true})", "s.json").relax);

@@ -66,16 +66,14 @@ TEST(PolycubeMap, RelaxedSampleBunnyMeetsItsThresholds) {
   const Inputs in = loadSample(true);
   cubist::PolycubeMapOptions options;
   options.levels = 5;
-  options.relax = true;  // measured: angle 1.070, area 1.103, 2 flipped, Hausdorff 0.0047 (paper's Bunny: 1.01 / 1.13 / 0.0072)
+  options.relax = true;  // measured: angle 1.070, area 1.103, 0 flipped, Hausdorff 0.0062 (paper's Bunny: 1.01 / 1.13 / 0.0072)
   const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
   std::printf("bunny-small relaxed: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
               result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
   EXPECT_GT(result.relaxation.iterations, 10);
   EXPECT_LT(result.relaxation.energyAfter, 0.5 * result.relaxation.energyBefore);
   EXPECT_EQ(result.relaxation.pinned, result.samples);
-  // Not yet the zero: carrying phi from S_4 to S_5 folds a few triangles next to the
-  // ear loops' samples that the smoothing does not undo.
-  EXPECT_LE(result.metrics.flippedElements, 4u);
+  EXPECT_EQ(result.metrics.flippedElements, 0u);
   EXPECT_LT(result.metrics.angleDistortion, 1.09);
   EXPECT_LT(result.metrics.areaDistortion, 1.13);
   EXPECT_LT(result.metrics.hausdorff, 0.0072);
@@ -258,6 +256,36 @@ TEST(PolycubeMap, CubeOntoSphereIsFlipFreeAndNearlyConformal) {
               result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
   EXPECT_LT(result.metrics.angleDistortion, 1.1);
   EXPECT_LT(result.metrics.hausdorff, 0.01);
+}
+
+// The relaxation's conformal blend gives up area for angles: a cube onto a sphere relaxed
+// toward a conformal map is nearly free of angle distortion, toward an isometry of area.
+TEST(PolycubeMap, ConformalRelaxationTradesAreaForAngles) {
+  const cubist::TriangleMesh sphere = unitSphere();
+  cubist::Polycube cube;
+  cube.cellSize = 1.2;
+  cube.origin = glm::dvec3(-0.6);
+  cube.cells = {{0, 0, 0}};
+  cube.baseSplit = 2;
+  const cubist::PolycubeSurface surface = cubist::buildPolycubeSurface(cube, "cube");
+  const cubist::SnappedStrokes none = cubist::snapStrokes({}, sphere, cubist::triangulate(surface.mesh));
+  const auto relaxed = [&](double conformalBlend) {
+    cubist::PolycubeMapOptions options;
+    options.levels = 4;
+    options.relax = true;
+    options.relaxation.conformalBlend = conformalBlend;
+    const auto result = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
+    std::printf("cube onto sphere, conformal blend %.1f: angle %.4f area %.4f flipped %zu hausdorff %.5f\n",
+                conformalBlend, result.metrics.angleDistortion, result.metrics.areaDistortion,
+                result.metrics.flippedElements, result.metrics.hausdorff);
+    EXPECT_EQ(result.metrics.flippedElements, 0u);
+    EXPECT_LT(result.metrics.hausdorff, 0.01);
+    return result.metrics;
+  };
+  const auto isometric = relaxed(0.0), conformal = relaxed(1.0);
+  EXPECT_LT(conformal.angleDistortion, 1.003);
+  EXPECT_LT(conformal.angleDistortion, isometric.angleDistortion - 0.002);
+  EXPECT_GT(conformal.areaDistortion, isometric.areaDistortion + 0.01);
 }
 
 }  // namespace

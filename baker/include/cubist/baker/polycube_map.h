@@ -95,9 +95,10 @@ struct GridTriangleQuality {
 GridTriangleQuality gridTriangleQuality(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
                                         uint32_t triangle, double scale);
 
-// Beyond the paper: phi relaxed toward an isometry of P onto M (as-rigid-as-possible energy)
-// by damped Gauss-Newton steps in M's tangent planes, each solved for the whole grid at once
-// and projected back onto M; `pinned` grid vertices are held by springs where they are.
+// Beyond the paper: phi relaxed toward an isometry of P onto M (as-rigid-as-possible energy),
+// or toward a conformal map, or a blend of the two (conformalBlend), by damped Gauss-Newton
+// steps in M's tangent planes, each solved for the whole grid at once and projected back onto
+// M; `pinned` grid vertices are held by springs where they are.
 // Steps that raise the energy are refused (see map_relaxation.cpp).
 struct RelaxationOptions {
   // The pipeline relaxes on S_coarseLevel, then on each finer level up to S_finestLevel, and
@@ -111,16 +112,20 @@ struct RelaxationOptions {
   double maxDamping = 1e4;
   double pinStiffness = 0.1;     // of each stroke sample's spring, relative to a grid vertex's
   double tolerance = 1e-4;       // stop when an iteration lowers the energy by less than this share
-  // Above this many unknowns (two per grid vertex) a step is solved by conjugate gradients
-  // instead of a sparse Cholesky factorisation, which costs a second at 70k unknowns. On
-  // the finer levels phi is already right at large scales, so the step is mostly local and
-  // a few hundred CG iterations resolve it.
-  int directSolveLimit = 40000;
   // How far each patch pair's own area ratio replaces the global one in the isometry's
   // target (0: one global scale; 1: each patch of P scaled to its patch of M). With one
   // global scale, a part of P smaller than its part of M (a short run of cubes for a long
   // limb) pulls the grid off the part's tip, beyond the last stroke.
   double patchScaleBlend = 0.0;
+  // How far the target gives up area for angles: 0 an isometry (ARAP); 1 the similarity nearest
+  // to each triangle's Jacobian (as-similar-as-possible: a conformal map, any scale); between,
+  // that similarity's scale blended toward the isometry's. Stanford bunny, content strokes:
+  // 0 -> angle 1.064, area 1.054; 0.7 -> 1.041, 1.117; 1 -> 1.036, 1.243 and the grid slides.
+  double conformalBlend = 0.0;
+  // Each Gauss-Newton step is solved by conjugate gradients from zero. A sparse Cholesky
+  // factorisation gave the same maps on the content models at four times the cost (0.17 s a
+  // factorisation at 25k unknowns, one per refused step too); on the finer levels phi is
+  // already right at large scales, so the step is mostly local.
   int cgIterations = 300;
   double cgTolerance = 1e-4;
 };

@@ -50,6 +50,9 @@ struct StrokeFile {
   // --no-relax overrides it). Automatic bakes write true: their polycube lies within a cell of
   // M, so there is nothing for the relaxation to slide off. An addition to DESIGN.md's contract.
   bool relax = false;
+  // Optional "relax_conformal": 0..1, how far that relaxation gives up area for angles
+  // (RelaxationOptions::conformalBlend; cubist-bake --relax-conformal overrides it).
+  std::optional<double> relaxConformal;
   // Optional "stretch": N asks for N stretch-minimising reweightings of the patch maps' discs
   // (cubist-bake --stretch, which overrides it): strokes placed for a stretched map carry the
   // setting they were placed for. An addition to DESIGN.md's contract.
