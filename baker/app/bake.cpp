@@ -219,6 +219,7 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options, const StrokeInput& s
   mapOptions.smoothing.step = options.smoothingStep;
   mapOptions.optimize = options.optimise;
   mapOptions.relaxation.patchScaleBlend = options.relaxPatchScale;
+  mapOptions.relaxation.coverageStiffness = options.relaxCoverage;
   mapOptions.latticeSamples = options.latticeSamples;
   mapOptions.latticeAlongNormals = strokes.latticeAlongNormals;
   mapOptions.relax = strokes.relax;
@@ -233,6 +234,7 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
       {"relaxed", options.relax},
       {"stretch_iterations", options.discs.stretchIterations},  // the strokes file's or --stretch
       {"relax_conformal", options.relax ? json(options.relaxation.conformalBlend) : json(nullptr)},
+      {"relax_coverage", options.relax ? json(options.relaxation.coverageStiffness) : json(nullptr)},
       {"correspondences", map.defaultCorrespondences
                               ? "default: no strokes were given, so the polycube's lattice vertices were "
                                 "paired with their nearest mesh vertices"

@@ -79,6 +79,11 @@ int main(int argc, char** argv) {
                  "conformal map (low angle distortion, each grid triangle free to scale; can slide off thin "
                  "parts); between, a blend; default: strokes.json's \"relax_conformal\", else 0")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--relax-coverage", options.relaxCoverage,
+                 "with a relaxation: stiffness of the springs by which mesh vertices the grid has left "
+                 "(more than half a grid edge away) pull it back, so that it stays on thin parts; 0: none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--stretch", options.stretchIterations,
                  "stretch-minimising reweightings of the patch maps' discs (beyond the paper): limb ends "
                  "the harmonic maps compress get more of the grid (lower area distortion and Hausdorff "

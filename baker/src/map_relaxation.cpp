@@ -21,6 +21,7 @@
 
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Dense>
+#include <omp.h>
 #include <glm/geometric.hpp>
 
 #include "cubist/baker/polycube_map.h"
@@ -133,6 +134,45 @@ private:
   double conformalBlend_;
 };
 
+// A mesh vertex farther than `threshold` from phi's image, held by a spring to the closest
+// point of that image (grid triangle `v`, weights `b`): where the relaxation would pull the
+// grid off a thin part, the part pulls back.
+struct CoverageSpring {
+  std::array<uint32_t, 3> v;
+  glm::dvec3 b;
+  glm::dvec3 target;
+};
+
+std::vector<CoverageSpring> coverageSprings(const TriangleMesh& mesh, const std::vector<ArapTriangle>& triangles,
+                                            const MapSamples& map, double threshold, double scale) {
+  TriangleMesh image;
+  image.positions = map.position;
+  image.triangles.reserve(triangles.size());
+  for (const ArapTriangle& t : triangles) image.triangles.push_back(t.v);
+  const SurfaceQuery query(std::move(image), BvhQuality::quick);
+  std::vector<std::vector<CoverageSpring>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+  {
+    CoherentClosestPoint closest(query, scale);
+    auto& springs = perThread[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+      const SurfacePoint onImage = closest(mesh.positions[v]);
+      if (onImage.distance > threshold)
+        springs.push_back({triangles[onImage.triangle].v, onImage.barycentric, mesh.positions[v]});
+    }
+  }
+  std::vector<CoverageSpring> springs;
+  for (const auto& part : perThread) springs.insert(springs.end(), part.begin(), part.end());
+  return springs;
+}
+
+double meanImageEdge(const std::vector<ArapTriangle>& triangles, const MapSamples& map) {
+  double sum = 0.0;
+  for (const ArapTriangle& t : triangles) sum += glm::length(map.position[t.v[1]] - map.position[t.v[0]]);
+  return triangles.empty() ? 0.0 : sum / double(triangles.size());
+}
+
 }  // namespace
 
 RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const GridSurface& grid,
@@ -153,8 +193,20 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
 
   const MeshProjector projector(mesh);
   const ArapEnergy arapEnergy(projector, triangles, options.conformalBlend);
+  const double coverageWeight = options.coverageStiffness * meanVertexStiffness / double(n);
+  const double meshScale = boundingBox(mesh.positions).diagonal();
+  std::vector<CoverageSpring> springs;
+  const auto findSprings = [&] {
+    if (options.coverageStiffness > 0.0)
+      springs = coverageSprings(mesh, triangles, map, options.coverageThreshold * meanImageEdge(triangles, map),
+                                meshScale);
+  };
   const auto energyOf = [&](const MapSamples& m) {
     double e = arapEnergy(m);
+    for (const CoverageSpring& c : springs) {
+      const glm::dvec3 d = c.b[0] * m.position[c.v[0]] + c.b[1] * m.position[c.v[1]] + c.b[2] * m.position[c.v[2]] - c.target;
+      e += coverageWeight * glm::dot(d, d);
+    }
     for (std::size_t p = 0; p < pinned.size(); ++p) {
       const glm::dvec3 d = m.position[pinned[p]] - pinTarget[p];
       e += pinWeight * glm::dot(d, d);
@@ -163,6 +215,7 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   };
   RelaxationResult result;
   result.pinned = pinned.size();
+  findSprings();
   result.energyBefore = result.energyAfter = energyOf(map);
   result.flipsBefore = result.flipsAfter = distortionMetrics(mesh, grid, map).flippedElements;
   if (unknowns == 0) return result;
@@ -178,6 +231,10 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   double damping = options.initialDamping;
   MapSamples trial;
   for (int iteration = 0; iteration < options.maxIterations; ++iteration) {
+    if (iteration > 0 && options.coverageStiffness > 0.0) {  // the springs follow the grid
+      findSprings();
+      result.energyAfter = energyOf(map);
+    }
     for (std::size_t v = 0; v < n; ++v) basis[v] = tangentBasis(projector.normal(map.meshTriangle[v]));
     entries.clear();
     rhs.setZero();
@@ -207,6 +264,20 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
         rhs[unknown(v) + row] -= pinWeight * glm::dot(basis[v][row], map.position[v] - pinTarget[p]);
         entries.emplace_back(unknown(v) + row, unknown(v) + row, pinWeight);
       }
+    }
+    // Coverage springs: w |sum_k b_k x_k - m|^2, blocks w b_k b_m T_k^T T_m.
+    for (const CoverageSpring& c : springs) {
+      const glm::dvec3 residual =
+          c.b[0] * map.position[c.v[0]] + c.b[1] * map.position[c.v[1]] + c.b[2] * map.position[c.v[2]] - c.target;
+      for (int k = 0; k < 3; ++k)
+        for (int row = 0; row < 2; ++row) {
+          const uint32_t a = c.v[k];
+          rhs[unknown(a) + row] -= coverageWeight * c.b[k] * glm::dot(basis[a][row], residual);
+          for (int m = 0; m < 3; ++m)
+            for (int col = 0; col < 2; ++col)
+              entries.emplace_back(unknown(a) + row, unknown(c.v[m]) + col,
+                                   coverageWeight * c.b[k] * c.b[m] * glm::dot(basis[a][row], basis[c.v[m]][col]));
+        }
     }
     system.setFromTriplets(entries.begin(), entries.end());
     const Eigen::VectorXd diagonal = system.diagonal();

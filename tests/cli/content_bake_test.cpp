@@ -60,7 +60,7 @@ TEST(ContentBake, StanfordBunnyIsFlipFreeAndWithinThePapersAreaAndDistance) {
   EXPECT_EQ(map["relaxed"], true);
   EXPECT_EQ(map["relax_conformal"], 0.6);
   EXPECT_EQ(map["flipped_elements"], 0);
-  // Measured 2026-12-17: angle 1.044, area 1.102, map 0.0040, dense surface 0.0055. Without the
+  // Measured 2026-12-17: angle 1.045, area 1.098, map 0.0021, dense surface 0.0061. Without the
   // relaxation: 1.181, 1.276, 0.0035; with an isometry's target (0): 1.064, 1.054.
   EXPECT_LT(map["area_distortion"].get<double>(), 1.13);
   EXPECT_LT(map["angle_distortion"].get<double>(), 1.055);

@@ -66,7 +66,7 @@ TEST(PolycubeMap, RelaxedSampleBunnyMeetsItsThresholds) {
   const Inputs in = loadSample(true);
   cubist::PolycubeMapOptions options;
   options.levels = 5;
-  options.relax = true;  // measured: angle 1.070, area 1.103, 0 flipped, Hausdorff 0.0062 (paper's Bunny: 1.01 / 1.13 / 0.0072)
+  options.relax = true;  // measured: angle 1.072, area 1.095, 0 flipped, Hausdorff 0.0040 (paper's Bunny: 1.01 / 1.13 / 0.0072)
   const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
   std::printf("bunny-small relaxed: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
               result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
@@ -76,7 +76,22 @@ TEST(PolycubeMap, RelaxedSampleBunnyMeetsItsThresholds) {
   EXPECT_EQ(result.metrics.flippedElements, 0u);
   EXPECT_LT(result.metrics.angleDistortion, 1.09);
   EXPECT_LT(result.metrics.areaDistortion, 1.13);
-  EXPECT_LT(result.metrics.hausdorff, 0.0072);
+  EXPECT_LT(result.metrics.hausdorff, 0.005);
+}
+
+// Without the coverage springs the relaxation pulls the grid back from the ears' tips.
+TEST(PolycubeMap, RelaxationCoverageSpringsKeepTheGridOnThinParts) {
+  const Inputs in = loadSample(true);
+  cubist::PolycubeMapOptions options;
+  options.levels = 5;
+  options.relax = true;
+  options.relaxation.coverageStiffness = 0.0;
+  const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
+  std::printf("bunny-small relaxed without coverage springs: angle %.4f area %.4f flipped %zu hausdorff %.5f\n",
+              result.metrics.angleDistortion, result.metrics.areaDistortion, result.metrics.flippedElements,
+              result.metrics.hausdorff);
+  // Measured 0.0062, against 0.0040 with them (RelaxedSampleBunnyMeetsItsThresholds).
+  EXPECT_GT(result.metrics.hausdorff, 0.0055);
 }
 
 TEST(PolycubeMap, StretchMinimisedSampleBunnyTradesAngleForAreaAndDistance) {

@@ -37,6 +37,7 @@ struct BakeOptions {
   bool relax = false;             // ARAP relaxation of phi before the smoothing, whatever strokes.json says
   bool noRelax = false;           // none, whatever strokes.json says
   double relaxPatchScale = 0.0;   // RelaxationOptions::patchScaleBlend
+  double relaxCoverage = 10.0;    // RelaxationOptions::coverageStiffness
   std::optional<double> relaxConformal;  // RelaxationOptions::conformalBlend, over strokes.json's
   std::optional<int> stretchIterations;  // DiscMapOptions::stretchIterations (--stretch); else strokes.json's, else 0
   bool optimise = false;          // the distortion optimisation after the patch maps

@@ -122,6 +122,13 @@ struct RelaxationOptions {
   // that similarity's scale blended toward the isometry's. Stanford bunny, content strokes:
   // 0 -> angle 1.064, area 1.054; 0.7 -> 1.041, 1.117; 1 -> 1.036, 1.243 and the grid slides.
   double conformalBlend = 0.0;
+  // Coverage springs: every mesh vertex farther than coverageThreshold mean grid edges from
+  // phi's image pulls the closest point of that image toward it (stiffness relative to a grid
+  // vertex's), found again each iteration, so the relaxation cannot leave a thin part
+  // uncovered. 0 turns them off. Relaxed Hausdorff distance without -> with: spot 0.046 ->
+  // 0.0022, bunny-small 0.0062 -> 0.0040, the armadillo 0.032 -> 0.0054 (but folds).
+  double coverageStiffness = 10.0;
+  double coverageThreshold = 0.5;
   // Each Gauss-Newton step is solved by conjugate gradients from zero. A sparse Cholesky
   // factorisation gave the same maps on the content models at four times the cost (0.17 s a
   // factorisation at 25k unknowns, one per refused step too); on the finer levels phi is
