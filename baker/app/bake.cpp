@@ -258,6 +258,8 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
       {"relaxation_pinned_vertices", map.relaxation.pinned},
       {"relaxation_energy_before", map.relaxation.energyBefore},
       {"relaxation_energy_after", map.relaxation.energyAfter},
+      {"relaxation_flips_before", map.relaxation.flipsBefore},  // on the relaxation's first grid
+      {"relaxation_flips_after", map.relaxation.flipsAfter},    // on its last, before the carrying to S_n
       {"angle_distortion_before_smoothing", map.smoothing.angleBefore},
       {"angle_distortion_after_smoothing", map.smoothing.angleAfter},
       {"optimisation_sweeps", map.optimization.sweeps},

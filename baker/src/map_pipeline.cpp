@@ -131,7 +131,14 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   // Relaxation and optimisation both start on a coarser grid, so that area can move between
   // distant parts cheaply, and carry phi level by level to S_n.
   int level = options.levels;
-  if (options.relax) level = std::min(options.relaxation.coarseLevel, level);
+  int relaxLevels = 0;  // above the coarse one
+  if (options.relax) {
+    int coarse = 1;
+    while (coarse < level && surface.mesh.quads.size() << (2 * (coarse + 1)) <= std::size_t(options.relaxation.coarseVertexBudget))
+      ++coarse;
+    level = std::min(coarse, level);
+    relaxLevels = options.relaxation.finerLevels;
+  }
   if (options.optimize) level = std::min(options.coarseLevel, level);
   result.grid = refinePolycubeSurface(polycube, surface, level);
   result.map = composePatchMaps(result.segmentation, polycubeQuery, result.grid, &result.patchMaps, options.discs);
@@ -160,7 +167,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
         result.relaxation.energyAfter = r.energyAfter;
         result.relaxation.flipsAfter = r.flipsAfter;
       }
-      if (level >= std::min(options.levels, options.relaxation.finestLevel) || options.optimize) break;
+      if (level >= std::min(options.levels, firstLevel + relaxLevels) || options.optimize) break;
       refineOnce();
     }
     while (level < options.levels && !options.optimize) refineOnce();  // the smoothing cleans up after it

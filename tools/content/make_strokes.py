@@ -5,8 +5,9 @@ pairs correspond in order and direction.
 
   make_strokes.py RECIPE.json -o OUT.strokes.json
 
-Recipe: {"mesh": "...", "polycube": "...polycube.json", "stretch": N (optional, copied into
-the output: the --stretch these strokes were placed for), "strokes": [...]}; a stroke is
+Recipe: {"mesh": "...", "polycube": "...polycube.json", "stretch": N, "relax": true|false,
+"relax_conformal": X (each optional, copied into the output: the map settings these strokes
+were placed for), "strokes": [...]}; a stroke is
   {"name": N, "type": "loop", "axis": "y", "at": W, "region": [[lo, hi], [lo, hi]],
    "rect": [[lo, hi], [lo, hi]], "n": 8, "pc_at": W2}
       closed loop in the plane axis = W (pc_at for the polycube, default W): on the mesh
@@ -223,6 +224,10 @@ def main():
         out.append((s['name'], s['type'] in ('loop', 'slice'), m, p))
     with open(o.output, 'w') as f:
         f.write('{\n  "format": "cubist-strokes", "version": 1,\n')
+        if 'relax' in r:
+            f.write('  "relax": %s,\n' % ('true' if r['relax'] else 'false'))
+        if 'relax_conformal' in r:
+            f.write('  "relax_conformal": %s,\n' % json.dumps(r['relax_conformal']))
         if 'stretch' in r:
             f.write('  "stretch": %d,\n' % r['stretch'])
         f.write('  "strokes": [\n')

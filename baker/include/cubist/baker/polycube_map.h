@@ -101,12 +101,15 @@ GridTriangleQuality gridTriangleQuality(const TriangleMesh& mesh, const GridSurf
 // M; `pinned` grid vertices are held by springs where they are.
 // Steps that raise the energy are refused (see map_relaxation.cpp).
 struct RelaxationOptions {
-  // The pipeline relaxes on S_coarseLevel, then on each finer level up to S_finestLevel, and
-  // carries phi on to S_n, where the paper's smoothing cleans up after the carrying. A
-  // Gauss-Newton step costs about a second per 50k grid vertices on 2 cores.
-  int coarseLevel = 3;
-  int finestLevel = 4;
-  int maxIterations = 40;   // on S_coarseLevel
+  // The pipeline relaxes on the finest S_k with at most coarseVertexBudget grid vertices
+  // (about squares x 4^k; k >= 1), then on finerLevels more, and carries phi on to S_n, where
+  // the paper's smoothing cleans up after the carrying. A Gauss-Newton step costs about a
+  // second per 50k grid vertices on 2 cores. A budget rather than a fixed level: S_3 of
+  // spot's 600 squares (38k vertices) took 12 s and S_2 / S_3 2.7 s, with lower distortion
+  // and distance; 200-square polycubes keep S_3 / S_4.
+  int coarseVertexBudget = 16000;
+  int finerLevels = 1;
+  int maxIterations = 40;   // on the coarse level
   int fineIterations = 5;   // on each finer level
   double initialDamping = 1e-3;  // times the diagonal: pulls each vertex toward where it was
   double maxDamping = 1e4;
