@@ -170,7 +170,17 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
       if (level >= std::min(options.levels, firstLevel + relaxLevels) || options.optimize) break;
       refineOnce();
     }
-    while (level < options.levels && !options.optimize) refineOnce();  // the smoothing cleans up after it
+    // Each carrying to a finer level turns a folded cell into four and folds a few more where
+    // M is thin for the coarse cells, so the folds are undone on every level before the next:
+    // the automatic knight's folds 49 -> 13, the armadillo's 23 -> 16, the rest unchanged.
+    const auto untangleHere = [&] {
+      if (options.untangle && level < options.levels) untangleMap(snapped.mesh, result.grid, result.map, options.untangling);
+    };
+    untangleHere();
+    while (level < options.levels && !options.optimize) {
+      refineOnce();
+      untangleHere();  // on S_n the smoothing comes first, then the untangling
+    }
     end();
   }
   if (options.optimize) {
