@@ -66,7 +66,7 @@ TEST(PolycubeMap, RelaxedSampleBunnyMeetsItsThresholds) {
   const Inputs in = loadSample(true);
   cubist::PolycubeMapOptions options;
   options.levels = 5;
-  options.relax = true;  // measured: angle 1.072, area 1.095, 0 flipped, Hausdorff 0.0040 (paper's Bunny: 1.01 / 1.13 / 0.0072)
+  options.relax = true;  // measured: angle 1.069, area 1.099, 0 flipped, Hausdorff 0.0040 (paper's Bunny: 1.01 / 1.13 / 0.0072)
   const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
   std::printf("bunny-small relaxed: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
               result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
