@@ -558,6 +558,9 @@ void runBake(const BakeOptions& options) {
                               {"levels", options.levels},
                               {"smoothing_iterations", options.smoothingIterations},
                               {"stretch_iterations", strokeInput.stretch},
+                              {"relax", strokeInput.relax},
+                              {"relax_conformal", strokeInput.relax ? json(strokeInput.relaxConformal) : json(nullptr)},
+                              {"relax_coverage", strokeInput.relax ? json(options.relaxCoverage) : json(nullptr)},
                               {"tile_size", disp.tileSize},
                               {"displacement", options.displacementAlongNormal ? "normal" : "vector"}}},
                             {"base_mesh", base}}
