@@ -141,7 +141,30 @@ struct CoverageSpring {
   std::array<uint32_t, 3> v;
   glm::dvec3 b;
   glm::dvec3 target;
+
+  glm::dvec3 residual(const std::vector<glm::dvec3>& x) const {
+    return b[0] * x[v[0]] + b[1] * x[v[1]] + b[2] * x[v[2]] - target;
+  }
 };
+
+// w |sum_k b_k x_k - m|^2 linearised in the tangent moves (unknowns 2v, 2v + 1 along basis[v]):
+// Gauss-Newton blocks w b_k b_m T_k^T T_m and gradient w b_k T_k^T r.
+void addCoverageTerms(const std::vector<CoverageSpring>& springs, double weight, const std::vector<glm::dvec3>& x,
+                      const std::vector<std::array<glm::dvec3, 2>>& basis, Eigen::VectorXd& rhs,
+                      std::vector<Eigen::Triplet<double>>& entries) {
+  for (const CoverageSpring& c : springs) {
+    const glm::dvec3 r = c.residual(x);
+    for (int k = 0; k < 3; ++k)
+      for (int row = 0; row < 2; ++row) {
+        const int a = int(2 * c.v[k]) + row;
+        rhs[a] -= weight * c.b[k] * glm::dot(basis[c.v[k]][row], r);
+        for (int m = 0; m < 3; ++m)
+          for (int col = 0; col < 2; ++col)
+            entries.emplace_back(a, int(2 * c.v[m]) + col,
+                                 weight * c.b[k] * c.b[m] * glm::dot(basis[c.v[k]][row], basis[c.v[m]][col]));
+      }
+  }
+}
 
 std::vector<CoverageSpring> coverageSprings(const TriangleMesh& mesh, const std::vector<ArapTriangle>& triangles,
                                             const MapSamples& map, double threshold, double scale) {
@@ -204,7 +227,7 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   const auto energyOf = [&](const MapSamples& m) {
     double e = arapEnergy(m);
     for (const CoverageSpring& c : springs) {
-      const glm::dvec3 d = c.b[0] * m.position[c.v[0]] + c.b[1] * m.position[c.v[1]] + c.b[2] * m.position[c.v[2]] - c.target;
+      const glm::dvec3 d = c.residual(m.position);
       e += coverageWeight * glm::dot(d, d);
     }
     for (std::size_t p = 0; p < pinned.size(); ++p) {
@@ -265,20 +288,7 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
         entries.emplace_back(unknown(v) + row, unknown(v) + row, pinWeight);
       }
     }
-    // Coverage springs: w |sum_k b_k x_k - m|^2, blocks w b_k b_m T_k^T T_m.
-    for (const CoverageSpring& c : springs) {
-      const glm::dvec3 residual =
-          c.b[0] * map.position[c.v[0]] + c.b[1] * map.position[c.v[1]] + c.b[2] * map.position[c.v[2]] - c.target;
-      for (int k = 0; k < 3; ++k)
-        for (int row = 0; row < 2; ++row) {
-          const uint32_t a = c.v[k];
-          rhs[unknown(a) + row] -= coverageWeight * c.b[k] * glm::dot(basis[a][row], residual);
-          for (int m = 0; m < 3; ++m)
-            for (int col = 0; col < 2; ++col)
-              entries.emplace_back(unknown(a) + row, unknown(c.v[m]) + col,
-                                   coverageWeight * c.b[k] * c.b[m] * glm::dot(basis[a][row], basis[c.v[m]][col]));
-        }
-    }
+    addCoverageTerms(springs, coverageWeight, map.position, basis, rhs, entries);
     system.setFromTriplets(entries.begin(), entries.end());
     const Eigen::VectorXd diagonal = system.diagonal();
     bool accepted = false;
