@@ -19,17 +19,32 @@ namespace {
 
 const fs::path kContent = fs::path(CUBIST_CONTENT_DIR);
 
-TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersDistance) {
-  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "content" / "armadillo";
+// A fresh folder for one test's bakes.
+fs::path freshDir(const std::string& name) {
+  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "content" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
-  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kContent / "meshes" / "armadillo.obj").string(),
-                                  "--polycube", (kContent / "armadillo.polycube.json").string(), "--strokes",
-                                  (kContent / "armadillo.strokes.json").string(), "--levels", "5", "-o",
-                                  (dir / "armadillo.cubist").string(), "--report", (dir / "report.json").string()});
-  ASSERT_EQ(result.exitCode, 0) << result.output;
+  return dir;
+}
+
+// cubist-bake with `args`, writing its asset and report.json into `dir`; the report, or null
+// (and a test failure) when the bake fails.
+nlohmann::json bake(const fs::path& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), CUBIST_BAKE_EXE);
+  args.insert(args.end(), {"-o", (dir / "out.cubist").string(), "--report", (dir / "report.json").string()});
+  const auto result = runProcess(args);
+  EXPECT_EQ(result.exitCode, 0) << result.output;
+  if (result.exitCode != 0) return nullptr;
   std::ifstream in(dir / "report.json");
-  const nlohmann::json r = nlohmann::json::parse(in);
+  return nlohmann::json::parse(in);
+}
+
+TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersDistance) {
+  const nlohmann::json r =
+      bake(freshDir("armadillo"), {"--mesh", (kContent / "meshes" / "armadillo.obj").string(), "--polycube",
+                                   (kContent / "armadillo.polycube.json").string(), "--strokes",
+                                   (kContent / "armadillo.strokes.json").string(), "--levels", "5"});
+  ASSERT_FALSE(r.is_null());
   EXPECT_EQ(r["strokes"]["stretch"], 9);
   const auto& map = r["polycube_map"];
   EXPECT_EQ(map["flipped_elements"], 0);
@@ -46,16 +61,11 @@ TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersDistance) {
 // conformal map: within the paper's bunny row for area distortion and distance (Table 2: angle
 // 1.01, area 1.13, Hausdorff 0.0072), flip-free; the angle is not (see README).
 TEST(ContentBake, StanfordBunnyIsFlipFreeAndWithinThePapersAreaAndDistance) {
-  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "content" / "stanford-bunny";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kContent / "meshes" / "stanford-bunny.obj").string(),
-                                  "--fill-holes", "--polycube", (kContent / "stanford-bunny.polycube.json").string(),
-                                  "--strokes", (kContent / "stanford-bunny.strokes.json").string(), "--levels", "5",
-                                  "-o", (dir / "bunny.cubist").string(), "--report", (dir / "report.json").string()});
-  ASSERT_EQ(result.exitCode, 0) << result.output;
-  std::ifstream in(dir / "report.json");
-  const nlohmann::json r = nlohmann::json::parse(in);
+  const nlohmann::json r = bake(freshDir("stanford-bunny"),
+                                {"--mesh", (kContent / "meshes" / "stanford-bunny.obj").string(), "--fill-holes",
+                                 "--polycube", (kContent / "stanford-bunny.polycube.json").string(), "--strokes",
+                                 (kContent / "stanford-bunny.strokes.json").string(), "--levels", "5"});
+  ASSERT_FALSE(r.is_null());
   const auto& map = r["polycube_map"];
   EXPECT_EQ(map["relaxed"], true);
   EXPECT_EQ(map["relax_conformal"], 0.6);
@@ -72,24 +82,19 @@ TEST(ContentBake, StanfordBunnyIsFlipFreeAndWithinThePapersAreaAndDistance) {
 
 // strokes.json's "stretch" is the default; --stretch overrides it (bunny-small, 3 levels).
 TEST(ContentBake, StretchComesFromTheStrokesUnlessGiven) {
-  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "content" / "stretch";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = freshDir("stretch");
   nlohmann::json strokes;
   std::ifstream(kContent / "bunny-small.strokes.json") >> strokes;
   strokes["stretch"] = 3;
   std::ofstream(dir / "stretched.strokes.json") << strokes.dump(1);
   // The stretch used, and the area distortion it gave (the reweighting lowers it).
   const auto bakeWith = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args = {CUBIST_BAKE_EXE, "--mesh", (kContent / "meshes" / "bunny-small.off").string(),
-                                     "--polycube", (kContent / "bunny-small.polycube.json").string(), "--strokes",
-                                     (dir / "stretched.strokes.json").string(), "--levels", "3", "-o",
-                                     (dir / "out.cubist").string(), "--report", (dir / "report.json").string()};
+    std::vector<std::string> args = {"--mesh", (kContent / "meshes" / "bunny-small.off").string(), "--polycube",
+                                     (kContent / "bunny-small.polycube.json").string(), "--strokes",
+                                     (dir / "stretched.strokes.json").string(), "--levels", "3"};
     args.insert(args.end(), extra.begin(), extra.end());
-    const auto result = runProcess(args);
-    EXPECT_EQ(result.exitCode, 0) << result.output;
-    std::ifstream in(dir / "report.json");
-    const nlohmann::json r = nlohmann::json::parse(in);
+    const nlohmann::json r = bake(dir, args);
+    if (r.is_null()) return std::make_pair(-1, 0.0);
     EXPECT_EQ(r["strokes"]["stretch"], 3);
     return std::make_pair(r["polycube_map"]["stretch_iterations"].get<int>(),
                           r["polycube_map"]["area_distortion"].get<double>());

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <string>
 
 #include <glm/geometric.hpp>
 
@@ -17,6 +18,11 @@
 namespace {
 
 const std::filesystem::path kContent = CUBIST_CONTENT_DIR;
+
+void printMetrics(const std::string& what, const cubist::MapMetrics& m) {
+  std::printf("%s: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", what.c_str(), m.angleDistortion, m.areaDistortion,
+              m.flippedElements, m.hausdorff);
+}
 
 struct Inputs {
   cubist::LoadedMesh mesh;
@@ -46,8 +52,7 @@ TEST(PolycubeMap, SampleBunnyMeetsItsThresholds) {
   EXPECT_EQ(result.patchMaps.flippedPolycubeTriangles, 0u);
   EXPECT_GT(result.patchMaps.patches, 10u);
   EXPECT_EQ(result.metrics.flippedElements, 0u);
-  std::printf("bunny-small: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
-              result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
+  printMetrics("bunny-small", result.metrics);
   EXPECT_LT(result.metrics.angleDistortion, 1.15);
   EXPECT_LT(result.metrics.areaDistortion, 1.80);
   EXPECT_LT(result.metrics.hausdorff, 0.006);
@@ -68,8 +73,7 @@ TEST(PolycubeMap, RelaxedSampleBunnyMeetsItsThresholds) {
   options.levels = 5;
   options.relax = true;  // measured: angle 1.069, area 1.099, 0 flipped, Hausdorff 0.0040 (paper's Bunny: 1.01 / 1.13 / 0.0072)
   const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
-  std::printf("bunny-small relaxed: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
-              result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
+  printMetrics("bunny-small relaxed", result.metrics);
   EXPECT_GT(result.relaxation.iterations, 10);
   EXPECT_LT(result.relaxation.energyAfter, 0.5 * result.relaxation.energyBefore);
   EXPECT_EQ(result.relaxation.pinned, result.samples);
@@ -87,9 +91,7 @@ TEST(PolycubeMap, RelaxationCoverageSpringsKeepTheGridOnThinParts) {
   options.relax = true;
   options.relaxation.coverageStiffness = 0.0;
   const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
-  std::printf("bunny-small relaxed without coverage springs: angle %.4f area %.4f flipped %zu hausdorff %.5f\n",
-              result.metrics.angleDistortion, result.metrics.areaDistortion, result.metrics.flippedElements,
-              result.metrics.hausdorff);
+  printMetrics("bunny-small relaxed without coverage springs", result.metrics);
   // Measured 0.0062, against 0.0040 with them (RelaxedSampleBunnyMeetsItsThresholds).
   EXPECT_GT(result.metrics.hausdorff, 0.0055);
 }
@@ -100,9 +102,7 @@ TEST(PolycubeMap, StretchMinimisedSampleBunnyTradesAngleForAreaAndDistance) {
   options.levels = 5;
   options.discs.stretchIterations = 3;  // measured: angle 1.178, area 1.405, 0 flipped, Hausdorff 0.0041
   const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
-  std::printf("bunny-small stretch-minimised: angle %.4f area %.4f flipped %zu hausdorff %.5f\n",
-              result.metrics.angleDistortion, result.metrics.areaDistortion, result.metrics.flippedElements,
-              result.metrics.hausdorff);
+  printMetrics("bunny-small stretch-minimised", result.metrics);
   EXPECT_EQ(result.patchMaps.flippedMeshTriangles, 0u);  // the reweighted maps are still embeddings
   EXPECT_EQ(result.patchMaps.flippedPolycubeTriangles, 0u);
   EXPECT_EQ(result.metrics.flippedElements, 0u);
@@ -188,8 +188,7 @@ TEST(PolycubeMap, ThreeHolesRelaxedMeetsThePapersHoles3Row) {
   options.levels = 5;
   options.relax = true;  // measured: angle 1.037, area 1.009, 0 flipped, Hausdorff 0.0010
   const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
-  std::printf("3holes relaxed: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
-              result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
+  printMetrics("3holes relaxed", result.metrics);
   EXPECT_TRUE(result.defaultCorrespondences);  // the tunnel loops are not the artist's strokes
   EXPECT_EQ(result.metrics.flippedElements, 0u);
   EXPECT_LE(result.metrics.angleDistortion, 1.10);  // the paper's Holes 3: 1.10 / 1.18 / 0.0045
@@ -253,22 +252,32 @@ cubist::TriangleMesh unitSphere() {
   return m;
 }
 
-TEST(PolycubeMap, CubeOntoSphereIsFlipFreeAndNearlyConformal) {
-  const cubist::TriangleMesh sphere = unitSphere();
+// One cube (2 x 2 squares a side) onto the unit sphere, with no strokes.
+struct CubeOntoSphere {
   cubist::Polycube cube;
-  cube.cellSize = 1.2;
-  cube.origin = glm::dvec3(-0.6);
-  cube.cells = {{0, 0, 0}};
-  cube.baseSplit = 2;
-  const cubist::PolycubeSurface surface = cubist::buildPolycubeSurface(cube, "cube");
-  const cubist::SnappedStrokes none = cubist::snapStrokes({}, sphere, cubist::triangulate(surface.mesh));
+  cubist::PolycubeSurface surface;
+  cubist::SnappedStrokes none;
+};
+
+CubeOntoSphere cubeOntoSphere() {
+  CubeOntoSphere c;
+  c.cube.cellSize = 1.2;
+  c.cube.origin = glm::dvec3(-0.6);
+  c.cube.cells = {{0, 0, 0}};
+  c.cube.baseSplit = 2;
+  c.surface = cubist::buildPolycubeSurface(c.cube, "cube");
+  c.none = cubist::snapStrokes({}, unitSphere(), cubist::triangulate(c.surface.mesh));
+  return c;
+}
+
+TEST(PolycubeMap, CubeOntoSphereIsFlipFreeAndNearlyConformal) {
+  const auto [cube, surface, none] = cubeOntoSphere();
   cubist::PolycubeMapOptions options;
   options.levels = 4;
   const auto result = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
   EXPECT_EQ(result.metrics.flippedElements, 0u);
   EXPECT_EQ(result.patchMaps.flippedMeshTriangles, 0u);
-  std::printf("cube onto sphere: angle %.4f area %.4f flipped %zu hausdorff %.5f\n", result.metrics.angleDistortion,
-              result.metrics.areaDistortion, result.metrics.flippedElements, result.metrics.hausdorff);
+  printMetrics("cube onto sphere", result.metrics);
   EXPECT_LT(result.metrics.angleDistortion, 1.1);
   EXPECT_LT(result.metrics.hausdorff, 0.01);
 }
@@ -276,23 +285,14 @@ TEST(PolycubeMap, CubeOntoSphereIsFlipFreeAndNearlyConformal) {
 // The relaxation's conformal blend gives up area for angles: a cube onto a sphere relaxed
 // toward a conformal map is nearly free of angle distortion, toward an isometry of area.
 TEST(PolycubeMap, ConformalRelaxationTradesAreaForAngles) {
-  const cubist::TriangleMesh sphere = unitSphere();
-  cubist::Polycube cube;
-  cube.cellSize = 1.2;
-  cube.origin = glm::dvec3(-0.6);
-  cube.cells = {{0, 0, 0}};
-  cube.baseSplit = 2;
-  const cubist::PolycubeSurface surface = cubist::buildPolycubeSurface(cube, "cube");
-  const cubist::SnappedStrokes none = cubist::snapStrokes({}, sphere, cubist::triangulate(surface.mesh));
+  const auto [cube, surface, none] = cubeOntoSphere();
   const auto relaxed = [&](double conformalBlend) {
     cubist::PolycubeMapOptions options;
     options.levels = 4;
     options.relax = true;
     options.relaxation.conformalBlend = conformalBlend;
     const auto result = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
-    std::printf("cube onto sphere, conformal blend %.1f: angle %.4f area %.4f flipped %zu hausdorff %.5f\n",
-                conformalBlend, result.metrics.angleDistortion, result.metrics.areaDistortion,
-                result.metrics.flippedElements, result.metrics.hausdorff);
+    printMetrics("cube onto sphere, conformal blend " + std::to_string(conformalBlend), result.metrics);
     EXPECT_EQ(result.metrics.flippedElements, 0u);
     EXPECT_LT(result.metrics.hausdorff, 0.01);
     return result.metrics;
