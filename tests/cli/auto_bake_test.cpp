@@ -99,6 +99,21 @@ TEST_F(AutomaticBake, SpotIsFlipFree) {
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.06);
 }
 
+// At the settings (about 500 squares, 5 levels) the relaxed map is carried from S_3 to
+// S_5, and each carrying folds the cow's thin legs: untangled on every level, 1 fold is left
+// on S_5 (measured), against 432 when only S_5 is untangled. The legs are not in the cow's
+// automatic polycube yet, so its distance is not checked here.
+TEST_F(AutomaticBake, CarriedFoldsAreUndoneOnEveryLevel) {
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "-o",
+                                  (dir_ / "cow.cubist").string(), "--report", (dir_ / "report.json").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  std::ifstream in(dir_ / "report.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  EXPECT_EQ(r["polycube_map"]["relaxed"], true);
+  EXPECT_EQ(r["polycube_map"]["levels"], 5);
+  EXPECT_LT(r["polycube_map"]["flipped_elements"].get<int>(), 20);
+}
+
 TEST_F(AutomaticBake, NoRelaxOverridesTheAutomaticStrokes) {
   const auto r = bake(kMeshes / "3holes.off", {"--no-relax"});
   EXPECT_EQ(r["strokes"]["relax"], true);  // what the file asks for ...
