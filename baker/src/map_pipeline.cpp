@@ -68,6 +68,14 @@ std::vector<double> patchScales(const GridSurface& grid, const SurfaceQuery& pol
   return scale;
 }
 
+// The finest level from 1 to `levels` whose grid, about squares x 4^k vertices, fits the budget
+// (at least 1).
+int relaxationCoarseLevel(std::size_t squares, int levels, int vertexBudget) {
+  int coarse = 1;
+  while (coarse < levels && (squares << (2 * (coarse + 1))) <= std::size_t(vertexBudget)) ++coarse;
+  return std::min(coarse, levels);
+}
+
 }  // namespace
 
 std::vector<PointSample> latticeVertexSamples(const PolycubeSurface& surface, const TriangleMesh& refinedPolycube,
@@ -133,10 +141,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   int level = options.levels;
   int relaxLevels = 0;  // above the coarse one
   if (options.relax) {
-    int coarse = 1;
-    while (coarse < level && surface.mesh.quads.size() << (2 * (coarse + 1)) <= std::size_t(options.relaxation.coarseVertexBudget))
-      ++coarse;
-    level = std::min(coarse, level);
+    level = relaxationCoarseLevel(surface.mesh.quads.size(), level, options.relaxation.coarseVertexBudget);
     relaxLevels = options.relaxation.finerLevels;
   }
   if (options.optimize) level = std::min(options.coarseLevel, level);
