@@ -143,6 +143,7 @@ struct StrokeInput {
   bool relax = false;                // StrokeFile::relax, then --relax / --no-relax
   int stretch = 0;                   // --stretch, else StrokeFile::stretch, else 0
   double relaxConformal = 0.0;       // --relax-conformal, else StrokeFile::relaxConformal, else 0
+  bool relaxInjective = false;       // --relax-injective or StrokeFile::relaxInjective
   SnappedStrokes snapped;
   json report;
 };
@@ -192,6 +193,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
   in.relax = !options.noRelax && (options.relax || file.relax);
   in.stretch = options.stretchIterations.value_or(file.stretch.value_or(0));
   in.relaxConformal = options.relaxConformal.value_or(file.relaxConformal.value_or(0.0));
+  in.relaxInjective = options.relaxInjective || file.relaxInjective;
   in.snapped = snapStrokes(file, mesh, polycubeTriangles,
                            {.snapToleranceFraction = options.snapToleranceFraction}, in.name);
   in.report = {{"path", path ? path->string() : ""},
@@ -201,6 +203,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
                {"lattice_pairing", file.latticeAlongNormals ? "normal" : "closest"},
                {"relax", file.relax},
                {"relax_conformal", file.relaxConformal ? json(*file.relaxConformal) : json(nullptr)},
+               {"relax_injective", file.relaxInjective},
                {"stretch", file.stretch ? json(*file.stretch) : json(nullptr)},
                {"tunnel_loops", tunnelReport(tunnels)},
                {"strokes_after_crossing_splits", in.snapped.meshStrokes.size()},
@@ -225,6 +228,7 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options, const StrokeInput& s
   mapOptions.relax = strokes.relax;
   mapOptions.discs.stretchIterations = strokes.stretch;
   mapOptions.relaxation.conformalBlend = strokes.relaxConformal;
+  mapOptions.relaxation.injective = strokes.relaxInjective;
   return mapOptions;
 }
 
@@ -235,6 +239,7 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
       {"stretch_iterations", options.discs.stretchIterations},  // the strokes file's or --stretch
       {"relax_conformal", options.relax ? json(options.relaxation.conformalBlend) : json(nullptr)},
       {"relax_coverage", options.relax ? json(options.relaxation.coverageStiffness) : json(nullptr)},
+      {"relax_injective", options.relax ? json(options.relaxation.injective) : json(nullptr)},
       {"correspondences", map.defaultCorrespondences
                               ? "default: no strokes were given, so the polycube's lattice vertices were "
                                 "paired with their nearest mesh vertices"
@@ -561,6 +566,7 @@ void runBake(const BakeOptions& options) {
                               {"relax", strokeInput.relax},
                               {"relax_conformal", strokeInput.relax ? json(strokeInput.relaxConformal) : json(nullptr)},
                               {"relax_coverage", strokeInput.relax ? json(options.relaxCoverage) : json(nullptr)},
+                              {"relax_injective", strokeInput.relax ? json(strokeInput.relaxInjective) : json(nullptr)},
                               {"tile_size", disp.tileSize},
                               {"displacement", options.displacementAlongNormal ? "normal" : "vector"}}},
                             {"base_mesh", base}}

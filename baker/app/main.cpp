@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
                  "(more than half a grid edge away) pull it back, so that it stays on thin parts; 0: none")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  app.add_flag("--relax-injective", options.relaxInjective,
+               "with a relaxation: hold every unfolded grid triangle to a barrier energy (symmetric "
+               "Dirichlet, or its blend with the angle distortion under --relax-conformal) and shorten "
+               "each step until none folds; the default where strokes.json says \"relax_injective\": true");
   app.add_option("--stretch", options.stretchIterations,
                  "stretch-minimising reweightings of the patch maps' discs (beyond the paper): limb ends "
                  "the harmonic maps compress get more of the grid (lower area distortion and Hausdorff "

@@ -13,7 +13,10 @@
 // keeps moves short where the tangent planes are poor; then each vertex is projected back onto
 // M. A step that raises the energy is refused and retried with more damping. The stroke
 // samples' grid vertices are held by springs to where the patch maps put them, so the map keeps
-// the artist's correspondences; hard pins made their neighbours fold.
+// the artist's correspondences; hard pins made their neighbours fold. With
+// RelaxationOptions::injective the unfolded triangles are held to a barrier energy instead
+// (SLIM's proxy makes each iteration the same weighted least-squares solve) and a step that
+// would fold one is shortened.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -99,14 +102,17 @@ Jacobian nearestTarget(const Jacobian& j, const glm::dvec3& n, double conformalB
   return {scale * (cs * t1 + sn * t2), scale * (-sn * t1 + cs * t2)};
 }
 
+// A triangle's part of the Gauss-Newton system: A (J - R)^T metric (J - R) column by column,
+// R the local step's target and metric a 3 x 3 weight (the identity for ARAP).
+struct LocalFit {
+  Jacobian target;
+  glm::dmat3 metric;
+};
+
 class ArapEnergy {
 public:
   ArapEnergy(const MeshProjector& projector, const std::vector<ArapTriangle>& triangles, double conformalBlend)
       : projector_(projector), triangles_(triangles), conformalBlend_(conformalBlend) {}
-
-  Jacobian target(const ArapTriangle& t, const Jacobian& j, const MapSamples& map) const {
-    return nearestTarget(j, surfaceNormal(t, map), conformalBlend_);
-  }
 
   glm::dvec3 surfaceNormal(const ArapTriangle& t, const MapSamples& map) const {
     const glm::dvec3 n = projector_.normal(map.meshTriangle[t.v[0]]) + projector_.normal(map.meshTriangle[t.v[1]]) +
@@ -115,16 +121,100 @@ public:
     return length > 0.0 ? n / length : glm::dvec3(0, 0, 1);
   }
 
-  double operator()(const MapSamples& map) const {
+  // The barrier's normal: smooth normals at the corners, so that a small step changes it little.
+  // With surfaceNormal's (M's face normals) the armadillo's first step folded some triangle at a
+  // thousandth of its length, as a corner walked onto a face turned 50-60 degrees.
+  glm::dvec3 barrierNormal(const ArapTriangle& t, const MapSamples& map) const {
+    glm::dvec3 n(0.0);
+    for (uint32_t v : t.v) {
+      const glm::dvec3 corner = projector_.smoothNormal(map.position[v], map.meshTriangle[v]);
+      const double length = glm::length(corner);
+      if (length > 0.0) n += corner / length;
+    }
+    const double length = glm::length(n);
+    return length > 0.0 ? n / length : glm::dvec3(0, 0, 1);
+  }
+
+  // Whether triangle t comes under the barrier: its image faces along M and neither singular
+  // value of J_T is below minSingular. A nearly degenerate triangle stays out: M's normal there
+  // jumps as its corners walk from triangle to triangle, and so would its sign, under any step.
+  bool underBarrier(const ArapTriangle& t, const MapSamples& map, double minSingular) const {
+    const Jacobian j = jacobianOf(t, map.position);
+    const auto [t1, t2] = tangentBasis(barrierNormal(t, map));
+    const double a = glm::dot(t1, j.du), b = glm::dot(t1, j.dv), c = glm::dot(t2, j.du), d = glm::dot(t2, j.dv);
+    const double det = a * d - b * c;
+    const double half = 0.5 * (a * a + b * b + c * c + d * d);
+    const double largest = std::sqrt(half + std::sqrt(std::max(0.0, half * half - det * det)));
+    return det > 0.0 && det / largest >= minSingular;
+  }
+
+  // Energy of triangle t: A |J - R|^2, or under the barrier A ((1 - b) SD + b C + |J_N|^2),
+  // with J_T, J_N J's parts in and across M's tangent plane, b the conformal blend, SD =
+  // (|J_T|^2 + |J_T^-1|^2) / 4 - 1 (symmetric Dirichlet: 0 for an isometry) and C =
+  // |J_T|^2 / (2 det J_T) - 1 (the angle distortion less 1: 0 for a similarity); both are
+  // infinite once J_T degenerates.
+  double term(const ArapTriangle& t, const MapSamples& map, bool barrier) const {
+    const Jacobian j = jacobianOf(t, map.position);
+    const glm::dvec3 n = barrier ? barrierNormal(t, map) : surfaceNormal(t, map);
+    if (barrier) {
+      const auto [t1, t2] = tangentBasis(n);
+      const double a = glm::dot(t1, j.du), b = glm::dot(t1, j.dv), c = glm::dot(t2, j.du), d = glm::dot(t2, j.dv);
+      const double det = a * d - b * c;
+      if (!(det > 0.0)) return std::numeric_limits<double>::infinity();
+      const double frobenius = a * a + b * b + c * c + d * d;
+      const double across = glm::dot(n, j.du) * glm::dot(n, j.du) + glm::dot(n, j.dv) * glm::dot(n, j.dv);
+      const double isometric = 0.25 * (frobenius + frobenius / (det * det)) - 1.0;
+      const double conformal = 0.5 * frobenius / det - 1.0;
+      return t.area * ((1.0 - conformalBlend_) * isometric + conformalBlend_ * conformal + across);
+    }
+    const Jacobian r = nearestTarget(j, n, conformalBlend_);
+    const glm::dvec3 du = j.du - r.du, dv = j.dv - r.dv;
+    return t.area * (glm::dot(du, du) + glm::dot(dv, dv));
+  }
+
+  // The local step. Under the barrier, SLIM's proxy (Rabinovich et al. 2017): with J_T = U S V^T,
+  // sum_i W_i (s_i - r_i)^2 whose gradient in S is the energy's: for SD W_i = (s_i + 1)
+  // (s_i^2 + 1) / (4 s_i^3) toward r_i = 1, for C W_i = (s_1 + s_2) / (2 s_i^2 s_other) toward
+  // r_i = (s_1 + s_2) / 2, the two blended into one weight and target per singular direction;
+  // target U diag(r) V^T and metric U diag(W) U^T in the tangent plane, 1 across it.
+  LocalFit fit(const ArapTriangle& t, const MapSamples& map, bool barrier) const {
+    const Jacobian j = jacobianOf(t, map.position);
+    const glm::dvec3 n = barrier ? barrierNormal(t, map) : surfaceNormal(t, map);
+    if (!barrier) return {nearestTarget(j, n, conformalBlend_), glm::dmat3(1.0)};
+    const auto [t1, t2] = tangentBasis(n);
+    Eigen::Matrix2d tangent;
+    tangent << glm::dot(t1, j.du), glm::dot(t1, j.dv), glm::dot(t2, j.du), glm::dot(t2, j.dv);
+    const Eigen::JacobiSVD<Eigen::Matrix2d> svd(tangent, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix2d u = svd.matrixU(), v = svd.matrixV();
+    if (u.determinant() < 0.0) {  // det J_T > 0: U and V share their sign; make both rotations
+      u.col(1) *= -1.0;
+      v.col(1) *= -1.0;
+    }
+    const Eigen::Vector2d sigma = svd.singularValues();
+    const double mean = 0.5 * (sigma[0] + sigma[1]);
+    Eigen::Vector2d weight, goal;
+    for (int i = 0; i < 2; ++i) {
+      const double s = sigma[i], other = sigma[1 - i];
+      const double isometric = (1.0 - conformalBlend_) * (s + 1.0) * (s * s + 1.0) / (4.0 * s * s * s);
+      const double conformal = conformalBlend_ * mean / (s * s * other);
+      weight[i] = isometric + conformal;
+      goal[i] = (isometric + conformal * mean) / weight[i];
+    }
+    const Eigen::Matrix2d target = u * goal.asDiagonal() * v.transpose();
+    const Eigen::Matrix2d inPlane = u * weight.asDiagonal() * u.transpose();
+    const std::array<glm::dvec3, 2> basis{t1, t2};
+    glm::dmat3 metric = glm::outerProduct(n, n);
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c) metric += inPlane(r, c) * glm::outerProduct(basis[r], basis[c]);
+    return {{target(0, 0) * t1 + target(1, 0) * t2, target(0, 1) * t1 + target(1, 1) * t2}, metric};
+  }
+
+  // `barrier` (one flag per triangle, or empty for none) as frozen at the iteration's start.
+  double operator()(const MapSamples& map, const std::vector<char>& barrier) const {
     double energy = 0.0;
 #pragma omp parallel for schedule(static) reduction(+ : energy)
-    for (std::size_t i = 0; i < triangles_.size(); ++i) {
-      const ArapTriangle& t = triangles_[i];
-      const Jacobian j = jacobianOf(t, map.position);
-      const Jacobian r = target(t, j, map);
-      const glm::dvec3 du = j.du - r.du, dv = j.dv - r.dv;
-      energy += t.area * (glm::dot(du, du) + glm::dot(dv, dv));
-    }
+    for (std::size_t i = 0; i < triangles_.size(); ++i)
+      energy += term(triangles_[i], map, !barrier.empty() && barrier[i]);
     return energy;
   }
 
@@ -219,13 +309,15 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   const double coverageWeight = options.coverageStiffness * meanVertexStiffness / double(n);
   const double meshScale = boundingBox(mesh.positions).diagonal();
   std::vector<CoverageSpring> springs;
+  const bool coverage = options.coverageStiffness > 0.0;
   const auto findSprings = [&] {
-    if (options.coverageStiffness > 0.0)
+    if (coverage)
       springs = coverageSprings(mesh, triangles, map, options.coverageThreshold * meanImageEdge(triangles, map),
                                 meshScale);
   };
+  std::vector<char> barrier;  // per triangle, under the barrier this iteration (RelaxationOptions::injective)
   const auto energyOf = [&](const MapSamples& m) {
-    double e = arapEnergy(m);
+    double e = arapEnergy(m, barrier);
     for (const CoverageSpring& c : springs) {
       const glm::dvec3 d = c.residual(m.position);
       e += coverageWeight * glm::dot(d, d);
@@ -236,9 +328,17 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
     }
     return e;
   };
+  const auto findBarrier = [&] {
+    if (!options.injective) return;
+    barrier.resize(triangles.size());
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < triangles.size(); ++i)
+      barrier[i] = arapEnergy.underBarrier(triangles[i], map, options.barrierMinSingular);
+  };
   RelaxationResult result;
   result.pinned = pinned.size();
   findSprings();
+  findBarrier();  // energyBefore is the same energy as energyAfter
   result.energyBefore = result.energyAfter = energyOf(map);
   result.flipsBefore = result.flipsAfter = distortionMetrics(mesh, grid, map).flippedElements;
   if (unknowns == 0) return result;
@@ -254,29 +354,32 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   double damping = options.initialDamping;
   MapSamples trial;
   for (int iteration = 0; iteration < options.maxIterations; ++iteration) {
-    if (iteration > 0 && options.coverageStiffness > 0.0) {  // the springs follow the grid
-      findSprings();
-      result.energyAfter = energyOf(map);
-    }
+    if (iteration > 0) findBarrier();  // triangles that unfolded come under the barrier
+    if (iteration > 0 && coverage) findSprings();  // the springs follow the grid
+    if (iteration > 0 && (options.injective || coverage)) result.energyAfter = energyOf(map);
     for (std::size_t v = 0; v < n; ++v) basis[v] = tangentBasis(projector.normal(map.meshTriangle[v]));
     entries.clear();
     rhs.setZero();
-    // A |J(x + T a) - R|^2 for each triangle, R from the local step at the current x:
-    // Gauss-Newton blocks A (g_k . g_m) T_k^T T_m and gradient A T_k^T (J - R) g_k.
-    for (const ArapTriangle& t : triangles) {
+    // A (J(x + T a) - R)^T W (J(x + T a) - R) for each triangle, R and W from the local step at
+    // the current x: Gauss-Newton blocks A (g_k . g_m) T_k^T W T_m and gradient A T_k^T W (J - R) g_k.
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+      const ArapTriangle& t = triangles[i];
       const Jacobian j = jacobianOf(t, map.position);
-      const Jacobian r = arapEnergy.target(t, j, map);
-      const glm::dvec3 du = j.du - r.du, dv = j.dv - r.dv;
+      const LocalFit fit = arapEnergy.fit(t, map, !barrier.empty() && barrier[i]);
+      const glm::dvec3 du = j.du - fit.target.du, dv = j.dv - fit.target.dv;
+      std::array<std::array<glm::dvec3, 2>, 3> weighted;  // W T_k's columns
+      for (int k = 0; k < 3; ++k)
+        for (int row = 0; row < 2; ++row) weighted[k][row] = fit.metric * basis[t.v[k]][row];
       for (int k = 0; k < 3; ++k) {
         const uint32_t a = t.v[k];
         const glm::dvec3 residual = du * t.gradient[k].x + dv * t.gradient[k].y;
         for (int row = 0; row < 2; ++row) {
-          rhs[unknown(a) + row] -= t.area * glm::dot(basis[a][row], residual);
+          rhs[unknown(a) + row] -= t.area * glm::dot(weighted[k][row], residual);
           for (int m = 0; m < 3; ++m) {
             const uint32_t b = t.v[m];
             const double weight = t.area * glm::dot(t.gradient[k], t.gradient[m]);
             for (int col = 0; col < 2; ++col)
-              entries.emplace_back(unknown(a) + row, unknown(b) + col, weight * glm::dot(basis[a][row], basis[b][col]));
+              entries.emplace_back(unknown(a) + row, unknown(b) + col, weight * glm::dot(weighted[k][row], basis[b][col]));
           }
         }
       }
@@ -298,23 +401,29 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
       iterative.compute(damped);
       const Eigen::VectorXd step = iterative.solve(rhs);  // short of converging, still a descent direction
 
-      trial = map;
+      // Under the barrier a step that folds a triangle has infinite energy: it is halved until
+      // none folds, before the damping is raised.
+      double energy = std::numeric_limits<double>::infinity();
+      for (double length = 1.0; !std::isfinite(energy) && length > 1e-3; length *= 0.5) {
+        trial = map;
 #pragma omp parallel for schedule(static)
-      for (std::size_t v = 0; v < n; ++v) {
-        const glm::dvec3 move = step[unknown(v)] * basis[v][0] + step[unknown(v) + 1] * basis[v][1];
-        const glm::dvec3 target = map.position[v] + move;
-        glm::dvec3 projected = projector.project(target, trial.meshTriangle[v]);
-        // The walk follows the surface from the old triangle; a long move can leave it stuck in a
-        // local minimum, so it is checked against the global closest point.
-        if (glm::length(projected - target) > glm::length(move)) {
-          if (const auto closest = meshQuery.closestPoint(target)) {
-            projected = closest->point;
-            trial.meshTriangle[v] = closest->triangle;
+        for (std::size_t v = 0; v < n; ++v) {
+          const glm::dvec3 move = length * (step[unknown(v)] * basis[v][0] + step[unknown(v) + 1] * basis[v][1]);
+          const glm::dvec3 target = map.position[v] + move;
+          glm::dvec3 projected = projector.project(target, trial.meshTriangle[v]);
+          // The walk follows the surface from the old triangle; a long move can leave it stuck in
+          // a local minimum, so it is checked against the global closest point.
+          if (glm::length(projected - target) > glm::length(move)) {
+            if (const auto closest = meshQuery.closestPoint(target)) {
+              projected = closest->point;
+              trial.meshTriangle[v] = closest->triangle;
+            }
           }
+          trial.position[v] = projected;
         }
-        trial.position[v] = projected;
+        energy = energyOf(trial);
+        if (!options.injective) break;
       }
-      const double energy = energyOf(trial);
       if (energy < result.energyAfter) {
         const double decrease = (result.energyAfter - energy) / result.energyAfter;
         map = std::move(trial);

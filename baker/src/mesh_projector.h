@@ -43,10 +43,12 @@ public:
         for (uint32_t v : mesh.triangles[t]) add(v, t);
     });
     frames_.resize(mesh.triangles.size());
+    vertexNormals_.assign(mesh.positions.size(), glm::dvec3(0.0));
     for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
       const auto& f = mesh.triangles[t];
       const glm::dvec3 a = mesh.positions[f[0]], e1 = mesh.positions[f[1]] - a, e2 = mesh.positions[f[2]] - a;
       const glm::dvec3 n = glm::cross(e1, e2);
+      for (uint32_t v : f) vertexNormals_[v] += n;  // area-weighted
       const double length = glm::length(n);
       TriangleFrame& frame = frames_[t];
       frame.origin = a;
@@ -111,6 +113,16 @@ public:
   // Unit normal of triangle t (zero for a degenerate one).
   const glm::dvec3& normal(uint32_t t) const { return frames_[t].normal; }
 
+  // M's normal at p on triangle t, interpolated from area-weighted vertex normals (not unit):
+  // unlike normal(t), it changes little when p crosses from one triangle into the next.
+  glm::dvec3 smoothNormal(const glm::dvec3& p, uint32_t t) const {
+    glm::dvec3 w;
+    footInside(p, t, w);
+    w = glm::max(w, glm::dvec3(0.0));
+    const auto& f = mesh_.triangles[t];
+    return w.x * vertexNormals_[f[0]] + w.y * vertexNormals_[f[1]] + w.z * vertexNormals_[f[2]];
+  }
+
 private:
   // Whether p's foot on triangle t's plane lies inside t; `weights` are its barycentric ones.
   bool footInside(const glm::dvec3& p, uint32_t t, glm::dvec3& weights) const {
@@ -146,6 +158,7 @@ private:
   const TriangleMesh& mesh_;
   Adjacency trianglesOfVertex_;
   std::vector<TriangleFrame> frames_;
+  std::vector<glm::dvec3> vertexNormals_;
 };
 
 // Where one explicit smoothing step takes grid vertex v before it is projected back onto M:

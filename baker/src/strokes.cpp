@@ -119,6 +119,11 @@ StrokeFile parseStrokes(std::string_view text, const std::string& source) {
                        blend->dump());
     file.relaxConformal = blend->get<double>();
   }
+  if (const auto injective = root.find("relax_injective"); injective != root.end()) {
+    if (!injective->is_boolean())
+      fail(source, "field 'relax_injective' must be true or false, got " + injective->dump());
+    file.relaxInjective = injective->get<bool>();
+  }
   if (const auto stretch = root.find("stretch"); stretch != root.end()) {
     if (!stretch->is_number_integer() || *stretch < 0 || *stretch > 20)
       fail(source, "field 'stretch' must be a whole number of reweightings from 0 to 20, got " + stretch->dump());

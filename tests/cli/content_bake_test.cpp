@@ -68,12 +68,13 @@ TEST(ContentBake, StanfordBunnyIsFlipFreeAndWithinThePapersAreaAndDistance) {
   ASSERT_FALSE(r.is_null());
   const auto& map = r["polycube_map"];
   EXPECT_EQ(map["relaxed"], true);
-  EXPECT_EQ(map["relax_conformal"], 0.6);
+  EXPECT_EQ(map["relax_conformal"], 0.8);
+  EXPECT_EQ(map["relax_injective"], true);
   EXPECT_EQ(map["flipped_elements"], 0);
-  // Measured 2026-12-17: angle 1.045, area 1.098, map 0.0021, dense surface 0.0061. Without the
-  // relaxation: 1.181, 1.276, 0.0035; with an isometry's target (0): 1.064, 1.054.
+  // Measured 2026-12-17: angle 1.035, area 1.117, map 0.0031, dense surface 0.0056. Without the
+  // relaxation: 1.181, 1.276, 0.0035; relaxed without the barrier at blend 0.6: 1.045, 1.098.
   EXPECT_LT(map["area_distortion"].get<double>(), 1.13);
-  EXPECT_LT(map["angle_distortion"].get<double>(), 1.055);
+  EXPECT_LT(map["angle_distortion"].get<double>(), 1.042);
   EXPECT_LT(map["hausdorff"].get<double>(), 0.0072);
   const auto& displacement = r["displacement"];
   EXPECT_LT(displacement["hausdorff"].get<double>(), 0.0072);

@@ -102,6 +102,15 @@ TEST(Strokes, RelaxIsOffUnlessTheFileAsks) {
             std::string::npos);
 }
 
+TEST(Strokes, RelaxInjectiveIsOffUnlessTheFileAsks) {
+  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").relaxInjective);
+  EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "relax_injective": true})", "s.json")
+                  .relaxInjective);
+  EXPECT_NE(parseError(R"({"format": "cubist-strokes", "version": 1, "relax_injective": 1})")
+                .find("strokes.json: field 'relax_injective' must be true or false, got 1"),
+            std::string::npos);
+}
+
 TEST(Strokes, ParseErrors) {
   EXPECT_EQ(parseError(strokeJson("")), "(no error)");
   EXPECT_EQ(parseError(R"({"format": "cubist-strokes", "version": 1})"), "(no error)");

@@ -3,6 +3,7 @@
 // reaches today, not yet the paper's numbers).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -301,6 +302,39 @@ TEST(PolycubeMap, ConformalRelaxationTradesAreaForAngles) {
   EXPECT_LT(conformal.angleDistortion, 1.003);
   EXPECT_LT(conformal.angleDistortion, isometric.angleDistortion - 0.002);
   EXPECT_GT(conformal.areaDistortion, isometric.areaDistortion + 0.01);
+}
+
+// A face of the cube told to grow (its target scale 4 times the rest's) squeezes the faces
+// around it: the as-rigid-as-possible energy stays finite as a triangle collapses, so some
+// fold; the barrier's grows without bound, so none does.
+TEST(PolycubeMap, InjectiveRelaxationFoldsNothingWhereARAPFolds) {
+  const auto [cube, surface, none] = cubeOntoSphere();
+  cubist::PolycubeMapOptions options;
+  options.levels = 3;
+  const auto harmonic = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
+  ASSERT_EQ(harmonic.metrics.flippedElements, 0u);
+  std::vector<double> quadScale;
+  for (const auto& q : harmonic.grid.domain.quads) {
+    const auto& P = harmonic.grid.domain.positions;
+    quadScale.push_back((P[q[0]] + P[q[1]] + P[q[2]] + P[q[3]]).x > 4.0 * 0.59 ? 4.0 : 1.0);
+  }
+  ASSERT_GT(std::count(quadScale.begin(), quadScale.end(), 4.0), 0);
+  const cubist::SurfaceQuery meshQuery(none.mesh);
+  const auto relaxed = [&](bool injective) {
+    cubist::MapSamples map = harmonic.map;
+    cubist::RelaxationOptions relaxation;
+    relaxation.injective = injective;
+    relaxation.coverageStiffness = 0.0;
+    const auto r = cubist::relaxMap(none.mesh, meshQuery, harmonic.grid, map, {}, relaxation, quadScale);
+    std::printf("%s: %d iterations, energy %.4f -> %.4f, flipped %zu -> %zu\n", injective ? "injective" : "ARAP",
+                r.iterations, r.energyBefore, r.energyAfter, r.flipsBefore, r.flipsAfter);
+    EXPECT_GT(r.iterations, 5);
+    EXPECT_LT(r.energyAfter, r.energyBefore);
+    EXPECT_EQ(cubist::distortionMetrics(none.mesh, harmonic.grid, map).flippedElements, r.flipsAfter);
+    return r.flipsAfter;
+  };
+  EXPECT_GT(relaxed(false), 0u);
+  EXPECT_EQ(relaxed(true), 0u);
 }
 
 }  // namespace

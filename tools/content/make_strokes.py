@@ -6,7 +6,7 @@ pairs correspond in order and direction.
   make_strokes.py RECIPE.json -o OUT.strokes.json
 
 Recipe: {"mesh": "...", "polycube": "...polycube.json", "stretch": N, "relax": true|false,
-"relax_conformal": X (each optional, copied into the output: the map settings these strokes
+"relax_conformal": X, "relax_injective": true|false (each optional, copied into the output: the map settings these strokes
 were placed for), "strokes": [...]}; a stroke is
   {"name": N, "type": "loop", "axis": "y", "at": W, "region": [[lo, hi], [lo, hi]],
    "rect": [[lo, hi], [lo, hi]], "n": 8, "pc_at": W2}
@@ -228,6 +228,8 @@ def main():
             f.write('  "relax": %s,\n' % ('true' if r['relax'] else 'false'))
         if 'relax_conformal' in r:
             f.write('  "relax_conformal": %s,\n' % json.dumps(r['relax_conformal']))
+        if 'relax_injective' in r:
+            f.write('  "relax_injective": %s,\n' % ('true' if r['relax_injective'] else 'false'))
         if 'stretch' in r:
             f.write('  "stretch": %d,\n' % r['stretch'])
         f.write('  "strokes": [\n')

@@ -38,6 +38,7 @@ struct BakeOptions {
   bool noRelax = false;           // none, whatever strokes.json says
   double relaxPatchScale = 0.0;   // RelaxationOptions::patchScaleBlend
   double relaxCoverage = 10.0;    // RelaxationOptions::coverageStiffness
+  bool relaxInjective = false;    // RelaxationOptions::injective, or strokes.json's
   std::optional<double> relaxConformal;  // RelaxationOptions::conformalBlend, over strokes.json's
   std::optional<int> stretchIterations;  // DiscMapOptions::stretchIterations (--stretch); else strokes.json's, else 0
   bool optimise = false;          // the distortion optimisation after the patch maps

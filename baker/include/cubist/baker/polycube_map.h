@@ -132,6 +132,17 @@ struct RelaxationOptions {
   // 0.0022, bunny-small 0.0062 -> 0.0040, the armadillo 0.032 -> 0.0054 (but folds).
   double coverageStiffness = 10.0;
   double coverageThreshold = 0.5;
+  // Injective: every grid triangle that faces along M at an iteration's start (and whose
+  // smaller singular value, isometry 1, is at least barrierMinSingular) is held to a barrier
+  // energy instead of the target above: the symmetric Dirichlet energy (|J|^2 + |J^-1|^2)
+  // blended by conformalBlend with the angle distortion, both infinite as the triangle
+  // degenerates, minimised through SLIM's reweighted proxy; a step is halved until none of them
+  // folds. Folded triangles keep the target above until they unfold. Stanford bunny, content
+  // strokes at blend 0.8: angle 1.034 / area 1.117 against 1.045 / 1.098 at 0.6 without (whose
+  // blend 1 stops at 1.036 / 1.243). The threshold: at 0.1 the automatic cow's relaxation
+  // crushed some excluded triangles (area 6.4, 163 folds); at 0.02 it did not (1.12, 0 folds).
+  bool injective = false;
+  double barrierMinSingular = 0.02;
   // Each Gauss-Newton step is solved by conjugate gradients from zero. A sparse Cholesky
   // factorisation gave the same maps on the content models at four times the cost (0.17 s a
   // factorisation at 25k unknowns, one per refused step too); on the finer levels phi is

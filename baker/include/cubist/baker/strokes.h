@@ -53,6 +53,9 @@ struct StrokeFile {
   // Optional "relax_conformal": 0..1, how far that relaxation gives up area for angles
   // (RelaxationOptions::conformalBlend; cubist-bake --relax-conformal overrides it).
   std::optional<double> relaxConformal;
+  // Optional "relax_injective": true asks that relaxation to keep every unfolded grid triangle
+  // unfolded (RelaxationOptions::injective; cubist-bake --relax-injective sets it too).
+  bool relaxInjective = false;
   // Optional "stretch": N asks for N stretch-minimising reweightings of the patch maps' discs
   // (cubist-bake --stretch, which overrides it): strokes placed for a stretched map carry the
   // setting they were placed for. An addition to DESIGN.md's contract.
