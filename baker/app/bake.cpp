@@ -228,7 +228,7 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options, const StrokeInput& s
   mapOptions.relax = strokes.relax;
   mapOptions.discs.stretchIterations = strokes.stretch;
   mapOptions.relaxation.conformalBlend = strokes.relaxConformal;
-  mapOptions.relaxation.injective = strokes.relaxInjective;
+  if (strokes.relaxInjective) mapOptions.relaxation = withBarrier(mapOptions.relaxation);
   return mapOptions;
 }
 

@@ -143,7 +143,7 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
         const glm::dvec3 p(acc[k].position), n(acc[k].normal);
         const PhiSample& target = phis[k];
         const double offset = glm::distance(p, target.point);
-        const double accept = options.acceptSpacings * spacing + 0.5 * offset;
+        const double accept = options.acceptSpacings * spacing + options.acceptOffsetShare * offset;
         const double reach = 2.0 * (accept + offset);
         std::optional<RayHit> best;
         double bestDistance = std::numeric_limits<double>::infinity();

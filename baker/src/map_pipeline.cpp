@@ -146,11 +146,15 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   }
   if (options.optimize) level = std::min(options.coarseLevel, level);
   result.grid = refinePolycubeSurface(polycube, surface, level);
-  result.map = composePatchMaps(result.segmentation, polycubeQuery, result.grid, &result.patchMaps, options.discs);
+  const PatchParameterization patches(result.segmentation, options.discs);
+  result.patchMaps = patches.stats();
+  result.map = composePatchMaps(patches, polycubeQuery, result.grid);
   end();
-  const auto refineOnce = [&] {
+  const auto refineOnce = [&](bool throughPatches = false) {
     GridSurface finer = refinePolycubeSurface(polycube, surface, ++level);
-    result.map = prolongateMap(snapped.mesh, result.grid, result.map, finer);
+    result.map = throughPatches
+                     ? prolongateThroughPatches(patches, polycubeQuery, snapped.mesh, result.grid, result.map, finer)
+                     : prolongateMap(snapped.mesh, result.grid, result.map, finer);
     result.grid = std::move(finer);
   };
   if (options.relax) {
@@ -160,7 +164,10 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
     const int firstLevel = level;
     for (;;) {
       RelaxationOptions levelOptions = options.relaxation;
-      if (level > firstLevel) levelOptions.maxIterations = options.relaxation.fineIterations;
+      if (level > firstLevel) {
+        levelOptions.maxIterations = options.relaxation.fineIterations;
+        levelOptions.cgIterations = options.relaxation.fineCgIterations;
+      }
       const RelaxationResult r =
           relaxMap(snapped.mesh, meshQuery, result.grid, result.map, nearestGridVertices(result.grid, samplePoints),
                    levelOptions, patchScales(result.grid, polycubeQuery, result.segmentation, snapped.mesh,
@@ -173,7 +180,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
         result.relaxation.flipsAfter = r.flipsAfter;
       }
       if (level >= std::min(options.levels, firstLevel + relaxLevels) || options.optimize) break;
-      refineOnce();
+      refineOnce(options.relaxation.carryThroughPatches);
     }
     // Each carrying to a finer level turns a folded cell into four and folds a few more where
     // M is thin for the coarse cells, so the folds are undone on every level before the next:

@@ -30,6 +30,7 @@
 #include "cubist/baker/polycube_map.h"
 #include "cubist/baker/surface_query.h"
 #include "cubist/engine/error.h"
+#include "block_assembly.h"
 #include "mesh_projector.h"
 
 namespace cubist {
@@ -228,6 +229,7 @@ private:
 // point of that image (grid triangle `v`, weights `b`): where the relaxation would pull the
 // grid off a thin part, the part pulls back.
 struct CoverageSpring {
+  uint32_t triangle;  // of the grid, whose corners v are
   std::array<uint32_t, 3> v;
   glm::dvec3 b;
   glm::dvec3 target;
@@ -241,7 +243,7 @@ struct CoverageSpring {
 // Gauss-Newton blocks w b_k b_m T_k^T T_m and gradient w b_k T_k^T r.
 void addCoverageTerms(const std::vector<CoverageSpring>& springs, double weight, const std::vector<glm::dvec3>& x,
                       const std::vector<std::array<glm::dvec3, 2>>& basis, Eigen::VectorXd& rhs,
-                      std::vector<Eigen::Triplet<double>>& entries) {
+                      detail::BlockAssembly& system) {
   for (const CoverageSpring& c : springs) {
     const glm::dvec3 r = c.residual(x);
     for (int k = 0; k < 3; ++k)
@@ -250,7 +252,7 @@ void addCoverageTerms(const std::vector<CoverageSpring>& springs, double weight,
         rhs[a] -= weight * c.b[k] * glm::dot(basis[c.v[k]][row], r);
         for (int m = 0; m < 3; ++m)
           for (int col = 0; col < 2; ++col)
-            entries.emplace_back(a, int(2 * c.v[m]) + col,
+            system.addBlockEntry(c.triangle, ((k * 2 + row) * 3 + m) * 2 + col,
                                  weight * c.b[k] * c.b[m] * glm::dot(basis[c.v[k]][row], basis[c.v[m]][col]));
       }
   }
@@ -272,7 +274,7 @@ std::vector<CoverageSpring> coverageSprings(const TriangleMesh& mesh, const std:
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
       const SurfacePoint onImage = closest(mesh.positions[v]);
       if (onImage.distance > threshold)
-        springs.push_back({triangles[onImage.triangle].v, onImage.barycentric, mesh.positions[v]});
+        springs.push_back({onImage.triangle, triangles[onImage.triangle].v, onImage.barycentric, mesh.positions[v]});
     }
   }
   std::vector<CoverageSpring> springs;
@@ -343,9 +345,12 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   result.flipsBefore = result.flipsAfter = distortionMetrics(mesh, grid, map).flippedElements;
   if (unknowns == 0) return result;
 
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(triangles.size() * 36 + std::size_t(unknowns));
-  Eigen::SparseMatrix<double> system(unknowns, unknowns);
+  std::vector<detail::BlockAssembly::Corners> corners;
+  corners.reserve(triangles.size());
+  for (const ArapTriangle& t : triangles) corners.push_back(t.v);
+  detail::BlockAssembly system(unknowns, corners);
+  std::vector<std::array<double, detail::BlockAssembly::kBlockEntries>> blocks(triangles.size());
+  std::vector<std::array<double, 6>> blockRhs(triangles.size());
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> iterative;
   iterative.setMaxIterations(options.cgIterations);
   iterative.setTolerance(options.cgTolerance);
@@ -358,10 +363,9 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
     if (iteration > 0 && coverage) findSprings();  // the springs follow the grid
     if (iteration > 0 && (options.injective || coverage)) result.energyAfter = energyOf(map);
     for (std::size_t v = 0; v < n; ++v) basis[v] = tangentBasis(projector.normal(map.meshTriangle[v]));
-    entries.clear();
-    rhs.setZero();
     // A (J(x + T a) - R)^T W (J(x + T a) - R) for each triangle, R and W from the local step at
     // the current x: Gauss-Newton blocks A (g_k . g_m) T_k^T W T_m and gradient A T_k^T W (J - R) g_k.
+#pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < triangles.size(); ++i) {
       const ArapTriangle& t = triangles[i];
       const Jacobian j = jacobianOf(t, map.position);
@@ -370,33 +374,37 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
       std::array<std::array<glm::dvec3, 2>, 3> weighted;  // W T_k's columns
       for (int k = 0; k < 3; ++k)
         for (int row = 0; row < 2; ++row) weighted[k][row] = fit.metric * basis[t.v[k]][row];
+      std::size_t e = 0;
       for (int k = 0; k < 3; ++k) {
-        const uint32_t a = t.v[k];
         const glm::dvec3 residual = du * t.gradient[k].x + dv * t.gradient[k].y;
         for (int row = 0; row < 2; ++row) {
-          rhs[unknown(a) + row] -= t.area * glm::dot(weighted[k][row], residual);
+          blockRhs[i][std::size_t(2 * k + row)] = t.area * glm::dot(weighted[k][row], residual);
           for (int m = 0; m < 3; ++m) {
-            const uint32_t b = t.v[m];
             const double weight = t.area * glm::dot(t.gradient[k], t.gradient[m]);
-            for (int col = 0; col < 2; ++col)
-              entries.emplace_back(unknown(a) + row, unknown(b) + col, weight * glm::dot(weighted[k][row], basis[b][col]));
+            for (int col = 0; col < 2; ++col) blocks[i][e++] = weight * glm::dot(weighted[k][row], basis[t.v[m]][col]);
           }
         }
       }
+    }
+    system.clear();
+    rhs.setZero();
+    for (std::size_t i = 0; i < triangles.size(); ++i) {  // in order: the same sums whatever the threads
+      system.addBlock(i, blocks[i]);
+      for (int k = 0; k < 3; ++k)
+        for (int row = 0; row < 2; ++row) rhs[unknown(triangles[i].v[k]) + row] -= blockRhs[i][std::size_t(2 * k + row)];
     }
     for (std::size_t p = 0; p < pinned.size(); ++p) {
       const uint32_t v = pinned[p];
       for (int row = 0; row < 2; ++row) {
         rhs[unknown(v) + row] -= pinWeight * glm::dot(basis[v][row], map.position[v] - pinTarget[p]);
-        entries.emplace_back(unknown(v) + row, unknown(v) + row, pinWeight);
+        system.addDiagonal(unknown(v) + row, pinWeight);
       }
     }
-    addCoverageTerms(springs, coverageWeight, map.position, basis, rhs, entries);
-    system.setFromTriplets(entries.begin(), entries.end());
-    const Eigen::VectorXd diagonal = system.diagonal();
+    addCoverageTerms(springs, coverageWeight, map.position, basis, rhs, system);
+    const Eigen::VectorXd diagonal = system.matrix().diagonal();
     bool accepted = false;
     while (!accepted && damping <= options.maxDamping) {
-      Eigen::SparseMatrix<double> damped = system;
+      Eigen::SparseMatrix<double> damped = system.matrix();
       for (int k = 0; k < unknowns; ++k) damped.coeffRef(k, k) += damping * diagonal[k];
       iterative.compute(damped);
       const Eigen::VectorXd step = iterative.solve(rhs);  // short of converging, still a descent direction
@@ -440,6 +448,14 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   }
   result.flipsAfter = distortionMetrics(mesh, grid, map).flippedElements;
   return result;
+}
+
+RelaxationOptions withBarrier(RelaxationOptions options) {
+  options.injective = true;
+  options.carryThroughPatches = true;
+  options.fineIterations = 20;
+  options.fineCgIterations = 50;
+  return options;
 }
 
 std::vector<uint32_t> nearestGridVertices(const GridSurface& grid, const std::vector<glm::dvec3>& points) {

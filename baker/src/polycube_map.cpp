@@ -1,5 +1,6 @@
 // phi = (disc map of M's patch)^-1 o (disc map of P's patch), sampled at S_n's vertices.
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include <glm/geometric.hpp>
@@ -78,58 +79,111 @@ PatchPairMap mapPatchPair(const TriangleMesh& mesh, const TriangleMesh& polycube
 
 }  // namespace
 
-MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery& polycubeQuery,
-                            const GridSurface& grid, PatchMapStats* stats, const DiscMapOptions& discs) {
+struct PatchParameterization::Data {
+  const Segmentation& segmentation;
+  std::vector<PatchPairMap> maps;
+  std::vector<detail::UvLocator> meshLocators, polycubeLocators;
+  // A surface triangle of M or of P -> (patch, triangle within the patch).
+  std::vector<std::pair<uint32_t, uint32_t>> meshLocal, polycubeLocal;
+  PatchMapStats stats;
+};
+
+PatchParameterization::PatchParameterization(const Segmentation& segmentation, const DiscMapOptions& discs)
+    : data_(std::make_unique<Data>(Data{segmentation, {}, {}, {}, {}, {}, {}})) {
   const TriangleMesh& mesh = *segmentation.mesh.surface;
   const TriangleMesh& polycube = *segmentation.polycube.surface;
   const std::size_t patchCount = segmentation.meshPatches.size();
-  std::vector<PatchPairMap> maps(patchCount);
+  Data& d = *data_;
+  d.maps.resize(patchCount);
   std::size_t flippedOnMesh = 0, flippedOnPolycube = 0;
 #pragma omp parallel for schedule(dynamic) reduction(+ : flippedOnMesh, flippedOnPolycube)
   for (std::size_t k = 0; k < patchCount; ++k) {
     const Patch& m = segmentation.meshPatches[k];
     const Patch& p = segmentation.polycubePatches[k];
-    maps[k] = mapPatchPair(mesh, polycube, m, p, discs);
-    flippedOnMesh += countFlippedTriangles(maps[k].meshUv, m.triangles);
-    flippedOnPolycube += countFlippedTriangles(maps[k].polycubeUv, p.triangles);
+    d.maps[k] = mapPatchPair(mesh, polycube, m, p, discs);
+    flippedOnMesh += countFlippedTriangles(d.maps[k].meshUv, m.triangles);
+    flippedOnPolycube += countFlippedTriangles(d.maps[k].polycubeUv, p.triangles);
   }
-  if (stats) *stats = {patchCount, flippedOnMesh, flippedOnPolycube};
-
-  std::vector<detail::UvLocator> locators;
-  locators.reserve(patchCount);
-  for (std::size_t k = 0; k < patchCount; ++k)
-    locators.emplace_back(maps[k].meshUv, segmentation.meshPatches[k].triangles);
-  // P's surface triangle -> (patch, triangle within the patch).
-  std::vector<std::pair<uint32_t, uint32_t>> localOf(polycube.triangles.size());
+  d.stats = {patchCount, flippedOnMesh, flippedOnPolycube};
+  // The locators keep references into maps, which is not resized from here on.
+  d.meshLocators.reserve(patchCount);
+  d.polycubeLocators.reserve(patchCount);
+  for (std::size_t k = 0; k < patchCount; ++k) {
+    d.meshLocators.emplace_back(d.maps[k].meshUv, segmentation.meshPatches[k].triangles);
+    d.polycubeLocators.emplace_back(d.maps[k].polycubeUv, segmentation.polycubePatches[k].triangles);
+  }
+  d.meshLocal.resize(mesh.triangles.size());
+  d.polycubeLocal.resize(polycube.triangles.size());
   for (uint32_t k = 0; k < patchCount; ++k) {
+    const Patch& m = segmentation.meshPatches[k];
+    for (uint32_t t = 0; t < m.triangleOrigin.size(); ++t) d.meshLocal[m.triangleOrigin[t]] = {k, t};
     const Patch& p = segmentation.polycubePatches[k];
-    for (uint32_t t = 0; t < p.triangleOrigin.size(); ++t) localOf[p.triangleOrigin[t]] = {k, t};
+    for (uint32_t t = 0; t < p.triangleOrigin.size(); ++t) d.polycubeLocal[p.triangleOrigin[t]] = {k, t};
   }
+}
 
+PatchParameterization::~PatchParameterization() = default;
+
+const PatchMapStats& PatchParameterization::stats() const { return data_->stats; }
+
+namespace {
+
+// Through a patch pair's disc: from one side's triangle `local` at weights b to the other side.
+SurfacePoint throughDisc(const Patch& from, const std::vector<glm::dvec2>& fromUv, const Patch& to,
+                         const detail::UvLocator& toLocator, const TriangleMesh& toSurface, uint32_t local,
+                         const glm::dvec3& b) {
+  const auto& corners = from.triangles[local];
+  const glm::dvec2 uv = b.x * fromUv[corners[0]] + b.y * fromUv[corners[1]] + b.z * fromUv[corners[2]];
+  const auto found = toLocator.locate(uv);
+  SurfacePoint onTo;
+  onTo.triangle = to.triangleOrigin[found.triangle];
+  onTo.barycentric = found.barycentric;
+  const auto& t = toSurface.triangles[onTo.triangle];
+  onTo.point = found.barycentric.x * toSurface.positions[t[0]] + found.barycentric.y * toSurface.positions[t[1]] +
+               found.barycentric.z * toSurface.positions[t[2]];
+  return onTo;
+}
+
+}  // namespace
+
+SurfacePoint PatchParameterization::toMesh(uint32_t polycubeTriangle, const glm::dvec3& barycentric) const {
+  const Data& d = *data_;
+  const auto [k, local] = d.polycubeLocal[polycubeTriangle];
+  return throughDisc(d.segmentation.polycubePatches[k], d.maps[k].polycubeUv, d.segmentation.meshPatches[k],
+                     d.meshLocators[k], *d.segmentation.mesh.surface, local, barycentric);
+}
+
+SurfacePoint PatchParameterization::toPolycube(uint32_t meshTriangle, const glm::dvec3& barycentric) const {
+  const Data& d = *data_;
+  const auto [k, local] = d.meshLocal[meshTriangle];
+  return throughDisc(d.segmentation.meshPatches[k], d.maps[k].meshUv, d.segmentation.polycubePatches[k],
+                     d.polycubeLocators[k], *d.segmentation.polycube.surface, local, barycentric);
+}
+
+MapSamples composePatchMaps(const PatchParameterization& patches, const SurfaceQuery& polycubeQuery,
+                            const GridSurface& grid) {
   const std::size_t n = grid.domain.positions.size();
   MapSamples samples{std::vector<glm::dvec3>(n), std::vector<uint32_t>(n)};
-  const double scale = boundingBox(polycube.positions).diagonal();
+  const double scale = boundingBox(polycubeQuery.mesh().positions).diagonal();
 #pragma omp parallel
   {
     CoherentClosestPoint closestOnP(polycubeQuery, scale);
 #pragma omp for schedule(static)
     for (std::size_t v = 0; v < n; ++v) {
       const SurfacePoint onP = closestOnP(grid.domain.positions[v]);
-      const auto [k, local] = localOf[onP.triangle];
-      const auto& corners = segmentation.polycubePatches[k].triangles[local];
-      const glm::dvec2 uv = onP.barycentric.x * maps[k].polycubeUv[corners[0]] +
-                            onP.barycentric.y * maps[k].polycubeUv[corners[1]] +
-                            onP.barycentric.z * maps[k].polycubeUv[corners[2]];
-      const auto found = locators[k].locate(uv);
-      const uint32_t t = segmentation.meshPatches[k].triangleOrigin[found.triangle];
-      const auto& tri = mesh.triangles[t];
-      samples.position[v] = found.barycentric.x * mesh.positions[tri[0]] +
-                            found.barycentric.y * mesh.positions[tri[1]] +
-                            found.barycentric.z * mesh.positions[tri[2]];
-      samples.meshTriangle[v] = t;
+      const SurfacePoint onM = patches.toMesh(onP.triangle, onP.barycentric);
+      samples.position[v] = onM.point;
+      samples.meshTriangle[v] = onM.triangle;
     }
   }
   return samples;
+}
+
+MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery& polycubeQuery,
+                            const GridSurface& grid, PatchMapStats* stats, const DiscMapOptions& discs) {
+  const PatchParameterization patches(segmentation, discs);
+  if (stats) *stats = patches.stats();
+  return composePatchMaps(patches, polycubeQuery, grid);
 }
 
 }  // namespace cubist

@@ -1,6 +1,7 @@
 // The content models as tools/bench bakes them: the armadillo's strokes ask for the stretched
-// disc maps they were placed for, and its map and dense surface then stay within the paper's
-// armadillo distance (Garcia et al. 2013, Table 2: 0.0054 of the diagonal), flip-free.
+// disc maps they were placed for and a relaxation with the barrier, and its map and dense
+// surface then stay within the paper's armadillo row (Garcia et al. 2013, Table 2: angle 1.16,
+// area 1.18, 0.0054 of the diagonal), flip-free.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -39,7 +40,7 @@ nlohmann::json bake(const fs::path& dir, std::vector<std::string> args) {
   return nlohmann::json::parse(in);
 }
 
-TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersDistance) {
+TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersRow) {
   const nlohmann::json r =
       bake(freshDir("armadillo"), {"--mesh", (kContent / "meshes" / "armadillo.obj").string(), "--polycube",
                                    (kContent / "armadillo.polycube.json").string(), "--strokes",
@@ -47,11 +48,14 @@ TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersDistance) {
   ASSERT_FALSE(r.is_null());
   EXPECT_EQ(r["strokes"]["stretch"], 9);
   const auto& map = r["polycube_map"];
+  EXPECT_EQ(map["relaxed"], true);
+  EXPECT_EQ(map["relax_injective"], true);
   EXPECT_EQ(map["flipped_elements"], 0);
-  // Measured 2026-12-17: map 0.0043, dense surface 0.0049, area 1.184, angle 1.394.
+  // Measured 2026-12-17: angle 1.081, area 1.054, map 0.0048, dense surface 0.0048. Not
+  // relaxed: 1.394, 1.184, 0.0043, 0.0049; relaxed without the barrier: 22 folds.
   EXPECT_LT(map["hausdorff"].get<double>(), 0.0054);
-  EXPECT_LT(map["area_distortion"].get<double>(), 1.2);
-  EXPECT_LT(map["angle_distortion"].get<double>(), 1.45);
+  EXPECT_LT(map["area_distortion"].get<double>(), 1.10);
+  EXPECT_LT(map["angle_distortion"].get<double>(), 1.12);
   const auto& displacement = r["displacement"];
   EXPECT_LT(displacement["hausdorff"].get<double>(), 0.0054);
   EXPECT_EQ(displacement["dense_open_edges"], 0);

@@ -39,10 +39,15 @@ struct DisplacementOptions {
   uint32_t tileSize = 0;  // R, a power of two; 0: the grid's resolution 2^levels
   DisplacementMode mode = DisplacementMode::Vector;
   // A ray hit is trusted when it lies within acceptSpacings local texel spacings of phi(u,v)
-  // plus half the ACC point's distance from phi; rays reach twice that far. (bunny-small,
-  // tile 32: 2 spacings gave 11% fallback but Hausdorff 0.0068; 0.5 gives 51% and 0.0048,
-  // against S_n's 0.0045.)
+  // plus acceptOffsetShare of the ACC point's distance from phi; rays reach twice that far.
+  // (bunny-small, tile 32: 2 spacings gave 11% fallback but Hausdorff 0.0068; 0.5 gives 51%
+  // and 0.0048, against S_n's 0.0045.) Where the base mesh is coarse for the part (a relaxed
+  // map's fingertips) the ACC point is far from phi and a hit half that far off can be on the
+  // next finger, leaving part of M bare: the relaxed armadillo's dense surface 0.0072 against
+  // S_n's 0.0048 at a share of 0.5, 0.0048 at 0.25 (fallback 23% -> 46%); at 0.25 bunny-small
+  // 0.0048 -> 0.0045, spot 0.0053 -> 0.0024, 3holes 0.0021 -> 0.0014.
   double acceptSpacings = 0.5;
+  double acceptOffsetShare = 0.25;
 };
 
 struct DisplacementBake {

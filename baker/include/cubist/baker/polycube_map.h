@@ -2,12 +2,14 @@
 // The polycube map phi: P -> M (paper 3.2.4-3.2.6), sampled on S_n, the polycube surface
 // refined so that each base quad is a 2^n x 2^n grid.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/vec2.hpp>
 
 #include "cubist/baker/disc_map.h"
 #include "cubist/baker/segmentation.h"
+#include "cubist/baker/surface_query.h"
 #include "cubist/engine/mesh.h"
 #include "cubist/engine/polycube.h"
 
@@ -39,6 +41,26 @@ struct MapSamples {
 struct PatchMapStats {
   std::size_t patches = 0, flippedMeshTriangles = 0, flippedPolycubeTriangles = 0;
 };
+// The patch pairs' disc maps, kept so that points can be carried both ways: P -> disc -> M
+// (phi_0, the patch maps) and M -> disc -> P (its inverse). Keeps a reference to `segmentation`.
+class PatchParameterization {
+public:
+  explicit PatchParameterization(const Segmentation& segmentation, const DiscMapOptions& discs = {});
+  ~PatchParameterization();
+  PatchParameterization(const PatchParameterization&) = delete;
+  PatchParameterization& operator=(const PatchParameterization&) = delete;
+
+  const PatchMapStats& stats() const;
+  // A point of segmentation.polycube's triangle at `barycentric` -> its image on M, and back.
+  SurfacePoint toMesh(uint32_t polycubeTriangle, const glm::dvec3& barycentric) const;
+  SurfacePoint toPolycube(uint32_t meshTriangle, const glm::dvec3& barycentric) const;
+
+private:
+  struct Data;
+  std::unique_ptr<Data> data_;
+};
+MapSamples composePatchMaps(const PatchParameterization& patches, const SurfaceQuery& polycubeQuery,
+                            const GridSurface& grid);
 // `discs`: both discs of every pair with the same options (disc_map.h).
 MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery& polycubeQuery,
                             const GridSurface& grid, PatchMapStats* stats = nullptr,
@@ -111,6 +133,11 @@ struct RelaxationOptions {
   int finerLevels = 1;
   int maxIterations = 40;   // on the coarse level
   int fineIterations = 5;   // on each finer level
+  int fineCgIterations = 300;  // cgIterations there
+  // How phi reaches the relaxation's finer levels: by closest points to the coarse cells'
+  // bilinear blends (prolongateMap), or through the patch maps (prolongateThroughPatches),
+  // which keeps their coverage of M's thin parts but brings back folds where they are
+  // distorted, for the finer level's relaxation to undo: see withBarrier().
   double initialDamping = 1e-3;  // times the diagonal: pulls each vertex toward where it was
   double maxDamping = 1e4;
   double pinStiffness = 0.1;     // of each stroke sample's spring, relative to a grid vertex's
@@ -143,6 +170,7 @@ struct RelaxationOptions {
   // crushed some excluded triangles (area 6.4, 163 folds); at 0.02 it did not (1.12, 0 folds).
   bool injective = false;
   double barrierMinSingular = 0.02;
+  bool carryThroughPatches = false;
   // Each Gauss-Newton step is solved by conjugate gradients from zero. A sparse Cholesky
   // factorisation gave the same maps on the content models at four times the cost (0.17 s a
   // factorisation at 25k unknowns, one per refused step too); on the finer levels phi is
@@ -150,6 +178,14 @@ struct RelaxationOptions {
   int cgIterations = 300;
   double cgTolerance = 1e-4;
 };
+// `options` with the barrier, the way cubist-bake --relax-injective relaxes: phi carried onto
+// the finer level through the patch maps and relaxed there for 20 iterations, each step's
+// solve cut at 50 conjugate-gradient iterations. The armadillo's S_3 (from its relaxed S_2):
+// by closest points 21 folds and Hausdorff 0.0075 after 5 iterations, so its S_5 kept 8 folds
+// at 0.0066; through the patch maps 406 folds and 0.0037, after 20 iterations 6, and its S_5
+// none at 0.0048. (With the solve cut at 100 or 300, 1 fold at 0.0054; with 10 or 40
+// iterations and 300, 6 folds at 0.0065 and 3 at 0.0055: the folds left are few, not stable.)
+RelaxationOptions withBarrier(RelaxationOptions options);
 struct RelaxationResult {
   int iterations = 0;
   std::size_t pinned = 0, flipsBefore = 0, flipsAfter = 0;
@@ -183,6 +219,12 @@ OptimizationResult optimizeMap(const TriangleMesh& mesh, const GridSurface& grid
 // phi on a finer grid (same polycube, more levels) from phi on a coarser one.
 MapSamples prolongateMap(const TriangleMesh& mesh, const GridSurface& coarse, const MapSamples& coarseMap,
                          const GridSurface& fine);
+// The same through the patch maps: each coarse vertex's image carried back to P (the patch
+// maps' inverse), those points interpolated over each coarse quad on P, and carried to M by the
+// patch maps. `polycubeQuery` is over the segmentation's polycube surface.
+MapSamples prolongateThroughPatches(const PatchParameterization& patches, const SurfaceQuery& polycubeQuery,
+                                    const TriangleMesh& mesh, const GridSurface& coarse, const MapSamples& coarseMap,
+                                    const GridSurface& fine);
 
 // Paper's metrics on S_n -> M, each 1 for an isometry (after scaling to equal total area).
 struct MapMetrics {
