@@ -337,4 +337,65 @@ TEST(PolycubeMap, InjectiveRelaxationFoldsNothingWhereARAPFolds) {
   EXPECT_EQ(relaxed(true), 0u);
 }
 
+// The patch maps carry a point of P to M and back to where it was, but for points near a patch
+// boundary, where the two discs' boundary polygons (the same circle, different vertices) differ
+// and the locator clamps onto the nearer one.
+TEST(PatchParameterization, CarriesPointsToTheMeshAndBack) {
+  const Inputs in = loadSample(true);
+  cubist::PolycubeMapOptions options;
+  options.levels = 2;
+  const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
+  const cubist::PatchParameterization patches(result.segmentation);
+  const cubist::TriangleMesh& polycube = *result.segmentation.polycube.surface;
+  const double diagonal = cubist::boundingBox(polycube.positions).diagonal();
+  const glm::dvec3 weights(0.2, 0.3, 0.5);
+  std::vector<double> errors;  // relative to the diagonal
+  for (uint32_t t = 0; t < polycube.triangles.size(); t += 7) {
+    const auto& f = polycube.triangles[t];
+    const glm::dvec3 onP = weights.x * polycube.positions[f[0]] + weights.y * polycube.positions[f[1]] +
+                           weights.z * polycube.positions[f[2]];
+    const cubist::SurfacePoint onM = patches.toMesh(t, weights);
+    EXPECT_EQ(result.segmentation.meshTrianglePatch[onM.triangle], result.segmentation.polycubeTrianglePatch[t]);
+    const cubist::SurfacePoint back = patches.toPolycube(onM.triangle, onM.barycentric);
+    errors.push_back(glm::distance(back.point, onP) / diagonal);
+  }
+  std::sort(errors.begin(), errors.end());
+  const auto off = std::size_t(errors.end() - std::upper_bound(errors.begin(), errors.end(), 1e-9));
+  // Measured: 15 of 3663 off by more than 1e-9, the worst by 0.0092; the rest within 1e-15.
+  std::printf("P -> M -> P: %zu of %zu off, worst %.3g of the diagonal\n", off, errors.size(), errors.back());
+  EXPECT_LT(double(off), 0.01 * double(errors.size()));
+  EXPECT_LT(errors.back(), 0.02);
+}
+
+// Carrying the patch maps' own phi from S_2 to S_3 through them gives phi on S_3, as the
+// coarse quads' points on P blend to the finer grid's, but near patch boundaries (above);
+// carrying by closest points is off wherever M curves within a coarse cell.
+TEST(PatchParameterization, CarryingThroughThePatchMapsReproducesThem) {
+  const Inputs in = loadSample(true);
+  cubist::PolycubeMapOptions options;
+  options.levels = 2;
+  const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
+  const cubist::PatchParameterization patches(result.segmentation);
+  const cubist::SurfaceQuery polycubeQuery(*result.segmentation.polycube.surface);
+  const cubist::GridSurface coarse = cubist::refinePolycubeSurface(in.polycube, in.surface, 2);
+  const cubist::GridSurface fine = cubist::refinePolycubeSurface(in.polycube, in.surface, 3);
+  const cubist::MapSamples direct = cubist::composePatchMaps(patches, polycubeQuery, fine);
+  const cubist::MapSamples coarseMap = cubist::composePatchMaps(patches, polycubeQuery, coarse);
+  const double diagonal = cubist::boundingBox(in.strokes.mesh.positions).diagonal();
+  const auto offShare = [&](const cubist::MapSamples& carried, double tolerance) {
+    std::size_t off = 0;
+    for (std::size_t v = 0; v < fine.domain.positions.size(); ++v)
+      off += glm::distance(direct.position[v], carried.position[v]) > tolerance * diagonal;
+    return double(off) / double(fine.domain.positions.size());
+  };
+  const double throughPatches = offShare(
+      cubist::prolongateThroughPatches(patches, polycubeQuery, in.strokes.mesh, coarse, coarseMap, fine), 1e-9);
+  const double byClosestPoints = offShare(cubist::prolongateMap(in.strokes.mesh, coarse, coarseMap, fine), 1e-9);
+  std::printf("off by more than 1e-9: through the patch maps %.4f, by closest points %.4f\n", throughPatches,
+              byClosestPoints);
+  // Measured: 0.044 and 0.75.
+  EXPECT_LT(throughPatches, 0.06);
+  EXPECT_GT(byClosestPoints, 0.5);
+}
+
 }  // namespace
