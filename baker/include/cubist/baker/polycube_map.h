@@ -165,9 +165,10 @@ struct RelaxationOptions {
   // blended by conformalBlend with the angle distortion, both infinite as the triangle
   // degenerates, minimised through SLIM's reweighted proxy; a step is halved until none of them
   // folds. Folded triangles keep the target above until they unfold. Stanford bunny, content
-  // strokes at blend 0.8: angle 1.034 / area 1.117 against 1.045 / 1.098 at 0.6 without (whose
-  // blend 1 stops at 1.036 / 1.243). The threshold: at 0.1 the automatic cow's relaxation
-  // crushed some excluded triangles (area 6.4, 163 folds); at 0.02 it did not (1.12, 0 folds).
+  // strokes at blend 0.8: angle 1.035 / area 1.117 (1.032 / 1.116 with withBarrier()'s
+  // carrying) against 1.045 / 1.098 at 0.6 without (whose blend 1 stops at 1.036 / 1.243).
+  // The threshold: at 0.1 the automatic cow's relaxation crushed some excluded triangles
+  // (area 6.4, 163 folds); at 0.02 it did not (1.12, 0 folds).
   bool injective = false;
   double barrierMinSingular = 0.02;
   bool carryThroughPatches = false;
