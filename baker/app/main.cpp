@@ -86,8 +86,9 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--relax-injective", options.relaxInjective,
                "with a relaxation: hold every unfolded grid triangle to a barrier energy (symmetric "
-               "Dirichlet, or its blend with the angle distortion under --relax-conformal) and shorten "
-               "each step until none folds; the default where strokes.json says \"relax_injective\": true");
+               "Dirichlet, or its blend with the angle distortion under --relax-conformal), shorten each "
+               "step until none folds, and carry the map onto the relaxation's finer level through the "
+               "patch maps; the default where strokes.json says \"relax_injective\": true");
   app.add_option("--stretch", options.stretchIterations,
                  "stretch-minimising reweightings of the patch maps' discs (beyond the paper): limb ends "
                  "the harmonic maps compress get more of the grid (lower area distortion and Hausdorff "
