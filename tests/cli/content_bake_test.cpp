@@ -112,4 +112,26 @@ TEST(ContentBake, StretchComesFromTheStrokesUnlessGiven) {
   EXPECT_LT(areaFromFile, areaOverridden - 0.1);
 }
 
+// --relax-injective asks for the barrier whatever strokes.json says; report.json's polycube_map
+// section says what was used, its strokes section what the file said (bunny-small, 3 levels).
+TEST(ContentBake, RelaxInjectiveFromTheCommandLine) {
+  const fs::path dir = freshDir("relax-injective");
+  const auto bakeWith = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = {"--mesh", (kContent / "meshes" / "bunny-small.off").string(), "--polycube",
+                                     (kContent / "bunny-small.polycube.json").string(), "--strokes",
+                                     (kContent / "bunny-small.strokes.json").string(), "--levels", "3", "--relax"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return bake(dir, args);
+  };
+  const nlohmann::json plain = bakeWith({}), barrier = bakeWith({"--relax-injective"});
+  ASSERT_FALSE(plain.is_null());
+  ASSERT_FALSE(barrier.is_null());
+  EXPECT_EQ(plain["polycube_map"]["relax_injective"], false);
+  EXPECT_EQ(barrier["polycube_map"]["relax_injective"], true);
+  EXPECT_EQ(barrier["strokes"]["relax_injective"], false);
+  // The barrier's energy differs from the plain relaxation's, and so does the map.
+  EXPECT_NE(plain["polycube_map"]["relaxation_energy_after"], barrier["polycube_map"]["relaxation_energy_after"]);
+  EXPECT_EQ(barrier["polycube_map"]["flipped_elements"], 0);
+}
+
 }  // namespace
