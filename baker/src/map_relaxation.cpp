@@ -211,11 +211,17 @@ public:
   }
 
   // `barrier` (one flag per triangle, or empty for none) as frozen at the iteration's start.
+  // Summed in fixed blocks, in order: the same energy whatever the thread count, so that the
+  // steps it accepts (and the few folds a bake ends with) do not depend on the machine.
   double operator()(const MapSamples& map, const std::vector<char>& barrier) const {
+    constexpr std::size_t kBlock = 4096;
+    std::vector<double> blocks((triangles_.size() + kBlock - 1) / kBlock, 0.0);
+#pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < blocks.size(); ++b)
+      for (std::size_t i = b * kBlock; i < std::min(triangles_.size(), (b + 1) * kBlock); ++i)
+        blocks[b] += term(triangles_[i], map, !barrier.empty() && barrier[i]);
     double energy = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : energy)
-    for (std::size_t i = 0; i < triangles_.size(); ++i)
-      energy += term(triangles_[i], map, !barrier.empty() && barrier[i]);
+    for (double e : blocks) energy += e;
     return energy;
   }
 
