@@ -125,23 +125,33 @@ public:
   // The barrier's normal: smooth normals at the corners, so that a small step changes it little.
   // With surfaceNormal's (M's face normals) the armadillo's first step folded some triangle at a
   // thousandth of its length, as a corner walked onto a face turned 50-60 degrees.
-  glm::dvec3 barrierNormal(const ArapTriangle& t, const MapSamples& map) const {
+  // `corners`: cornerNormals(map), once per map rather than once per triangle corner.
+  glm::dvec3 barrierNormal(const ArapTriangle& t, const std::vector<glm::dvec3>& corners) const {
     glm::dvec3 n(0.0);
-    for (uint32_t v : t.v) {
-      const glm::dvec3 corner = projector_.smoothNormal(map.position[v], map.meshTriangle[v]);
-      const double length = glm::length(corner);
-      if (length > 0.0) n += corner / length;
-    }
+    for (uint32_t v : t.v) n += corners[v];
     const double length = glm::length(n);
     return length > 0.0 ? n / length : glm::dvec3(0, 0, 1);
+  }
+
+  // M's smooth unit normal under every grid vertex (zero where M's has no length).
+  std::vector<glm::dvec3> cornerNormals(const MapSamples& map) const {
+    std::vector<glm::dvec3> unit(map.position.size());
+#pragma omp parallel for schedule(static)
+    for (std::size_t v = 0; v < unit.size(); ++v) {
+      const glm::dvec3 n = projector_.smoothNormal(map.position[v], map.meshTriangle[v]);
+      const double length = glm::length(n);
+      unit[v] = length > 0.0 ? n / length : glm::dvec3(0.0);
+    }
+    return unit;
   }
 
   // Whether triangle t comes under the barrier: its image faces along M and neither singular
   // value of J_T is below minSingular. A nearly degenerate triangle stays out: M's normal there
   // jumps as its corners walk from triangle to triangle, and so would its sign, under any step.
-  bool underBarrier(const ArapTriangle& t, const MapSamples& map, double minSingular) const {
+  bool underBarrier(const ArapTriangle& t, const MapSamples& map, const std::vector<glm::dvec3>& corners,
+                    double minSingular) const {
     const Jacobian j = jacobianOf(t, map.position);
-    const auto [t1, t2] = tangentBasis(barrierNormal(t, map));
+    const auto [t1, t2] = tangentBasis(barrierNormal(t, corners));
     const double a = glm::dot(t1, j.du), b = glm::dot(t1, j.dv), c = glm::dot(t2, j.du), d = glm::dot(t2, j.dv);
     const double det = a * d - b * c;
     const double half = 0.5 * (a * a + b * b + c * c + d * d);
@@ -154,9 +164,11 @@ public:
   // (|J_T|^2 + |J_T^-1|^2) / 4 - 1 (symmetric Dirichlet: 0 for an isometry) and C =
   // |J_T|^2 / (2 det J_T) - 1 (the angle distortion less 1: 0 for a similarity); both are
   // infinite once J_T degenerates.
-  double term(const ArapTriangle& t, const MapSamples& map, bool barrier) const {
+  // `corners` (cornerNormals(map)) is read only under the barrier.
+  double term(const ArapTriangle& t, const MapSamples& map, const std::vector<glm::dvec3>& corners,
+              bool barrier) const {
     const Jacobian j = jacobianOf(t, map.position);
-    const glm::dvec3 n = barrier ? barrierNormal(t, map) : surfaceNormal(t, map);
+    const glm::dvec3 n = barrier ? barrierNormal(t, corners) : surfaceNormal(t, map);
     if (barrier) {
       const auto [t1, t2] = tangentBasis(n);
       const double a = glm::dot(t1, j.du), b = glm::dot(t1, j.dv), c = glm::dot(t2, j.du), d = glm::dot(t2, j.dv);
@@ -178,9 +190,10 @@ public:
   // (s_i^2 + 1) / (4 s_i^3) toward r_i = 1, for C W_i = (s_1 + s_2) / (2 s_i^2 s_other) toward
   // r_i = (s_1 + s_2) / 2, the two blended into one weight and target per singular direction;
   // target U diag(r) V^T and metric U diag(W) U^T in the tangent plane, 1 across it.
-  LocalFit fit(const ArapTriangle& t, const MapSamples& map, bool barrier) const {
+  LocalFit fit(const ArapTriangle& t, const MapSamples& map, const std::vector<glm::dvec3>& corners,
+               bool barrier) const {
     const Jacobian j = jacobianOf(t, map.position);
-    const glm::dvec3 n = barrier ? barrierNormal(t, map) : surfaceNormal(t, map);
+    const glm::dvec3 n = barrier ? barrierNormal(t, corners) : surfaceNormal(t, map);
     if (!barrier) return {nearestTarget(j, n, conformalBlend_), glm::dmat3(1.0)};
     const auto [t1, t2] = tangentBasis(n);
     Eigen::Matrix2d tangent;
@@ -215,11 +228,12 @@ public:
   // steps it accepts (and the few folds a bake ends with) do not depend on the machine.
   double operator()(const MapSamples& map, const std::vector<char>& barrier) const {
     constexpr std::size_t kBlock = 4096;
+    const std::vector<glm::dvec3> corners = barrier.empty() ? std::vector<glm::dvec3>{} : cornerNormals(map);
     std::vector<double> blocks((triangles_.size() + kBlock - 1) / kBlock, 0.0);
 #pragma omp parallel for schedule(static)
     for (std::size_t b = 0; b < blocks.size(); ++b)
       for (std::size_t i = b * kBlock; i < std::min(triangles_.size(), (b + 1) * kBlock); ++i)
-        blocks[b] += term(triangles_[i], map, !barrier.empty() && barrier[i]);
+        blocks[b] += term(triangles_[i], map, corners, !barrier.empty() && barrier[i]);
     double energy = 0.0;
     for (double e : blocks) energy += e;
     return energy;
@@ -339,9 +353,10 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   const auto findBarrier = [&] {
     if (!options.injective) return;
     barrier.resize(triangles.size());
+    const std::vector<glm::dvec3> smoothNormals = arapEnergy.cornerNormals(map);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < triangles.size(); ++i)
-      barrier[i] = arapEnergy.underBarrier(triangles[i], map, options.barrierMinSingular);
+      barrier[i] = arapEnergy.underBarrier(triangles[i], map, smoothNormals, options.barrierMinSingular);
   };
   RelaxationResult result;
   result.pinned = pinned.size();
@@ -371,11 +386,13 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
     for (std::size_t v = 0; v < n; ++v) basis[v] = tangentBasis(projector.normal(map.meshTriangle[v]));
     // A (J(x + T a) - R)^T W (J(x + T a) - R) for each triangle, R and W from the local step at
     // the current x: Gauss-Newton blocks A (g_k . g_m) T_k^T W T_m and gradient A T_k^T W (J - R) g_k.
+    const std::vector<glm::dvec3> smoothNormals =
+        barrier.empty() ? std::vector<glm::dvec3>{} : arapEnergy.cornerNormals(map);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < triangles.size(); ++i) {
       const ArapTriangle& t = triangles[i];
       const Jacobian j = jacobianOf(t, map.position);
-      const LocalFit fit = arapEnergy.fit(t, map, !barrier.empty() && barrier[i]);
+      const LocalFit fit = arapEnergy.fit(t, map, smoothNormals, !barrier.empty() && barrier[i]);
       const glm::dvec3 du = j.du - fit.target.du, dv = j.dv - fit.target.dv;
       std::array<std::array<glm::dvec3, 2>, 3> weighted;  // W T_k's columns
       for (int k = 0; k < 3; ++k)
