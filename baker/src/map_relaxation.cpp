@@ -278,8 +278,20 @@ void addCoverageTerms(const std::vector<CoverageSpring>& springs, double weight,
   }
 }
 
+// What the last searches found, to skip the mesh vertices that cannot be springs yet: a vertex
+// was `distance` from the image when the grid had moved `movedAt` in all, and since no grid
+// vertex has moved more than `moved - movedAt` (the image with them), it is at most their sum
+// away now.
+struct SpringSearch {
+  std::vector<double> distance, movedAt;
+  double moved = 0.0;  // sum over accepted steps of the largest move of any grid vertex
+};
+
 std::vector<CoverageSpring> coverageSprings(const TriangleMesh& mesh, const std::vector<ArapTriangle>& triangles,
-                                            const MapSamples& map, double threshold, double scale) {
+                                            const MapSamples& map, double threshold, double scale,
+                                            SpringSearch& search) {
+  search.distance.resize(mesh.positions.size(), std::numeric_limits<double>::infinity());
+  search.movedAt.resize(mesh.positions.size(), 0.0);
   TriangleMesh image;
   image.positions = map.position;
   image.triangles.reserve(triangles.size());
@@ -292,7 +304,11 @@ std::vector<CoverageSpring> coverageSprings(const TriangleMesh& mesh, const std:
     auto& springs = perThread[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)
     for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+      const double atMost = search.distance[v] + (search.moved - search.movedAt[v]);
+      if (atMost < threshold * (1.0 - 1e-9)) continue;  // certainly covered: no spring
       const SurfacePoint onImage = closest(mesh.positions[v]);
+      search.distance[v] = onImage.distance;
+      search.movedAt[v] = search.moved;
       if (onImage.distance > threshold)
         springs.push_back({onImage.triangle, triangles[onImage.triangle].v, onImage.barycentric, mesh.positions[v]});
     }
@@ -331,11 +347,12 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   const double coverageWeight = options.coverageStiffness * meanVertexStiffness / double(n);
   const double meshScale = boundingBox(mesh.positions).diagonal();
   std::vector<CoverageSpring> springs;
+  SpringSearch springSearch;
   const bool coverage = options.coverageStiffness > 0.0;
   const auto findSprings = [&] {
     if (coverage)
       springs = coverageSprings(mesh, triangles, map, options.coverageThreshold * meanImageEdge(triangles, map),
-                                meshScale);
+                                meshScale, springSearch);
   };
   std::vector<char> barrier;  // per triangle, under the barrier this iteration (RelaxationOptions::injective)
   const auto energyOf = [&](const MapSamples& m) {
@@ -457,6 +474,11 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
       }
       if (energy < result.energyAfter) {
         const double decrease = (result.energyAfter - energy) / result.energyAfter;
+        double largestMove = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : largestMove)
+        for (std::size_t v = 0; v < n; ++v)
+          largestMove = std::max(largestMove, glm::distance(trial.position[v], map.position[v]));
+        springSearch.moved += largestMove;
         map = std::move(trial);
         result.energyAfter = energy;
         ++result.iterations;
