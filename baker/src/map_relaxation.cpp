@@ -223,12 +223,13 @@ public:
     return {{target(0, 0) * t1 + target(1, 0) * t2, target(0, 1) * t1 + target(1, 1) * t2}, metric};
   }
 
-  // `barrier` (one flag per triangle, or empty for none) as frozen at the iteration's start.
-  // Summed in fixed blocks, in order: the same energy whatever the thread count, so that the
-  // steps it accepts (and the few folds a bake ends with) do not depend on the machine.
-  double operator()(const MapSamples& map, const std::vector<char>& barrier) const {
+  // `barrier` (one flag per triangle, or empty for none) as frozen at the iteration's start;
+  // `corners`: cornerNormals(map) when there is a barrier. Summed in fixed blocks, in order: the
+  // same energy whatever the thread count, so that the steps it accepts (and the few folds a
+  // bake ends with) do not depend on the machine.
+  double operator()(const MapSamples& map, const std::vector<char>& barrier,
+                    const std::vector<glm::dvec3>& corners) const {
     constexpr std::size_t kBlock = 4096;
-    const std::vector<glm::dvec3> corners = barrier.empty() ? std::vector<glm::dvec3>{} : cornerNormals(map);
     std::vector<double> blocks((triangles_.size() + kBlock - 1) / kBlock, 0.0);
 #pragma omp parallel for schedule(static)
     for (std::size_t b = 0; b < blocks.size(); ++b)
@@ -355,8 +356,12 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
                                 meshScale, springSearch);
   };
   std::vector<char> barrier;  // per triangle, under the barrier this iteration (RelaxationOptions::injective)
-  const auto energyOf = [&](const MapSamples& m) {
-    double e = arapEnergy(m, barrier);
+  // M's smooth normals under a map's grid vertices, which the barrier measures in (none without it).
+  const auto normalsUnder = [&](const MapSamples& m) {
+    return options.injective ? arapEnergy.cornerNormals(m) : std::vector<glm::dvec3>{};
+  };
+  const auto energyOf = [&](const MapSamples& m, const std::vector<glm::dvec3>& normals) {
+    double e = arapEnergy(m, barrier, normals);
     for (const CoverageSpring& c : springs) {
       const glm::dvec3 d = c.residual(m.position);
       e += coverageWeight * glm::dot(d, d);
@@ -367,10 +372,9 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
     }
     return e;
   };
-  const auto findBarrier = [&] {
+  const auto findBarrier = [&](const std::vector<glm::dvec3>& smoothNormals) {
     if (!options.injective) return;
     barrier.resize(triangles.size());
-    const std::vector<glm::dvec3> smoothNormals = arapEnergy.cornerNormals(map);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < triangles.size(); ++i)
       barrier[i] = arapEnergy.underBarrier(triangles[i], map, smoothNormals, options.barrierMinSingular);
@@ -378,8 +382,11 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   RelaxationResult result;
   result.pinned = pinned.size();
   findSprings();
-  findBarrier();  // energyBefore is the same energy as energyAfter
-  result.energyBefore = result.energyAfter = energyOf(map);
+  {
+    const std::vector<glm::dvec3> smoothNormals = normalsUnder(map);
+    findBarrier(smoothNormals);  // energyBefore is the same energy as energyAfter
+    result.energyBefore = result.energyAfter = energyOf(map, smoothNormals);
+  }
   result.flipsBefore = result.flipsAfter = distortionMetrics(mesh, grid, map).flippedElements;
   if (unknowns == 0) return result;
 
@@ -397,14 +404,13 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   double damping = options.initialDamping;
   MapSamples trial;
   for (int iteration = 0; iteration < options.maxIterations; ++iteration) {
-    if (iteration > 0) findBarrier();  // triangles that unfolded come under the barrier
-    if (iteration > 0 && coverage) findSprings();  // the springs follow the grid
-    if (iteration > 0 && (options.injective || coverage)) result.energyAfter = energyOf(map);
+    const std::vector<glm::dvec3> smoothNormals = normalsUnder(map);
+    if (iteration > 0) findBarrier(smoothNormals);  // triangles that unfolded come under the barrier
+    if (iteration > 0 && coverage) findSprings();   // the springs follow the grid
+    if (iteration > 0 && (options.injective || coverage)) result.energyAfter = energyOf(map, smoothNormals);
     for (std::size_t v = 0; v < n; ++v) basis[v] = tangentBasis(projector.normal(map.meshTriangle[v]));
     // A (J(x + T a) - R)^T W (J(x + T a) - R) for each triangle, R and W from the local step at
     // the current x: Gauss-Newton blocks A (g_k . g_m) T_k^T W T_m and gradient A T_k^T W (J - R) g_k.
-    const std::vector<glm::dvec3> smoothNormals =
-        barrier.empty() ? std::vector<glm::dvec3>{} : arapEnergy.cornerNormals(map);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < triangles.size(); ++i) {
       const ArapTriangle& t = triangles[i];
@@ -469,16 +475,18 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
           }
           trial.position[v] = projected;
         }
-        energy = energyOf(trial);
+        energy = energyOf(trial, normalsUnder(trial));
         if (!options.injective) break;
       }
       if (energy < result.energyAfter) {
         const double decrease = (result.energyAfter - energy) / result.energyAfter;
-        double largestMove = 0.0;
+        if (coverage) {
+          double largestMove = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : largestMove)
-        for (std::size_t v = 0; v < n; ++v)
-          largestMove = std::max(largestMove, glm::distance(trial.position[v], map.position[v]));
-        springSearch.moved += largestMove;
+          for (std::size_t v = 0; v < n; ++v)
+            largestMove = std::max(largestMove, glm::distance(trial.position[v], map.position[v]));
+          springSearch.moved += largestMove;
+        }
         map = std::move(trial);
         result.energyAfter = energy;
         ++result.iterations;

@@ -160,9 +160,9 @@ SurfacePoint PatchParameterization::toPolycube(uint32_t meshTriangle, const glm:
                      d.polycubeLocators[k], *d.segmentation.polycube.surface, local, barycentric);
 }
 
-MapSamples composePatchMaps(const PatchParameterization& patches, const SurfaceQuery& polycubeQuery,
-                            const GridSurface& grid) {
-  const std::size_t n = grid.domain.positions.size();
+MapSamples carryToMesh(const PatchParameterization& patches, const SurfaceQuery& polycubeQuery,
+                       const std::vector<glm::dvec3>& points) {
+  const std::size_t n = points.size();
   MapSamples samples{std::vector<glm::dvec3>(n), std::vector<uint32_t>(n)};
   const double scale = boundingBox(polycubeQuery.mesh().positions).diagonal();
 #pragma omp parallel
@@ -170,13 +170,18 @@ MapSamples composePatchMaps(const PatchParameterization& patches, const SurfaceQ
     CoherentClosestPoint closestOnP(polycubeQuery, scale);
 #pragma omp for schedule(static)
     for (std::size_t v = 0; v < n; ++v) {
-      const SurfacePoint onP = closestOnP(grid.domain.positions[v]);
+      const SurfacePoint onP = closestOnP(points[v]);
       const SurfacePoint onM = patches.toMesh(onP.triangle, onP.barycentric);
       samples.position[v] = onM.point;
       samples.meshTriangle[v] = onM.triangle;
     }
   }
   return samples;
+}
+
+MapSamples composePatchMaps(const PatchParameterization& patches, const SurfaceQuery& polycubeQuery,
+                            const GridSurface& grid) {
+  return carryToMesh(patches, polycubeQuery, grid.domain.positions);
 }
 
 MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery& polycubeQuery,

@@ -59,6 +59,10 @@ private:
   struct Data;
   std::unique_ptr<Data> data_;
 };
+// phi at the closest point of P to each of `points`; `polycubeQuery` is over the segmentation's
+// polycube surface.
+MapSamples carryToMesh(const PatchParameterization& patches, const SurfaceQuery& polycubeQuery,
+                       const std::vector<glm::dvec3>& points);
 MapSamples composePatchMaps(const PatchParameterization& patches, const SurfaceQuery& polycubeQuery,
                             const GridSurface& grid);
 // `discs`: both discs of every pair with the same options (disc_map.h).
