@@ -1,4 +1,5 @@
 // cubist-bake: triangle mesh + polycube (+ strokes) -> .cubist asset (+ report.json).
+#include <malloc.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -12,6 +13,11 @@
 #include "cubist/engine/error.h"
 
 int main(int argc, char** argv) {
+  // The map's solvers allocate and free vectors of the grid's size every iteration. Above
+  // glibc's mmap threshold each one would come back from the kernel as fresh zeroed pages
+  // (a second of page faults on the armadillo); kept in the heap, they are reused.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"cubist-bake: turns a dense triangle mesh and a coarse polycube (with optional "
                "sketched strokes) into a Cubist subdivision asset"};
   cubist::BakeOptions options;

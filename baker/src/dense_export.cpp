@@ -159,7 +159,9 @@ SurfaceDistance measureSurfaceDistance(const TriangleMesh& mesh, const SurfaceQu
         const auto& f = mesh.triangles[i - mesh.positions.size()];
         p = (mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3.0;
       }
-      toDense = std::max(toDense, closest(p).distance);
+      // Only the largest distance is wanted: a point that cannot be farther than the largest
+      // so far needs no search (the armadillo's S_5: most of them).
+      if (closest.distanceBound(p) > toDense) toDense = std::max(toDense, closest(p).distance);
     }
   }
   double toMesh = 0.0;
@@ -173,7 +175,8 @@ SurfaceDistance measureSurfaceDistance(const TriangleMesh& mesh, const SurfaceQu
       const auto& q = quads[i];
       const glm::dvec3 samples[4] = {x[q[0]], 0.25 * (x[q[0]] + x[q[1]] + x[q[2]] + x[q[3]]),
                                      0.5 * (x[q[0]] + x[q[1]]), 0.5 * (x[q[1]] + x[q[2]])};
-      for (const glm::dvec3& p : samples) toMesh = std::max(toMesh, closest(p).distance);
+      for (const glm::dvec3& p : samples)
+        if (closest.distanceBound(p) > toMesh) toMesh = std::max(toMesh, closest(p).distance);
     }
   }
   SurfaceDistance d;

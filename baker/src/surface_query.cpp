@@ -1,6 +1,7 @@
 #include "cubist/baker/surface_query.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -167,6 +168,10 @@ SurfacePoint CoherentClosestPoint::operator()(const glm::dvec3& p) {
   previous_ = found->point;
   havePrevious_ = true;
   return *found;
+}
+
+double CoherentClosestPoint::distanceBound(const glm::dvec3& p) const {
+  return havePrevious_ ? glm::distance(p, previous_) : std::numeric_limits<double>::infinity();
 }
 
 std::optional<RayHit> SurfaceQuery::intersect(const glm::dvec3& origin, const glm::dvec3& direction, double tMin,

@@ -71,6 +71,9 @@ class CoherentClosestPoint {
 public:
   CoherentClosestPoint(const SurfaceQuery& query, double scale) : query_(query), slack_(1e-6 * scale) {}
   SurfacePoint operator()(const glm::dvec3& p);
+  // An upper bound of p's distance to the surface (the previous answer is on it), without a
+  // search: infinite before the first answer.
+  double distanceBound(const glm::dvec3& p) const;
 
 private:
   const SurfaceQuery& query_;
