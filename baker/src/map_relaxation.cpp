@@ -19,6 +19,7 @@
 // would fold one is shortened.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -231,10 +232,22 @@ public:
                     const std::vector<glm::dvec3>& corners) const {
     constexpr std::size_t kBlock = 4096;
     std::vector<double> blocks((triangles_.size() + kBlock - 1) / kBlock, 0.0);
+    // Most of the line search's trials fold some triangle under the barrier: once one term is
+    // infinite, so is the energy, and the other blocks need not be summed.
+    std::atomic<bool> infinite{false};
 #pragma omp parallel for schedule(static)
-    for (std::size_t b = 0; b < blocks.size(); ++b)
-      for (std::size_t i = b * kBlock; i < std::min(triangles_.size(), (b + 1) * kBlock); ++i)
-        blocks[b] += term(triangles_[i], map, corners, !barrier.empty() && barrier[i]);
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      if (infinite.load(std::memory_order_relaxed)) continue;
+      for (std::size_t i = b * kBlock; i < std::min(triangles_.size(), (b + 1) * kBlock); ++i) {
+        const double e = term(triangles_[i], map, corners, !barrier.empty() && barrier[i]);
+        if (std::isinf(e)) {
+          infinite.store(true, std::memory_order_relaxed);
+          break;
+        }
+        blocks[b] += e;
+      }
+    }
+    if (infinite.load()) return std::numeric_limits<double>::infinity();
     double energy = 0.0;
     for (double e : blocks) energy += e;
     return energy;

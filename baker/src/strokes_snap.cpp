@@ -24,6 +24,7 @@ class InsertableMesh {
 public:
   explicit InsertableMesh(const TriangleMesh& mesh) : mesh_(mesh), children_(mesh.triangles.size()) {
     origin_.resize(mesh.triangles.size());
+    halfEdges_.reserve(3 * mesh.triangles.size());
     for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
       origin_[t] = t;
       children_[t] = {t};
