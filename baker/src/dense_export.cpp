@@ -144,7 +144,7 @@ void writeDenseSurface(const std::filesystem::path& path, const QuadMesh& mesh) 
 SurfaceDistance measureSurfaceDistance(const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
                                        const QuadMesh& dense) {
   const double diagonal = boundingBox(mesh.positions).diagonal();
-  const SurfaceQuery denseQuery(triangulate(dense), BvhQuality::quick);
+  const SurfaceQuery denseQuery(dense, BvhQuality::quick);
   double toDense = 0.0;
   const std::size_t meshSamples = mesh.positions.size() + mesh.triangles.size();
 #pragma omp parallel reduction(max : toDense)

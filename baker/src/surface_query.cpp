@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "cubist/engine/error.h"
+#include "cubist/engine/polycube.h"
 
 namespace cubist {
 namespace {
@@ -24,25 +25,32 @@ void checkDevice(RTCDevice device, const char* what) {
 
 struct ClosestState {
   const TriangleMesh* mesh = nullptr;
+  bool quads = false;  // Embree's primitive q is triangles 2q and 2q + 1
   SurfacePoint best;
   bool found = false;
 };
 
 bool closestPointCallback(RTCPointQueryFunctionArguments* args) {
   auto* state = static_cast<ClosestState*>(args->userPtr);
-  const auto& tri = state->mesh->triangles[args->primID];
   const auto& pos = state->mesh->positions;
   const glm::dvec3 p(args->query->x, args->query->y, args->query->z);
-  const glm::dvec3 a = pos[tri[0]], b = pos[tri[1]], c = pos[tri[2]];
-  const glm::dvec3 w = closestPointBarycentric(p, a, b, c);
-  const glm::dvec3 q = w.x * a + w.y * b + w.z * c;
-  const double d = glm::length(q - p);
-  if (state->found && d >= state->best.distance) return false;
-  state->best = {args->primID, w, q, d};
-  state->found = true;
+  bool closer = false;
+  const uint32_t first = state->quads ? 2 * args->primID : args->primID;
+  for (uint32_t t = first; t < first + (state->quads ? 2u : 1u); ++t) {
+    const auto& tri = state->mesh->triangles[t];
+    const glm::dvec3 a = pos[tri[0]], b = pos[tri[1]], c = pos[tri[2]];
+    const glm::dvec3 w = closestPointBarycentric(p, a, b, c);
+    const glm::dvec3 q = w.x * a + w.y * b + w.z * c;
+    const double d = glm::length(q - p);
+    if (state->found && d >= state->best.distance) continue;
+    state->best = {t, w, q, d};
+    state->found = closer = true;
+  }
+  if (!closer) return false;
   // Shrink the search ball; round up so that float rounding never culls an equally close
   // triangle.
-  args->query->radius = std::nextafter(static_cast<float>(d), std::numeric_limits<float>::infinity());
+  args->query->radius =
+      std::nextafter(static_cast<float>(state->best.distance), std::numeric_limits<float>::infinity());
   return true;
 }
 
@@ -81,6 +89,14 @@ glm::dvec3 closestPointBarycentric(const glm::dvec3& p, const glm::dvec3& a, con
 }
 
 SurfaceQuery::SurfaceQuery(TriangleMesh mesh, BvhQuality quality) : mesh_(std::move(mesh)) {
+  build(quality, nullptr);
+}
+
+SurfaceQuery::SurfaceQuery(const QuadMesh& quads, BvhQuality quality) : mesh_(triangulate(quads)), quads_(true) {
+  build(quality, &quads);
+}
+
+void SurfaceQuery::build(BvhQuality quality, const QuadMesh* quads) {
   CUBIST_ASSERT(!mesh_.triangles.empty(), "SurfaceQuery over an empty mesh");
   for (const glm::dvec3& p : mesh_.positions)
     CUBIST_ASSERT(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z), "non-finite mesh position");
@@ -92,18 +108,25 @@ SurfaceQuery::SurfaceQuery(TriangleMesh mesh, BvhQuality quality) : mesh_(std::m
   RTCScene scene = rtcNewScene(device);
   scene_ = scene;
   rtcSetSceneBuildQuality(scene, quality == BvhQuality::thorough ? RTC_BUILD_QUALITY_HIGH : RTC_BUILD_QUALITY_LOW);
-  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  RTCGeometry geometry = rtcNewGeometry(device, quads ? RTC_GEOMETRY_TYPE_QUAD : RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                                3 * sizeof(float), mesh_.positions.size()));
-  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                 3 * sizeof(unsigned), mesh_.triangles.size()));
+  const std::size_t corners = quads ? 4 : 3;
+  const std::size_t primitives = quads ? quads->quads.size() : mesh_.triangles.size();
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0,
+                                                                 quads ? RTC_FORMAT_UINT4 : RTC_FORMAT_UINT3,
+                                                                 corners * sizeof(unsigned), primitives));
   checkDevice(device, "Embree could not allocate the mesh buffers");
   for (std::size_t i = 0; i < mesh_.positions.size(); ++i)
     for (int d = 0; d < 3; ++d) vertices[3 * i + static_cast<std::size_t>(d)] = static_cast<float>(mesh_.positions[i][d]);
-  for (std::size_t i = 0; i < mesh_.triangles.size(); ++i)
-    for (std::size_t d = 0; d < 3; ++d) {
-      CUBIST_ASSERT(mesh_.triangles[i][d] < mesh_.positions.size(), "triangle index out of range");
-      indices[3 * i + d] = mesh_.triangles[i][d];
+  for (std::size_t i = 0; i < primitives; ++i)
+    for (std::size_t d = 0; d < corners; ++d) {
+      // Embree splits quad (e0, e1, e2, e3) into (e0, e1, e3) and (e2, e3, e1); starting it at
+      // q1 makes those triangulate()'s (q0, q1, q2) and (q0, q2, q3), so rays hit the surface
+      // the closest points measure.
+      const uint32_t v = quads ? quads->quads[i][(d + 1) % 4] : mesh_.triangles[i][d];
+      CUBIST_ASSERT(v < mesh_.positions.size(), "triangle index out of range");
+      indices[corners * i + d] = v;
     }
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(scene, geometry);
@@ -117,7 +140,8 @@ SurfaceQuery::~SurfaceQuery() { release(); }
 SurfaceQuery::SurfaceQuery(SurfaceQuery&& other) noexcept
     : mesh_(std::move(other.mesh_)),
       device_(std::exchange(other.device_, nullptr)),
-      scene_(std::exchange(other.scene_, nullptr)) {}
+      scene_(std::exchange(other.scene_, nullptr)),
+      quads_(other.quads_) {}
 
 SurfaceQuery& SurfaceQuery::operator=(SurfaceQuery&& other) noexcept {
   if (this != &other) {
@@ -125,6 +149,7 @@ SurfaceQuery& SurfaceQuery::operator=(SurfaceQuery&& other) noexcept {
     mesh_ = std::move(other.mesh_);
     device_ = std::exchange(other.device_, nullptr);
     scene_ = std::exchange(other.scene_, nullptr);
+    quads_ = other.quads_;
   }
   return *this;
 }
@@ -145,7 +170,7 @@ std::optional<SurfacePoint> SurfaceQuery::closestPoint(const glm::dvec3& p, doub
   query.radius = std::isfinite(maxDistance) ? std::nextafter(static_cast<float>(maxDistance), INFINITY) : INFINITY;
   RTCPointQueryContext context;
   rtcInitPointQueryContext(&context);
-  ClosestState state{&mesh_, {}, false};
+  ClosestState state{&mesh_, quads_, {}, false};
   rtcPointQuery(asScene(scene_), &query, &context, closestPointCallback, &state);
   checkDevice(asDevice(device_), "Embree point query failed");
   // The callback measured from the float-rounded query point; re-measure from p exactly.
@@ -194,8 +219,17 @@ std::optional<RayHit> SurfaceQuery::intersect(const glm::dvec3& origin, const gl
   checkDevice(asDevice(device_), "Embree ray query failed");
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   RayHit hit;
-  hit.triangle = rh.hit.primID;
-  hit.barycentric = {1.0 - double(rh.hit.u) - double(rh.hit.v), double(rh.hit.u), double(rh.hit.v)};
+  const double u = rh.hit.u, v = rh.hit.v;
+  if (!quads_) {
+    hit.triangle = rh.hit.primID;
+    hit.barycentric = {1.0 - u - v, u, v};
+  } else if (u + v <= 1.0) {  // Embree's (e0, e1, e3) = (q1, q2, q0): q1 + u (q2 - q1) + v (q0 - q1)
+    hit.triangle = 2 * rh.hit.primID;
+    hit.barycentric = {v, 1.0 - u - v, u};
+  } else {  // (e2, e3, e1) = (q3, q0, q2): q3 + (1 - u) (q0 - q3) + (1 - v) (q2 - q3)
+    hit.triangle = 2 * rh.hit.primID + 1;
+    hit.barycentric = {1.0 - u, 1.0 - v, u + v - 1.0};
+  }
   const auto& tri = mesh_.triangles[hit.triangle];
   const glm::dvec3 a = mesh_.positions[tri[0]], b = mesh_.positions[tri[1]], c = mesh_.positions[tri[2]];
   hit.point = hit.barycentric.x * a + hit.barycentric.y * b + hit.barycentric.z * c;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "cubist/baker/surface_query.h"
+#include "cubist/engine/polycube.h"
 #include "off_reader.h"
 
 namespace cubist {
@@ -74,6 +75,46 @@ TEST(SurfaceQuery, RayHitsBunnyFromOutsideAndMisses) {
   EXPECT_GT(hit->geometricNormal.z, 0.0);  // the front of a CCW-outward mesh faces the ray origin
   EXPECT_FALSE(query.intersect(origin, glm::dvec3(0, 0, 1)));
   EXPECT_FALSE(query.intersect(origin, glm::dvec3(0, 0, -1), 0.0, 0.5));
+}
+
+// A grid of quads whose corners jump up and down, so that each quad's two diagonals give two
+// different surfaces.
+QuadMesh crumpledGrid(int size) {
+  QuadMesh grid;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> height(-0.4, 0.4);
+  for (int i = 0; i <= size; ++i)
+    for (int j = 0; j <= size; ++j) grid.positions.push_back({double(i), double(j), height(rng)});
+  for (int i = 0; i < size; ++i)
+    for (int j = 0; j < size; ++j) {
+      const uint32_t a = uint32_t(i * (size + 1) + j);
+      grid.quads.push_back({a, a + uint32_t(size + 1), a + uint32_t(size + 2), a + 1});
+    }
+  return grid;
+}
+
+TEST(SurfaceQuery, QuadsAnswerAsTheirTriangulation) {
+  const QuadMesh grid = crumpledGrid(12);
+  const SurfaceQuery onQuads(grid, BvhQuality::quick);
+  const SurfaceQuery onTriangles(triangulate(grid));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> across(-0.5, 12.5), above(-1.0, 1.0);
+  for (int i = 0; i < 300; ++i) {
+    const glm::dvec3 p(across(rng), across(rng), above(rng));
+    const auto a = onQuads.closestPoint(p), b = onTriangles.closestPoint(p);
+    ASSERT_TRUE(a && b);
+    EXPECT_NEAR(a->distance, b->distance, 1e-12) << "sample " << i;
+    EXPECT_NEAR(a->distance, bruteForceDistance(onQuads.mesh(), p), 1e-12) << "sample " << i;
+    const glm::dvec3 origin(across(rng), across(rng), 2.0);
+    const auto hitQuads = onQuads.intersect(origin, glm::dvec3(0, 0, -1));
+    const auto hitTriangles = onTriangles.intersect(origin, glm::dvec3(0, 0, -1));
+    ASSERT_EQ(bool(hitQuads), bool(hitTriangles)) << "ray " << i;
+    if (!hitQuads) continue;
+    EXPECT_EQ(hitQuads->triangle, hitTriangles->triangle) << "ray " << i;
+    EXPECT_NEAR(hitQuads->t, hitTriangles->t, 1e-5) << "ray " << i;
+    EXPECT_NEAR(glm::distance(hitQuads->point, hitTriangles->point), 0.0, 1e-5) << "ray " << i;
+    EXPECT_NEAR(glm::dot(hitQuads->geometricNormal, hitTriangles->geometricNormal), 1.0, 1e-9) << "ray " << i;
+  }
 }
 
 }  // namespace

@@ -38,6 +38,9 @@ public:
   // Asserts that the mesh is non-empty with finite positions and valid indices (the loaders
   // check those). Throws InputError if Embree cannot start.
   explicit SurfaceQuery(TriangleMesh mesh, BvhQuality quality = BvhQuality::thorough);
+  // The same queries on triangulate(quads) (quad q is triangles 2q and 2q + 1), with a BVH over
+  // the quads: about a third of the triangles' build time on a grid of a million quads.
+  SurfaceQuery(const QuadMesh& quads, BvhQuality quality);
   ~SurfaceQuery();
   SurfaceQuery(SurfaceQuery&& other) noexcept;
   SurfaceQuery& operator=(SurfaceQuery&& other) noexcept;
@@ -55,11 +58,13 @@ public:
   const TriangleMesh& mesh() const { return mesh_; }
 
 private:
+  void build(BvhQuality quality, const QuadMesh* quads);
   void release();
 
   TriangleMesh mesh_;
   void* device_ = nullptr;  // RTCDevice, kept opaque so that users need no Embree headers
   void* scene_ = nullptr;   // RTCScene
+  bool quads_ = false;      // Embree's primitive q is mesh_'s triangles 2q and 2q + 1
 };
 
 // Exact closest points for a run of nearby query points (one per thread). The previous
