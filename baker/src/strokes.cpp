@@ -2,6 +2,7 @@
 #include "cubist/baker/strokes.h"
 
 #include <algorithm>
+#include <exception>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -376,8 +377,27 @@ SnappedStrokes snapStrokes(const StrokeFile& file, const TriangleMesh& mesh, con
     meshIn.controlPoints.push_back(cp.mesh);
     cubeIn.controlPoints.push_back(cp.polycube);
   }
-  const TracedStrokes onMesh = traceStrokes(mesh, meshIn, source);
-  const TracedStrokes onCube = traceStrokes(refineTriangles(polycube, options.polycubeRefinement), cubeIn, source);
+  // The two sides are traced independently, so at once; a bad stroke is reported as it would
+  // be one side after the other (the mesh's error first).
+  TracedStrokes onMesh, onCube;
+  std::exception_ptr meshError, cubeError;
+#pragma omp parallel sections num_threads(2)
+  {
+#pragma omp section
+    try {
+      onMesh = traceStrokes(mesh, meshIn, source);
+    } catch (...) {
+      meshError = std::current_exception();
+    }
+#pragma omp section
+    try {
+      onCube = traceStrokes(refineTriangles(polycube, options.polycubeRefinement), cubeIn, source);
+    } catch (...) {
+      cubeError = std::current_exception();
+    }
+  }
+  if (meshError) std::rethrow_exception(meshError);
+  if (cubeError) std::rethrow_exception(cubeError);
 
   const auto& labels = meshIn.labels;
   const SideContacts m = findContacts({"mesh", onMesh}, meshIn.closed, labels, source);
