@@ -158,7 +158,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
     result.grid = std::move(finer);
   };
   if (options.relax) {
-    begin("ARAP relaxation");
+    begin("relaxation");
     std::vector<glm::dvec3> samplePoints;
     for (uint32_t v : result.segmentation.polycube.sampleVertex) samplePoints.push_back(snapped.polycube.positions[v]);
     const int firstLevel = level;

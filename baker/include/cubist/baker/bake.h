@@ -34,7 +34,7 @@ struct BakeOptions {
   int levels = 5;                 // S_n resolution: 2^levels grid quads per base quad side
   int smoothingIterations = 300;  // 0 turns global smoothing off
   double smoothingStep = 0.05;    // delta of each explicit smoothing step
-  bool relax = false;             // ARAP relaxation of phi before the smoothing, whatever strokes.json says
+  bool relax = false;             // relaxation of phi (ARAP, or the barrier) before the smoothing, whatever strokes.json says
   bool noRelax = false;           // none, whatever strokes.json says
   double relaxPatchScale = 0.0;   // RelaxationOptions::patchScaleBlend
   double relaxCoverage = 10.0;    // RelaxationOptions::coverageStiffness

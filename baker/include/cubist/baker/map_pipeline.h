@@ -22,7 +22,8 @@ struct PolycubeMapOptions {
   // Local untangling of folds the smoothing left (beyond the paper; polycube_map.h).
   UntangleOptions untangling;
   bool untangle = true;
-  // ARAP relaxation (beyond the paper) after the patch maps, stroke samples held by springs.
+  // Relaxation (beyond the paper: ARAP, or with RelaxationOptions::injective a barrier) after the
+  // patch maps, stroke samples held by springs.
   RelaxationOptions relaxation;
   bool relax = false;
   OptimizationOptions optimization;
