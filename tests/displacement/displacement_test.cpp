@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <bit>
 #include <fstream>
 #include <map>
@@ -205,6 +206,45 @@ TEST(Displacement, DenseSurfaceFollowsTheMesh) {
   EXPECT_LT(r.hausdorff, 1.5 * bunny().map.metrics.hausdorff + 1e-3);
   EXPECT_LT(r.accLimitMax, 0.05);
   EXPECT_GT(r.accLimitSamples, 0u);
+}
+
+// The distances skip samples whose previous closest point already bounds them below the
+// largest so far, over a BVH of the quads: each must still be the largest of the samples'
+// own closest-point distances, found one by one over the triangles.
+TEST(Displacement, SurfaceDistanceIsTheLargestSampleDistance) {
+  const TriangleMesh& mesh = bunny().strokes.mesh;
+  QuadMesh surface = mappedGrid(bunny().map.grid, bunny().map.map);
+  const BoundingBox box = boundingBox(mesh.positions);
+  const double diagonal = box.diagonal();
+  // Spikes out of the surface, the later ones a little taller (a search skipped on a loose
+  // bound would keep an earlier one's height), and a dent into it.
+  for (int k = 1; k <= 4; ++k) {
+    glm::dvec3& spike = surface.positions[std::size_t(k) * surface.positions.size() / 6];
+    spike += (0.03 + 0.003 * k) * diagonal * glm::normalize(spike - 0.5 * (box.min + box.max));
+  }
+  surface.positions[surface.positions.size() / 7] *= 0.9;
+  const SurfaceQuery meshQuery(mesh), surfaceQuery(triangulate(surface));
+  const SurfaceDistance d = measureSurfaceDistance(mesh, meshQuery, surface);
+  double toSurface = 0.0, toMesh = 0.0;
+  for (std::size_t i = 0; i < mesh.positions.size() + mesh.triangles.size(); ++i) {
+    glm::dvec3 p;
+    if (i < mesh.positions.size()) {
+      p = mesh.positions[i];
+    } else {
+      const auto& f = mesh.triangles[i - mesh.positions.size()];
+      p = (mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3.0;
+    }
+    toSurface = std::max(toSurface, surfaceQuery.closestPoint(p)->distance);
+  }
+  const auto& x = surface.positions;
+  for (const auto& q : surface.quads)
+    for (const glm::dvec3& p : {x[q[0]], 0.25 * (x[q[0]] + x[q[1]] + x[q[2]] + x[q[3]]), 0.5 * (x[q[0]] + x[q[1]]),
+                                0.5 * (x[q[1]] + x[q[2]])})
+      toMesh = std::max(toMesh, meshQuery.closestPoint(p)->distance);
+  EXPECT_NEAR(d.meshToSurface, toSurface / diagonal, 1e-12);
+  EXPECT_NEAR(d.surfaceToMesh, toMesh / diagonal, 1e-12);
+  EXPECT_GT(d.surfaceToMesh, 0.03);  // the tallest spike
+  EXPECT_EQ(d.hausdorff, std::max(d.meshToSurface, d.surfaceToMesh));
 }
 
 TEST(Displacement, AssetRoundTripKeepsTheSampledSurface) {
