@@ -5,7 +5,6 @@
 #include <bit>
 #include <cstring>
 #include <fstream>
-#include <map>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
@@ -105,26 +104,36 @@ DenseSurface reconstructDenseSurface(const Asset& asset, const AccPatches& patch
             displacedPosition(asset, patches, uint32_t(f), float(i) / float(r), float(j) / float(r), level);
   DenseSurface dense;
   std::unordered_map<PositionKey, uint32_t, PositionHash> welded;
+  welded.reserve(points.size());
   std::vector<uint32_t> id(points.size());
   for (std::size_t k = 0; k < points.size(); ++k) {
     const auto [it, inserted] = welded.try_emplace(keyOf(points[k]), uint32_t(dense.mesh.positions.size()));
     if (inserted) dense.mesh.positions.emplace_back(points[k]);
     id[k] = it->second;
   }
+  dense.mesh.quads.reserve(faces * r * r);
   for (std::size_t f = 0; f < faces; ++f)
     for (uint32_t j = 0; j < r; ++j)
       for (uint32_t i = 0; i < r; ++i) {
         const auto at = [&](uint32_t a, uint32_t b) { return id[f * perFace + (j + b) * (r + 1) + i + a]; };
         dense.mesh.quads.push_back({at(0, 0), at(1, 0), at(1, 1), at(0, 1)});
       }
-  std::map<std::pair<uint32_t, uint32_t>, int> edgeUses;
+  // An edge used by one quad only is open: every edge as (smaller, larger) vertex, sorted, and
+  // the runs of one counted (a tree of the armadillo's four million edge uses took a second).
+  std::vector<uint64_t> edges;
+  edges.reserve(4 * dense.mesh.quads.size());
   for (const auto& q : dense.mesh.quads)
     for (int k = 0; k < 4; ++k) {
       const uint32_t a = q[std::size_t(k)], b = q[std::size_t((k + 1) % 4)];
-      ++edgeUses[{std::min(a, b), std::max(a, b)}];
+      edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
     }
-  for (const auto& [edge, uses] : edgeUses)
-    if (uses == 1) ++dense.openEdges;
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t run = 0; run < edges.size();) {
+    std::size_t end = run + 1;
+    while (end < edges.size() && edges[end] == edges[run]) ++end;
+    if (end - run == 1) ++dense.openEdges;
+    run = end;
+  }
   return dense;
 }
 

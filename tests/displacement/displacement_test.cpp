@@ -148,6 +148,15 @@ TEST(Displacement, ReconstructedSurfaceIsClosedAtEveryLevel) {
     // Closed genus 0: V - E + F = 2 with E = 2F for quads.
     EXPECT_EQ(long(dense.mesh.positions.size()) - long(dense.mesh.quads.size()), 2) << "level " << m;
   }
+  // One face's copy of a texel in the middle of its first edge, changed: that face's point
+  // there no longer welds to its neighbour's, which opens the two edges on each side.
+  Asset cracked = baked.asset;
+  AssetDisplacement& d = *cracked.displacement;
+  uint32_t x = 0, y = 0;
+  ds::cubistTileOrigin(d.tiles[0], 0, x, y);
+  const std::size_t at = d.displacement.texelIndex(0, d.tiles[0].layer, x + d.tileSize / 2, y);
+  for (uint32_t c = 0; c < d.displacement.channels; ++c) d.displacement.levels[0][at + c] ^= 0x0200;
+  EXPECT_EQ(reconstructDenseSurface(cracked, patches, 0).openEdges, 4u);
 }
 
 TEST(Displacement, SharedEdgesGiveTheSamePositionFromBothFacesBetweenTexels) {
