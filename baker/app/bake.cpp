@@ -246,6 +246,7 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
                               : "strokes"},
       {"samples", map.samples},
       {"untangle_rounds", map.untangle.rounds},
+      {"untangle_energy_rounds", map.untangle.energyRounds},
       {"untangle_flips_before", map.untangle.flipsBefore},
       {"stroke_segments", map.segmentation.strokeSegments},
       {"paths_kept", map.segmentation.pathsKept},

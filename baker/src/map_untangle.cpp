@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include "cubist/baker/polycube_map.h"
+#include "map_untangle_energy.h"
 #include "mesh_projector.h"
 
 namespace cubist {
@@ -89,6 +90,10 @@ public:
     }
     return takeBestMove(group, moves);
   }
+
+  const Adjacency& trianglesOfVertex() const { return triangles_; }
+  // How many of v's triangles are flipped or slivers.
+  std::size_t badAt(uint32_t v) const { return fit(v).flipped; }
 
   // The flipped triangles among those around `vertices`.
   std::vector<uint32_t> flippedAround(const std::vector<uint32_t>& vertices) const {
@@ -272,6 +277,28 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
       best = map;
       result.flipsAfter = flipped.size();
       result.rounds = round;
+    }
+  }
+  // Tangles the vertex moves and the smoothing could not undo (the zero-input knight's, inside
+  // flat mesh faces): the foldover-free energy over the folds and a few rings, held at its
+  // edge, opens them from inside; each round widens the region. A round is kept if it leaves
+  // fewer flipped and sliver triangles in its region, as a vertex move must.
+  for (int round = 0; round < options.energyRounds && result.flipsAfter > 0; ++round) {
+    map = best;
+    flipped = flippedGridTriangles(mesh, grid, map);
+    const std::vector<uint32_t> region = foldRegion(grid, neighbours, flipped, options.energyRings + round, inRegion);
+    const auto badAround = [&] {  // each triangle once per corner in the region
+      std::size_t bad = 0;
+      for (uint32_t v : region) bad += repair.badAt(v);
+      return bad;
+    };
+    const std::size_t badBefore = badAround();
+    detail::untangleByEnergy(mesh, grid, map, projector, repair.trianglesOfVertex(), region, gridAreaScale(grid, map));
+    const std::size_t after = flippedGridTriangles(mesh, grid, map).size();
+    if (after < result.flipsAfter && badAround() < badBefore) {
+      best = map;
+      result.flipsAfter = after;
+      result.energyRounds = round + 1;
     }
   }
   map = std::move(best);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <tuple>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -131,6 +132,7 @@ TEST(PolycubeMap, UntanglingRemovesAFoldAndLeavesTheRestAlone) {
   cubist::MapSamples laplacianOnly = folded;
   cubist::UntangleOptions noRepair;
   noRepair.vertexSweeps = 0;
+  noRepair.energyRounds = 0;
   const cubist::UntangleResult l = cubist::untangleMap(in.strokes.mesh, result.grid, laplacianOnly, noRepair);
   const cubist::UntangleResult u = cubist::untangleMap(in.strokes.mesh, result.grid, result.map);
   EXPECT_EQ(u.flipsBefore, flips);
@@ -307,6 +309,51 @@ TEST(PolycubeMap, ConformalRelaxationTradesAreaForAngles) {
 // A face of the cube told to grow (its target scale 4 times the rest's) squeezes the faces
 // around it: the as-rigid-as-possible energy stays finite as a triangle collapses, so some
 // fold; the barrier's grows without bound, so none does.
+// A patch of the grid turned over (its inner vertices mirrored across its middle), opened by the
+// foldover-free energy alone (no vertex moves, no Laplacian rounds) from the patch's edge
+// inwards, without slivers. In the pipeline it takes the folds those leave: the zero-input
+// knight's 13 -> 1.
+TEST(PolycubeMap, UntanglingOpensATurnedOverPatch) {
+  const auto [cube, surface, none] = cubeOntoSphere();
+  cubist::PolycubeMapOptions options;
+  options.levels = 4;
+  auto result = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
+  ASSERT_EQ(result.metrics.flippedElements, 0u);
+  const auto& grid = result.grid;
+  const auto cellOf = [&](uint32_t v) {
+    return std::tuple(grid.vertexBaseFace[v], std::lround(16.0 * grid.vertexUv[v].x), std::lround(16.0 * grid.vertexUv[v].y));
+  };
+  std::map<std::tuple<uint32_t, long, long>, uint32_t> at;
+  for (uint32_t v = 0; v < grid.vertexUv.size(); ++v) at.emplace(cellOf(v), v);
+  const cubist::MapSamples untouched = result.map;
+  for (uint32_t v = 0; v < grid.vertexUv.size(); ++v) {
+    const auto [face, i, j] = cellOf(v);
+    if (face != 0 || i <= 4 || i >= 12 || j <= 4 || j >= 12) continue;
+    const uint32_t mirror = at.at({face, 16 - i, j});
+    result.map.position[v] = untouched.position[mirror];
+    result.map.meshTriangle[v] = untouched.meshTriangle[mirror];
+  }
+  const cubist::MapSamples turned = result.map;
+  const std::size_t flips = cubist::flippedGridTriangles(none.mesh, grid, turned).size();
+  ASSERT_GT(flips, 20u);
+  cubist::UntangleOptions energyOnly;
+  energyOnly.maxRounds = 0;     // round 0 only, which has no Laplacian steps
+  energyOnly.vertexSweeps = 0;  // and no vertex moves
+  cubist::MapSamples without = turned;
+  cubist::UntangleOptions nothing = energyOnly;
+  nothing.energyRounds = 0;
+  EXPECT_EQ(cubist::untangleMap(none.mesh, grid, without, nothing).flipsAfter, flips);
+  const cubist::UntangleResult u = cubist::untangleMap(none.mesh, grid, result.map, energyOnly);
+  std::printf("turned over: %zu flips, %zu after the energy's %d rounds\n", flips, u.flipsAfter, u.energyRounds);
+  EXPECT_EQ(u.flipsAfter, 0u);
+  EXPECT_EQ(cubist::flippedGridTriangles(none.mesh, grid, result.map).size(), 0u);
+  const double scale = cubist::gridAreaScale(grid, result.map);
+  double worst = 0.0;
+  for (uint32_t t = 0; t < 2 * grid.domain.quads.size(); ++t)
+    worst = std::max(worst, cubist::gridTriangleQuality(none.mesh, grid, result.map, t, scale).angleDistortion);
+  EXPECT_LT(worst, 20.0);
+}
+
 TEST(PolycubeMap, InjectiveRelaxationFoldsNothingWhereARAPFolds) {
   const auto [cube, surface, none] = cubeOntoSphere();
   cubist::PolycubeMapOptions options;

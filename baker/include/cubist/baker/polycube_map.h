@@ -100,9 +100,14 @@ struct UntangleOptions {
   int stepsPerRound = 40;
   double step = 0.5;
   int vertexSweeps = 20;  // per round; 0: the Laplacian steps only
+  // Then, while folds remain, rounds of the foldover-free energy (Garanzha et al. 2021) over
+  // the folds and energyRings (+1 per round) rings around them; 0: none.
+  int energyRounds = 3;
+  int energyRings = 2;
 };
 struct UntangleResult {
   int rounds = 0;  // of the kept map
+  int energyRounds = 0;  // of the foldover-free energy that the kept map had
   std::size_t flipsBefore = 0, flipsAfter = 0;
 };
 UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
