@@ -150,6 +150,18 @@ void writeDenseSurface(const std::filesystem::path& path, const QuadMesh& mesh) 
   }
 }
 
+glm::dvec3 meshDistanceSample(const TriangleMesh& mesh, std::size_t i) {
+  if (i < mesh.positions.size()) return mesh.positions[i];
+  const auto& f = mesh.triangles[i - mesh.positions.size()];
+  return (mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3.0;
+}
+
+std::array<glm::dvec3, 4> quadDistanceSamples(const QuadMesh& surface, std::size_t q) {
+  const auto& c = surface.quads[q];
+  const auto& x = surface.positions;
+  return {x[c[0]], 0.25 * (x[c[0]] + x[c[1]] + x[c[2]] + x[c[3]]), 0.5 * (x[c[0]] + x[c[1]]), 0.5 * (x[c[1]] + x[c[2]])};
+}
+
 SurfaceDistance measureSurfaceDistance(const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
                                        const QuadMesh& dense) {
   const double diagonal = boundingBox(mesh.positions).diagonal();
@@ -161,30 +173,19 @@ SurfaceDistance measureSurfaceDistance(const TriangleMesh& mesh, const SurfaceQu
     CoherentClosestPoint closest(denseQuery, diagonal);
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < meshSamples; ++i) {
-      glm::dvec3 p;
-      if (i < mesh.positions.size()) {
-        p = mesh.positions[i];
-      } else {
-        const auto& f = mesh.triangles[i - mesh.positions.size()];
-        p = (mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3.0;
-      }
+      const glm::dvec3 p = meshDistanceSample(mesh, i);
       // Only the largest distance is wanted: a point that cannot be farther than the largest
       // so far needs no search (the armadillo's S_5: most of them).
       if (closest.distanceBound(p) > toDense) toDense = std::max(toDense, closest(p).distance);
     }
   }
   double toMesh = 0.0;
-  const auto& quads = dense.quads;
-  const auto& x = dense.positions;
 #pragma omp parallel reduction(max : toMesh)
   {
     CoherentClosestPoint closest(meshQuery, diagonal);
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < quads.size(); ++i) {
-      const auto& q = quads[i];
-      const glm::dvec3 samples[4] = {x[q[0]], 0.25 * (x[q[0]] + x[q[1]] + x[q[2]] + x[q[3]]),
-                                     0.5 * (x[q[0]] + x[q[1]]), 0.5 * (x[q[1]] + x[q[2]])};
-      for (const glm::dvec3& p : samples)
+    for (std::size_t q = 0; q < dense.quads.size(); ++q) {
+      for (const glm::dvec3& p : quadDistanceSamples(dense, q))
         if (closest.distanceBound(p) > toMesh) toMesh = std::max(toMesh, closest(p).distance);
     }
   }

@@ -97,12 +97,7 @@ public:
 
   // The flipped triangles among those around `vertices`.
   std::vector<uint32_t> flippedAround(const std::vector<uint32_t>& vertices) const {
-    std::vector<uint32_t> around;
-    for (uint32_t v : vertices)
-      around.insert(around.end(), triangles_.items.begin() + triangles_.offsets[v],
-                    triangles_.items.begin() + triangles_.offsets[v + 1]);
-    std::sort(around.begin(), around.end());
-    around.erase(std::unique(around.begin(), around.end()), around.end());
+    std::vector<uint32_t> around = detail::itemsOf(triangles_, vertices);
     std::erase_if(around, [&](uint32_t t) { return !gridTriangleQuality(mesh_, grid_, map_, t, scale_).flipped; });
     return around;
   }

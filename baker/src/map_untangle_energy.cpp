@@ -23,8 +23,8 @@ std::array<uint32_t, 3> cornersOf(const GridSurface& grid, uint32_t t) {
 // A grid triangle on P, scaled to M's area, in a frame of its own: the inverse of its edge
 // matrix [e1 e2] and its area.
 struct Reference {
-  double inverse[2][2];
-  double area;
+  glm::dmat2 inverse{1.0};
+  double area = 0.0;
 };
 
 Reference referenceOf(const GridSurface& grid, uint32_t t, double scale) {
@@ -34,8 +34,9 @@ Reference referenceOf(const GridSurface& grid, uint32_t t, double scale) {
   const double l1 = glm::length(e1);
   const glm::dvec3 u = e1 / l1;
   const double x2 = glm::dot(e2, u), y2 = glm::length(e2 - x2 * u);
-  // [e1 e2] = [[l1, x2], [0, y2]] in the frame (u, the unit part of e2 across u).
-  return {{{1.0 / l1, -x2 / (l1 * y2)}, {0.0, 1.0 / y2}}, 0.5 * l1 * y2};
+  // [e1 e2] = [[l1, x2], [0, y2]] in the frame (u, the unit part of e2 across u); glm's
+  // matrices are built column by column.
+  return {glm::dmat2(1.0 / l1, 0.0, -x2 / (l1 * y2), 1.0 / y2), 0.5 * l1 * y2};
 }
 
 double chi(double det, double eps) { return 0.5 * (det + std::sqrt(eps * eps + det * det)); }
@@ -49,22 +50,8 @@ public:
   // The Jacobian's determinant and squared norm for triangle t, with grid vertex v (one of its
   // corners, or none) at x on mesh triangle `onMesh`.
   std::pair<double, double> shape(uint32_t t, uint32_t v, const glm::dvec3& x, uint32_t onMesh) const {
-    const auto c = cornersOf(grid_, t);
-    std::array<glm::dvec3, 3> X;
-    glm::dvec3 normal(0.0);
-    for (int k = 0; k < 3; ++k) {
-      const bool moved = c[std::size_t(k)] == v;
-      X[std::size_t(k)] = moved ? x : map_.position[c[std::size_t(k)]];
-      normal += faceNormal(moved ? onMesh : map_.meshTriangle[c[std::size_t(k)]]);
-    }
-    const double length = glm::length(normal);
-    const auto [t1, t2] = tangentBasis(length > 0.0 ? normal / length : glm::dvec3(0, 0, 1));
-    const glm::dvec3 E1 = X[1] - X[0], E2 = X[2] - X[0];
-    const double s11 = glm::dot(E1, t1), s12 = glm::dot(E2, t1), s21 = glm::dot(E1, t2), s22 = glm::dot(E2, t2);
-    const Reference& r = reference(t);
-    const double j11 = s11 * r.inverse[0][0] + s12 * r.inverse[1][0], j12 = s11 * r.inverse[0][1] + s12 * r.inverse[1][1];
-    const double j21 = s21 * r.inverse[0][0] + s22 * r.inverse[1][0], j22 = s21 * r.inverse[0][1] + s22 * r.inverse[1][1];
-    return {j11 * j22 - j12 * j21, j11 * j11 + j12 * j12 + j21 * j21 + j22 * j22};
+    const glm::dmat2 J = tangentJacobian(t, v, x, onMesh).J;  // J[column][row]
+    return {glm::determinant(J), J[0][0] * J[0][0] + J[1][0] * J[1][0] + J[0][1] * J[0][1] + J[1][1] * J[1][1]};
   }
 
   double term(uint32_t t, uint32_t v, const glm::dvec3& x, uint32_t onMesh, double eps) const {
@@ -82,16 +69,10 @@ public:
   };
   Local local(uint32_t t, uint32_t v, const glm::dvec3& b1, const glm::dvec3& b2, double eps) const {
     const auto c = cornersOf(grid_, t);
-    glm::dvec3 normal(0.0);
-    for (uint32_t k : c) normal += faceNormal(map_.meshTriangle[k]);
-    const double length = glm::length(normal);
-    const auto [t1, t2] = tangentBasis(length > 0.0 ? normal / length : glm::dvec3(0, 0, 1));
-    const glm::dvec3 E1 = map_.position[c[1]] - map_.position[c[0]], E2 = map_.position[c[2]] - map_.position[c[0]];
     const Reference& r = reference(t);
-    const glm::dmat2 inverse(r.inverse[0][0], r.inverse[1][0], r.inverse[0][1], r.inverse[1][1]);  // columns
-    const glm::dmat2 edges(glm::dot(E1, t1), glm::dot(E1, t2), glm::dot(E2, t1), glm::dot(E2, t2));
-    const glm::dmat2 J = edges * inverse;
+    const auto [t1, t2, J] = tangentJacobian(t, UINT32_MAX, {}, 0);
     // Corner k's row of the inverse edge matrix: moving it by u adds u w^T to J.
+    const glm::dmat2& inverse = r.inverse;
     const glm::dvec2 row0(inverse[0][0], inverse[1][0]), row1(inverse[0][1], inverse[1][1]);
     const glm::dvec2 w = v == c[1] ? row0 : v == c[2] ? row1 : -(row0 + row1);
     const double det = glm::determinant(J);
@@ -120,6 +101,28 @@ public:
   }
 
 private:
+  struct TangentJacobian {
+    glm::dvec3 t1, t2;  // the tangent plane of the sum of the corners' mesh face normals
+    glm::dmat2 J;       // P -> that plane
+  };
+  // Triangle t's map from P into its tangent plane, with grid vertex v (one of its corners, or
+  // none) at x on mesh triangle `onMesh`.
+  TangentJacobian tangentJacobian(uint32_t t, uint32_t v, const glm::dvec3& x, uint32_t onMesh) const {
+    const auto c = cornersOf(grid_, t);
+    std::array<glm::dvec3, 3> X;
+    glm::dvec3 normal(0.0);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const bool moved = c[k] == v;
+      X[k] = moved ? x : map_.position[c[k]];
+      normal += faceNormal(moved ? onMesh : map_.meshTriangle[c[k]]);
+    }
+    const double length = glm::length(normal);
+    const auto [t1, t2] = tangentBasis(length > 0.0 ? normal / length : glm::dvec3(0, 0, 1));
+    const glm::dvec3 E1 = X[1] - X[0], E2 = X[2] - X[0];
+    const glm::dmat2 edges(glm::dot(E1, t1), glm::dot(E1, t2), glm::dot(E2, t1), glm::dot(E2, t2));
+    return {t1, t2, edges * reference(t).inverse};
+  }
+
   glm::dvec3 faceNormal(uint32_t t) const {
     const auto& f = mesh_.triangles[t];
     const auto& p = mesh_.positions;
@@ -194,12 +197,7 @@ bool relaxVertex(const RegionEnergy& energy, const MeshProjector& projector, con
 void untangleByEnergy(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                       const MeshProjector& projector, const Adjacency& trianglesOfVertex,
                       const std::vector<uint32_t>& region, double areaScale, const FoldoverFreeOptions& options) {
-  std::vector<uint32_t> triangles;
-  for (uint32_t v : region)
-    triangles.insert(triangles.end(), trianglesOfVertex.items.begin() + trianglesOfVertex.offsets[v],
-                     trianglesOfVertex.items.begin() + trianglesOfVertex.offsets[v + 1]);
-  std::sort(triangles.begin(), triangles.end());
-  triangles.erase(std::unique(triangles.begin(), triangles.end()), triangles.end());
+  const std::vector<uint32_t> triangles = itemsOf(trianglesOfVertex, region);
   const RegionEnergy energy(mesh, grid, map, areaScale, options.theta);
   const auto smallestDet = [&] {
     double smallest = std::numeric_limits<double>::infinity();

@@ -3,6 +3,7 @@
 // from a vertex's previous triangle: a step moves a point by a fraction of a grid edge, so
 // the new closest triangle is almost always within one ring of the old one, and a BVH query
 // per vertex per step would cost ten times more.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -27,6 +28,18 @@ struct Adjacency {
     each([&](uint32_t a, uint32_t b) { items[fill[a]++] = b; });
   }
 };
+
+// The items listed for any of `keys`, each once, in increasing order (the grid triangles around
+// some grid vertices, say).
+inline std::vector<uint32_t> itemsOf(const Adjacency& adjacency, const std::vector<uint32_t>& keys) {
+  std::vector<uint32_t> items;
+  for (uint32_t k : keys)
+    items.insert(items.end(), adjacency.items.begin() + adjacency.offsets[k],
+                 adjacency.items.begin() + adjacency.offsets[k + 1]);
+  std::sort(items.begin(), items.end());
+  items.erase(std::unique(items.begin(), items.end()), items.end());
+  return items;
+}
 
 // An orthonormal basis (t1, t2) of the plane with unit normal n.
 inline std::array<glm::dvec3, 2> tangentBasis(const glm::dvec3& n) {

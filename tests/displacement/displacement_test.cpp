@@ -235,20 +235,10 @@ TEST(Displacement, SurfaceDistanceIsTheLargestSampleDistance) {
   const SurfaceQuery meshQuery(mesh), surfaceQuery(triangulate(surface));
   const SurfaceDistance d = measureSurfaceDistance(mesh, meshQuery, surface);
   double toSurface = 0.0, toMesh = 0.0;
-  for (std::size_t i = 0; i < mesh.positions.size() + mesh.triangles.size(); ++i) {
-    glm::dvec3 p;
-    if (i < mesh.positions.size()) {
-      p = mesh.positions[i];
-    } else {
-      const auto& f = mesh.triangles[i - mesh.positions.size()];
-      p = (mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3.0;
-    }
-    toSurface = std::max(toSurface, surfaceQuery.closestPoint(p)->distance);
-  }
-  const auto& x = surface.positions;
-  for (const auto& q : surface.quads)
-    for (const glm::dvec3& p : {x[q[0]], 0.25 * (x[q[0]] + x[q[1]] + x[q[2]] + x[q[3]]), 0.5 * (x[q[0]] + x[q[1]]),
-                                0.5 * (x[q[1]] + x[q[2]])})
+  for (std::size_t i = 0; i < mesh.positions.size() + mesh.triangles.size(); ++i)
+    toSurface = std::max(toSurface, surfaceQuery.closestPoint(meshDistanceSample(mesh, i))->distance);
+  for (std::size_t q = 0; q < surface.quads.size(); ++q)
+    for (const glm::dvec3& p : quadDistanceSamples(surface, q))
       toMesh = std::max(toMesh, meshQuery.closestPoint(p)->distance);
   EXPECT_NEAR(d.meshToSurface, toSurface / diagonal, 1e-12);
   EXPECT_NEAR(d.surfaceToMesh, toMesh / diagonal, 1e-12);

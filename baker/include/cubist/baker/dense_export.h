@@ -1,4 +1,5 @@
 #pragma once
+#include <array>
 // The reconstructed dense surface (ACC of the base mesh + displacement at the tile
 // resolution), as one welded mesh, and what it is measured by.
 #include <cstddef>
@@ -36,6 +37,10 @@ struct SurfaceDistance {
 // centres and edge midpoints. Measures the dense surface here and S_n in map_metrics.
 SurfaceDistance measureSurfaceDistance(const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
                                        const QuadMesh& dense);
+// Those samples: M's i-th (its vertices, then its triangles' centroids: positions + triangles
+// of them), and quad q's four (its first corner, its centre and its first two edge midpoints).
+glm::dvec3 meshDistanceSample(const TriangleMesh& mesh, std::size_t i);
+std::array<glm::dvec3, 4> quadDistanceSamples(const QuadMesh& surface, std::size_t q);
 
 // ACC patches of the asset's base mesh against its exact Catmull-Clark limit (OpenSubdiv,
 // adaptive with Gregory end caps) at samples x samples points per face; relative to the base
