@@ -217,6 +217,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
 PolycubeMapOptions mapOptionsOf(const BakeOptions& options, const StrokeInput& strokes) {
   PolycubeMapOptions mapOptions;
   mapOptions.levels = options.levels;
+  mapOptions.capture = !options.noCapture;
   mapOptions.smooth = options.smoothingIterations > 0;
   mapOptions.smoothing.maxIterations = options.smoothingIterations;
   mapOptions.smoothing.step = options.smoothingStep;
@@ -245,6 +246,11 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
                                 "paired with their nearest mesh vertices"
                               : "strokes"},
       {"samples", map.samples},
+      {"capture_uncovered", map.capture.uncovered},
+      {"captured_points", map.capture.captured},
+      {"capture_refused", map.capture.refused},
+      {"capture_released", map.capture.released},
+      {"capture_skipped", map.capture.skipped},
       {"untangle_rounds", map.untangle.rounds},
       {"untangle_energy_rounds", map.untangle.energyRounds},
       {"untangle_flips_before", map.untangle.flipsBefore},

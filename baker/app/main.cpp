@@ -76,6 +76,9 @@ int main(int argc, char** argv) {
                "strokes.json says \"relax\": true, as automatic strokes do");
   app.add_flag("--no-relax", options.noRelax, "no relaxation, even where strokes.json asks for it")
       ->excludes("--relax");
+  app.add_flag("--no-capture", options.noCapture,
+               "leave the points of M that the smoothed map passes by (spike and claw tips) uncaptured: "
+               "no grid vertex is moved onto them before the untangling");
   app.add_option("--relax-patch-scale", options.relaxPatchScale,
                  "with --relax: 0 pulls phi toward one isometry of P scaled to M's area; 1 scales each "
                  "patch of P to its patch of M instead (keeps short runs of cubes from pulling off limb tips)")

@@ -181,7 +181,8 @@ private:
 
 // The corners of the flipped triangles and `rings` rings of neighbours around them.
 std::vector<uint32_t> foldRegion(const GridSurface& grid, const Adjacency& neighbours,
-                                 const std::vector<uint32_t>& flipped, int rings, std::vector<uint8_t>& inRegion) {
+                                 const std::vector<uint32_t>& flipped, int rings, std::vector<uint8_t>& inRegion,
+                                 const std::vector<uint8_t>& held) {
   std::vector<uint32_t> region;
   for (uint32_t t : flipped)
     for (uint32_t v : triangleCorners(grid, t))
@@ -193,6 +194,7 @@ std::vector<uint32_t> foldRegion(const GridSurface& grid, const Adjacency& neigh
         if (const uint32_t w = neighbours.items[slot]; !inRegion[w]) inRegion[w] = 1, region.push_back(w);
   }
   for (uint32_t v : region) inRegion[v] = 0;
+  if (!held.empty()) std::erase_if(region, [&](uint32_t v) { return held[v] != 0; });
   return region;
 }
 
@@ -215,20 +217,26 @@ void laplacianSteps(MapSamples& map, const MeshProjector& projector, const Adjac
 // group's counts a triangle two of its vertices share twice, so it only nearly holds there);
 // untangleMap counts the whole grid after every round and keeps the best.
 void repairByVertexMoves(VertexRepair& repair, const GridSurface& grid, const Adjacency& neighbours,
-                         std::vector<uint32_t> flipped, std::vector<uint8_t>& inRegion, const UntangleOptions& options) {
+                         std::vector<uint32_t> flipped, std::vector<uint8_t>& inRegion, const UntangleOptions& options,
+                         const std::vector<uint8_t>& held) {
+  const auto free = [&](std::vector<uint32_t> group) {
+    if (!held.empty()) std::erase_if(group, [&](uint32_t v) { return held[v] != 0; });
+    return group;
+  };
   for (int sweep = 0; sweep < options.vertexSweeps && !flipped.empty(); ++sweep) {
-    const std::vector<uint32_t> region = foldRegion(grid, neighbours, flipped, 1, inRegion);
+    const std::vector<uint32_t> region = foldRegion(grid, neighbours, flipped, 1, inRegion, held);
     bool moved = false;
     for (uint32_t v : region) moved |= repair.improve(v);
     if (!moved)  // pairs of corners
       for (uint32_t t : flipped) {
         const auto c = triangleCorners(grid, t);
-        for (int e = 0; e < 3; ++e) moved |= repair.improveGroup({c[e], c[(e + 1) % 3]});
+        for (int e = 0; e < 3; ++e)
+          if (const auto g = free({c[e], c[(e + 1) % 3]}); !g.empty()) moved |= repair.improveGroup(g);
       }
     if (!moved)  // whole quads
       for (uint32_t t : flipped) {
         const auto& q = grid.domain.quads[t / 2];
-        moved |= repair.improveGroup({q[0], q[1], q[2], q[3]});
+        if (const auto g = free({q[0], q[1], q[2], q[3]}); !g.empty()) moved |= repair.improveGroup(g);
       }
     if (!moved) break;
     flipped = repair.flippedAround(region);  // only the region's triangles changed
@@ -238,7 +246,7 @@ void repairByVertexMoves(VertexRepair& repair, const GridSurface& grid, const Ad
 }  // namespace
 
 UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
-                           const UntangleOptions& options) {
+                           const UntangleOptions& options, const std::vector<uint8_t>& held) {
   UntangleResult result;
   std::vector<uint32_t> flipped = flippedGridTriangles(mesh, grid, map);
   result.flipsBefore = result.flipsAfter = flipped.size();
@@ -261,11 +269,11 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
   for (int round = 0; round <= options.maxRounds && !flipped.empty(); ++round) {
     if (round > 0) {
       laplacianSteps(map, projector, neighbours,
-                     foldRegion(grid, neighbours, flipped, options.firstRings + round - 1, inRegion), options);
+                     foldRegion(grid, neighbours, flipped, options.firstRings + round - 1, inRegion, held), options);
       flipped = flippedGridTriangles(mesh, grid, map);
     }
     if (options.vertexSweeps > 0) {
-      repairByVertexMoves(repair, grid, neighbours, flipped, inRegion, options);
+      repairByVertexMoves(repair, grid, neighbours, flipped, inRegion, options, held);
       flipped = flippedGridTriangles(mesh, grid, map);
     }
     if (flipped.size() < result.flipsAfter) {
@@ -281,7 +289,7 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
   for (int round = 0; round < options.energyRounds && result.flipsAfter > 0; ++round) {
     map = best;
     flipped = flippedGridTriangles(mesh, grid, map);
-    const std::vector<uint32_t> region = foldRegion(grid, neighbours, flipped, options.energyRings + round, inRegion);
+    const std::vector<uint32_t> region = foldRegion(grid, neighbours, flipped, options.energyRings + round, inRegion, held);
     const auto badAround = [&] {  // each triangle once per corner in the region
       std::size_t bad = 0;
       for (uint32_t v : region) bad += repair.badAt(v);

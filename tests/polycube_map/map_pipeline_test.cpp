@@ -92,6 +92,7 @@ TEST(PolycubeMap, RelaxationCoverageSpringsKeepTheGridOnThinParts) {
   options.levels = 5;
   options.relax = true;
   options.relaxation.coverageStiffness = 0.0;
+  options.capture = false;  // which would bring the grid back onto the tips after the smoothing
   const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
   printMetrics("bunny-small relaxed without coverage springs", result.metrics);
   // Measured 0.0062, against 0.0040 with them (RelaxedSampleBunnyMeetsItsThresholds).
@@ -352,6 +353,32 @@ TEST(PolycubeMap, UntanglingOpensATurnedOverPatch) {
   for (uint32_t t = 0; t < 2 * grid.domain.quads.size(); ++t)
     worst = std::max(worst, cubist::gridTriangleQuality(none.mesh, grid, result.map, t, scale).angleDistortion);
   EXPECT_LT(worst, 20.0);
+}
+
+// A spike on the sphere (one vertex pushed out a quarter of the radius: a cone of about 30
+// degrees) is spanned by the smoothed grid as a chord; the capture moves a grid vertex onto its
+// tip, the untangling holds it there, and nothing folds.
+TEST(PolycubeMap, CaptureBringsTheGridOntoASpikesTip) {
+  auto [cube, surface, none] = cubeOntoSphere();
+  uint32_t top = 0;
+  for (uint32_t v = 1; v < none.mesh.positions.size(); ++v)
+    if (none.mesh.positions[v].z > none.mesh.positions[top].z) top = v;
+  none.mesh.positions[top] *= 1.25;
+  cubist::PolycubeMapOptions options;
+  options.levels = 4;
+  options.capture = false;
+  const auto passedBy = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
+  options.capture = true;
+  const auto captured = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
+  std::printf("spike: mesh -> grid %.5f without the capture, %.5f with (%zu captured, %zu released), %zu / %zu flips\n",
+              passedBy.metrics.meshToGrid, captured.metrics.meshToGrid, captured.capture.captured,
+              captured.capture.released, passedBy.metrics.flippedElements, captured.metrics.flippedElements);
+  EXPECT_GT(passedBy.metrics.meshToGrid, 0.02);
+  EXPECT_FALSE(captured.capture.skipped);
+  EXPECT_GE(captured.capture.captured, 1u);
+  EXPECT_LT(captured.metrics.meshToGrid, 0.006);
+  EXPECT_EQ(captured.metrics.flippedElements, 0u);
+  EXPECT_LT(captured.metrics.angleDistortion, passedBy.metrics.angleDistortion + 0.02);
 }
 
 TEST(PolycubeMap, InjectiveRelaxationFoldsNothingWhereARAPFolds) {

@@ -19,6 +19,10 @@ struct PolycubeMapOptions {
   DiscMapOptions discs;
   SmoothingOptions smoothing;
   bool smooth = true;
+  // Points of M the image passes by (spike and claw tips) captured by grid vertices, which the
+  // untangling then holds (beyond the paper; polycube_map.h).
+  CaptureOptions capturing;
+  bool capture = true;
   // Local untangling of folds the smoothing left (beyond the paper; polycube_map.h).
   UntangleOptions untangling;
   bool untangle = true;
@@ -58,6 +62,7 @@ struct PolycubeMapResult {
   MapSamples map;
   PatchMapStats patchMaps;
   SmoothingResult smoothing;
+  CaptureResult capture;
   UntangleResult untangle;
   RelaxationResult relaxation;
   OptimizationResult optimization;

@@ -85,6 +85,41 @@ struct SmoothingResult {
 SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                           const SmoothingOptions& options = {});
 
+// Points of M that phi's image passes by (beyond the paper): tips of spikes, claws and sharp
+// corners, which a few stretched grid quads span as chords. Each of M's distance samples (its
+// vertices and triangle centroids, as the Hausdorff distance takes them) farther than
+// `threshold` (of M's bounding-box diagonal) from the image, farthest first, takes the nearest
+// corner of the image quad nearest to it (no two captured corners neighbours), and `rings`
+// rings around that corner follow it by projected uniform-Laplacian steps; a capture that
+// leaves more than `foldAllowance` more flipped or nearly degenerate triangles there than
+// before is undone (the untangling undoes a few: a stricter test refused the knight's and the
+// armadillo's largest gaps). `passes`
+// times, each measuring again. The captured corners are then held by the untangling. Where
+// more than `maxUncoveredShare` of the samples are far, a part of M is missing from the
+// polycube (the automatic cow's legs: 17%) rather than a tip passed by, and nothing is
+// captured (there the captures left 38 folds against none).
+struct CaptureOptions {
+  double threshold = 0.003;
+  int passes = 3;
+  int rings = 4;
+  int steps = 40;
+  double step = 0.5;
+  double maxAngleDistortion = 1000.0;  // a triangle more distorted than this counts as degenerate
+  std::size_t foldAllowance = 8;
+  double maxUncoveredShare = 0.05;
+};
+struct CaptureResult {
+  std::size_t uncovered = 0;  // samples farther than the threshold before the first pass
+  std::size_t captured = 0, refused = 0, released = 0;
+  bool skipped = false;  // too many far samples (maxUncoveredShare)
+  std::vector<uint8_t> held;  // per grid vertex: captured (and not released)
+};
+CaptureResult captureUncoveredPoints(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                                     const CaptureOptions& options = {});
+// Lets go of the captured corners of flipped triangles (clears them in `held`); how many.
+std::size_t releaseFoldedCaptures(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
+                                  std::vector<uint8_t>& held);
+
 // Folds left after the smoothing (beyond the paper), in rounds. Each round first repairs
 // vertex by vertex: a corner of a flipped grid triangle (or its neighbour) moves to the best of
 // a few projected positions toward its neighbours when that leaves fewer flipped or sliver
@@ -110,8 +145,9 @@ struct UntangleResult {
   int energyRounds = 0;  // of the foldover-free energy that the kept map had
   std::size_t flipsBefore = 0, flipsAfter = 0;
 };
+// `held`: per grid vertex, whether it stays where it is (empty: none).
 UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
-                           const UntangleOptions& options = {});
+                           const UntangleOptions& options = {}, const std::vector<uint8_t>& held = {});
 
 // Indices of the flipped grid triangles (two per quad: (q0, q1, q2), (q0, q2, q3)), by the
 // test the metrics count.
