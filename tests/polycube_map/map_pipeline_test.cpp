@@ -353,6 +353,20 @@ TEST(PolycubeMap, UntanglingOpensATurnedOverPatch) {
   for (uint32_t t = 0; t < 2 * grid.domain.quads.size(); ++t)
     worst = std::max(worst, cubist::gridTriangleQuality(none.mesh, grid, result.map, t, scale).angleDistortion);
   EXPECT_LT(worst, 20.0);
+
+  // Held vertices (the capture's) stay where they are; the rest still opens the patch.
+  cubist::MapSamples holding = turned;
+  std::vector<uint8_t> held(grid.vertexUv.size(), 0);
+  const uint32_t centre = at.at({0u, 8l, 8l}), corner = at.at({0u, 5l, 5l});
+  held[centre] = held[corner] = 1;
+  const cubist::UntangleResult h = cubist::untangleMap(none.mesh, grid, holding, energyOnly, held);
+  EXPECT_EQ(holding.position[centre], turned.position[centre]);
+  EXPECT_EQ(holding.position[corner], turned.position[corner]);
+  EXPECT_LT(h.flipsAfter, flips / 4);
+  std::vector<uint8_t> all(grid.vertexUv.size(), 1);
+  cubist::MapSamples frozen = turned;
+  EXPECT_EQ(cubist::untangleMap(none.mesh, grid, frozen, {}, all).flipsAfter, flips);
+  EXPECT_EQ(frozen.position, turned.position);
 }
 
 // A spike on the sphere (one vertex pushed out a quarter of the radius: a cone of about 30
