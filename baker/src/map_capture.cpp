@@ -1,6 +1,8 @@
 // Capturing the points of M that phi's image passes by (see polycube_map.h).
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 #include <omp.h>
@@ -24,25 +26,94 @@ struct FarSample {
 };
 
 std::vector<FarSample> farSamples(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
-                                  double threshold) {
-  const SurfaceQuery image(mappedGrid(grid, map), BvhQuality::quick);
-  const double diagonal = boundingBox(mesh.positions).diagonal();
-  const std::size_t samples = mesh.positions.size() + mesh.triangles.size();
-  std::vector<std::vector<FarSample>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel
-  {
-    CoherentClosestPoint closest(image, diagonal);
-    auto& far = perThread[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < samples; ++i) {
-      const glm::dvec3 p = meshDistanceSample(mesh, i);
-      if (closest.distanceBound(p) <= threshold) continue;
-      if (const SurfacePoint onImage = closest(p); onImage.distance > threshold)
-        far.push_back({onImage.distance, uint32_t(i), onImage.triangle / 2});
-    }
+                                  double threshold, std::size_t fewSamples) {
+  // A grid vertex lies on M's triangle map.meshTriangle: the triangle's corners and centroid
+  // are at most their distance to it from the image. Only the samples no grid vertex is that
+  // near are measured (the content armadillo's capture: 0.7 s with a BVH for all, 0.1 s so).
+  const std::size_t corners = mesh.positions.size(), samples = corners + mesh.triangles.size();
+  std::vector<double> bound(samples, std::numeric_limits<double>::infinity());
+  for (std::size_t g = 0; g < map.position.size(); ++g) {
+    const uint32_t t = map.meshTriangle[g];
+    for (uint32_t v : mesh.triangles[t])
+      bound[v] = std::min(bound[v], glm::distance(mesh.positions[v], map.position[g]));
+    bound[corners + t] = std::min(bound[corners + t], glm::distance(meshDistanceSample(mesh, corners + t), map.position[g]));
   }
+  // Through the triangle inequality: a centroid from its corners, then the corners from it.
+  for (int sweep = 0; sweep < 2; ++sweep)
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const glm::dvec3 centroid = meshDistanceSample(mesh, corners + t);
+      for (uint32_t v : mesh.triangles[t]) {
+        const double d = glm::distance(centroid, mesh.positions[v]);
+        bound[corners + t] = std::min(bound[corners + t], bound[v] + d);
+        bound[v] = std::min(bound[v], bound[corners + t] + d);
+      }
+    }
+  std::vector<uint32_t> unsure;
+  for (std::size_t i = 0; i < samples; ++i)
+    if (bound[i] > threshold) unsure.push_back(uint32_t(i));
+  if (unsure.empty()) return {};
+  {
+    // The rest against every grid vertex in the cells (of the threshold's size) around them.
+    const auto key = [&](const glm::dvec3& p) {
+      const glm::ivec3 c(glm::floor(p / threshold));
+      return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) |
+             uint64_t(uint32_t(c.z) & 0x1fffff);
+    };
+    std::unordered_map<uint64_t, std::vector<uint32_t>> near;
+    for (uint32_t i : unsure) {
+      const glm::dvec3 p = meshDistanceSample(mesh, i);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) near[key(p + threshold * glm::dvec3(dx, dy, dz))].push_back(i);
+    }
+    for (const glm::dvec3& g : map.position)
+      if (const auto it = near.find(key(g)); it != near.end())
+        for (uint32_t i : it->second) bound[i] = std::min(bound[i], glm::distance(meshDistanceSample(mesh, i), g));
+    std::erase_if(unsure, [&](uint32_t i) { return bound[i] <= threshold; });
+  }
+  if (unsure.empty()) return {};
   std::vector<FarSample> far;
-  for (const auto& part : perThread) far.insert(far.end(), part.begin(), part.end());
+  if (unsure.size() <= fewSamples) {
+    // So few that every image quad is cheaper than a BVH over them (the armadillo's: 17).
+    std::vector<double> distance(unsure.size(), std::numeric_limits<double>::infinity());
+    std::vector<uint32_t> quadOf(unsure.size(), 0);
+    std::vector<glm::dvec3> points;
+    for (uint32_t i : unsure) points.push_back(meshDistanceSample(mesh, i));
+    const auto& P = map.position;
+    for (uint32_t q = 0; q < grid.domain.quads.size(); ++q) {
+      const auto& c = grid.domain.quads[q];
+      glm::dvec3 low = glm::min(glm::min(P[c[0]], P[c[1]]), glm::min(P[c[2]], P[c[3]]));
+      glm::dvec3 high = glm::max(glm::max(P[c[0]], P[c[1]]), glm::max(P[c[2]], P[c[3]]));
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        const glm::dvec3 outside = glm::max(glm::max(low - points[k], points[k] - high), glm::dvec3(0.0));
+        if (glm::dot(outside, outside) >= distance[k] * distance[k]) continue;
+        for (const auto& [a, b, d] : {std::array{c[0], c[1], c[2]}, std::array{c[0], c[2], c[3]}}) {
+          const glm::dvec3 w = closestPointBarycentric(points[k], P[a], P[b], P[d]);
+          const double e = glm::distance(points[k], w.x * P[a] + w.y * P[b] + w.z * P[d]);
+          if (e < distance[k]) distance[k] = e, quadOf[k] = q;
+        }
+      }
+    }
+    for (std::size_t k = 0; k < unsure.size(); ++k)
+      if (distance[k] > threshold) far.push_back({distance[k], unsure[k], quadOf[k]});
+  } else {
+    const SurfaceQuery image(mappedGrid(grid, map), BvhQuality::quick);
+    const double diagonal = boundingBox(mesh.positions).diagonal();
+    std::vector<std::vector<FarSample>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+    {
+      CoherentClosestPoint closest(image, diagonal);
+      auto& found = perThread[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+      for (std::size_t k = 0; k < unsure.size(); ++k) {
+        const glm::dvec3 p = meshDistanceSample(mesh, unsure[k]);
+        if (closest.distanceBound(p) <= threshold) continue;
+        if (const SurfacePoint onImage = closest(p); onImage.distance > threshold)
+          found.push_back({onImage.distance, unsure[k], onImage.triangle / 2});
+      }
+    }
+    for (const auto& part : perThread) far.insert(far.end(), part.begin(), part.end());
+  }
   // The farthest first; ties by sample, so the order does not depend on the threads.
   std::sort(far.begin(), far.end(), [](const FarSample& a, const FarSample& b) {
     return a.distance != b.distance ? a.distance > b.distance : a.sample < b.sample;
@@ -91,7 +162,7 @@ CaptureResult captureUncoveredPoints(const TriangleMesh& mesh, const GridSurface
   std::vector<uint8_t> blocked(n, 0), inRegion(n, 0);
 
   for (int pass = 0; pass < options.passes; ++pass) {
-    const std::vector<FarSample> far = farSamples(mesh, grid, map, threshold);
+    const std::vector<FarSample> far = farSamples(mesh, grid, map, threshold, options.fewSamples);
     if (pass == 0) {
       result.uncovered = far.size();
       const std::size_t samples = mesh.positions.size() + mesh.triangles.size();

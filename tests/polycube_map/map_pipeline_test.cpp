@@ -393,6 +393,15 @@ TEST(PolycubeMap, CaptureBringsTheGridOntoASpikesTip) {
   EXPECT_LT(captured.metrics.meshToGrid, 0.006);
   EXPECT_EQ(captured.metrics.flippedElements, 0u);
   EXPECT_LT(captured.metrics.angleDistortion, passedBy.metrics.angleDistortion + 0.02);
+
+  // The few far samples measured against every quad, or all of them with the BVH: the same.
+  for (const std::size_t few : {std::size_t(0), std::size_t(1) << 30}) {
+    options.capturing.fewSamples = few;
+    const auto again = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
+    EXPECT_EQ(again.capture.uncovered, captured.capture.uncovered) << few;
+    EXPECT_EQ(again.capture.captured, captured.capture.captured) << few;
+    EXPECT_EQ(again.map.position, captured.map.position) << few;
+  }
 }
 
 TEST(PolycubeMap, InjectiveRelaxationFoldsNothingWhereARAPFolds) {

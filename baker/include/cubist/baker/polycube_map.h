@@ -107,6 +107,9 @@ struct CaptureOptions {
   double maxAngleDistortion = 1000.0;  // a triangle more distorted than this counts as degenerate
   std::size_t foldAllowance = 8;
   double maxUncoveredShare = 0.05;
+  // Samples no grid vertex is within the threshold of are measured against every image quad
+  // when there are at most this many, else with a BVH over the image (the same distances).
+  std::size_t fewSamples = 64;
 };
 struct CaptureResult {
   std::size_t uncovered = 0;  // samples farther than the threshold before the first pass
