@@ -25,11 +25,11 @@ struct FarSample {
   uint32_t sample, quad;
 };
 
-std::vector<FarSample> farSamples(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
-                                  double threshold, std::size_t fewSamples) {
-  // A grid vertex lies on M's triangle map.meshTriangle: the triangle's corners and centroid
-  // are at most their distance to it from the image. Only the samples no grid vertex is that
-  // near are measured (the content armadillo's capture: 0.7 s with a BVH for all, 0.1 s so).
+// The samples that no grid vertex is within the threshold of. A grid vertex lies on M's
+// triangle map.meshTriangle: that triangle's corners and centroid are at most their distance
+// to it from the image. Only these are measured (the content armadillo's capture: 0.7 s with a
+// BVH for all samples, 0.1 s so).
+std::vector<uint32_t> unsureSamples(const TriangleMesh& mesh, const MapSamples& map, double threshold) {
   const std::size_t corners = mesh.positions.size(), samples = corners + mesh.triangles.size();
   std::vector<double> bound(samples, std::numeric_limits<double>::infinity());
   for (std::size_t g = 0; g < map.position.size(); ++g) {
@@ -71,6 +71,13 @@ std::vector<FarSample> farSamples(const TriangleMesh& mesh, const GridSurface& g
         for (uint32_t i : it->second) bound[i] = std::min(bound[i], glm::distance(meshDistanceSample(mesh, i), g));
     std::erase_if(unsure, [&](uint32_t i) { return bound[i] <= threshold; });
   }
+  return unsure;
+}
+
+// Of M's distance samples, those farther than the threshold from the image, farthest first.
+std::vector<FarSample> farSamples(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
+                                  double threshold, std::size_t fewSamples) {
+  const std::vector<uint32_t> unsure = unsureSamples(mesh, map, threshold);
   if (unsure.empty()) return {};
   std::vector<FarSample> far;
   if (unsure.size() <= fewSamples) {
@@ -133,6 +140,91 @@ std::size_t badTriangles(const TriangleMesh& mesh, const GridSurface& grid, cons
   return bad;
 }
 
+// The corner and `rings` rings of grid neighbours around it, less held vertices; the corner first.
+std::vector<uint32_t> ringsAround(const Adjacency& neighbours, uint32_t corner, int rings,
+                                  const std::vector<uint8_t>& held, std::vector<uint8_t>& inRegion) {
+  std::vector<uint32_t> region{corner}, frontier{corner};
+  inRegion[corner] = 1;
+  for (int ring = 0; ring < rings; ++ring) {
+    std::vector<uint32_t> next;
+    for (uint32_t v : frontier)
+      for (uint32_t slot = neighbours.offsets[v]; slot < neighbours.offsets[v + 1]; ++slot)
+        if (const uint32_t w = neighbours.items[slot]; !inRegion[w] && !held[w])
+          inRegion[w] = 1, next.push_back(w), region.push_back(w);
+    frontier = std::move(next);
+  }
+  for (uint32_t v : region) inRegion[v] = 0;
+  return region;
+}
+
+// One capture: a grid corner moved onto a far sample, its rings following, undone if they
+// fold more than the allowance.
+class Capture {
+public:
+  Capture(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map, const CaptureOptions& options)
+      : mesh_(mesh), grid_(grid), map_(map), options_(options), projector_(mesh), scale_(gridAreaScale(grid, map)),
+        inRegion_(map.position.size(), 0) {
+    const std::size_t n = map.position.size();
+    neighbours_.build(n, [&](auto add) {
+      for (const auto& q : grid.domain.quads)
+        for (int c = 0; c < 4; ++c) add(q[c], q[(c + 1) % 4]), add(q[(c + 1) % 4], q[c]);
+    });
+    trianglesOf_.build(n, [&](auto add) {
+      for (uint32_t q = 0; q < grid.domain.quads.size(); ++q) {
+        const auto& c = grid.domain.quads[q];
+        add(c[0], 2 * q), add(c[0], 2 * q + 1), add(c[1], 2 * q), add(c[2], 2 * q), add(c[2], 2 * q + 1),
+            add(c[3], 2 * q + 1);
+      }
+    });
+    triangleAt_.assign(mesh.positions.size(), UINT32_MAX);  // one of each vertex's triangles
+    for (uint32_t t = 0; t < mesh.triangles.size(); ++t)
+      for (uint32_t v : mesh.triangles[t])
+        if (triangleAt_[v] == UINT32_MAX) triangleAt_[v] = t;
+  }
+
+  const Adjacency& neighbours() const { return neighbours_; }
+
+  // Moves `corner` onto sample f and its rings after it; whether that was kept.
+  bool onto(const FarSample& f, uint32_t corner, const std::vector<uint8_t>& held) {
+    const std::vector<uint32_t> region = ringsAround(neighbours_, corner, options_.rings, held, inRegion_);
+    const std::vector<uint32_t> triangles = detail::itemsOf(trianglesOf_, region);
+    const std::size_t badBefore = badTriangles(mesh_, grid_, map_, triangles, scale_, options_.maxAngleDistortion);
+    std::vector<glm::dvec3> oldPosition;
+    std::vector<uint32_t> oldTriangle;
+    for (uint32_t v : region) oldPosition.push_back(map_.position[v]), oldTriangle.push_back(map_.meshTriangle[v]);
+
+    map_.position[corner] = meshDistanceSample(mesh_, f.sample);
+    map_.meshTriangle[corner] = f.sample < mesh_.positions.size() ? triangleAt_[f.sample]
+                                                                  : uint32_t(f.sample - mesh_.positions.size());
+    // Projected uniform-Laplacian steps on the rings, the corner and the rest of the grid held.
+    std::vector<glm::dvec3> moved(region.size());
+    for (int step = 0; step < options_.steps; ++step) {
+      for (std::size_t i = 1; i < region.size(); ++i)
+        moved[i] = detail::tangentialLaplacianStep(map_.position, neighbours_, projector_, region[i],
+                                                   map_.meshTriangle[region[i]], options_.step);
+      for (std::size_t i = 1; i < region.size(); ++i)
+        map_.position[region[i]] = projector_.project(moved[i], map_.meshTriangle[region[i]]);
+    }
+    if (badTriangles(mesh_, grid_, map_, triangles, scale_, options_.maxAngleDistortion) <=
+        badBefore + options_.foldAllowance)
+      return true;
+    for (std::size_t i = 0; i < region.size(); ++i)
+      map_.position[region[i]] = oldPosition[i], map_.meshTriangle[region[i]] = oldTriangle[i];
+    return false;
+  }
+
+private:
+  const TriangleMesh& mesh_;
+  const GridSurface& grid_;
+  MapSamples& map_;
+  const CaptureOptions& options_;
+  const MeshProjector projector_;
+  const double scale_;
+  Adjacency neighbours_, trianglesOf_;
+  std::vector<uint32_t> triangleAt_;
+  std::vector<uint8_t> inRegion_;
+};
+
 }  // namespace
 
 CaptureResult captureUncoveredPoints(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
@@ -141,26 +233,9 @@ CaptureResult captureUncoveredPoints(const TriangleMesh& mesh, const GridSurface
   const std::size_t n = map.position.size();
   result.held.assign(n, 0);
   const double threshold = options.threshold * boundingBox(mesh.positions).diagonal();
-  Adjacency neighbours, trianglesOf;
-  neighbours.build(n, [&](auto add) {
-    for (const auto& q : grid.domain.quads)
-      for (int c = 0; c < 4; ++c) add(q[c], q[(c + 1) % 4]), add(q[(c + 1) % 4], q[c]);
-  });
-  trianglesOf.build(n, [&](auto add) {
-    for (uint32_t q = 0; q < grid.domain.quads.size(); ++q) {
-      const auto& c = grid.domain.quads[q];
-      add(c[0], 2 * q), add(c[0], 2 * q + 1), add(c[1], 2 * q), add(c[2], 2 * q), add(c[2], 2 * q + 1),
-          add(c[3], 2 * q + 1);
-    }
-  });
-  std::vector<uint32_t> triangleAt(mesh.positions.size(), UINT32_MAX);  // one of each vertex's triangles
-  for (uint32_t t = 0; t < mesh.triangles.size(); ++t)
-    for (uint32_t v : mesh.triangles[t])
-      if (triangleAt[v] == UINT32_MAX) triangleAt[v] = t;
-  const MeshProjector projector(mesh);
-  const double scale = gridAreaScale(grid, map);
-  std::vector<uint8_t> blocked(n, 0), inRegion(n, 0);
-
+  Capture capture(mesh, grid, map, options);
+  const Adjacency& neighbours = capture.neighbours();
+  std::vector<uint8_t> blocked(n, 0);  // captured corners and their neighbours
   for (int pass = 0; pass < options.passes; ++pass) {
     const std::vector<FarSample> far = farSamples(mesh, grid, map, threshold, options.fewSamples);
     if (pass == 0) {
@@ -173,47 +248,14 @@ CaptureResult captureUncoveredPoints(const TriangleMesh& mesh, const GridSurface
     }
     std::size_t capturedThisPass = 0;
     for (const FarSample& f : far) {
-      // The nearest corner of the image quad nearest to the sample, unless it or a neighbour
-      // of it holds another.
+      // The nearest unblocked corner of the image quad nearest to the sample.
       const glm::dvec3 target = meshDistanceSample(mesh, f.sample);
       uint32_t corner = UINT32_MAX;
       double nearest = std::numeric_limits<double>::infinity();
       for (uint32_t c : grid.domain.quads[f.quad])
         if (const double d = glm::distance(map.position[c], target); !blocked[c] && d < nearest) corner = c, nearest = d;
       if (corner == UINT32_MAX) continue;
-      // The corner and `rings` rings around it (less captured corners), which follow it.
-      std::vector<uint32_t> region{corner}, frontier{corner};
-      inRegion[corner] = 1;
-      for (int ring = 0; ring < options.rings; ++ring) {
-        std::vector<uint32_t> next;
-        for (uint32_t v : frontier)
-          for (uint32_t slot = neighbours.offsets[v]; slot < neighbours.offsets[v + 1]; ++slot)
-            if (const uint32_t w = neighbours.items[slot]; !inRegion[w] && !result.held[w])
-              inRegion[w] = 1, next.push_back(w), region.push_back(w);
-        frontier = std::move(next);
-      }
-      for (uint32_t v : region) inRegion[v] = 0;
-      const std::vector<uint32_t> triangles = detail::itemsOf(trianglesOf, region);
-      const std::size_t badBefore = badTriangles(mesh, grid, map, triangles, scale, options.maxAngleDistortion);
-      std::vector<glm::dvec3> oldPosition;
-      std::vector<uint32_t> oldTriangle;
-      for (uint32_t v : region) oldPosition.push_back(map.position[v]), oldTriangle.push_back(map.meshTriangle[v]);
-
-      map.position[corner] = target;
-      map.meshTriangle[corner] =
-          f.sample < mesh.positions.size() ? triangleAt[f.sample] : uint32_t(f.sample - mesh.positions.size());
-      // Projected uniform-Laplacian steps on the rings, the corner and the rest of the grid held.
-      std::vector<glm::dvec3> moved(region.size());
-      for (int step = 0; step < options.steps; ++step) {
-        for (std::size_t i = 1; i < region.size(); ++i)
-          moved[i] = detail::tangentialLaplacianStep(map.position, neighbours, projector, region[i],
-                                                     map.meshTriangle[region[i]], options.step);
-        for (std::size_t i = 1; i < region.size(); ++i)
-          map.position[region[i]] = projector.project(moved[i], map.meshTriangle[region[i]]);
-      }
-      if (badTriangles(mesh, grid, map, triangles, scale, options.maxAngleDistortion) > badBefore + options.foldAllowance) {
-        for (std::size_t i = 0; i < region.size(); ++i)
-          map.position[region[i]] = oldPosition[i], map.meshTriangle[region[i]] = oldTriangle[i];
+      if (!capture.onto(f, corner, result.held)) {
         ++result.refused;
         continue;
       }
