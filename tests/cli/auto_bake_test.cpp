@@ -112,6 +112,27 @@ TEST_F(AutomaticBake, CarriedFoldsAreUndoneOnEveryLevel) {
   EXPECT_EQ(r["polycube_map"]["relaxed"], true);
   EXPECT_EQ(r["polycube_map"]["levels"], 5);
   EXPECT_LT(r["polycube_map"]["flipped_elements"].get<int>(), 20);
+  // 17% of the cow's samples are far from the map (its legs and tail): a part missing from
+  // the polycube, which the capture leaves alone.
+  EXPECT_EQ(r["polycube_map"]["capture_skipped"], true);
+  EXPECT_EQ(r["polycube_map"]["captured_points"], 0);
+}
+
+// The knight at the issue's settings: its spike tips, which the smoothed grid spans as chords
+// (0.0162 of the diagonal without the capture), captured to within the issue's 0.006
+// (measured 0.0047, 25 points captured, 2 folds left elsewhere).
+TEST_F(AutomaticBake, KnightsTipsAreCapturedWithinTheIssuesDistance) {
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "knight-small.off").string(), "-o",
+                                  (dir_ / "knight.cubist").string(), "--report", (dir_ / "report.json").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  std::ifstream in(dir_ / "report.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  EXPECT_EQ(r["polycube_map"]["capture_skipped"], false);
+  EXPECT_GT(r["polycube_map"]["captured_points"].get<int>(), 10);
+  EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
+  EXPECT_LT(r["polycube_map"]["flipped_elements"].get<int>(), 5);
+  EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
+  EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
 }
 
 TEST_F(AutomaticBake, NoRelaxOverridesTheAutomaticStrokes) {
