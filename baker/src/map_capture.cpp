@@ -163,24 +163,8 @@ class Capture {
 public:
   Capture(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map, const CaptureOptions& options)
       : mesh_(mesh), grid_(grid), map_(map), options_(options), projector_(mesh), scale_(gridAreaScale(grid, map)),
-        inRegion_(map.position.size(), 0) {
-    const std::size_t n = map.position.size();
-    neighbours_.build(n, [&](auto add) {
-      for (const auto& q : grid.domain.quads)
-        for (int c = 0; c < 4; ++c) add(q[c], q[(c + 1) % 4]), add(q[(c + 1) % 4], q[c]);
-    });
-    trianglesOf_.build(n, [&](auto add) {
-      for (uint32_t q = 0; q < grid.domain.quads.size(); ++q) {
-        const auto& c = grid.domain.quads[q];
-        add(c[0], 2 * q), add(c[0], 2 * q + 1), add(c[1], 2 * q), add(c[2], 2 * q), add(c[2], 2 * q + 1),
-            add(c[3], 2 * q + 1);
-      }
-    });
-    triangleAt_.assign(mesh.positions.size(), UINT32_MAX);  // one of each vertex's triangles
-    for (uint32_t t = 0; t < mesh.triangles.size(); ++t)
-      for (uint32_t v : mesh.triangles[t])
-        if (triangleAt_[v] == UINT32_MAX) triangleAt_[v] = t;
-  }
+        neighbours_(detail::gridEdgeNeighbours(grid)), trianglesOf_(detail::gridTrianglesOfVertex(grid)),
+        inRegion_(map.position.size(), 0) {}
 
   const Adjacency& neighbours() const { return neighbours_; }
 
@@ -194,7 +178,7 @@ public:
     for (uint32_t v : region) oldPosition.push_back(map_.position[v]), oldTriangle.push_back(map_.meshTriangle[v]);
 
     map_.position[corner] = meshDistanceSample(mesh_, f.sample);
-    map_.meshTriangle[corner] = f.sample < mesh_.positions.size() ? triangleAt_[f.sample]
+    map_.meshTriangle[corner] = f.sample < mesh_.positions.size() ? projector_.firstTriangleOf(f.sample)
                                                                   : uint32_t(f.sample - mesh_.positions.size());
     // Projected uniform-Laplacian steps on the rings, the corner and the rest of the grid held.
     std::vector<glm::dvec3> moved(region.size());
@@ -220,8 +204,7 @@ private:
   const CaptureOptions& options_;
   const MeshProjector projector_;
   const double scale_;
-  Adjacency neighbours_, trianglesOf_;
-  std::vector<uint32_t> triangleAt_;
+  const Adjacency neighbours_, trianglesOf_;
   std::vector<uint8_t> inRegion_;
 };
 

@@ -20,14 +20,7 @@ constexpr std::size_t kPrefetchDistance = 32;
 SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                           const SmoothingOptions& options) {
   const std::size_t n = map.position.size();
-  Adjacency neighbours;
-  neighbours.build(n, [&](auto add) {
-    for (const auto& q : grid.domain.quads)
-      for (int c = 0; c < 4; ++c) {
-        add(q[c], q[(c + 1) % 4]);
-        add(q[(c + 1) % 4], q[c]);
-      }
-  });
+  Adjacency neighbours = detail::gridEdgeNeighbours(grid);
   // Each interior grid edge is shared by two quads; keep it once per vertex.
   Adjacency unique;
   unique.offsets.assign(n + 1, 0);

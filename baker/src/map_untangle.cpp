@@ -40,16 +40,7 @@ public:
   VertexRepair(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map, const MeshProjector& projector,
                const Adjacency& neighbours)
       : mesh_(mesh), grid_(grid), map_(map), projector_(projector), neighbours_(neighbours),
-        scale_(gridAreaScale(grid, map)) {
-    // Quad q's triangles are 2q = (q0, q1, q2) and 2q + 1 = (q0, q2, q3).
-    triangles_.build(map.position.size(), [&](auto add) {
-      for (uint32_t q = 0; q < grid.domain.quads.size(); ++q) {
-        const auto& c = grid.domain.quads[q];
-        add(c[0], 2 * q), add(c[0], 2 * q + 1), add(c[1], 2 * q), add(c[2], 2 * q), add(c[2], 2 * q + 1),
-            add(c[3], 2 * q + 1);
-      }
-    });
-  }
+        scale_(gridAreaScale(grid, map)), triangles_(detail::gridTrianglesOfVertex(grid)) {}
 
   // Moves v to the best of a few candidate positions if that fits its triangles better.
   bool improve(uint32_t v) {
@@ -176,7 +167,7 @@ private:
   const MeshProjector& projector_;
   const Adjacency& neighbours_;
   const double scale_;
-  Adjacency triangles_;
+  const Adjacency triangles_;
 };
 
 // The corners of the flipped triangles and `rings` rings of neighbours around them.
@@ -253,14 +244,7 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
   if (flipped.empty()) return result;
 
   const std::size_t n = map.position.size();
-  // Grid edges per quad that has them: an interior edge's two quads list it twice each way, so
-  // a neighbour appears twice (the mean is the same; the repair's measured results depend on
-  // this order and count, so it stays so).
-  Adjacency neighbours;
-  neighbours.build(n, [&](auto add) {
-    for (const auto& q : grid.domain.quads)
-      for (int c = 0; c < 4; ++c) add(q[c], q[(c + 1) % 4]), add(q[(c + 1) % 4], q[c]);
-  });
+  const Adjacency neighbours = detail::gridEdgeNeighbours(grid);
   const MeshProjector projector(mesh);
   VertexRepair repair(mesh, grid, map, projector, neighbours);
   MapSamples best = map;  // the fewest flips so far

@@ -11,6 +11,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "cubist/baker/polycube_map.h"
 #include "cubist/baker/surface_query.h"
 #include "cubist/engine/mesh.h"
 
@@ -28,6 +29,31 @@ struct Adjacency {
     each([&](uint32_t a, uint32_t b) { items[fill[a]++] = b; });
   }
 };
+
+// Each grid vertex's neighbours along quad edges, quad by quad: an interior edge's two quads
+// list it twice each way, so a neighbour appears twice (the untangling's measured results
+// depend on this order and count).
+inline Adjacency gridEdgeNeighbours(const GridSurface& grid) {
+  Adjacency neighbours;
+  neighbours.build(grid.domain.positions.size(), [&](auto add) {
+    for (const auto& q : grid.domain.quads)
+      for (int c = 0; c < 4; ++c) add(q[c], q[(c + 1) % 4]), add(q[(c + 1) % 4], q[c]);
+  });
+  return neighbours;
+}
+
+// Each grid vertex's grid triangles: quad q's are 2q = (q0, q1, q2) and 2q + 1 = (q0, q2, q3).
+inline Adjacency gridTrianglesOfVertex(const GridSurface& grid) {
+  Adjacency triangles;
+  triangles.build(grid.domain.positions.size(), [&](auto add) {
+    for (uint32_t q = 0; q < grid.domain.quads.size(); ++q) {
+      const auto& c = grid.domain.quads[q];
+      add(c[0], 2 * q), add(c[0], 2 * q + 1), add(c[1], 2 * q), add(c[2], 2 * q), add(c[2], 2 * q + 1),
+          add(c[3], 2 * q + 1);
+    }
+  });
+  return triangles;
+}
 
 // The items listed for any of `keys`, each once, in increasing order (the grid triangles around
 // some grid vertices, say).
@@ -125,6 +151,8 @@ public:
 
   // Unit normal of triangle t (zero for a degenerate one).
   const glm::dvec3& normal(uint32_t t) const { return frames_[t].normal; }
+  // The first of M's triangles (by index) with vertex v as a corner.
+  uint32_t firstTriangleOf(uint32_t v) const { return trianglesOfVertex_.items[trianglesOfVertex_.offsets[v]]; }
 
   // M's normal at p on triangle t, interpolated from area-weighted vertex normals (not unit):
   // unlike normal(t), it changes little when p crosses from one triangle into the next.

@@ -45,6 +45,15 @@ protected:
     return nlohmann::json::parse(in);
   }
 
+  // The issue's settings (cubist-bake's defaults: about 500 squares, 5 levels).
+  nlohmann::json bakeAtTheIssuesSettings(const fs::path& mesh) {
+    const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", mesh.string(), "-o", (dir_ / "out.cubist").string(),
+                                    "--report", (dir_ / "report.json").string()});
+    EXPECT_EQ(result.exitCode, 0) << result.output;
+    std::ifstream in(dir_ / "report.json");
+    return nlohmann::json::parse(in);
+  }
+
   void expectAutomaticAndFlipFree(const nlohmann::json& r, int genus) {
     EXPECT_EQ(r["polycube"]["source"], "automatic");
     EXPECT_EQ(r["strokes"]["source"], "automatic");
@@ -104,11 +113,7 @@ TEST_F(AutomaticBake, SpotIsFlipFree) {
 // on S_5 (measured), against 432 when only S_5 is untangled. The legs are not in the cow's
 // automatic polycube yet, so its distance is not checked here.
 TEST_F(AutomaticBake, CarriedFoldsAreUndoneOnEveryLevel) {
-  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "-o",
-                                  (dir_ / "cow.cubist").string(), "--report", (dir_ / "report.json").string()});
-  ASSERT_EQ(result.exitCode, 0) << result.output;
-  std::ifstream in(dir_ / "report.json");
-  const nlohmann::json r = nlohmann::json::parse(in);
+  const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "cow.off");
   EXPECT_EQ(r["polycube_map"]["relaxed"], true);
   EXPECT_EQ(r["polycube_map"]["levels"], 5);
   EXPECT_LT(r["polycube_map"]["flipped_elements"].get<int>(), 20);
@@ -122,11 +127,7 @@ TEST_F(AutomaticBake, CarriedFoldsAreUndoneOnEveryLevel) {
 // (0.0162 of the diagonal without the capture), captured to within the issue's 0.006
 // (measured 0.0047, 25 points captured, 2 folds left elsewhere).
 TEST_F(AutomaticBake, KnightsTipsAreCapturedWithinTheIssuesDistance) {
-  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "knight-small.off").string(), "-o",
-                                  (dir_ / "knight.cubist").string(), "--report", (dir_ / "report.json").string()});
-  ASSERT_EQ(result.exitCode, 0) << result.output;
-  std::ifstream in(dir_ / "report.json");
-  const nlohmann::json r = nlohmann::json::parse(in);
+  const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "knight-small.off");
   EXPECT_EQ(r["polycube_map"]["capture_skipped"], false);
   EXPECT_GT(r["polycube_map"]["captured_points"].get<int>(), 10);
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.006);

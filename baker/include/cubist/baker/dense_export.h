@@ -1,7 +1,7 @@
 #pragma once
-#include <array>
 // The reconstructed dense surface (ACC of the base mesh + displacement at the tile
 // resolution), as one welded mesh, and what it is measured by.
+#include <array>
 #include <cstddef>
 #include <filesystem>
 
