@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
@@ -128,6 +129,48 @@ std::vector<FarSample> farSamples(const TriangleMesh& mesh, const GridSurface& g
   return far;
 }
 
+// A sample of the image (a quad's centroid or edge midpoint) far from M, and M's point nearest it.
+struct FarImageSample {
+  double distance;
+  uint32_t quad, sample;  // sample: 0 the centroid, 1-4 the edges' midpoints
+  SurfacePoint onMesh;
+};
+
+// The image's samples farther than the threshold from M, farthest first.
+std::vector<FarImageSample> farImageSamples(const SurfaceQuery& meshQuery, const GridSurface& grid,
+                                            const MapSamples& map, double threshold, double diagonal) {
+  const auto& P = map.position;
+  const auto& quads = grid.domain.quads;
+  std::vector<std::vector<FarImageSample>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+  {
+    CoherentClosestPoint closest(meshQuery, diagonal);
+    auto& found = perThread[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (std::size_t q = 0; q < quads.size(); ++q) {
+      const auto& c = quads[q];
+      const std::array<glm::dvec3, 5> samples{0.25 * (P[c[0]] + P[c[1]] + P[c[2]] + P[c[3]]), 0.5 * (P[c[0]] + P[c[1]]),
+                                              0.5 * (P[c[1]] + P[c[2]]), 0.5 * (P[c[2]] + P[c[3]]),
+                                              0.5 * (P[c[3]] + P[c[0]])};
+      for (uint32_t k = 0; k < samples.size(); ++k) {
+        // The corners are on M: a sample near one of them is near M.
+        double bound = std::numeric_limits<double>::infinity();
+        for (uint32_t v : c) bound = std::min(bound, glm::distance(samples[k], P[v]));
+        if (bound <= threshold) continue;
+        if (const SurfacePoint p = closest(samples[k]); p.distance > threshold)
+          found.push_back({p.distance, uint32_t(q), k, p});
+      }
+    }
+  }
+  std::vector<FarImageSample> far;
+  for (const auto& part : perThread) far.insert(far.end(), part.begin(), part.end());
+  std::sort(far.begin(), far.end(), [](const FarImageSample& a, const FarImageSample& b) {
+    if (a.distance != b.distance) return a.distance > b.distance;
+    return a.quad != b.quad ? a.quad < b.quad : a.sample < b.sample;
+  });
+  return far;
+}
+
 // Grid triangles (2q, 2q + 1 for quad q) that are flipped or nearly degenerate: a capture may
 // not make more of them.
 std::size_t badTriangles(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
@@ -168,8 +211,15 @@ public:
 
   const Adjacency& neighbours() const { return neighbours_; }
 
-  // Moves `corner` onto sample f and its rings after it; whether that was kept.
+  // Moves `corner` onto M's sample f.
   bool onto(const FarSample& f, uint32_t corner, const std::vector<uint8_t>& held) {
+    const uint32_t triangle = f.sample < mesh_.positions.size() ? projector_.firstTriangleOf(f.sample)
+                                                                : uint32_t(f.sample - mesh_.positions.size());
+    return onto(meshDistanceSample(mesh_, f.sample), triangle, corner, held);
+  }
+
+  // Moves `corner` onto sample f and its rings after it; whether that was kept.
+  bool onto(const glm::dvec3& target, uint32_t triangle, uint32_t corner, const std::vector<uint8_t>& held) {
     const std::vector<uint32_t> region = ringsAround(neighbours_, corner, options_.rings, held, inRegion_);
     const std::vector<uint32_t> triangles = detail::itemsOf(trianglesOf_, region);
     const std::size_t badBefore = badTriangles(mesh_, grid_, map_, triangles, scale_, options_.maxAngleDistortion);
@@ -177,9 +227,8 @@ public:
     std::vector<uint32_t> oldTriangle;
     for (uint32_t v : region) oldPosition.push_back(map_.position[v]), oldTriangle.push_back(map_.meshTriangle[v]);
 
-    map_.position[corner] = meshDistanceSample(mesh_, f.sample);
-    map_.meshTriangle[corner] = f.sample < mesh_.positions.size() ? projector_.firstTriangleOf(f.sample)
-                                                                  : uint32_t(f.sample - mesh_.positions.size());
+    map_.position[corner] = target;
+    map_.meshTriangle[corner] = triangle;
     // Projected uniform-Laplacian steps on the rings, the corner and the rest of the grid held.
     std::vector<glm::dvec3> moved(region.size());
     for (int step = 0; step < options_.steps; ++step) {
@@ -208,6 +257,16 @@ private:
   std::vector<uint8_t> inRegion_;
 };
 
+// The corner of `quad` nearest to `target` that `excluded` leaves, or UINT32_MAX.
+uint32_t nearestCorner(const GridSurface& grid, const MapSamples& map, uint32_t quad, const glm::dvec3& target,
+                       const std::vector<uint8_t>& excluded) {
+  uint32_t corner = UINT32_MAX;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (uint32_t c : grid.domain.quads[quad])
+    if (const double d = glm::distance(map.position[c], target); !excluded[c] && d < nearest) corner = c, nearest = d;
+  return corner;
+}
+
 }  // namespace
 
 CaptureResult captureUncoveredPoints(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
@@ -215,10 +274,18 @@ CaptureResult captureUncoveredPoints(const TriangleMesh& mesh, const GridSurface
   CaptureResult result;
   const std::size_t n = map.position.size();
   result.held.assign(n, 0);
-  const double threshold = options.threshold * boundingBox(mesh.positions).diagonal();
+  const double diagonal = boundingBox(mesh.positions).diagonal();
+  const double threshold = options.threshold * diagonal;
   Capture capture(mesh, grid, map, options);
   const Adjacency& neighbours = capture.neighbours();
+  std::optional<SurfaceQuery> meshQuery;  // built when the image's samples are first measured
   std::vector<uint8_t> blocked(n, 0);  // captured corners and their neighbours
+  const auto hold = [&](uint32_t corner) {
+    result.held[corner] = 1;
+    blocked[corner] = 1;
+    for (uint32_t slot = neighbours.offsets[corner]; slot < neighbours.offsets[corner + 1]; ++slot)
+      blocked[neighbours.items[slot]] = 1;
+  };
   for (int pass = 0; pass < options.passes; ++pass) {
     const std::vector<FarSample> far = farSamples(mesh, grid, map, threshold, options.fewSamples);
     if (pass == 0) {
@@ -232,21 +299,29 @@ CaptureResult captureUncoveredPoints(const TriangleMesh& mesh, const GridSurface
     std::size_t capturedThisPass = 0;
     for (const FarSample& f : far) {
       // The nearest unblocked corner of the image quad nearest to the sample.
-      const glm::dvec3 target = meshDistanceSample(mesh, f.sample);
-      uint32_t corner = UINT32_MAX;
-      double nearest = std::numeric_limits<double>::infinity();
-      for (uint32_t c : grid.domain.quads[f.quad])
-        if (const double d = glm::distance(map.position[c], target); !blocked[c] && d < nearest) corner = c, nearest = d;
+      const uint32_t corner = nearestCorner(grid, map, f.quad, meshDistanceSample(mesh, f.sample), blocked);
       if (corner == UINT32_MAX) continue;
       if (!capture.onto(f, corner, result.held)) {
         ++result.refused;
         continue;
       }
-      result.held[corner] = 1;
-      blocked[corner] = 1;
-      for (uint32_t slot = neighbours.offsets[corner]; slot < neighbours.offsets[corner + 1]; ++slot)
-        blocked[neighbours.items[slot]] = 1;
+      hold(corner);
       ++capturedThisPass;
+    }
+    if (options.imageThreshold > 0.0) {
+      if (!meshQuery) meshQuery.emplace(mesh, BvhQuality::quick);
+      for (const FarImageSample& f : farImageSamples(*meshQuery, grid, map, options.imageThreshold * diagonal, diagonal)) {
+        // Any corner not held: the quads left stretched over a gap are those around captured corners.
+        const uint32_t corner = nearestCorner(grid, map, f.quad, f.onMesh.point, result.held);
+        if (corner == UINT32_MAX) continue;
+        if (!capture.onto(f.onMesh.point, f.onMesh.triangle, corner, result.held)) {
+          ++result.refused;
+          continue;
+        }
+        hold(corner);
+        ++capturedThisPass;
+        ++result.capturedImage;
+      }
     }
     result.captured += capturedThisPass;
     if (capturedThisPass == 0) break;
@@ -261,6 +336,27 @@ std::size_t releaseFoldedCaptures(const TriangleMesh& mesh, const GridSurface& g
     for (uint32_t v : grid.domain.quads[t / 2])
       if (held[v]) held[v] = 0, ++released;
   return released;
+}
+
+UntangleResult untangleHoldingCaptures(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                                       const UntangleOptions& options, CaptureResult& capture) {
+  if (capture.captured == 0) return untangleMap(mesh, grid, map, options);
+  // A captured corner can keep a fold that no move of the vertices around it undoes: the
+  // vertex moves and smoothing first, the corners left with a fold are then let go, and the
+  // whole untangling runs on what is left.
+  UntangleOptions vertexMovesOnly = options;
+  vertexMovesOnly.energyRounds = 0;
+  vertexMovesOnly.passes = 1;
+  UntangleResult result = untangleMap(mesh, grid, map, vertexMovesOnly, capture.held);
+  if (result.flipsAfter > 0) {
+    capture.released = releaseFoldedCaptures(mesh, grid, map, capture.held);
+    const UntangleResult again = untangleMap(mesh, grid, map, options, capture.held);
+    result.rounds = again.rounds;
+    result.energyRounds = again.energyRounds;
+    result.flipsAfter = again.flipsAfter;
+    result.passes = again.passes;
+  }
+  return result;
 }
 
 }  // namespace cubist

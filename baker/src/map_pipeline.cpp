@@ -220,24 +220,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   }
   if (options.untangle) {
     begin("untangling");
-    if (result.capture.captured == 0) {
-      result.untangle = untangleMap(snapped.mesh, result.grid, result.map, options.untangling);
-    } else {
-      // A captured corner can keep a fold that no move of the vertices around it undoes: the
-      // vertex moves and smoothing first, the corners left with a fold are then let go, and
-      // the whole untangling runs on what is left.
-      UntangleOptions vertexMovesOnly = options.untangling;
-      vertexMovesOnly.energyRounds = 0;
-      result.untangle = untangleMap(snapped.mesh, result.grid, result.map, vertexMovesOnly, result.capture.held);
-      if (result.untangle.flipsAfter > 0) {
-        result.capture.released = releaseFoldedCaptures(snapped.mesh, result.grid, result.map, result.capture.held);
-        const UntangleResult again =
-            untangleMap(snapped.mesh, result.grid, result.map, options.untangling, result.capture.held);
-        result.untangle.rounds = again.rounds;
-        result.untangle.energyRounds = again.energyRounds;
-        result.untangle.flipsAfter = again.flipsAfter;
-      }
-    }
+    result.untangle = untangleHoldingCaptures(snapped.mesh, result.grid, result.map, options.untangling, result.capture);
     end();
   }
   begin("metrics");

@@ -236,8 +236,12 @@ void repairByVertexMoves(VertexRepair& repair, const GridSurface& grid, const Ad
 
 }  // namespace
 
-UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
-                           const UntangleOptions& options, const std::vector<uint8_t>& held) {
+namespace {
+
+// One pass: the rounds of Laplacian steps and vertex moves, then those of the energy; the map
+// with the fewest flips kept (the map as it was if none has fewer).
+UntangleResult untanglePass(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                            const UntangleOptions& options, const std::vector<uint8_t>& held) {
   UntangleResult result;
   std::vector<uint32_t> flipped = flippedGridTriangles(mesh, grid, map);
   result.flipsBefore = result.flipsAfter = flipped.size();
@@ -289,6 +293,25 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
     }
   }
   map = std::move(best);
+  return result;
+}
+
+}  // namespace
+
+UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                           const UntangleOptions& options, const std::vector<uint8_t>& held) {
+  UntangleResult result = untanglePass(mesh, grid, map, options, held);
+  // A pass from what the last one left: its fold regions are smaller, and the energy starts
+  // from there (after their captures, the zero-input knight's folds: 2 after one pass, 1 after
+  // two; the armadillo's: 6, then none).
+  for (int pass = 1; pass < options.passes && result.flipsAfter > 0; ++pass) {
+    const UntangleResult again = untanglePass(mesh, grid, map, options, held);
+    if (again.flipsAfter >= result.flipsAfter) break;
+    result.rounds = again.rounds;
+    result.energyRounds = again.energyRounds;
+    result.flipsAfter = again.flipsAfter;
+    result.passes = pass + 1;
+  }
   return result;
 }
 

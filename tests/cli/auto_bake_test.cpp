@@ -136,6 +136,19 @@ TEST_F(AutomaticBake, KnightsTipsAreCapturedWithinTheIssuesDistance) {
   EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
 }
 
+// The armadillo at the issue's settings: the corners captured at its claw tips leave image
+// quads stretched over the gaps between the claws (S_n -> M 0.0066 with M's samples alone);
+// the image's own far samples pull corners of those quads onto M, to within the issue's 0.006
+// (measured 0.0056, flip-free).
+TEST_F(AutomaticBake, ArmadillosClawGapsAreCapturedWithinTheIssuesDistance) {
+  const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "armadillo.obj");
+  EXPECT_GT(r["polycube_map"]["captured_image_points"].get<int>(), 10);
+  EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
+  EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
+  EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
+  EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
+}
+
 TEST_F(AutomaticBake, NoRelaxOverridesTheAutomaticStrokes) {
   const auto r = bake(kMeshes / "3holes.off", {"--no-relax"});
   EXPECT_EQ(r["strokes"]["relax"], true);  // what the file asks for ...

@@ -12,6 +12,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "cubist/baker/dense_export.h"
 #include "cubist/baker/map_pipeline.h"
 #include "cubist/baker/mesh_input.h"
 #include "cubist/baker/surface_query.h"
@@ -402,6 +403,53 @@ TEST(PolycubeMap, CaptureBringsTheGridOntoASpikesTip) {
     EXPECT_EQ(again.capture.captured, captured.capture.captured) << few;
     EXPECT_EQ(again.map.position, captured.map.position) << few;
   }
+}
+
+// The other way: a cap of the grid squeezed toward the pole leaves a ring of quads stretched
+// into chords through the sphere's inside. The image's far samples pull corners of those
+// quads back onto M (M's own samples left out: their threshold is set past the sphere).
+TEST(PolycubeMap, CaptureBringsChordsThroughTheInsideOntoTheSurface) {
+  const auto [cube, surface, none] = cubeOntoSphere();
+  cubist::PolycubeMapOptions options;
+  options.levels = 3;
+  options.capture = false;
+  auto result = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
+  const cubist::SurfaceQuery meshQuery(none.mesh);
+  for (std::size_t v = 0; v < result.map.position.size(); ++v) {
+    const glm::dvec3 p = glm::normalize(result.map.position[v]);
+    const double polar = std::acos(std::clamp(p.z, -1.0, 1.0));
+    if (polar >= 0.8 || std::hypot(p.x, p.y) == 0.0) continue;
+    const double squeezed = 0.3 * polar, azimuth = std::atan2(p.y, p.x);
+    const glm::dvec3 q(std::sin(squeezed) * std::cos(azimuth), std::sin(squeezed) * std::sin(azimuth), std::cos(squeezed));
+    const auto onMesh = meshQuery.closestPoint(q);
+    ASSERT_TRUE(onMesh);
+    result.map.position[v] = onMesh->point;
+    result.map.meshTriangle[v] = onMesh->triangle;
+  }
+  const auto chordDistance = [&](const cubist::MapSamples& map) {
+    return cubist::measureSurfaceDistance(none.mesh, meshQuery, cubist::mappedGrid(result.grid, map)).surfaceToMesh;
+  };
+  const double before = chordDistance(result.map);
+  ASSERT_EQ(cubist::flippedGridTriangles(none.mesh, result.grid, result.map).size(), 0u);
+  cubist::CaptureOptions imageOnly;
+  imageOnly.threshold = 1.0;
+  imageOnly.imageThreshold = 0.4 * before;
+  cubist::MapSamples captured = result.map;
+  cubist::CaptureResult c = cubist::captureUncoveredPoints(none.mesh, result.grid, captured, imageOnly);
+  const std::size_t folds = cubist::flippedGridTriangles(none.mesh, result.grid, captured).size();
+  const double moved = chordDistance(captured);
+  cubist::untangleHoldingCaptures(none.mesh, result.grid, captured, {}, c);
+  const double after = chordDistance(captured);
+  std::printf("squeezed cap: grid -> mesh %.5f, %.5f after the captures, %.5f after %zu captures (%zu refused, %zu folds, %zu let go), %zu flips\n",
+              before, moved, after, c.capturedImage, c.refused, folds, c.released,
+              cubist::flippedGridTriangles(none.mesh, result.grid, captured).size());
+  EXPECT_GT(before, 0.005);
+  EXPECT_EQ(c.uncovered, 0u);
+  EXPECT_GE(c.capturedImage, 1u);
+  EXPECT_EQ(c.captured, c.capturedImage);
+  EXPECT_LT(moved, 0.6 * before);
+  EXPECT_LT(after, 0.6 * before);
+  EXPECT_EQ(cubist::flippedGridTriangles(none.mesh, result.grid, captured).size(), 0u);
 }
 
 TEST(PolycubeMap, InjectiveRelaxationFoldsNothingWhereARAPFolds) {

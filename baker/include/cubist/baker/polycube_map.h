@@ -110,10 +110,17 @@ struct CaptureOptions {
   // Samples no grid vertex is within the threshold of are measured against every image quad
   // when there are at most this many, else with a BVH over the image (the same distances).
   std::size_t fewSamples = 64;
+  // The other way, S_n -> M: a centroid or edge midpoint of an image quad farther than this
+  // from M pulls the quad's nearest corner not held onto M's point nearest to it (quads
+  // stretched over the gaps between the zero-input armadillo's claws: 0.0066 -> 0.0056).
+  // Higher than `threshold`, for those quads are long: at 0.003 the armadillo kept 36 folds.
+  // 0 measures nothing.
+  double imageThreshold = 0.005;
 };
 struct CaptureResult {
   std::size_t uncovered = 0;  // samples farther than the threshold before the first pass
   std::size_t captured = 0, refused = 0, released = 0;
+  std::size_t capturedImage = 0;  // of `captured`, those pulled by the image's samples
   bool skipped = false;  // too many far samples (maxUncoveredShare)
   std::vector<uint8_t> held;  // per grid vertex: captured (and not released)
 };
@@ -142,15 +149,23 @@ struct UntangleOptions {
   // the folds and energyRings (+1 per round) rings around them; 0: none.
   int energyRounds = 3;
   int energyRings = 2;
+  // All of that again from where it left off, while each pass leaves fewer folds.
+  int passes = 2;
 };
 struct UntangleResult {
-  int rounds = 0;  // of the kept map
+  int passes = 1;  // that lowered the folds
+  int rounds = 0;  // of the kept map (in its last pass)
   int energyRounds = 0;  // of the foldover-free energy that the kept map had
   std::size_t flipsBefore = 0, flipsAfter = 0;
 };
 // `held`: per grid vertex, whether it stays where it is (empty: none).
 UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                            const UntangleOptions& options = {}, const std::vector<uint8_t>& held = {});
+// The untangling after a capture: its corners held through the vertex moves and Laplacian
+// rounds, those then left on a fold let go (capture.released), and the whole untangling run
+// again; the plain untangling where nothing was captured.
+UntangleResult untangleHoldingCaptures(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                                       const UntangleOptions& options, CaptureResult& capture);
 
 // Indices of the flipped grid triangles (two per quad: (q0, q1, q2), (q0, q2, q3)), by the
 // test the metrics count.
