@@ -218,7 +218,8 @@ public:
     return onto(meshDistanceSample(mesh_, f.sample), triangle, corner, held);
   }
 
-  // Moves `corner` onto sample f and its rings after it; whether that was kept.
+  // Moves `corner` onto `target` (on M's triangle `triangle`) and its rings after it; whether
+  // that was kept.
   bool onto(const glm::dvec3& target, uint32_t triangle, uint32_t corner, const std::vector<uint8_t>& held) {
     const std::vector<uint32_t> region = ringsAround(neighbours_, corner, options_.rings, held, inRegion_);
     const std::vector<uint32_t> triangles = detail::itemsOf(trianglesOf_, region);
@@ -278,7 +279,10 @@ CaptureResult captureUncoveredPoints(const TriangleMesh& mesh, const GridSurface
   const double threshold = options.threshold * diagonal;
   Capture capture(mesh, grid, map, options);
   const Adjacency& neighbours = capture.neighbours();
-  std::optional<SurfaceQuery> meshQuery;  // built when the image's samples are first measured
+  // Built when the image's samples are first measured. A quick build, not the pipeline's
+  // thorough one: closest points are the same but for ties between equally close triangles,
+  // and with the pipeline's the zero-input armadillo ended with 1 fold (area 1.213).
+  std::optional<SurfaceQuery> meshQuery;
   std::vector<uint8_t> blocked(n, 0);  // captured corners and their neighbours
   const auto hold = [&](uint32_t corner) {
     result.held[corner] = 1;

@@ -234,10 +234,6 @@ void repairByVertexMoves(VertexRepair& repair, const GridSurface& grid, const Ad
   }
 }
 
-}  // namespace
-
-namespace {
-
 // One pass: the rounds of Laplacian steps and vertex moves, then those of the energy; the map
 // with the fewest flips kept (the map as it was if none has fewer).
 UntangleResult untanglePass(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
