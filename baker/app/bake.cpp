@@ -282,6 +282,8 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
       {"angle_distortion", map.metrics.angleDistortion},
       {"area_distortion", map.metrics.areaDistortion},
       {"flipped_elements", map.metrics.flippedElements},
+      {"flipped_elements_unfolded", map.metrics.unfoldedFlipped},
+      {"elements_unfolded_measured", map.metrics.unfoldedMeasured},
       {"elements", map.metrics.elements},
       {"hausdorff", map.metrics.hausdorff},
       {"hausdorff_mesh_to_grid", map.metrics.meshToGrid},

@@ -226,6 +226,9 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   begin("metrics");
   result.metrics = distortionMetrics(snapped.mesh, result.grid, result.map);
   measureHausdorff(snapped.mesh, meshQuery, result.grid, result.map, result.metrics);
+  const UnfoldedFlips unfolded = unfoldedFlips(snapped.mesh, result.grid, result.map);
+  result.metrics.unfoldedFlipped = unfolded.flipped.size();
+  result.metrics.unfoldedMeasured = unfolded.measured;
   end();
   if (options.debugDir) {
     writeObj(*options.debugDir / "grid-sn.obj", mappedGrid(result.grid, result.map));

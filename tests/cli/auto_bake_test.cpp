@@ -134,6 +134,11 @@ TEST_F(AutomaticBake, KnightsTipsAreCapturedWithinTheIssuesDistance) {
   EXPECT_LT(r["polycube_map"]["flipped_elements"].get<int>(), 5);
   EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
   EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
+  // Nearly every grid triangle has its corners on one or two of the knight's large triangles,
+  // so the flips in M's unfolding are measured over them (160 there, measured: the grid is
+  // crumpled along its knife-edge creases, which the chord test counts once).
+  EXPECT_GT(r["polycube_map"]["elements_unfolded_measured"].get<int>(), r["polycube_map"]["elements"].get<int>() * 9 / 10);
+  EXPECT_TRUE(r["polycube_map"].contains("flipped_elements_unfolded"));
 }
 
 // The armadillo at the issue's settings: the corners captured at its claw tips leave image

@@ -297,10 +297,24 @@ struct MapMetrics {
   std::size_t flippedElements = 0, elements = 0;
   double hausdorff = 0.0;        // max of both one-sided distances, relative to M's bbox diagonal
   double meshToGrid = 0.0, gridToMesh = 0.0;
+  std::size_t unfoldedFlipped = 0, unfoldedMeasured = 0;  // unfoldedFlips(), set by the pipeline
 };
 MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map);
 void measureHausdorff(const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
                       const GridSurface& grid, const MapSamples& map, MapMetrics& metrics);
+
+// Beyond the paper: grid triangles turned over on M itself, not only against its normals.
+// The flip test of the metrics compares a grid triangle's chord with M's normals at its
+// corners; across a sharp crease a triangle turned over in the surface can still face them
+// (the zero-input knight: 160 such against the 1 it counts). Here a triangle whose corners lie
+// on one of M's triangles, or on two sharing an edge, is laid flat in the plane of its first
+// corner's triangle (the other turned about the shared edge into it) and tested there; one
+// whose corners lie on three triangles, or on two meeting at a vertex, is not measured.
+struct UnfoldedFlips {
+  std::vector<uint32_t> flipped;  // grid triangles, increasing (2q, 2q + 1 for quad q)
+  std::size_t measured = 0;
+};
+UnfoldedFlips unfoldedFlips(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map);
 
 // S_n with phi's positions, as a quad mesh on M.
 QuadMesh mappedGrid(const GridSurface& grid, const MapSamples& map);

@@ -1,0 +1,73 @@
+// Grid triangles turned over on M itself: measured in the unfolding of M's triangles, where the
+// metrics' chord test can be fooled across a sharp crease.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "cubist/baker/polycube_map.h"
+
+namespace {
+
+// Two faces meeting at a knife-edge crease along x (their normals 130 degrees apart), and one
+// grid quad whose corners lie on both.
+struct Crease {
+  cubist::TriangleMesh mesh;
+  cubist::GridSurface grid;
+  cubist::MapSamples map;
+};
+
+// Face A is z = 0, y > 0; face B is A's other side turned about the crease: the point at
+// (x, -t) of A's plane, unfolded.
+glm::dvec3 onA(double x, double y) { return {x, y, 0.0}; }
+glm::dvec3 onB(double x, double t) {
+  const double turn = 130.0 * std::numbers::pi / 180.0;
+  return {x, -std::cos(turn) * t, -std::sin(turn) * t};
+}
+
+Crease crease() {
+  Crease c;
+  c.mesh.positions = {onA(0.0, 0.0), onA(1.0, 0.0), onA(0.5, 1.0), onB(0.5, 1.0)};
+  c.mesh.triangles = {{0, 1, 2}, {1, 0, 3}};
+  c.grid.domain.positions = {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {1.0, 1.0, 0.0}, {0.0, 1.0, 0.0}};
+  c.grid.domain.quads = {{0, 1, 2, 3}};
+  // Grid triangle 0 = (a, b, c): in the unfolding b is on the wrong side of a -> c, yet the
+  // chord's normal still has a positive part along M's normals at its corners.
+  c.map.position = {onA(0.74, 0.02), onB(0.76, 0.16), onA(0.22, 0.22), onB(0.5, 0.3)};
+  c.map.meshTriangle = {0, 1, 0, 1};
+  return c;
+}
+
+bool contains(const std::vector<uint32_t>& triangles, uint32_t t) {
+  return std::find(triangles.begin(), triangles.end(), t) != triangles.end();
+}
+
+TEST(UnfoldedFlips, CountATriangleTurnedOverAcrossACreaseThatTheChordTestPasses) {
+  const Crease c = crease();
+  const cubist::UnfoldedFlips unfolded = cubist::unfoldedFlips(c.mesh, c.grid, c.map);
+  EXPECT_EQ(unfolded.measured, 2u);
+  EXPECT_EQ(unfolded.flipped, std::vector<uint32_t>{0});
+  EXPECT_FALSE(contains(cubist::flippedGridTriangles(c.mesh, c.grid, c.map), 0));
+}
+
+TEST(UnfoldedFlips, PassATriangleRightOnTheSurfaceThatTheChordTestCounts) {
+  Crease c = crease();
+  std::swap(c.map.position[1], c.map.position[2]);  // triangle 0 = (a, c, b): turned the right way
+  std::swap(c.map.meshTriangle[1], c.map.meshTriangle[2]);
+  const cubist::UnfoldedFlips unfolded = cubist::unfoldedFlips(c.mesh, c.grid, c.map);
+  EXPECT_FALSE(contains(unfolded.flipped, 0));
+  EXPECT_TRUE(contains(cubist::flippedGridTriangles(c.mesh, c.grid, c.map), 0));
+}
+
+TEST(UnfoldedFlips, LeaveOutCornersOnTrianglesMeetingAtAVertex) {
+  Crease c = crease();
+  c.mesh.positions.push_back(onA(2.0, 0.0));
+  c.mesh.positions.push_back(onA(1.5, 1.0));
+  c.mesh.triangles.push_back({1, 4, 5});  // meets triangle 1 at vertex 1 only
+  c.map.meshTriangle[3] = 2;
+  const cubist::UnfoldedFlips unfolded = cubist::unfoldedFlips(c.mesh, c.grid, c.map);
+  EXPECT_EQ(unfolded.measured, 1u);  // triangle 1 (a, c, d), its corners on triangles 0 and 2, is left out
+}
+
+}  // namespace
