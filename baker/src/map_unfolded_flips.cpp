@@ -1,17 +1,16 @@
 // Grid triangles turned over in M's unfolding (see polycube_map.h).
+#include <algorithm>
 #include <array>
+#include <optional>
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <omp.h>
 
 #include "cubist/baker/polycube_map.h"
 
 namespace cubist {
 namespace {
-
-// Where a grid triangle's corners lie on M: on one triangle, on two sharing an edge, or
-// elsewhere (three triangles, or two that meet at a vertex), which is not measured.
-enum class Lie { one, two, unmeasured };
 
 // Point x of M's triangle `from`, turned about the edge (p, q) it shares with `into` into the
 // plane of `into`.
@@ -28,43 +27,58 @@ glm::dvec3 turnedInto(const TriangleMesh& mesh, uint32_t into, uint32_t from, ui
   return P + glm::dot(d, edge) * edge - glm::dot(d, across(from)) * across(into);
 }
 
+// Whether a grid triangle is turned over in the unfolding of its corners' triangles of M;
+// nothing where they are three, or two meeting at a vertex only.
+std::optional<bool> turnedOver(const TriangleMesh& mesh, const MapSamples& map, const std::array<uint32_t, 3>& corners) {
+  const uint32_t first = map.meshTriangle[corners[0]];
+  uint32_t second = first;
+  for (uint32_t v : corners)
+    if (const uint32_t t = map.meshTriangle[v]; t != first) {
+      if (second != first && second != t) return std::nullopt;
+      second = t;
+    }
+  std::array<glm::dvec3, 3> x{map.position[corners[0]], map.position[corners[1]], map.position[corners[2]]};
+  if (second != first) {
+    std::array<uint32_t, 2> shared{};
+    int count = 0;
+    for (uint32_t a : mesh.triangles[first])
+      for (uint32_t b : mesh.triangles[second])
+        if (a == b && count < 2) shared[std::size_t(count++)] = a;
+    if (count != 2) return std::nullopt;
+    for (std::size_t k = 0; k < 3; ++k)
+      if (map.meshTriangle[corners[k]] == second) x[k] = turnedInto(mesh, first, second, shared[0], shared[1], x[k]);
+  }
+  const auto& f = mesh.triangles[first];
+  const glm::dvec3 normal =
+      glm::cross(mesh.positions[f[1]] - mesh.positions[f[0]], mesh.positions[f[2]] - mesh.positions[f[0]]);
+  return !(glm::dot(glm::cross(x[1] - x[0], x[2] - x[0]), normal) > 0.0);
+}
+
 }  // namespace
 
 UnfoldedFlips unfoldedFlips(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
-  UnfoldedFlips result;
   const auto& quads = grid.domain.quads;
-  std::vector<std::vector<uint32_t>> perQuad(quads.size());
+  std::vector<std::vector<uint32_t>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
   std::size_t measured = 0;
-#pragma omp parallel for schedule(static) reduction(+ : measured)
-  for (std::size_t q = 0; q < quads.size(); ++q)
-    for (uint32_t half = 0; half < 2; ++half) {
+#pragma omp parallel reduction(+ : measured)
+  {
+    auto& found = perThread[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (std::size_t q = 0; q < quads.size(); ++q) {
       const auto& c = quads[q];
-      const std::array<uint32_t, 3> corners = half == 0 ? std::array{c[0], c[1], c[2]} : std::array{c[0], c[2], c[3]};
-      std::array<glm::dvec3, 3> x;
-      const uint32_t first = map.meshTriangle[corners[0]];
-      uint32_t second = first;
-      for (uint32_t k = 0; k < 3; ++k) {
-        x[k] = map.position[corners[k]];
-        if (const uint32_t t = map.meshTriangle[corners[k]]; t != first) second = second == first || second == t ? t : UINT32_MAX;
+      for (uint32_t half = 0; half < 2; ++half) {
+        const std::optional<bool> flipped =
+            turnedOver(mesh, map, half == 0 ? std::array{c[0], c[1], c[2]} : std::array{c[0], c[2], c[3]});
+        if (!flipped) continue;
+        ++measured;
+        if (*flipped) found.push_back(uint32_t(2 * q + half));
       }
-      if (second == UINT32_MAX) continue;  // three triangles
-      if (second != first) {
-        std::array<uint32_t, 2> shared{};
-        int count = 0;
-        for (uint32_t a : mesh.triangles[first])
-          for (uint32_t b : mesh.triangles[second])
-            if (a == b && count < 2) shared[std::size_t(count++)] = a;
-        if (count != 2) continue;  // they meet at a vertex only
-        for (uint32_t k = 0; k < 3; ++k)
-          if (map.meshTriangle[corners[k]] == second) x[k] = turnedInto(mesh, first, second, shared[0], shared[1], x[k]);
-      }
-      ++measured;
-      const auto& f = mesh.triangles[first];
-      const glm::dvec3 normal = glm::cross(mesh.positions[f[1]] - mesh.positions[f[0]], mesh.positions[f[2]] - mesh.positions[f[0]]);
-      if (!(glm::dot(glm::cross(x[1] - x[0], x[2] - x[0]), normal) > 0.0)) perQuad[q].push_back(uint32_t(2 * q + half));
     }
+  }
+  UnfoldedFlips result;
   result.measured = measured;
-  for (const auto& found : perQuad) result.flipped.insert(result.flipped.end(), found.begin(), found.end());
+  for (const auto& part : perThread) result.flipped.insert(result.flipped.end(), part.begin(), part.end());
+  std::sort(result.flipped.begin(), result.flipped.end());
   return result;
 }
 
