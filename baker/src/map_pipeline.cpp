@@ -221,6 +221,10 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   if (options.untangle) {
     begin("untangling");
     result.untangle = untangleHoldingCaptures(snapped.mesh, result.grid, result.map, options.untangling, result.capture);
+    result.untangleOnSurface =
+        untangleOnSurface(snapped.mesh, result.grid, result.map, options.untangling, result.capture.held);
+    if (result.untangleOnSurface.kept)
+      result.untangle.flipsAfter = flippedGridTriangles(snapped.mesh, result.grid, result.map).size();
     end();
   }
   begin("metrics");

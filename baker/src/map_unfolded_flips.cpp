@@ -56,6 +56,12 @@ std::optional<bool> turnedOver(const TriangleMesh& mesh, const MapSamples& map, 
 
 }  // namespace
 
+std::optional<bool> gridTriangleTurnedOverOnM(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
+                                              uint32_t triangle) {
+  const auto& c = grid.domain.quads[triangle / 2];
+  return turnedOver(mesh, map, triangle % 2 == 0 ? std::array{c[0], c[1], c[2]} : std::array{c[0], c[2], c[3]});
+}
+
 UnfoldedFlips unfoldedFlips(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
   const auto& quads = grid.domain.quads;
   std::vector<std::vector<uint32_t>> perThread(static_cast<std::size_t>(omp_get_max_threads()));

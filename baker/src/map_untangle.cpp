@@ -1,6 +1,7 @@
 // Local untangling of the folds the smoothing leaves (see polycube_map.h).
 #include <algorithm>
 #include <array>
+#include <iterator>
 
 #include <glm/geometric.hpp>
 
@@ -37,10 +38,11 @@ struct VertexFit {
 
 class VertexRepair {
 public:
+  // onM: a triangle turned over in M's unfolding counts as flipped too.
   VertexRepair(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map, const MeshProjector& projector,
-               const Adjacency& neighbours)
+               const Adjacency& neighbours, bool onM = false)
       : mesh_(mesh), grid_(grid), map_(map), projector_(projector), neighbours_(neighbours),
-        scale_(gridAreaScale(grid, map)), triangles_(detail::gridTrianglesOfVertex(grid)) {}
+        scale_(gridAreaScale(grid, map)), triangles_(detail::gridTrianglesOfVertex(grid)), onM_(onM) {}
 
   // Moves v to the best of a few candidate positions if that fits its triangles better.
   bool improve(uint32_t v) {
@@ -89,7 +91,9 @@ public:
   // The flipped triangles among those around `vertices`.
   std::vector<uint32_t> flippedAround(const std::vector<uint32_t>& vertices) const {
     std::vector<uint32_t> around = detail::itemsOf(triangles_, vertices);
-    std::erase_if(around, [&](uint32_t t) { return !gridTriangleQuality(mesh_, grid_, map_, t, scale_).flipped; });
+    std::erase_if(around, [&](uint32_t t) {
+      return !gridTriangleQuality(mesh_, grid_, map_, t, scale_).flipped && !turnedOverOnM(t);
+    });
     return around;
   }
 
@@ -155,7 +159,7 @@ private:
     for (uint32_t slot = triangles_.offsets[v]; slot < triangles_.offsets[v + 1]; ++slot) {
       const GridTriangleQuality q = gridTriangleQuality(mesh_, grid_, map_, triangles_.items[slot], scale_);
       // Unfolding a triangle into a sliver only moves the problem into the mean distortion.
-      if (q.flipped || q.angleDistortion > kSliverDistortion) ++f.flipped;
+      if (q.flipped || q.angleDistortion > kSliverDistortion || turnedOverOnM(triangles_.items[slot])) ++f.flipped;
       else f.distortion += q.angleDistortion;
     }
     return f;
@@ -164,10 +168,15 @@ private:
   const TriangleMesh& mesh_;
   const GridSurface& grid_;
   MapSamples& map_;
+  bool turnedOverOnM(uint32_t t) const {
+    return onM_ && gridTriangleTurnedOverOnM(mesh_, grid_, map_, t).value_or(false);
+  }
+
   const MeshProjector& projector_;
   const Adjacency& neighbours_;
   const double scale_;
   const Adjacency triangles_;
+  const bool onM_;
 };
 
 // The corners of the flipped triangles and `rings` rings of neighbours around them.
@@ -307,6 +316,48 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
     result.energyRounds = again.energyRounds;
     result.flipsAfter = again.flipsAfter;
     result.passes = pass + 1;
+  }
+  return result;
+}
+
+namespace {
+
+// Triangles flipped by the metrics' test or turned over on M: each counted once.
+std::size_t flippedEitherWay(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
+  const std::vector<uint32_t> chord = flippedGridTriangles(mesh, grid, map), onM = unfoldedFlips(mesh, grid, map).flipped;
+  std::vector<uint32_t> either;
+  std::set_union(chord.begin(), chord.end(), onM.begin(), onM.end(), std::back_inserter(either));
+  return either.size();
+}
+
+}  // namespace
+
+SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                                        const UntangleOptions& options, const std::vector<uint8_t>& held) {
+  SurfaceUntangleResult result;
+  const std::vector<uint32_t> turned = unfoldedFlips(mesh, grid, map).flipped;
+  result.before = result.after = flippedEitherWay(mesh, grid, map);
+  if (turned.empty()) return result;
+  const MapSamples start = map;
+  {
+    const Adjacency neighbours = detail::gridEdgeNeighbours(grid);
+    const MeshProjector projector(mesh);
+    VertexRepair repair(mesh, grid, map, projector, neighbours, true);
+    std::vector<uint8_t> inRegion(map.position.size(), 0);
+    repairByVertexMoves(repair, grid, neighbours, turned, inRegion, options, held);
+  }
+  // Opening them on M can turn a triangle across the crease against M's normals: the vertex
+  // moves and Laplacian rounds again (the knight's 5 such to 2; with the energy and a second
+  // pass as well the same, in 8 s instead of 0.4).
+  UntangleOptions withoutEnergy = options;
+  withoutEnergy.energyRounds = 0;
+  withoutEnergy.passes = 1;
+  untangleMap(mesh, grid, map, withoutEnergy, held);
+  if (const std::size_t after = flippedEitherWay(mesh, grid, map); after < result.before) {
+    result.after = after;
+    result.kept = true;
+  } else {
+    map = start;
   }
   return result;
 }

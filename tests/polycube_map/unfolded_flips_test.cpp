@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "cubist/baker/polycube_map.h"
@@ -68,6 +69,27 @@ TEST(UnfoldedFlips, LeaveOutCornersOnTrianglesMeetingAtAVertex) {
   c.map.meshTriangle[3] = 2;
   const cubist::UnfoldedFlips unfolded = cubist::unfoldedFlips(c.mesh, c.grid, c.map);
   EXPECT_EQ(unfolded.measured, 1u);  // triangle 1 (a, c, d), its corners on triangles 0 and 2, is left out
+}
+
+// The untangling on M opens it: afterwards nothing is flipped by either test.
+TEST(UnfoldedFlips, UntanglingOnTheSurfaceOpensATriangleTurnedOverAcrossACrease) {
+  Crease c = crease();
+  const cubist::MapSamples before = c.map;
+  const cubist::SurfaceUntangleResult r = cubist::untangleOnSurface(c.mesh, c.grid, c.map);
+  std::printf("crease: %zu flipped either way before, %zu after (kept %d)\n", r.before, r.after, int(r.kept));
+  EXPECT_EQ(r.before, 1u);
+  EXPECT_TRUE(r.kept);
+  EXPECT_EQ(r.after, 0u);
+  EXPECT_TRUE(cubist::unfoldedFlips(c.mesh, c.grid, c.map).flipped.empty());
+  EXPECT_TRUE(cubist::flippedGridTriangles(c.mesh, c.grid, c.map).empty());
+  EXPECT_NE(c.map.position, before.position);
+
+  // With every vertex held nothing moves, and nothing is kept.
+  Crease held = crease();
+  const cubist::SurfaceUntangleResult none =
+      cubist::untangleOnSurface(held.mesh, held.grid, held.map, {}, std::vector<uint8_t>(4, 1));
+  EXPECT_FALSE(none.kept);
+  EXPECT_EQ(held.map.position, before.position);
 }
 
 }  // namespace

@@ -64,6 +64,7 @@ struct PolycubeMapResult {
   SmoothingResult smoothing;
   CaptureResult capture;
   UntangleResult untangle;
+  SurfaceUntangleResult untangleOnSurface;
   RelaxationResult relaxation;
   OptimizationResult optimization;
   MapMetrics metrics;

@@ -3,6 +3,7 @@
 // refined so that each base quad is a 2^n x 2^n grid.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -315,6 +316,22 @@ struct UnfoldedFlips {
   std::size_t measured = 0;
 };
 UnfoldedFlips unfoldedFlips(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map);
+// The same test for one grid triangle; nothing where it is not measured.
+std::optional<bool> gridTriangleTurnedOverOnM(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
+                                              uint32_t triangle);
+
+// After the untangling (beyond the paper): the triangles turned over on M (unfoldedFlips),
+// most of which the metrics' test passes, opened by the untangling's vertex moves judged by
+// both tests; the folds that leaves for the metrics' test (a triangle opened on M can face
+// away from M's normals across a crease) untangled again; kept if fewer triangles are flipped
+// by either test than before (zero-input, 5 levels: the knight 160 -> 13, its count by the
+// metrics' test 1 -> 2; the cow 30 -> 0; both armadillos 1 -> 0, their other metrics the same).
+struct SurfaceUntangleResult {
+  std::size_t before = 0, after = 0;  // flipped by either test
+  bool kept = false;
+};
+SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                                        const UntangleOptions& options = {}, const std::vector<uint8_t>& held = {});
 
 // S_n with phi's positions, as a quad mesh on M.
 QuadMesh mappedGrid(const GridSurface& grid, const MapSamples& map);
