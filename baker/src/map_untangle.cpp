@@ -336,6 +336,7 @@ SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurf
                                         const UntangleOptions& options, const std::vector<uint8_t>& held) {
   SurfaceUntangleResult result;
   const std::vector<uint32_t> turned = unfoldedFlips(mesh, grid, map).flipped;
+  const std::size_t chordBefore = flippedGridTriangles(mesh, grid, map).size();
   result.before = result.after = flippedEitherWay(mesh, grid, map);
   if (turned.empty()) return result;
   const MapSamples start = map;
@@ -353,7 +354,11 @@ SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurf
   withoutEnergy.energyRounds = 0;
   withoutEnergy.passes = 1;
   untangleMap(mesh, grid, map, withoutEnergy, held);
-  if (const std::size_t after = flippedEitherWay(mesh, grid, map); after < result.before) {
+  // The issues' numbers count the chord test's flips: a step after the untangling may not
+  // raise them, however many it opens on M (the knight: 160 -> 13 either way, but 1 -> 2 by
+  // the chord test).
+  if (const std::size_t after = flippedEitherWay(mesh, grid, map);
+      after < result.before && flippedGridTriangles(mesh, grid, map).size() <= chordBefore) {
     result.after = after;
     result.kept = true;
   } else {

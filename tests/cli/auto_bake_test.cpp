@@ -121,11 +121,16 @@ TEST_F(AutomaticBake, CarriedFoldsAreUndoneOnEveryLevel) {
   // the polycube, which the capture leaves alone.
   EXPECT_EQ(r["polycube_map"]["capture_skipped"], true);
   EXPECT_EQ(r["polycube_map"]["captured_points"], 0);
+  // Where the legs are squeezed into the belly, 30 grid triangles end turned over on M that the
+  // chord test passes; the untangling on M opens them all without raising its count.
+  EXPECT_GT(r["polycube_map"]["untangle_on_surface_before"].get<int>(), 0);
+  EXPECT_EQ(r["polycube_map"]["untangle_on_surface_kept"], true);
+  EXPECT_EQ(r["polycube_map"]["flipped_elements_unfolded"], 0);
 }
 
 // The knight at the issue's settings: its spike tips, which the smoothed grid spans as chords
 // (0.0162 of the diagonal without the capture), captured to within the issue's 0.006
-// (measured 0.0033, 2 folds left elsewhere).
+// (measured 0.0047, 1 fold left elsewhere).
 TEST_F(AutomaticBake, KnightsTipsAreCapturedWithinTheIssuesDistance) {
   const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "knight-small.off");
   EXPECT_EQ(r["polycube_map"]["capture_skipped"], false);
@@ -135,13 +140,12 @@ TEST_F(AutomaticBake, KnightsTipsAreCapturedWithinTheIssuesDistance) {
   EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
   EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
   // Nearly every grid triangle has its corners on one or two of the knight's large triangles,
-  // so the flips in M's unfolding are measured over them: the untangling left the grid
-  // crumpled along the knife-edge creases (160 turned over on M, which the chord test counts
-  // once), and the untangling on M opens most (measured: 12 left, 2 by the chord test).
+  // so the flips in M's unfolding are measured over them (160, measured: the grid is crumpled
+  // along the knife-edge creases, which the chord test counts once; opening them would raise
+  // the chord test's count, so the untangling on M keeps nothing).
   EXPECT_GT(r["polycube_map"]["elements_unfolded_measured"].get<int>(), r["polycube_map"]["elements"].get<int>() * 9 / 10);
-  EXPECT_EQ(r["polycube_map"]["untangle_on_surface_kept"], true);
-  EXPECT_GT(r["polycube_map"]["untangle_on_surface_before"].get<int>(), 100);
-  EXPECT_LT(r["polycube_map"]["flipped_elements_unfolded"].get<int>(), 20);
+  EXPECT_GT(r["polycube_map"]["flipped_elements_unfolded"].get<int>(), 100);
+  EXPECT_EQ(r["polycube_map"]["untangle_on_surface_kept"], false);
 }
 
 // The armadillo at the issue's settings: the corners captured at its claw tips leave image

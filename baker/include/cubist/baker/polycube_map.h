@@ -324,8 +324,9 @@ std::optional<bool> gridTriangleTurnedOverOnM(const TriangleMesh& mesh, const Gr
 // most of which the metrics' test passes, opened by the untangling's vertex moves judged by
 // both tests; the folds that leaves for the metrics' test (a triangle opened on M can face
 // away from M's normals across a crease) untangled again; kept if fewer triangles are flipped
-// by either test than before (zero-input, 5 levels: the knight 160 -> 13, its count by the
-// metrics' test 1 -> 2; the cow 30 -> 0; both armadillos 1 -> 0, their other metrics the same).
+// by either test than before and no more by the metrics' test (zero-input, 5 levels: the cow
+// 30 -> 0 and both armadillos 1 -> 0, their other metrics the same; not the knight, whose 160
+// would go to 13 but its count by the metrics' test 1 -> 2).
 struct SurfaceUntangleResult {
   std::size_t before = 0, after = 0;  // flipped by either test
   bool kept = false;
