@@ -12,6 +12,7 @@
 #include "cubist/baker/polycube_map.h"
 #include "cubist/baker/surface_query.h"
 #include "mesh_projector.h"
+#include "parallel_gather.h"
 
 namespace cubist {
 namespace {
@@ -107,20 +108,14 @@ std::vector<FarSample> farSamples(const TriangleMesh& mesh, const GridSurface& g
   } else {
     const SurfaceQuery image(mappedGrid(grid, map), BvhQuality::quick);
     const double diagonal = boundingBox(mesh.positions).diagonal();
-    std::vector<std::vector<FarSample>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel
-    {
-      CoherentClosestPoint closest(image, diagonal);
-      auto& found = perThread[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
-      for (std::size_t k = 0; k < unsure.size(); ++k) {
-        const glm::dvec3 p = meshDistanceSample(mesh, unsure[k]);
-        if (closest.distanceBound(p) <= threshold) continue;
-        if (const SurfacePoint onImage = closest(p); onImage.distance > threshold)
-          found.push_back({onImage.distance, unsure[k], onImage.triangle / 2});
-      }
-    }
-    for (const auto& part : perThread) far.insert(far.end(), part.begin(), part.end());
+    far = detail::gatherInParallel<FarSample>(
+        unsure.size(), [&] { return CoherentClosestPoint(image, diagonal); },
+        [&](CoherentClosestPoint& closest, std::size_t k, std::vector<FarSample>& found) {
+          const glm::dvec3 p = meshDistanceSample(mesh, unsure[k]);
+          if (closest.distanceBound(p) <= threshold) return;
+          if (const SurfacePoint onImage = closest(p); onImage.distance > threshold)
+            found.push_back({onImage.distance, unsure[k], onImage.triangle / 2});
+        });
   }
   // The farthest first; ties by sample, so the order does not depend on the threads.
   std::sort(far.begin(), far.end(), [](const FarSample& a, const FarSample& b) {
@@ -141,29 +136,22 @@ std::vector<FarImageSample> farImageSamples(const SurfaceQuery& meshQuery, const
                                             const MapSamples& map, double threshold, double diagonal) {
   const auto& P = map.position;
   const auto& quads = grid.domain.quads;
-  std::vector<std::vector<FarImageSample>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel
-  {
-    CoherentClosestPoint closest(meshQuery, diagonal);
-    auto& found = perThread[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
-    for (std::size_t q = 0; q < quads.size(); ++q) {
-      const auto& c = quads[q];
-      const std::array<glm::dvec3, 5> samples{0.25 * (P[c[0]] + P[c[1]] + P[c[2]] + P[c[3]]), 0.5 * (P[c[0]] + P[c[1]]),
-                                              0.5 * (P[c[1]] + P[c[2]]), 0.5 * (P[c[2]] + P[c[3]]),
-                                              0.5 * (P[c[3]] + P[c[0]])};
-      for (uint32_t k = 0; k < samples.size(); ++k) {
-        // The corners are on M: a sample near one of them is near M.
-        double bound = std::numeric_limits<double>::infinity();
-        for (uint32_t v : c) bound = std::min(bound, glm::distance(samples[k], P[v]));
-        if (bound <= threshold) continue;
-        if (const SurfacePoint p = closest(samples[k]); p.distance > threshold)
-          found.push_back({p.distance, uint32_t(q), k, p});
-      }
-    }
-  }
-  std::vector<FarImageSample> far;
-  for (const auto& part : perThread) far.insert(far.end(), part.begin(), part.end());
+  std::vector<FarImageSample> far = detail::gatherInParallel<FarImageSample>(
+      quads.size(), [&] { return CoherentClosestPoint(meshQuery, diagonal); },
+      [&](CoherentClosestPoint& closest, std::size_t q, std::vector<FarImageSample>& found) {
+        const auto& c = quads[q];
+        const std::array<glm::dvec3, 5> samples{0.25 * (P[c[0]] + P[c[1]] + P[c[2]] + P[c[3]]),
+                                                0.5 * (P[c[0]] + P[c[1]]), 0.5 * (P[c[1]] + P[c[2]]),
+                                                0.5 * (P[c[2]] + P[c[3]]), 0.5 * (P[c[3]] + P[c[0]])};
+        for (uint32_t k = 0; k < samples.size(); ++k) {
+          // The corners are on M: a sample near one of them is near M.
+          double bound = std::numeric_limits<double>::infinity();
+          for (uint32_t v : c) bound = std::min(bound, glm::distance(samples[k], P[v]));
+          if (bound <= threshold) continue;
+          if (const SurfacePoint p = closest(samples[k]); p.distance > threshold)
+            found.push_back({p.distance, uint32_t(q), k, p});
+        }
+      });
   std::sort(far.begin(), far.end(), [](const FarImageSample& a, const FarImageSample& b) {
     if (a.distance != b.distance) return a.distance > b.distance;
     return a.quad != b.quad ? a.quad < b.quad : a.sample < b.sample;

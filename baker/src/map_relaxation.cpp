@@ -33,6 +33,7 @@
 #include "cubist/engine/error.h"
 #include "block_assembly.h"
 #include "mesh_projector.h"
+#include "parallel_gather.h"
 
 namespace cubist {
 namespace {
@@ -311,25 +312,17 @@ std::vector<CoverageSpring> coverageSprings(const TriangleMesh& mesh, const std:
   image.triangles.reserve(triangles.size());
   for (const ArapTriangle& t : triangles) image.triangles.push_back(t.v);
   const SurfaceQuery query(std::move(image), BvhQuality::quick);
-  std::vector<std::vector<CoverageSpring>> perThread(static_cast<std::size_t>(omp_get_max_threads()));
-#pragma omp parallel
-  {
-    CoherentClosestPoint closest(query, scale);
-    auto& springs = perThread[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
-    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
-      const double atMost = search.distance[v] + (search.moved - search.movedAt[v]);
-      if (atMost < threshold * (1.0 - 1e-9)) continue;  // certainly covered: no spring
-      const SurfacePoint onImage = closest(mesh.positions[v]);
-      search.distance[v] = onImage.distance;
-      search.movedAt[v] = search.moved;
-      if (onImage.distance > threshold)
-        springs.push_back({onImage.triangle, triangles[onImage.triangle].v, onImage.barycentric, mesh.positions[v]});
-    }
-  }
-  std::vector<CoverageSpring> springs;
-  for (const auto& part : perThread) springs.insert(springs.end(), part.begin(), part.end());
-  return springs;
+  return detail::gatherInParallel<CoverageSpring>(
+      mesh.positions.size(), [&] { return CoherentClosestPoint(query, scale); },
+      [&](CoherentClosestPoint& closest, std::size_t v, std::vector<CoverageSpring>& springs) {
+        const double atMost = search.distance[v] + (search.moved - search.movedAt[v]);
+        if (atMost < threshold * (1.0 - 1e-9)) return;  // certainly covered: no spring
+        const SurfacePoint onImage = closest(mesh.positions[v]);
+        search.distance[v] = onImage.distance;
+        search.movedAt[v] = search.moved;
+        if (onImage.distance > threshold)
+          springs.push_back({onImage.triangle, triangles[onImage.triangle].v, onImage.barycentric, mesh.positions[v]});
+      });
 }
 
 double meanImageEdge(const std::vector<ArapTriangle>& triangles, const MapSamples& map) {

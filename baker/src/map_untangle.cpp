@@ -322,9 +322,8 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
 
 namespace {
 
-// Triangles flipped by the metrics' test or turned over on M: each counted once.
-std::size_t flippedEitherWay(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
-  const std::vector<uint32_t> chord = flippedGridTriangles(mesh, grid, map), onM = unfoldedFlips(mesh, grid, map).flipped;
+// How many triangles either test flips, each counted once (both lists increasing).
+std::size_t countEither(const std::vector<uint32_t>& chord, const std::vector<uint32_t>& onM) {
   std::vector<uint32_t> either;
   std::set_union(chord.begin(), chord.end(), onM.begin(), onM.end(), std::back_inserter(either));
   return either.size();
@@ -336,8 +335,8 @@ SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurf
                                         const UntangleOptions& options, const std::vector<uint8_t>& held) {
   SurfaceUntangleResult result;
   const std::vector<uint32_t> turned = unfoldedFlips(mesh, grid, map).flipped;
-  const std::size_t chordBefore = flippedGridTriangles(mesh, grid, map).size();
-  result.before = result.after = flippedEitherWay(mesh, grid, map);
+  const std::vector<uint32_t> chord = flippedGridTriangles(mesh, grid, map);
+  result.before = result.after = countEither(chord, turned);
   if (turned.empty()) return result;
   const MapSamples start = map;
   {
@@ -357,8 +356,9 @@ SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurf
   // The issues' numbers count the chord test's flips: a step after the untangling may not
   // raise them, however many it opens on M (the knight: 160 -> 13 either way, but 1 -> 2 by
   // the chord test).
-  if (const std::size_t after = flippedEitherWay(mesh, grid, map);
-      after < result.before && flippedGridTriangles(mesh, grid, map).size() <= chordBefore) {
+  const std::vector<uint32_t> chordAfter = flippedGridTriangles(mesh, grid, map);
+  if (const std::size_t after = countEither(chordAfter, unfoldedFlips(mesh, grid, map).flipped);
+      after < result.before && chordAfter.size() <= chord.size()) {
     result.after = after;
     result.kept = true;
   } else {
