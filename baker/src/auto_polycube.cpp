@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 
@@ -144,20 +145,93 @@ bool mendContacts(Voxels& v) {
   return changed;
 }
 
+glm::ivec3 cellOf(const Voxels& v, const glm::dvec3& p, const glm::dvec3& origin, double cellSize,
+                  const glm::dmat3& rotation) {
+  return glm::clamp(glm::ivec3(glm::floor(glm::transpose(rotation) * (p - origin) / cellSize)), glm::ivec3(1),
+                    v.dims - 2);
+}
+
+bool filledWithin(const Voxels& v, const glm::ivec3& c, int radius) {
+  for (int dz = -radius; dz <= radius; ++dz)
+    for (int dy = -radius; dy <= radius; ++dy)
+      for (int dx = -radius; dx <= radius; ++dx)
+        if (v.at(c + glm::ivec3(dx, dy, dz))) return true;
+  return false;
+}
+
 // Thin parts (ears, fingers) can fall between the cell centres: every vertex of M that has no
 // filled cell among the 27 around it gets the cell it lies in, so the voxels reach it.
 void coverVertices(Voxels& v, const TriangleMesh& mesh, const glm::dvec3& origin, double cellSize,
                    const glm::dmat3& rotation) {
-  const glm::dmat3 toLattice = glm::transpose(rotation);
   for (const glm::dvec3& p : mesh.positions) {
-    const glm::ivec3 c =
-        glm::clamp(glm::ivec3(glm::floor(toLattice * (p - origin) / cellSize)), glm::ivec3(1), v.dims - 2);
-    bool covered = false;
-    for (int dz = -1; dz <= 1 && !covered; ++dz)
-      for (int dy = -1; dy <= 1 && !covered; ++dy)
-        for (int dx = -1; dx <= 1 && !covered; ++dx) covered = v.at(c + glm::ivec3(dx, dy, dz));
-    if (!covered) v.filled[v.index(c)] = 1;
+    const glm::ivec3 c = cellOf(v, p, origin, cellSize, rotation);
+    if (!filledWithin(v, c, 1)) v.filled[v.index(c)] = 1;
   }
+}
+
+// The cells M's surface passes through: its triangles sampled at under half a cell apart.
+std::vector<uint8_t> cellsOnSurface(const Voxels& v, const TriangleMesh& mesh, const glm::dvec3& origin,
+                                    double cellSize, const glm::dmat3& rotation) {
+  std::vector<uint8_t> onSurface(v.filled.size(), 0);
+  for (const auto& t : mesh.triangles) {
+    const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
+    const double longest = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
+    const int n = std::max(1, int(std::ceil(2.0 * longest / cellSize)));
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const glm::dvec3 p = a + (double(i) / n) * (b - a) + (double(j) / n) * (c - a);
+        onSurface[v.index(cellOf(v, p, origin, cellSize, rotation))] = 1;
+      }
+  }
+  return onSurface;
+}
+
+// A part of M thinner than a cell and longer than two (the cow's legs) leaves vertices that no
+// kept cell comes near: coverVertices gave them cells, but cells with no face contact to the
+// body were dropped with every piece but the largest. Each vertex with no filled cell within
+// `reach` cells instead gets the shortest face-connected run of cells that M's surface passes
+// through from its own cell to the body, so the part becomes a column of cubes along M.
+// Nearer parts are left to the map, whose coverage springs and capture reach them: joining
+// every vertex with none within one cell re-rolled the zero-input armadillo (claw tips 1.75
+// cells out: 0 -> 7 folds, Hausdorff 0.0056 -> 0.0081) and knight (0.0047 -> 0.0102).
+// Returns whether any cell was filled.
+bool connectThinParts(Voxels& v, const TriangleMesh& mesh, const std::vector<uint8_t>& onSurface,
+                      const glm::dvec3& origin, double cellSize, const glm::dmat3& rotation, int reach) {
+  bool changed = false;
+  std::vector<std::size_t> from(v.filled.size());
+  std::vector<int> seenBy(v.filled.size(), -1);
+  std::vector<std::size_t> queue;
+  for (std::size_t vertex = 0; vertex < mesh.positions.size(); ++vertex) {
+    const glm::ivec3 start = cellOf(v, mesh.positions[vertex], origin, cellSize, rotation);
+    if (filledWithin(v, start, reach)) continue;
+    const int stamp = int(vertex);
+    queue.assign(1, v.index(start));
+    seenBy[queue[0]] = stamp;
+    std::size_t reached = SIZE_MAX;
+    for (std::size_t head = 0; head < queue.size() && reached == SIZE_MAX; ++head) {
+      const glm::ivec3 c = v.cell(queue[head]);
+      for (const glm::ivec3& step : kFaceSteps) {
+        const glm::ivec3 n = c + step;
+        if (!v.inside(n)) continue;
+        const std::size_t ni = v.index(n);
+        if (v.filled[ni]) {
+          reached = queue[head];
+          break;
+        }
+        if (!onSurface[ni] || seenBy[ni] == stamp) continue;
+        seenBy[ni] = stamp;
+        from[ni] = queue[head];
+        queue.push_back(ni);
+      }
+    }
+    if (reached == SIZE_MAX) continue;  // no run along M to the body: a separate piece of M
+    for (std::size_t i = reached;; i = from[i]) {
+      v.filled[i] = 1;
+      if (i == queue[0]) break;
+    }
+    changed = true;
+  }
+  return changed;
 }
 
 double surfaceArea(const TriangleMesh& m) {
@@ -174,7 +248,8 @@ struct Attempt {
   Polycube polycube;
 };
 
-Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, double cellSize, const glm::dmat3& rotation) {
+Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, double cellSize, const glm::dmat3& rotation,
+                    int thinPartReach) {
   std::vector<glm::dvec3> local;  // M in the lattice's frame
   for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
   const BoundingBox box = boundingBox(local);
@@ -188,6 +263,15 @@ Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, double 
   for (int pass = 0; pass < 64 && mendContacts(v); ++pass) {}
   keepOnePieceWithoutCavities(v);
   for (int pass = 0; pass < 64 && mendContacts(v); ++pass) keepOnePieceWithoutCavities(v);
+  const std::vector<uint8_t> onSurface =
+      thinPartReach > 0 ? cellsOnSurface(v, mesh, origin, cellSize, rotation) : std::vector<uint8_t>{};
+  for (int round = 0; round < 4 && thinPartReach > 0 &&
+                      connectThinParts(v, mesh, onSurface, origin, cellSize, rotation, thinPartReach);
+       ++round) {
+    for (int pass = 0; pass < 64 && mendContacts(v); ++pass) {}
+    keepOnePieceWithoutCavities(v);
+    for (int pass = 0; pass < 64 && mendContacts(v); ++pass) keepOnePieceWithoutCavities(v);
+  }
 
   Attempt attempt;
   attempt.polycube.cellSize = cellSize;
@@ -323,7 +407,7 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
   double bestError = std::numeric_limits<double>::infinity();
   int lastGenus = -1;
   for (int attempt = 1; attempt <= options.maxAttempts; ++attempt) {
-    const Attempt a = tryCellSize(mesh, query, cellSize, rotation);
+    const Attempt a = tryCellSize(mesh, query, cellSize, rotation, options.thinPartReach);
     lastGenus = a.genus;
     if (!a.valid || a.genus != genus) {
       cellSize *= 0.85;  // finer cells keep thin parts and narrow tunnels

@@ -110,19 +110,19 @@ TEST_F(AutomaticBake, SpotIsFlipFree) {
 
 // At the issue's settings (about 500 squares, 5 levels) the relaxed map is carried from S_3 to
 // S_5, and each carrying folds the cow's thin legs: untangled on every level, 1 fold is left
-// on S_5 (measured), against 432 when only S_5 is untangled. The legs are not in the cow's
-// automatic polycube yet, so its distance is not checked here.
+// on S_5 (measured), against 432 when only S_5 is untangled. Its tail, which hangs 0.01-0.02
+// from the body, is not in the cow's automatic polycube, so its distance is not checked here.
 TEST_F(AutomaticBake, CarriedFoldsAreUndoneOnEveryLevel) {
   const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "cow.off");
   EXPECT_EQ(r["polycube_map"]["relaxed"], true);
   EXPECT_EQ(r["polycube_map"]["levels"], 5);
   EXPECT_LT(r["polycube_map"]["flipped_elements"].get<int>(), 20);
-  // 17% of the cow's samples are far from the map (its legs and tail): a part missing from
-  // the polycube, which the capture leaves alone.
+  // 7% of the cow's samples are far from the map (its tail and horns; 17% before its legs were
+  // joined to the body): a part missing from the polycube, which the capture leaves alone.
   EXPECT_EQ(r["polycube_map"]["capture_skipped"], true);
   EXPECT_EQ(r["polycube_map"]["captured_points"], 0);
-  // Where the legs are squeezed into the belly, 30 grid triangles end turned over on M that the
-  // chord test passes; the untangling on M opens them all without raising its count.
+  // 15 grid triangles end turned over on M that the chord test passes (30 where the legs were
+  // squeezed into the belly); the untangling on M opens them all without raising its count.
   EXPECT_GT(r["polycube_map"]["untangle_on_surface_before"].get<int>(), 0);
   EXPECT_EQ(r["polycube_map"]["untangle_on_surface_kept"], true);
   EXPECT_EQ(r["polycube_map"]["flipped_elements_unfolded"], 0);

@@ -2,11 +2,14 @@
 // polycube of the mesh's genus near the target square count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "cubist/baker/auto_polycube.h"
 #include "cubist/baker/mesh_input.h"
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 #include "generated_meshes.h"
@@ -46,6 +49,35 @@ TEST(AutoPolycube, ValidPolycubesOfTheMeshsGenusNearTheTarget) {
     EXPECT_EQ(parsed.cellSize, result.polycube.cellSize);
     EXPECT_EQ(parsed.origin, result.polycube.origin);
   }
+}
+
+// The farthest mesh vertex from the polycube's cells, in cells (identity rotation).
+double farthestVertexInCells(const TriangleMesh& mesh, const Polycube& polycube) {
+  double farthest = 0.0;
+  for (const glm::dvec3& p : mesh.positions) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const glm::ivec3& cell : polycube.cells) {
+      const glm::dvec3 low = polycube.origin + polycube.cellSize * glm::dvec3(cell);
+      const glm::dvec3 outside = glm::max(glm::max(low - p, p - (low + polycube.cellSize)), glm::dvec3(0.0));
+      nearest = std::min(nearest, glm::length(outside));
+    }
+    farthest = std::max(farthest, nearest);
+  }
+  return farthest / polycube.cellSize;
+}
+
+// The cow's legs are 0.6-0.8 of a cell thick at 500 squares: no cell centre falls in them,
+// and the cells given to their vertices touched the body only at edges and corners, so they
+// were dropped with the other pieces. Joined by runs of cells along M, every vertex is within
+// a cell of the polycube (measured 0.87; the hooves were 3.7 cells out).
+TEST(AutoPolycube, ThinLegsAreJoinedToTheBodyByRunsOfCells) {
+  const LoadedMesh cow = loadMesh(std::filesystem::path(CUBIST_CONTENT_DIR) / "meshes" / "cow.off");
+  const SurfaceQuery query(cow.mesh);
+  const AutoPolycube joined = buildAutomaticPolycube(cow.mesh, query, 0, {.targetSquares = 500});
+  EXPECT_LT(farthestVertexInCells(cow.mesh, joined.polycube), 1.0);
+  EXPECT_EQ(buildPolycubeSurface(joined.polycube, "cow").genus, 0);
+  const AutoPolycube unjoined = buildAutomaticPolycube(cow.mesh, query, 0, {.targetSquares = 500, .thinPartReach = 0});
+  EXPECT_GT(farthestVertexInCells(cow.mesh, unjoined.polycube), 3.0);
 }
 
 TEST(AutoPolycube, PrincipalAxesRecoverATurnedSlab) {

@@ -8,7 +8,8 @@
 // cells (filled or empty) that meet only along an edge or at a corner, which is mended by
 // filling an empty cell there. The cell size starts from the target square count and the
 // mesh's area and is adjusted until the surface has the mesh's genus and about the target
-// number of squares. Not yet done: simplifying the voxels toward fewer, larger runs.
+// number of squares. Thin parts far from every filled cell are joined to the body by runs
+// of cells along M. Not yet done: simplifying the voxels toward fewer, larger runs.
 #include <cstddef>
 #include <string>
 
@@ -25,6 +26,9 @@ struct AutoPolycubeOptions {
   // Voxelise in the frame of M's principal axes (area-weighted PCA; polycube.json then has a
   // "rotation") instead of the world axes, for meshes that are not axis-aligned.
   bool alignPrincipalAxes = false;
+  // Mesh vertices with no filled cell within this many cells are joined to the body by a run
+  // of cells along M (thin parts such as legs; see connectThinParts); 0: none joined.
+  int thinPartReach = 2;
 };
 
 struct AutoPolycube {
