@@ -34,6 +34,7 @@ public:
   }
   void addDiagonal(int unknown, double value) { values_[diagonalSlots_[std::size_t(unknown)]] += value; }
   double diagonal(int unknown) const { return values_[diagonalSlots_[std::size_t(unknown)]]; }
+  void setDiagonal(int unknown, double value) { values_[diagonalSlots_[std::size_t(unknown)]] = value; }
 
   const Eigen::SparseMatrix<double>& matrix() const { return matrix_; }
 

@@ -293,33 +293,49 @@ void addCoverageTerms(const std::vector<CoverageSpring>& springs, double weight,
   }
 }
 
-// What the last searches found, to skip the mesh vertices that cannot be springs yet: a vertex
-// was `distance` from the image when the grid had moved `movedAt` in all, and since no grid
-// vertex has moved more than `moved - movedAt` (the image with them), it is at most their sum
-// away now.
+// Where each mesh vertex's nearest point of the image was when it was last searched for (a
+// grid triangle and barycentric weights). That same point of the image, wherever the grid has
+// moved it since, is no nearer than the nearest one: a vertex still within the threshold of it
+// is certainly covered, and is not searched for again. (Bounding instead by the largest move of
+// any grid vertex since the last search left the armadillo's relaxation 0.5 s of searches.)
 struct SpringSearch {
-  std::vector<double> distance, movedAt;
-  double moved = 0.0;  // sum over accepted steps of the largest move of any grid vertex
+  std::vector<uint32_t> triangle;  // UINT32_MAX: not searched for yet
+  std::vector<glm::dvec3> barycentric;
 };
 
 std::vector<CoverageSpring> coverageSprings(const TriangleMesh& mesh, const std::vector<ArapTriangle>& triangles,
                                             const MapSamples& map, double threshold, double scale,
                                             SpringSearch& search) {
-  search.distance.resize(mesh.positions.size(), std::numeric_limits<double>::infinity());
-  search.movedAt.resize(mesh.positions.size(), 0.0);
+  const std::size_t count = mesh.positions.size();
+  search.triangle.resize(count, UINT32_MAX);
+  search.barycentric.resize(count);
+  std::vector<uint8_t> uncertain(count, 0);
+  bool anyUncertain = false;
+#pragma omp parallel for schedule(static) reduction(|| : anyUncertain)
+  for (std::size_t v = 0; v < count; ++v) {
+    if (const uint32_t t = search.triangle[v]; t != UINT32_MAX) {
+      const auto& corners = triangles[t].v;
+      const glm::dvec3& b = search.barycentric[v];
+      const glm::dvec3 then = b[0] * map.position[corners[0]] + b[1] * map.position[corners[1]] +
+                              b[2] * map.position[corners[2]];
+      if (glm::distance(mesh.positions[v], then) < threshold * (1.0 - 1e-9)) continue;  // no spring
+    }
+    uncertain[v] = 1;
+    anyUncertain = true;
+  }
+  if (!anyUncertain) return {};
   TriangleMesh image;
   image.positions = map.position;
   image.triangles.reserve(triangles.size());
   for (const ArapTriangle& t : triangles) image.triangles.push_back(t.v);
   const SurfaceQuery query(std::move(image), BvhQuality::quick);
   return detail::gatherInParallel<CoverageSpring>(
-      mesh.positions.size(), [&] { return CoherentClosestPoint(query, scale); },
+      count, [&] { return CoherentClosestPoint(query, scale); },
       [&](CoherentClosestPoint& closest, std::size_t v, std::vector<CoverageSpring>& springs) {
-        const double atMost = search.distance[v] + (search.moved - search.movedAt[v]);
-        if (atMost < threshold * (1.0 - 1e-9)) return;  // certainly covered: no spring
+        if (!uncertain[v]) return;
         const SurfacePoint onImage = closest(mesh.positions[v]);
-        search.distance[v] = onImage.distance;
-        search.movedAt[v] = search.moved;
+        search.triangle[v] = onImage.triangle;
+        search.barycentric[v] = onImage.barycentric;
         if (onImage.distance > threshold)
           springs.push_back({onImage.triangle, triangles[onImage.triangle].v, onImage.barycentric, mesh.positions[v]});
       });
@@ -456,10 +472,12 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
     const Eigen::VectorXd diagonal = system.matrix().diagonal();
     bool accepted = false;
     while (!accepted && damping <= options.maxDamping) {
-      Eigen::SparseMatrix<double> damped = system.matrix();
-      for (int k = 0; k < unknowns; ++k) damped.coeffRef(k, k) += damping * diagonal[k];
-      iterative.compute(damped);
+      // Damped in place (each diagonal entry d becomes d + damping d, restored below): a copy of
+      // the armadillo's S_3 system is 19 MB per solve.
+      for (int k = 0; k < unknowns; ++k) system.setDiagonal(k, diagonal[k] + damping * diagonal[k]);
+      iterative.compute(system.matrix());
       const Eigen::VectorXd step = iterative.solve(rhs);  // short of converging, still a descent direction
+      for (int k = 0; k < unknowns; ++k) system.setDiagonal(k, diagonal[k]);
 
       // Under the barrier a step that folds a triangle has infinite energy: it is halved until
       // none folds, before the damping is raised.
@@ -486,13 +504,6 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
       }
       if (energy < result.energyAfter) {
         const double decrease = (result.energyAfter - energy) / result.energyAfter;
-        if (coverage) {
-          double largestMove = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : largestMove)
-          for (std::size_t v = 0; v < n; ++v)
-            largestMove = std::max(largestMove, glm::distance(trial.position[v], map.position[v]));
-          springSearch.moved += largestMove;
-        }
         map = std::move(trial);
         result.energyAfter = energy;
         ++result.iterations;
