@@ -225,6 +225,11 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
         untangleOnSurface(snapped.mesh, result.grid, result.map, options.untangling, result.capture.held);
     if (result.untangleOnSurface.kept)
       result.untangle.flipsAfter = flippedGridTriangles(snapped.mesh, result.grid, result.map).size();
+    if (options.repairInCharts) {
+      result.chartRepair = repairFoldsInCharts(snapped.mesh, result.grid, result.map, options.chartRepair,
+                                               options.untangling, result.capture.held);
+      if (result.chartRepair.repaired > 0) result.untangle.flipsAfter = result.chartRepair.after;
+    }
     end();
   }
   begin("metrics");

@@ -130,19 +130,23 @@ TEST_F(AutomaticBake, CarriedFoldsAreUndoneOnEveryLevel) {
 
 // The knight at the issue's settings: its spike tips, which the smoothed grid spans as chords
 // (0.0162 of the diagonal without the capture), captured to within the issue's 0.006
-// (measured 0.0047, 1 fold left elsewhere).
+// (measured 0.0047), and the one fold the untangling leaves (at a saddle of the mesh whose
+// angles sum to 484 degrees) laid out again in a chart of M: flip-free, within every number of
+// the zero-input issue.
 TEST_F(AutomaticBake, KnightsTipsAreCapturedWithinTheIssuesDistance) {
   const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "knight-small.off");
   EXPECT_EQ(r["polycube_map"]["capture_skipped"], false);
   EXPECT_GT(r["polycube_map"]["captured_points"].get<int>(), 10);
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
-  EXPECT_LT(r["polycube_map"]["flipped_elements"].get<int>(), 5);
+  EXPECT_EQ(r["polycube_map"]["chart_repair_folds_before"], 1);
+  EXPECT_EQ(r["polycube_map"]["chart_repair_kept"], 1);
+  EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
   EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
   EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
   // Nearly every grid triangle has its corners on one or two of the knight's large triangles,
-  // so the flips in M's unfolding are measured over them (160, measured: the grid is crumpled
-  // along the knife-edge creases, which the chord test counts once; opening them would raise
-  // the chord test's count, so the untangling on M keeps nothing).
+  // so the flips in M's unfolding are measured over them (160, measured, 157 after the chart:
+  // the grid is crumpled along the knife-edge creases, which the chord test counts once; opening
+  // them would raise the chord test's count, so the untangling on M keeps nothing).
   EXPECT_GT(r["polycube_map"]["elements_unfolded_measured"].get<int>(), r["polycube_map"]["elements"].get<int>() * 9 / 10);
   EXPECT_GT(r["polycube_map"]["flipped_elements_unfolded"].get<int>(), 100);
   EXPECT_EQ(r["polycube_map"]["untangle_on_surface_kept"], false);

@@ -370,6 +370,55 @@ TEST(PolycubeMap, UntanglingOpensATurnedOverPatch) {
   EXPECT_EQ(frozen.position, turned.position);
 }
 
+// The last repair lays a fold out again in a chart of M: a 3 x 3 patch of the cube's grid
+// mirrored on the sphere (every triangle in it turned over) opens with no untangling at all,
+// by Tutte's embedding in the harmonic chart around its first fold; held vertices keep it shut.
+TEST(PolycubeMap, FoldsAreLaidOutAgainInAChartOfTheMesh) {
+  const auto [cube, surface, none] = cubeOntoSphere();
+  cubist::PolycubeMapOptions options;
+  options.levels = 4;
+  auto result = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
+  ASSERT_EQ(result.metrics.flippedElements, 0u);
+  const auto& grid = result.grid;
+  const auto cellOf = [&](uint32_t v) {
+    return std::tuple(grid.vertexBaseFace[v], std::lround(16.0 * grid.vertexUv[v].x), std::lround(16.0 * grid.vertexUv[v].y));
+  };
+  std::map<std::tuple<uint32_t, long, long>, uint32_t> at;
+  for (uint32_t v = 0; v < grid.vertexUv.size(); ++v) at.emplace(cellOf(v), v);
+  const cubist::MapSamples untouched = result.map;
+  for (uint32_t v = 0; v < grid.vertexUv.size(); ++v) {
+    const auto [face, i, j] = cellOf(v);
+    if (face != 0 || i < 7 || i > 9 || j < 7 || j > 9) continue;
+    const uint32_t mirror = at.at({face, 16 - i, j});
+    result.map.position[v] = untouched.position[mirror];
+    result.map.meshTriangle[v] = untouched.meshTriangle[mirror];
+  }
+  const cubist::MapSamples turned = result.map;
+  const std::size_t flips = cubist::flippedGridTriangles(none.mesh, grid, turned).size();
+  ASSERT_GT(flips, 4u);
+  cubist::UntangleOptions nothing;  // no Laplacian rounds, vertex moves or energy: the chart alone
+  nothing.maxRounds = 0;
+  nothing.vertexSweeps = 0;
+  nothing.energyRounds = 0;
+  cubist::MapSamples without = turned;
+  ASSERT_EQ(cubist::untangleMap(none.mesh, grid, without, nothing).flipsAfter, flips);
+  const cubist::ChartRepairResult r = cubist::repairFoldsInCharts(none.mesh, grid, result.map, {}, nothing);
+  std::printf("mirrored patch: %zu flips, %zu after the chart (%zu kept)\n", flips, r.after, r.repaired);
+  EXPECT_EQ(r.before, flips);
+  EXPECT_EQ(r.repaired, 1u);
+  EXPECT_EQ(r.after, 0u);
+  EXPECT_EQ(cubist::flippedGridTriangles(none.mesh, grid, result.map).size(), 0u);
+  EXPECT_EQ(cubist::unfoldedFlips(none.mesh, grid, result.map).flipped.size(), 0u);
+  std::size_t moved = 0;
+  for (std::size_t v = 0; v < turned.position.size(); ++v) moved += turned.position[v] != result.map.position[v] ? 1 : 0;
+  EXPECT_LT(moved, turned.position.size() / 20);  // only around the fold
+  // Every vertex held: nothing moves, nothing is kept.
+  cubist::MapSamples frozen = turned;
+  const std::vector<uint8_t> all(grid.vertexUv.size(), 1);
+  EXPECT_EQ(cubist::repairFoldsInCharts(none.mesh, grid, frozen, {}, nothing, all).repaired, 0u);
+  EXPECT_EQ(frozen.position, turned.position);
+}
+
 // A spike on the sphere (one vertex pushed out a quarter of the radius: a cone of about 30
 // degrees) is spanned by the smoothed grid as a chord; the capture moves a grid vertex onto its
 // tip, the untangling holds it there, and nothing folds.

@@ -26,6 +26,9 @@ struct PolycubeMapOptions {
   // Local untangling of folds the smoothing left (beyond the paper; polycube_map.h).
   UntangleOptions untangling;
   bool untangle = true;
+  // With the untangling: the folds it leaves laid out again in charts of M (polycube_map.h).
+  ChartRepairOptions chartRepair;
+  bool repairInCharts = true;
   // Relaxation (beyond the paper: ARAP, or with RelaxationOptions::injective a barrier) after the
   // patch maps, stroke samples held by springs.
   RelaxationOptions relaxation;
@@ -65,6 +68,7 @@ struct PolycubeMapResult {
   CaptureResult capture;
   UntangleResult untangle;
   SurfaceUntangleResult untangleOnSurface;
+  ChartRepairResult chartRepair;
   RelaxationResult relaxation;
   OptimizationResult optimization;
   MapMetrics metrics;

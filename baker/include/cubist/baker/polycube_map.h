@@ -334,6 +334,31 @@ struct SurfaceUntangleResult {
 SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                                         const UntangleOptions& options = {}, const std::vector<uint8_t>& held = {});
 
+// Last (beyond the paper): each fold the metrics' test still counts after the untangling is
+// laid out again in a chart of M around it. M's triangles within a few rings of those under
+// the fold (as many as still make a disc) get the patch maps' harmonic map to the unit disc;
+// the grid vertices connected to the fold within a circle of that chart around it (captured
+// ones excepted) get Tutte's embedding there, their other neighbours held, and are carried
+// back onto M through the chart; the untangling then takes what crosses a sharp crease against
+// M's normals. Kept, at the first circle that works, if fewer grid triangles are flipped by the
+// metrics' test and no more are turned over on M (unfoldedFlips). The zero-input knight's last
+// fold sat at a saddle whose angles sum to 484 degrees, where the grid was folded on M in 19-22
+// triangles around it, most of which the metrics' test passes.
+struct ChartRepairOptions {
+  std::vector<double> radii = {0.1, 0.2, 0.35, 0.5, 0.7};  // of the way from the fold to the chart's edge
+  int chartRings = 3;                // rings of M's triangles around the fold's, at most once a disc
+  int maxChartRings = 12;            // the most rings searched for a first disc
+  int sweeps = 3000;                 // Gauss-Seidel sweeps toward Tutte's embedding
+  std::size_t maxFolds = 50;         // more than this are left as the untangling left them
+};
+struct ChartRepairResult {
+  std::size_t before = 0, after = 0;  // flipped by the metrics' test
+  std::size_t repaired = 0;           // folds whose chart was kept
+};
+ChartRepairResult repairFoldsInCharts(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                                      const ChartRepairOptions& options = {}, const UntangleOptions& untangling = {},
+                                      const std::vector<uint8_t>& held = {});
+
 // S_n with phi's positions, as a quad mesh on M.
 QuadMesh mappedGrid(const GridSurface& grid, const MapSamples& map);
 
