@@ -19,6 +19,10 @@ namespace {
 
 using detail::Adjacency;
 
+// A disc of M's triangles mapped to the unit disc by the patch maps' harmonic map (mean-value
+// weights, arc-length boundary): a chart without folds whatever M's creases and saddles. (Laid
+// flat by polar angle around the vertex beside the zero-input knight's fold, the grid there was
+// folded in 8-20 triangles before any change; across M's edges, Tutte's embedding folded 7-59.)
 class DiscChart {
 public:
   DiscChart(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) : mesh_(mesh), triangles_(triangles) {
@@ -91,7 +95,7 @@ private:
   bool valid_ = false;
 };
 
-// M's triangles within `rings` rings (sharing a vertex) of `seed`'s.
+// M's triangles within `rings` rings (sharing a vertex) of `triangles`.
 std::vector<uint32_t> trianglesAround(const TriangleMesh& mesh, std::vector<uint32_t> triangles, int rings) {
   for (int ring = 0; ring < rings; ++ring) {
     std::unordered_map<uint32_t, int> corners;
@@ -121,29 +125,38 @@ std::optional<glm::dvec2> inChart(const DiscChart& chart, const TriangleMesh& me
 }
 
 // The grid vertices connected to `seeds` within `radius` of `centre` in the chart (the region;
-// held vertices excepted) and their other neighbours (its edge). Empty if the edge would leave
-// the chart.
+// held vertices, the seeds too, go to the edge) and their other neighbours and the far corners
+// of their quads (its edge), all placed in the chart. False if the edge would leave the chart.
 bool regionInCircle(const DiscChart& chart, const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
                     const Adjacency& neighbours, const Adjacency& trianglesOfVertex,
                     const std::array<uint32_t, 3>& seeds, const glm::dvec2& centre, double radius,
                     const std::vector<uint8_t>& held, std::unordered_map<uint32_t, glm::dvec2>& plane,
                     std::vector<uint32_t>& region, std::vector<uint32_t>& edge) {
   plane.clear();
-  region.assign(seeds.begin(), seeds.end());
+  region.clear();
   edge.clear();
-  for (uint32_t v : seeds) plane[v] = *inChart(chart, mesh, map, v);
-  for (std::size_t i = 0; i < region.size(); ++i)
-    for (uint32_t slot = neighbours.offsets[region[i]]; slot < neighbours.offsets[region[i] + 1]; ++slot) {
+  const auto isHeld = [&](uint32_t v) { return !held.empty() && held[v]; };
+  std::vector<uint32_t> reached(seeds.begin(), seeds.end());
+  for (uint32_t v : seeds) {
+    plane[v] = *inChart(chart, mesh, map, v);
+    (isHeld(v) ? edge : region).push_back(v);
+  }
+  for (std::size_t i = 0; i < reached.size(); ++i)
+    for (uint32_t slot = neighbours.offsets[reached[i]]; slot < neighbours.offsets[reached[i] + 1]; ++slot) {
       const uint32_t w = neighbours.items[slot];
       if (plane.count(w)) continue;
       const std::optional<glm::dvec2> x = inChart(chart, mesh, map, w);
       if (!x) return false;
       plane[w] = *x;
-      (glm::distance(*x, centre) < radius && (held.empty() || !held[w]) ? region : edge).push_back(w);
+      if (glm::distance(*x, centre) < radius && !isHeld(w)) {
+        region.push_back(w);
+        reached.push_back(w);
+      } else {
+        edge.push_back(w);
+      }
     }
-  // The far corners of the region's quads (across their diagonals) are held too.
   for (uint32_t t : detail::itemsOf(trianglesOfVertex, region))
-    for (uint32_t w : cornersOf(grid, t)) {
+    for (uint32_t w : cornersOf(grid, t)) {  // across the quads' diagonals
       if (plane.count(w)) continue;
       const std::optional<glm::dvec2> x = inChart(chart, mesh, map, w);
       if (!x) return false;
@@ -211,9 +224,11 @@ ChartRepairResult repairFoldsInCharts(const TriangleMesh& mesh, const GridSurfac
     // A circle of the chart keeps the region's edge nearly convex, which Tutte's embedding
     // needs: regions of the grid's own rings around the knight's fold folded 8-149 triangles.
     for (double share : options.radii) {
-      if (!regionInCircle(*chart, mesh, grid, map, neighbours, trianglesOfVertex, seeds, centre, share * (1.0 - glm::length(centre)), held, plane,
-                          region, edge))
+      const double radius = share * (1.0 - glm::length(centre));
+      if (!regionInCircle(*chart, mesh, grid, map, neighbours, trianglesOfVertex, seeds, centre, radius, held, plane, region,
+                          edge))
         break;
+      if (region.empty()) continue;
       if (!tutteInChart(grid, neighbours, trianglesOfVertex, region, options.sweeps, plane)) continue;
       const MapSamples before = map;
       bool mapped = true;
