@@ -225,7 +225,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
         untangleOnSurface(snapped.mesh, result.grid, result.map, options.untangling, result.capture.held);
     if (result.untangleOnSurface.kept)
       result.untangle.flipsAfter = flippedGridTriangles(snapped.mesh, result.grid, result.map).size();
-    if (options.repairInCharts) {
+    if (options.repairInCharts && result.untangle.flipsAfter > 0) {
       result.chartRepair = repairFoldsInCharts(snapped.mesh, result.grid, result.map, options.chartRepair,
                                                options.untangling, result.capture.held);
       if (result.chartRepair.repaired > 0) result.untangle.flipsAfter = result.chartRepair.after;
