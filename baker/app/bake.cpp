@@ -259,6 +259,7 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
       {"chart_repair_folds_before", map.chartRepair.before},
       {"chart_repair_folds_after", map.chartRepair.after},
       {"chart_repair_kept", map.chartRepair.repaired},
+      {"chart_repair_trials", map.chartRepair.trials},
       {"untangle_rounds", map.untangle.rounds},
       {"untangle_energy_rounds", map.untangle.energyRounds},
       {"untangle_flips_before", map.untangle.flipsBefore},

@@ -230,6 +230,7 @@ ChartRepairResult repairFoldsInCharts(const TriangleMesh& mesh, const GridSurfac
         break;
       if (region.empty()) continue;
       if (!tutteInChart(grid, neighbours, trianglesOfVertex, region, options.sweeps, plane)) continue;
+      if (++result.trials > options.maxTrials) return result;
       const MapSamples before = map;
       bool mapped = true;
       for (uint32_t v : region) {

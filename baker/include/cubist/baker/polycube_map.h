@@ -349,11 +349,16 @@ struct ChartRepairOptions {
   int chartRings = 3;                // rings of M's triangles around the fold's, at most once a disc
   int maxChartRings = 12;            // the most rings searched for a first disc
   int sweeps = 3000;                 // Gauss-Seidel sweeps toward Tutte's embedding
-  std::size_t maxFolds = 50;         // more than this are left as the untangling left them
+  // Each layout carried back costs an untangling and two counts over S_n: more folds than
+  // maxFolds are left as the untangling left them, and no more than maxTrials layouts are
+  // carried back in all.
+  std::size_t maxFolds = 50;
+  std::size_t maxTrials = 20;
 };
 struct ChartRepairResult {
   std::size_t before = 0, after = 0;  // flipped by the metrics' test
   std::size_t repaired = 0;           // folds whose chart was kept
+  std::size_t trials = 0;             // layouts carried back onto M
 };
 ChartRepairResult repairFoldsInCharts(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                                       const ChartRepairOptions& options = {}, const UntangleOptions& untangling = {},
