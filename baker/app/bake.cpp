@@ -218,6 +218,7 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options, const StrokeInput& s
   PolycubeMapOptions mapOptions;
   mapOptions.levels = options.levels;
   mapOptions.capture = !options.noCapture;
+  mapOptions.repairInCharts = !options.noChartRepair;
   mapOptions.smooth = options.smoothingIterations > 0;
   mapOptions.smoothing.maxIterations = options.smoothingIterations;
   mapOptions.smoothing.step = options.smoothingStep;
@@ -256,6 +257,7 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
       {"untangle_on_surface_before", map.untangleOnSurface.before},
       {"untangle_on_surface_after", map.untangleOnSurface.after},
       {"untangle_on_surface_kept", map.untangleOnSurface.kept},
+      {"untangle_on_surface_charts_kept", map.untangleOnSurface.chartRepaired},
       {"chart_repair_folds_before", map.chartRepair.before},
       {"chart_repair_folds_after", map.chartRepair.after},
       {"chart_repair_kept", map.chartRepair.repaired},

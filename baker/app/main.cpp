@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-capture", options.noCapture,
                "leave the points of M that the smoothed map passes by (spike and claw tips) uncaptured: "
                "no grid vertex is moved onto them before the untangling");
+  app.add_flag("--no-chart-repair", options.noChartRepair,
+               "leave the folds the untangling leaves as they are: none is laid out again in a chart of the mesh "
+               "(Tutte's embedding in a harmonic disc around it)");
   app.add_option("--relax-patch-scale", options.relaxPatchScale,
                  "with --relax: 0 pulls phi toward one isometry of P scaled to M's area; 1 scales each "
                  "patch of P to its patch of M instead (keeps short runs of cubes from pulling off limb tips)")

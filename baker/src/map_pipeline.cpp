@@ -222,7 +222,8 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
     begin("untangling");
     result.untangle = untangleHoldingCaptures(snapped.mesh, result.grid, result.map, options.untangling, result.capture);
     result.untangleOnSurface =
-        untangleOnSurface(snapped.mesh, result.grid, result.map, options.untangling, result.capture.held);
+        untangleOnSurface(snapped.mesh, result.grid, result.map, options.untangling, result.capture.held,
+                          options.repairInCharts ? &options.chartRepair : nullptr);
     if (result.untangleOnSurface.kept)
       result.untangle.flipsAfter = flippedGridTriangles(snapped.mesh, result.grid, result.map).size();
     if (options.repairInCharts && result.untangle.flipsAfter > 0) {

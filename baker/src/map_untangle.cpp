@@ -332,7 +332,8 @@ std::size_t countEither(const std::vector<uint32_t>& chord, const std::vector<ui
 }  // namespace
 
 SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
-                                        const UntangleOptions& options, const std::vector<uint8_t>& held) {
+                                        const UntangleOptions& options, const std::vector<uint8_t>& held,
+                                        const ChartRepairOptions* charts) {
   SurfaceUntangleResult result;
   const std::vector<uint32_t> turned = unfoldedFlips(mesh, grid, map).flipped;
   const std::vector<uint32_t> chord = flippedGridTriangles(mesh, grid, map);
@@ -355,12 +356,18 @@ SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurf
   untangleMap(mesh, grid, map, withoutEnergy, held);
   // The issues' numbers count the chord test's flips: a step after the untangling may not
   // raise them, however many it opens on M (the knight: 160 -> 13 either way, but 1 -> 2 by
-  // the chord test).
-  const std::vector<uint32_t> chordAfter = flippedGridTriangles(mesh, grid, map);
+  // the chord test), unless the charts take them back down (the knight's 2 -> 0).
+  std::vector<uint32_t> chordAfter = flippedGridTriangles(mesh, grid, map);
+  std::size_t repaired = 0;
+  if (charts && chordAfter.size() > chord.size()) {
+    repaired = repairFoldsInCharts(mesh, grid, map, *charts, options, held).repaired;
+    if (repaired > 0) chordAfter = flippedGridTriangles(mesh, grid, map);
+  }
   if (const std::size_t after = countEither(chordAfter, unfoldedFlips(mesh, grid, map).flipped);
       after < result.before && chordAfter.size() <= chord.size()) {
     result.after = after;
     result.kept = true;
+    result.chartRepaired = repaired;
   } else {
     map = start;
   }

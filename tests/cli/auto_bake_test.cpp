@@ -46,9 +46,14 @@ protected:
   }
 
   // The issue's settings (cubist-bake's defaults: about 500 squares, 5 levels).
-  nlohmann::json bakeAtTheIssuesSettings(const fs::path& mesh) {
-    const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", mesh.string(), "-o", (dir_ / "out.cubist").string(),
-                                    "--report", (dir_ / "report.json").string()});
+  nlohmann::json bakeAtTheIssuesSettings(const fs::path& mesh, std::vector<std::string> extra = {}) {
+    // A zero-input bake will not overwrite the polycube.json and strokes.json an earlier one wrote.
+    fs::remove(dir_ / "out.polycube.json");
+    fs::remove(dir_ / "out.strokes.json");
+    std::vector<std::string> args = {CUBIST_BAKE_EXE, "--mesh", mesh.string(), "-o", (dir_ / "out.cubist").string(),
+                                     "--report", (dir_ / "report.json").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto result = runProcess(args);
     EXPECT_EQ(result.exitCode, 0) << result.output;
     std::ifstream in(dir_ / "report.json");
     return nlohmann::json::parse(in);
@@ -129,27 +134,31 @@ TEST_F(AutomaticBake, CarriedFoldsAreUndoneOnEveryLevel) {
 }
 
 // The knight at the issue's settings: its spike tips, which the smoothed grid spans as chords
-// (0.0162 of the diagonal without the capture), captured to within the issue's 0.006
-// (measured 0.0047), and the one fold the untangling leaves (at a saddle of the mesh whose
-// angles sum to 484 degrees) laid out again in a chart of M: flip-free, within every number of
-// the zero-input issue.
-TEST_F(AutomaticBake, KnightsTipsAreCapturedWithinTheIssuesDistance) {
+// (0.0162 of the diagonal without the capture), captured to within the issue's 0.006. Nearly
+// every grid triangle has its corners on one or two of the knight's large triangles, so the
+// flips in M's unfolding are measured over them: 160 after the untangling, the grid crumpled
+// along the knife-edge creases, which the chord test counts once. Opening them on M takes the
+// chord test's count 1 -> 2; laid out again in charts of M, 2 -> 0, so the untangling on M is
+// kept: flip-free with 12 left on M (measured; Hausdorff 0.0053). Without the charts the bound
+// keeps the untangling on M from raising the chord test's count, and one fold stays.
+TEST_F(AutomaticBake, KnightsTipsAreCapturedAndItsCreasesUntangledWithinTheIssuesNumbers) {
   const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "knight-small.off");
   EXPECT_EQ(r["polycube_map"]["capture_skipped"], false);
   EXPECT_GT(r["polycube_map"]["captured_points"].get<int>(), 10);
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
-  EXPECT_EQ(r["polycube_map"]["chart_repair_folds_before"], 1);
-  EXPECT_EQ(r["polycube_map"]["chart_repair_kept"], 1);
   EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
   EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
   EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
-  // Nearly every grid triangle has its corners on one or two of the knight's large triangles,
-  // so the flips in M's unfolding are measured over them (160, measured, 157 after the chart:
-  // the grid is crumpled along the knife-edge creases, which the chord test counts once; opening
-  // them would raise the chord test's count, so the untangling on M keeps nothing).
   EXPECT_GT(r["polycube_map"]["elements_unfolded_measured"].get<int>(), r["polycube_map"]["elements"].get<int>() * 9 / 10);
-  EXPECT_GT(r["polycube_map"]["flipped_elements_unfolded"].get<int>(), 100);
-  EXPECT_EQ(r["polycube_map"]["untangle_on_surface_kept"], false);
+  EXPECT_GT(r["polycube_map"]["untangle_on_surface_before"].get<int>(), 100);
+  EXPECT_EQ(r["polycube_map"]["untangle_on_surface_kept"], true);
+  EXPECT_GE(r["polycube_map"]["untangle_on_surface_charts_kept"].get<int>(), 1);
+  EXPECT_LT(r["polycube_map"]["flipped_elements_unfolded"].get<int>(), 30);
+
+  const nlohmann::json without = bakeAtTheIssuesSettings(kMeshes / "knight-small.off", {"--no-chart-repair"});
+  EXPECT_EQ(without["polycube_map"]["untangle_on_surface_kept"], false);
+  EXPECT_GT(without["polycube_map"]["flipped_elements_unfolded"].get<int>(), 100);
+  EXPECT_EQ(without["polycube_map"]["flipped_elements"], 1);
 }
 
 // The armadillo at the issue's settings: the corners captured at its claw tips leave image

@@ -42,6 +42,7 @@ struct BakeOptions {
   std::optional<double> relaxConformal;  // RelaxationOptions::conformalBlend, over strokes.json's
   std::optional<int> stretchIterations;  // DiscMapOptions::stretchIterations (--stretch); else strokes.json's, else 0
   bool noCapture = false;         // PolycubeMapOptions::capture off
+  bool noChartRepair = false;     // PolycubeMapOptions::repairInCharts off
   bool optimise = false;          // the distortion optimisation after the patch maps
   bool latticeSamples = false;    // add the polycube's lattice vertices as samples beside strokes
   std::optional<std::filesystem::path> exportGrid;  // S_n on M as a quad OBJ

@@ -320,22 +320,8 @@ UnfoldedFlips unfoldedFlips(const TriangleMesh& mesh, const GridSurface& grid, c
 std::optional<bool> gridTriangleTurnedOverOnM(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map,
                                               uint32_t triangle);
 
-// After the untangling (beyond the paper): the triangles turned over on M (unfoldedFlips),
-// most of which the metrics' test passes, opened by the untangling's vertex moves judged by
-// both tests; the folds that leaves for the metrics' test (a triangle opened on M can face
-// away from M's normals across a crease) untangled again; kept if fewer triangles are flipped
-// by either test than before and no more by the metrics' test (zero-input, 5 levels: the cow
-// 30 -> 0 and both armadillos 1 -> 0, their other metrics the same; not the knight, whose 160
-// would go to 13 but its count by the metrics' test 1 -> 2).
-struct SurfaceUntangleResult {
-  std::size_t before = 0, after = 0;  // flipped by either test
-  bool kept = false;
-};
-SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
-                                        const UntangleOptions& options = {}, const std::vector<uint8_t>& held = {});
-
-// Last (beyond the paper): each fold the metrics' test still counts after the untangling is
-// laid out again in a chart of M around it. M's triangles within a few rings of those under
+// Beyond the paper: each fold the metrics' test still counts after the untangling (and the
+// untangling on M, below) is laid out again in a chart of M around it. M's triangles within a few rings of those under
 // the fold (as many as still make a disc) get the patch maps' harmonic map to the unit disc;
 // the grid vertices connected to the fold within a circle of that chart around it (captured
 // ones excepted) get Tutte's embedding there, their other neighbours held, and are carried
@@ -363,6 +349,24 @@ struct ChartRepairResult {
 ChartRepairResult repairFoldsInCharts(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                                       const ChartRepairOptions& options = {}, const UntangleOptions& untangling = {},
                                       const std::vector<uint8_t>& held = {});
+
+// After the untangling (beyond the paper): the triangles turned over on M (unfoldedFlips),
+// most of which the metrics' test passes, opened by the untangling's vertex moves judged by
+// both tests; the folds that leaves for the metrics' test (a triangle opened on M can face
+// away from M's normals across a crease) untangled again; kept if fewer triangles are flipped
+// by either test than before and no more by the metrics' test (zero-input, 5 levels: the cow
+// 30 -> 0 and both armadillos 1 -> 0, their other metrics the same). Where that raises the
+// metrics' count, its folds are first laid out again in charts of M (repairFoldsInCharts,
+// given `charts`): the knight's 160 -> 12 turned over on M, its count by the metrics' test
+// 1 -> 2 -> 0.
+struct SurfaceUntangleResult {
+  std::size_t before = 0, after = 0;  // flipped by either test
+  bool kept = false;
+  std::size_t chartRepaired = 0;      // folds laid out again in charts on the way (if kept)
+};
+SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                                        const UntangleOptions& options = {}, const std::vector<uint8_t>& held = {},
+                                        const ChartRepairOptions* charts = nullptr);
 
 // S_n with phi's positions, as a quad mesh on M.
 QuadMesh mappedGrid(const GridSurface& grid, const MapSamples& map);
