@@ -208,9 +208,10 @@ ChartRepairResult repairFoldsInCharts(const TriangleMesh& mesh, const GridSurfac
     // a fold across a claw gap lie on two claws), and within more while they still do, up to
     // chartRings.
     std::optional<DiscChart> chart;
+    std::vector<uint32_t> around = {map.meshTriangle[seeds[0]], map.meshTriangle[seeds[1]], map.meshTriangle[seeds[2]]};
     for (int rings = 1; rings <= options.maxChartRings; ++rings) {
-      DiscChart disc(mesh, trianglesAround(mesh, {map.meshTriangle[seeds[0]], map.meshTriangle[seeds[1]],
-                                                  map.meshTriangle[seeds[2]]}, rings));
+      around = trianglesAround(mesh, std::move(around), 1);  // one ring more each time
+      DiscChart disc(mesh, around);
       if (!disc.valid()) {
         if (chart) break;
         continue;

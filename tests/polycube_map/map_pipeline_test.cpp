@@ -275,6 +275,31 @@ CubeOntoSphere cubeOntoSphere() {
   return c;
 }
 
+// The cube's S_4 grid vertices by (base face, i, j) on each face's 16 x 16 lattice.
+std::map<std::tuple<uint32_t, long, long>, uint32_t> cubeGridVertexAt(const cubist::GridSurface& grid) {
+  std::map<std::tuple<uint32_t, long, long>, uint32_t> at;
+  for (uint32_t v = 0; v < grid.vertexUv.size(); ++v)
+    at.emplace(std::tuple(grid.vertexBaseFace[v], std::lround(16.0 * grid.vertexUv[v].x),
+                          std::lround(16.0 * grid.vertexUv[v].y)),
+               v);
+  return at;
+}
+
+// `map` with base face 0's vertices whose i and j lie in [first, last] mirrored across i = 8:
+// every grid triangle in that patch turned over.
+cubist::MapSamples mirroredPatch(const cubist::GridSurface& grid, const cubist::MapSamples& map, long first, long last) {
+  const auto at = cubeGridVertexAt(grid);
+  cubist::MapSamples mirrored = map;
+  for (const auto& [cell, v] : at) {
+    const auto [face, i, j] = cell;
+    if (face != 0 || i < first || i > last || j < first || j > last) continue;
+    const uint32_t mirror = at.at({face, 16 - i, j});
+    mirrored.position[v] = map.position[mirror];
+    mirrored.meshTriangle[v] = map.meshTriangle[mirror];
+  }
+  return mirrored;
+}
+
 TEST(PolycubeMap, CubeOntoSphereIsFlipFreeAndNearlyConformal) {
   const auto [cube, surface, none] = cubeOntoSphere();
   cubist::PolycubeMapOptions options;
@@ -322,19 +347,8 @@ TEST(PolycubeMap, UntanglingOpensATurnedOverPatch) {
   auto result = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
   ASSERT_EQ(result.metrics.flippedElements, 0u);
   const auto& grid = result.grid;
-  const auto cellOf = [&](uint32_t v) {
-    return std::tuple(grid.vertexBaseFace[v], std::lround(16.0 * grid.vertexUv[v].x), std::lround(16.0 * grid.vertexUv[v].y));
-  };
-  std::map<std::tuple<uint32_t, long, long>, uint32_t> at;
-  for (uint32_t v = 0; v < grid.vertexUv.size(); ++v) at.emplace(cellOf(v), v);
-  const cubist::MapSamples untouched = result.map;
-  for (uint32_t v = 0; v < grid.vertexUv.size(); ++v) {
-    const auto [face, i, j] = cellOf(v);
-    if (face != 0 || i <= 4 || i >= 12 || j <= 4 || j >= 12) continue;
-    const uint32_t mirror = at.at({face, 16 - i, j});
-    result.map.position[v] = untouched.position[mirror];
-    result.map.meshTriangle[v] = untouched.meshTriangle[mirror];
-  }
+  const auto at = cubeGridVertexAt(grid);
+  result.map = mirroredPatch(grid, result.map, 5, 11);
   const cubist::MapSamples turned = result.map;
   const std::size_t flips = cubist::flippedGridTriangles(none.mesh, grid, turned).size();
   ASSERT_GT(flips, 20u);
@@ -380,19 +394,7 @@ TEST(PolycubeMap, FoldsAreLaidOutAgainInAChartOfTheMesh) {
   auto result = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
   ASSERT_EQ(result.metrics.flippedElements, 0u);
   const auto& grid = result.grid;
-  const auto cellOf = [&](uint32_t v) {
-    return std::tuple(grid.vertexBaseFace[v], std::lround(16.0 * grid.vertexUv[v].x), std::lround(16.0 * grid.vertexUv[v].y));
-  };
-  std::map<std::tuple<uint32_t, long, long>, uint32_t> at;
-  for (uint32_t v = 0; v < grid.vertexUv.size(); ++v) at.emplace(cellOf(v), v);
-  const cubist::MapSamples untouched = result.map;
-  for (uint32_t v = 0; v < grid.vertexUv.size(); ++v) {
-    const auto [face, i, j] = cellOf(v);
-    if (face != 0 || i < 7 || i > 9 || j < 7 || j > 9) continue;
-    const uint32_t mirror = at.at({face, 16 - i, j});
-    result.map.position[v] = untouched.position[mirror];
-    result.map.meshTriangle[v] = untouched.meshTriangle[mirror];
-  }
+  result.map = mirroredPatch(grid, result.map, 7, 9);
   const cubist::MapSamples turned = result.map;
   const std::size_t flips = cubist::flippedGridTriangles(none.mesh, grid, turned).size();
   ASSERT_GT(flips, 4u);
