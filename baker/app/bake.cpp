@@ -140,6 +140,7 @@ void checkGenus(const BakeOptions& options, const PolycubeSurface& surface,
 struct StrokeInput {
   std::string name;
   bool latticeAlongNormals = false;  // StrokeFile::latticeAlongNormals
+  bool latticeSamples = false;       // --lattice-samples or StrokeFile::latticeSamples
   bool relax = false;                // StrokeFile::relax, then --relax / --no-relax
   int stretch = 0;                   // --stretch, else StrokeFile::stretch, else 0
   double relaxConformal = 0.0;       // --relax-conformal, else StrokeFile::relaxConformal, else 0
@@ -190,6 +191,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
   const std::vector<TunnelLoopPair> tunnels =
       addTunnelStrokes(file, mesh, polycubeTriangles, genus, cubesAlongLongestAxis(polycube), in.name, tunnelOptions);
   in.latticeAlongNormals = file.latticeAlongNormals;
+  in.latticeSamples = options.latticeSamples || file.latticeSamples;
   in.relax = !options.noRelax && (options.relax || file.relax);
   in.stretch = options.stretchIterations.value_or(file.stretch.value_or(0));
   in.relaxConformal = options.relaxConformal.value_or(file.relaxConformal.value_or(0.0));
@@ -201,6 +203,7 @@ StrokeInput loadStrokeInput(const BakeOptions& options, const StrokeSource& sour
                {"content_hash", source.generated ? textHash(*source.generated) : (path ? contentHash(*path) : "")},
                {"strokes_in_file", sketched},
                {"lattice_pairing", file.latticeAlongNormals ? "normal" : "closest"},
+               {"lattice_samples", file.latticeSamples},
                {"relax", file.relax},
                {"relax_conformal", file.relaxConformal ? json(*file.relaxConformal) : json(nullptr)},
                {"relax_injective", file.relaxInjective},
@@ -225,7 +228,7 @@ PolycubeMapOptions mapOptionsOf(const BakeOptions& options, const StrokeInput& s
   mapOptions.optimize = options.optimise;
   mapOptions.relaxation.patchScaleBlend = options.relaxPatchScale;
   mapOptions.relaxation.coverageStiffness = options.relaxCoverage;
-  mapOptions.latticeSamples = options.latticeSamples;
+  mapOptions.latticeSamples = strokes.latticeSamples;
   mapOptions.latticeAlongNormals = strokes.latticeAlongNormals;
   mapOptions.relax = strokes.relax;
   mapOptions.discs.stretchIterations = strokes.stretch;

@@ -112,7 +112,8 @@ int main(int argc, char** argv) {
                "(slower; can pull S_n off thin features)");
   app.add_flag("--lattice-samples", options.latticeSamples,
                "also pair the polycube's lattice vertices with their nearest mesh points as samples "
-               "(where they agree with the strokes); always on without --strokes");
+               "(where they agree with the strokes); always on without --strokes; the default where strokes.json "
+               "says \"lattice_samples\": true");
   std::vector<std::string> morphWeights;
   app.add_option("--morph-weights", morphWeights,
                  "NAME=FILE: per-texel weights for morph target NAME (a further --mesh's file stem), "

@@ -110,6 +110,10 @@ StrokeFile parseStrokes(std::string_view text, const std::string& source) {
       fail(source, "field 'lattice_pairing' must be \"closest\" or \"normal\", got " + pairing->dump());
     file.latticeAlongNormals = *pairing == "normal";
   }
+  if (const auto lattice = root.find("lattice_samples"); lattice != root.end()) {
+    if (!lattice->is_boolean()) fail(source, "field 'lattice_samples' must be true or false, got " + lattice->dump());
+    file.latticeSamples = lattice->get<bool>();
+  }
   if (const auto relax = root.find("relax"); relax != root.end()) {
     if (!relax->is_boolean()) fail(source, "field 'relax' must be true or false, got " + relax->dump());
     file.relax = relax->get<bool>();

@@ -61,24 +61,29 @@ TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersRow) {
   EXPECT_EQ(displacement["dense_open_edges"], 0);
 }
 
-// The Stanford bunny's strokes ask for a relaxation 0.6 of the way from an isometry to a
-// conformal map: within the paper's bunny row for area distortion and distance (Table 2: angle
-// 1.01, area 1.13, Hausdorff 0.0072), flip-free; the angle is not (see README).
-TEST(ContentBake, StanfordBunnyIsFlipFreeAndWithinThePapersAreaAndDistance) {
+// The Stanford bunny's polycube is the automatic one at 800 squares; its strokes.json gives two
+// ear loops, asks for the lattice vertices as samples beside them, and for the barrier's
+// relaxation 0.92 of the way from an isometry to a conformal map: within the paper's bunny row
+// (Table 2: angle 1.01, area 1.13, Hausdorff 0.0072) on every number, flip-free.
+TEST(ContentBake, StanfordBunnyMeetsThePapersBunnyRow) {
   const nlohmann::json r = bake(freshDir("stanford-bunny"),
                                 {"--mesh", (kContent / "meshes" / "stanford-bunny.obj").string(), "--fill-holes",
                                  "--polycube", (kContent / "stanford-bunny.polycube.json").string(), "--strokes",
                                  (kContent / "stanford-bunny.strokes.json").string(), "--levels", "5"});
   ASSERT_FALSE(r.is_null());
+  EXPECT_EQ(r["strokes"]["lattice_samples"], true);
   const auto& map = r["polycube_map"];
   EXPECT_EQ(map["relaxed"], true);
-  EXPECT_EQ(map["relax_conformal"], 0.8);
+  EXPECT_EQ(map["relax_conformal"], 0.92);
   EXPECT_EQ(map["relax_injective"], true);
+  EXPECT_GT(map["lattice_samples_kept"].get<int>(), 100);
   EXPECT_EQ(map["flipped_elements"], 0);
-  // Measured 2026-12-17: angle 1.035, area 1.117, map 0.0031, dense surface 0.0056. Without the
-  // relaxation: 1.181, 1.276, 0.0035; relaxed without the barrier at blend 0.6: 1.045, 1.098.
+  // Measured 2026-12-19: angle 1.0076, area 1.1191, map 0.0019, dense surface 0.0019. The
+  // bunny-small polycube (200 squares) and five loops it had before: 1.032, 1.116, 0.0024; this
+  // polycube with those loops' polycube side re-placed: 1.014, 1.125 (at 0.9); with no strokes: 1.0081,
+  // 1.1255 (at 0.91).
   EXPECT_LT(map["area_distortion"].get<double>(), 1.13);
-  EXPECT_LT(map["angle_distortion"].get<double>(), 1.042);
+  EXPECT_LT(map["angle_distortion"].get<double>(), 1.01);
   EXPECT_LT(map["hausdorff"].get<double>(), 0.0072);
   const auto& displacement = r["displacement"];
   EXPECT_LT(displacement["hausdorff"].get<double>(), 0.0072);

@@ -71,6 +71,17 @@ TEST(Strokes, LatticePairingIsClosestUnlessTheFileSaysNormal) {
             std::string::npos);
 }
 
+TEST(Strokes, LatticeSamplesAreOffUnlessTheFileAsks) {
+  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").latticeSamples);
+  EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "lattice_samples": true})", "s.json")
+                  .latticeSamples);
+  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "lattice_samples": false})", "s.json")
+                   .latticeSamples);
+  EXPECT_NE(parseError(R"({"format": "cubist-strokes", "version": 1, "lattice_samples": "yes"})")
+                .find("strokes.json: field 'lattice_samples' must be true or false"),
+            std::string::npos);
+}
+
 TEST(Strokes, StretchIsUnsetUnlessTheFileGivesIt) {
   EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").stretch.has_value());
   EXPECT_EQ(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "stretch": 9})", "s.json").stretch, 9);

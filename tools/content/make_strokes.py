@@ -6,8 +6,9 @@ pairs correspond in order and direction.
   make_strokes.py RECIPE.json -o OUT.strokes.json
 
 Recipe: {"mesh": "...", "polycube": "...polycube.json", "stretch": N, "relax": true|false,
-"relax_conformal": X, "relax_injective": true|false (each optional, copied into the output: the map settings these strokes
-were placed for), "strokes": [...]}; a stroke is
+"relax_conformal": X, "relax_injective": true|false, "lattice_pairing": "closest"|"normal",
+"lattice_samples": true|false (each optional, copied into the output: the map settings these
+strokes were placed for), "strokes": [...]}; a stroke is
   {"name": N, "type": "loop", "axis": "y", "at": W, "region": [[lo, hi], [lo, hi]],
    "rect": [[lo, hi], [lo, hi]], "n": 8, "pc_at": W2}
       closed loop in the plane axis = W (pc_at for the polycube, default W): on the mesh
@@ -22,6 +23,12 @@ were placed for), "strokes": [...]}; a stroke is
       shape; on both sides the n points are at equal angles in coordinates normalised by
       the cross-section's extent (so a wide section matches a wide section), and the
       polycube point is where the ray from the section's centroid leaves the cells.
+  {"name": N, "type": "traced", "axis": "y", "mesh": [[x, y, z], ...], "pc_at": W}
+      closed loop through the given mesh points (a cross-section traced by hand, in order);
+      the polycube point for each is where the ray from the centroid of the polycube's
+      cross-section at pc_at (default: the points' mean height; the connected cells there
+      nearest the points' centroid), in the direction of the mesh point from the points'
+      centroid, leaves the cells.
   {"name": N, "type": "meridian", "loops": [L1, L2, ...], "at": F}
       open stroke through the point at turn fraction F (0..1, rounded to a point index) of
       each named slice/loop, in order: it crosses every one of them at one of their points.
@@ -163,6 +170,54 @@ def slice_loop(verts, cells, origin, cell, s):
     return mesh, poly
 
 
+def traced_loop(cells, origin, cell, s):
+    a = 'xyz'.index(s['axis'])
+    b, c = others(a)
+    mesh = s['mesh']
+    pat = s.get('pc_at', sum(q[a] for q in mesh) / len(mesh))
+    k = int(math.floor((pat - origin[a]) / cell))
+    section = {(cl[b], cl[c]) for cl in cells if cl[a] == k}
+    if not section:
+        sys.exit('stroke %s: no polycube cells in its section' % s['name'])
+    mb = sum(q[b] for q in mesh) / len(mesh)
+    mc = sum(q[c] for q in mesh) / len(mesh)
+    key = (int(math.floor((mb - origin[b]) / cell)), int(math.floor((mc - origin[c]) / cell)))
+    seed = min(section, key=lambda q: (q[0] - key[0]) ** 2 + (q[1] - key[1]) ** 2)
+    part, todo = {seed}, [seed]
+    while todo:
+        q = todo.pop()
+        for d in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+            n = (q[0] + d[0], q[1] + d[1])
+            if n in section and n not in part:
+                part.add(n)
+                todo.append(n)
+    pb = origin[b] + cell * (sum(q[0] for q in part) / len(part) + 0.5)
+    pc = origin[c] + cell * (sum(q[1] for q in part) / len(part) + 0.5)
+
+    def inside(xb, xc):
+        return (int(math.floor((xb - origin[b]) / cell)), int(math.floor((xc - origin[c]) / cell))) in part
+
+    if not inside(pb, pc):
+        sys.exit('stroke %s: the polycube section is not star-shaped around its centroid' % s['name'])
+    poly = []
+    for q in mesh:
+        db, dc = q[b] - mb, q[c] - mc
+        t0, step = 0.0, 0.02 * cell / math.hypot(db, dc)
+        while inside(pb + (t0 + step) * db, pc + (t0 + step) * dc):
+            t0 += step
+        t1 = t0 + step
+        for _ in range(40):
+            tm = (t0 + t1) / 2
+            if inside(pb + tm * db, pc + tm * dc):
+                t0 = tm
+            else:
+                t1 = tm
+        p = [0.0, 0.0, 0.0]
+        p[a], p[b], p[c] = pat, pb + t0 * db, pc + t0 * dc
+        poly.append([round(x, 6) for x in p])
+    return [list(q) for q in mesh], poly
+
+
 def line(verts, cells, origin, cell, s):
     sign = -1 if s['dir'][0] == '-' else 1
     a = 'xyz'.index(s['dir'][-1])
@@ -211,6 +266,8 @@ def main():
             m, p = loop(verts, s)
         elif s['type'] == 'slice':
             m, p = slice_loop(verts, cells, d['origin'], d['cell_size'], s)
+        elif s['type'] == 'traced':
+            m, p = traced_loop(cells, d['origin'], d['cell_size'], s)
         elif s['type'] == 'meridian':
             m, p = [], []
             for name in s['loops']:
@@ -221,9 +278,13 @@ def main():
         else:
             m, p = line(verts, cells, d['origin'], d['cell_size'], s)
         made[s['name']] = (m, p)
-        out.append((s['name'], s['type'] in ('loop', 'slice'), m, p))
+        out.append((s['name'], s['type'] in ('loop', 'slice', 'traced'), m, p))
     with open(o.output, 'w') as f:
         f.write('{\n  "format": "cubist-strokes", "version": 1,\n')
+        if 'lattice_pairing' in r:
+            f.write('  "lattice_pairing": %s,\n' % json.dumps(r['lattice_pairing']))
+        if 'lattice_samples' in r:
+            f.write('  "lattice_samples": %s,\n' % ('true' if r['lattice_samples'] else 'false'))
         if 'relax' in r:
             f.write('  "relax": %s,\n' % ('true' if r['relax'] else 'false'))
         if 'relax_conformal' in r:

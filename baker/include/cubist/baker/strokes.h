@@ -46,6 +46,11 @@ struct StrokeFile {
   // vertices are paired with M where they serve as samples (PolycubeMapOptions::
   // latticeAlongNormals). Automatic bakes write "normal"; an addition to DESIGN.md's contract.
   bool latticeAlongNormals = false;
+  // Optional "lattice_samples": true adds the lattice vertices, paired that way, as samples beside
+  // the strokes (cubist-bake --lattice-samples), where a file's strokes pin a few features and
+  // the lattice the rest; without strokes they are the samples anyway. An addition to
+  // DESIGN.md's contract.
+  bool latticeSamples = false;
   // Optional "relax": true asks the bake to relax phi toward an isometry (cubist-bake --relax;
   // --no-relax overrides it). Automatic bakes write true: their polycube lies within a cell of
   // M, so there is nothing for the relaxation to slide off. An addition to DESIGN.md's contract.
