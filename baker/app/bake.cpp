@@ -3,6 +3,7 @@
 #include <xxhash.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <iterator>
 
@@ -267,6 +268,8 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
       {"chart_repair_trials", map.chartRepair.trials},
       {"untangle_rounds", map.untangle.rounds},
       {"untangle_energy_rounds", map.untangle.energyRounds},
+      {"untangle_energy_skipped", map.untangle.energySkipped},
+      {"untangle_skipped", map.untangle.skipped},
       {"untangle_flips_before", map.untangle.flipsBefore},
       {"stroke_segments", map.segmentation.strokeSegments},
       {"paths_kept", map.segmentation.pathsKept},
@@ -484,6 +487,11 @@ void runBake(const BakeOptions& options) {
   mapOptions.debugDir = options.debugDir;
   const PolycubeMapResult map = buildPolycubeMap(strokes, polycube, surface, mapOptions, strokesName, &timer);
   report["polycube_map"] = mapReport(mapOptions, map);
+  if (map.untangle.skipped)  // the bake goes on: its report and asset show the folded map
+    std::fprintf(stderr,
+                 "cubist-bake: warning: %s: the map folds %zu grid triangles, too many to untangle (over %zu); "
+                 "add strokes where the mesh's parts meet, or \"lattice_samples\": true\n",
+                 strokesName.c_str(), map.untangle.flipsBefore, mapOptions.untangling.maxFolds);
   if (options.exportGrid) writeObj(*options.exportGrid, mappedGrid(map.grid, map.map));
 
   timer.begin("base mesh");

@@ -251,6 +251,10 @@ UntangleResult untanglePass(const TriangleMesh& mesh, const GridSurface& grid, M
   std::vector<uint32_t> flipped = flippedGridTriangles(mesh, grid, map);
   result.flipsBefore = result.flipsAfter = flipped.size();
   if (flipped.empty()) return result;
+  if (flipped.size() > options.maxFolds) {
+    result.skipped = true;
+    return result;
+  }
 
   const std::size_t n = map.position.size();
   const Adjacency neighbours = detail::gridEdgeNeighbours(grid);
@@ -283,6 +287,10 @@ UntangleResult untanglePass(const TriangleMesh& mesh, const GridSurface& grid, M
     map = best;
     flipped = flippedGridTriangles(mesh, grid, map);
     const std::vector<uint32_t> region = foldRegion(grid, neighbours, flipped, options.energyRings + round, inRegion, held);
+    if (region.size() > options.energyMaxRegion) {  // each later round's is larger
+      result.energySkipped = true;
+      break;
+    }
     const auto badAround = [&] {  // each triangle once per corner in the region
       std::size_t bad = 0;
       for (uint32_t v : region) bad += repair.badAt(v);
@@ -309,11 +317,12 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
   // A pass from what the last one left: its fold regions are smaller, and the energy starts
   // from there (after their captures, the zero-input knight's folds: 2 after one pass, 1 after
   // two; the armadillo's: 6, then none).
-  for (int pass = 1; pass < options.passes && result.flipsAfter > 0; ++pass) {
+  for (int pass = 1; pass < options.passes && result.flipsAfter > 0 && !result.skipped; ++pass) {
     const UntangleResult again = untanglePass(mesh, grid, map, options, held);
     if (again.flipsAfter >= result.flipsAfter) break;
     result.rounds = again.rounds;
     result.energyRounds = again.energyRounds;
+    result.energySkipped = result.energySkipped || again.energySkipped;
     result.flipsAfter = again.flipsAfter;
     result.passes = pass + 1;
   }
@@ -338,7 +347,7 @@ SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurf
   const std::vector<uint32_t> turned = unfoldedFlips(mesh, grid, map).flipped;
   const std::vector<uint32_t> chord = flippedGridTriangles(mesh, grid, map);
   result.before = result.after = countEither(chord, turned);
-  if (turned.empty()) return result;
+  if (turned.empty() || turned.size() > options.maxFolds) return result;
   const MapSamples start = map;
   {
     const Adjacency neighbours = detail::gridEdgeNeighbours(grid);

@@ -359,9 +359,22 @@ TEST(PolycubeMap, UntanglingOpensATurnedOverPatch) {
   cubist::UntangleOptions nothing = energyOnly;
   nothing.energyRounds = 0;
   EXPECT_EQ(cubist::untangleMap(none.mesh, grid, without, nothing).flipsAfter, flips);
+  // More folds than the untangling takes on, or a region larger than the energy's: left as is.
+  cubist::UntangleOptions fewFolds = energyOnly, smallRegion = energyOnly;
+  fewFolds.maxFolds = flips - 1;
+  smallRegion.energyMaxRegion = 10;
+  for (const cubist::UntangleOptions* capped : {&fewFolds, &smallRegion}) {
+    cubist::MapSamples left = turned;
+    const cubist::UntangleResult c = cubist::untangleMap(none.mesh, grid, left, *capped);
+    EXPECT_EQ(c.flipsAfter, flips);
+    EXPECT_EQ(c.skipped, capped == &fewFolds);
+    EXPECT_EQ(c.energySkipped, capped == &smallRegion);
+    EXPECT_EQ(left.position, turned.position);
+  }
   const cubist::UntangleResult u = cubist::untangleMap(none.mesh, grid, result.map, energyOnly);
   std::printf("turned over: %zu flips, %zu after the energy's %d rounds\n", flips, u.flipsAfter, u.energyRounds);
   EXPECT_EQ(u.flipsAfter, 0u);
+  EXPECT_FALSE(u.skipped || u.energySkipped);
   EXPECT_EQ(cubist::flippedGridTriangles(none.mesh, grid, result.map).size(), 0u);
   const double scale = cubist::gridAreaScale(grid, result.map);
   double worst = 0.0;

@@ -141,6 +141,11 @@ std::size_t releaseFoldedCaptures(const TriangleMesh& mesh, const GridSurface& g
 // before the repair runs again. The round with the fewest flips is kept (none if no round has
 // fewer); few rounds, because wide regions of strong smoothing slide the grid off small features.
 struct UntangleOptions {
+  // A map with more folds than this is left as it is (UntangleResult::skipped): the untangling
+  // repairs local tangles, a few hundred at most in every content and zero-input bake, and its
+  // cost grows with them (the Stanford bunny's 800-square polycube with only its two ear loops:
+  // 20,869 folds on S_3, 8 s a pass, then 42,000 on S_5, minutes each).
+  std::size_t maxFolds = 3000;
   int maxRounds = 4;
   int firstRings = 2;
   int stepsPerRound = 40;
@@ -150,6 +155,11 @@ struct UntangleOptions {
   // the folds and energyRings (+1 per round) rings around them; 0: none.
   int energyRounds = 3;
   int energyRings = 2;
+  // A round whose region has more grid vertices than this is not run: the energy is for local
+  // tangles (every content and zero-input bake's region has under 600), and it costs up to
+  // 200 x 20 Gauss-Seidel sweeps of the region (the Stanford bunny's 800-square polycube with
+  // only its two ear loops: 5,188 folds, a region of 15,888, over 12 minutes without an end).
+  std::size_t energyMaxRegion = 2000;
   // All of that again from where it left off, while each pass leaves fewer folds.
   int passes = 2;
 };
@@ -157,6 +167,8 @@ struct UntangleResult {
   int passes = 1;  // that lowered the folds
   int rounds = 0;  // of the kept map (in its last pass)
   int energyRounds = 0;  // of the foldover-free energy that the kept map had
+  bool energySkipped = false;  // a round's region was over energyMaxRegion
+  bool skipped = false;        // more folds than maxFolds: nothing done
   std::size_t flipsBefore = 0, flipsAfter = 0;
 };
 // `held`: per grid vertex, whether it stays where it is (empty: none).
