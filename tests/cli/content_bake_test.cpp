@@ -90,6 +90,28 @@ TEST(ContentBake, StanfordBunnyMeetsThePapersBunnyRow) {
   EXPECT_EQ(displacement["dense_open_edges"], 0);
 }
 
+// The bunny's ear loops alone, without the lattice beside them, leave a map folded all over
+// (the body one patch with two holes, cut by paths between the loops' samples): the untangling
+// leaves it as it is instead of working on it for minutes a pass, and cubist-bake says so.
+TEST(ContentBake, AMapFoldedAllOverIsReportedNotUntangled) {
+  const fs::path dir = freshDir("ears-only");
+  nlohmann::json strokes;
+  std::ifstream(kContent / "stanford-bunny.strokes.json") >> strokes;
+  strokes.erase("lattice_samples");
+  std::ofstream(dir / "ears.strokes.json") << strokes.dump(1);
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kContent / "meshes" / "stanford-bunny.obj").string(),
+                                  "--fill-holes", "--polycube", (kContent / "stanford-bunny.polycube.json").string(),
+                                  "--strokes", (dir / "ears.strokes.json").string(), "--levels", "5", "-o",
+                                  (dir / "out.cubist").string(), "--report", (dir / "report.json").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_NE(result.output.find("ears.strokes.json: the map folds"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("too many to untangle"), std::string::npos) << result.output;
+  std::ifstream in(dir / "report.json");
+  const nlohmann::json map = nlohmann::json::parse(in)["polycube_map"];
+  EXPECT_EQ(map["untangle_skipped"], true);
+  EXPECT_GT(map["flipped_elements"].get<int>(), 3000);  // measured 328,039
+}
+
 // strokes.json's "stretch" is the default; --stretch overrides it (bunny-small, 3 levels).
 TEST(ContentBake, StretchComesFromTheStrokesUnlessGiven) {
   const fs::path dir = freshDir("stretch");
