@@ -333,9 +333,6 @@ TEST(PolycubeMap, ConformalRelaxationTradesAreaForAngles) {
   EXPECT_GT(conformal.areaDistortion, isometric.areaDistortion + 0.01);
 }
 
-// A face of the cube told to grow (its target scale 4 times the rest's) squeezes the faces
-// around it: the as-rigid-as-possible energy stays finite as a triangle collapses, so some
-// fold; the barrier's grows without bound, so none does.
 // A patch of the grid turned over (its inner vertices mirrored across its middle), opened by the
 // foldover-free energy alone (no vertex moves, no Laplacian rounds) from the patch's edge
 // inwards, without slivers. In the pipeline it takes the folds those leave: the zero-input
@@ -516,6 +513,9 @@ TEST(PolycubeMap, CaptureBringsChordsThroughTheInsideOntoTheSurface) {
   EXPECT_EQ(cubist::flippedGridTriangles(none.mesh, result.grid, captured).size(), 0u);
 }
 
+// A face of the cube told to grow (its target scale 4 times the rest's) squeezes the faces
+// around it: the as-rigid-as-possible energy stays finite as a triangle collapses, so some
+// fold; the barrier's grows without bound, so none does.
 TEST(PolycubeMap, InjectiveRelaxationFoldsNothingWhereARAPFolds) {
   const auto [cube, surface, none] = cubeOntoSphere();
   cubist::PolycubeMapOptions options;

@@ -93,6 +93,22 @@ def loop(verts, s):
     return mesh, poly
 
 
+def ray_exit(inside, pb, pc, db, dc, cell):
+    """How far along (db, dc) from (pb, pc) the ray leaves the cells `inside` says are filled:
+    stepped a fiftieth of a cell at a time, then bisected."""
+    t0, step = 0.0, 0.02 * cell / math.hypot(db, dc)
+    while inside(pb + (t0 + step) * db, pc + (t0 + step) * dc):
+        t0 += step
+    t1 = t0 + step
+    for _ in range(40):
+        tm = (t0 + t1) / 2
+        if inside(pb + tm * db, pc + tm * dc):
+            t0 = tm
+        else:
+            t1 = tm
+    return t0
+
+
 def slice_loop(verts, cells, origin, cell, s):
     a = 'xyz'.index(s['axis'])
     b, c = others(a)
@@ -147,16 +163,7 @@ def slice_loop(verts, cells, origin, cell, s):
                 best = (key, v)
         mesh.append([round(x, 6) for x in best[1]])
         db, dc = math.cos(th) * phb, math.sin(th) * phc
-        t0, step = 0.0, 0.02 * cell / math.hypot(db, dc)
-        while inside(pb + (t0 + step) * db, pc + (t0 + step) * dc):
-            t0 += step
-        t1 = t0 + step
-        for _ in range(40):
-            tm = (t0 + t1) / 2
-            if inside(pb + tm * db, pc + tm * dc):
-                t0 = tm
-            else:
-                t1 = tm
+        t0 = ray_exit(inside, pb, pc, db, dc, cell)
         p = [0.0, 0.0, 0.0]
         p[a] = origin[a] + cell * (k + 0.5) if s.get('pc_mid', False) else pat
         p[b] = pb + t0 * db
@@ -202,16 +209,7 @@ def traced_loop(cells, origin, cell, s):
     poly = []
     for q in mesh:
         db, dc = q[b] - mb, q[c] - mc
-        t0, step = 0.0, 0.02 * cell / math.hypot(db, dc)
-        while inside(pb + (t0 + step) * db, pc + (t0 + step) * dc):
-            t0 += step
-        t1 = t0 + step
-        for _ in range(40):
-            tm = (t0 + t1) / 2
-            if inside(pb + tm * db, pc + tm * dc):
-                t0 = tm
-            else:
-                t1 = tm
+        t0 = ray_exit(inside, pb, pc, db, dc, cell)
         p = [0.0, 0.0, 0.0]
         p[a], p[b], p[c] = pat, pb + t0 * db, pc + t0 * dc
         poly.append([round(x, 6) for x in p])
