@@ -429,11 +429,13 @@ void runBake(const BakeOptions& options) {
     report["polycube"]["target_squares"] = options.automaticBaseFaces;
     report["polycube"]["voxelisation_attempts"] = autoPolycube.attempts;
     report["polycube"]["align"] = options.automaticAlignPca ? "pca" : "none";
+    report["polycube"]["thin_parts_separated"] = autoPolycube.thinPartLoops.size();
   }
 
   const TriangleMesh polycubeTriangles = triangulate(surface.mesh);
   timer.begin("load strokes");
-  const AutoStrokes autoStrokes = automatic ? automaticStrokes(loaded.mesh, polycubeTriangles, m.genus, polycube.rotation) : AutoStrokes{};
+  const AutoStrokes autoStrokes = automatic ? automaticStrokes(loaded.mesh, polycubeTriangles, m.genus, polycube.rotation, autoPolycube.thinPartLoops)
+                : AutoStrokes{};
   const StrokeInput strokeInput =
       loadStrokeInput(options, {options.strokesPath, automatic ? &autoStrokes.json : nullptr}, loaded.mesh,
                       polycubeTriangles, m.genus, polycube);

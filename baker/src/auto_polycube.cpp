@@ -11,27 +11,13 @@
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "cubist/baker/surface_graph.h"
 #include "cubist/engine/error.h"
+#include "glued_parts.h"
+#include "voxels.h"
 
 namespace cubist {
 namespace {
-
-// Filled cells on a lattice with an empty border at least one cell wide.
-struct Voxels {
-  glm::ivec3 dims{0};
-  std::vector<uint8_t> filled;
-
-  std::size_t index(const glm::ivec3& c) const { return (std::size_t(c.z) * std::size_t(dims.y) + std::size_t(c.y)) * std::size_t(dims.x) + std::size_t(c.x); }
-  bool inside(const glm::ivec3& c) const { return glm::all(glm::greaterThanEqual(c, glm::ivec3(0))) && glm::all(glm::lessThan(c, dims)); }
-  bool at(const glm::ivec3& c) const { return inside(c) && filled[index(c)] != 0; }
-  glm::ivec3 cell(std::size_t i) const {
-    const int x = int(i % std::size_t(dims.x)), y = int((i / std::size_t(dims.x)) % std::size_t(dims.y));
-    return {x, y, int(i / (std::size_t(dims.x) * std::size_t(dims.y)))};
-  }
-};
-
-constexpr std::array<glm::ivec3, 6> kFaceSteps = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0), glm::ivec3(0, 1, 0),
-                                                  glm::ivec3(0, -1, 0), glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)};
 
 // Labels the face-connected components of cells whose filled state is `state`.
 std::vector<int> components(const Voxels& v, bool state, int& count) {
@@ -246,37 +232,14 @@ struct Attempt {
   int genus = -1;
   std::size_t squares = 0;
   Polycube polycube;
+  std::vector<ThinPartLoop> thinPartLoops;
 };
 
-Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, double cellSize, const glm::dmat3& rotation,
-                    int thinPartReach) {
-  std::vector<glm::dvec3> local;  // M in the lattice's frame
-  for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
-  const BoundingBox box = boundingBox(local);
-  Voxels v;
-  v.dims = glm::ivec3(glm::ceil((box.max - box.min) / cellSize)) + 2;
-  const glm::dvec3 centre = 0.5 * (box.min + box.max);
-  const glm::dvec3 origin = rotation * (centre - 0.5 * cellSize * glm::dvec3(v.dims));
-  v.filled = voxelise(query, origin, cellSize, v.dims, rotation);
-  coverVertices(v, mesh, origin, cellSize, rotation);
-  // Mending first joins the covering cells to the body through their edge and corner contacts.
-  for (int pass = 0; pass < 64 && mendContacts(v); ++pass) {}
-  keepOnePieceWithoutCavities(v);
-  for (int pass = 0; pass < 64 && mendContacts(v); ++pass) keepOnePieceWithoutCavities(v);
-  const std::vector<uint8_t> onSurface =
-      thinPartReach > 0 ? cellsOnSurface(v, mesh, origin, cellSize, rotation) : std::vector<uint8_t>{};
-  for (int round = 0; round < 4 && thinPartReach > 0 &&
-                      connectThinParts(v, mesh, onSurface, origin, cellSize, rotation, thinPartReach);
-       ++round) {
-    for (int pass = 0; pass < 64 && mendContacts(v); ++pass) {}
-    keepOnePieceWithoutCavities(v);
-    for (int pass = 0; pass < 64 && mendContacts(v); ++pass) keepOnePieceWithoutCavities(v);
-  }
-
+Attempt attemptOf(const Voxels& v, const LatticeFrame& frame) {
   Attempt attempt;
-  attempt.polycube.cellSize = cellSize;
-  attempt.polycube.origin = origin;
-  attempt.polycube.rotation = rotation;
+  attempt.polycube.cellSize = frame.cellSize;
+  attempt.polycube.origin = frame.origin;
+  attempt.polycube.rotation = frame.rotation;
   for (std::size_t i = 0; i < v.filled.size(); ++i)
     if (v.filled[i]) attempt.polycube.cells.push_back(v.cell(i));
   if (attempt.polycube.cells.empty()) return attempt;
@@ -291,6 +254,54 @@ Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, double 
     attempt.valid = false;  // contacts the mending could not remove at this size
   }
   return attempt;
+}
+
+void mendAndKeepOnePiece(Voxels& v) {
+  // Mending first joins the covering cells to the body through their edge and corner contacts.
+  for (int pass = 0; pass < 64 && mendContacts(v); ++pass) {}
+  keepOnePieceWithoutCavities(v);
+  for (int pass = 0; pass < 64 && mendContacts(v); ++pass) keepOnePieceWithoutCavities(v);
+}
+
+// Glued parts separated (glued_parts.h) where that leaves a valid polycube of the mesh's genus
+// in one piece; otherwise the voxels as they are.
+Attempt separatedAttempt(const Voxels& v, const TriangleMesh& mesh, const SurfaceGraph& graph, const SurfaceQuery& query,
+                         const LatticeFrame& frame, int genus) {
+  const std::vector<GluedPart> parts = findGluedParts(v, mesh, graph, query, frame);
+  if (!parts.empty()) {
+    Voxels separated = v;
+    separateGluedParts(separated, parts);
+    const Voxels before = separated;
+    keepOnePieceWithoutCavities(separated);
+    if (separated.filled == before.filled) {
+      Attempt attempt = attemptOf(separated, frame);
+      if (attempt.valid && attempt.genus == genus) {
+        for (const GluedPart& p : parts) attempt.thinPartLoops.push_back(p.loop);
+        return attempt;
+      }
+    }
+  }
+  return attemptOf(v, frame);
+}
+
+Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, const SurfaceGraph& graph, double cellSize,
+                    const glm::dmat3& rotation, int genus, const AutoPolycubeOptions& options) {
+  std::vector<glm::dvec3> local;  // M in the lattice's frame
+  for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
+  const BoundingBox box = boundingBox(local);
+  Voxels v;
+  v.dims = glm::ivec3(glm::ceil((box.max - box.min) / cellSize)) + 2;
+  const glm::dvec3 centre = 0.5 * (box.min + box.max);
+  const glm::dvec3 origin = rotation * (centre - 0.5 * cellSize * glm::dvec3(v.dims));
+  v.filled = voxelise(query, origin, cellSize, v.dims, rotation);
+  coverVertices(v, mesh, origin, cellSize, rotation);
+  mendAndKeepOnePiece(v);
+  const int reach = options.thinPartReach;
+  const std::vector<uint8_t> onSurface = reach > 0 ? cellsOnSurface(v, mesh, origin, cellSize, rotation) : std::vector<uint8_t>{};
+  for (int round = 0; round < 4 && reach > 0 && connectThinParts(v, mesh, onSurface, origin, cellSize, rotation, reach); ++round)
+    mendAndKeepOnePiece(v);
+  const LatticeFrame frame{origin, cellSize, rotation};
+  return options.separateGluedParts ? separatedAttempt(v, mesh, graph, query, frame, genus) : attemptOf(v, frame);
 }
 
 }  // namespace
@@ -406,8 +417,9 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
   AutoPolycube best;
   double bestError = std::numeric_limits<double>::infinity();
   int lastGenus = -1;
+  const SurfaceGraph graph(mesh);
   for (int attempt = 1; attempt <= options.maxAttempts; ++attempt) {
-    const Attempt a = tryCellSize(mesh, query, cellSize, rotation, options.thinPartReach);
+    const Attempt a = tryCellSize(mesh, query, graph, cellSize, rotation, genus, options);
     lastGenus = a.genus;
     if (!a.valid || a.genus != genus) {
       cellSize *= 0.85;  // finer cells keep thin parts and narrow tunnels
@@ -417,7 +429,7 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
     const double error = std::abs(std::log(ratio));
     if (error < bestError) {
       bestError = error;
-      best = {a.polycube, polycubeJson(a.polycube), a.squares, attempt};
+      best = {a.polycube, polycubeJson(a.polycube), a.squares, attempt, a.thinPartLoops};
     }
     if (error < std::log(1.25)) break;
     cellSize *= std::sqrt(ratio);
@@ -430,8 +442,12 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
 }
 
 AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus,
-                             const glm::dmat3& rotation) {
-  AutoStrokes out;
+                             const glm::dmat3& rotation, const std::vector<ThinPartLoop>& thinPartLoops) {
+  const auto point = [](const glm::dvec3& q) {
+    char text[128];
+    std::snprintf(text, sizeof text, "[%.17g, %.17g, %.17g]", q.x, q.y, q.z);
+    return std::string(text);
+  };
   std::string controls;
   if (genus > 0) {
     std::vector<glm::dvec3> local;
@@ -448,20 +464,28 @@ AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polyc
     for (uint32_t v : {low, high}) {
       const glm::dvec3 m = mesh.positions[v];
       const glm::dvec3 p = onPolycube.closestPoint(m)->point;
-      out.file.controlPoints.push_back({m, p});
-      const auto point = [](const glm::dvec3& q) {
-        char text[128];
-        std::snprintf(text, sizeof text, "[%.17g, %.17g, %.17g]", q.x, q.y, q.z);
-        return std::string(text);
-      };
       controls += std::string(controls.empty() ? "\n    " : ",\n    ") + "{\"mesh\": " + point(m) +
                   ", \"polycube\": " + point(p) + "}";
     }
   }
+  std::string strokes;
+  for (std::size_t k = 0; k < thinPartLoops.size(); ++k) {
+    const auto points = [&](const std::vector<glm::dvec3>& ps) {
+      std::string out;
+      for (std::size_t i = 0; i < ps.size(); ++i) out += (i == 0 ? "" : ", ") + point(ps[i]);
+      return out;
+    };
+    strokes += std::string(k == 0 ? "\n    " : ",\n    ") + "{\"name\": \"thin part " + std::to_string(k + 1) +
+               "\", \"closed\": true,\n     \"mesh\": [" + points(thinPartLoops[k].meshPoints) +
+               "],\n     \"polycube\": [" + points(thinPartLoops[k].polycubePoints) + "]}";
+  }
   // The lattice vertices of a voxel polycube lie within a cell of M: pair them along normals,
-  // and relax the map (nothing to slide off).
-  out.json = "{\n  \"format\": \"cubist-strokes\", \"version\": 1,\n  \"lattice_pairing\": \"normal\", \"relax\": true,\n  \"control_points\": [" + controls +
-             (controls.empty() ? "" : "\n  ") + "],\n  \"strokes\": []\n}\n";
+  // keep them beside a thin part's stroke, and relax the map (nothing to slide off).
+  AutoStrokes out;
+  out.json = "{\n  \"format\": \"cubist-strokes\", \"version\": 1,\n  \"lattice_pairing\": \"normal\", " +
+             std::string(strokes.empty() ? "" : "\"lattice_samples\": true, ") + "\"relax\": true,\n  \"control_points\": [" +
+             controls + (controls.empty() ? "" : "\n  ") + "],\n  \"strokes\": [" + strokes + (strokes.empty() ? "" : "\n  ") +
+             "]\n}\n";
   out.file = parseStrokes(out.json, "automatic strokes");
   return out;
 }

@@ -12,6 +12,7 @@
 // of cells along M. Not yet done: simplifying the voxels toward fewer, larger runs.
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "cubist/baker/surface_query.h"
 #include "cubist/baker/strokes.h"
@@ -29,6 +30,16 @@ struct AutoPolycubeOptions {
   // Mesh vertices with no filled cell within this many cells are joined to the body by a run
   // of cells along M (thin parts such as legs; see connectThinParts); 0: none joined.
   int thinPartReach = 2;
+  // Give a thin part that hangs less than a cell from the body, far from it along M (the cow's
+  // tail beside its rump), a column of its own one cell out and a stroke around it
+  // (glued_parts.h), where that keeps the polycube valid and of the mesh's genus.
+  bool separateGluedParts = true;
+};
+
+// A closed stroke around a thin part given its own column: points on M, and the points on P
+// in the same directions around the column, paired by index.
+struct ThinPartLoop {
+  std::vector<glm::dvec3> meshPoints, polycubePoints;
 };
 
 struct AutoPolycube {
@@ -36,6 +47,7 @@ struct AutoPolycube {
   std::string json;    // polycube.json
   std::size_t squares = 0;
   int attempts = 0;
+  std::vector<ThinPartLoop> thinPartLoops;  // one per separated thin part, for the strokes
 };
 
 // Throws InputError when no cell size within the attempts gives a valid polycube of the
@@ -55,14 +67,17 @@ glm::dmat3 principalAxes(const TriangleMesh& mesh);
 // polycube.json text that parses back to exactly `polycube`.
 std::string polycubeJson(const Polycube& polycube);
 
-// Correspondences for a mesh with no strokes: none for genus 0 (the lattice vertices serve),
-// and for genus > 0 two control points at the ends of M's longest bounding-box axis (in the
-// polycube's frame, `rotation`) with their nearest points on P. Returned with its strokes.json text (which parses to it).
+// Correspondences for a mesh with no strokes: the lattice vertices serve as samples, paired
+// along normals; for genus > 0 two control points at the ends of M's longest bounding-box axis
+// (in the polycube's frame, `rotation`) with their nearest points on P; and a closed stroke
+// around each separated thin part (with the lattice samples kept beside the strokes). Returned
+// with its strokes.json text (which parses to it).
 struct AutoStrokes {
   StrokeFile file;
   std::string json;
 };
 AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus,
-                             const glm::dmat3& rotation = glm::dmat3(1.0));
+                             const glm::dmat3& rotation = glm::dmat3(1.0),
+                             const std::vector<ThinPartLoop>& thinPartLoops = {});
 
 }  // namespace cubist

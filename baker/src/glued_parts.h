@@ -1,0 +1,52 @@
+#pragma once
+// A thin part of M that hangs less than a cell from the body (the zero-input cow's tail along
+// its rump) leaves no empty cell between the two: the body's cube faces there lie beside two
+// sheets of M that are near in space but far apart along M, and the map can give each face to
+// only one of them, so the part is left uncovered. Such a part is found from the body's faces
+// whose empty cell beside them holds vertices far along M from where the body's own surface
+// leaves through that face; it is separated by emptying those cells (a slot) and filling the
+// cells one step further out (a column of its own), and a closed stroke around its middle
+// pairs it with that column.
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "cubist/baker/auto_polycube.h"
+#include "cubist/engine/mesh.h"
+#include "voxels.h"
+
+namespace cubist {
+
+class SurfaceGraph;
+class SurfaceQuery;
+
+struct GluedPartOptions {
+  // A vertex in the cell beside a body face lies on another sheet when M's edge paths to it from
+  // where the body's surface crosses the face's axis are longer than this many cells.
+  double farAlongM = 4.0;
+  // Runs of such cells shorter than this along the body are left to the map (the zero-input
+  // knight has runs of two, and bakes within the numbers as it is).
+  int minRun = 3;
+  int loopPoints = 12;  // the most points on each side of a part's stroke
+};
+
+struct GluedPart {
+  glm::ivec3 away{0};              // the face step from the body toward the part
+  std::vector<glm::ivec3> slot;    // emptied: the part's cells beside the body, and filled cells
+                                   // where only the part's surface touches the body
+  std::vector<glm::ivec3> column;  // filled: the slot moved one step away, and the cell joining
+                                   // it to the body where M joins the part to it
+  std::vector<glm::ivec3> joins;   // kept: the filled cells where M joins the part to the body
+  ThinPartLoop loop;
+};
+
+// The glued parts of M at the voxel set `voxels`, each with its stroke; parts whose stroke
+// cannot be placed (no closed cross-section of M, or a column cell without four free sides)
+// are left out.
+std::vector<GluedPart> findGluedParts(const Voxels& voxels, const TriangleMesh& mesh, const SurfaceGraph& graph,
+                                      const SurfaceQuery& meshQuery, const LatticeFrame& frame,
+                                      const GluedPartOptions& options = {});
+
+void separateGluedParts(Voxels& voxels, const std::vector<GluedPart>& parts);
+
+}  // namespace cubist
