@@ -372,6 +372,39 @@ std::filesystem::path automaticStrokesPath(const std::filesystem::path& asset) {
   return asset.parent_path() / (asset.stem().string() + ".strokes.json");
 }
 
+// The automatic polycube. Where it gives thin parts columns of their own, their strokes must
+// cut M and P alike once the lattice samples are added (the segmentation says); where they do
+// not, it is built again without them, with a warning, so that a zero-input bake (or a
+// re-bake from what --polycube-only wrote) never fails on strokes the baker wrote itself.
+AutoPolycube automaticPolycube(const BakeOptions& options, const TriangleMesh& mesh, int genus) {
+  const SurfaceQuery meshQuery(mesh);
+  AutoPolycubeOptions autoOptions;
+  autoOptions.targetSquares = options.automaticBaseFaces;
+  autoOptions.alignPrincipalAxes = options.automaticAlignPca;
+  AutoPolycube result = buildAutomaticPolycube(mesh, meshQuery, genus, autoOptions);
+  if (result.thinPartLoops.empty()) return result;
+  std::string problem;
+  try {
+    const PolycubeSurface surface = buildPolycubeSurface(result.polycube, "automatic polycube");
+    const TriangleMesh triangles = triangulate(surface.mesh);
+    const AutoStrokes strokes = automaticStrokes(mesh, triangles, genus, result.polycube.rotation, result.thinPartLoops);
+    const StrokeInput input = loadStrokeInput(options, {std::nullopt, &strokes.json}, mesh, triangles, genus, result.polycube);
+    problem = segmentForMap(input.snapped, surface, mapOptionsOf(options, input)).inconsistency;
+  } catch (const InputError& error) {
+    problem = error.what();
+  }
+  if (problem.empty()) return result;
+  const std::size_t parts = result.thinPartLoops.size();
+  std::fprintf(stderr,
+               "cubist-bake: warning: the automatic strokes around %zu thin part(s) do not cut the mesh and the polycube "
+               "alike (%s); building the polycube without their columns\n",
+               parts, problem.c_str());
+  autoOptions.separateGluedParts = false;
+  result = buildAutomaticPolycube(mesh, meshQuery, genus, autoOptions);
+  result.thinPartsUnmatched = parts;
+  return result;
+}
+
 void runBake(const BakeOptions& options) {
   checkOutputFolder(options.outputPath, "-o");
   checkOutputFolder(options.reportPath, "--report");
@@ -404,14 +437,7 @@ void runBake(const BakeOptions& options) {
 
   const bool automatic = options.polycubePath.empty();
   timer.begin(automatic ? "automatic polycube" : "load polycube");
-  AutoPolycube autoPolycube;
-  if (automatic) {
-    const SurfaceQuery meshQuery(loaded.mesh);
-    AutoPolycubeOptions autoOptions;
-    autoOptions.targetSquares = options.automaticBaseFaces;
-    autoOptions.alignPrincipalAxes = options.automaticAlignPca;
-    autoPolycube = buildAutomaticPolycube(loaded.mesh, meshQuery, m.genus, autoOptions);
-  }
+  const AutoPolycube autoPolycube = automatic ? automaticPolycube(options, loaded.mesh, m.genus) : AutoPolycube{};
   const Polycube polycube = automatic ? autoPolycube.polycube : readPolycube(options.polycubePath);
   const std::string polycubeName = automatic ? "automatic polycube" : options.polycubePath.filename().string();
   const PolycubeSurface surface = buildPolycubeSurface(polycube, polycubeName);
@@ -430,6 +456,7 @@ void runBake(const BakeOptions& options) {
     report["polycube"]["voxelisation_attempts"] = autoPolycube.attempts;
     report["polycube"]["align"] = options.automaticAlignPca ? "pca" : "none";
     report["polycube"]["thin_parts_separated"] = autoPolycube.thinPartLoops.size();
+    report["polycube"]["thin_parts_unmatched"] = autoPolycube.thinPartsUnmatched;
   }
 
   const TriangleMesh polycubeTriangles = triangulate(surface.mesh);

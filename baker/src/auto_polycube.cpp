@@ -263,23 +263,40 @@ void mendAndKeepOnePiece(Voxels& v) {
   for (int pass = 0; pass < 64 && mendContacts(v); ++pass) keepOnePieceWithoutCavities(v);
 }
 
+// Whether the thin parts' strokes trace on M and on the polycube as strokes.json's are traced
+// (snapStrokes), so that the automatic strokes never fail where a file's would be refused.
+bool loopsSnap(const Attempt& attempt, const TriangleMesh& mesh) {
+  StrokeFile file;
+  for (const ThinPartLoop& loop : attempt.thinPartLoops)
+    file.strokes.push_back({"thin part", true, false, loop.meshPoints, loop.polycubePoints});
+  try {
+    snapStrokes(file, mesh, triangulate(buildPolycubeSurface(attempt.polycube, "automatic polycube").mesh));
+    return true;
+  } catch (const InputError& e) {
+    return false;
+  }
+}
+
 // Glued parts separated (glued_parts.h) where that leaves a valid polycube of the mesh's genus
 // in one piece; otherwise the voxels as they are.
 Attempt separatedAttempt(const Voxels& v, const TriangleMesh& mesh, const SurfaceGraph& graph, const SurfaceQuery& query,
                          const LatticeFrame& frame, int genus) {
   const std::vector<GluedPart> parts = findGluedParts(v, mesh, graph, query, frame);
-  if (!parts.empty()) {
+  if (parts.empty()) return attemptOf(v, frame);
+  // A tip resting on the body through more cells than its end leaves a tunnel through the slot
+  // (genus one higher): those cells go too, one at a time.
+  for (std::size_t beyondTip = 0; beyondTip <= 3; ++beyondTip) {
     Voxels separated = v;
-    separateGluedParts(separated, parts);
+    separateGluedParts(separated, parts, beyondTip);
     const Voxels before = separated;
     keepOnePieceWithoutCavities(separated);
-    if (separated.filled == before.filled) {
-      Attempt attempt = attemptOf(separated, frame);
-      if (attempt.valid && attempt.genus == genus) {
-        for (const GluedPart& p : parts) attempt.thinPartLoops.push_back(p.loop);
-        return attempt;
-      }
-    }
+    if (separated.filled != before.filled) break;  // a column left hanging in the air
+    Attempt attempt = attemptOf(separated, frame);
+    if (!attempt.valid || attempt.genus < genus) break;
+    if (attempt.genus > genus) continue;
+    for (const GluedPart& p : parts) attempt.thinPartLoops.push_back(p.loop);
+    if (loopsSnap(attempt, mesh)) return attempt;
+    break;
   }
   return attemptOf(v, frame);
 }

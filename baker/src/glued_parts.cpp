@@ -21,6 +21,7 @@ namespace cubist {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
 
 // Dijkstra over M's edges out to a radius, reusing its arrays: one search per body face.
 class BoundedSearch {
@@ -76,70 +77,92 @@ struct Context {
     return it == verticesIn.end() ? nullptr : &it->second;
   }
 
-  // M's vertices around where the body's own surface leaves the body cell along the step (the
-  // first crossing of the ray from the cell's centre), at their distances from it; none if M
-  // does not cross within a cell and a half.
-  std::vector<std::pair<uint32_t, double>> bodySurface(const glm::ivec3& body, const glm::ivec3& step) const {
-    const glm::dvec3 from = frame.world(glm::dvec3(body) + 0.5);
-    const auto hit = query.intersect(from, frame.rotation * glm::dvec3(step), 0.0, 1.5 * frame.cellSize);
+  // M's vertices around where M first crosses the ray from the cell's centre along the step
+  // within `reach` cells, at their distances from the crossing; none if it does not.
+  std::vector<std::pair<uint32_t, double>> crossing(const glm::ivec3& cell, const glm::ivec3& step, double reach) const {
+    const glm::dvec3 from = frame.world(glm::dvec3(cell) + 0.5);
+    const auto hit = query.intersect(from, frame.rotation * glm::dvec3(step), 0.0, reach * frame.cellSize);
     std::vector<std::pair<uint32_t, double>> corners;
     if (hit)
       for (uint32_t corner : mesh.triangles[hit->triangle]) corners.push_back({corner, glm::length(mesh.positions[corner] - hit->point)});
     return corners;
   }
+  // Where the body's own surface leaves a body cell along the step.
+  std::vector<std::pair<uint32_t, double>> bodySurface(const glm::ivec3& body, const glm::ivec3& step) const {
+    return crossing(body, step, 1.5);
+  }
 
-  // The vertices in cell `body + step` that lie on another sheet than the body's own surface.
-  std::vector<uint32_t> otherSheet(const glm::ivec3& body, const glm::ivec3& step) {
-    const std::vector<uint32_t>* candidates = in(body + step);
-    if (!candidates) return {};
-    const std::vector<std::pair<uint32_t, double>> sources = bodySurface(body, step);
+  // The vertices of `vertices` that the search from `sources` reaches (or does not).
+  std::vector<uint32_t> split(const std::vector<uint32_t>& vertices, const std::vector<std::pair<uint32_t, double>>& sources,
+                              bool reached) {
     if (sources.empty()) return {};
     search.run(sources, options.farAlongM * frame.cellSize);
-    std::vector<uint32_t> other;
-    for (uint32_t v : *candidates)
-      if (!search.reached(v)) other.push_back(v);
-    return other;
+    std::vector<uint32_t> out;
+    for (uint32_t v : vertices)
+      if (search.reached(v) == reached) out.push_back(v);
+    return out;
+  }
+
+  // The vertices in the empty cell `body + step` that lie on another sheet than the body's own
+  // surface: a part resting beside the body.
+  std::vector<uint32_t> otherSheet(const glm::ivec3& body, const glm::ivec3& step) {
+    const std::vector<uint32_t>* candidates = in(body + step);
+    return candidates ? split(*candidates, bodySurface(body, step), false) : std::vector<uint32_t>{};
+  }
+
+  // In the filled cell `body` beside an empty one, the vertices of the sheet that M first
+  // crosses from its centre toward the empty cell, when the cell also holds vertices far from
+  // that sheet along M: a part lying inside the body's outer cells, before its surface.
+  std::vector<uint32_t> outerSheet(const glm::ivec3& body, const glm::ivec3& step) {
+    const std::vector<uint32_t>* candidates = in(body);
+    if (!candidates) return {};
+    const auto outer = crossing(body, step, 0.5);
+    if (split(*candidates, outer, false).empty()) return {};
+    return split(*candidates, outer, true);
   }
 };
 
 int axisOf(const glm::ivec3& step) { return step.x != 0 ? 0 : (step.y != 0 ? 1 : 2); }
 
-// A closed cross-section of the part's surface, in cells: where M's triangles with every corner
-// among `part` cross the plane local[axis] = at. The longest closed chain; empty if none.
-std::vector<glm::dvec3> crossSection(const Context& ctx, const std::vector<uint8_t>& part, int axis, double at) {
-  std::map<std::pair<uint32_t, uint32_t>, std::vector<std::size_t>> segmentsAt;  // by crossed edge
-  std::vector<std::array<std::pair<uint32_t, uint32_t>, 2>> segments;
+// The part's cross-section in the slot cell as a loop of M's vertices: of the closed chains
+// where M's triangles with every corner among `near` cross the plane local[axis] = at, the one
+// whose centroid is nearest the cell's centre (inside the cell), each crossed edge replaced by
+// its end nearer the plane. Consecutive vertices then share a triangle edge, so the stroke runs
+// along M's edges. Empty if there is no such chain or its vertex loop touches itself. A
+// body's chains are open: they leave `near`.
+std::vector<uint32_t> crossSection(const Context& ctx, const std::vector<uint8_t>& near, const glm::ivec3& slot, int axis,
+                                   double at) {
+  using Edge = std::pair<uint32_t, uint32_t>;
+  std::map<Edge, std::vector<std::size_t>> segmentsAt;
+  std::vector<std::array<Edge, 2>> segments;
   const auto above = [&](uint32_t v) { return ctx.local[v][axis] >= at; };
   for (const auto& t : ctx.mesh.triangles) {
-    if (!part[t[0]] || !part[t[1]] || !part[t[2]]) continue;
-    std::array<std::pair<uint32_t, uint32_t>, 2> crossed;
+    if (!near[t[0]] || !near[t[1]] || !near[t[2]]) continue;
+    std::array<Edge, 2> crossed;
     int count = 0;
     for (int c = 0; c < 3; ++c) {
       const uint32_t a = t[std::size_t(c)], b = t[std::size_t((c + 1) % 3)];
       if (above(a) != above(b)) crossed[std::size_t(std::min(count++, 1))] = {std::min(a, b), std::max(a, b)};
     }
     if (count != 2) continue;
-    for (const auto& edge : crossed) segmentsAt[edge].push_back(segments.size());
+    for (const Edge& edge : crossed) segmentsAt[edge].push_back(segments.size());
     segments.push_back(crossed);
   }
-  const auto pointOn = [&](const std::pair<uint32_t, uint32_t>& edge) {
-    const glm::dvec3 p = ctx.local[edge.first], q = ctx.local[edge.second];
-    return glm::mix(p, q, (at - p[axis]) / (q[axis] - p[axis]));
-  };
   std::vector<uint8_t> used(segments.size(), 0);
-  std::vector<glm::dvec3> best;
+  std::vector<uint32_t> best;
+  double bestDistance = kInfinity;
   for (std::size_t start = 0; start < segments.size(); ++start) {
     if (used[start]) continue;
-    std::vector<glm::dvec3> chain;
+    std::vector<Edge> chain;
     std::size_t s = start;
-    std::pair<uint32_t, uint32_t> edge = segments[s][0];
+    Edge edge = segments[s][0];
     bool closed = false;
     while (true) {
       used[s] = 1;
-      chain.push_back(pointOn(edge));
+      chain.push_back(edge);
       edge = segments[s][0] == edge ? segments[s][1] : segments[s][0];
       const std::vector<std::size_t>& next = segmentsAt[edge];
-      if (next.size() != 2) break;  // M is closed: an open chain leaves the part
+      if (next.size() != 2) break;  // M is closed: an open chain leaves `near`
       s = next[0] == s ? next[1] : next[0];
       if (s == start) {
         closed = true;
@@ -147,34 +170,67 @@ std::vector<glm::dvec3> crossSection(const Context& ctx, const std::vector<uint8
       }
       if (used[s]) break;
     }
-    if (closed && chain.size() > best.size()) best = std::move(chain);
+    if (!closed) continue;
+    glm::dvec3 centroid(0.0);
+    for (const Edge& e : chain) centroid += glm::mix(ctx.local[e.first], ctx.local[e.second], 0.5) / double(chain.size());
+    glm::dvec3 off = centroid - (glm::dvec3(slot) + 0.5);
+    off[axis] = 0.0;
+    const double distance = std::max({std::abs(off.x), std::abs(off.y), std::abs(off.z)});
+    if (distance >= 0.5 || distance >= bestDistance) continue;
+    std::vector<uint32_t> loop;
+    for (const Edge& e : chain) {
+      const uint32_t v = std::abs(ctx.local[e.first][axis] - at) <= std::abs(ctx.local[e.second][axis] - at) ? e.first : e.second;
+      if (loop.empty() || loop.back() != v) loop.push_back(v);
+    }
+    while (loop.size() > 1 && loop.back() == loop.front()) loop.pop_back();
+    std::vector<uint32_t> sorted = loop;
+    std::sort(sorted.begin(), sorted.end());
+    if (loop.size() < 3 || std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) continue;
+    bestDistance = distance;
+    best = std::move(loop);
   }
   return best;
 }
 
-// The part's stroke, around the slot cell `slot`: its cross-section of M, and where the same
-// directions from the column cell's centre leave that cell's square.
-ThinPartLoop loopAround(const Context& ctx, const std::vector<uint8_t>& part, const glm::ivec3& slot,
-                        const glm::ivec3& away, int axis, double at) {
-  const std::vector<glm::dvec3> ring = crossSection(ctx, part, axis, at);
-  if (ring.size() < 3) return {};
+// The part's stroke around the slot cell `slot`: its cross-section's vertex loop on M, and on
+// P eight points around the column cell's square at the loop's height, from the direction of
+// the loop's first vertex and in the loop's sense.
+ThinPartLoop loopAround(const Context& ctx, const std::vector<uint8_t>& near, const glm::ivec3& slot,
+                        const glm::ivec3& away, int axis, double at, std::vector<uint32_t>& ring) {
+  ring = crossSection(ctx, near, slot, axis, at);
+  if (ring.empty() || int(ring.size()) > ctx.options.maxLoopVertices) return {};
   glm::dvec3 centroid(0.0);
-  for (const glm::dvec3& p : ring) centroid += p / double(ring.size());
-  // The ring must go around the part in this cell, not around the body.
-  if (glm::any(glm::lessThan(centroid, glm::dvec3(slot) - 0.5)) || glm::any(glm::greaterThan(centroid, glm::dvec3(slot) + 1.5)))
-    return {};
-  const int count = std::min<int>(ctx.options.loopPoints, int(ring.size()));
+  for (uint32_t v : ring) centroid += ctx.local[v] / double(ring.size());
+  // Each vertex's direction about the centroid. Where they turn one way all around (the ring is
+  // star-shaped about it, as a tail's is), each vertex is paired with where its direction leaves
+  // the column cell's square; otherwise eight points go around the square in the ring's sense.
+  const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+  std::vector<double> angle;
+  for (uint32_t v : ring) angle.push_back(std::atan2(ctx.local[v][w] - centroid[w], ctx.local[v][u] - centroid[u]));
+  double turned = 0.0;
+  bool oneWay = true;
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    double step = angle[(i + 1) % ring.size()] - angle[i];
+    step -= 2.0 * kPi * std::round(step / (2.0 * kPi));
+    if (i > 0 && (step > 0.0) != (turned > 0.0)) oneWay = false;
+    turned += step;
+  }
+  if (std::abs(turned) < kPi) return {};  // the ring does not go around its centroid
+  std::vector<double> directions;
+  if (oneWay) {
+    directions = angle;
+  } else {
+    for (int k = 0; k < 8; ++k) directions.push_back(angle[0] + (turned > 0.0 ? 1.0 : -1.0) * 2.0 * kPi * k / 8.0);
+  }
   const glm::dvec3 column = glm::dvec3(slot + away) + 0.5;
   ThinPartLoop loop;
-  for (int i = 0; i < count; ++i) {
-    const glm::dvec3 p = ring[std::size_t(i) * ring.size() / std::size_t(count)];
-    glm::dvec3 direction = p - centroid;
-    direction[axis] = 0.0;
-    const double reach = std::max({std::abs(direction.x), std::abs(direction.y), std::abs(direction.z)});
-    if (reach < 1e-9) return {};
-    glm::dvec3 q = column + direction * (0.5 / reach);
-    q[axis] = at;
-    loop.meshPoints.push_back(ctx.frame.world(p));
+  for (uint32_t v : ring) loop.meshPoints.push_back(ctx.mesh.positions[v]);
+  for (const double a : directions) {
+    glm::dvec3 direction(0.0);
+    direction[u] = std::cos(a);
+    direction[w] = std::sin(a);
+    glm::dvec3 q = column + direction * (0.5 / std::max(std::abs(direction[u]), std::abs(direction[w])));
+    q[axis] = centroid[axis];
     loop.polycubePoints.push_back(ctx.frame.world(q));
   }
   return loop;
@@ -203,31 +259,67 @@ std::vector<std::vector<glm::ivec3>> straightRuns(const Voxels& v, const std::ma
 }
 
 
-// Beyond each end of the run, past at most two more empty cells (the part comes nearer the
-// body there), the part meets a filled cell. The end nearer the body along M is where M joins
-// the part to it: the column is joined to that cell. The other is the part's tip resting on
-// the body: that cell is emptied too, so that the column hangs from the joined end only.
-void extendToTheBody(Context& ctx, GluedPart& p, const std::vector<glm::ivec3>& run, const glm::ivec3& clearest,
-                     const std::map<std::size_t, std::vector<uint32_t>>& gluedCells) {
-  ctx.search.run(ctx.bodySurface(clearest - p.away, p.away), kInfinity);
-  double partFromBody = kInfinity;
-  for (const glm::ivec3& c : run)
-    for (uint32_t v : gluedCells.at(ctx.voxels.index(c))) partFromBody = std::min(partFromBody, ctx.search.distance(v));
+// Which way along the run the part's free tip lies: toward the smaller of the two pieces that
+// the stroke's loop cuts M into; zero where the loop does not cut M in two (around a handle).
+glm::ivec3 towardTheTip(const Context& ctx, const SurfaceGraph& graph, const std::vector<uint32_t>& loop,
+                        const glm::ivec3& along, int axis) {
+  std::vector<int> piece(ctx.mesh.positions.size(), -1);
+  double at = 0.0;
+  for (uint32_t v : loop) {
+    piece[v] = -2;
+    at += ctx.local[v][axis] / double(loop.size());
+  }
+  std::vector<std::size_t> size;
+  std::vector<double> height;
+  std::vector<uint32_t> stack;
+  for (uint32_t seed = 0; seed < piece.size(); ++seed) {
+    if (piece[seed] != -1) continue;
+    const int id = int(size.size());
+    size.push_back(0);
+    height.push_back(0.0);
+    piece[seed] = id;
+    stack.assign(1, seed);
+    while (!stack.empty()) {
+      const uint32_t v = stack.back();
+      stack.pop_back();
+      ++size.back();
+      height.back() += ctx.local[v][axis];
+      for (std::size_t slot = graph.firstNeighbour(v); slot < graph.endNeighbour(v); ++slot)
+        if (piece[graph.neighbour(slot)] == -1) {
+          piece[graph.neighbour(slot)] = id;
+          stack.push_back(graph.neighbour(slot));
+        }
+    }
+  }
+  if (size.size() != 2) return glm::ivec3(0);
+  const std::size_t tip = size[0] < size[1] ? 0 : 1;
+  return height[tip] / double(size[tip]) > at ? along : -along;
+}
+
+// Beyond each end of the run, past empty cells that M passes through (the part comes nearer
+// the body there, up to farAlongM of them), the part meets a filled cell. Toward its root the
+// column is joined to that cell, or where there is none, the last of those cells is filled to
+// join it to the body beside; toward its tip the cell is emptied (the tip resting on the
+// body), so that the column hangs from the root only.
+void extendToTheBody(const Context& ctx, GluedPart& p, const std::vector<glm::ivec3>& run, const glm::ivec3& tipward) {
   const glm::ivec3 along = run[1] - run[0];
   for (const auto& [end, step] : {std::pair{run.front(), -along}, std::pair{run.back(), along}}) {
-    glm::ivec3 c = end + step;
-    for (int gap = 0; gap < 2 && ctx.voxels.inside(c) && !ctx.voxels.at(c); ++gap, c += step) {
+    const bool tip = step == tipward;
+    glm::ivec3 c = end + step, last = end;
+    for (int gap = 0; gap < int(ctx.options.farAlongM) && ctx.voxels.inside(c) && !ctx.voxels.at(c) && ctx.in(c); ++gap, c += step) {
       p.slot.push_back(c);
       p.column.push_back(c + p.away);
+      last = c;
     }
-    const std::vector<uint32_t>* there = ctx.in(c);
-    if (!ctx.voxels.at(c) || !there) continue;
-    double fromBody = kInfinity;
-    for (uint32_t v : *there) fromBody = std::min(fromBody, ctx.search.distance(v));
-    const bool joined = fromBody < partFromBody;
-    if (joined) p.joins.push_back(c);
-    else p.slot.push_back(c);
-    p.column.push_back(c + p.away);
+    if (ctx.voxels.at(c) && ctx.in(c)) {
+      (tip ? p.slot : p.joins).push_back(c);
+      p.column.push_back(c + p.away);
+      for (glm::ivec3 beyond = c + step; tip && ctx.voxels.at(beyond) && p.beyondTip.size() < 3; beyond += step)
+        p.beyondTip.push_back(beyond);
+    } else if (!tip && ctx.voxels.at(last - p.away)) {
+      p.slot.erase(std::remove(p.slot.begin(), p.slot.end(), last), p.slot.end());
+      p.joins.push_back(last);
+    }
   }
 }
 
@@ -259,6 +351,14 @@ bool blockSplit(const Voxels& v, const glm::ivec3& corner) {
   return false;
 }
 
+// Cells of another run of the same part join its slot (never its column).
+void widenSlot(GluedPart& p, const std::vector<glm::ivec3>& cells) {
+  for (const glm::ivec3& c : cells)
+    if (std::find(p.column.begin(), p.column.end(), c) == p.column.end() &&
+        std::find(p.slot.begin(), p.slot.end(), c) == p.slot.end())
+      p.slot.push_back(c);
+}
+
 }  // namespace
 
 std::vector<GluedPart> findGluedParts(const Voxels& voxels, const TriangleMesh& mesh, const SurfaceGraph& graph,
@@ -270,73 +370,127 @@ std::vector<GluedPart> findGluedParts(const Voxels& voxels, const TriangleMesh& 
     ctx.local.push_back(frame.local(mesh.positions[v]));
     ctx.verticesIn[voxels.index(frame.cellOf(voxels, mesh.positions[v]))].push_back(v);
   }
-  // Per face step, the empty cells beside the body holding another sheet, with its vertices.
+  // Per face step, the cells beside the body (empty) or at its surface (filled) that hold a
+  // sheet other than the body's own, with that sheet's vertices in them.
   std::array<std::map<std::size_t, std::vector<uint32_t>>, 6> glued;
   for (std::size_t i = 0; i < voxels.filled.size(); ++i) {
     if (!voxels.filled[i]) continue;
     const glm::ivec3 body = voxels.cell(i);
     for (std::size_t s = 0; s < kFaceSteps.size(); ++s) {
       if (voxels.at(body + kFaceSteps[s])) continue;
-      std::vector<uint32_t> other = ctx.otherSheet(body, kFaceSteps[s]);
-      if (!other.empty()) glued[s][voxels.index(body + kFaceSteps[s])] = std::move(other);
+      std::vector<uint32_t> beside = ctx.otherSheet(body, kFaceSteps[s]);
+      if (!beside.empty()) glued[s][voxels.index(body + kFaceSteps[s])] = std::move(beside);
+      std::vector<uint32_t> within = ctx.outerSheet(body, kFaceSteps[s]);
+      if (!within.empty()) glued[s][i] = std::move(within);
     }
   }
+  // Runs with the most of another sheet first; a run whose part an earlier one has taken (the
+  // same tail seen from another side, or its other half across a cell boundary) only widens
+  // that one's slot when it lies on the same side of the body.
+  struct Run {
+    std::size_t step;
+    std::vector<glm::ivec3> cells;
+    std::size_t vertices = 0;
+  };
+  std::vector<Run> runs;
+  for (std::size_t s = 0; s < kFaceSteps.size(); ++s)
+    for (std::vector<glm::ivec3>& cells : straightRuns(voxels, glued[s], kFaceSteps[s], options.minRun)) {
+      std::size_t count = 0;
+      for (const glm::ivec3& c : cells) count += glued[s].at(voxels.index(c)).size();
+      runs.push_back({s, std::move(cells), count});
+    }
+  std::stable_sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.vertices > b.vertices; });
   std::vector<GluedPart> parts;
+  std::vector<std::size_t> partSteps;
+  std::vector<int> takenBy(mesh.positions.size(), -1);
+  std::vector<const Run*> unplaced;
   std::vector<uint8_t> part(mesh.positions.size(), 0);
-  for (std::size_t s = 0; s < kFaceSteps.size(); ++s) {
+  for (const Run& r : runs) {
+    const std::size_t s = r.step;
     const glm::ivec3 away = kFaceSteps[s];
-    for (const std::vector<glm::ivec3>& run : straightRuns(voxels, glued[s], away, options.minRun)) {
-      const int axis = axisOf(run[1] - run[0]);
-      GluedPart p{away, run, {}, {}, {}};
-      for (const glm::ivec3& c : run) p.column.push_back(c + away);
-      // The run's cell where the part is most clearly another sheet: at its other cells the
-      // ray from the body may meet the part first.
-      const auto share = [&](const glm::ivec3& c) {
-        return double(glued[s].at(voxels.index(c)).size()) / double(ctx.in(c)->size());
-      };
-      const glm::ivec3 clearest = *std::max_element(run.begin(), run.end(), [&](const glm::ivec3& a, const glm::ivec3& b) { return share(a) < share(b); });
-      // The part's surface: M's vertices around the run that are far along M from the body's
-      // surface beside that cell.
-      ctx.search.run(ctx.bodySurface(clearest - away, away), options.farAlongM * frame.cellSize);
-      const glm::ivec3 low = glm::min(run.front(), run.back()) - 1, high = glm::max(run.front(), run.back()) + 1;
-      for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
-        const glm::ivec3 c = frame.cellOf(voxels, mesh.positions[v]);
-        part[v] = !ctx.search.reached(v) && glm::all(glm::greaterThanEqual(c, low)) && glm::all(glm::lessThanEqual(c, high));
-      }
-      extendToTheBody(ctx, p, run, clearest, glued[s]);
-      // The stroke goes around the run's middle, or the cell nearest it where it can.
-      std::vector<glm::ivec3> nearMiddleFirst = run;
-      const glm::ivec3 middle = run[run.size() / 2];
-      const auto offMiddle = [&](const glm::ivec3& c) { return std::abs(c[axis] - middle[axis]) * 2 + (c[axis] < middle[axis]); };
-      std::stable_sort(nearMiddleFirst.begin(), nearMiddleFirst.end(), [&](const glm::ivec3& a, const glm::ivec3& b) { return offMiddle(a) < offMiddle(b); });
-      for (const glm::ivec3& slot : nearMiddleFirst) {
-        // The column cell's four sides around the axis must be free, so that the loop is on P.
-        bool free = true;
-        for (const glm::ivec3& side : kFaceSteps)
-          if (axisOf(side) != axis && voxels.at(slot + away + side) && side != -away) free = false;
-        if (!free) continue;
-        double at = 0.0;
-        const std::vector<uint32_t>& vertices = glued[s].at(voxels.index(slot));
-        for (uint32_t v : vertices) at += ctx.local[v][axis] / double(vertices.size());
-        p.loop = loopAround(ctx, part, slot, away, axis, at);
-        if (!p.loop.meshPoints.empty()) break;
-      }
-      if (!p.loop.meshPoints.empty()) parts.push_back(std::move(p));
+    const std::vector<glm::ivec3>& run = r.cells;
+    const int axis = axisOf(run[1] - run[0]);
+    // M's vertices within a cell of the run: the part's cross-section is a closed chain among
+    // them, the body's are not; and a later run among the same vertices is the same part.
+    const glm::ivec3 low = glm::min(run.front(), run.back()) - 1, high = glm::max(run.front(), run.back()) + 1;
+    int taken = -1;
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+      const glm::ivec3 c = frame.cellOf(voxels, mesh.positions[v]);
+      part[v] = glm::all(glm::greaterThanEqual(c, low)) && glm::all(glm::lessThanEqual(c, high));
+      if (part[v] && takenBy[v] >= 0) taken = takenBy[v];
     }
+    if (taken >= 0) {
+      if (partSteps[std::size_t(taken)] == s) widenSlot(parts[std::size_t(taken)], run);
+      continue;
+    }
+    GluedPart p{away, run, {}, {}, {}, {}, {}};
+    for (const glm::ivec3& c : run) p.column.push_back(c + away);
+    if (!std::all_of(p.column.begin(), p.column.end(), [&](const glm::ivec3& c) {
+          return glm::all(glm::greaterThanEqual(c, glm::ivec3(1))) && glm::all(glm::lessThan(c, voxels.dims - 1));
+        }))
+      continue;  // no room for a column inside the lattice's empty border
+    // The stroke goes around the run's middle, or the cell nearest it where it can.
+    std::vector<glm::ivec3> nearMiddleFirst = run;
+    const glm::ivec3 middle = run[run.size() / 2];
+    const auto offMiddle = [&](const glm::ivec3& c) { return std::abs(c[axis] - middle[axis]) * 2 + (c[axis] < middle[axis]); };
+    std::stable_sort(nearMiddleFirst.begin(), nearMiddleFirst.end(), [&](const glm::ivec3& a, const glm::ivec3& b) { return offMiddle(a) < offMiddle(b); });
+    for (const glm::ivec3& slot : nearMiddleFirst) {
+      // The column cell's four sides around the axis must be free, so that the loop is on P.
+      bool free = true;
+      for (const glm::ivec3& side : kFaceSteps)
+        if (axisOf(side) != axis && side != -away && voxels.at(slot + away + side)) free = false;
+      if (!free) continue;
+      double at = 0.0;
+      const std::vector<uint32_t>& vertices = glued[s].at(voxels.index(slot));
+      for (uint32_t v : vertices) at += ctx.local[v][axis] / double(vertices.size());
+      p.loop = loopAround(ctx, part, slot, away, axis, at, p.loopVertices);
+      if (!p.loop.meshPoints.empty()) break;
+    }
+    if (p.loop.meshPoints.empty()) {
+      unplaced.push_back(&r);
+      continue;
+    }
+    const glm::ivec3 tipward = towardTheTip(ctx, graph, p.loopVertices, run[1] - run[0], axis);
+    if (tipward == glm::ivec3(0)) continue;
+    extendToTheBody(ctx, p, run, tipward);
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v)
+      if (part[v]) takenBy[v] = int(parts.size());
+    parts.push_back(std::move(p));
+    partSteps.push_back(s);
   }
+  // A run with no stroke of its own beside a part's, on the same side of the body, is the other
+  // half of that part across a cell boundary (the cow's tail at 450 squares).
+  for (const Run* r : unplaced)
+    for (std::size_t k = 0; k < parts.size(); ++k) {
+      if (partSteps[k] != r->step) continue;
+      const bool beside = std::any_of(r->cells.begin(), r->cells.end(), [&](const glm::ivec3& c) {
+        return std::any_of(parts[k].slot.begin(), parts[k].slot.end(), [&](const glm::ivec3& d) {
+          const glm::ivec3 off = glm::abs(c - d);
+          return off.x + off.y + off.z == 1 && axisOf(c - d) != axisOf(parts[k].away);
+        });
+      });
+      if (beside) {
+        widenSlot(parts[k], r->cells);
+        break;
+      }
+    }
   return parts;
 }
 
-void separateGluedParts(Voxels& voxels, const std::vector<GluedPart>& parts) {
+void separateGluedParts(Voxels& voxels, const std::vector<GluedPart>& parts, std::size_t beyondTip) {
   std::vector<uint8_t> kept(voxels.filled.size(), 0);
   std::vector<glm::ivec3> columns;
   for (const GluedPart& p : parts) {
+    for (std::size_t k = 0; k < std::min(beyondTip, p.beyondTip.size()); ++k) {
+      voxels.filled[voxels.index(p.beyondTip[k])] = 0;
+      voxels.filled[voxels.index(p.beyondTip[k] + p.away)] = 1;
+    }
     for (const glm::ivec3& c : p.slot) voxels.filled[voxels.index(c)] = 0;
     for (const glm::ivec3& c : p.column) {
       voxels.filled[voxels.index(c)] = kept[voxels.index(c)] = 1;
       columns.push_back(c);
     }
-    for (const glm::ivec3& c : p.joins) kept[voxels.index(c)] = 1;
+    for (const glm::ivec3& c : p.joins) voxels.filled[voxels.index(c)] = kept[voxels.index(c)] = 1;
   }
   // Where a column cell now meets a body cell only along an edge or at a corner (beside the
   // root of the cow's tail), the one body cell whose removal mends that block goes.

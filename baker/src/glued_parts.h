@@ -27,7 +27,7 @@ struct GluedPartOptions {
   // Runs of such cells shorter than this along the body are left to the map (the zero-input
   // knight has runs of two, and bakes within the numbers as it is).
   int minRun = 3;
-  int loopPoints = 12;  // the most points on each side of a part's stroke
+  int maxLoopVertices = 64;  // a part whose cross-section has more of M's vertices is no thin part
 };
 
 struct GluedPart {
@@ -37,7 +37,9 @@ struct GluedPart {
   std::vector<glm::ivec3> column;  // filled: the slot moved one step away, and the cell joining
                                    // it to the body where M joins the part to it
   std::vector<glm::ivec3> joins;   // kept: the filled cells where M joins the part to the body
+  std::vector<glm::ivec3> beyondTip;  // filled cells further along past the tip's, in order
   ThinPartLoop loop;
+  std::vector<uint32_t> loopVertices;  // the loop's mesh side, as M's vertices
 };
 
 // The glued parts of M at the voxel set `voxels`, each with its stroke; parts whose stroke
@@ -47,6 +49,10 @@ std::vector<GluedPart> findGluedParts(const Voxels& voxels, const TriangleMesh& 
                                       const SurfaceQuery& meshQuery, const LatticeFrame& frame,
                                       const GluedPartOptions& options = {});
 
-void separateGluedParts(Voxels& voxels, const std::vector<GluedPart>& parts);
+// Empties each part's slot, fills its column and joins, and mends the edge and corner contacts
+// that leaves beside a column by emptying body cells. With `beyondTip` > 0, that many cells past
+// the tip are emptied too (their cells one step away filled), for a tip resting on the body
+// through more than one cell.
+void separateGluedParts(Voxels& voxels, const std::vector<GluedPart>& parts, std::size_t beyondTip = 0);
 
 }  // namespace cubist

@@ -111,6 +111,24 @@ std::vector<PointSample> latticeVertexSamples(const PolycubeSurface& surface, co
   return samples;
 }
 
+namespace {
+
+// Tunnel loops cut the handles but say nothing about the rest of the surface.
+bool onlyGeneratedStrokes(const SnappedStrokes& snapped) {
+  return std::none_of(snapped.meshStrokes.begin(), snapped.meshStrokes.end(), [](const SurfaceStroke& s) { return !s.generated; });
+}
+
+}  // namespace
+
+Segmentation segmentForMap(const SnappedStrokes& snapped, const PolycubeSurface& surface,
+                           const PolycubeMapOptions& options) {
+  const std::vector<PointSample> points =
+      options.latticeSamples || onlyGeneratedStrokes(snapped)
+          ? latticeVertexSamples(surface, snapped.polycube, snapped.mesh, options.latticeAlongNormals)
+          : std::vector<PointSample>{};
+  return segment(snapped.mesh, snapped.polycube, strokePaths(snapped), points, options.segmentation);
+}
+
 PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube& polycube,
                                    const PolycubeSurface& surface, const PolycubeMapOptions& options,
                                    const std::string& strokesName, StageTimer* timer) {
@@ -118,12 +136,8 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   const auto end = [&] { if (timer) timer->end(); };
   PolycubeMapResult result;
   begin("segmentation");
-  // Tunnel loops cut the handles but say nothing about the rest of the surface.
-  result.defaultCorrespondences = std::none_of(snapped.meshStrokes.begin(), snapped.meshStrokes.end(),
-                                               [](const SurfaceStroke& s) { return !s.generated; });
-  const std::vector<PointSample> points =
-      options.latticeSamples || result.defaultCorrespondences ? latticeVertexSamples(surface, snapped.polycube, snapped.mesh, options.latticeAlongNormals) : std::vector<PointSample>{};
-  result.segmentation = segment(snapped.mesh, snapped.polycube, strokePaths(snapped), points, options.segmentation);
+  result.defaultCorrespondences = onlyGeneratedStrokes(snapped);
+  result.segmentation = segmentForMap(snapped, surface, options);
   result.samples = result.segmentation.mesh.sampleVertex.size();
   if (options.debugDir) writeSegmentationDebug(*options.debugDir, result.segmentation);
   if (!result.segmentation.inconsistency.empty()) {

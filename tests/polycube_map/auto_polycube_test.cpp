@@ -80,6 +80,60 @@ TEST(AutoPolycube, ThinLegsAreJoinedToTheBodyByRunsOfCells) {
   EXPECT_GT(farthestVertexInCells(cow.mesh, unjoined.polycube), 3.0);
 }
 
+bool filledAt(const Polycube& polycube, const glm::ivec3& cell) {
+  return std::find(polycube.cells.begin(), polycube.cells.end(), cell) != polycube.cells.end();
+}
+
+glm::ivec3 cellAt(const Polycube& polycube, const glm::dvec3& p) {
+  return glm::ivec3(glm::floor((p - polycube.origin) / polycube.cellSize));
+}
+
+// The cow's tail hangs 0.01-0.02 from its rump, under half a cell at 500 squares: voxelised, the
+// rump's cube faces lay beside both, and the map left the tail uncovered (0.0886 of the
+// diagonal). Separated, the tail's cells beside the rump are an empty slot, the cells one
+// further out a column of its own, and a closed stroke pairs the tail's cross-section with the
+// column's: every mesh point of it in a slot cell, its polycube points on the faces of the
+// filled cell beside that, and the rump's cell on the slot's other side.
+TEST(AutoPolycube, TheCowsTailGetsAColumnOfItsOwnBesideASlot) {
+  const LoadedMesh cow = loadMesh(std::filesystem::path(CUBIST_CONTENT_DIR) / "meshes" / "cow.off");
+  const SurfaceQuery query(cow.mesh);
+  const AutoPolycube separated = buildAutomaticPolycube(cow.mesh, query, 0, {.targetSquares = 500});
+  ASSERT_EQ(separated.thinPartLoops.size(), 1u);
+  const ThinPartLoop& loop = separated.thinPartLoops[0];
+  ASSERT_GE(loop.meshPoints.size(), 6u);  // 10 of M's vertices (measured)
+  ASSERT_GE(loop.polycubePoints.size(), 6u);
+  const Polycube& pc = separated.polycube;
+  glm::dvec3 onPolycube(0.0);
+  for (const glm::dvec3& p : loop.polycubePoints) onPolycube += p / double(loop.polycubePoints.size());
+  const glm::ivec3 column = cellAt(pc, onPolycube);
+  EXPECT_TRUE(filledAt(pc, column));
+  for (const glm::dvec3& p : loop.meshPoints) {
+    EXPECT_LT(p.x, -0.43);  // the tail, behind the rump
+    const glm::ivec3 slot = cellAt(pc, p);
+    EXPECT_FALSE(filledAt(pc, slot));
+    const glm::ivec3 away = column - slot;
+    ASSERT_EQ(std::abs(away.x) + std::abs(away.y) + std::abs(away.z), 1) << "the slot is not beside the column";
+    EXPECT_TRUE(filledAt(pc, slot - away)) << "no body on the slot's other side";
+  }
+  for (const glm::dvec3& p : loop.polycubePoints) {
+    const glm::dvec3 inCells = (p - pc.origin) / pc.cellSize - glm::dvec3(column);
+    const double fromCentre = std::max(std::abs(inCells.x - 0.5), std::abs(inCells.z - 0.5));  // the column runs along y
+    EXPECT_NEAR(fromCentre, 0.5, 1e-9) << "a polycube point off the column's faces";
+  }
+  EXPECT_EQ(buildPolycubeSurface(pc, "cow").genus, 0);
+
+  const AutoPolycube glued = buildAutomaticPolycube(cow.mesh, query, 0, {.targetSquares = 500, .separateGluedParts = false});
+  EXPECT_TRUE(glued.thinPartLoops.empty());
+  EXPECT_FALSE(filledAt(glued.polycube, column));
+}
+
+// A mesh with no part near the body in space but far from it along M gets none separated.
+TEST(AutoPolycube, SpotHasNoGluedParts) {
+  const LoadedMesh spot = loadMesh(std::filesystem::path(CUBIST_CONTENT_DIR) / "meshes" / "spot.obj");
+  const SurfaceQuery query(spot.mesh);
+  EXPECT_TRUE(buildAutomaticPolycube(spot.mesh, query, 0, {.targetSquares = 500}).thinPartLoops.empty());
+}
+
 TEST(AutoPolycube, PrincipalAxesRecoverATurnedSlab) {
   // The rounded two-hole slab is 2.5 x 1.5 x 0.5: three distinct spreads.
   const Polycube slab = parsePolycube(test::slabWithHolesJson(2, 1, 0.5, {0, 0, 0}), "slab");

@@ -36,8 +36,8 @@ struct AutoPolycubeOptions {
   bool separateGluedParts = true;
 };
 
-// A closed stroke around a thin part given its own column: points on M, and the points on P
-// in the same directions around the column, paired by index.
+// A closed stroke around a thin part given its own column: a loop of M's vertices around it, and
+// points around the column on P (a stroke's two sides need not have as many points).
 struct ThinPartLoop {
   std::vector<glm::dvec3> meshPoints, polycubePoints;
 };
@@ -48,6 +48,7 @@ struct AutoPolycube {
   std::size_t squares = 0;
   int attempts = 0;
   std::vector<ThinPartLoop> thinPartLoops;  // one per separated thin part, for the strokes
+  std::size_t thinPartsUnmatched = 0;       // separated, then not, as their strokes did not segment (cubist-bake)
 };
 
 // Throws InputError when no cell size within the attempts gives a valid polycube of the

@@ -84,6 +84,12 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
                                    const PolycubeSurface& surface, const PolycubeMapOptions& options,
                                    const std::string& strokesName, StageTimer* timer = nullptr);
 
+// The map's first stage alone: M and P cut by the strokes (and the lattice samples where the
+// options ask for them, or where there are no sketched strokes). Its `inconsistency` says
+// where the two segmentations differ; throws InputError for strokes that cannot be drawn.
+Segmentation segmentForMap(const SnappedStrokes& snapped, const PolycubeSurface& surface,
+                           const PolycubeMapOptions& options);
+
 // Default correspondences for a bake without strokes: each vertex of P's base surface paired
 // with the mesh vertex nearest to it, or nearest to where its normal meets M
 // (PolycubeMapOptions::latticeAlongNormals).
