@@ -113,24 +113,57 @@ TEST_F(AutomaticBake, SpotIsFlipFree) {
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.06);
 }
 
-// At the issue's settings (about 500 squares, 5 levels) the relaxed map is carried from S_3 to
-// S_5, and each carrying folds the cow's thin legs: untangled on every level, 1 fold is left
-// on S_5 (measured), against 432 when only S_5 is untangled. Its tail, which hangs 0.01-0.02
-// from the body, is not in the cow's automatic polycube, so its distance is not checked here.
-TEST_F(AutomaticBake, CarriedFoldsAreUndoneOnEveryLevel) {
+// The cow at the issue's settings. Its tail hangs 0.01-0.02 from the rump, less than half a
+// cell: voxelised, the rump's cube faces lay beside both and the map left the tail uncovered
+// (0.0886 of the diagonal, and 7% of M's samples too far for the capture to run). Given a
+// column of its own beside a slot, with a closed stroke around its middle, the whole cow is
+// covered: flip-free within the issue's numbers (measured 1.141 / 1.103 / 0.0052). The map is
+// still folded where it is carried from S_3 to S_5 (the legs), and untangled on every level.
+// A second bake from the written polycube.json and strokes.json, which now carry the stroke's
+// points, gives the same asset byte for byte.
+TEST_F(AutomaticBake, TheCowsTailGetsAColumnAndAStrokeAndTheCowMeetsTheIssuesNumbers) {
   const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "cow.off");
+  EXPECT_EQ(r["polycube"]["thin_parts_separated"], 1);
+  EXPECT_EQ(r["polycube"]["thin_parts_unmatched"], 0);
+  EXPECT_EQ(r["strokes"]["strokes_in_file"], 1);
+  EXPECT_EQ(r["strokes"]["lattice_samples"], true);
   EXPECT_EQ(r["polycube_map"]["relaxed"], true);
-  EXPECT_EQ(r["polycube_map"]["levels"], 5);
-  EXPECT_LT(r["polycube_map"]["flipped_elements"].get<int>(), 20);
-  // 7% of the cow's samples are far from the map (its tail and horns; 17% before its legs were
-  // joined to the body): a part missing from the polycube, which the capture leaves alone.
-  EXPECT_EQ(r["polycube_map"]["capture_skipped"], true);
-  EXPECT_EQ(r["polycube_map"]["captured_points"], 0);
-  // 15 grid triangles end turned over on M that the chord test passes (30 where the legs were
-  // squeezed into the belly); the untangling on M opens them all without raising its count.
-  EXPECT_GT(r["polycube_map"]["untangle_on_surface_before"].get<int>(), 0);
-  EXPECT_EQ(r["polycube_map"]["untangle_on_surface_kept"], true);
-  EXPECT_EQ(r["polycube_map"]["flipped_elements_unfolded"], 0);
+  EXPECT_EQ(r["polycube_map"]["capture_skipped"], false);
+  EXPECT_GT(r["polycube_map"]["untangle_flips_before"].get<int>(), 0);
+  EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
+  EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
+  EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
+  EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
+  const auto strokes = nlohmann::json::parse(bytesOf(dir_ / "out.strokes.json"));
+  ASSERT_EQ(strokes["strokes"].size(), 1u);
+  EXPECT_EQ(strokes["strokes"][0]["closed"], true);
+
+  fs::rename(dir_ / "out.cubist", dir_ / "first.cubist");
+  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--polycube",
+                                 (dir_ / "out.polycube.json").string(), "--strokes", (dir_ / "out.strokes.json").string(),
+                                 "-o", (dir_ / "second.cubist").string()});
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  EXPECT_TRUE(bytesOf(dir_ / "first.cubist") == bytesOf(dir_ / "second.cubist"))
+      << "the re-bake from the written polycube and strokes differs";
+}
+
+// Where a separated part's stroke does not cut M and P alike once the lattice samples are added
+// (the cow at 550 squares: an annulus on P), cubist-bake builds the polycube again without the
+// column and says so, instead of failing on strokes it wrote itself.
+TEST_F(AutomaticBake, AThinPartWhoseStrokeDoesNotSegmentIsLeftToTheMap) {
+  fs::remove(dir_ / "out.polycube.json");
+  fs::remove(dir_ / "out.strokes.json");
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--base-faces", "550",
+                                  "--polycube-only", "-o", (dir_ / "out.cubist").string(), "--report",
+                                  (dir_ / "report.json").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_NE(result.output.find("building the polycube without their columns"), std::string::npos) << result.output;
+  std::ifstream in(dir_ / "report.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  EXPECT_EQ(r["polycube"]["thin_parts_separated"], 0);
+  EXPECT_EQ(r["polycube"]["thin_parts_unmatched"], 1);
+  const auto strokes = nlohmann::json::parse(bytesOf(dir_ / "out.strokes.json"));
+  EXPECT_TRUE(strokes["strokes"].empty());
 }
 
 // The knight at the issue's settings: its spike tips, which the smoothed grid spans as chords
