@@ -372,6 +372,8 @@ std::filesystem::path automaticStrokesPath(const std::filesystem::path& asset) {
   return asset.parent_path() / (asset.stem().string() + ".strokes.json");
 }
 
+namespace {
+
 // The automatic polycube. Where it gives thin parts columns of their own, their strokes must
 // cut M and P alike once the lattice samples are added (the segmentation says); where they do
 // not, it is built again without them, with a warning, so that a zero-input bake (or a
@@ -381,6 +383,7 @@ AutoPolycube automaticPolycube(const BakeOptions& options, const TriangleMesh& m
   AutoPolycubeOptions autoOptions;
   autoOptions.targetSquares = options.automaticBaseFaces;
   autoOptions.alignPrincipalAxes = options.automaticAlignPca;
+  autoOptions.separateGluedParts = !options.automaticKeepGluedParts;
   AutoPolycube result = buildAutomaticPolycube(mesh, meshQuery, genus, autoOptions);
   if (result.thinPartLoops.empty()) return result;
   std::string problem;
@@ -405,7 +408,15 @@ AutoPolycube automaticPolycube(const BakeOptions& options, const TriangleMesh& m
   return result;
 }
 
-void runBake(const BakeOptions& options) {
+// What a bake made, before the asset, its report and the automatic inputs are written.
+struct BakeOutcome {
+  bool written = false;  // --polycube-only or --check-inputs-only: their files are written
+  Asset asset;
+  json report;
+  std::vector<std::pair<std::filesystem::path, std::string>> generatedFiles;
+};
+
+BakeOutcome bakeInMemory(const BakeOptions& options) {
   checkOutputFolder(options.outputPath, "-o");
   checkOutputFolder(options.reportPath, "--report");
   StageTimer timer(options.showProgress);
@@ -500,7 +511,7 @@ void runBake(const BakeOptions& options) {
     report["stages_not_built"] = {"(--polycube-only: the polycube and strokes were written)"};
     writeGeneratedFiles(generatedFiles);
     if (options.reportPath) writeFileAtomically(*options.reportPath, report.dump(2) + "\n");
-    return;
+    return {true, {}, {}, {}};
   }
   if (options.checkInputsOnly) {
     if (!morphs.empty()) {
@@ -509,7 +520,7 @@ void runBake(const BakeOptions& options) {
     }
     report["stages_not_built"] = {"(inputs were only checked)"};
     if (options.reportPath) writeFileAtomically(*options.reportPath, report.dump(2) + "\n");
-    return;
+    return {true, {}, {}, {}};
   }
 
   PolycubeMapOptions mapOptions = mapOptionsOf(options, strokeInput);
@@ -644,12 +655,53 @@ void runBake(const BakeOptions& options) {
     metadata["morph_targets"] = targets;
     asset.metadataJson = metadata.dump();
   }
-  writeGeneratedFiles(generatedFiles);
+  return {false, std::move(asset), std::move(report), generatedFiles};
+}
+
+json mapNumbers(const json& report) {
+  const json& m = report["polycube_map"];
+  return {{"flipped_elements", m["flipped_elements"]}, {"hausdorff", m["hausdorff"]},
+          {"angle_distortion", m["angle_distortion"]}, {"area_distortion", m["area_distortion"]}};
+}
+
+// Of two zero-input maps, the one with fewer folds, then the one nearer M.
+bool betterMap(const json& a, const json& b) {
+  const json x = mapNumbers(a), y = mapNumbers(b);
+  if (x["flipped_elements"] != y["flipped_elements"]) return x["flipped_elements"] < y["flipped_elements"];
+  return x["hausdorff"].get<double>() < y["hausdorff"].get<double>();
+}
+
+}  // namespace
+
+void runBake(const BakeOptions& options) {
+  BakeOutcome outcome = bakeInMemory(options);
+  if (outcome.written) return;
+  // Thin parts' columns cover parts the map would leave bare, but a column can also leave the
+  // map folded (the cow at 490 squares: angle 22). Where it is folded, the bake without them
+  // is made too and the better map kept, with its polycube.json and strokes.json (so that a
+  // re-bake from them is still the same). Not where extra files were asked for, which the
+  // second bake would overwrite.
+  const bool extraFiles = options.debugDir || options.exportGrid || options.exportBase || options.exportDense ||
+                          options.exportTextures;
+  if (outcome.report["polycube"].value("thin_parts_separated", 0) > 0 &&
+      outcome.report["polycube_map"]["flipped_elements"].get<int>() > 0 && !extraFiles) {
+    std::fprintf(stderr,
+                 "cubist-bake: the map with the thin parts' columns folds %d grid triangles; baking without "
+                 "them to compare\n",
+                 outcome.report["polycube_map"]["flipped_elements"].get<int>());
+    BakeOptions without = options;
+    without.automaticKeepGluedParts = true;
+    BakeOutcome other = bakeInMemory(without);
+    const json withColumns = mapNumbers(outcome.report), withoutColumns = mapNumbers(other.report);
+    if (betterMap(other.report, outcome.report)) outcome = std::move(other);
+    outcome.report["polycube"]["thin_part_columns_compared"] = {{"with", withColumns}, {"without", withoutColumns}};
+  }
+  writeGeneratedFiles(outcome.generatedFiles);
   try {
-    writeOutputs(options, asset, report);
+    writeOutputs(options, outcome.asset, outcome.report);
   } catch (...) {
     std::error_code ignored;
-    for (const auto& [path, text] : generatedFiles) std::filesystem::remove(path, ignored);
+    for (const auto& [path, text] : outcome.generatedFiles) std::filesystem::remove(path, ignored);
     throw;
   }
 }

@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
                  "without --polycube: lay the polycube's cells along the mesh's principal axes (pca; "
                  "polycube.json gets a rotation) or the world axes (none)")
       ->check(CLI::IsMember({"pca", "none"}));
+  app.add_flag("--no-thin-part-columns", options.automaticKeepGluedParts,
+               "without --polycube: leave a thin part that hangs within a cell of the body (a tail along a "
+               "rump) in the body's cells, instead of giving it a column of its own and a stroke around it");
   app.add_flag("--polycube-only", options.polycubeOnly,
                "without --polycube: write NAME.polycube.json and NAME.strokes.json beside -o, then stop");
   app.add_option("--strokes", strokes,

@@ -24,9 +24,10 @@ struct GluedPartOptions {
   // A vertex in the cell beside a body face lies on another sheet when M's edge paths to it from
   // where the body's surface crosses the face's axis are longer than this many cells.
   double farAlongM = 4.0;
-  // Runs of such cells shorter than this along the body are left to the map (the zero-input
-  // knight has runs of two, and bakes within the numbers as it is).
-  int minRun = 3;
+  // Runs of such cells shorter than this along the body are left to the map. Two finds the
+  // cow's tail at 490 squares; the zero-input knight's runs of two have no closed cross-section
+  // of M inside them, so they get no column.
+  int minRun = 2;
   int maxLoopVertices = 64;  // a part whose cross-section has more of M's vertices is no thin part
 };
 

@@ -166,6 +166,23 @@ TEST_F(AutomaticBake, AThinPartWhoseStrokeDoesNotSegmentIsLeftToTheMap) {
   EXPECT_TRUE(strokes["strokes"].empty());
 }
 
+// At 490 squares the cow's tail gets its column, but that map folds all over (angle 22, measured);
+// the bake without the column (flip-free, the tail bare) is made too, and kept with the files
+// it used, and the report says what both gave.
+TEST_F(AutomaticBake, AFoldedMapWithAThinPartsColumnIsComparedWithOneWithout) {
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--base-faces", "490",
+                                  "-o", (dir_ / "out.cubist").string(), "--report", (dir_ / "report.json").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_NE(result.output.find("baking without them to compare"), std::string::npos) << result.output;
+  std::ifstream in(dir_ / "report.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  const nlohmann::json& compared = r["polycube"]["thin_part_columns_compared"];
+  EXPECT_GT(compared["with"]["flipped_elements"].get<int>(), compared["without"]["flipped_elements"].get<int>());
+  EXPECT_EQ(r["polycube"]["thin_parts_separated"], 0);
+  EXPECT_EQ(r["polycube_map"]["flipped_elements"], compared["without"]["flipped_elements"]);
+  EXPECT_TRUE(nlohmann::json::parse(bytesOf(dir_ / "out.strokes.json"))["strokes"].empty());
+}
+
 // The knight at the settings: its spike tips, which the smoothed grid spans as chords
 // (0.0162 of the diagonal without the capture), captured to within the 0.006. Nearly
 // every grid triangle has its corners on one or two of the knight's large triangles, so the
