@@ -69,6 +69,7 @@ struct Context {
   const LatticeFrame& frame;
   const GluedPartOptions& options;
   std::vector<glm::dvec3> local;                                     // M's vertices in cells
+  std::vector<glm::ivec3> cellOfVertex;
   std::unordered_map<std::size_t, std::vector<uint32_t>> verticesIn;  // by cell index
   BoundedSearch search;
 
@@ -120,6 +121,16 @@ struct Context {
     if (split(*candidates, outer, false).empty()) return {};
     return split(*candidates, outer, true);
   }
+};
+
+// Cells holding another sheet's vertices (by cell index), for one face step.
+using GluedCells = std::map<std::size_t, std::vector<uint32_t>>;
+
+// A straight run of glued cells along the body, on the side `step` of it.
+struct Run {
+  std::size_t step;
+  std::vector<glm::ivec3> cells;
+  std::size_t vertices = 0;  // the other sheet's, in all its cells
 };
 
 int axisOf(const glm::ivec3& step) { return step.x != 0 ? 0 : (step.y != 0 ? 1 : 2); }
@@ -237,7 +248,7 @@ ThinPartLoop loopAround(const Context& ctx, const std::vector<uint8_t>& near, co
 }
 
 // The straight runs of at least minRun cells along an axis other than the step's, in `cells`.
-std::vector<std::vector<glm::ivec3>> straightRuns(const Voxels& v, const std::map<std::size_t, std::vector<uint32_t>>& cells,
+std::vector<std::vector<glm::ivec3>> straightRuns(const Voxels& v, const GluedCells& cells,
                                                   const glm::ivec3& step, int minRun) {
   std::vector<std::vector<glm::ivec3>> runs;
   std::vector<uint8_t> taken(v.filled.size(), 0);
@@ -359,20 +370,11 @@ void widenSlot(GluedPart& p, const std::vector<glm::ivec3>& cells) {
       p.slot.push_back(c);
 }
 
-}  // namespace
-
-std::vector<GluedPart> findGluedParts(const Voxels& voxels, const TriangleMesh& mesh, const SurfaceGraph& graph,
-                                      const SurfaceQuery& meshQuery, const LatticeFrame& frame,
-                                      const GluedPartOptions& options) {
-  CUBIST_ASSERT(graph.vertexCount() == mesh.positions.size(), "the surface graph is not of this mesh");
-  Context ctx{voxels, mesh, meshQuery, frame, options, {}, {}, BoundedSearch(graph)};
-  for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
-    ctx.local.push_back(frame.local(mesh.positions[v]));
-    ctx.verticesIn[voxels.index(frame.cellOf(voxels, mesh.positions[v]))].push_back(v);
-  }
-  // Per face step, the cells beside the body (empty) or at its surface (filled) that hold a
-  // sheet other than the body's own, with that sheet's vertices in them.
-  std::array<std::map<std::size_t, std::vector<uint32_t>>, 6> glued;
+// Per face step, the cells beside the body (empty) or at its surface (filled) that hold a sheet
+// other than the body's own, with that sheet's vertices in them.
+std::array<GluedCells, 6> gluedCells(Context& ctx) {
+  std::array<GluedCells, 6> glued;
+  const Voxels& voxels = ctx.voxels;
   for (std::size_t i = 0; i < voxels.filled.size(); ++i) {
     if (!voxels.filled[i]) continue;
     const glm::ivec3 body = voxels.cell(i);
@@ -384,14 +386,69 @@ std::vector<GluedPart> findGluedParts(const Voxels& voxels, const TriangleMesh& 
       if (!within.empty()) glued[s][i] = std::move(within);
     }
   }
+  return glued;
+}
+
+// The part's stroke around the run's middle cell, or the cell nearest it where it can be
+// placed; false where it can be placed nowhere.
+bool strokeAroundTheRun(const Context& ctx, GluedPart& p, const std::vector<glm::ivec3>& run, const GluedCells& glued,
+                        const std::vector<uint8_t>& near) {
+  const int axis = axisOf(run[1] - run[0]);
+  std::vector<glm::ivec3> nearMiddleFirst = run;
+  const glm::ivec3 middle = run[run.size() / 2];
+  const auto offMiddle = [&](const glm::ivec3& c) { return std::abs(c[axis] - middle[axis]) * 2 + (c[axis] < middle[axis]); };
+  std::stable_sort(nearMiddleFirst.begin(), nearMiddleFirst.end(),
+                   [&](const glm::ivec3& a, const glm::ivec3& b) { return offMiddle(a) < offMiddle(b); });
+  for (const glm::ivec3& slot : nearMiddleFirst) {
+    // The column cell's four sides around the axis must be free, so that the loop is on P.
+    bool free = true;
+    for (const glm::ivec3& side : kFaceSteps)
+      if (axisOf(side) != axis && side != -p.away && ctx.voxels.at(slot + p.away + side)) free = false;
+    if (!free) continue;
+    double at = 0.0;
+    const std::vector<uint32_t>& vertices = glued.at(ctx.voxels.index(slot));
+    for (uint32_t v : vertices) at += ctx.local[v][axis] / double(vertices.size());
+    p.loop = loopAround(ctx, near, slot, p.away, axis, at, p.loopVertices);
+    if (!p.loop.meshPoints.empty()) return true;
+  }
+  return false;
+}
+
+// A run with no stroke of its own beside a part's slot, on the same side of the body, is the
+// other half of that part across a cell boundary (the cow's tail at 450 squares).
+void widenBesideParts(std::vector<GluedPart>& parts, const std::vector<const Run*>& unplaced) {
+  for (const Run* r : unplaced)
+    for (GluedPart& p : parts) {
+      if (p.away != kFaceSteps[r->step]) continue;
+      const bool beside = std::any_of(r->cells.begin(), r->cells.end(), [&](const glm::ivec3& c) {
+        return std::any_of(p.slot.begin(), p.slot.end(), [&](const glm::ivec3& d) {
+          const glm::ivec3 off = glm::abs(c - d);
+          return off.x + off.y + off.z == 1 && axisOf(c - d) != axisOf(p.away);
+        });
+      });
+      if (beside) {
+        widenSlot(p, r->cells);
+        break;
+      }
+    }
+}
+
+}  // namespace
+
+std::vector<GluedPart> findGluedParts(const Voxels& voxels, const TriangleMesh& mesh, const SurfaceGraph& graph,
+                                      const SurfaceQuery& meshQuery, const LatticeFrame& frame,
+                                      const GluedPartOptions& options) {
+  CUBIST_ASSERT(graph.vertexCount() == mesh.positions.size(), "the surface graph is not of this mesh");
+  Context ctx{voxels, mesh, meshQuery, frame, options, {}, {}, {}, BoundedSearch(graph)};
+  for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+    ctx.local.push_back(frame.local(mesh.positions[v]));
+    ctx.cellOfVertex.push_back(frame.cellOf(voxels, mesh.positions[v]));
+    ctx.verticesIn[voxels.index(ctx.cellOfVertex.back())].push_back(v);
+  }
+  const std::array<GluedCells, 6> glued = gluedCells(ctx);
   // Runs with the most of another sheet first; a run whose part an earlier one has taken (the
   // same tail seen from another side, or its other half across a cell boundary) only widens
   // that one's slot when it lies on the same side of the body.
-  struct Run {
-    std::size_t step;
-    std::vector<glm::ivec3> cells;
-    std::size_t vertices = 0;
-  };
   std::vector<Run> runs;
   for (std::size_t s = 0; s < kFaceSteps.size(); ++s)
     for (std::vector<glm::ivec3>& cells : straightRuns(voxels, glued[s], kFaceSteps[s], options.minRun)) {
@@ -401,79 +458,43 @@ std::vector<GluedPart> findGluedParts(const Voxels& voxels, const TriangleMesh& 
     }
   std::stable_sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.vertices > b.vertices; });
   std::vector<GluedPart> parts;
-  std::vector<std::size_t> partSteps;
   std::vector<int> takenBy(mesh.positions.size(), -1);
   std::vector<const Run*> unplaced;
-  std::vector<uint8_t> part(mesh.positions.size(), 0);
+  std::vector<uint8_t> near(mesh.positions.size(), 0);
   for (const Run& r : runs) {
-    const std::size_t s = r.step;
-    const glm::ivec3 away = kFaceSteps[s];
-    const std::vector<glm::ivec3>& run = r.cells;
-    const int axis = axisOf(run[1] - run[0]);
+    const glm::ivec3 away = kFaceSteps[r.step];
     // M's vertices within a cell of the run: the part's cross-section is a closed chain among
     // them, the body's are not; and a later run among the same vertices is the same part.
-    const glm::ivec3 low = glm::min(run.front(), run.back()) - 1, high = glm::max(run.front(), run.back()) + 1;
+    const glm::ivec3 low = glm::min(r.cells.front(), r.cells.back()) - 1, high = glm::max(r.cells.front(), r.cells.back()) + 1;
     int taken = -1;
     for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
-      const glm::ivec3 c = frame.cellOf(voxels, mesh.positions[v]);
-      part[v] = glm::all(glm::greaterThanEqual(c, low)) && glm::all(glm::lessThanEqual(c, high));
-      if (part[v] && takenBy[v] >= 0) taken = takenBy[v];
+      const glm::ivec3& c = ctx.cellOfVertex[v];
+      near[v] = glm::all(glm::greaterThanEqual(c, low)) && glm::all(glm::lessThanEqual(c, high));
+      if (near[v] && takenBy[v] >= 0) taken = takenBy[v];
     }
     if (taken >= 0) {
-      if (partSteps[std::size_t(taken)] == s) widenSlot(parts[std::size_t(taken)], run);
+      if (parts[std::size_t(taken)].away == away) widenSlot(parts[std::size_t(taken)], r.cells);
       continue;
     }
-    GluedPart p{away, run, {}, {}, {}, {}, {}};
-    for (const glm::ivec3& c : run) p.column.push_back(c + away);
+    GluedPart p{away, r.cells, {}, {}, {}, {}, {}};
+    for (const glm::ivec3& c : r.cells) p.column.push_back(c + away);
     if (!std::all_of(p.column.begin(), p.column.end(), [&](const glm::ivec3& c) {
           return glm::all(glm::greaterThanEqual(c, glm::ivec3(1))) && glm::all(glm::lessThan(c, voxels.dims - 1));
         }))
       continue;  // no room for a column inside the lattice's empty border
-    // The stroke goes around the run's middle, or the cell nearest it where it can.
-    std::vector<glm::ivec3> nearMiddleFirst = run;
-    const glm::ivec3 middle = run[run.size() / 2];
-    const auto offMiddle = [&](const glm::ivec3& c) { return std::abs(c[axis] - middle[axis]) * 2 + (c[axis] < middle[axis]); };
-    std::stable_sort(nearMiddleFirst.begin(), nearMiddleFirst.end(), [&](const glm::ivec3& a, const glm::ivec3& b) { return offMiddle(a) < offMiddle(b); });
-    for (const glm::ivec3& slot : nearMiddleFirst) {
-      // The column cell's four sides around the axis must be free, so that the loop is on P.
-      bool free = true;
-      for (const glm::ivec3& side : kFaceSteps)
-        if (axisOf(side) != axis && side != -away && voxels.at(slot + away + side)) free = false;
-      if (!free) continue;
-      double at = 0.0;
-      const std::vector<uint32_t>& vertices = glued[s].at(voxels.index(slot));
-      for (uint32_t v : vertices) at += ctx.local[v][axis] / double(vertices.size());
-      p.loop = loopAround(ctx, part, slot, away, axis, at, p.loopVertices);
-      if (!p.loop.meshPoints.empty()) break;
-    }
-    if (p.loop.meshPoints.empty()) {
+    if (!strokeAroundTheRun(ctx, p, r.cells, glued[r.step], near)) {
       unplaced.push_back(&r);
       continue;
     }
-    const glm::ivec3 tipward = towardTheTip(ctx, graph, p.loopVertices, run[1] - run[0], axis);
+    const int axis = axisOf(r.cells[1] - r.cells[0]);
+    const glm::ivec3 tipward = towardTheTip(ctx, graph, p.loopVertices, r.cells[1] - r.cells[0], axis);
     if (tipward == glm::ivec3(0)) continue;
-    extendToTheBody(ctx, p, run, tipward);
+    extendToTheBody(ctx, p, r.cells, tipward);
     for (uint32_t v = 0; v < mesh.positions.size(); ++v)
-      if (part[v]) takenBy[v] = int(parts.size());
+      if (near[v]) takenBy[v] = int(parts.size());
     parts.push_back(std::move(p));
-    partSteps.push_back(s);
   }
-  // A run with no stroke of its own beside a part's, on the same side of the body, is the other
-  // half of that part across a cell boundary (the cow's tail at 450 squares).
-  for (const Run* r : unplaced)
-    for (std::size_t k = 0; k < parts.size(); ++k) {
-      if (partSteps[k] != r->step) continue;
-      const bool beside = std::any_of(r->cells.begin(), r->cells.end(), [&](const glm::ivec3& c) {
-        return std::any_of(parts[k].slot.begin(), parts[k].slot.end(), [&](const glm::ivec3& d) {
-          const glm::ivec3 off = glm::abs(c - d);
-          return off.x + off.y + off.z == 1 && axisOf(c - d) != axisOf(parts[k].away);
-        });
-      });
-      if (beside) {
-        widenSlot(parts[k], r->cells);
-        break;
-      }
-    }
+  widenBesideParts(parts, unplaced);
   return parts;
 }
 
