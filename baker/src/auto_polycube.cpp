@@ -272,8 +272,8 @@ bool loopsSnap(const Attempt& attempt, const TriangleMesh& mesh) {
   try {
     snapStrokes(file, mesh, triangulate(buildPolycubeSurface(attempt.polycube, "automatic polycube").mesh));
     return true;
-  } catch (const InputError& e) {
-    return false;
+  } catch (const InputError&) {
+    return false;  // a loop that doubles back or overlaps itself
   }
 }
 
