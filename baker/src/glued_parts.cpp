@@ -23,18 +23,24 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr double kPi = 3.14159265358979323846;
 
-// Dijkstra over M's edges out to a radius, reusing its arrays: one search per body face.
+// Dijkstra over M's edges out to a radius, reusing its arrays: one search per body face. It
+// ends early once every one of `targets` is reached (within the radius), which is where a face
+// has no other sheet beside it: nearly every face.
 class BoundedSearch {
 public:
-  explicit BoundedSearch(const SurfaceGraph& graph) : graph_(graph), distance_(graph.vertexCount(), kInfinity) {}
+  explicit BoundedSearch(const SurfaceGraph& graph)
+      : graph_(graph), distance_(graph.vertexCount(), kInfinity), target_(graph.vertexCount(), 0) {}
 
-  void run(const std::vector<std::pair<uint32_t, double>>& sources, double radius) {
+  void run(const std::vector<std::pair<uint32_t, double>>& sources, double radius,
+           const std::vector<uint32_t>& targets = {}) {
     for (uint32_t v : touched_) distance_[v] = kInfinity;
     touched_.clear();
+    for (uint32_t v : targets) target_[v] = 1;
+    targetsLeft_ = targets.empty() ? SIZE_MAX : targets.size();
     using Entry = std::pair<double, uint32_t>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
     for (const auto& [v, d] : sources) relax(v, d, queue);
-    while (!queue.empty()) {
+    while (!queue.empty() && targetsLeft_ > 0) {
       const auto [d, v] = queue.top();
       queue.pop();
       if (d > distance_[v]) continue;
@@ -43,22 +49,28 @@ public:
         if (candidate < radius) relax(graph_.neighbour(slot), candidate, queue);
       }
     }
+    for (uint32_t v : targets) target_[v] = 0;
   }
+  // Within the radius (for targets after an early end; for every vertex otherwise).
   bool reached(uint32_t v) const { return distance_[v] < kInfinity; }
-  double distance(uint32_t v) const { return distance_[v]; }
 
 private:
   template <class Queue>
   void relax(uint32_t v, double d, Queue& queue) {
     if (d >= distance_[v]) return;
-    if (distance_[v] == kInfinity) touched_.push_back(v);
+    if (distance_[v] == kInfinity) {
+      touched_.push_back(v);
+      if (target_[v]) --targetsLeft_;
+    }
     distance_[v] = d;
     queue.push({d, v});
   }
 
   const SurfaceGraph& graph_;
   std::vector<double> distance_;
+  std::vector<uint8_t> target_;
   std::vector<uint32_t> touched_;
+  std::size_t targetsLeft_ = 0;
 };
 
 // What the search needs: M, where its vertices lie on the lattice, and the search itself.
@@ -93,14 +105,13 @@ struct Context {
     return crossing(body, step, 1.5);
   }
 
-  // The vertices of `vertices` that the search from `sources` reaches (or does not).
-  std::vector<uint32_t> split(const std::vector<uint32_t>& vertices, const std::vector<std::pair<uint32_t, double>>& sources,
-                              bool reached) {
+  // The vertices of `vertices` that the search from `sources` reaches, and those it does not.
+  std::pair<std::vector<uint32_t>, std::vector<uint32_t>> split(const std::vector<uint32_t>& vertices,
+                                                                const std::vector<std::pair<uint32_t, double>>& sources) {
     if (sources.empty()) return {};
-    search.run(sources, options.farAlongM * frame.cellSize);
-    std::vector<uint32_t> out;
-    for (uint32_t v : vertices)
-      if (search.reached(v) == reached) out.push_back(v);
+    search.run(sources, options.farAlongM * frame.cellSize, vertices);
+    std::pair<std::vector<uint32_t>, std::vector<uint32_t>> out;
+    for (uint32_t v : vertices) (search.reached(v) ? out.first : out.second).push_back(v);
     return out;
   }
 
@@ -108,7 +119,7 @@ struct Context {
   // surface: a part resting beside the body.
   std::vector<uint32_t> otherSheet(const glm::ivec3& body, const glm::ivec3& step) {
     const std::vector<uint32_t>* candidates = in(body + step);
-    return candidates ? split(*candidates, bodySurface(body, step), false) : std::vector<uint32_t>{};
+    return candidates ? split(*candidates, bodySurface(body, step)).second : std::vector<uint32_t>{};
   }
 
   // In the filled cell `body` beside an empty one, the vertices of the sheet that M first
@@ -116,10 +127,9 @@ struct Context {
   // that sheet along M: a part lying inside the body's outer cells, before its surface.
   std::vector<uint32_t> outerSheet(const glm::ivec3& body, const glm::ivec3& step) {
     const std::vector<uint32_t>* candidates = in(body);
-    if (!candidates) return {};
-    const auto outer = crossing(body, step, 0.5);
-    if (split(*candidates, outer, false).empty()) return {};
-    return split(*candidates, outer, true);
+    if (!candidates || candidates->size() < 2) return {};
+    auto [outer, inner] = split(*candidates, crossing(body, step, 0.5));
+    return inner.empty() ? std::vector<uint32_t>{} : outer;
   }
 };
 

@@ -3,10 +3,13 @@
 // its rump) leaves no empty cell between the two: the body's cube faces there lie beside two
 // sheets of M that are near in space but far apart along M, and the map can give each face to
 // only one of them, so the part is left uncovered. Such a part is found from the body's faces
-// whose empty cell beside them holds vertices far along M from where the body's own surface
-// leaves through that face; it is separated by emptying those cells (a slot) and filling the
-// cells one step further out (a column of its own), and a closed stroke around its middle
-// pairs it with that column.
+// whose empty cell beside them (or whose own cell, before the sheet M first crosses from its
+// centre) holds vertices far along M from where the body's own surface leaves through that
+// face; it is separated by emptying those cells (a slot) and filling the cells one step
+// further out (a column of its own), and a closed stroke around its middle pairs it with that
+// column. The cuts that leave the polycube valid and of M's genus (the tip's resting cells,
+// body cells touching the column at an edge or corner) are made here; the checks that the
+// result is valid, and that its stroke snaps and segments, are the caller's.
 #include <vector>
 
 #include <glm/vec3.hpp>
