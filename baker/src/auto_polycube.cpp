@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 #include <glm/geometric.hpp>
@@ -69,35 +70,9 @@ bool mendContacts(Voxels& v) {
   for (int z = 0; z + 1 < v.dims.z; ++z)
     for (int y = 0; y + 1 < v.dims.y; ++y)
       for (int x = 0; x + 1 < v.dims.x; ++x) {
-        std::array<glm::ivec3, 8> cells;
-        std::array<bool, 8> full;
-        for (int b = 0; b < 8; ++b) {
-          cells[std::size_t(b)] = glm::ivec3(x + (b & 1), y + ((b >> 1) & 1), z + ((b >> 2) & 1));
-          full[std::size_t(b)] = v.at(cells[std::size_t(b)]);
-        }
-        // Components inside the block: cells b and b ^ (1 << axis) are face neighbours.
-        std::array<int, 8> label;
-        label.fill(-1);
-        std::array<int, 2> pieces{0, 0};
-        for (int b = 0; b < 8; ++b) {
-          if (label[std::size_t(b)] >= 0) continue;
-          const int state = full[std::size_t(b)] ? 1 : 0;
-          const int id = pieces[std::size_t(state)]++;
-          std::array<int, 8> stack{b};
-          int top = 1;
-          label[std::size_t(b)] = id;
-          while (top > 0) {
-            const int c = stack[std::size_t(--top)];
-            for (int axis = 0; axis < 3; ++axis) {
-              const int n = c ^ (1 << axis);
-              if (label[std::size_t(n)] < 0 && full[std::size_t(n)] == full[std::size_t(c)]) {
-                label[std::size_t(n)] = id;
-                stack[std::size_t(top++)] = n;
-              }
-            }
-          }
-        }
-        if (pieces[1] <= 1 && pieces[0] <= 1) continue;
+        const BlockPieces block = blockPieces(v, glm::ivec3(x, y, z));
+        if (!block.split()) continue;
+        const auto& [cells, full, label, pieces] = block;
         int fill = -1;
         if (pieces[1] > 1) {
           for (int b = 0; b < 8 && fill < 0; ++b) {
@@ -131,12 +106,6 @@ bool mendContacts(Voxels& v) {
   return changed;
 }
 
-glm::ivec3 cellOf(const Voxels& v, const glm::dvec3& p, const glm::dvec3& origin, double cellSize,
-                  const glm::dmat3& rotation) {
-  return glm::clamp(glm::ivec3(glm::floor(glm::transpose(rotation) * (p - origin) / cellSize)), glm::ivec3(1),
-                    v.dims - 2);
-}
-
 bool filledWithin(const Voxels& v, const glm::ivec3& c, int radius) {
   for (int dz = -radius; dz <= radius; ++dz)
     for (int dy = -radius; dy <= radius; ++dy)
@@ -147,26 +116,24 @@ bool filledWithin(const Voxels& v, const glm::ivec3& c, int radius) {
 
 // Thin parts (ears, fingers) can fall between the cell centres: every vertex of M that has no
 // filled cell among the 27 around it gets the cell it lies in, so the voxels reach it.
-void coverVertices(Voxels& v, const TriangleMesh& mesh, const glm::dvec3& origin, double cellSize,
-                   const glm::dmat3& rotation) {
+void coverVertices(Voxels& v, const TriangleMesh& mesh, const LatticeFrame& frame) {
   for (const glm::dvec3& p : mesh.positions) {
-    const glm::ivec3 c = cellOf(v, p, origin, cellSize, rotation);
+    const glm::ivec3 c = frame.cellOf(v, p);
     if (!filledWithin(v, c, 1)) v.filled[v.index(c)] = 1;
   }
 }
 
 // The cells M's surface passes through: its triangles sampled at under half a cell apart.
-std::vector<uint8_t> cellsOnSurface(const Voxels& v, const TriangleMesh& mesh, const glm::dvec3& origin,
-                                    double cellSize, const glm::dmat3& rotation) {
+std::vector<uint8_t> cellsOnSurface(const Voxels& v, const TriangleMesh& mesh, const LatticeFrame& frame) {
   std::vector<uint8_t> onSurface(v.filled.size(), 0);
   for (const auto& t : mesh.triangles) {
     const glm::dvec3 a = mesh.positions[t[0]], b = mesh.positions[t[1]], c = mesh.positions[t[2]];
     const double longest = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
-    const int n = std::max(1, int(std::ceil(2.0 * longest / cellSize)));
+    const int n = std::max(1, int(std::ceil(2.0 * longest / frame.cellSize)));
     for (int i = 0; i <= n; ++i)
       for (int j = 0; i + j <= n; ++j) {
         const glm::dvec3 p = a + (double(i) / n) * (b - a) + (double(j) / n) * (c - a);
-        onSurface[v.index(cellOf(v, p, origin, cellSize, rotation))] = 1;
+        onSurface[v.index(frame.cellOf(v, p))] = 1;
       }
   }
   return onSurface;
@@ -182,13 +149,13 @@ std::vector<uint8_t> cellsOnSurface(const Voxels& v, const TriangleMesh& mesh, c
 // cells out: 0 -> 7 folds, Hausdorff 0.0056 -> 0.0081) and knight (0.0047 -> 0.0102).
 // Returns whether any cell was filled.
 bool connectThinParts(Voxels& v, const TriangleMesh& mesh, const std::vector<uint8_t>& onSurface,
-                      const glm::dvec3& origin, double cellSize, const glm::dmat3& rotation, int reach) {
+                      const LatticeFrame& frame, int reach) {
   bool changed = false;
   std::vector<std::size_t> from(v.filled.size());
   std::vector<int> seenBy(v.filled.size(), -1);
   std::vector<std::size_t> queue;
   for (std::size_t vertex = 0; vertex < mesh.positions.size(); ++vertex) {
-    const glm::ivec3 start = cellOf(v, mesh.positions[vertex], origin, cellSize, rotation);
+    const glm::ivec3 start = frame.cellOf(v, mesh.positions[vertex]);
     if (filledWithin(v, start, reach)) continue;
     const int stamp = int(vertex);
     queue.assign(1, v.index(start));
@@ -301,7 +268,8 @@ Attempt separatedAttempt(const Voxels& v, const TriangleMesh& mesh, const Surfac
   return attemptOf(v, frame);
 }
 
-Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, const SurfaceGraph& graph, double cellSize,
+// `graph`: M's edges where glued parts are separated (AutoPolycubeOptions::separateGluedParts).
+Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, const SurfaceGraph* graph, double cellSize,
                     const glm::dmat3& rotation, int genus, const AutoPolycubeOptions& options) {
   std::vector<glm::dvec3> local;  // M in the lattice's frame
   for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
@@ -311,14 +279,14 @@ Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, const S
   const glm::dvec3 centre = 0.5 * (box.min + box.max);
   const glm::dvec3 origin = rotation * (centre - 0.5 * cellSize * glm::dvec3(v.dims));
   v.filled = voxelise(query, origin, cellSize, v.dims, rotation);
-  coverVertices(v, mesh, origin, cellSize, rotation);
+  const LatticeFrame frame{origin, cellSize, rotation};
+  coverVertices(v, mesh, frame);
   mendAndKeepOnePiece(v);
   const int reach = options.thinPartReach;
-  const std::vector<uint8_t> onSurface = reach > 0 ? cellsOnSurface(v, mesh, origin, cellSize, rotation) : std::vector<uint8_t>{};
-  for (int round = 0; round < 4 && reach > 0 && connectThinParts(v, mesh, onSurface, origin, cellSize, rotation, reach); ++round)
+  const std::vector<uint8_t> onSurface = reach > 0 ? cellsOnSurface(v, mesh, frame) : std::vector<uint8_t>{};
+  for (int round = 0; round < 4 && reach > 0 && connectThinParts(v, mesh, onSurface, frame, reach); ++round)
     mendAndKeepOnePiece(v);
-  const LatticeFrame frame{origin, cellSize, rotation};
-  return options.separateGluedParts ? separatedAttempt(v, mesh, graph, query, frame, genus) : attemptOf(v, frame);
+  return graph ? separatedAttempt(v, mesh, *graph, query, frame, genus) : attemptOf(v, frame);
 }
 
 }  // namespace
@@ -434,9 +402,10 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
   AutoPolycube best;
   double bestError = std::numeric_limits<double>::infinity();
   int lastGenus = -1;
-  const SurfaceGraph graph(mesh);
+  const std::optional<SurfaceGraph> graph =
+      options.separateGluedParts ? std::optional<SurfaceGraph>(std::in_place, mesh) : std::nullopt;
   for (int attempt = 1; attempt <= options.maxAttempts; ++attempt) {
-    const Attempt a = tryCellSize(mesh, query, graph, cellSize, rotation, genus, options);
+    const Attempt a = tryCellSize(mesh, query, graph ? &*graph : nullptr, cellSize, rotation, genus, options);
     lastGenus = a.genus;
     if (!a.valid || a.genus != genus) {
       cellSize *= 0.85;  // finer cells keep thin parts and narrow tunnels

@@ -344,34 +344,6 @@ void extendToTheBody(const Context& ctx, GluedPart& p, const std::vector<glm::iv
   }
 }
 
-// Whether the 2 x 2 x 2 block of cells from `corner` makes the surface non-manifold: its filled
-// cells, or its empty ones, are not face-connected within it.
-bool blockSplit(const Voxels& v, const glm::ivec3& corner) {
-  std::array<bool, 8> full;
-  for (int b = 0; b < 8; ++b) full[std::size_t(b)] = v.at(corner + glm::ivec3(b & 1, (b >> 1) & 1, (b >> 2) & 1));
-  for (const bool state : {true, false}) {
-    int first = -1;
-    for (int b = 0; b < 8 && first < 0; ++b)
-      if (full[std::size_t(b)] == state) first = b;
-    if (first < 0) continue;
-    int reached = 1 << first, frontier = reached;
-    while (frontier) {
-      int next = 0;
-      for (int b = 0; b < 8; ++b)
-        if (frontier & (1 << b))
-          for (int axis = 0; axis < 3; ++axis) {
-            const int n = b ^ (1 << axis);
-            if (full[std::size_t(n)] == state && !(reached & (1 << n))) next |= 1 << n;
-          }
-      reached |= next;
-      frontier = next;
-    }
-    for (int b = 0; b < 8; ++b)
-      if (full[std::size_t(b)] == state && !(reached & (1 << b))) return true;
-  }
-  return false;
-}
-
 // Cells of another run of the same part join its slot (never its column).
 void widenSlot(GluedPart& p, const std::vector<glm::ivec3>& cells) {
   for (const glm::ivec3& c : cells)
@@ -530,12 +502,12 @@ void separateGluedParts(Voxels& voxels, const std::vector<GluedPart>& parts, std
     for (const glm::ivec3& c : columns)
       for (int b = 0; b < 8; ++b) {
         const glm::ivec3 corner = c - glm::ivec3(b & 1, (b >> 1) & 1, (b >> 2) & 1);
-        if (!blockSplit(voxels, corner)) continue;
+        if (!blockPieces(voxels, corner).split()) continue;
         for (int k = 0; k < 8; ++k) {
           const glm::ivec3 cell = corner + glm::ivec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
           if (!voxels.at(cell) || kept[voxels.index(cell)]) continue;
           voxels.filled[voxels.index(cell)] = 0;
-          if (!blockSplit(voxels, corner)) {
+          if (!blockPieces(voxels, corner).split()) {
             changed = true;
             break;
           }

@@ -40,6 +40,18 @@ struct LatticeFrame {
   }
 };
 
+// The face-connected pieces of a 2 x 2 x 2 block of cells from `corner`, filled and empty apart
+// (cells b and b ^ (1 << axis) are face neighbours). Where either state has more than one, the
+// surface is non-manifold at the block's centre vertex or along one of its edges.
+struct BlockPieces {
+  std::array<glm::ivec3, 8> cells;
+  std::array<bool, 8> full;
+  std::array<int, 8> label;    // piece of each cell, numbered per state
+  std::array<int, 2> pieces;   // [0] empty pieces, [1] filled pieces
+  bool split() const { return pieces[0] > 1 || pieces[1] > 1; }
+};
+BlockPieces blockPieces(const Voxels& v, const glm::ivec3& corner);
+
 inline constexpr std::array<glm::ivec3, 6> kFaceSteps = {glm::ivec3(1, 0, 0), glm::ivec3(-1, 0, 0), glm::ivec3(0, 1, 0),
                                                          glm::ivec3(0, -1, 0), glm::ivec3(0, 0, 1), glm::ivec3(0, 0, -1)};
 
