@@ -384,6 +384,7 @@ AutoPolycube automaticPolycube(const BakeOptions& options, const TriangleMesh& m
   autoOptions.targetSquares = options.automaticBaseFaces;
   autoOptions.alignPrincipalAxes = options.automaticAlignPca;
   autoOptions.separateGluedParts = !options.automaticKeepGluedParts;
+  autoOptions.simplifyTolerance = options.automaticSimplifyTolerance;
   AutoPolycube result = buildAutomaticPolycube(mesh, meshQuery, genus, autoOptions);
   if (result.thinPartLoops.empty()) return result;
   std::string problem;
@@ -468,6 +469,9 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
     report["polycube"]["align"] = options.automaticAlignPca ? "pca" : "none";
     report["polycube"]["thin_parts_separated"] = autoPolycube.thinPartLoops.size();
     report["polycube"]["thin_parts_unmatched"] = autoPolycube.thinPartsUnmatched;
+    report["polycube"]["simplification"] = {{"cells_changed", autoPolycube.simplifiedCells},
+                                            {"irregularity_before", autoPolycube.irregularityBefore},
+                                            {"irregularity_after", autoPolycube.irregularityAfter}};
   }
 
   const TriangleMesh polycubeTriangles = triangulate(surface.mesh);

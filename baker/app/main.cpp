@@ -42,6 +42,10 @@ int main(int argc, char** argv) {
   app.add_flag("--no-thin-part-columns", options.automaticKeepGluedParts,
                "without --polycube: leave a thin part that hangs within a cell of the body (a tail along a "
                "rump) in the body's cells, instead of giving it a column of its own and a stroke around it");
+  app.add_option("--simplify-tolerance", options.automaticSimplifyTolerance,
+                 "without --polycube: cells that M crosses within this of half full may take whichever state "
+                 "leaves fewer irregular lattice vertices (0, the default: keep the voxelisation as it is)")
+      ->check(CLI::Range(0.0, 0.5));
   app.add_flag("--polycube-only", options.polycubeOnly,
                "without --polycube: write NAME.polycube.json and NAME.strokes.json beside -o, then stop");
   app.add_option("--strokes", strokes,

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 #include <glm/geometric.hpp>
@@ -15,6 +16,7 @@
 #include "cubist/baker/surface_graph.h"
 #include "cubist/engine/error.h"
 #include "glued_parts.h"
+#include "voxel_simplify.h"
 #include "voxels.h"
 
 namespace cubist {
@@ -200,6 +202,7 @@ struct Attempt {
   std::size_t squares = 0;
   Polycube polycube;
   std::vector<ThinPartLoop> thinPartLoops;
+  VoxelSimplifyResult simplified;
 };
 
 Attempt attemptOf(const Voxels& v, const LatticeFrame& frame) {
@@ -268,9 +271,40 @@ Attempt separatedAttempt(const Voxels& v, const TriangleMesh& mesh, const Surfac
   return attemptOf(v, frame);
 }
 
+// The fraction of each cell inside M, from the parity votes at 3 x 3 x 3 points in it.
+std::vector<float> occupancyOf(const Voxels& v, const SurfaceQuery& query, const LatticeFrame& frame) {
+  constexpr int k = 3;
+  const glm::ivec3 fine = k * v.dims;
+  const std::vector<uint8_t> inside = voxelise(query, frame.origin, frame.cellSize / k, fine, frame.rotation);
+  std::vector<float> occupancy(v.filled.size(), 0.0f);
+  for (int z = 0; z < fine.z; ++z)
+    for (int y = 0; y < fine.y; ++y)
+      for (int x = 0; x < fine.x; ++x)
+        if (inside[(std::size_t(z) * std::size_t(fine.y) + std::size_t(y)) * std::size_t(fine.x) + std::size_t(x)])
+          occupancy[v.index(glm::ivec3(x / k, y / k, z / k))] += 1.0f / float(k * k * k);
+  return occupancy;
+}
+
+// Simplifies `v` (voxel_simplify.h) where that keeps it a valid polycube of M's genus.
+VoxelSimplifyResult simplify(Voxels& v, const TriangleMesh& mesh, const SurfaceQuery& query, const LatticeFrame& frame,
+                             double tolerance, int genus) {
+  const long irregularity = latticeIrregularity(v);
+  const VoxelSimplifyResult unchanged{0, 0, irregularity, irregularity};
+  if (tolerance <= 0.0) return unchanged;
+  std::vector<uint8_t> vertexCells(v.filled.size(), 0);
+  for (const glm::dvec3& p : mesh.positions) vertexCells[v.index(frame.cellOf(v, p))] = 1;
+  Voxels simplified = v;
+  const VoxelSimplifyResult result = simplifyVoxels(simplified, occupancyOf(v, query, frame), vertexCells, {tolerance});
+  const Attempt attempt = attemptOf(simplified, frame);
+  if (!attempt.valid || attempt.genus != genus) return unchanged;  // not expected of simple points
+  v = std::move(simplified);
+  return result;
+}
+
 // `graph`: M's edges where glued parts are separated (AutoPolycubeOptions::separateGluedParts).
+// `simplifyTolerance`: VoxelSimplifyOptions::occupancyTolerance.
 Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, const SurfaceGraph* graph, double cellSize,
-                    const glm::dmat3& rotation, int genus, const AutoPolycubeOptions& options) {
+                    const glm::dmat3& rotation, int genus, const AutoPolycubeOptions& options, double simplifyTolerance) {
   std::vector<glm::dvec3> local;  // M in the lattice's frame
   for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
   const BoundingBox box = boundingBox(local);
@@ -286,7 +320,10 @@ Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, const S
   const std::vector<uint8_t> onSurface = reach > 0 ? cellsOnSurface(v, mesh, frame) : std::vector<uint8_t>{};
   for (int round = 0; round < 4 && reach > 0 && connectThinParts(v, mesh, onSurface, frame, reach); ++round)
     mendAndKeepOnePiece(v);
-  return graph ? separatedAttempt(v, mesh, *graph, query, frame, genus) : attemptOf(v, frame);
+  const VoxelSimplifyResult simplified = simplify(v, mesh, query, frame, simplifyTolerance, genus);
+  Attempt attempt = graph ? separatedAttempt(v, mesh, *graph, query, frame, genus) : attemptOf(v, frame);
+  attempt.simplified = simplified;
+  return attempt;
 }
 
 }  // namespace
@@ -399,13 +436,22 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
   // A voxel surface has about 1.4 times the area of the smooth one it approximates.
   double cellSize = std::sqrt(1.4 * surfaceArea(mesh) / double(options.targetSquares));
   const glm::dmat3 rotation = options.alignPrincipalAxes ? principalAxes(mesh) : glm::dmat3(1.0);
+  const auto keep = [](const Attempt& a, int attempt) {
+    AutoPolycube kept{a.polycube, polycubeJson(a.polycube), a.squares, attempt, a.thinPartLoops};
+    kept.simplifiedCells = a.simplified.filledCells + a.simplified.emptiedCells;
+    kept.irregularityBefore = a.simplified.irregularityBefore;
+    kept.irregularityAfter = a.simplified.irregularityAfter;
+    return kept;
+  };
   AutoPolycube best;
-  double bestError = std::numeric_limits<double>::infinity();
+  double bestError = std::numeric_limits<double>::infinity(), bestCellSize = 0.0;
   int lastGenus = -1;
   const std::optional<SurfaceGraph> graph =
       options.separateGluedParts ? std::optional<SurfaceGraph>(std::in_place, mesh) : std::nullopt;
+  // The cell size is chosen from the voxelisation as it is, so that simplifying never moves
+  // the lattice: only the chosen size's voxels are simplified.
   for (int attempt = 1; attempt <= options.maxAttempts; ++attempt) {
-    const Attempt a = tryCellSize(mesh, query, graph ? &*graph : nullptr, cellSize, rotation, genus, options);
+    const Attempt a = tryCellSize(mesh, query, graph ? &*graph : nullptr, cellSize, rotation, genus, options, 0.0);
     lastGenus = a.genus;
     if (!a.valid || a.genus != genus) {
       cellSize *= 0.85;  // finer cells keep thin parts and narrow tunnels
@@ -415,7 +461,8 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
     const double error = std::abs(std::log(ratio));
     if (error < bestError) {
       bestError = error;
-      best = {a.polycube, polycubeJson(a.polycube), a.squares, attempt, a.thinPartLoops};
+      bestCellSize = cellSize;
+      best = keep(a, attempt);
     }
     if (error < std::log(1.25)) break;
     cellSize *= std::sqrt(ratio);
@@ -424,6 +471,11 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
     throw InputError("could not build a polycube of the mesh's genus " + std::to_string(genus) +
                      " by voxelising it (the last try had genus " + std::to_string(lastGenus) +
                      "); give more --base-faces so that thin parts and narrow tunnels survive, or give --polycube");
+  if (options.simplifyTolerance > 0.0) {
+    const Attempt a = tryCellSize(mesh, query, graph ? &*graph : nullptr, bestCellSize, rotation, genus, options,
+                                  options.simplifyTolerance);
+    if (a.valid && a.genus == genus) best = keep(a, best.attempts);
+  }
   return best;
 }
 

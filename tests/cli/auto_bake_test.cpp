@@ -113,6 +113,32 @@ TEST_F(AutomaticBake, SpotIsFlipFree) {
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.06);
 }
 
+// --simplify-tolerance: the polycube's cells that spot's surface crosses near their centre take
+// the state with fewer irregular lattice vertices (248 -> 152), and the bake still meets the
+// issue's numbers (measured 1.036 / 1.033 / 0.0009, flip-free); the written polycube.json
+// holds the simplified cells, so a re-bake from the written files gives the same asset.
+TEST_F(AutomaticBake, ASimplifiedSpotMeetsTheIssuesNumbersAndRebakesBitIdentical) {
+  const auto r = bakeAtTheIssuesSettings(kMeshes / "spot.obj", {"--simplify-tolerance", "0.25"});
+  const auto& simplification = r["polycube"]["simplification"];
+  EXPECT_GT(simplification["cells_changed"].get<int>(), 0);
+  EXPECT_LT(simplification["irregularity_after"].get<int>(), simplification["irregularity_before"].get<int>() * 3 / 4);
+  EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
+  EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
+  EXPECT_LE(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
+  EXPECT_LE(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
+  std::printf("simplified spot: irregularity %d -> %d, %d irregular base vertices\n",
+              simplification["irregularity_before"].get<int>(), simplification["irregularity_after"].get<int>(),
+              r["base_mesh"]["irregular_vertices"].get<int>());
+
+  fs::rename(dir_ / "out.cubist", dir_ / "first.cubist");
+  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "spot.obj").string(), "--polycube",
+                                 (dir_ / "out.polycube.json").string(), "--strokes", (dir_ / "out.strokes.json").string(),
+                                 "-o", (dir_ / "second.cubist").string()});
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  EXPECT_TRUE(bytesOf(dir_ / "first.cubist") == bytesOf(dir_ / "second.cubist"))
+      << "the re-bake from the written polycube and strokes differs";
+}
+
 // The cow at the issue's settings. Its tail hangs 0.01-0.02 from the rump, less than half a
 // cell: voxelised, the rump's cube faces lay beside both and the map left the tail uncovered
 // (0.0886 of the diagonal, and 7% of M's samples too far for the capture to run). Given a

@@ -134,6 +134,30 @@ TEST(AutoPolycube, SpotHasNoGluedParts) {
   EXPECT_TRUE(buildAutomaticPolycube(spot.mesh, query, 0, {.targetSquares = 500}).thinPartLoops.empty());
 }
 
+// Simplifying keeps the lattice (the cell size is chosen before it) and the genus, moves every
+// vertex of M no further than a cell from the cells, and takes a third of the irregularity
+// off (measured: spot 248 -> 152, 3holes 178 -> 112 at 0.25); off, the voxels are as they were.
+TEST(AutoPolycube, SimplifyingLeavesFewerIrregularLatticeVerticesOnTheSameLattice) {
+  const std::filesystem::path meshes = std::filesystem::path(CUBIST_CONTENT_DIR) / "meshes";
+  for (const auto& [name, genus] : {std::pair{"spot.obj", 0}, std::pair{"3holes.off", 3}}) {
+    SCOPED_TRACE(name);
+    const LoadedMesh loaded = loadMesh(meshes / name);
+    const SurfaceQuery query(loaded.mesh);
+    const AutoPolycube plain = buildAutomaticPolycube(loaded.mesh, query, genus, {.targetSquares = 500});
+    const AutoPolycube simple =
+        buildAutomaticPolycube(loaded.mesh, query, genus, {.targetSquares = 500, .simplifyTolerance = 0.25});
+    EXPECT_EQ(plain.simplifiedCells, 0u);
+    EXPECT_EQ(plain.irregularityAfter, plain.irregularityBefore);
+    EXPECT_EQ(simple.irregularityBefore, plain.irregularityBefore);
+    EXPECT_GT(simple.simplifiedCells, 0u);
+    EXPECT_LT(simple.irregularityAfter, plain.irregularityBefore * 3 / 4);
+    EXPECT_EQ(simple.polycube.cellSize, plain.polycube.cellSize);
+    EXPECT_EQ(simple.polycube.origin, plain.polycube.origin);
+    EXPECT_EQ(buildPolycubeSurface(simple.polycube, "simplified").genus, genus);
+    EXPECT_LE(farthestVertexInCells(loaded.mesh, simple.polycube), 1.0);
+  }
+}
+
 TEST(AutoPolycube, PrincipalAxesRecoverATurnedSlab) {
   // The rounded two-hole slab is 2.5 x 1.5 x 0.5: three distinct spreads.
   const Polycube slab = parsePolycube(test::slabWithHolesJson(2, 1, 0.5, {0, 0, 0}), "slab");

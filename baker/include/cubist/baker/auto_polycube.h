@@ -36,6 +36,12 @@ struct AutoPolycubeOptions {
   // tail beside its rump), a column of its own one cell out and a stroke around it
   // (glued_parts.h), where that keeps the polycube valid and of the mesh's genus.
   bool separateGluedParts = true;
+  // Cells that M crosses near their centre (their fraction inside M within this of one half)
+  // may take whichever state leaves fewer irregular lattice vertices (voxel_simplify.h); 0: the
+  // voxelisation as it is. Off by default: the maps of the harder content meshes are chaotic in
+  // P (the zero-input knight folds 146 times when only polycube.json's cell order is changed),
+  // and at 0.1 or 0.25 the knight, the armadillo and the cow miss the zero-input numbers.
+  double simplifyTolerance = 0.0;
 };
 
 // A closed stroke around a thin part given its own column: a loop of M's vertices around it, and
@@ -51,6 +57,8 @@ struct AutoPolycube {
   int attempts = 0;
   std::vector<ThinPartLoop> thinPartLoops;  // one per separated thin part, for the strokes
   std::size_t thinPartsUnmatched = 0;       // separated, then not, as their strokes did not segment (cubist-bake)
+  std::size_t simplifiedCells = 0;          // cells whose state the simplification changed
+  long irregularityBefore = 0, irregularityAfter = 0;  // sum of |valence - 4| over the lattice vertices
 };
 
 // Throws InputError when no cell size within the attempts gives a valid polycube of the

@@ -24,6 +24,7 @@ struct BakeOptions {
   int automaticBaseFaces = 500;        // the automatic polycube's target square count
   bool automaticAlignPca = false;      // the automatic polycube on M's principal axes (--align pca)
   bool automaticKeepGluedParts = false;  // no columns for thin parts beside the body (--no-thin-part-columns)
+  double automaticSimplifyTolerance = 0.0;  // --simplify-tolerance (AutoPolycubeOptions::simplifyTolerance)
   bool polycubeOnly = false;           // write the automatic polycube.json and strokes.json, then stop
   std::optional<std::filesystem::path> strokesPath;
   std::filesystem::path outputPath;  // may be empty with checkInputsOnly
