@@ -376,7 +376,8 @@ namespace {
 
 // The automatic polycube. Where it gives thin parts columns of their own, their strokes must
 // cut M and P alike once the lattice samples are added (the segmentation says); where they do
-// not, it is built again without them, with a warning, so that a zero-input bake (or a
+// not, it is built again without the simplification (if asked for: a column matters more than
+// fewer corners), then without the columns, with a warning, so that a zero-input bake (or a
 // re-bake from what --polycube-only wrote) never fails on strokes the baker wrote itself.
 AutoPolycube automaticPolycube(const BakeOptions& options, const TriangleMesh& mesh, int genus) {
   const SurfaceQuery meshQuery(mesh);
@@ -385,20 +386,36 @@ AutoPolycube automaticPolycube(const BakeOptions& options, const TriangleMesh& m
   autoOptions.alignPrincipalAxes = options.automaticAlignPca;
   autoOptions.separateGluedParts = !options.automaticKeepGluedParts;
   autoOptions.simplifyTolerance = options.automaticSimplifyTolerance;
+  // Empty when the thin parts' strokes segment M and P alike.
+  const auto strokeProblem = [&](const AutoPolycube& built) -> std::string {
+    try {
+      const PolycubeSurface surface = buildPolycubeSurface(built.polycube, "automatic polycube");
+      const TriangleMesh triangles = triangulate(surface.mesh);
+      const AutoStrokes strokes = automaticStrokes(mesh, triangles, genus, built.polycube.rotation, built.thinPartLoops);
+      const StrokeInput input = loadStrokeInput(options, {std::nullopt, &strokes.json}, mesh, triangles, genus, built.polycube);
+      return segmentForMap(input.snapped, surface, mapOptionsOf(options, input)).inconsistency;
+    } catch (const InputError& error) {
+      return error.what();
+    }
+  };
   AutoPolycube result = buildAutomaticPolycube(mesh, meshQuery, genus, autoOptions);
   if (result.thinPartLoops.empty()) return result;
-  std::string problem;
-  try {
-    const PolycubeSurface surface = buildPolycubeSurface(result.polycube, "automatic polycube");
-    const TriangleMesh triangles = triangulate(surface.mesh);
-    const AutoStrokes strokes = automaticStrokes(mesh, triangles, genus, result.polycube.rotation, result.thinPartLoops);
-    const StrokeInput input = loadStrokeInput(options, {std::nullopt, &strokes.json}, mesh, triangles, genus, result.polycube);
-    problem = segmentForMap(input.snapped, surface, mapOptionsOf(options, input)).inconsistency;
-  } catch (const InputError& error) {
-    problem = error.what();
-  }
+  std::string problem = strokeProblem(result);
   if (problem.empty()) return result;
   const std::size_t parts = result.thinPartLoops.size();
+  if (result.simplifiedCells > 0) {
+    std::fprintf(stderr,
+                 "cubist-bake: warning: on the simplified polycube the automatic strokes around %zu thin part(s) do not "
+                 "cut the mesh and the polycube alike (%s); building the polycube without the simplification\n",
+                 parts, problem.c_str());
+    autoOptions.simplifyTolerance = 0.0;
+    AutoPolycube unsimplified = buildAutomaticPolycube(mesh, meshQuery, genus, autoOptions);
+    unsimplified.simplificationDropped = true;
+    if (unsimplified.thinPartLoops.empty()) return unsimplified;
+    problem = strokeProblem(unsimplified);
+    if (problem.empty()) return unsimplified;
+    autoOptions.simplifyTolerance = options.automaticSimplifyTolerance;  // it was not the simplification
+  }
   std::fprintf(stderr,
                "cubist-bake: warning: the automatic strokes around %zu thin part(s) do not cut the mesh and the polycube "
                "alike (%s); building the polycube without their columns\n",
@@ -469,7 +486,9 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
     report["polycube"]["align"] = options.automaticAlignPca ? "pca" : "none";
     report["polycube"]["thin_parts_separated"] = autoPolycube.thinPartLoops.size();
     report["polycube"]["thin_parts_unmatched"] = autoPolycube.thinPartsUnmatched;
-    report["polycube"]["simplification"] = {{"cells_changed", autoPolycube.simplifiedCells},
+    report["polycube"]["simplification"] = {{"tolerance", options.automaticSimplifyTolerance},
+                                            {"dropped", autoPolycube.simplificationDropped},
+                                            {"cells_changed", autoPolycube.simplifiedCells},
                                             {"irregularity_before", autoPolycube.irregularityBefore},
                                             {"irregularity_after", autoPolycube.irregularityAfter}};
   }

@@ -192,6 +192,34 @@ TEST_F(AutomaticBake, AThinPartWhoseStrokeDoesNotSegmentIsLeftToTheMap) {
   EXPECT_TRUE(strokes["strokes"].empty());
 }
 
+// Simplified (0.25), the cow's tail stroke no longer cuts M and P alike (measured: without this
+// fallback the tail lost its column and the map ended 0.0886 from M); the column matters more than
+// fewer corners, so the polycube is built again unsimplified, with its column, and the report
+// says so. The polycube written is the default one, cell for cell.
+TEST_F(AutomaticBake, ASimplificationThatUnmatchesAThinPartsStrokeIsDroppedBeforeItsColumn) {
+  fs::remove(dir_ / "out.polycube.json");
+  fs::remove(dir_ / "out.strokes.json");
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--simplify-tolerance",
+                                  "0.25", "--polycube-only", "-o", (dir_ / "out.cubist").string(), "--report",
+                                  (dir_ / "report.json").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_NE(result.output.find("building the polycube without the simplification"), std::string::npos) << result.output;
+  EXPECT_EQ(result.output.find("without their columns"), std::string::npos) << result.output;
+  std::ifstream in(dir_ / "report.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  EXPECT_EQ(r["polycube"]["thin_parts_separated"], 1);
+  EXPECT_EQ(r["polycube"]["simplification"]["dropped"], true);
+  EXPECT_EQ(r["polycube"]["simplification"]["cells_changed"], 0);
+  const std::string simplifiedPolycube = bytesOf(dir_ / "out.polycube.json");
+
+  fs::remove(dir_ / "out.polycube.json");
+  fs::remove(dir_ / "out.strokes.json");
+  const auto plain = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--polycube-only", "-o",
+                                 (dir_ / "out.cubist").string()});
+  ASSERT_EQ(plain.exitCode, 0) << plain.output;
+  EXPECT_TRUE(bytesOf(dir_ / "out.polycube.json") == simplifiedPolycube);
+}
+
 // At 490 squares the cow's tail gets its column, but that map folds all over (angle 22, measured);
 // the bake without the column (flip-free, the tail bare) is made too, and kept with the files
 // it used, and the report says what both gave.

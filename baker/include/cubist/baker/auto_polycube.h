@@ -59,6 +59,7 @@ struct AutoPolycube {
   std::size_t thinPartsUnmatched = 0;       // separated, then not, as their strokes did not segment (cubist-bake)
   std::size_t simplifiedCells = 0;          // cells whose state the simplification changed
   long irregularityBefore = 0, irregularityAfter = 0;  // sum of |valence - 4| over the lattice vertices
+  bool simplificationDropped = false;  // asked for, then not, as a thin part's strokes did not segment (cubist-bake)
 };
 
 // Throws InputError when no cell size within the attempts gives a valid polycube of the
