@@ -59,6 +59,18 @@ protected:
     return nlohmann::json::parse(in);
   }
 
+  // Bakes `mesh` again with the polycube.json and strokes.json the last bake wrote beside
+  // out.cubist, at the defaults, and expects the same asset byte for byte.
+  void expectRebakeFromTheWrittenFilesIsIdentical(const fs::path& mesh) {
+    fs::rename(dir_ / "out.cubist", dir_ / "first.cubist");
+    const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", mesh.string(), "--polycube",
+                                   (dir_ / "out.polycube.json").string(), "--strokes",
+                                   (dir_ / "out.strokes.json").string(), "-o", (dir_ / "second.cubist").string()});
+    ASSERT_EQ(again.exitCode, 0) << again.output;
+    EXPECT_TRUE(bytesOf(dir_ / "first.cubist") == bytesOf(dir_ / "second.cubist"))
+        << "the re-bake from the written polycube and strokes differs";
+  }
+
   void expectAutomaticAndFlipFree(const nlohmann::json& r, int genus) {
     EXPECT_EQ(r["polycube"]["source"], "automatic");
     EXPECT_EQ(r["strokes"]["source"], "automatic");
@@ -130,13 +142,7 @@ TEST_F(AutomaticBake, ASimplifiedSpotMeetsTheIssuesNumbersAndRebakesBitIdentical
               simplification["irregularity_before"].get<int>(), simplification["irregularity_after"].get<int>(),
               r["base_mesh"]["irregular_vertices"].get<int>());
 
-  fs::rename(dir_ / "out.cubist", dir_ / "first.cubist");
-  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "spot.obj").string(), "--polycube",
-                                 (dir_ / "out.polycube.json").string(), "--strokes", (dir_ / "out.strokes.json").string(),
-                                 "-o", (dir_ / "second.cubist").string()});
-  ASSERT_EQ(again.exitCode, 0) << again.output;
-  EXPECT_TRUE(bytesOf(dir_ / "first.cubist") == bytesOf(dir_ / "second.cubist"))
-      << "the re-bake from the written polycube and strokes differs";
+  expectRebakeFromTheWrittenFilesIsIdentical(kMeshes / "spot.obj");
 }
 
 // The cow at the issue's settings. Its tail hangs 0.01-0.02 from the rump, less than half a
@@ -164,13 +170,7 @@ TEST_F(AutomaticBake, TheCowsTailGetsAColumnAndAStrokeAndTheCowMeetsTheIssuesNum
   ASSERT_EQ(strokes["strokes"].size(), 1u);
   EXPECT_EQ(strokes["strokes"][0]["closed"], true);
 
-  fs::rename(dir_ / "out.cubist", dir_ / "first.cubist");
-  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--polycube",
-                                 (dir_ / "out.polycube.json").string(), "--strokes", (dir_ / "out.strokes.json").string(),
-                                 "-o", (dir_ / "second.cubist").string()});
-  ASSERT_EQ(again.exitCode, 0) << again.output;
-  EXPECT_TRUE(bytesOf(dir_ / "first.cubist") == bytesOf(dir_ / "second.cubist"))
-      << "the re-bake from the written polycube and strokes differs";
+  expectRebakeFromTheWrittenFilesIsIdentical(kMeshes / "cow.off");
 }
 
 // Where a separated part's stroke does not cut M and P alike once the lattice samples are added
