@@ -694,20 +694,21 @@ bool betterMap(const json& a, const json& b) {
   return x["hausdorff"].get<double>() < y["hausdorff"].get<double>();
 }
 
-}  // namespace
+// Extra files (debug output, exports) are written by every bake, so a second bake to compare
+// with would overwrite the first one's.
+bool asksForExtraFiles(const BakeOptions& options) {
+  return options.debugDir || options.exportGrid || options.exportBase || options.exportDense || options.exportTextures;
+}
 
-void runBake(const BakeOptions& options) {
+// Thin parts' columns cover parts the map would leave bare, but a column can also leave the
+// map folded (the cow at 490 squares: angle 22). Where it is folded, the bake without them is
+// made too and the better map kept, with its polycube.json and strokes.json (so that a re-bake
+// from them is still the same).
+BakeOutcome bakeComparingThinPartColumns(const BakeOptions& options) {
   BakeOutcome outcome = bakeInMemory(options);
-  if (outcome.written) return;
-  // Thin parts' columns cover parts the map would leave bare, but a column can also leave the
-  // map folded (the cow at 490 squares: angle 22). Where it is folded, the bake without them
-  // is made too and the better map kept, with its polycube.json and strokes.json (so that a
-  // re-bake from them is still the same). Not where extra files were asked for, which the
-  // second bake would overwrite.
-  const bool extraFiles = options.debugDir || options.exportGrid || options.exportBase || options.exportDense ||
-                          options.exportTextures;
+  if (outcome.written) return outcome;
   if (outcome.report["polycube"].value("thin_parts_separated", 0) > 0 &&
-      outcome.report["polycube_map"]["flipped_elements"].get<int>() > 0 && !extraFiles) {
+      outcome.report["polycube_map"]["flipped_elements"].get<int>() > 0 && !asksForExtraFiles(options)) {
     std::fprintf(stderr,
                  "cubist-bake: the map with the thin parts' columns folds %d grid triangles; baking without "
                  "them to compare\n",
@@ -718,6 +719,67 @@ void runBake(const BakeOptions& options) {
     const json withColumns = mapNumbers(outcome.report), withoutColumns = mapNumbers(other.report);
     if (betterMap(other.report, outcome.report)) outcome = std::move(other);
     outcome.report["polycube"]["thin_part_columns_compared"] = {{"with", withColumns}, {"without", withoutColumns}};
+  }
+  return outcome;
+}
+
+// What of the simplified-map bar (BakeOptions::simplifiedMapBar) a map misses; empty if none.
+std::string missesOfTheBar(const json& report, const BakeOptions::SimplifiedMapBar& bar) {
+  const json n = mapNumbers(report);
+  std::string misses;
+  const auto miss = [&](bool missed, const std::string& what) {
+    if (missed) misses += (misses.empty() ? "" : ", ") + what;
+  };
+  const auto number = [&](const char* key) { return n[key].get<double>(); };
+  char text[96];
+  std::snprintf(text, sizeof text, "%d folded grid triangles", n["flipped_elements"].get<int>());
+  miss(n["flipped_elements"].get<int>() > 0, text);
+  std::snprintf(text, sizeof text, "angle distortion %.3f over %.3f", number("angle_distortion"), bar.maxAngle);
+  miss(number("angle_distortion") > bar.maxAngle, text);
+  std::snprintf(text, sizeof text, "area distortion %.3f over %.3f", number("area_distortion"), bar.maxArea);
+  miss(number("area_distortion") > bar.maxArea, text);
+  std::snprintf(text, sizeof text, "distance %.4f over %.4f of the diagonal", number("hausdorff"), bar.maxHausdorff);
+  miss(number("hausdorff") > bar.maxHausdorff, text);
+  return misses;
+}
+
+}  // namespace
+
+void runBake(const BakeOptions& options) {
+  BakeOutcome outcome = bakeComparingThinPartColumns(options);
+  if (outcome.written) return;
+  // A simplified polycube re-rolls the whole map (README: zero-input bakes), so its map is held
+  // to the bar and, where it misses, the bake without the simplification is made and kept
+  // (with its polycube.json and strokes.json) unless its map is worse: asking for fewer
+  // corners never costs a map that the default would have made.
+  const json* simplification = outcome.report["polycube"].contains("simplification")
+                                   ? &outcome.report["polycube"]["simplification"]
+                                   : nullptr;
+  const std::string misses = simplification && (*simplification)["cells_changed"].get<int>() > 0
+                                 ? missesOfTheBar(outcome.report, options.simplifiedMapBar)
+                                 : std::string();
+  if (!misses.empty() && !asksForExtraFiles(options)) {
+    std::fprintf(stderr,
+                 "cubist-bake: warning: the map on the simplified polycube misses the bar (%s); baking without the "
+                 "simplification to compare\n",
+                 misses.c_str());
+    BakeOptions unsimplified = options;
+    unsimplified.automaticSimplifyTolerance = 0.0;
+    BakeOutcome other = bakeComparingThinPartColumns(unsimplified);
+    json simplified = mapNumbers(outcome.report);
+    simplified["cells_changed"] = (*simplification)["cells_changed"];
+    simplified["irregularity_after"] = (*simplification)["irregularity_after"];
+    simplified["missed"] = misses;
+    simplified["bake_seconds"] = outcome.report["total_seconds"];  // not in the kept bake's stages
+    const json unsimplifiedNumbers = mapNumbers(other.report);
+    const bool dropped =
+        missesOfTheBar(other.report, options.simplifiedMapBar).empty() || !betterMap(outcome.report, other.report);
+    if (dropped) outcome = std::move(other);
+    // The kept bake's own account (a dropped simplification changed no cell of what was kept).
+    json& kept = outcome.report["polycube"]["simplification"];
+    kept["tolerance"] = options.automaticSimplifyTolerance;
+    kept["dropped"] = dropped;
+    kept["map_compared"] = {{"simplified", simplified}, {"unsimplified", unsimplifiedNumbers}};
   }
   writeGeneratedFiles(outcome.generatedFiles);
   try {

@@ -46,6 +46,13 @@ int main(int argc, char** argv) {
                  "without --polycube: cells that M crosses within this of half full may take whichever state "
                  "leaves fewer irregular lattice vertices (0, the default: keep the voxelisation as it is)")
       ->check(CLI::Range(0.0, 0.5));
+  std::vector<double> simplifyBar;
+  app.add_option("--simplify-bar", simplifyBar,
+                 "ANGLE AREA DISTANCE: keep the simplified polycube only where its map is flip-free and within "
+                 "these (distance: of the diagonal), else bake without the simplification (default 1.15 1.25 "
+                 "0.006, the zero-input numbers)")
+      ->expected(3)
+      ->check(CLI::PositiveNumber);
   app.add_flag("--polycube-only", options.polycubeOnly,
                "without --polycube: write NAME.polycube.json and NAME.strokes.json beside -o, then stop");
   app.add_option("--strokes", strokes,
@@ -143,6 +150,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   options.displacementAlongNormal = displacementMode == "normal";
   options.automaticAlignPca = align == "pca";
+  if (!simplifyBar.empty()) options.simplifiedMapBar = {simplifyBar[0], simplifyBar[1], simplifyBar[2]};
   if (!exportDense.empty()) options.exportDense = exportDense;
   if (!exportTextures.empty()) options.exportTextures = exportTextures;
   if (options.outputPath.empty() && !options.checkInputsOnly) {

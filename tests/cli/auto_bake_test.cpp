@@ -138,11 +138,39 @@ TEST_F(AutomaticBake, ASimplifiedSpotMeetsTheIssuesNumbersAndRebakesBitIdentical
   EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
   EXPECT_LE(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
   EXPECT_LE(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
+  EXPECT_EQ(simplification["dropped"], false);
+  EXPECT_FALSE(simplification.contains("map_compared"));  // it met the bar, so nothing was compared
   std::printf("simplified spot: irregularity %d -> %d, %d irregular base vertices\n",
               simplification["irregularity_before"].get<int>(), simplification["irregularity_after"].get<int>(),
               r["base_mesh"]["irregular_vertices"].get<int>());
 
   expectRebakeFromTheWrittenFilesIsIdentical(kMeshes / "spot.obj");
+}
+
+// A simplified polycube is kept only where its map meets the bar (--simplify-bar, by default
+// the zero-input numbers). bunny-small at 0.25: the simplified map's angle distortion is 1.151
+// (measured), over a bar of 1.10, so the bake without the simplification is made too (1.053)
+// and kept with its polycube.json and strokes.json: byte for byte what the default bake
+// writes, and the report says what both maps gave.
+TEST_F(AutomaticBake, ASimplifiedMapThatMissesTheBarIsDroppedForTheUnsimplifiedOne) {
+  const auto r = bakeAtTheIssuesSettings(kMeshes / "bunny-small.off",
+                                         {"--simplify-tolerance", "0.25", "--simplify-bar", "1.10", "1.25", "0.006"});
+  const auto& simplification = r["polycube"]["simplification"];
+  EXPECT_EQ(simplification["dropped"], true);
+  EXPECT_EQ(simplification["cells_changed"], 0);
+  const auto& simplified = simplification["map_compared"]["simplified"];
+  EXPECT_GT(simplified["cells_changed"].get<int>(), 0);
+  EXPECT_GT(simplified["angle_distortion"].get<double>(), 1.10);
+  EXPECT_NE(simplified["missed"].get<std::string>().find("angle distortion"), std::string::npos);
+  EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.10);
+  EXPECT_EQ(r["polycube_map"]["angle_distortion"], simplification["map_compared"]["unsimplified"]["angle_distortion"]);
+  const std::string asset = bytesOf(dir_ / "out.cubist"), polycube = bytesOf(dir_ / "out.polycube.json"),
+                    strokes = bytesOf(dir_ / "out.strokes.json");
+
+  bakeAtTheIssuesSettings(kMeshes / "bunny-small.off");
+  EXPECT_TRUE(bytesOf(dir_ / "out.cubist") == asset) << "the kept bake differs from the default one";
+  EXPECT_TRUE(bytesOf(dir_ / "out.polycube.json") == polycube);
+  EXPECT_TRUE(bytesOf(dir_ / "out.strokes.json") == strokes);
 }
 
 // The cow at the issue's settings. Its tail hangs 0.01-0.02 from the rump, less than half a

@@ -25,6 +25,13 @@ struct BakeOptions {
   bool automaticAlignPca = false;      // the automatic polycube on M's principal axes (--align pca)
   bool automaticKeepGluedParts = false;  // no columns for thin parts beside the body (--no-thin-part-columns)
   double automaticSimplifyTolerance = 0.0;  // --simplify-tolerance (AutoPolycubeOptions::simplifyTolerance)
+  // A simplified automatic polycube is kept only where its map meets these (the zero-input
+  // numbers: flip-free and within them); elsewhere the bake is made again without the
+  // simplification and that one kept, unless it is worse.
+  struct SimplifiedMapBar {
+    double maxAngle = 1.15, maxArea = 1.25;
+    double maxHausdorff = 0.006;  // of M's bounding-box diagonal
+  } simplifiedMapBar;
   bool polycubeOnly = false;           // write the automatic polycube.json and strokes.json, then stop
   std::optional<std::filesystem::path> strokesPath;
   std::filesystem::path outputPath;  // may be empty with checkInputsOnly
