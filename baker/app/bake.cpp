@@ -758,6 +758,11 @@ void runBake(const BakeOptions& options) {
   const std::string misses = simplification && (*simplification)["cells_changed"].get<int>() > 0
                                  ? missesOfTheBar(outcome.report, options.simplifiedMapBar)
                                  : std::string();
+  if (!misses.empty() && asksForExtraFiles(options))
+    std::fprintf(stderr,
+                 "cubist-bake: warning: the map on the simplified polycube misses the bar (%s); it is kept, since a "
+                 "second bake would overwrite the debug and export files; bake without them to compare\n",
+                 misses.c_str());
   if (!misses.empty() && !asksForExtraFiles(options)) {
     std::fprintf(stderr,
                  "cubist-bake: warning: the map on the simplified polycube misses the bar (%s); baking without the "
