@@ -758,12 +758,12 @@ void runBake(const BakeOptions& options) {
   const std::string misses = simplification && (*simplification)["cells_changed"].get<int>() > 0
                                  ? missesOfTheBar(outcome.report, options.simplifiedMapBar)
                                  : std::string();
-  if (!misses.empty() && asksForExtraFiles(options))
+  if (!misses.empty() && asksForExtraFiles(options)) {
     std::fprintf(stderr,
                  "cubist-bake: warning: the map on the simplified polycube misses the bar (%s); it is kept, since a "
                  "second bake would overwrite the debug and export files; bake without them to compare\n",
                  misses.c_str());
-  if (!misses.empty() && !asksForExtraFiles(options)) {
+  } else if (!misses.empty()) {
     std::fprintf(stderr,
                  "cubist-bake: warning: the map on the simplified polycube misses the bar (%s); baking without the "
                  "simplification to compare\n",

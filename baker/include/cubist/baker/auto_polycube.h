@@ -39,8 +39,9 @@ struct AutoPolycubeOptions {
   // Cells that M crosses near their centre (their fraction inside M within this of one half)
   // may take whichever state leaves fewer irregular lattice vertices (voxel_simplify.h); 0: the
   // voxelisation as it is. Off by default: the maps of the harder content meshes are chaotic in
-  // P (the zero-input knight folds 146 times when only polycube.json's cell order is changed),
-  // and at 0.1 or 0.25 the knight, the armadillo and the cow miss the zero-input numbers.
+  // P (the zero-input knight folds 146 times when only polycube.json's cell order is changed);
+  // at 0.1 or 0.25 the knight's and the armadillo's simplified maps fold, so cubist-bake bakes
+  // them again unsimplified (BakeOptions::simplifiedMapBar) and takes 21-63 s.
   double simplifyTolerance = 0.0;
 };
 
