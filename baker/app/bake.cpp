@@ -375,10 +375,10 @@ std::filesystem::path automaticStrokesPath(const std::filesystem::path& asset) {
 namespace {
 
 // The automatic polycube. Where it gives thin parts columns of their own, their strokes must
-// cut M and P alike once the lattice samples are added (the segmentation says); where they do
-// not, it is built again without the simplification (if asked for: a column matters more than
-// fewer corners), then without the columns, with a warning, so that a zero-input bake (or a
-// re-bake from what --polycube-only wrote) never fails on strokes the baker wrote itself.
+// cut M and the polycube the map is made on alike once the lattice samples are added (the
+// segmentation says); where they do not, it is built again without the columns, with a
+// warning, so that a zero-input bake (or a re-bake from what --polycube-only wrote) never fails
+// on strokes the baker wrote itself.
 AutoPolycube automaticPolycube(const BakeOptions& options, const TriangleMesh& mesh, int genus) {
   const SurfaceQuery meshQuery(mesh);
   AutoPolycubeOptions autoOptions;
@@ -392,7 +392,8 @@ AutoPolycube automaticPolycube(const BakeOptions& options, const TriangleMesh& m
       const PolycubeSurface surface = buildPolycubeSurface(built.polycube, "automatic polycube");
       const TriangleMesh triangles = triangulate(surface.mesh);
       const AutoStrokes strokes = automaticStrokes(mesh, triangles, genus, built.polycube.rotation, built.thinPartLoops);
-      const StrokeInput input = loadStrokeInput(options, {std::nullopt, &strokes.json}, mesh, triangles, genus, built.polycube);
+      const StrokeInput input =
+          loadStrokeInput(options, {std::nullopt, &strokes.json}, mesh, triangles, genus, built.polycube);
       return segmentForMap(input.snapped, surface, mapOptionsOf(options, input)).inconsistency;
     } catch (const InputError& error) {
       return error.what();
@@ -400,22 +401,9 @@ AutoPolycube automaticPolycube(const BakeOptions& options, const TriangleMesh& m
   };
   AutoPolycube result = buildAutomaticPolycube(mesh, meshQuery, genus, autoOptions);
   if (result.thinPartLoops.empty()) return result;
-  std::string problem = strokeProblem(result);
+  const std::string problem = strokeProblem(result);
   if (problem.empty()) return result;
   const std::size_t parts = result.thinPartLoops.size();
-  if (result.simplifiedCells > 0) {
-    std::fprintf(stderr,
-                 "cubist-bake: warning: on the simplified polycube the automatic strokes around %zu thin part(s) do not "
-                 "cut the mesh and the polycube alike (%s); building the polycube without the simplification\n",
-                 parts, problem.c_str());
-    autoOptions.simplifyTolerance = 0.0;
-    AutoPolycube unsimplified = buildAutomaticPolycube(mesh, meshQuery, genus, autoOptions);
-    unsimplified.simplificationDropped = true;
-    if (unsimplified.thinPartLoops.empty()) return unsimplified;
-    problem = strokeProblem(unsimplified);
-    if (problem.empty()) return unsimplified;
-    autoOptions.simplifyTolerance = options.automaticSimplifyTolerance;  // it was not the simplification
-  }
   std::fprintf(stderr,
                "cubist-bake: warning: the automatic strokes around %zu thin part(s) do not cut the mesh and the polycube "
                "alike (%s); building the polycube without their columns\n",
@@ -424,6 +412,39 @@ AutoPolycube automaticPolycube(const BakeOptions& options, const TriangleMesh& m
   result = buildAutomaticPolycube(mesh, meshQuery, genus, autoOptions);
   result.thinPartsUnmatched = parts;
   return result;
+}
+
+// A map report's (mapReport) numbers the zero-input issue sets.
+json mapNumbers(const json& m) {
+  return {{"flipped_elements", m["flipped_elements"]}, {"hausdorff", m["hausdorff"]},
+          {"angle_distortion", m["angle_distortion"]}, {"area_distortion", m["area_distortion"]}};
+}
+
+// Of two zero-input maps (their map reports), the one with fewer folds, then the one nearer M.
+bool betterMap(const json& a, const json& b) {
+  const json x = mapNumbers(a), y = mapNumbers(b);
+  if (x["flipped_elements"] != y["flipped_elements"]) return x["flipped_elements"] < y["flipped_elements"];
+  return x["hausdorff"].get<double>() < y["hausdorff"].get<double>();
+}
+
+// What of the simplified-map bar (BakeOptions::simplifiedMapBar) a map misses; empty if none.
+std::string missesOfTheBar(const json& mapReport, const BakeOptions::SimplifiedMapBar& bar) {
+  const json n = mapNumbers(mapReport);
+  std::string misses;
+  const auto miss = [&](bool missed, const std::string& what) {
+    if (missed) misses += (misses.empty() ? "" : ", ") + what;
+  };
+  const auto number = [&](const char* key) { return n[key].get<double>(); };
+  char text[96];
+  std::snprintf(text, sizeof text, "%d folded grid triangles", n["flipped_elements"].get<int>());
+  miss(n["flipped_elements"].get<int>() > 0, text);
+  std::snprintf(text, sizeof text, "angle distortion %.3f over %.3f", number("angle_distortion"), bar.maxAngle);
+  miss(number("angle_distortion") > bar.maxAngle, text);
+  std::snprintf(text, sizeof text, "area distortion %.3f over %.3f", number("area_distortion"), bar.maxArea);
+  miss(number("area_distortion") > bar.maxArea, text);
+  std::snprintf(text, sizeof text, "distance %.4f over %.4f of the diagonal", number("hausdorff"), bar.maxHausdorff);
+  miss(number("hausdorff") > bar.maxHausdorff, text);
+  return misses;
 }
 
 // What a bake made, before the asset, its report and the automatic inputs are written.
@@ -467,39 +488,66 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
   const bool automatic = options.polycubePath.empty();
   timer.begin(automatic ? "automatic polycube" : "load polycube");
   const AutoPolycube autoPolycube = automatic ? automaticPolycube(options, loaded.mesh, m.genus) : AutoPolycube{};
-  const Polycube polycube = automatic ? autoPolycube.polycube : readPolycube(options.polycubePath);
+  const Polycube given = automatic ? Polycube{} : readPolycube(options.polycubePath);
   const std::string polycubeName = automatic ? "automatic polycube" : options.polycubePath.filename().string();
-  const PolycubeSurface surface = buildPolycubeSurface(polycube, polycubeName);
+  // The map is made on the polycube as voxelised (or the unsimplified one a polycube.json names)
+  // and carried to a simplified one (map_carry.h): the automatic polycube's simplifications, of
+  // which the first whose carried map meets the bar is kept, or the polycube.json's own.
+  const bool givenCarried = !automatic && hasUnsimplified(given);
+  const Polycube mapPolycube = automatic ? autoPolycube.polycube : (givenCarried ? unsimplifiedPolycube(given) : given);
+  const PolycubeSurface mapSurface =
+      buildPolycubeSurface(mapPolycube, givenCarried ? polycubeName + "'s unsimplified polycube" : polycubeName);
+  std::vector<SimplifiedPolycube> simplifications = autoPolycube.simplifications;
+  if (givenCarried) simplifications.push_back({0.0, given, {}, 0, given.unsimplifiedAdd.size() + given.unsimplifiedRemove.size(), 0});
+  std::vector<PolycubeSurface> simplifiedSurfaces;
+  for (const SimplifiedPolycube& simplified : simplifications)
+    simplifiedSurfaces.push_back(buildPolycubeSurface(simplified.polycube, polycubeName));
   timer.end();
-  if (!automatic) checkGenus(options, surface, options.meshPath, m.genus);
+  if (!automatic) {
+    checkGenus(options, mapSurface, options.meshPath, m.genus);
+    if (givenCarried) checkGenus(options, simplifiedSurfaces.front(), options.meshPath, m.genus);
+  }
+  // What the report says of the polycube kept (the first offered until the map decides).
+  const auto describePolycube = [&](const Polycube& polycube, const PolycubeSurface& surface, const std::string& hash) {
+    json& r = report["polycube"];
+    r["content_hash"] = hash;
+    r["cells"] = polycube.cells.size();
+    r["squares"] = surface.squareAxis.size();
+    r["base_split"] = polycube.baseSplit;
+    r["genus"] = surface.genus;
+    r.erase("map_made_on_unsimplified");
+    if (hasUnsimplified(polycube))
+      r["map_made_on_unsimplified"] = {{"cells", mapPolycube.cells.size()}, {"squares", mapSurface.squareAxis.size()}};
+  };
   report["polycube"] = {{"path", automatic ? automaticPolycubePath(options.outputPath).string() : options.polycubePath.string()},
-                        {"source", automatic ? "automatic" : "file"},
-                        {"content_hash", automatic ? textHash(autoPolycube.json) : contentHash(options.polycubePath)},
-                        {"cells", polycube.cells.size()},
-                        {"squares", surface.squareAxis.size()},
-                        {"base_split", polycube.baseSplit},
-                        {"genus", surface.genus}};
+                        {"source", automatic ? "automatic" : "file"}};
+  if (!automatic) describePolycube(given, givenCarried ? simplifiedSurfaces.front() : mapSurface, contentHash(options.polycubePath));
+  else if (!simplifications.empty()) describePolycube(simplifications.front().polycube, simplifiedSurfaces.front(), textHash(simplifications.front().json));
+  else describePolycube(mapPolycube, mapSurface, textHash(autoPolycube.json));
   if (automatic) {
-    report["polycube"]["cell_size"] = polycube.cellSize;
+    report["polycube"]["cell_size"] = mapPolycube.cellSize;
     report["polycube"]["target_squares"] = options.automaticBaseFaces;
     report["polycube"]["voxelisation_attempts"] = autoPolycube.attempts;
     report["polycube"]["align"] = options.automaticAlignPca ? "pca" : "none";
     report["polycube"]["thin_parts_separated"] = autoPolycube.thinPartLoops.size();
     report["polycube"]["thin_parts_unmatched"] = autoPolycube.thinPartsUnmatched;
+    json offered = json::array();
+    for (const SimplifiedPolycube& simplified : simplifications)
+      offered.push_back({{"tolerance", simplified.tolerance},
+                         {"cells_changed", simplified.cellsChanged},
+                         {"irregularity_after", simplified.irregularity}});
     report["polycube"]["simplification"] = {{"tolerance", options.automaticSimplifyTolerance},
-                                            {"dropped", autoPolycube.simplificationDropped},
-                                            {"cells_changed", autoPolycube.simplifiedCells},
-                                            {"irregularity_before", autoPolycube.irregularityBefore},
-                                            {"irregularity_after", autoPolycube.irregularityAfter}};
+                                            {"irregularity_before", autoPolycube.irregularity},
+                                            {"offered", offered}};
   }
 
-  const TriangleMesh polycubeTriangles = triangulate(surface.mesh);
+  const TriangleMesh polycubeTriangles = triangulate(mapSurface.mesh);
   timer.begin("load strokes");
-  const AutoStrokes autoStrokes = automatic ? automaticStrokes(loaded.mesh, polycubeTriangles, m.genus, polycube.rotation, autoPolycube.thinPartLoops)
+  const AutoStrokes autoStrokes = automatic ? automaticStrokes(loaded.mesh, polycubeTriangles, m.genus, mapPolycube.rotation, autoPolycube.thinPartLoops)
                 : AutoStrokes{};
   const StrokeInput strokeInput =
       loadStrokeInput(options, {options.strokesPath, automatic ? &autoStrokes.json : nullptr}, loaded.mesh,
-                      polycubeTriangles, m.genus, polycube);
+                      polycubeTriangles, m.genus, mapPolycube);
   const SnappedStrokes& strokes = strokeInput.snapped;
   const std::string& strokesName = strokeInput.name;
   timer.end();
@@ -516,18 +564,20 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
       state.paintedQuery.emplace(state.painted->mesh);
       checkPaintedCopy(*state.paintedQuery, state.loaded.mesh, state.name, *input.weightsPath, input.meshPath);
     }
-    checkGenus(options, surface, input.meshPath, state.loaded.report.genus);
+    checkGenus(options, mapSurface, input.meshPath, state.loaded.report.genus);
     state.strokes = loadStrokeInput(options, {input.strokesPath, nullptr}, state.loaded.mesh, polycubeTriangles,
-                                    state.loaded.report.genus, polycube);
+                                    state.loaded.report.genus, mapPolycube);
     state.report = {{"name", state.name},
                     {"mesh", meshReport(input.meshPath, state.loaded)},
                     {"strokes", state.strokes.report}};
     timer.end();
   }
 
-  const std::vector<std::pair<std::filesystem::path, std::string>> generatedFiles =
+  std::vector<std::pair<std::filesystem::path, std::string>> generatedFiles =
       automatic ? std::vector<std::pair<std::filesystem::path, std::string>>{
-                      {automaticPolycubePath(options.outputPath), autoPolycube.json},
+                      // --polycube-only writes the most simplified, unchecked: no map is made
+                      {automaticPolycubePath(options.outputPath),
+                       simplifications.empty() ? autoPolycube.json : simplifications.front().json},
                       {automaticStrokesPath(options.outputPath), autoStrokes.json}}
                 : std::vector<std::pair<std::filesystem::path, std::string>>{};
   if (options.polycubeOnly) {
@@ -548,8 +598,56 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
 
   PolycubeMapOptions mapOptions = mapOptionsOf(options, strokeInput);
   mapOptions.debugDir = options.debugDir;
-  const PolycubeMapResult map = buildPolycubeMap(strokes, polycube, surface, mapOptions, strokesName, &timer);
+  const PolycubeMapResult unsimplifiedMap =
+      buildPolycubeMap(strokes, mapPolycube, mapSurface, mapOptions, strokesName, &timer);
+  // The first simplification whose carried map meets the bar (BakeOptions::simplifiedMapBar) is
+  // kept; where none does, the unsimplified polycube and its map are, for fewer corners should
+  // never cost the map the voxelisation has. A polycube.json's own carrying is kept as it says.
+  std::optional<PolycubeMapResult> carriedMap;
+  std::size_t kept = simplifications.size();
+  json tried = json::array();
+  for (std::size_t i = 0; i < simplifications.size() && !carriedMap; ++i) {
+    PolycubeMapResult carried = carryPolycubeMap(unsimplifiedMap, strokes, mapPolycube, simplifications[i].polycube,
+                                                 simplifiedSurfaces[i], mapOptions, &timer);
+    const std::string misses = automatic ? missesOfTheBar(mapReport(mapOptions, carried), options.simplifiedMapBar) : "";
+    if (automatic) {
+      json numbers = mapNumbers(mapReport(mapOptions, carried));
+      numbers["tolerance"] = simplifications[i].tolerance;
+      numbers["missed"] = misses;
+      tried.push_back(numbers);
+    }
+    if (misses.empty()) {
+      carriedMap = std::move(carried);
+      kept = i;
+    } else {
+      std::fprintf(stderr,
+                   "cubist-bake: warning: the map carried to the polycube simplified at tolerance %g misses the bar "
+                   "(%s); %s\n",
+                   simplifications[i].tolerance, misses.c_str(),
+                   i + 1 < simplifications.size() ? "trying a lighter simplification"
+                                                  : "keeping the unsimplified polycube and its map");
+    }
+  }
+  const bool simplified = carriedMap.has_value();
+  if (automatic) {
+    json& simplification = report["polycube"]["simplification"];
+    simplification["tried"] = tried;
+    simplification["dropped"] = !simplifications.empty() && !simplified;
+    simplification["kept_tolerance"] = simplified ? json(simplifications[kept].tolerance) : json(nullptr);
+    simplification["cells_changed"] = simplified ? simplifications[kept].cellsChanged : 0;
+    simplification["irregularity_after"] = simplified ? simplifications[kept].irregularity : autoPolycube.irregularity;
+    const std::string& keptJson = simplified ? simplifications[kept].json : autoPolycube.json;
+    generatedFiles[0].second = keptJson;
+    describePolycube(simplified ? simplifications[kept].polycube : mapPolycube,
+                     simplified ? simplifiedSurfaces[kept] : mapSurface, textHash(keptJson));
+  }
+  const PolycubeMapResult& map = simplified ? *carriedMap : unsimplifiedMap;
+  const PolycubeSurface& keptSurface = simplified ? simplifiedSurfaces[kept] : mapSurface;
   report["polycube_map"] = mapReport(mapOptions, map);
+  if (simplified) {
+    report["polycube_map"]["carried_vertices"] = map.carriedVertices;
+    report["polycube_map"]["filled_vertices"] = map.filledVertices;
+  }
   if (map.untangle.skipped)  // the bake goes on: its report and asset show the folded map
     std::fprintf(stderr,
                  "cubist-bake: warning: %s: the map folds %zu grid triangles, too many to untangle (over %zu); "
@@ -559,12 +657,12 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
 
   timer.begin("base mesh");
   const BaseFitResult fit =
-      fitBaseMesh(surface.mesh, map.grid.vertexBaseFace, map.grid.vertexUv, map.map.position);
-  Asset asset = assetFromBaseMesh(fit.base, surface);
+      fitBaseMesh(keptSurface.mesh, map.grid.vertexBaseFace, map.grid.vertexUv, map.map.position);
+  Asset asset = assetFromBaseMesh(fit.base, keptSurface);
   timer.end();
-  json base = valenceSummary(surface.mesh);
-  base["faces"] = surface.mesh.quads.size();
-  base["vertices"] = surface.mesh.positions.size();
+  json base = valenceSummary(keptSurface.mesh);
+  base["faces"] = keptSurface.mesh.quads.size();
+  base["vertices"] = keptSurface.mesh.positions.size();
   base["source"] = "reverse subdivision: Catmull-Clark limit least-squares fitted to S_n";
   base["fit_samples"] = fit.samples;
   base["fit_rms_residual"] = fit.rmsResidual;
@@ -613,8 +711,13 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
     json targets = json::array();
     for (MorphState& state : morphs) {
       const PolycubeMapOptions morphOptions = mapOptionsOf(options, state.strokes);
+      // Morph targets come with a polycube.json, whose carrying is never dropped.
+      const PolycubeMapResult madeMap =
+          buildPolycubeMap(state.strokes.snapped, mapPolycube, mapSurface, morphOptions, state.strokes.name, &timer);
       const PolycubeMapResult morphMap =
-          buildPolycubeMap(state.strokes.snapped, polycube, surface, morphOptions, state.strokes.name, &timer);
+          simplified ? carryPolycubeMap(madeMap, state.strokes.snapped, mapPolycube, simplifications[kept].polycube,
+                                        keptSurface, morphOptions, &timer)
+                     : madeMap;
       timer.begin("morph target displacement");
       const std::optional<PaintedWeights> painted =
           state.painted ? std::optional<PaintedWeights>(PaintedWeights{*state.painted, *state.paintedQuery}) : std::nullopt;
@@ -635,7 +738,7 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
 
   if (options.debugDir) {
     timer.begin("debug output");
-    writeDebugOutput(*options.debugDir, loaded.mesh, surface.mesh, &strokes);
+    writeDebugOutput(*options.debugDir, loaded.mesh, mapSurface.mesh, &strokes);  // the strokes' polycube
     timer.end();
   }
 
@@ -681,19 +784,6 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
   return {false, std::move(asset), std::move(report), generatedFiles};
 }
 
-json mapNumbers(const json& report) {
-  const json& m = report["polycube_map"];
-  return {{"flipped_elements", m["flipped_elements"]}, {"hausdorff", m["hausdorff"]},
-          {"angle_distortion", m["angle_distortion"]}, {"area_distortion", m["area_distortion"]}};
-}
-
-// Of two zero-input maps, the one with fewer folds, then the one nearer M.
-bool betterMap(const json& a, const json& b) {
-  const json x = mapNumbers(a), y = mapNumbers(b);
-  if (x["flipped_elements"] != y["flipped_elements"]) return x["flipped_elements"] < y["flipped_elements"];
-  return x["hausdorff"].get<double>() < y["hausdorff"].get<double>();
-}
-
 // Extra files (debug output, exports) are written by every bake, so a second bake to compare
 // with would overwrite the first one's.
 bool asksForExtraFiles(const BakeOptions& options) {
@@ -716,31 +806,12 @@ BakeOutcome bakeComparingThinPartColumns(const BakeOptions& options) {
     BakeOptions without = options;
     without.automaticKeepGluedParts = true;
     BakeOutcome other = bakeInMemory(without);
-    const json withColumns = mapNumbers(outcome.report), withoutColumns = mapNumbers(other.report);
-    if (betterMap(other.report, outcome.report)) outcome = std::move(other);
+    const json withColumns = mapNumbers(outcome.report["polycube_map"]),
+               withoutColumns = mapNumbers(other.report["polycube_map"]);
+    if (betterMap(other.report["polycube_map"], outcome.report["polycube_map"])) outcome = std::move(other);
     outcome.report["polycube"]["thin_part_columns_compared"] = {{"with", withColumns}, {"without", withoutColumns}};
   }
   return outcome;
-}
-
-// What of the simplified-map bar (BakeOptions::simplifiedMapBar) a map misses; empty if none.
-std::string missesOfTheBar(const json& report, const BakeOptions::SimplifiedMapBar& bar) {
-  const json n = mapNumbers(report);
-  std::string misses;
-  const auto miss = [&](bool missed, const std::string& what) {
-    if (missed) misses += (misses.empty() ? "" : ", ") + what;
-  };
-  const auto number = [&](const char* key) { return n[key].get<double>(); };
-  char text[96];
-  std::snprintf(text, sizeof text, "%d folded grid triangles", n["flipped_elements"].get<int>());
-  miss(n["flipped_elements"].get<int>() > 0, text);
-  std::snprintf(text, sizeof text, "angle distortion %.3f over %.3f", number("angle_distortion"), bar.maxAngle);
-  miss(number("angle_distortion") > bar.maxAngle, text);
-  std::snprintf(text, sizeof text, "area distortion %.3f over %.3f", number("area_distortion"), bar.maxArea);
-  miss(number("area_distortion") > bar.maxArea, text);
-  std::snprintf(text, sizeof text, "distance %.4f over %.4f of the diagonal", number("hausdorff"), bar.maxHausdorff);
-  miss(number("hausdorff") > bar.maxHausdorff, text);
-  return misses;
 }
 
 }  // namespace
@@ -748,44 +819,6 @@ std::string missesOfTheBar(const json& report, const BakeOptions::SimplifiedMapB
 void runBake(const BakeOptions& options) {
   BakeOutcome outcome = bakeComparingThinPartColumns(options);
   if (outcome.written) return;
-  // A simplified polycube re-rolls the whole map (README: zero-input bakes), so its map is held
-  // to the bar and, where it misses, the bake without the simplification is made and kept
-  // (with its polycube.json and strokes.json) unless its map is worse: asking for fewer
-  // corners never costs a map that the default would have made.
-  const json* simplification = outcome.report["polycube"].contains("simplification")
-                                   ? &outcome.report["polycube"]["simplification"]
-                                   : nullptr;
-  const std::string misses = simplification && (*simplification)["cells_changed"].get<int>() > 0
-                                 ? missesOfTheBar(outcome.report, options.simplifiedMapBar)
-                                 : std::string();
-  if (!misses.empty() && asksForExtraFiles(options)) {
-    std::fprintf(stderr,
-                 "cubist-bake: warning: the map on the simplified polycube misses the bar (%s); it is kept, since a "
-                 "second bake would overwrite the debug and export files; bake without them to compare\n",
-                 misses.c_str());
-  } else if (!misses.empty()) {
-    std::fprintf(stderr,
-                 "cubist-bake: warning: the map on the simplified polycube misses the bar (%s); baking without the "
-                 "simplification to compare\n",
-                 misses.c_str());
-    BakeOptions unsimplified = options;
-    unsimplified.automaticSimplifyTolerance = 0.0;
-    BakeOutcome other = bakeComparingThinPartColumns(unsimplified);
-    json simplified = mapNumbers(outcome.report);
-    simplified["cells_changed"] = (*simplification)["cells_changed"];
-    simplified["irregularity_after"] = (*simplification)["irregularity_after"];
-    simplified["missed"] = misses;
-    simplified["bake_seconds"] = outcome.report["total_seconds"];  // not in the kept bake's stages
-    const json unsimplifiedNumbers = mapNumbers(other.report);
-    const bool dropped =
-        missesOfTheBar(other.report, options.simplifiedMapBar).empty() || !betterMap(outcome.report, other.report);
-    if (dropped) outcome = std::move(other);
-    // The kept bake's own account (a dropped simplification changed no cell of what was kept).
-    json& kept = outcome.report["polycube"]["simplification"];
-    kept["tolerance"] = options.automaticSimplifyTolerance;
-    kept["dropped"] = dropped;
-    kept["map_compared"] = {{"simplified", simplified}, {"unsimplified", unsimplifiedNumbers}};
-  }
   writeGeneratedFiles(outcome.generatedFiles);
   try {
     writeOutputs(options, outcome.asset, outcome.report);

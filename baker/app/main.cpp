@@ -44,13 +44,14 @@ int main(int argc, char** argv) {
                "rump) in the body's cells, instead of giving it a column of its own and a stroke around it");
   app.add_option("--simplify-tolerance", options.automaticSimplifyTolerance,
                  "without --polycube: cells that M crosses within this of half full may take whichever state "
-                 "leaves fewer irregular lattice vertices (0, the default: keep the voxelisation as it is)")
+                 "leaves fewer irregular lattice vertices (default 0.25; if the map carried to it misses the bar, "
+                 "half of it, then a quarter; 0: keep the voxelisation as it is)")
       ->check(CLI::Range(0.0, 0.5));
   std::vector<double> simplifyBar;
   app.add_option("--simplify-bar", simplifyBar,
-                 "ANGLE AREA DISTANCE: keep the simplified polycube only where its map is flip-free and within "
-                 "these (distance: of the diagonal), else bake without the simplification (default 1.15 1.25 "
-                 "0.006, the zero-input numbers)")
+                 "ANGLE AREA DISTANCE: keep a simplified polycube only where the map carried to it is flip-free "
+                 "and within these (distance: of the diagonal), else a lighter simplification or none (default "
+                 "1.15 1.25 0.006, the zero-input numbers)")
       ->expected(3)
       ->check(CLI::PositiveNumber);
   app.add_flag("--polycube-only", options.polycubeOnly,

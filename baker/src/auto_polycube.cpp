@@ -320,9 +320,30 @@ Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, const S
   const std::vector<uint8_t> onSurface = reach > 0 ? cellsOnSurface(v, mesh, frame) : std::vector<uint8_t>{};
   for (int round = 0; round < 4 && reach > 0 && connectThinParts(v, mesh, onSurface, frame, reach); ++round)
     mendAndKeepOnePiece(v);
-  const VoxelSimplifyResult simplified = simplify(v, mesh, query, frame, simplifyTolerance, genus);
   Attempt attempt = graph ? separatedAttempt(v, mesh, *graph, query, frame, genus) : attemptOf(v, frame);
-  attempt.simplified = simplified;
+  if (!attempt.valid || simplifyTolerance <= 0.0) {
+    attempt.simplified = simplify(v, mesh, query, frame, 0.0, genus);
+    return attempt;
+  }
+  // The simplification comes last, on the cells as they are written unsimplified (thin parts'
+  // columns included), so that the map made on those can be carried to the simplified ones.
+  Voxels separated;
+  separated.dims = v.dims;
+  separated.filled.assign(v.filled.size(), 0);
+  for (const glm::ivec3& c : attempt.polycube.cells) separated.filled[separated.index(c)] = 1;
+  const Voxels unsimplifiedVoxels = separated;
+  attempt.simplified = simplify(separated, mesh, query, frame, simplifyTolerance, genus);
+  if (attempt.simplified.filledCells + attempt.simplified.emptiedCells == 0) return attempt;
+  const Polycube unsimplified = attempt.polycube;
+  attempt.polycube = attemptOf(separated, frame).polycube;
+  for (std::size_t i = 0; i < separated.filled.size(); ++i) {
+    if (unsimplifiedVoxels.filled[i] && !separated.filled[i]) attempt.polycube.unsimplifiedAdd.push_back(separated.cell(i));
+    if (!unsimplifiedVoxels.filled[i] && separated.filled[i]) attempt.polycube.unsimplifiedRemove.push_back(separated.cell(i));
+  }
+  attempt.squares = buildPolycubeSurface(attempt.polycube, "automatic polycube").squareAxis.size();
+  attempt.polycube = parsePolycube(polycubeJson(attempt.polycube), "automatic polycube");
+  CUBIST_ASSERT(unsimplifiedPolycube(attempt.polycube).cells == unsimplified.cells,
+                "the unsimplified polycube is rebuilt from the simplified one's file as it was");
   return attempt;
 }
 
@@ -425,7 +446,19 @@ std::string polycubeJson(const Polycube& polycube) {
     std::snprintf(text, sizeof text, "%s[%d,%d,%d]", i == 0 ? "\n    " : (i % 8 == 0 ? ",\n    " : ", "), c.x, c.y, c.z);
     out += text;
   }
-  out += "\n  ]\n}\n";
+  out += "\n  ]";
+  if (hasUnsimplified(polycube)) {
+    const auto list = [](const std::vector<glm::ivec3>& cells) {
+      std::string text = "[";
+      for (std::size_t i = 0; i < cells.size(); ++i)
+        text += (i == 0 ? "" : ", ") + std::string("[") + std::to_string(cells[i].x) + "," +
+                std::to_string(cells[i].y) + "," + std::to_string(cells[i].z) + "]";
+      return text + "]";
+    };
+    out += ",\n  \"unsimplified\": {\n    \"add_cells\": " + list(polycube.unsimplifiedAdd) +
+           ",\n    \"remove_cells\": " + list(polycube.unsimplifiedRemove) + "\n  }";
+  }
+  out += "\n}\n";
   return out;
 }
 
@@ -437,10 +470,13 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
   double cellSize = std::sqrt(1.4 * surfaceArea(mesh) / double(options.targetSquares));
   const glm::dmat3 rotation = options.alignPrincipalAxes ? principalAxes(mesh) : glm::dmat3(1.0);
   const auto keep = [](const Attempt& a, int attempt) {
-    AutoPolycube kept{a.polycube, polycubeJson(a.polycube), a.squares, attempt, a.thinPartLoops};
-    kept.simplifiedCells = a.simplified.filledCells + a.simplified.emptiedCells;
-    kept.irregularityBefore = a.simplified.irregularityBefore;
-    kept.irregularityAfter = a.simplified.irregularityAfter;
+    AutoPolycube kept;
+    kept.polycube = a.polycube;
+    kept.json = polycubeJson(a.polycube);
+    kept.squares = a.squares;
+    kept.attempts = attempt;
+    kept.thinPartLoops = a.thinPartLoops;
+    kept.irregularity = a.simplified.irregularityBefore;
     return kept;
   };
   AutoPolycube best;
@@ -471,10 +507,16 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
     throw InputError("could not build a polycube of the mesh's genus " + std::to_string(genus) +
                      " by voxelising it (the last try had genus " + std::to_string(lastGenus) +
                      "); give more --base-faces so that thin parts and narrow tunnels survive, or give --polycube");
-  if (options.simplifyTolerance > 0.0) {
-    const Attempt a = tryCellSize(mesh, query, graph ? &*graph : nullptr, bestCellSize, rotation, genus, options,
-                                  options.simplifyTolerance);
-    if (a.valid && a.genus == genus) best = keep(a, best.attempts);
+  double tolerance = options.simplifyTolerance;
+  for (int attempt = 0; tolerance > 0.0 && attempt < options.simplifyTries; ++attempt, tolerance *= 0.5) {
+    const Attempt a = tryCellSize(mesh, query, graph ? &*graph : nullptr, bestCellSize, rotation, genus, options, tolerance);
+    if (!a.valid || a.genus != genus || !hasUnsimplified(a.polycube)) break;  // fewer changes from here on
+    CUBIST_ASSERT(unsimplifiedPolycube(a.polycube).cells == best.polycube.cells,
+                  "every simplification is of the polycube kept unsimplified");
+    if (!best.simplifications.empty() && best.simplifications.back().polycube.cells == a.polycube.cells) continue;
+    best.simplifications.push_back({tolerance, a.polycube, polycubeJson(a.polycube), a.squares,
+                                    a.simplified.filledCells + a.simplified.emptiedCells,
+                                    a.simplified.irregularityAfter});
   }
   return best;
 }

@@ -1,5 +1,7 @@
 #include "cubist/baker/map_pipeline.h"
 
+#include "cubist/baker/map_carry.h"
+
 #include "cubist/baker/debug_output.h"
 #include "cubist/baker/surface_query.h"
 #include <algorithm>
@@ -118,6 +120,45 @@ bool onlyGeneratedStrokes(const SnappedStrokes& snapped) {
   return std::none_of(snapped.meshStrokes.begin(), snapped.meshStrokes.end(), [](const SurfaceStroke& s) { return !s.generated; });
 }
 
+// The map's last stages on its grid: capture, untangling, metrics (and S_n to the debug folder;
+// `polycubeQuery` is over the segmented polycube and needed only then).
+void finishMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const SurfaceQuery* polycubeQuery,
+               const PolycubeMapOptions& options, StageTimer* timer, PolycubeMapResult& result, bool capture = true) {
+  const auto begin = [&](const char* stage) { if (timer) timer->begin(stage); };
+  const auto end = [&] { if (timer) timer->end(); };
+  if (options.capture && capture) {
+    begin("capture");
+    result.capture = captureUncoveredPoints(mesh, result.grid, result.map, options.capturing);
+    end();
+  }
+  if (options.untangle) {
+    begin("untangling");
+    result.untangle = untangleHoldingCaptures(mesh, result.grid, result.map, options.untangling, result.capture);
+    result.untangleOnSurface =
+        untangleOnSurface(mesh, result.grid, result.map, options.untangling, result.capture.held,
+                          options.repairInCharts ? &options.chartRepair : nullptr);
+    if (result.untangleOnSurface.kept)
+      result.untangle.flipsAfter = flippedGridTriangles(mesh, result.grid, result.map).size();
+    if (options.repairInCharts && result.untangle.flipsAfter > 0) {
+      result.chartRepair = repairFoldsInCharts(mesh, result.grid, result.map, options.chartRepair,
+                                               options.untangling, result.capture.held);
+      if (result.chartRepair.repaired > 0) result.untangle.flipsAfter = result.chartRepair.after;
+    }
+    end();
+  }
+  begin("metrics");
+  result.metrics = distortionMetrics(mesh, result.grid, result.map);
+  measureHausdorff(mesh, meshQuery, result.grid, result.map, result.metrics);
+  const UnfoldedFlips unfolded = unfoldedFlips(mesh, result.grid, result.map);
+  result.metrics.unfoldedFlipped = unfolded.flipped.size();
+  result.metrics.unfoldedMeasured = unfolded.measured;
+  end();
+  if (options.debugDir) {
+    writeObj(*options.debugDir / "grid-sn.obj", mappedGrid(result.grid, result.map));
+    writeGridAsset(*options.debugDir / "grid-sn.cubist", result, *polycubeQuery);
+  }
+}
+
 }  // namespace
 
 Segmentation segmentForMap(const SnappedStrokes& snapped, const PolycubeSurface& surface,
@@ -227,37 +268,38 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
     result.smoothing = smoothMap(snapped.mesh, result.grid, result.map, options.smoothing);
     end();
   }
-  if (options.capture) {
-    begin("capture");
-    result.capture = captureUncoveredPoints(snapped.mesh, result.grid, result.map, options.capturing);
-    end();
-  }
-  if (options.untangle) {
-    begin("untangling");
-    result.untangle = untangleHoldingCaptures(snapped.mesh, result.grid, result.map, options.untangling, result.capture);
-    result.untangleOnSurface =
-        untangleOnSurface(snapped.mesh, result.grid, result.map, options.untangling, result.capture.held,
-                          options.repairInCharts ? &options.chartRepair : nullptr);
-    if (result.untangleOnSurface.kept)
-      result.untangle.flipsAfter = flippedGridTriangles(snapped.mesh, result.grid, result.map).size();
-    if (options.repairInCharts && result.untangle.flipsAfter > 0) {
-      result.chartRepair = repairFoldsInCharts(snapped.mesh, result.grid, result.map, options.chartRepair,
-                                               options.untangling, result.capture.held);
-      if (result.chartRepair.repaired > 0) result.untangle.flipsAfter = result.chartRepair.after;
-    }
-    end();
-  }
-  begin("metrics");
-  result.metrics = distortionMetrics(snapped.mesh, result.grid, result.map);
-  measureHausdorff(snapped.mesh, meshQuery, result.grid, result.map, result.metrics);
-  const UnfoldedFlips unfolded = unfoldedFlips(snapped.mesh, result.grid, result.map);
-  result.metrics.unfoldedFlipped = unfolded.flipped.size();
-  result.metrics.unfoldedMeasured = unfolded.measured;
-  end();
-  if (options.debugDir) {
-    writeObj(*options.debugDir / "grid-sn.obj", mappedGrid(result.grid, result.map));
-    writeGridAsset(*options.debugDir / "grid-sn.cubist", result, polycubeQuery);
-  }
+  finishMap(snapped.mesh, meshQuery, &polycubeQuery, options, timer, result);
+  return result;
+}
+
+PolycubeMapResult carryPolycubeMap(const PolycubeMapResult& made, const SnappedStrokes& snapped, const Polycube& from,
+                                   const Polycube& to, const PolycubeSurface& toSurface,
+                                   const PolycubeMapOptions& options, StageTimer* timer) {
+  if (timer) timer->begin("map carrying");
+  PolycubeMapResult result = made;
+  result.grid = refinePolycubeSurface(to, toSurface, options.levels);
+  const SurfaceQuery meshQuery(snapped.mesh);
+  const CarriedMap carried =
+      carryMap(meshQuery, from, made.grid, made.map, to, toSurface, result.grid, made.capture.held);
+  result.map = carried.map;
+  result.carriedVertices = carried.kept;
+  result.filledVertices = carried.filled;
+  // The captured tips stay held where they were carried; capturing again on the carried map
+  // would pull at tips the first capture left alone (the armadillo's 3 folds two cells away
+  // from every filled square).
+  result.capture.held = carried.held;
+  result.untangle = {};
+  result.untangleOnSurface = {};
+  result.chartRepair = {};
+  // The debug grid's quads take their patch from the polycube the segmentation was made on.
+  const std::optional<SurfaceQuery> polycubeQuery =
+      options.debugDir ? std::optional<SurfaceQuery>(std::in_place, snapped.polycube) : std::nullopt;
+  if (options.smooth && options.carrySmoothingSteps > 0)
+    smoothMapAround(snapped.mesh, result.grid, result.map, carried.filledVertex, carried.held,
+                    options.carrySmoothingRings, options.carrySmoothingSteps, options.smoothing.step);
+  // One stage: the map's own capture, untangling and metrics stages came before.
+  finishMap(snapped.mesh, meshQuery, polycubeQuery ? &*polycubeQuery : nullptr, options, nullptr, result, false);
+  if (timer) timer->end();
   return result;
 }
 

@@ -17,9 +17,9 @@ using detail::tangentialLaplacianStep;
 // (armadillo: 6.4 -> 5.0 s on two threads, 8.5 -> 6.5 s on one; 64 or more was slower).
 constexpr std::size_t kPrefetchDistance = 32;
 
-SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
-                          const SmoothingOptions& options) {
-  const std::size_t n = map.position.size();
+namespace {
+
+Adjacency uniqueGridNeighbours(const GridSurface& grid, std::size_t n) {
   Adjacency neighbours = detail::gridEdgeNeighbours(grid);
   // Each interior grid edge is shared by two quads; keep it once per vertex.
   Adjacency unique;
@@ -31,8 +31,15 @@ SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, Map
     unique.items.insert(unique.items.end(), begin, last);
     unique.offsets[v + 1] = uint32_t(unique.items.size());
   }
-  neighbours = std::move(unique);
+  return unique;
+}
 
+}  // namespace
+
+SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                          const SmoothingOptions& options) {
+  const std::size_t n = map.position.size();
+  const Adjacency neighbours = uniqueGridNeighbours(grid, n);
   const MeshProjector projector(mesh);
   SmoothingResult result;
   result.angleBefore = result.angleAfter = distortionMetrics(mesh, grid, map).angleDistortion;
@@ -58,6 +65,45 @@ SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, Map
       result.iterations = iteration;
       checkpoint = map;
     }
+  }
+  return result;
+}
+
+SmoothingResult smoothMapAround(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                                const std::vector<uint8_t>& moving, const std::vector<uint8_t>& held, int rings,
+                                int iterations, double step) {
+  const std::size_t n = map.position.size();
+  const Adjacency neighbours = uniqueGridNeighbours(grid, n);
+  std::vector<uint8_t> moves = moving;
+  for (int ring = 0; ring < rings; ++ring) {
+    std::vector<uint8_t> grown = moves;
+    for (std::size_t v = 0; v < n; ++v)
+      if (moves[v])
+        for (uint32_t k = neighbours.offsets[v]; k < neighbours.offsets[v + 1]; ++k) grown[neighbours.items[k]] = 1;
+    moves = std::move(grown);
+  }
+  std::vector<uint32_t> region;
+  for (uint32_t v = 0; v < n; ++v)
+    if (moves[v] && (held.empty() || !held[v])) region.push_back(v);
+  const MeshProjector projector(mesh);
+  SmoothingResult result;
+  result.angleBefore = distortionMetrics(mesh, grid, map).angleDistortion;
+  const MapSamples before = map;
+  std::vector<glm::dvec3> next(region.size());
+  for (int iteration = 1; iteration <= iterations; ++iteration) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < region.size(); ++i)
+      next[i] = projector.project(
+          tangentialLaplacianStep(map.position, neighbours, projector, region[i], map.meshTriangle[region[i]], step),
+          map.meshTriangle[region[i]]);
+    for (std::size_t i = 0; i < region.size(); ++i) map.position[region[i]] = next[i];
+  }
+  result.iterations = iterations;
+  result.angleAfter = distortionMetrics(mesh, grid, map).angleDistortion;
+  if (result.angleAfter > result.angleBefore) {  // it got worse: keep the map as it was
+    map = before;
+    result.angleAfter = result.angleBefore;
+    result.iterations = 0;
   }
   return result;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -60,8 +61,9 @@ double parseNumber(const Json& value, const std::string& what, const std::string
   return d;
 }
 
-glm::ivec3 parseCell(const Json& value, std::size_t index, const std::string& source) {
-  const std::string what = "cells[" + std::to_string(index) + "]";
+glm::ivec3 parseCell(const Json& value, std::size_t index, const std::string& source,
+                     const std::string& field = "cells") {
+  const std::string what = field + "[" + std::to_string(index) + "]";
   if (!value.is_array() || value.size() != 3)
     fail(source, "field '" + what + "' must be an array of 3 integers, got " + value.dump());
   glm::ivec3 cell(0);
@@ -296,7 +298,52 @@ Polycube parsePolycube(std::string_view text, const std::string& source) {
                        std::to_string(kPolycubeMaxBaseSplit));
     p.baseSplit = static_cast<int>(k);
   }
+
+  if (const auto it = root.find("unsimplified"); it != root.end()) {
+    if (!it->is_object())
+      fail(source, "field 'unsimplified' must be an object with 'add_cells' and 'remove_cells', got " + it->dump());
+    CellSet listed;
+    const auto cellList = [&](const char* name, bool inCells) {
+      std::vector<glm::ivec3> list;
+      const std::string field = std::string("unsimplified.") + name;
+      const Json& value = requireField(*it, name, source);
+      if (!value.is_array()) fail(source, "field '" + field + "' must be an array of [i,j,k] cells, got " + value.dump());
+      for (std::size_t i = 0; i < value.size(); ++i) {
+        const glm::ivec3 cell = parseCell(value[i], i, source, field);
+        if (seen.count(cell) != (inCells ? 1u : 0u))
+          fail(source, "cell " + cellName(cell) + " in '" + field + "' is " + (inCells ? "not" : "already") +
+                           " one of the polycube's cells; fix 'unsimplified' or remove it to map this polycube directly");
+        if (!listed.insert(cell).second)
+          fail(source, "cell " + cellName(cell) + " is listed more than once in 'unsimplified'; remove the duplicate");
+        list.push_back(cell);
+      }
+      return list;
+    };
+    p.unsimplifiedAdd = cellList("add_cells", false);
+    p.unsimplifiedRemove = cellList("remove_cells", true);
+    if (p.unsimplifiedRemove.size() >= p.cells.size() + p.unsimplifiedAdd.size())
+      fail(source, "field 'unsimplified' removes every cell; fix it or remove it to map this polycube directly");
+  }
   return p;
+}
+
+bool hasUnsimplified(const Polycube& polycube) {
+  return !polycube.unsimplifiedAdd.empty() || !polycube.unsimplifiedRemove.empty();
+}
+
+Polycube unsimplifiedPolycube(const Polycube& polycube) {
+  Polycube unsimplified = polycube;
+  unsimplified.unsimplifiedAdd.clear();
+  unsimplified.unsimplifiedRemove.clear();
+  const CellSet removed(polycube.unsimplifiedRemove.begin(), polycube.unsimplifiedRemove.end());
+  std::erase_if(unsimplified.cells, [&](const glm::ivec3& c) { return removed.count(c) != 0; });
+  unsimplified.cells.insert(unsimplified.cells.end(), polycube.unsimplifiedAdd.begin(), polycube.unsimplifiedAdd.end());
+  // In the voxels' order (z, then y, then x), as the automatic polycube lists its cells: the
+  // map made on it is the one the unsimplified automatic bake makes.
+  std::sort(unsimplified.cells.begin(), unsimplified.cells.end(), [](const glm::ivec3& a, const glm::ivec3& b) {
+    return std::tie(a.z, a.y, a.x) < std::tie(b.z, b.y, b.x);
+  });
+  return unsimplified;
 }
 
 Polycube readPolycube(const std::filesystem::path& path) {

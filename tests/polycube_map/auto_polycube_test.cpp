@@ -136,25 +136,40 @@ TEST(AutoPolycube, SpotHasNoGluedParts) {
 
 // Simplifying keeps the lattice (the cell size is chosen before it) and the genus, moves every
 // vertex of M no further than a cell from the cells, and takes a third of the irregularity
-// off (measured: spot 248 -> 152, 3holes 178 -> 112 at 0.25); off, the voxels are as they were.
+// off (measured: spot 248 -> 152, 3holes 178 -> 112 at 0.25). Each simplification names the
+// cells it changed, which give back the unsimplified polycube bit for bit (what the map is made
+// on); each lighter try changes fewer cells; off, there are none.
 TEST(AutoPolycube, SimplifyingLeavesFewerIrregularLatticeVerticesOnTheSameLattice) {
   const std::filesystem::path meshes = std::filesystem::path(CUBIST_CONTENT_DIR) / "meshes";
   for (const auto& [name, genus] : {std::pair{"spot.obj", 0}, std::pair{"3holes.off", 3}}) {
     SCOPED_TRACE(name);
     const LoadedMesh loaded = loadMesh(meshes / name);
     const SurfaceQuery query(loaded.mesh);
-    const AutoPolycube plain = buildAutomaticPolycube(loaded.mesh, query, genus, {.targetSquares = 500});
+    const AutoPolycube plain =
+        buildAutomaticPolycube(loaded.mesh, query, genus, {.targetSquares = 500, .simplifyTolerance = 0.0});
     const AutoPolycube simple =
         buildAutomaticPolycube(loaded.mesh, query, genus, {.targetSquares = 500, .simplifyTolerance = 0.25});
-    EXPECT_EQ(plain.simplifiedCells, 0u);
-    EXPECT_EQ(plain.irregularityAfter, plain.irregularityBefore);
-    EXPECT_EQ(simple.irregularityBefore, plain.irregularityBefore);
-    EXPECT_GT(simple.simplifiedCells, 0u);
-    EXPECT_LT(simple.irregularityAfter, plain.irregularityBefore * 3 / 4);
-    EXPECT_EQ(simple.polycube.cellSize, plain.polycube.cellSize);
-    EXPECT_EQ(simple.polycube.origin, plain.polycube.origin);
-    EXPECT_EQ(buildPolycubeSurface(simple.polycube, "simplified").genus, genus);
-    EXPECT_LE(farthestVertexInCells(loaded.mesh, simple.polycube), 1.0);
+    EXPECT_TRUE(plain.simplifications.empty());
+    EXPECT_EQ(simple.json, plain.json);  // the unsimplified polycube is the same
+    EXPECT_EQ(simple.irregularity, plain.irregularity);
+    ASSERT_GE(simple.simplifications.size(), 2u);
+    const SimplifiedPolycube& first = simple.simplifications.front();
+    EXPECT_EQ(first.tolerance, 0.25);
+    EXPECT_GT(first.cellsChanged, 0u);
+    EXPECT_LT(first.irregularity, plain.irregularity * 3 / 4);
+    EXPECT_EQ(first.polycube.cellSize, plain.polycube.cellSize);
+    EXPECT_EQ(first.polycube.origin, plain.polycube.origin);
+    EXPECT_EQ(buildPolycubeSurface(first.polycube, "simplified").genus, genus);
+    EXPECT_LE(farthestVertexInCells(loaded.mesh, first.polycube), 1.0);
+    for (std::size_t i = 0; i < simple.simplifications.size(); ++i) {
+      const SimplifiedPolycube& s = simple.simplifications[i];
+      EXPECT_EQ(s.polycube.unsimplifiedAdd.size() + s.polycube.unsimplifiedRemove.size(), s.cellsChanged);
+      EXPECT_EQ(polycubeJson(unsimplifiedPolycube(parsePolycube(s.json, "simplified"))), plain.json) << "try " << i;
+      if (i > 0) {
+        EXPECT_EQ(s.tolerance, simple.simplifications[i - 1].tolerance * 0.5);
+        EXPECT_LE(s.cellsChanged, simple.simplifications[i - 1].cellsChanged);
+      }
+    }
   }
 }
 

@@ -38,11 +38,13 @@ struct AutoPolycubeOptions {
   bool separateGluedParts = true;
   // Cells that M crosses near their centre (their fraction inside M within this of one half)
   // may take whichever state leaves fewer irregular lattice vertices (voxel_simplify.h); 0: the
-  // voxelisation as it is. Off by default: the maps of the harder content meshes are chaotic in
-  // P (the zero-input knight folds 146 times when only polycube.json's cell order is changed);
-  // at 0.1 or 0.25 the knight's and the armadillo's simplified maps fold, so cubist-bake bakes
-  // them again unsimplified (BakeOptions::simplifiedMapBar) and takes 21-63 s.
-  double simplifyTolerance = 0.0;
+  // voxelisation as it is. The map is made on the voxelisation as it is and carried to the
+  // simplified polycube (map_carry.h), for a map made on the simplified polycube from scratch is
+  // a new draw (the zero-input knight folds 146 times when only polycube.json's cell order is
+  // changed). `simplifyTries` simplifications are offered, each with half the tolerance of the
+  // one before, for cubist-bake to keep the first whose carried map meets its bar.
+  double simplifyTolerance = 0.25;
+  int simplifyTries = 3;
 };
 
 // A closed stroke around a thin part given its own column: a loop of M's vertices around it, and
@@ -51,16 +53,26 @@ struct ThinPartLoop {
   std::vector<glm::dvec3> meshPoints, polycubePoints;
 };
 
+// A simplification of the automatic polycube: `polycube` names the cells it changed
+// ("unsimplified"), so that the map is made on the polycube before it and carried to it.
+struct SimplifiedPolycube {
+  double tolerance = 0.0;  // VoxelSimplifyOptions::occupancyTolerance
+  Polycube polycube;       // what parsing `json` gives, bit for bit
+  std::string json;
+  std::size_t squares = 0, cellsChanged = 0;
+  long irregularity = 0;  // sum of |valence - 4| over the lattice vertices
+};
+
 struct AutoPolycube {
-  Polycube polycube;   // what parsing `json` gives, bit for bit
+  Polycube polycube;   // the voxelisation as it is, which the map is made on; parsing `json` gives it
   std::string json;    // polycube.json
   std::size_t squares = 0;
   int attempts = 0;
   std::vector<ThinPartLoop> thinPartLoops;  // one per separated thin part, for the strokes
   std::size_t thinPartsUnmatched = 0;       // separated, then not, as their strokes did not segment (cubist-bake)
-  std::size_t simplifiedCells = 0;          // cells whose state the simplification changed
-  long irregularityBefore = 0, irregularityAfter = 0;  // sum of |valence - 4| over the lattice vertices
-  bool simplificationDropped = false;  // asked for, then not, as a thin part's strokes did not segment (cubist-bake)
+  long irregularity = 0;                    // sum of |valence - 4| over the lattice vertices
+  // Most cells changed first, each different from the one before; none where nothing changes.
+  std::vector<SimplifiedPolycube> simplifications;
 };
 
 // Throws InputError when no cell size within the attempts gives a valid polycube of the

@@ -24,10 +24,10 @@ struct BakeOptions {
   int automaticBaseFaces = 500;        // the automatic polycube's target square count
   bool automaticAlignPca = false;      // the automatic polycube on M's principal axes (--align pca)
   bool automaticKeepGluedParts = false;  // no columns for thin parts beside the body (--no-thin-part-columns)
-  double automaticSimplifyTolerance = 0.0;  // --simplify-tolerance (AutoPolycubeOptions::simplifyTolerance)
-  // A simplified automatic polycube is kept only where its map meets these (the zero-input
-  // numbers: flip-free and within them); elsewhere the bake is made again without the
-  // simplification and that one kept, unless it is worse.
+  double automaticSimplifyTolerance = 0.25;  // --simplify-tolerance (AutoPolycubeOptions::simplifyTolerance)
+  // A simplified automatic polycube is kept only where the map carried to it meets these (the
+  // zero-input numbers: flip-free and within them); the first simplification offered that does
+  // is kept, and where none does the unsimplified polycube and its map.
   struct SimplifiedMapBar {
     double maxAngle = 1.15, maxArea = 1.25;
     double maxHausdorff = 0.006;  // of M's bounding-box diagonal

@@ -33,6 +33,12 @@ struct PolycubeMapOptions {
   // patch maps, stroke samples held by springs.
   RelaxationOptions relaxation;
   bool relax = false;
+  // A map carried to another polycube (carryPolycubeMap) is smoothed, before its untangling,
+  // only at its filled vertices and this many rings around them (the filling compresses M's
+  // part under a flattened step; at 16 rings and 100 steps the zero-input knight's, cow's and
+  // armadillo's angle distortion is 0.003 lower; the whole smoothing took 6 s more on the knight).
+  int carrySmoothingRings = 16;
+  int carrySmoothingSteps = 100;
   OptimizationOptions optimization;
   // The distortion optimisation (beyond the paper), off by default: on bunny-small at 5
   // levels it lowered angle/area distortion from 1.130/1.763 to 1.098/1.451 but moved S_n
@@ -72,6 +78,9 @@ struct PolycubeMapResult {
   RelaxationResult relaxation;
   OptimizationResult optimization;
   MapMetrics metrics;
+  // Carried from another polycube (carryPolycubeMap): grid vertices whose image was carried,
+  // and those filled.
+  std::size_t carriedVertices = 0, filledVertices = 0;
   bool defaultCorrespondences = false;  // no strokes: samples at the polycube's lattice vertices
   std::size_t samples = 0;
 };
@@ -83,6 +92,13 @@ struct PolycubeMapResult {
 PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube& polycube,
                                    const PolycubeSurface& surface, const PolycubeMapOptions& options,
                                    const std::string& strokesName, StageTimer* timer = nullptr);
+
+// A map made on `from` (buildPolycubeMap's result, `snapped` on from's surface) carried to `to`,
+// on the same lattice (map_carry.h), then captured, untangled and measured on to's grid as
+// buildPolycubeMap does. Everything else in the result is `made`'s.
+PolycubeMapResult carryPolycubeMap(const PolycubeMapResult& made, const SnappedStrokes& snapped, const Polycube& from,
+                                   const Polycube& to, const PolycubeSurface& toSurface,
+                                   const PolycubeMapOptions& options, StageTimer* timer = nullptr);
 
 // The map's first stage alone: M and P cut by the strokes (and the lattice samples where the
 // options ask for them, or where there are no sketched strokes). Its `inconsistency` says

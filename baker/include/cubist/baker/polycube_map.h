@@ -85,6 +85,12 @@ struct SmoothingResult {
 };
 SmoothingResult smoothMap(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
                           const SmoothingOptions& options = {});
+// The smoothing's steps, `iterations` of them, only at the grid vertices marked `moving` and
+// `rings` rings around them, except those `held` (a map carried to another polycube:
+// map_carry.h); undone if the angle distortion rose.
+SmoothingResult smoothMapAround(const TriangleMesh& mesh, const GridSurface& grid, MapSamples& map,
+                                const std::vector<uint8_t>& moving, const std::vector<uint8_t>& held, int rings,
+                                int iterations, double step);
 
 // Points of M that phi's image passes by (beyond the paper): tips of spikes, claws and sharp
 // corners, which a few stretched grid quads span as chords. Each of M's distance samples (its

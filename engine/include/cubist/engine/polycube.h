@@ -30,6 +30,9 @@ struct Polycube {
   glm::dmat3 rotation{1.0};
   std::vector<glm::ivec3> cells;  // in file order, no duplicates
   int baseSplit = 1;              // each surface square becomes baseSplit x baseSplit quads
+  // Optional "unsimplified" (an automatic polycube's simplification undone): the cells to add
+  // to and to remove from `cells` for the polycube the map is made on and carried from.
+  std::vector<glm::ivec3> unsimplifiedAdd, unsimplifiedRemove;
 };
 
 // Parse and validate polycube.json. Throws InputError (one line naming the file and the
@@ -38,6 +41,10 @@ struct Polycube {
 // Does not check the surface; buildPolycubeSurface does.
 Polycube readPolycube(const std::filesystem::path& path);
 Polycube parsePolycube(std::string_view json, const std::string& sourceName);
+
+// Whether the polycube names an unsimplified one, and that polycube (its cells in z, y, x order).
+bool hasUnsimplified(const Polycube& polycube);
+Polycube unsimplifiedPolycube(const Polycube& polycube);
 
 // Outward normal direction of a surface square: 0..5 = +x, -x, +y, -y, +z, -z.
 enum class SquareAxis : uint8_t { PosX = 0, NegX, PosY, NegY, PosZ, NegZ };
