@@ -495,8 +495,15 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
   // which the first whose carried map meets the bar is kept, or the polycube.json's own.
   const bool givenCarried = !automatic && hasUnsimplified(given);
   const Polycube mapPolycube = automatic ? autoPolycube.polycube : (givenCarried ? unsimplifiedPolycube(given) : given);
-  const PolycubeSurface mapSurface =
-      buildPolycubeSurface(mapPolycube, givenCarried ? polycubeName + "'s unsimplified polycube" : polycubeName);
+  const PolycubeSurface mapSurface = [&] {
+    if (!givenCarried) return buildPolycubeSurface(mapPolycube, polycubeName);
+    try {
+      return buildPolycubeSurface(mapPolycube, polycubeName + "'s unsimplified polycube");
+    } catch (const InputError& error) {
+      throw InputError(std::string(error.what()) +
+                       " (or remove \"unsimplified\" from the polycube.json to map its own cells directly)");
+    }
+  }();
   std::vector<SimplifiedPolycube> simplifications = autoPolycube.simplifications;
   if (givenCarried) simplifications.push_back({0.0, given, {}, 0, given.unsimplifiedAdd.size() + given.unsimplifiedRemove.size(), 0});
   std::vector<PolycubeSurface> simplifiedSurfaces;
@@ -642,6 +649,7 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
                      simplified ? simplifiedSurfaces[kept] : mapSurface, textHash(keptJson));
   }
   const PolycubeMapResult& map = simplified ? *carriedMap : unsimplifiedMap;
+  if (simplified && options.debugDir) writeDebugGrid(*options.debugDir, map, strokes);
   const PolycubeSurface& keptSurface = simplified ? simplifiedSurfaces[kept] : mapSurface;
   report["polycube_map"] = mapReport(mapOptions, map);
   if (simplified) {

@@ -27,7 +27,6 @@ uint64_t latticeKey(const Polycube& polycube, int resolution, const glm::dvec3& 
   return (key(q.x) << 42) | (key(q.y) << 21) | key(q.z);
 }
 
-
 // The grid quads around a set of vertices only one polycube has: a region that is either a disc
 // (one boundary loop, every vertex on it also on the other polycube) or something else, which
 // is filled harmonically instead.

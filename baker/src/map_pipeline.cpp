@@ -120,8 +120,8 @@ bool onlyGeneratedStrokes(const SnappedStrokes& snapped) {
   return std::none_of(snapped.meshStrokes.begin(), snapped.meshStrokes.end(), [](const SurfaceStroke& s) { return !s.generated; });
 }
 
-// The map's last stages on its grid: capture, untangling, metrics (and S_n to the debug folder;
-// `polycubeQuery` is over the segmented polycube and needed only then).
+// The map's last stages on its grid: capture, untangling, metrics (and S_n to the debug folder
+// where `polycubeQuery`, over the segmented polycube, is given).
 void finishMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const SurfaceQuery* polycubeQuery,
                const PolycubeMapOptions& options, StageTimer* timer, PolycubeMapResult& result, bool capture = true) {
   const auto begin = [&](const char* stage) { if (timer) timer->begin(stage); };
@@ -153,7 +153,7 @@ void finishMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const Su
   result.metrics.unfoldedFlipped = unfolded.flipped.size();
   result.metrics.unfoldedMeasured = unfolded.measured;
   end();
-  if (options.debugDir) {
+  if (options.debugDir && polycubeQuery) {
     writeObj(*options.debugDir / "grid-sn.obj", mappedGrid(result.grid, result.map));
     writeGridAsset(*options.debugDir / "grid-sn.cubist", result, *polycubeQuery);
   }
@@ -291,16 +291,19 @@ PolycubeMapResult carryPolycubeMap(const PolycubeMapResult& made, const SnappedS
   result.untangle = {};
   result.untangleOnSurface = {};
   result.chartRepair = {};
-  // The debug grid's quads take their patch from the polycube the segmentation was made on.
-  const std::optional<SurfaceQuery> polycubeQuery =
-      options.debugDir ? std::optional<SurfaceQuery>(std::in_place, snapped.polycube) : std::nullopt;
   if (options.smooth && options.carrySmoothingSteps > 0)
     smoothMapAround(snapped.mesh, result.grid, result.map, carried.filledVertex, carried.held,
                     options.carrySmoothingRings, options.carrySmoothingSteps, options.smoothing.step);
-  // One stage: the map's own capture, untangling and metrics stages came before.
-  finishMap(snapped.mesh, meshQuery, polycubeQuery ? &*polycubeQuery : nullptr, options, nullptr, result, false);
+  // One stage: the map's own capture, untangling and metrics stages came before. The debug grid
+  // is the kept map's (writeDebugGrid), which a later carrying may not be.
+  finishMap(snapped.mesh, meshQuery, nullptr, options, nullptr, result, false);
   if (timer) timer->end();
   return result;
+}
+
+void writeDebugGrid(const std::filesystem::path& dir, const PolycubeMapResult& map, const SnappedStrokes& snapped) {
+  writeObj(dir / "grid-sn.obj", mappedGrid(map.grid, map.map));
+  writeGridAsset(dir / "grid-sn.cubist", map, SurfaceQuery(snapped.polycube));  // quads by the segmentation's patches
 }
 
 }  // namespace cubist

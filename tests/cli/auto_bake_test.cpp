@@ -11,6 +11,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "cubist/engine/polycube.h"
 #include "generated_meshes.h"
 #include "run_process.h"
 
@@ -125,52 +126,108 @@ TEST_F(AutomaticBake, SpotIsFlipFree) {
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.06);
 }
 
-// --simplify-tolerance: the polycube's cells that spot's surface crosses near their centre take
-// the state with fewer irregular lattice vertices (248 -> 152), and the bake still meets the
-// issue's numbers (measured 1.036 / 1.033 / 0.0009, flip-free); the written polycube.json
-// holds the simplified cells, so a re-bake from the written files gives the same asset.
-TEST_F(AutomaticBake, ASimplifiedSpotMeetsTheIssuesNumbersAndRebakesBitIdentical) {
-  const auto r = bakeAtTheIssuesSettings(kMeshes / "spot.obj", {"--simplify-tolerance", "0.25"});
+// By default the polycube's cells that spot's surface crosses near their centre take the state
+// with fewer irregular lattice vertices (248 -> 152 at 0.25), and the map made on the
+// voxelisation is carried to it: most grid vertices keep their images, the new squares' are laid
+// onto the old ones', and the bake still meets the issue's numbers (measured 1.058 / 1.058 / 0 /
+// 0.0040). The written polycube.json names the cells that give back the voxelisation, which is
+// the unsimplified bake's polycube cell for cell, so a re-bake from the written files carries
+// the same way and gives the same asset.
+TEST_F(AutomaticBake, SpotIsSimplifiedByDefaultItsMapCarriedAndRebakesBitIdentical) {
+  const auto r = bakeAtTheIssuesSettings(kMeshes / "spot.obj");
   const auto& simplification = r["polycube"]["simplification"];
+  EXPECT_EQ(simplification["tolerance"], 0.25);
+  EXPECT_EQ(simplification["kept_tolerance"], 0.25);
+  EXPECT_EQ(simplification["dropped"], false);
+  ASSERT_EQ(simplification["tried"].size(), 1u);
+  EXPECT_EQ(simplification["tried"][0]["missed"], "");
+  EXPECT_GE(simplification["offered"].size(), 2u);
   EXPECT_GT(simplification["cells_changed"].get<int>(), 0);
   EXPECT_LT(simplification["irregularity_after"].get<int>(), simplification["irregularity_before"].get<int>() * 3 / 4);
   EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
   EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
   EXPECT_LE(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
   EXPECT_LE(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
-  EXPECT_EQ(simplification["dropped"], false);
-  EXPECT_FALSE(simplification.contains("map_compared"));  // it met the bar, so nothing was compared
-  std::printf("simplified spot: irregularity %d -> %d, %d irregular base vertices\n",
+  const int carried = r["polycube_map"]["carried_vertices"], filled = r["polycube_map"]["filled_vertices"];
+  EXPECT_EQ(carried + filled, r["polycube_map"]["grid_vertices"].get<int>());
+  EXPECT_GT(carried, filled * 5);
+  EXPECT_GT(filled, 0);
+  EXPECT_TRUE(r["polycube"].contains("map_made_on_unsimplified"));
+  std::printf("simplified spot: irregularity %d -> %d, %d irregular base vertices, %d of %d grid vertices filled\n",
               simplification["irregularity_before"].get<int>(), simplification["irregularity_after"].get<int>(),
-              r["base_mesh"]["irregular_vertices"].get<int>());
+              r["base_mesh"]["irregular_vertices"].get<int>(), filled, carried + filled);
+  const cubist::Polycube written = cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "out.polycube.json");
+  ASSERT_TRUE(cubist::hasUnsimplified(written));
 
   expectRebakeFromTheWrittenFilesIsIdentical(kMeshes / "spot.obj");
+
+  fs::remove(dir_ / "out.polycube.json");
+  fs::remove(dir_ / "out.strokes.json");
+  const auto plain = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "spot.obj").string(), "--simplify-tolerance",
+                                 "0", "--polycube-only", "-o", (dir_ / "out.cubist").string()});
+  ASSERT_EQ(plain.exitCode, 0) << plain.output;
+  EXPECT_EQ(cubist::unsimplifiedPolycube(written).cells,
+            cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "unsimplified").cells);
 }
 
-// A simplified polycube is kept only where its map meets the bar (--simplify-bar, by default
-// the zero-input numbers). bunny-small at 0.25: the simplified map's angle distortion is 1.151
-// (measured), over a bar of 1.10, so the bake without the simplification is made too (1.053)
-// and kept with its polycube.json and strokes.json: byte for byte what the default bake
-// writes, and the report says what both maps gave.
-TEST_F(AutomaticBake, ASimplifiedMapThatMissesTheBarIsDroppedForTheUnsimplifiedOne) {
-  const auto r = bakeAtTheIssuesSettings(kMeshes / "bunny-small.off",
-                                         {"--simplify-tolerance", "0.25", "--simplify-bar", "1.10", "1.25", "0.006"});
+// A carried map that misses the bar (--simplify-bar; by default the zero-input numbers) makes
+// the bake try the simplification at half the tolerance, carried from the same map. Spot at a
+// bar of angle 1.05: measured 1.058 at 0.25, 1.039 at 0.125, which is kept.
+TEST_F(AutomaticBake, WhereTheCarriedMapMissesTheBarALighterSimplificationIsTried) {
+  const auto r = bakeAtTheIssuesSettings(kMeshes / "spot.obj", {"--simplify-bar", "1.05", "1.25", "0.006"});
+  const auto& simplification = r["polycube"]["simplification"];
+  ASSERT_EQ(simplification["tried"].size(), 2u);
+  EXPECT_NE(simplification["tried"][0]["missed"].get<std::string>().find("angle distortion"), std::string::npos);
+  EXPECT_GT(simplification["tried"][0]["angle_distortion"].get<double>(), 1.05);
+  EXPECT_EQ(simplification["tried"][1]["missed"], "");
+  EXPECT_EQ(simplification["kept_tolerance"], 0.125);
+  EXPECT_EQ(simplification["dropped"], false);
+  EXPECT_EQ(simplification["cells_changed"], simplification["offered"][1]["cells_changed"]);
+  EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.05);
+  EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
+}
+
+// Where no carried map meets the bar, the voxelisation and its own map are kept, with the
+// polycube.json and strokes.json the unsimplified bake writes, byte for byte. bunny-small at a
+// bar of angle 1.06: its carried maps measured 1.074, 1.068 and 1.068, its own map 1.053.
+TEST_F(AutomaticBake, WhereNoCarriedMapMeetsTheBarTheVoxelisationIsKept) {
+  const auto r = bakeAtTheIssuesSettings(kMeshes / "bunny-small.off", {"--simplify-bar", "1.06", "1.25", "0.006"});
   const auto& simplification = r["polycube"]["simplification"];
   EXPECT_EQ(simplification["dropped"], true);
+  EXPECT_TRUE(simplification["kept_tolerance"].is_null());
   EXPECT_EQ(simplification["cells_changed"], 0);
-  const auto& simplified = simplification["map_compared"]["simplified"];
-  EXPECT_GT(simplified["cells_changed"].get<int>(), 0);
-  EXPECT_GT(simplified["angle_distortion"].get<double>(), 1.10);
-  EXPECT_NE(simplified["missed"].get<std::string>().find("angle distortion"), std::string::npos);
-  EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.10);
-  EXPECT_EQ(r["polycube_map"]["angle_distortion"], simplification["map_compared"]["unsimplified"]["angle_distortion"]);
+  EXPECT_EQ(simplification["irregularity_after"], simplification["irregularity_before"]);
+  ASSERT_EQ(simplification["tried"].size(), simplification["offered"].size());
+  for (const auto& tried : simplification["tried"]) {
+    EXPECT_GT(tried["angle_distortion"].get<double>(), 1.06);
+    EXPECT_NE(tried["missed"].get<std::string>().find("angle distortion"), std::string::npos);
+  }
+  EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.06);
+  EXPECT_FALSE(r["polycube"].contains("map_made_on_unsimplified"));
+  EXPECT_FALSE(r["polycube_map"].contains("carried_vertices"));
   const std::string asset = bytesOf(dir_ / "out.cubist"), polycube = bytesOf(dir_ / "out.polycube.json"),
                     strokes = bytesOf(dir_ / "out.strokes.json");
 
-  bakeAtTheIssuesSettings(kMeshes / "bunny-small.off");
-  EXPECT_TRUE(bytesOf(dir_ / "out.cubist") == asset) << "the kept bake differs from the default one";
+  bakeAtTheIssuesSettings(kMeshes / "bunny-small.off", {"--simplify-tolerance", "0"});
+  EXPECT_TRUE(bytesOf(dir_ / "out.cubist") == asset) << "the kept bake differs from the unsimplified one";
   EXPECT_TRUE(bytesOf(dir_ / "out.polycube.json") == polycube);
   EXPECT_TRUE(bytesOf(dir_ / "out.strokes.json") == strokes);
+}
+
+// A polycube.json's "unsimplified" cells that do not give back a valid polycube (an edit that
+// left it two pieces) fail the bake with the polycube error, naming what the map is made on, and
+// nothing is written.
+TEST_F(AutomaticBake, AnUnsimplifiedPolycubeThatIsNotValidIsRefused) {
+  std::ofstream(dir_ / "bad.polycube.json")
+      << R"({"format": "cubist-polycube", "version": 1, "cell_size": 0.5, "origin": [-0.5, -0.5, -0.5],
+           "cells": [[0,0,0], [1,0,0], [2,0,0]],
+           "unsimplified": {"add_cells": [], "remove_cells": [[1,0,0]]}})";
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "spot.obj").string(), "--polycube",
+                                  (dir_ / "bad.polycube.json").string(), "-o", (dir_ / "out.cubist").string()});
+  EXPECT_NE(result.exitCode, 0);
+  EXPECT_NE(result.output.find("bad.polycube.json's unsimplified polycube"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("not face-connected"), std::string::npos) << result.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out.cubist"));
 }
 
 // The cow at the issue's settings. Its tail hangs 0.01-0.02 from the rump, less than half a
@@ -220,32 +277,32 @@ TEST_F(AutomaticBake, AThinPartWhoseStrokeDoesNotSegmentIsLeftToTheMap) {
   EXPECT_TRUE(strokes["strokes"].empty());
 }
 
-// Simplified (0.25), the cow's tail stroke no longer cuts M and P alike (measured: without this
-// fallback the tail lost its column and the map ended 0.0886 from M); the column matters more than
-// fewer corners, so the polycube is built again unsimplified, with its column, and the report
-// says so. The polycube written is the default one, cell for cell.
-TEST_F(AutomaticBake, ASimplificationThatUnmatchesAThinPartsStrokeIsDroppedBeforeItsColumn) {
+// The simplification comes after the thin parts' columns, and the map (with the tail's stroke)
+// is made on the polycube before it, so simplifying never costs the cow's tail its column: the
+// written polycube keeps it, and its "unsimplified" cells give back the unsimplified polycube.
+// (When the map was made on the simplified polycube itself, the tail's stroke no longer cut M
+// and P alike there, and the simplification had to be dropped to keep the column.)
+TEST_F(AutomaticBake, ASimplifiedCowKeepsItsTailsColumn) {
   fs::remove(dir_ / "out.polycube.json");
   fs::remove(dir_ / "out.strokes.json");
-  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--simplify-tolerance",
-                                  "0.25", "--polycube-only", "-o", (dir_ / "out.cubist").string(), "--report",
-                                  (dir_ / "report.json").string()});
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--polycube-only", "-o",
+                                  (dir_ / "out.cubist").string(), "--report", (dir_ / "report.json").string()});
   ASSERT_EQ(result.exitCode, 0) << result.output;
-  EXPECT_NE(result.output.find("building the polycube without the simplification"), std::string::npos) << result.output;
   EXPECT_EQ(result.output.find("without their columns"), std::string::npos) << result.output;
   std::ifstream in(dir_ / "report.json");
   const nlohmann::json r = nlohmann::json::parse(in);
   EXPECT_EQ(r["polycube"]["thin_parts_separated"], 1);
-  EXPECT_EQ(r["polycube"]["simplification"]["dropped"], true);
-  EXPECT_EQ(r["polycube"]["simplification"]["cells_changed"], 0);
-  const std::string simplifiedPolycube = bytesOf(dir_ / "out.polycube.json");
+  EXPECT_GT(r["polycube"]["simplification"]["offered"][0]["cells_changed"].get<int>(), 0);
+  const cubist::Polycube simplified = cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "simplified");
+  ASSERT_TRUE(cubist::hasUnsimplified(simplified));
 
   fs::remove(dir_ / "out.polycube.json");
   fs::remove(dir_ / "out.strokes.json");
-  const auto plain = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--polycube-only", "-o",
-                                 (dir_ / "out.cubist").string()});
+  const auto plain = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--simplify-tolerance",
+                                 "0", "--polycube-only", "-o", (dir_ / "out.cubist").string()});
   ASSERT_EQ(plain.exitCode, 0) << plain.output;
-  EXPECT_TRUE(bytesOf(dir_ / "out.polycube.json") == simplifiedPolycube);
+  EXPECT_EQ(cubist::unsimplifiedPolycube(simplified).cells,
+            cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "unsimplified").cells);
 }
 
 // At 490 squares the cow's tail gets its column, but that map folds all over (angle 22, measured);
@@ -274,7 +331,8 @@ TEST_F(AutomaticBake, AFoldedMapWithAThinPartsColumnIsComparedWithOneWithout) {
 // kept: flip-free with 12 left on M (measured; Hausdorff 0.0053). Without the charts the bound
 // keeps the untangling on M from raising the chord test's count, and one fold stays.
 TEST_F(AutomaticBake, KnightsTipsAreCapturedAndItsCreasesUntangledWithinTheIssuesNumbers) {
-  const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "knight-small.off");
+  // The voxelisation's own map, which a simplified bake carries (its untangling has little left).
+  const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "knight-small.off", {"--simplify-tolerance", "0"});
   EXPECT_EQ(r["polycube_map"]["capture_skipped"], false);
   EXPECT_GT(r["polycube_map"]["captured_points"].get<int>(), 10);
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
@@ -287,7 +345,8 @@ TEST_F(AutomaticBake, KnightsTipsAreCapturedAndItsCreasesUntangledWithinTheIssue
   EXPECT_GE(r["polycube_map"]["untangle_on_surface_charts_kept"].get<int>(), 1);
   EXPECT_LT(r["polycube_map"]["flipped_elements_unfolded"].get<int>(), 30);
 
-  const nlohmann::json without = bakeAtTheIssuesSettings(kMeshes / "knight-small.off", {"--no-chart-repair"});
+  const nlohmann::json without =
+      bakeAtTheIssuesSettings(kMeshes / "knight-small.off", {"--simplify-tolerance", "0", "--no-chart-repair"});
   EXPECT_EQ(without["polycube_map"]["untangle_on_surface_kept"], false);
   EXPECT_GT(without["polycube_map"]["flipped_elements_unfolded"].get<int>(), 100);
   EXPECT_EQ(without["polycube_map"]["flipped_elements"], 1);

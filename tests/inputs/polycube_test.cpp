@@ -201,6 +201,45 @@ TEST(Polycube, JsonErrors) {
             std::string::npos);
 }
 
+// "unsimplified" names the cells an automatic polycube's simplification changed: the polycube
+// they give back lists its cells in the voxels' order (z, then y, then x), whatever the file's.
+TEST(Polycube, UnsimplifiedCellsGiveBackThePolycubeBeforeTheSimplification) {
+  const Polycube plain = parsePolycube(polycubeJson({{0, 0, 0}, {1, 0, 0}}), "p.json");
+  EXPECT_FALSE(hasUnsimplified(plain));
+  const Polycube simplified = parsePolycube(
+      polycubeJson({{1, 0, 0}, {0, 0, 0}, {0, 1, 0}},
+                   R"("unsimplified": {"add_cells": [[0, 0, 1]], "remove_cells": [[0, 1, 0]]}, )"),
+      "p.json");
+  ASSERT_TRUE(hasUnsimplified(simplified));
+  EXPECT_EQ(simplified.cells.size(), 3u);
+  const Polycube unsimplified = unsimplifiedPolycube(simplified);
+  EXPECT_FALSE(hasUnsimplified(unsimplified));
+  EXPECT_EQ(unsimplified.cells, (std::vector<glm::ivec3>{{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}));
+  EXPECT_EQ(unsimplified.cellSize, simplified.cellSize);
+  EXPECT_EQ(unsimplified.origin, simplified.origin);
+}
+
+TEST(Polycube, UnsimplifiedCellsThatDoNotFitAreRefusedByName) {
+  const auto with = [](const std::string& unsimplified) {
+    return parseError(polycubeJson({{0, 0, 0}, {1, 0, 0}}, R"("unsimplified": )" + unsimplified + ", "));
+  };
+  EXPECT_EQ(with(R"({"add_cells": [], "remove_cells": [[1,0,0]]})"), "(no error)");
+  const std::string added = with(R"({"add_cells": [[1,0,0]], "remove_cells": []})");
+  EXPECT_NE(added.find("cell [1,0,0] in 'unsimplified.add_cells' is already one of the polycube's cells"),
+            std::string::npos) << added;
+  const std::string removed = with(R"({"add_cells": [], "remove_cells": [[5,0,0]]})");
+  EXPECT_NE(removed.find("cell [5,0,0] in 'unsimplified.remove_cells' is not one of the polycube's cells"),
+            std::string::npos) << removed;
+  EXPECT_NE(with(R"({"add_cells": [[2,0,0], [2,0,0]], "remove_cells": []})").find("listed more than once"),
+            std::string::npos);
+  EXPECT_NE(with(R"({"add_cells": []})").find("missing field 'remove_cells'"), std::string::npos);
+  EXPECT_NE(with(R"([1])").find("'unsimplified' must be an object"), std::string::npos);
+  EXPECT_NE(with(R"({"add_cells": [[0,0]], "remove_cells": []})").find("'unsimplified.add_cells[0]'"),
+            std::string::npos);
+  EXPECT_NE(with(R"({"add_cells": [], "remove_cells": [[0,0,0], [1,0,0]]})").find("removes every cell"),
+            std::string::npos);
+}
+
 TEST(Polycube, MissingFileIsAnInputError) {
   EXPECT_THROW(readPolycube(std::string(CUBIST_TEST_OUTPUT_DIR) + "/no-such.polycube.json"), InputError);
 }

@@ -100,6 +100,10 @@ PolycubeMapResult carryPolycubeMap(const PolycubeMapResult& made, const SnappedS
                                    const Polycube& to, const PolycubeSurface& toSurface,
                                    const PolycubeMapOptions& options, StageTimer* timer = nullptr);
 
+// S_n on M as grid-sn.obj and grid-sn.cubist (quads by patch) in `dir`, as buildPolycubeMap
+// writes them with a debug folder; for a carried map, which does not write them itself.
+void writeDebugGrid(const std::filesystem::path& dir, const PolycubeMapResult& map, const SnappedStrokes& snapped);
+
 // The map's first stage alone: M and P cut by the strokes (and the lattice samples where the
 // options ask for them, or where there are no sketched strokes). Its `inconsistency` says
 // where the two segmentations differ; throws InputError for strokes that cannot be drawn.
