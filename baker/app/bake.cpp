@@ -447,6 +447,49 @@ std::string missesOfTheBar(const json& mapReport, const BakeOptions::SimplifiedM
   return misses;
 }
 
+// The map made on the voxelisation carried to each simplification in turn (most changed first)
+// until one meets the bar (BakeOptions::simplifiedMapBar): where none does, none is kept, for
+// fewer corners should never cost the map the voxelisation has. A polycube.json's own carrying
+// (not automatic) is kept as it says. `tried`: each automatic try's numbers and what it missed.
+struct CarriedChoice {
+  std::optional<PolycubeMapResult> map;
+  std::size_t kept = 0;  // into the simplifications, where `map` is
+  json tried = json::array();
+};
+
+CarriedChoice carryToTheFirstWithinTheBar(const BakeOptions& options, bool automatic, const PolycubeMapOptions& mapOptions,
+                                          const PolycubeMapResult& made, const SnappedStrokes& strokes,
+                                          const Polycube& mapPolycube,
+                                          const std::vector<SimplifiedPolycube>& simplifications,
+                                          const std::vector<PolycubeSurface>& surfaces, StageTimer& timer) {
+  CarriedChoice choice;
+  for (std::size_t i = 0; i < simplifications.size(); ++i) {
+    PolycubeMapResult carried =
+        carryPolycubeMap(made, strokes, mapPolycube, simplifications[i].polycube, surfaces[i], mapOptions, &timer);
+    std::string misses;
+    if (automatic) {
+      const json numbers = mapReport(mapOptions, carried);
+      misses = missesOfTheBar(numbers, options.simplifiedMapBar);
+      json entry = mapNumbers(numbers);
+      entry["tolerance"] = simplifications[i].tolerance;
+      entry["missed"] = misses;
+      choice.tried.push_back(entry);
+    }
+    if (misses.empty()) {
+      choice.map = std::move(carried);
+      choice.kept = i;
+      return choice;
+    }
+    std::fprintf(stderr,
+                 "cubist-bake: warning: the map carried to the polycube simplified at tolerance %g misses the bar "
+                 "(%s); %s\n",
+                 simplifications[i].tolerance, misses.c_str(),
+                 i + 1 < simplifications.size() ? "trying a lighter simplification"
+                                                : "keeping the unsimplified polycube and its map");
+  }
+  return choice;
+}
+
 // What a bake made, before the asset, its report and the automatic inputs are written.
 struct BakeOutcome {
   bool written = false;  // --polycube-only or --check-inputs-only: their files are written
@@ -607,34 +650,11 @@ BakeOutcome bakeInMemory(const BakeOptions& options) {
   mapOptions.debugDir = options.debugDir;
   const PolycubeMapResult unsimplifiedMap =
       buildPolycubeMap(strokes, mapPolycube, mapSurface, mapOptions, strokesName, &timer);
-  // The first simplification whose carried map meets the bar (BakeOptions::simplifiedMapBar) is
-  // kept; where none does, the unsimplified polycube and its map are, for fewer corners should
-  // never cost the map the voxelisation has. A polycube.json's own carrying is kept as it says.
-  std::optional<PolycubeMapResult> carriedMap;
-  std::size_t kept = simplifications.size();
-  json tried = json::array();
-  for (std::size_t i = 0; i < simplifications.size() && !carriedMap; ++i) {
-    PolycubeMapResult carried = carryPolycubeMap(unsimplifiedMap, strokes, mapPolycube, simplifications[i].polycube,
-                                                 simplifiedSurfaces[i], mapOptions, &timer);
-    const std::string misses = automatic ? missesOfTheBar(mapReport(mapOptions, carried), options.simplifiedMapBar) : "";
-    if (automatic) {
-      json numbers = mapNumbers(mapReport(mapOptions, carried));
-      numbers["tolerance"] = simplifications[i].tolerance;
-      numbers["missed"] = misses;
-      tried.push_back(numbers);
-    }
-    if (misses.empty()) {
-      carriedMap = std::move(carried);
-      kept = i;
-    } else {
-      std::fprintf(stderr,
-                   "cubist-bake: warning: the map carried to the polycube simplified at tolerance %g misses the bar "
-                   "(%s); %s\n",
-                   simplifications[i].tolerance, misses.c_str(),
-                   i + 1 < simplifications.size() ? "trying a lighter simplification"
-                                                  : "keeping the unsimplified polycube and its map");
-    }
-  }
+  const CarriedChoice choice = carryToTheFirstWithinTheBar(options, automatic, mapOptions, unsimplifiedMap, strokes,
+                                                           mapPolycube, simplifications, simplifiedSurfaces, timer);
+  const std::optional<PolycubeMapResult>& carriedMap = choice.map;
+  const std::size_t kept = choice.kept;
+  const json& tried = choice.tried;
   const bool simplified = carriedMap.has_value();
   if (automatic) {
     json& simplification = report["polycube"]["simplification"];

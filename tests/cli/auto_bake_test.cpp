@@ -170,6 +170,36 @@ TEST_F(AutomaticBake, SpotIsSimplifiedByDefaultItsMapCarriedAndRebakesBitIdentic
             cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "unsimplified").cells);
 }
 
+// The issue's quality item: on the content models the automatic result is flip-free and within
+// 10% of the hand-made polycube's angle and area distortion. Measured with the simplified
+// default: spot 1.058 / 1.058 against its content polycube's 1.035 / 1.042, 3holes 1.046 / 1.027
+// against 1.037 / 1.009 (bunny-small 1.074 / 1.061 against 1.130 / 1.763 and the armadillo
+// 1.124 / 1.089 against 1.081 / 1.053, by tools/bench, are not baked here for the time).
+TEST_F(AutomaticBake, SpotAndThreeHolesAreWithinTenPercentOfTheirHandMadePolycubes) {
+  for (const std::string name : {"spot", "3holes"}) {
+    SCOPED_TRACE(name);
+    const fs::path mesh = kMeshes / (name == "spot" ? "spot.obj" : "3holes.off");
+    const auto automatic = bakeAtTheIssuesSettings(mesh);
+    const fs::path content = fs::path(CUBIST_CONTENT_DIR);
+    const auto handMade = runProcess({CUBIST_BAKE_EXE, "--mesh", mesh.string(), "--polycube",
+                                      (content / (name + ".polycube.json")).string(), "--strokes",
+                                      (content / (name + ".strokes.json")).string(), "-o",
+                                      (dir_ / "hand.cubist").string(), "--report", (dir_ / "hand.json").string()});
+    ASSERT_EQ(handMade.exitCode, 0) << handMade.output;
+    std::ifstream in(dir_ / "hand.json");
+    const nlohmann::json hand = nlohmann::json::parse(in);
+    EXPECT_EQ(automatic["polycube"]["source"], "automatic");
+    EXPECT_EQ(automatic["polycube_map"]["flipped_elements"], 0);
+    for (const char* measure : {"angle_distortion", "area_distortion"})
+      EXPECT_LE(automatic["polycube_map"][measure].get<double>(), 1.1 * hand["polycube_map"][measure].get<double>())
+          << measure;
+    std::printf("%s: automatic %.3f / %.3f, hand-made %.3f / %.3f\n", name.c_str(),
+                automatic["polycube_map"]["angle_distortion"].get<double>(),
+                automatic["polycube_map"]["area_distortion"].get<double>(),
+                hand["polycube_map"]["angle_distortion"].get<double>(), hand["polycube_map"]["area_distortion"].get<double>());
+  }
+}
+
 // A carried map that misses the bar (--simplify-bar; by default the zero-input numbers) makes
 // the bake try the simplification at half the tolerance, carried from the same map. Spot at a
 // bar of angle 1.05: measured 1.058 at 0.25, 1.039 at 0.125, which is kept.
