@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   app.add_option("--simplify-tolerance", options.automaticSimplifyTolerance,
                  "without --polycube: cells that M crosses within this of half full may take whichever state "
                  "leaves fewer irregular lattice vertices (default 0.25; if the map carried to it misses the bar, "
-                 "half of it, then a quarter; 0: keep the voxelisation as it is)")
+                 "half of it, and so on, four tries; 0: keep the voxelisation as it is)")
       ->check(CLI::Range(0.0, 0.5));
   std::vector<double> simplifyBar;
   app.add_option("--simplify-bar", simplifyBar,

@@ -264,10 +264,10 @@ TEST_F(AutomaticBake, AnUnsimplifiedPolycubeThatIsNotValidIsRefused) {
 // cell: voxelised, the rump's cube faces lay beside both and the map left the tail uncovered
 // (0.0886 of the diagonal, and 7% of M's samples too far for the capture to run). Given a
 // column of its own beside a slot, with a closed stroke around its middle, the whole cow is
-// covered: flip-free within the issue's numbers (measured 1.141 / 1.103 / 0.0052). The map is
-// still folded where it is carried from S_3 to S_5 (the legs), and untangled on every level.
-// A second bake from the written polycube.json and strokes.json, which now carry the stroke's
-// points, gives the same asset byte for byte.
+// covered: flip-free within the issue's numbers (measured 1.141 / 1.103 / 0.0052 unsimplified;
+// by default the map is carried to the lightest simplification, 3 cells, 1.146 / 1.106 /
+// 0.0052). A second bake from the written polycube.json and strokes.json, which now carry the
+// stroke's points (and the simplification's cells), gives the same asset byte for byte.
 TEST_F(AutomaticBake, TheCowsTailGetsAColumnAndAStrokeAndTheCowMeetsTheIssuesNumbers) {
   const nlohmann::json r = bakeAtTheIssuesSettings(kMeshes / "cow.off");
   EXPECT_EQ(r["polycube"]["thin_parts_separated"], 1);
@@ -276,7 +276,6 @@ TEST_F(AutomaticBake, TheCowsTailGetsAColumnAndAStrokeAndTheCowMeetsTheIssuesNum
   EXPECT_EQ(r["strokes"]["lattice_samples"], true);
   EXPECT_EQ(r["polycube_map"]["relaxed"], true);
   EXPECT_EQ(r["polycube_map"]["capture_skipped"], false);
-  EXPECT_GT(r["polycube_map"]["untangle_flips_before"].get<int>(), 0);
   EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
   EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
   EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.25);

@@ -44,7 +44,7 @@ struct AutoPolycubeOptions {
   // changed). `simplifyTries` simplifications are offered, each with half the tolerance of the
   // one before, for cubist-bake to keep the first whose carried map meets its bar.
   double simplifyTolerance = 0.25;
-  int simplifyTries = 3;
+  int simplifyTries = 4;  // the cow keeps only the fourth (0.03125: 3 cells, angle 1.146)
 };
 
 // A closed stroke around a thin part given its own column: a loop of M's vertices around it, and
