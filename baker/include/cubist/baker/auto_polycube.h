@@ -10,8 +10,9 @@
 // mesh's area and is adjusted until the surface has the mesh's genus and about the target
 // number of squares. Thin parts far from every filled cell are joined to the body by runs
 // of cells along M; a thin part glued within a cell of the body gets a column of its own
-// beside an empty slot, and a stroke around it (glued_parts.h). Optionally, cells that M
-// crosses near their centre are then simplified toward fewer corners (voxel_simplify.h).
+// beside an empty slot, and a stroke around it (glued_parts.h). Then, by default, cells that M
+// crosses near their centre are simplified toward fewer corners (voxel_simplify.h), and
+// cubist-bake carries the map made on the voxelisation to the simplified polycube (map_carry.h).
 #include <cstddef>
 #include <string>
 #include <vector>
