@@ -11,6 +11,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "cubist/baker/mesh_input.h"
 #include "cubist/engine/polycube.h"
 #include "generated_meshes.h"
 #include "run_process.h"
@@ -304,6 +305,33 @@ TEST_F(AutomaticBake, AThinPartWhoseStrokeDoesNotSegmentIsLeftToTheMap) {
   EXPECT_EQ(r["polycube"]["thin_parts_unmatched"], 1);
   const auto strokes = nlohmann::json::parse(bytesOf(dir_ / "out.strokes.json"));
   EXPECT_TRUE(strokes["strokes"].empty());
+}
+
+// Morph targets on a simplified polycube.json: each mesh's map is made on the unsimplified
+// polycube and carried to the simplified one, so the target's grid is the first mesh's (the
+// same vertices, which its displacement is taken on). Spot and a copy 5% wider, both with the
+// automatic strokes.
+TEST_F(AutomaticBake, MorphTargetsOnASimplifiedPolycubeAreCarriedToo) {
+  bakeAtTheIssuesSettings(kMeshes / "spot.obj");
+  ASSERT_TRUE(cubist::hasUnsimplified(cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "out.polycube.json")));
+  cubist::TriangleMesh wide = cubist::loadMesh(kMeshes / "spot.obj").mesh;
+  for (glm::dvec3& p : wide.positions) p.x *= 1.05;
+  cubist::test::writeOff((dir_ / "spot-wide.off").string(), wide);
+  const std::string polycube = (dir_ / "out.polycube.json").string(), strokes = (dir_ / "out.strokes.json").string();
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "spot.obj").string(), "--polycube", polycube,
+                                  "--strokes", strokes, "--mesh", (dir_ / "spot-wide.off").string(), "--strokes",
+                                  strokes, "-o", (dir_ / "morph.cubist").string(), "--report",
+                                  (dir_ / "morph.json").string()});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  std::ifstream in(dir_ / "morph.json");
+  const nlohmann::json r = nlohmann::json::parse(in);
+  EXPECT_TRUE(r["polycube"].contains("map_made_on_unsimplified"));
+  EXPECT_GT(r["polycube_map"]["filled_vertices"].get<int>(), 0);
+  ASSERT_EQ(r["morph_targets"].size(), 1u);
+  const auto& target = r["morph_targets"][0]["polycube_map"];
+  EXPECT_EQ(target["grid_vertices"], r["polycube_map"]["grid_vertices"]);
+  EXPECT_EQ(target["flipped_elements"], 0);
+  EXPECT_LT(target["hausdorff"].get<double>(), 0.006);  // measured 0.0031
 }
 
 // The simplification comes after the thin parts' columns, and the map (with the tail's stroke)
