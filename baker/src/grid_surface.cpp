@@ -8,6 +8,13 @@
 
 namespace cubist {
 
+uint64_t gridLatticeKey(const Polycube& polycube, int resolution, const glm::dvec3& position) {
+  const double scale = double(polycube.baseSplit * resolution) / polycube.cellSize;
+  const glm::dvec3 q = glm::transpose(polycube.rotation) * (position - polycube.origin) * scale;
+  const auto key = [](double x) { return uint64_t(int64_t(std::llround(x)) + (1ll << 20)) & 0x1fffff; };
+  return (key(q.x) << 42) | (key(q.y) << 21) | key(q.z);
+}
+
 GridSurface refinePolycubeSurface(const Polycube& polycube, const PolycubeSurface& surface, int levels) {
   CUBIST_ASSERT(levels >= 0 && levels <= 8, "levels within 0..8");
   GridSurface grid;
@@ -29,9 +36,7 @@ GridSurface refinePolycubeSurface(const Polycube& polycube, const PolycubeSurfac
     const glm::dvec3 q = glm::transpose(polycube.rotation) * (p - polycube.origin) * scale;
     const uint32_t next = uint32_t(grid.domain.positions.size());
     if (border) {
-      const auto key = [](double x) { return uint64_t(int64_t(std::llround(x)) + (1ll << 20)) & 0x1fffff; };
-      const uint64_t k = (key(q.x) << 42) | (key(q.y) << 21) | key(q.z);
-      const auto [it, inserted] = vertexOfKey.try_emplace(k, next);
+      const auto [it, inserted] = vertexOfKey.try_emplace(gridLatticeKey(polycube, r, p), next);
       if (!inserted) return it->second;
     }
     const glm::dvec3 lattice(double(std::llround(q.x)), double(std::llround(q.y)), double(std::llround(q.z)));

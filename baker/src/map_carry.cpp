@@ -18,15 +18,6 @@
 namespace cubist {
 namespace {
 
-// A grid vertex's point on the lattice refined as the grid is (refinePolycubeSurface welds on
-// the same integers), so that the two polycubes' grids meet exactly.
-uint64_t latticeKey(const Polycube& polycube, int resolution, const glm::dvec3& position) {
-  const double scale = double(polycube.baseSplit * resolution) / polycube.cellSize;
-  const glm::dvec3 q = glm::transpose(polycube.rotation) * (position - polycube.origin) * scale;
-  const auto key = [](double x) { return uint64_t(int64_t(std::llround(x)) + (1ll << 20)) & 0x1fffff; };
-  return (key(q.x) << 42) | (key(q.y) << 21) | key(q.z);
-}
-
 // The grid quads around a set of vertices only one polycube has: a region that is either a disc
 // (one boundary loop, every vertex on it also on the other polycube) or something else, which
 // is filled harmonically instead.
@@ -86,8 +77,8 @@ std::vector<Region> regionsAround(const GridSurface& grid, const std::vector<uin
   return regions;
 }
 
-// The region's vertices in the unit disc (Tutte: uniform weights, its loop on the circle by the
-// loop's length on P), indexed by grid vertex.
+// The region's vertices in the unit disc (Tutte's embedding with the mean-value weights of
+// `shape`, the loop on the circle by its length on P), indexed by grid vertex.
 std::unordered_map<uint32_t, glm::dvec2> discLayout(const GridSurface& grid, const Region& region,
                                                     const std::vector<glm::dvec3>& shape) {
   std::unordered_map<uint32_t, glm::dvec2> uv;
@@ -144,7 +135,7 @@ std::unordered_map<uint32_t, glm::dvec2> discLayout(const GridSurface& grid, con
 class DiscLocator {
 public:
   DiscLocator(const GridSurface& grid, const Region& region, const std::unordered_map<uint32_t, glm::dvec2>& uv)
-      : grid_(grid), uv_(uv) {
+      : uv_(uv) {
     for (uint32_t q : region.quads) {
       const auto& quad = grid.domain.quads[q];
       triangles_.push_back({quad[0], quad[1], quad[2]});
@@ -198,12 +189,66 @@ private:
     const double wc = ((b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y)) / area;
     return {1.0 - wb - wc, wb, wc};
   }
-  const GridSurface& grid_;
   const std::unordered_map<uint32_t, glm::dvec2>& uv_;
   std::vector<std::array<uint32_t, 3>> triangles_;
   int bins_ = 1;
   std::vector<std::vector<uint32_t>> cells_;
 };
+
+// The vertices marked `unknown` filled from their neighbours by the uniform Laplacian (the grid
+// is uniform on P) in 3D, then projected onto M. Each of their regions borders carried
+// vertices only, so the solve is the same whether or not other regions are in it. Throws
+// InputError where a region has no carried vertex to be filled from.
+void fillHarmonically(const SurfaceQuery& meshQuery, const PolycubeSurface& surface, const GridSurface& grid,
+                      const std::vector<uint8_t>& unknown, MapSamples& map) {
+  const std::size_t count = grid.domain.positions.size();
+  std::vector<int> index(count, -1);
+  int unknowns = 0;
+  for (uint32_t v = 0; v < count; ++v)
+    if (unknown[v]) index[v] = unknowns++;
+  // Each edge is met once from each of its two quads, which only doubles every weight.
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
+  std::vector<double> diagonal(std::size_t(unknowns), 0.0);
+  for (const auto& quad : grid.domain.quads)
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t a = quad[std::size_t(k)], b = quad[std::size_t((k + 1) % 4)];
+      for (const auto& [i, j] : {std::pair{a, b}, std::pair{b, a}}) {
+        if (index[i] < 0) continue;
+        diagonal[std::size_t(index[i])] += 1.0;
+        if (index[j] >= 0) {
+          entries.emplace_back(index[i], index[j], -1.0);
+        } else {
+          const glm::dvec3& p = map.position[j];
+          rhs.row(index[i]) += Eigen::RowVector3d(p.x, p.y, p.z);
+        }
+      }
+    }
+  for (int i = 0; i < unknowns; ++i) entries.emplace_back(i, i, diagonal[std::size_t(i)]);
+  Eigen::SparseMatrix<double> laplacian(unknowns, unknowns);
+  laplacian.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
+  if (solver.info() != Eigen::Success) {
+    // Singular: some part of the polycube has no carried vertex to be filled from.
+    for (uint32_t v = 0; v < count; ++v)
+      if (index[v] >= 0) {
+        const glm::ivec3 cell = surface.squareCell[surface.quadSquare[grid.vertexBaseFace[v]]];
+        throw InputError("the polycube's part at cell [" + std::to_string(cell.x) + "," + std::to_string(cell.y) +
+                         "," + std::to_string(cell.z) +
+                         "] shares no point with the unsimplified polycube the map is made on; remove "
+                         "\"unsimplified\" from polycube.json to map this polycube directly");
+      }
+  }
+  const Eigen::MatrixXd filled = solver.solve(rhs);
+  for (uint32_t v = 0; v < count; ++v) {
+    if (index[v] < 0) continue;
+    const std::optional<SurfacePoint> onMesh =
+        meshQuery.closestPoint(glm::dvec3(filled(index[v], 0), filled(index[v], 1), filled(index[v], 2)));
+    CUBIST_ASSERT(onMesh.has_value(), "a closest point on M exists");
+    map.position[v] = onMesh->point;
+    map.meshTriangle[v] = onMesh->triangle;
+  }
+}
 
 }  // namespace
 
@@ -214,98 +259,57 @@ CarriedMap carryMap(const SurfaceQuery& meshQuery, const Polycube& from,
   CUBIST_ASSERT(from.cellSize == to.cellSize && from.origin == to.origin && from.rotation == to.rotation &&
                     from.baseSplit == to.baseSplit && fromGrid.resolution == toGrid.resolution,
                 "a map is carried between polycubes on one lattice");
+  const std::size_t fromCount = fromGrid.domain.positions.size();
+  std::vector<uint64_t> fromKeys(fromCount);
   std::unordered_map<uint64_t, uint32_t> fromVertexOfKey;
-  fromVertexOfKey.reserve(fromGrid.domain.positions.size());
-  for (uint32_t v = 0; v < fromGrid.domain.positions.size(); ++v)
-    fromVertexOfKey.emplace(latticeKey(from, fromGrid.resolution, fromGrid.domain.positions[v]), v);
+  fromVertexOfKey.reserve(fromCount);
+  for (uint32_t w = 0; w < fromCount; ++w) {
+    fromKeys[w] = gridLatticeKey(from, fromGrid.resolution, fromGrid.domain.positions[w]);
+    fromVertexOfKey.emplace(fromKeys[w], w);
+  }
 
   const std::size_t count = toGrid.domain.positions.size();
   CarriedMap carried;
   carried.map.position.resize(count);
   carried.map.meshTriangle.resize(count);
-  // Unknowns are numbered densely; -1: the image is carried.
-  std::vector<int> unknown(count, -1);
-  carried.fromVertex.assign(count, kNotCarried);
+  std::unordered_map<uint64_t, uint32_t> toVertexOfKey;
+  toVertexOfKey.reserve(count);
   carried.held.assign(count, 0);
-  int unknowns = 0;
+  carried.filledVertex.assign(count, 0);
   for (uint32_t v = 0; v < count; ++v) {
-    const auto it = fromVertexOfKey.find(latticeKey(to, toGrid.resolution, toGrid.domain.positions[v]));
+    const uint64_t key = gridLatticeKey(to, toGrid.resolution, toGrid.domain.positions[v]);
+    toVertexOfKey.emplace(key, v);
+    const auto it = fromVertexOfKey.find(key);
     if (it != fromVertexOfKey.end()) {
       carried.map.position[v] = fromMap.position[it->second];
       carried.map.meshTriangle[v] = fromMap.meshTriangle[it->second];
-      carried.fromVertex[v] = it->second;
       carried.held[v] = fromHeld.empty() ? 0 : fromHeld[it->second];
       ++carried.kept;
     } else {
-      unknown[v] = unknowns++;
+      carried.filledVertex[v] = 1;
+      ++carried.filled;
     }
   }
-  carried.filled = std::size_t(unknowns);
-  carried.filledVertex.resize(count);
-  for (uint32_t v = 0; v < count; ++v) carried.filledVertex[v] = unknown[v] >= 0;
-  if (unknowns == 0) return carried;
-
-  // Uniform weights: the grid is uniform on P. Each edge is met once from each of its two
-  // quads, which only doubles every weight.
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
-  std::vector<double> diagonal(std::size_t(unknowns), 0.0);
-  for (const auto& quad : toGrid.domain.quads)
-    for (int k = 0; k < 4; ++k) {
-      const uint32_t a = quad[std::size_t(k)], b = quad[std::size_t((k + 1) % 4)];
-      for (const auto& [i, j] : {std::pair{a, b}, std::pair{b, a}}) {
-        if (unknown[i] < 0) continue;
-        diagonal[std::size_t(unknown[i])] += 1.0;
-        if (unknown[j] >= 0) {
-          entries.emplace_back(unknown[i], unknown[j], -1.0);
-        } else {
-          const glm::dvec3& p = carried.map.position[j];
-          rhs.row(unknown[i]) += Eigen::RowVector3d(p.x, p.y, p.z);
-        }
-      }
-    }
-  for (int i = 0; i < unknowns; ++i) entries.emplace_back(i, i, diagonal[std::size_t(i)]);
-  Eigen::SparseMatrix<double> laplacian(unknowns, unknowns);
-  laplacian.setFromTriplets(entries.begin(), entries.end());
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
-  if (solver.info() != Eigen::Success) {
-    // Singular: some part of `to` has no carried vertex to be filled from.
-    for (uint32_t v = 0; v < count; ++v)
-      if (unknown[v] >= 0) {
-        const glm::ivec3 cell = toSurface.squareCell[toSurface.quadSquare[toGrid.vertexBaseFace[v]]];
-        throw InputError("the polycube's part at cell [" + std::to_string(cell.x) + "," + std::to_string(cell.y) +
-                         "," + std::to_string(cell.z) +
-                         "] shares no point with the unsimplified polycube the map is made on; remove "
-                         "\"unsimplified\" from polycube.json to map this polycube directly");
-      }
-  }
-  const Eigen::MatrixXd filled = solver.solve(rhs);
+  if (carried.filled == 0) return carried;
   const auto project = [&](uint32_t v, const glm::dvec3& x) {
     const std::optional<SurfacePoint> onMesh = meshQuery.closestPoint(x);
     CUBIST_ASSERT(onMesh.has_value(), "a closest point on M exists");
     carried.map.position[v] = onMesh->point;
     carried.map.meshTriangle[v] = onMesh->triangle;
   };
-  for (uint32_t v = 0; v < count; ++v)
-    if (unknown[v] >= 0) project(v, glm::dvec3(filled(unknown[v], 0), filled(unknown[v], 1), filled(unknown[v], 2)));
 
   // Where the squares only `to` has and those only `from` has are discs within one loop of
   // shared vertices, the one is laid onto the other through the unit disc and the map carried
-  // through that: what the harmonic filling would leave bare (a tip under a flattened step) is
+  // through that: what a harmonic filling would leave bare (a tip under a flattened step) is
   // still covered.
-  std::vector<uint8_t> onlyTo(count, 0), onlyFrom(fromGrid.domain.positions.size(), 0);
-  std::unordered_map<uint64_t, uint32_t> toVertexOfKey;
-  for (uint32_t v = 0; v < count; ++v) {
-    onlyTo[v] = unknown[v] >= 0;
-    toVertexOfKey.emplace(latticeKey(to, toGrid.resolution, toGrid.domain.positions[v]), v);
-  }
-  for (uint32_t w = 0; w < onlyFrom.size(); ++w)
-    onlyFrom[w] = !toVertexOfKey.count(latticeKey(from, fromGrid.resolution, fromGrid.domain.positions[w]));
+  const std::vector<uint8_t>& onlyTo = carried.filledVertex;
+  std::vector<uint8_t> onlyFrom(fromCount, 0);
+  for (uint32_t w = 0; w < fromCount; ++w) onlyFrom[w] = !toVertexOfKey.count(fromKeys[w]);
   std::vector<Region> toRegions = regionsAround(toGrid, onlyTo), fromRegions = regionsAround(fromGrid, onlyFrom);
   // Loops as keys, from their least key, so that the two grids' loops compare.
   const auto loopKeys = [](const Polycube& polycube, const GridSurface& grid, Region& region) {
     std::vector<uint64_t> keys;
-    for (uint32_t v : region.loop) keys.push_back(latticeKey(polycube, grid.resolution, grid.domain.positions[v]));
+    for (uint32_t v : region.loop) keys.push_back(gridLatticeKey(polycube, grid.resolution, grid.domain.positions[v]));
     if (keys.empty()) return keys;
     const std::size_t first = std::size_t(std::min_element(keys.begin(), keys.end()) - keys.begin());
     std::rotate(keys.begin(), keys.begin() + std::ptrdiff_t(first), keys.end());
@@ -318,6 +322,8 @@ CarriedMap carryMap(const SurfaceQuery& meshQuery, const Polycube& from,
     fromLoops.push_back(loopKeys(from, fromGrid, fromRegions[r]));
     if (!fromLoops.back().empty()) fromRegionOfFirstKey.emplace(fromLoops.back().front(), r);
   }
+  // Vertices to fill harmonically: those of regions with no disc counterpart.
+  std::vector<uint8_t> harmonic = onlyTo;
   for (Region& region : toRegions) {
     const std::vector<uint64_t> keys = loopKeys(to, toGrid, region);
     const auto match = keys.empty() ? fromRegionOfFirstKey.end() : fromRegionOfFirstKey.find(keys.front());
@@ -335,24 +341,27 @@ CarriedMap carryMap(const SurfaceQuery& meshQuery, const Polycube& from,
       const auto [corners, weights] = locator.locate(uv);
       project(v, weights.x * fromMap.position[corners[0]] + weights.y * fromMap.position[corners[1]] +
                      weights.z * fromMap.position[corners[2]]);
+      harmonic[v] = 0;
     }
     // A held tip interpolated would be cut off by a chord: the nearest target vertex takes it.
     for (const auto& [w, uv] : fromUv) {
       if (fromHeld.empty() || !fromHeld[w] || !onlyFrom[w]) continue;
-      uint32_t nearest = kNotCarried;
+      constexpr uint32_t kNone = 0xffffffffu;
+      uint32_t nearest = kNone;
       double best = std::numeric_limits<double>::infinity();
       for (const auto& [v, at] : toUv)
         if (onlyTo[v] && !carried.held[v] && glm::dot(at - uv, at - uv) < best) {
           best = glm::dot(at - uv, at - uv);
           nearest = v;
         }
-      if (nearest == kNotCarried) continue;
+      if (nearest == kNone) continue;
       carried.map.position[nearest] = fromMap.position[w];
       carried.map.meshTriangle[nearest] = fromMap.meshTriangle[w];
       carried.held[nearest] = 1;
     }
     ++carried.discRegions;
   }
+  if (carried.harmonicRegions > 0) fillHarmonically(meshQuery, toSurface, toGrid, harmonic, carried.map);
   return carried;
 }
 

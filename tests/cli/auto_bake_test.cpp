@@ -73,6 +73,17 @@ protected:
         << "the re-bake from the written polycube and strokes differs";
   }
 
+  // The cells of the polycube a zero-input bake of `mesh` writes unsimplified (--polycube-only at
+  // --simplify-tolerance 0): what a simplified polycube's "unsimplified" cells must give back.
+  std::vector<glm::ivec3> unsimplifiedCells(const fs::path& mesh) {
+    fs::remove(dir_ / "out.polycube.json");
+    fs::remove(dir_ / "out.strokes.json");
+    const auto plain = runProcess({CUBIST_BAKE_EXE, "--mesh", mesh.string(), "--simplify-tolerance", "0",
+                                   "--polycube-only", "-o", (dir_ / "out.cubist").string()});
+    EXPECT_EQ(plain.exitCode, 0) << plain.output;
+    return cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "unsimplified").cells;
+  }
+
   void expectAutomaticAndFlipFree(const nlohmann::json& r, int genus) {
     EXPECT_EQ(r["polycube"]["source"], "automatic");
     EXPECT_EQ(r["strokes"]["source"], "automatic");
@@ -161,14 +172,7 @@ TEST_F(AutomaticBake, SpotIsSimplifiedByDefaultItsMapCarriedAndRebakesBitIdentic
   ASSERT_TRUE(cubist::hasUnsimplified(written));
 
   expectRebakeFromTheWrittenFilesIsIdentical(kMeshes / "spot.obj");
-
-  fs::remove(dir_ / "out.polycube.json");
-  fs::remove(dir_ / "out.strokes.json");
-  const auto plain = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "spot.obj").string(), "--simplify-tolerance",
-                                 "0", "--polycube-only", "-o", (dir_ / "out.cubist").string()});
-  ASSERT_EQ(plain.exitCode, 0) << plain.output;
-  EXPECT_EQ(cubist::unsimplifiedPolycube(written).cells,
-            cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "unsimplified").cells);
+  EXPECT_EQ(cubist::unsimplifiedPolycube(written).cells, unsimplifiedCells(kMeshes / "spot.obj"));
 }
 
 // The quality item: on the content models the automatic result is flip-free and within
@@ -352,14 +356,7 @@ TEST_F(AutomaticBake, ASimplifiedCowKeepsItsTailsColumn) {
   EXPECT_GT(r["polycube"]["simplification"]["offered"][0]["cells_changed"].get<int>(), 0);
   const cubist::Polycube simplified = cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "simplified");
   ASSERT_TRUE(cubist::hasUnsimplified(simplified));
-
-  fs::remove(dir_ / "out.polycube.json");
-  fs::remove(dir_ / "out.strokes.json");
-  const auto plain = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--simplify-tolerance",
-                                 "0", "--polycube-only", "-o", (dir_ / "out.cubist").string()});
-  ASSERT_EQ(plain.exitCode, 0) << plain.output;
-  EXPECT_EQ(cubist::unsimplifiedPolycube(simplified).cells,
-            cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "unsimplified").cells);
+  EXPECT_EQ(cubist::unsimplifiedPolycube(simplified).cells, unsimplifiedCells(kMeshes / "cow.off"));
 }
 
 // At 490 squares the cow's tail gets its column, but that map folds all over (angle 22, measured);

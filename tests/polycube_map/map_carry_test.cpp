@@ -11,6 +11,7 @@
 #include "cubist/baker/mesh_input.h"
 #include "cubist/baker/surface_query.h"
 #include "cubist/engine/error.h"
+#include "generated_meshes.h"
 
 namespace {
 
@@ -105,6 +106,65 @@ TEST(MapCarry, AnEmptiedCornerCellIsFilledThroughADiscAndStaysCovered) {
   EXPECT_EQ(result.metrics.flippedElements, 0u);
   EXPECT_LT(result.metrics.hausdorff, s.map.metrics.hausdorff * 1.25);
   EXPECT_LT(result.metrics.angleDistortion, s.map.metrics.angleDistortion + 0.02);
+}
+
+// A ring of 8 cells emptied around a cell of a slab's top layer: the squares only the target
+// has (the ring's floor and walls, the standing cell's sides) form an annulus, not a disc within
+// one loop, so they are filled harmonically from both rims and projected onto M; that keeps
+// them on M's part the ring's squares covered. The source map here is the closest points of M to
+// the slab's grid (M: the slab rounded).
+TEST(MapCarry, AnAnnulusIsFilledHarmonicallyFromBothItsRims) {
+  std::vector<glm::ivec3> cells;
+  for (int x = 0; x < 5; ++x)
+    for (int y = 0; y < 2; ++y)
+      for (int z = 0; z < 5; ++z) cells.push_back({x, y, z});
+  cubist::Polycube slab;
+  slab.cellSize = 0.2;
+  slab.cells = cells;
+  cubist::Polycube ringed = slab;
+  std::erase_if(ringed.cells, [](const glm::ivec3& c) {
+    return c.y == 1 && c.x >= 1 && c.x <= 3 && c.z >= 1 && c.z <= 3 && !(c.x == 2 && c.z == 2);
+  });
+  const cubist::PolycubeSurface slabSurface = cubist::buildPolycubeSurface(slab, "slab"),
+                                ringedSurface = cubist::buildPolycubeSurface(ringed, "ringed");
+  const cubist::TriangleMesh mesh = cubist::test::roundedPolycubeMesh(slab, 3, 10);
+  const cubist::SurfaceQuery meshQuery(mesh);
+  const int levels = 3;
+  const cubist::GridSurface slabGrid = cubist::refinePolycubeSurface(slab, slabSurface, levels),
+                            ringedGrid = cubist::refinePolycubeSurface(ringed, ringedSurface, levels);
+  cubist::MapSamples closest;
+  for (const glm::dvec3& p : slabGrid.domain.positions) {
+    const auto onMesh = meshQuery.closestPoint(p);
+    closest.position.push_back(onMesh->point);
+    closest.meshTriangle.push_back(onMesh->triangle);
+  }
+  const cubist::CarriedMap carried =
+      cubist::carryMap(meshQuery, slab, slabGrid, closest, ringed, ringedSurface, ringedGrid);
+  EXPECT_EQ(carried.harmonicRegions, 1u);
+  EXPECT_EQ(carried.discRegions, 0u);
+  EXPECT_EQ(carried.kept + carried.filled, ringedGrid.domain.positions.size());
+  ASSERT_GT(carried.filled, 0u);
+  // The ring's squares' images on the source side: what the filled vertices should lie among.
+  std::vector<glm::dvec3> ringImages;
+  for (uint32_t w = 0; w < slabGrid.domain.positions.size(); ++w) {
+    const glm::dvec3 p = slabGrid.domain.positions[w];
+    const bool onTheRing = std::abs(p.y - 0.4) < 1e-9 && p.x > 0.2 - 1e-9 && p.x < 0.8 + 1e-9 && p.z > 0.2 - 1e-9 &&
+                           p.z < 0.8 + 1e-9;
+    if (onTheRing) ringImages.push_back(closest.position[w]);
+  }
+  double farthestOffM = 0.0, farthestFromTheRing = 0.0;
+  for (uint32_t v = 0; v < ringedGrid.domain.positions.size(); ++v) {
+    if (!carried.filledVertex[v]) continue;
+    const glm::dvec3 x = carried.map.position[v];
+    farthestOffM = std::max(farthestOffM, meshQuery.closestPoint(x)->distance);
+    double nearest = 1e300;
+    for (const glm::dvec3& q : ringImages) nearest = std::min(nearest, glm::length(x - q));
+    farthestFromTheRing = std::max(farthestFromTheRing, nearest);
+  }
+  std::printf("annulus: %zu filled; farthest off M %.2g, from the ring's images %.4f (cell 0.2)\n", carried.filled,
+              farthestOffM, farthestFromTheRing);
+  EXPECT_LT(farthestOffM, 1e-9);
+  EXPECT_LT(farthestFromTheRing, 0.05);
 }
 
 }  // namespace

@@ -16,12 +16,9 @@
 
 namespace cubist {
 
-inline constexpr uint32_t kNotCarried = 0xffffffffu;
-
 struct CarriedMap {
   MapSamples map;               // on the target grid
   std::vector<uint8_t> filledVertex;  // per target grid vertex: not carried as it was
-  std::vector<uint32_t> fromVertex;   // per target grid vertex: the vertex carried, or kNotCarried
   std::vector<uint8_t> held;          // per target grid vertex: holds a held vertex's image
   std::size_t kept = 0;         // grid vertices at a point of both surfaces: the image carried
   std::size_t filled = 0;       // the others

@@ -29,6 +29,9 @@ struct GridSurface {
 };
 
 GridSurface refinePolycubeSurface(const Polycube& polycube, const PolycubeSurface& surface, int levels);
+// The integer key S_n's vertices are welded on: a point of P on the lattice refined
+// baseSplit * resolution times. Two polycubes on one lattice key their shared points alike.
+uint64_t gridLatticeKey(const Polycube& polycube, int resolution, const glm::dvec3& position);
 
 // phi sampled at the grid vertices: each vertex's image on M and the M triangle it lies in.
 struct MapSamples {
