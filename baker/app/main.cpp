@@ -9,7 +9,7 @@
 #include <vector>
 #include <exception>
 
-#include "cubist/baker/bake.h"
+#include "cubist/baker/pipeline/bake.h"
 #include "cubist/engine/error.h"
 
 int main(int argc, char** argv) {
@@ -122,9 +122,6 @@ int main(int argc, char** argv) {
                  "distance, higher angle distortion); 0 keeps the mean-value maps; default: strokes.json's "
                  "\"stretch\", else 0")
       ->check(CLI::Range(0, 20));
-  app.add_flag("--optimise", options.optimise,
-               "after the patch maps, lower angle + area distortion by moving S_n along the mesh "
-               "(slower; can pull S_n off thin features)");
   app.add_flag("--lattice-samples", options.latticeSamples,
                "also pair the polycube's lattice vertices with their nearest mesh points as samples "
                "(where they agree with the strokes); always on without --strokes; the default where strokes.json "

@@ -19,7 +19,7 @@
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
-#include "cubist/baker/base_fit.h"
+#include "cubist/baker/base/base_fit.h"
 
 namespace cubist {
 namespace {

@@ -11,7 +11,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "cubist/baker/mesh_input.h"
+#include "cubist/baker/input/mesh_input.h"
 #include "cubist/engine/polycube.h"
 #include "generated_meshes.h"
 #include "run_process.h"

@@ -12,14 +12,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cubist/baker/base_fit.h"
-#include "cubist/baker/dense_export.h"
-#include "cubist/baker/displacement.h"
-#include "cubist/baker/map_pipeline.h"
-#include "cubist/baker/mesh_input.h"
-#include "cubist/baker/strokes.h"
-#include "cubist/baker/surface_query.h"
-#include "cubist/baker/tile_packing.h"
+#include "cubist/baker/base/base_fit.h"
+#include "cubist/baker/export/dense_export.h"
+#include "cubist/baker/common/surface_distance.h"
+#include "cubist/baker/displacement/displacement.h"
+#include "cubist/baker/pipeline/map_pipeline.h"
+#include "cubist/baker/input/mesh_input.h"
+#include "cubist/baker/strokes/strokes.h"
+#include "cubist/baker/common/surface_query.h"
+#include "cubist/baker/displacement/tile_packing.h"
 #include "cubist/engine/acc_patches.h"
 #include "cubist/engine/displacement_sampling.h"
 #include "cubist/engine/error.h"

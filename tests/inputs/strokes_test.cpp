@@ -5,8 +5,8 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "cubist/baker/strokes.h"
-#include "cubist/baker/surface_query.h"
+#include "cubist/baker/strokes/strokes.h"
+#include "cubist/baker/common/surface_query.h"
 #include "cubist/engine/error.h"
 #include "cubist/engine/polycube.h"
 #include "off_reader.h"

@@ -3,7 +3,7 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "cubist/baker/surface_query.h"
+#include "cubist/baker/common/surface_query.h"
 #include "cubist/engine/polycube.h"
 #include "off_reader.h"
 

@@ -18,8 +18,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "cubist/baker/hole_filling.h"
-#include "cubist/baker/mesh_input.h"
+#include "cubist/baker/input/hole_filling.h"
+#include "cubist/baker/input/mesh_input.h"
 #include "cubist/engine/error.h"
 
 namespace fs = std::filesystem;

@@ -3,5 +3,4 @@ cubist_add_gtest(polycube_map_pipeline_test SOURCES map_pipeline_test.cpp LIBS c
 cubist_add_gtest(tunnel_loops_test SOURCES tunnel_loops_test.cpp ../support/generated_meshes.cpp LIBS cubist_baker)
 cubist_add_gtest(auto_polycube_test SOURCES auto_polycube_test.cpp ../support/generated_meshes.cpp LIBS cubist_baker)
 cubist_add_gtest(voxel_simplify_test SOURCES voxel_simplify_test.cpp LIBS cubist_baker)
-target_include_directories(voxel_simplify_test PRIVATE ${PROJECT_SOURCE_DIR}/baker/src)
 cubist_add_gtest(map_carry_test SOURCES map_carry_test.cpp ../support/generated_meshes.cpp LIBS cubist_baker)

@@ -7,8 +7,8 @@
 #include <limits>
 #include <numbers>
 
-#include "cubist/baker/auto_polycube.h"
-#include "cubist/baker/mesh_input.h"
+#include "cubist/baker/polycube/auto_polycube.h"
+#include "cubist/baker/input/mesh_input.h"
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>

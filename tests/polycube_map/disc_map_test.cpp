@@ -8,7 +8,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "cubist/baker/disc_map.h"
+#include "cubist/baker/map/disc_map.h"
 #include "cubist/engine/mesh.h"
 
 namespace {

@@ -6,10 +6,10 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "cubist/baker/map_carry.h"
-#include "cubist/baker/map_pipeline.h"
-#include "cubist/baker/mesh_input.h"
-#include "cubist/baker/surface_query.h"
+#include "cubist/baker/map/carry/map_carry.h"
+#include "cubist/baker/pipeline/map_pipeline.h"
+#include "cubist/baker/input/mesh_input.h"
+#include "cubist/baker/common/surface_query.h"
 #include "cubist/engine/error.h"
 #include "generated_meshes.h"
 

@@ -12,11 +12,13 @@
 
 #include <glm/geometric.hpp>
 
-#include "cubist/baker/dense_export.h"
-#include "cubist/baker/map_pipeline.h"
-#include "cubist/baker/mesh_input.h"
-#include "cubist/baker/surface_query.h"
-#include "cubist/baker/tunnel_loops.h"
+#include "cubist/baker/common/surface_distance.h"
+#include "cubist/baker/pipeline/map_pipeline.h"
+#include "cubist/baker/map/unfolded_flips.h"
+#include "cubist/baker/map/multires.h"
+#include "cubist/baker/input/mesh_input.h"
+#include "cubist/baker/common/surface_query.h"
+#include "cubist/baker/strokes/tunnel_loops.h"
 
 namespace {
 
@@ -149,17 +151,6 @@ TEST(PolycubeMap, UntanglingRemovesAFoldAndLeavesTheRestAlone) {
   std::size_t moved = 0;
   for (std::size_t v = 0; v < folded.position.size(); ++v) moved += folded.position[v] != result.map.position[v] ? 1 : 0;
   EXPECT_LT(moved, folded.position.size() / 20);
-}
-
-TEST(PolycubeMap, OptimisationLowersItsEnergy) {
-  const Inputs in = loadSample(true);
-  cubist::PolycubeMapOptions options;
-  options.levels = 3;
-  options.optimize = true;
-  options.optimization.maxSweeps = 5;
-  const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
-  EXPECT_GT(result.optimization.sweeps, 0);
-  EXPECT_LT(result.optimization.energyAfter, result.optimization.energyBefore);
 }
 
 TEST(PolycubeMap, WithoutStrokesUsesTheLatticeCorrespondences) {

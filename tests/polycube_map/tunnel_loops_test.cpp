@@ -7,8 +7,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "cubist/baker/mesh_input.h"
-#include "cubist/baker/tunnel_loops.h"
+#include "cubist/baker/input/mesh_input.h"
+#include "cubist/baker/strokes/tunnel_loops.h"
 #include "cubist/engine/error.h"
 #include "generated_meshes.h"
 

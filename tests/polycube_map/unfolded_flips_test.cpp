@@ -7,7 +7,10 @@
 #include <cstdio>
 #include <numbers>
 
-#include "cubist/baker/polycube_map.h"
+#include "cubist/baker/map/grid_surface.h"
+#include "cubist/baker/map/metrics.h"
+#include "cubist/baker/map/unfolded_flips.h"
+#include "cubist/baker/map/repair/surface_untangle.h"
 
 namespace {
 

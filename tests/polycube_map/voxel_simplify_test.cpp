@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "cubist/engine/polycube.h"
-#include "voxel_simplify.h"
+#include "cubist/baker/polycube/voxel_simplify.h"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "cubist/baker/polycube_map.h"
+#include "cubist/baker/map/grid_surface.h"
 
 namespace cubist::test {
 

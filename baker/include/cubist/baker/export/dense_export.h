@@ -1,0 +1,31 @@
+#pragma once
+// The reconstructed dense surface (ACC of the base mesh + displacement at the tile
+// resolution), as one welded mesh, and what it is measured by.
+#include <array>
+#include <cstddef>
+#include <filesystem>
+
+#include "cubist/engine/acc_patches.h"
+#include "cubist/engine/asset.h"
+#include "cubist/engine/mesh.h"
+
+namespace cubist {
+
+class SurfaceQuery;
+
+struct DenseSurface {
+  QuadMesh mesh;  // R x R quads per base face, in face order; vertices welded
+  // Edges used by one quad only after welding: zero exactly when the surface is watertight.
+  std::size_t openEdges = 0;
+};
+
+// Evaluates every face at u = i / R_m, v = j / R_m (tile level `level`, R_m = R >> level)
+// with displacedPosition (displacement_sampling.h) and welds vertices whose float positions
+// are identical bit for bit (so a crack leaves two vertices, and open edges).
+DenseSurface reconstructDenseSurface(const Asset& asset, const AccPatches& patches, uint32_t level = 0);
+
+// .obj (quads) or .gltf (triangles, buffer embedded as a data URI), by the extension;
+// throws InputError for any other extension or a failed write.
+void writeDenseSurface(const std::filesystem::path& path, const QuadMesh& mesh);
+
+}  // namespace cubist

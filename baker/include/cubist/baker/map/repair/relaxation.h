@@ -1,0 +1,96 @@
+#pragma once
+// Relaxation of phi toward an isometry or a conformal map (beyond the paper).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "cubist/baker/map/grid_surface.h"
+#include "cubist/engine/mesh.h"
+
+namespace cubist {
+
+class SurfaceQuery;
+
+// Beyond the paper: phi relaxed toward an isometry of P onto M (as-rigid-as-possible energy),
+// or toward a conformal map, or a blend of the two (conformalBlend), by damped Gauss-Newton
+// steps in M's tangent planes, each solved for the whole grid at once and projected back onto
+// M; `pinned` grid vertices are held by springs where they are.
+// Steps that raise the energy are refused (see map_relaxation.cpp).
+struct RelaxationOptions {
+  // The pipeline relaxes on the finest S_k with at most coarseVertexBudget grid vertices
+  // (about squares x 4^k; k >= 1), then on finerLevels more, and carries phi on to S_n, where
+  // the paper's smoothing cleans up after the carrying. A Gauss-Newton step costs about a
+  // second per 50k grid vertices on 2 cores. A budget rather than a fixed level: S_3 of
+  // spot's 600 squares (38k vertices) took 12 s and S_2 / S_3 2.7 s, with lower distortion
+  // and distance; 200-square polycubes keep S_3 / S_4.
+  int coarseVertexBudget = 16000;
+  int finerLevels = 1;
+  int maxIterations = 40;   // on the coarse level
+  int fineIterations = 5;   // on each finer level
+  int fineCgIterations = 300;  // cgIterations there
+  // How phi reaches the relaxation's finer levels: by closest points to the coarse cells'
+  // bilinear blends (prolongateMap), or through the patch maps (prolongateThroughPatches),
+  // which keeps their coverage of M's thin parts but brings back folds where they are
+  // distorted, for the finer level's relaxation to undo: see withBarrier().
+  double initialDamping = 1e-3;  // times the diagonal: pulls each vertex toward where it was
+  double maxDamping = 1e4;
+  double pinStiffness = 0.1;     // of each stroke sample's spring, relative to a grid vertex's
+  double tolerance = 1e-4;       // stop when an iteration lowers the energy by less than this share
+  // How far each patch pair's own area ratio replaces the global one in the isometry's
+  // target (0: one global scale; 1: each patch of P scaled to its patch of M). With one
+  // global scale, a part of P smaller than its part of M (a short run of cubes for a long
+  // limb) pulls the grid off the part's tip, beyond the last stroke.
+  double patchScaleBlend = 0.0;
+  // How far the target gives up area for angles: 0 an isometry (ARAP); 1 the similarity nearest
+  // to each triangle's Jacobian (as-similar-as-possible: a conformal map, any scale); between,
+  // that similarity's scale blended toward the isometry's. Stanford bunny, content strokes:
+  // 0 -> angle 1.064, area 1.054; 0.7 -> 1.041, 1.117; 1 -> 1.036, 1.243 and the grid slides.
+  double conformalBlend = 0.0;
+  // Coverage springs: every mesh vertex farther than coverageThreshold mean grid edges from
+  // phi's image pulls the closest point of that image toward it (stiffness relative to a grid
+  // vertex's), found again each iteration, so the relaxation cannot leave a thin part
+  // uncovered. 0 turns them off. Relaxed Hausdorff distance without -> with: spot 0.046 ->
+  // 0.0022, bunny-small 0.0062 -> 0.0040, the armadillo 0.032 -> 0.0054 (but folds).
+  double coverageStiffness = 10.0;
+  double coverageThreshold = 0.5;
+  // Injective: every grid triangle that faces along M at an iteration's start (and whose
+  // smaller singular value, isometry 1, is at least barrierMinSingular) is held to a barrier
+  // energy instead of the target above: the symmetric Dirichlet energy (|J|^2 + |J^-1|^2)
+  // blended by conformalBlend with the angle distortion, both infinite as the triangle
+  // degenerates, minimised through SLIM's reweighted proxy; a step is halved until none of them
+  // folds. Folded triangles keep the target above until they unfold. Stanford bunny, content
+  // strokes at blend 0.8: angle 1.035 / area 1.117 (1.032 / 1.116 with withBarrier()'s
+  // carrying) against 1.045 / 1.098 at 0.6 without (whose blend 1 stops at 1.036 / 1.243).
+  // The threshold: at 0.1 the automatic cow's relaxation crushed some excluded triangles
+  // (area 6.4, 163 folds); at 0.02 it did not (1.12, 0 folds).
+  bool injective = false;
+  double barrierMinSingular = 0.02;
+  bool carryThroughPatches = false;
+  // Each Gauss-Newton step is solved by conjugate gradients from zero. A sparse Cholesky
+  // factorisation gave the same maps on the content models at four times the cost (0.17 s a
+  // factorisation at 25k unknowns, one per refused step too); on the finer levels phi is
+  // already right at large scales, so the step is mostly local.
+  int cgIterations = 300;
+  double cgTolerance = 1e-4;
+};
+// `options` with the barrier, the way cubist-bake --relax-injective relaxes: phi carried onto
+// the finer level through the patch maps and relaxed there for 20 iterations, each step's
+// solve cut at 50 conjugate-gradient iterations. The armadillo's S_3 (from its relaxed S_2):
+// by closest points 21 folds and Hausdorff 0.0075 after 5 iterations, so its S_5 kept 8 folds
+// at 0.0066; through the patch maps 406 folds and 0.0037, after 20 iterations 6, and its S_5
+// none at 0.0048. (With the solve cut at 100 or 300, 1 fold at 0.0054; with 10 or 40
+// iterations and 300, 6 folds at 0.0065 and 3 at 0.0055: the folds left are few, not stable.)
+RelaxationOptions withBarrier(RelaxationOptions options);
+struct RelaxationResult {
+  int iterations = 0;
+  std::size_t pinned = 0, flipsBefore = 0, flipsAfter = 0;
+  double energyBefore = 0.0, energyAfter = 0.0;
+};
+// `quadScale` (per grid quad, optional) scales the isometry's target there relative to the
+// global scale that makes P's area M's; the pipeline gives each quad its patch pair's
+// (A_M / A_P)^(patchScaleBlend / 2) over the same power of the global ratio.
+RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const GridSurface& grid,
+                          MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options = {},
+                          const std::vector<double>& quadScale = {});
+
+}  // namespace cubist

@@ -1,0 +1,135 @@
+#pragma once
+// Tunnel loops for meshes of genus g > 0 (paper 3.2.1, DESIGN.md step 2).
+//
+// Two control points give a harmonic field f on each surface (cotangent Laplacian, f = 0 at
+// the first point and 1 at the second). Its level sets are cut at K levels; each level is a
+// set of closed contours, and the pieces of surface between two consecutive levels join the
+// contours below to those above. That graph (contours and pieces) is a sampled Reeb graph of
+// f: it has g independent cycles, one per handle, when the levels are fine enough that no
+// piece holds a whole handle (K doubles until it does). Cutting the surface along a contour
+// that lies on a cycle keeps it connected and removes one handle; after g such cuts the
+// surface is genus 0 with 2g holes, and the g contours become closed strokes.
+//
+// Which contour: a cycle's branches are chains of contours between two saddles. On P the
+// chain with the shortest contour is cut first (ties broken by its centroid's x, then y,
+// then z), at the contour halfway along the chain, i.e. between the split and the merge
+// saddle. On M each P loop picks the chain nearest to it in field value and position, so the
+// loops are matched by construction; the order by mean field value is then checked to agree
+// on both surfaces (ties within 1/n of the range broken by centroids), and an ambiguous or
+// different order is an error.
+//
+// Limits: the contours are level sets, so they follow the geometry only as well as f does;
+// a loop is as long as the handle's cross-section where f crosses it (on a thick bar this is
+// the bar's girth, not the shortest loop around it). M and P must be in roughly the same
+// frame (as the lattice samples and the tie-break by centroid already assume).
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "cubist/baker/strokes/strokes.h"
+#include "cubist/engine/mesh.h"
+
+namespace cubist {
+class SurfaceGraph;
+}
+
+namespace cubist {
+
+// f on every vertex of a closed mesh with f(source) = 0 and f(sink) = 1, harmonic elsewhere
+// under the cotangent Laplacian (Eigen SimplicialLDLT: the cotangent stiffness matrix is
+// positive semi-definite even where weights are negative, and definite once f is fixed at
+// two vertices of a connected mesh). Asserts source != sink.
+std::vector<double> harmonicField(const TriangleMesh& mesh, uint32_t source, uint32_t sink);
+
+// One closed level-set contour of f, oriented with higher f on its left (seen from outside).
+struct LevelContour {
+  double level = 0.0;
+  double length = 0.0;
+  glm::dvec3 centroid{0.0};  // length-weighted
+  std::vector<glm::dvec3> points;  // the crossings of mesh edges, in order; closed
+};
+
+struct TunnelLoopOptions {
+  int initialLevels = 128;  // K, doubled until the graph shows every handle
+  int maxLevels = 4096;
+  int pointsPerLoop = 32;   // the loop is resampled to this many points by arc length
+};
+
+// The level-set graph of `field` on `mesh` with its contours; see the file comment.
+class LevelSetGraph {
+public:
+  LevelSetGraph(const TriangleMesh& mesh, const std::vector<double>& field, int levels);
+
+  int cycleCount() const { return cycles_; }
+  // Chains of contours that lie on a cycle of the graph after the cuts made so far.
+  std::vector<std::vector<uint32_t>> cuttableChains() const;
+  // The contour's curve (computed on demand) and its level.
+  LevelContour contour(uint32_t node) const;
+  double level(uint32_t node) const;
+  // Removes the contour from the graph, as cutting the surface along it would.
+  void cut(uint32_t node);
+
+private:
+  bool connectedWithout(uint32_t node) const;
+
+  const TriangleMesh& mesh_;
+  const std::vector<double>& field_;
+  std::shared_ptr<const SurfaceGraph> graph_;
+  std::vector<double> levels_;
+  struct Node {
+    bool contour = false;
+    int levelIndex = 0;
+    std::vector<uint32_t> crossingEdges;  // contours: the mesh edges (a, b) the contour crosses
+    std::vector<uint32_t> neighbours;
+  };
+  std::vector<Node> nodes_;
+  std::vector<bool> removed_;
+  int cycles_ = 0;
+};
+
+struct TunnelLoopPair {
+  LevelContour mesh, polycube;
+};
+
+struct TunnelLoopInput {
+  const TriangleMesh* surface = nullptr;
+  uint32_t source = 0, sink = 0;  // control point vertices
+};
+
+// g matched loops on M and P, sorted by mean field value; throws InputError (naming the tunnel
+// and what to move) when either surface does not show g tunnels between the control points,
+// or when the order of two tunnels is ambiguous or differs between the surfaces.
+// `cubesAlongLongestAxis` is the n of the tie tolerance 1/n.
+std::vector<TunnelLoopPair> findTunnelLoops(const TunnelLoopInput& mesh, const TunnelLoopInput& polycube,
+                                            int genus, int cubesAlongLongestAxis,
+                                            const TunnelLoopOptions& options = {});
+
+// The order check on its own: loops sorted as findTunnelLoops sorts them must pair up in the
+// given order on both surfaces. Throws InputError for different counts or an ambiguous order.
+void checkTunnelOrder(const std::vector<LevelContour>& meshLoops, const std::vector<LevelContour>& polycubeLoops,
+                      int cubesAlongLongestAxis, double meshDiagonal, double polycubeDiagonal);
+
+// The loop resampled to `count` points by arc length, starting at the point farthest along a
+// fixed oblique direction (a corner of the polycube's loop, the matching bend of the mesh's).
+std::vector<glm::dvec3> loopStrokePoints(const LevelContour& loop, int count);
+
+// For a mesh of genus > 0: snaps the file's two control points to the nearest vertices of M
+// and of P (refined as the strokes' P is), finds the matched tunnel loops and appends them
+// to `file` as closed strokes "tunnel-1", "tunnel-2", ... marked `generated`. Throws
+// InputError (prefixed with `source`) without two control points, for a control point off
+// its surface, or for two that land on the same vertex.
+struct TunnelStrokeOptions {
+  double snapToleranceFraction = 0.02;  // of each surface's bounding-box diagonal
+  int polycubeRefinement = 8;           // as StrokeOptions::polycubeRefinement
+  TunnelLoopOptions loops;
+};
+std::vector<TunnelLoopPair> addTunnelStrokes(StrokeFile& file, const TriangleMesh& mesh,
+                                             const TriangleMesh& polycubeTriangles, int genus,
+                                             int cubesAlongLongestAxis, const std::string& source,
+                                             const TunnelStrokeOptions& options = {});
+
+}  // namespace cubist

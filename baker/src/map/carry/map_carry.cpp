@@ -1,0 +1,368 @@
+#include "cubist/baker/map/carry/map_carry.h"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "cubist/engine/error.h"
+#include "cubist/baker/common/union_find.h"
+
+namespace cubist {
+namespace {
+
+// The grid quads around a set of vertices only one polycube has: a region that is either a disc
+// (one boundary loop, every vertex on it also on the other polycube) or something else, which
+// is filled harmonically instead.
+struct Region {
+  std::vector<uint32_t> quads;
+  std::vector<uint32_t> loop;  // boundary vertices in order, the region on their left
+};
+
+// Regions of `grid` around the vertices marked `only`, by the quads they touch.
+std::vector<Region> regionsAround(const GridSurface& grid, const std::vector<uint8_t>& only) {
+  const std::size_t count = grid.domain.positions.size();
+  detail::UnionFind sets(count);
+  for (const auto& quad : grid.domain.quads) {
+    int first = -1;
+    for (uint32_t v : quad)
+      if (only[v]) {
+        if (first < 0) first = int(v);
+        else sets.unite(v, uint32_t(first));
+      }
+  }
+  std::unordered_map<uint32_t, uint32_t> regionOfRoot;
+  std::vector<Region> regions;
+  for (uint32_t q = 0; q < grid.domain.quads.size(); ++q)
+    for (uint32_t v : grid.domain.quads[q])
+      if (only[v]) {
+        const auto [it, inserted] = regionOfRoot.try_emplace(sets.find(v), uint32_t(regions.size()));
+        if (inserted) regions.emplace_back();
+        regions[it->second].quads.push_back(q);
+        break;
+      }
+  for (Region& region : regions) {
+    // Boundary edges are met once among the region's quads, in their counter-clockwise order.
+    std::unordered_map<uint64_t, int> edgeCount;
+    const auto edgeKey = [](uint32_t a, uint32_t b) { return (uint64_t(std::min(a, b)) << 32) | std::max(a, b); };
+    for (uint32_t q : region.quads)
+      for (int k = 0; k < 4; ++k)
+        ++edgeCount[edgeKey(grid.domain.quads[q][std::size_t(k)], grid.domain.quads[q][std::size_t((k + 1) % 4)])];
+    std::unordered_map<uint32_t, uint32_t> next;
+    bool simple = true;
+    for (uint32_t q : region.quads)
+      for (int k = 0; k < 4; ++k) {
+        const uint32_t a = grid.domain.quads[q][std::size_t(k)], b = grid.domain.quads[q][std::size_t((k + 1) % 4)];
+        if (edgeCount[edgeKey(a, b)] != 1) continue;
+        if (only[a] || only[b] || !next.emplace(a, b).second) simple = false;
+      }
+    if (!simple || next.empty()) continue;
+    const uint32_t start = next.begin()->first;
+    uint32_t v = start;
+    do {
+      region.loop.push_back(v);
+      const auto it = next.find(v);
+      if (it == next.end()) break;
+      v = it->second;
+    } while (v != start && region.loop.size() <= next.size());
+    if (v != start || region.loop.size() != next.size()) region.loop.clear();  // more than one loop
+  }
+  return regions;
+}
+
+// The region's vertices in the unit disc (Tutte's embedding with the mean-value weights of
+// `shape`, the loop on the circle by its length on P), indexed by grid vertex.
+std::unordered_map<uint32_t, glm::dvec2> discLayout(const GridSurface& grid, const Region& region,
+                                                    const std::vector<glm::dvec3>& shape) {
+  std::unordered_map<uint32_t, glm::dvec2> uv;
+  const auto& P = grid.domain.positions;
+  std::vector<double> along(region.loop.size() + 1, 0.0);
+  for (std::size_t i = 0; i < region.loop.size(); ++i)
+    along[i + 1] = along[i] + glm::length(P[region.loop[(i + 1) % region.loop.size()]] - P[region.loop[i]]);
+  for (std::size_t i = 0; i < region.loop.size(); ++i) {
+    const double angle = 2.0 * M_PI * along[i] / along.back();
+    uv[region.loop[i]] = {std::cos(angle), std::sin(angle)};
+  }
+  std::unordered_map<uint32_t, int> inner;
+  for (uint32_t q : region.quads)
+    for (uint32_t v : grid.domain.quads[q])
+      if (!uv.count(v)) inner.try_emplace(v, int(inner.size()));
+  if (inner.empty()) return uv;
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Eigen::Index(inner.size()), 2);
+  // Mean-value weights of `shape`: at each quad's corner, tan(half its angle) over the length
+  // of each of the corner's two edges (positive, so the layout is one to one).
+  const auto add = [&](uint32_t i, uint32_t j, double weight) {
+    const auto row = inner.find(i);
+    if (row == inner.end()) return;
+    entries.emplace_back(row->second, row->second, weight);
+    if (const auto column = inner.find(j); column != inner.end()) {
+      entries.emplace_back(row->second, column->second, -weight);
+    } else {
+      rhs.row(row->second) += weight * Eigen::RowVector2d(uv[j].x, uv[j].y);
+    }
+  };
+  for (uint32_t q : region.quads)
+    for (int k = 0; k < 4; ++k) {
+      const auto& quad = grid.domain.quads[q];
+      const uint32_t i = quad[std::size_t(k)], a = quad[std::size_t((k + 1) % 4)], b = quad[std::size_t((k + 3) % 4)];
+      const glm::dvec3 ea = shape[a] - shape[i], eb = shape[b] - shape[i];
+      const double la = std::max(glm::length(ea), 1e-300), lb = std::max(glm::length(eb), 1e-300);
+      const double angle = std::acos(std::clamp(glm::dot(ea, eb) / (la * lb), -1.0, 1.0));
+      const double t = std::tan(0.5 * std::clamp(angle, 1e-6, M_PI - 1e-6));
+      add(i, a, t / la);
+      add(i, b, t / lb);
+    }
+  Eigen::SparseMatrix<double> laplacian(Eigen::Index(inner.size()), Eigen::Index(inner.size()));
+  laplacian.setFromTriplets(entries.begin(), entries.end());
+  laplacian.makeCompressed();
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;  // mean-value weights are not symmetric
+  solver.compute(laplacian);
+  CUBIST_ASSERT(solver.info() == Eigen::Success, "a disc's Tutte layout is solvable");
+  const Eigen::MatrixXd x = solver.solve(rhs);
+  for (const auto& [v, row] : inner) uv[v] = {x(row, 0), x(row, 1)};
+  return uv;
+}
+
+// Points of the unit disc -> a triangle of a laid-out region and barycentric weights there.
+class DiscLocator {
+public:
+  DiscLocator(const GridSurface& grid, const Region& region, const std::unordered_map<uint32_t, glm::dvec2>& uv)
+      : uv_(uv) {
+    for (uint32_t q : region.quads) {
+      const auto& quad = grid.domain.quads[q];
+      triangles_.push_back({quad[0], quad[1], quad[2]});
+      triangles_.push_back({quad[0], quad[2], quad[3]});
+    }
+    bins_ = std::max(1, int(std::sqrt(double(triangles_.size()))));
+    cells_.resize(std::size_t(bins_ * bins_));
+    for (uint32_t t = 0; t < triangles_.size(); ++t) {
+      glm::dvec2 lo(1e9), hi(-1e9);
+      for (uint32_t v : triangles_[t]) {
+        lo = glm::min(lo, uv_.at(v));
+        hi = glm::max(hi, uv_.at(v));
+      }
+      const glm::ivec2 a = bin(lo), b = bin(hi);
+      for (int y = a.y; y <= b.y; ++y)
+        for (int x = a.x; x <= b.x; ++x) cells_[std::size_t(y * bins_ + x)].push_back(t);
+    }
+  }
+  // The triangle's corners and weights; outside every triangle (rounding at the rim), the
+  // nearest of the bin's, its weights clamped.
+  std::pair<std::array<uint32_t, 3>, glm::dvec3> locate(const glm::dvec2& p) const {
+    const glm::ivec2 c = bin(p);
+    double bestScore = -1e300;
+    std::pair<std::array<uint32_t, 3>, glm::dvec3> best{triangles_.front(), glm::dvec3(1.0, 0.0, 0.0)};
+    for (int y = std::max(0, c.y - 1); y <= std::min(bins_ - 1, c.y + 1); ++y)
+      for (int x = std::max(0, c.x - 1); x <= std::min(bins_ - 1, c.x + 1); ++x)
+        for (uint32_t t : cells_[std::size_t(y * bins_ + x)]) {
+          const glm::dvec3 w = weights(triangles_[t], p);
+          const double score = std::min({w.x, w.y, w.z});
+          if (score > bestScore) {
+            bestScore = score;
+            best = {triangles_[t], w};
+          }
+          if (score >= 0.0) return best;
+        }
+    glm::dvec3 w = glm::max(best.second, glm::dvec3(0.0));
+    best.second = w / (w.x + w.y + w.z);
+    return best;
+  }
+
+private:
+  glm::ivec2 bin(const glm::dvec2& p) const {
+    const glm::dvec2 t = (p + 1.0) * 0.5 * double(bins_);
+    return glm::clamp(glm::ivec2(glm::floor(t)), glm::ivec2(0), glm::ivec2(bins_ - 1));
+  }
+  glm::dvec3 weights(const std::array<uint32_t, 3>& t, const glm::dvec2& p) const {
+    const glm::dvec2 a = uv_.at(t[0]), b = uv_.at(t[1]), c = uv_.at(t[2]);
+    const double area = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    if (std::abs(area) < 1e-300) return glm::dvec3(-1.0);
+    const double wb = ((p.x - a.x) * (c.y - a.y) - (c.x - a.x) * (p.y - a.y)) / area;
+    const double wc = ((b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y)) / area;
+    return {1.0 - wb - wc, wb, wc};
+  }
+  const std::unordered_map<uint32_t, glm::dvec2>& uv_;
+  std::vector<std::array<uint32_t, 3>> triangles_;
+  int bins_ = 1;
+  std::vector<std::vector<uint32_t>> cells_;
+};
+
+// The vertices marked `unknown` filled from their neighbours by the uniform Laplacian (the grid
+// is uniform on P) in 3D, then projected onto M. Each of their regions borders carried
+// vertices only, so the solve is the same whether or not other regions are in it. Throws
+// InputError where a region has no carried vertex to be filled from.
+void fillHarmonically(const SurfaceQuery& meshQuery, const PolycubeSurface& surface, const GridSurface& grid,
+                      const std::vector<uint8_t>& unknown, MapSamples& map) {
+  const std::size_t count = grid.domain.positions.size();
+  std::vector<int> index(count, -1);
+  int unknowns = 0;
+  for (uint32_t v = 0; v < count; ++v)
+    if (unknown[v]) index[v] = unknowns++;
+  // Each edge is met once from each of its two quads, which only doubles every weight.
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
+  std::vector<double> diagonal(std::size_t(unknowns), 0.0);
+  for (const auto& quad : grid.domain.quads)
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t a = quad[std::size_t(k)], b = quad[std::size_t((k + 1) % 4)];
+      for (const auto& [i, j] : {std::pair{a, b}, std::pair{b, a}}) {
+        if (index[i] < 0) continue;
+        diagonal[std::size_t(index[i])] += 1.0;
+        if (index[j] >= 0) {
+          entries.emplace_back(index[i], index[j], -1.0);
+        } else {
+          const glm::dvec3& p = map.position[j];
+          rhs.row(index[i]) += Eigen::RowVector3d(p.x, p.y, p.z);
+        }
+      }
+    }
+  for (int i = 0; i < unknowns; ++i) entries.emplace_back(i, i, diagonal[std::size_t(i)]);
+  Eigen::SparseMatrix<double> laplacian(unknowns, unknowns);
+  laplacian.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
+  if (solver.info() != Eigen::Success) {
+    // Singular: some part of the polycube has no carried vertex to be filled from.
+    for (uint32_t v = 0; v < count; ++v)
+      if (index[v] >= 0) {
+        const glm::ivec3 cell = surface.squareCell[surface.quadSquare[grid.vertexBaseFace[v]]];
+        throw InputError("the polycube's part at cell [" + std::to_string(cell.x) + "," + std::to_string(cell.y) +
+                         "," + std::to_string(cell.z) +
+                         "] shares no point with the unsimplified polycube the map is made on; remove "
+                         "\"unsimplified\" from polycube.json to map this polycube directly");
+      }
+  }
+  const Eigen::MatrixXd filled = solver.solve(rhs);
+  for (uint32_t v = 0; v < count; ++v) {
+    if (index[v] < 0) continue;
+    const std::optional<SurfacePoint> onMesh =
+        meshQuery.closestPoint(glm::dvec3(filled(index[v], 0), filled(index[v], 1), filled(index[v], 2)));
+    CUBIST_ASSERT(onMesh.has_value(), "a closest point on M exists");
+    map.position[v] = onMesh->point;
+    map.meshTriangle[v] = onMesh->triangle;
+  }
+}
+
+}  // namespace
+
+CarriedMap carryMap(const SurfaceQuery& meshQuery, const Polycube& from,
+                    const GridSurface& fromGrid, const MapSamples& fromMap, const Polycube& to,
+                    const PolycubeSurface& toSurface, const GridSurface& toGrid,
+                    const std::vector<uint8_t>& fromHeld) {
+  CUBIST_ASSERT(from.cellSize == to.cellSize && from.origin == to.origin && from.rotation == to.rotation &&
+                    from.baseSplit == to.baseSplit && fromGrid.resolution == toGrid.resolution,
+                "a map is carried between polycubes on one lattice");
+  const std::size_t fromCount = fromGrid.domain.positions.size();
+  std::vector<uint64_t> fromKeys(fromCount);
+  std::unordered_map<uint64_t, uint32_t> fromVertexOfKey;
+  fromVertexOfKey.reserve(fromCount);
+  for (uint32_t w = 0; w < fromCount; ++w) {
+    fromKeys[w] = gridLatticeKey(from, fromGrid.resolution, fromGrid.domain.positions[w]);
+    fromVertexOfKey.emplace(fromKeys[w], w);
+  }
+
+  const std::size_t count = toGrid.domain.positions.size();
+  CarriedMap carried;
+  carried.map.position.resize(count);
+  carried.map.meshTriangle.resize(count);
+  std::unordered_map<uint64_t, uint32_t> toVertexOfKey;
+  toVertexOfKey.reserve(count);
+  carried.held.assign(count, 0);
+  carried.filledVertex.assign(count, 0);
+  for (uint32_t v = 0; v < count; ++v) {
+    const uint64_t key = gridLatticeKey(to, toGrid.resolution, toGrid.domain.positions[v]);
+    toVertexOfKey.emplace(key, v);
+    const auto it = fromVertexOfKey.find(key);
+    if (it != fromVertexOfKey.end()) {
+      carried.map.position[v] = fromMap.position[it->second];
+      carried.map.meshTriangle[v] = fromMap.meshTriangle[it->second];
+      carried.held[v] = fromHeld.empty() ? 0 : fromHeld[it->second];
+      ++carried.kept;
+    } else {
+      carried.filledVertex[v] = 1;
+      ++carried.filled;
+    }
+  }
+  if (carried.filled == 0) return carried;
+  const auto project = [&](uint32_t v, const glm::dvec3& x) {
+    const std::optional<SurfacePoint> onMesh = meshQuery.closestPoint(x);
+    CUBIST_ASSERT(onMesh.has_value(), "a closest point on M exists");
+    carried.map.position[v] = onMesh->point;
+    carried.map.meshTriangle[v] = onMesh->triangle;
+  };
+
+  // Where the squares only `to` has and those only `from` has are discs within one loop of
+  // shared vertices, the one is laid onto the other through the unit disc and the map carried
+  // through that: what a harmonic filling would leave bare (a tip under a flattened step) is
+  // still covered.
+  const std::vector<uint8_t>& onlyTo = carried.filledVertex;
+  std::vector<uint8_t> onlyFrom(fromCount, 0);
+  for (uint32_t w = 0; w < fromCount; ++w) onlyFrom[w] = !toVertexOfKey.count(fromKeys[w]);
+  std::vector<Region> toRegions = regionsAround(toGrid, onlyTo), fromRegions = regionsAround(fromGrid, onlyFrom);
+  // Loops as keys, from their least key, so that the two grids' loops compare.
+  const auto loopKeys = [](const Polycube& polycube, const GridSurface& grid, Region& region) {
+    std::vector<uint64_t> keys;
+    for (uint32_t v : region.loop) keys.push_back(gridLatticeKey(polycube, grid.resolution, grid.domain.positions[v]));
+    if (keys.empty()) return keys;
+    const std::size_t first = std::size_t(std::min_element(keys.begin(), keys.end()) - keys.begin());
+    std::rotate(keys.begin(), keys.begin() + std::ptrdiff_t(first), keys.end());
+    std::rotate(region.loop.begin(), region.loop.begin() + std::ptrdiff_t(first), region.loop.end());
+    return keys;
+  };
+  std::unordered_map<uint64_t, std::size_t> fromRegionOfFirstKey;
+  std::vector<std::vector<uint64_t>> fromLoops;
+  for (std::size_t r = 0; r < fromRegions.size(); ++r) {
+    fromLoops.push_back(loopKeys(from, fromGrid, fromRegions[r]));
+    if (!fromLoops.back().empty()) fromRegionOfFirstKey.emplace(fromLoops.back().front(), r);
+  }
+  // Vertices to fill harmonically: those of regions with no disc counterpart.
+  std::vector<uint8_t> harmonic = onlyTo;
+  for (Region& region : toRegions) {
+    const std::vector<uint64_t> keys = loopKeys(to, toGrid, region);
+    const auto match = keys.empty() ? fromRegionOfFirstKey.end() : fromRegionOfFirstKey.find(keys.front());
+    if (match == fromRegionOfFirstKey.end() || fromLoops[match->second] != keys) {
+      ++carried.harmonicRegions;
+      continue;
+    }
+    const Region& fromRegion = fromRegions[match->second];
+    // The one laid out as it lies on P, the other as its image lies on M.
+    const std::unordered_map<uint32_t, glm::dvec2> toUv = discLayout(toGrid, region, toGrid.domain.positions),
+                                                   fromUv = discLayout(fromGrid, fromRegion, fromMap.position);
+    const DiscLocator locator(fromGrid, fromRegion, fromUv);
+    for (const auto& [v, uv] : toUv) {
+      if (!onlyTo[v]) continue;  // on the loop, or shared inside the region: carried as it is
+      const auto [corners, weights] = locator.locate(uv);
+      project(v, weights.x * fromMap.position[corners[0]] + weights.y * fromMap.position[corners[1]] +
+                     weights.z * fromMap.position[corners[2]]);
+      harmonic[v] = 0;
+    }
+    // A held tip interpolated would be cut off by a chord: the nearest target vertex takes it.
+    for (const auto& [w, uv] : fromUv) {
+      if (fromHeld.empty() || !fromHeld[w] || !onlyFrom[w]) continue;
+      constexpr uint32_t kNone = 0xffffffffu;
+      uint32_t nearest = kNone;
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& [v, at] : toUv)
+        if (onlyTo[v] && !carried.held[v] && glm::dot(at - uv, at - uv) < best) {
+          best = glm::dot(at - uv, at - uv);
+          nearest = v;
+        }
+      if (nearest == kNone) continue;
+      carried.map.position[nearest] = fromMap.position[w];
+      carried.map.meshTriangle[nearest] = fromMap.meshTriangle[w];
+      carried.held[nearest] = 1;
+    }
+    ++carried.discRegions;
+  }
+  if (carried.harmonicRegions > 0) fillHarmonically(meshQuery, toSurface, toGrid, harmonic, carried.map);
+  return carried;
+}
+
+}  // namespace cubist

@@ -1,0 +1,213 @@
+#include "cubist/baker/strokes/tunnel_loops.h"
+
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include <glm/geometric.hpp>
+
+#include "cubist/engine/error.h"
+
+namespace cubist {
+namespace {
+
+double cotangent(const glm::dvec3& apex, const glm::dvec3& a, const glm::dvec3& b) {
+  const glm::dvec3 u = a - apex, v = b - apex;
+  const double sine = glm::length(glm::cross(u, v));
+  return sine > 0.0 ? glm::dot(u, v) / sine : 0.0;
+}
+
+}  // namespace
+
+std::vector<double> harmonicField(const TriangleMesh& mesh, uint32_t source, uint32_t sink) {
+  CUBIST_ASSERT(source != sink, "the harmonic field needs two different control vertices");
+  const std::size_t n = mesh.positions.size();
+  // Unknowns are the vertices other than the two fixed ones.
+  std::vector<int> unknown(n, -1);
+  int count = 0;
+  for (std::size_t v = 0; v < n; ++v)
+    if (v != source && v != sink) unknown[v] = count++;
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(count);
+  const auto couple = [&](uint32_t a, uint32_t b, double w) {
+    // Row a of L f = 0 with L the cotangent Laplacian (weight w between a and b).
+    if (unknown[a] < 0) return;
+    triplets.emplace_back(unknown[a], unknown[a], w);
+    if (unknown[b] >= 0) triplets.emplace_back(unknown[a], unknown[b], -w);
+    else if (b == sink) rhs[unknown[a]] += w;  // f(sink) = 1, f(source) = 0
+  };
+  for (const auto& t : mesh.triangles)
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t a = t[(c + 1) % 3], b = t[(c + 2) % 3];
+      const double w = 0.5 * cotangent(mesh.positions[t[c]], mesh.positions[a], mesh.positions[b]);
+      couple(a, b, w);
+      couple(b, a, w);
+    }
+  Eigen::SparseMatrix<double> system(count, count);
+  system.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(system);
+  CUBIST_ASSERT(solver.info() == Eigen::Success, "the harmonic field's system did not factor");
+  const Eigen::VectorXd x = solver.solve(rhs);
+  std::vector<double> field(n);
+  for (std::size_t v = 0; v < n; ++v) field[v] = unknown[v] >= 0 ? x[unknown[v]] : (v == sink ? 1.0 : 0.0);
+  return field;
+}
+
+std::vector<glm::dvec3> loopStrokePoints(const LevelContour& loop, int count) {
+  const std::vector<glm::dvec3>& p = loop.points;
+  const std::size_t n = p.size();
+  CUBIST_ASSERT(n >= 3 && count >= 3, "a loop stroke needs at least three points");
+  const glm::dvec3 oblique = glm::normalize(glm::dvec3(0.31, 0.53, 0.79));
+  std::size_t start = 0;
+  for (std::size_t i = 1; i < n; ++i)
+    if (glm::dot(p[i], oblique) > glm::dot(p[start], oblique)) start = i;
+  std::vector<glm::dvec3> out;
+  const double step = loop.length / double(count);
+  double walked = 0.0, nextAt = 0.0;
+  for (std::size_t i = 0; i < n && int(out.size()) < count; ++i) {
+    const glm::dvec3& a = p[(start + i) % n];
+    const glm::dvec3& b = p[(start + i + 1) % n];
+    const double l = glm::length(b - a);
+    while (nextAt <= walked + l && int(out.size()) < count) {
+      out.push_back(l > 0.0 ? a + (nextAt - walked) / l * (b - a) : a);
+      nextAt += step;
+    }
+    walked += l;
+  }
+  return out;
+}
+
+namespace {
+
+struct OrderTolerance {
+  double level, position;
+};
+
+// -1 / +1 when a comes before / after b, 0 when they tie on field value and on position.
+int compareTunnels(const LevelContour& a, const LevelContour& b, const OrderTolerance& tolerance) {
+  if (std::abs(a.level - b.level) > tolerance.level) return a.level < b.level ? -1 : 1;
+  for (int axis = 0; axis < 3; ++axis)
+    if (std::abs(a.centroid[axis] - b.centroid[axis]) > tolerance.position)
+      return a.centroid[axis] < b.centroid[axis] ? -1 : 1;
+  return 0;
+}
+
+// The loops' indices in order; throws on a tie, naming the tunnels by their given index.
+std::vector<std::size_t> tunnelOrder(const std::vector<LevelContour>& loops, const OrderTolerance& tolerance,
+                                     const std::string& side) {
+  std::vector<std::size_t> order(loops.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  for (std::size_t i = 0; i < loops.size(); ++i)
+    for (std::size_t j = i + 1; j < loops.size(); ++j)
+      if (compareTunnels(loops[i], loops[j], tolerance) == 0)
+        throw InputError("tunnels " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + " on the " + side +
+                         " are at the same field value and the same place, so their order is ambiguous; move "
+                         "one control point so that the field reaches one tunnel before the other");
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return compareTunnels(loops[a], loops[b], tolerance) < 0; });
+  return order;
+}
+
+}  // namespace
+
+void checkTunnelOrder(const std::vector<LevelContour>& meshLoops, const std::vector<LevelContour>& polycubeLoops,
+                      int cubesAlongLongestAxis, double meshDiagonal, double polycubeDiagonal) {
+  if (meshLoops.size() != polycubeLoops.size())
+    throw InputError("the mesh shows " + std::to_string(meshLoops.size()) + " tunnels between the control points "
+                     "but the polycube " + std::to_string(polycubeLoops.size()) +
+                     "; give the polycube as many holes as the mesh has handles");
+  const double tie = 1.0 / double(std::max(1, cubesAlongLongestAxis));
+  const std::vector<std::size_t> onMesh = tunnelOrder(meshLoops, {tie, tie * meshDiagonal}, "mesh");
+  const std::vector<std::size_t> onPolycube = tunnelOrder(polycubeLoops, {tie, tie * polycubeDiagonal}, "polycube");
+  for (std::size_t r = 0; r < onMesh.size(); ++r)
+    if (onMesh[r] != onPolycube[r]) {
+      const std::size_t t = onPolycube[r];
+      const auto rankOnMesh = std::size_t(std::find(onMesh.begin(), onMesh.end(), t) - onMesh.begin());
+      throw InputError("tunnel " + std::to_string(t + 1) + " is tunnel " + std::to_string(r + 1) +
+                       " by field value on the polycube but tunnel " + std::to_string(rankOnMesh + 1) +
+                       " on the mesh; move the control points so that the field meets the tunnels in the "
+                       "same order on both (for example both at the ends of the shape's longest axis)");
+    }
+}
+
+namespace {
+
+LevelSetGraph graphShowingTunnels(const TriangleMesh& surface, const std::vector<double>& field, int genus,
+                                  const TunnelLoopOptions& options, const std::string& side) {
+  for (int levels = options.initialLevels;; levels *= 2) {
+    LevelSetGraph graph(surface, field, levels);
+    if (graph.cycleCount() == genus) return graph;
+    if (graph.cycleCount() > genus || levels * 2 > options.maxLevels)
+      throw InputError("the harmonic field between the control points shows " + std::to_string(graph.cycleCount()) +
+                       " tunnels on the " + side + " but its genus is " + std::to_string(genus) +
+                       "; move the control points so that every handle lies between them (for example to the "
+                       "two ends of the shape's longest axis)");
+  }
+}
+
+double minLength(const LevelSetGraph& graph, const std::vector<uint32_t>& chain) {
+  double best = std::numeric_limits<double>::infinity();
+  for (uint32_t node : chain) best = std::min(best, graph.contour(node).length);
+  return best;
+}
+
+}  // namespace
+
+std::vector<TunnelLoopPair> findTunnelLoops(const TunnelLoopInput& mesh, const TunnelLoopInput& polycube, int genus,
+                                            int cubesAlongLongestAxis, const TunnelLoopOptions& options) {
+  const std::vector<double> meshField = harmonicField(*mesh.surface, mesh.source, mesh.sink);
+  const std::vector<double> polycubeField = harmonicField(*polycube.surface, polycube.source, polycube.sink);
+  LevelSetGraph onMesh = graphShowingTunnels(*mesh.surface, meshField, genus, options, "mesh");
+  LevelSetGraph onPolycube = graphShowingTunnels(*polycube.surface, polycubeField, genus, options, "polycube");
+  const double meshDiagonal = boundingBox(mesh.surface->positions).diagonal();
+  const double polycubeDiagonal = boundingBox(polycube.surface->positions).diagonal();
+
+  std::vector<LevelContour> meshLoops, polycubeLoops;
+  for (int t = 0; t < genus; ++t) {
+    // P: the chain with the shortest contour (ties by the middle contour's centroid).
+    std::vector<std::vector<uint32_t>> chains = onPolycube.cuttableChains();
+    CUBIST_ASSERT(!chains.empty(), "a graph with a cycle has a cuttable chain");
+    std::vector<std::pair<double, LevelContour>> scored;
+    for (const auto& chain : chains) scored.push_back({minLength(onPolycube, chain), onPolycube.contour(chain[chain.size() / 2])});
+    std::size_t best = 0;
+    const OrderTolerance centroidTie{std::numeric_limits<double>::infinity(), 1e-6 * polycubeDiagonal};
+    for (std::size_t c = 1; c < chains.size(); ++c) {
+      const double a = scored[c].first, b = scored[best].first;
+      const bool shorter = a < b * (1.0 - 1e-3);
+      const bool tied = !shorter && a <= b * (1.0 + 1e-3);
+      if (shorter || (tied && compareTunnels(scored[c].second, scored[best].second, centroidTie) < 0)) best = c;
+    }
+    onPolycube.cut(chains[best][chains[best].size() / 2]);
+    polycubeLoops.push_back(scored[best].second);
+
+    // M: the chain nearest to P's loop in field value and position.
+    const LevelContour& target = polycubeLoops.back();
+    const std::vector<std::vector<uint32_t>> meshChains = onMesh.cuttableChains();
+    CUBIST_ASSERT(!meshChains.empty(), "a graph with a cycle has a cuttable chain");
+    std::size_t nearest = 0;
+    double nearestCost = std::numeric_limits<double>::infinity();
+    for (std::size_t c = 0; c < meshChains.size(); ++c)
+      for (uint32_t node : meshChains[c]) {
+        const LevelContour contour = onMesh.contour(node);
+        const double cost = std::abs(contour.level - target.level) +
+                            glm::length(contour.centroid - target.centroid) / meshDiagonal;
+        if (cost < nearestCost) {
+          nearestCost = cost;
+          nearest = c;
+        }
+      }
+    const uint32_t cutNode = meshChains[nearest][meshChains[nearest].size() / 2];
+    meshLoops.push_back(onMesh.contour(cutNode));
+    onMesh.cut(cutNode);
+  }
+  checkTunnelOrder(meshLoops, polycubeLoops, cubesAlongLongestAxis, meshDiagonal, polycubeDiagonal);
+  const double tie = 1.0 / double(std::max(1, cubesAlongLongestAxis));
+  const std::vector<std::size_t> order = tunnelOrder(polycubeLoops, {tie, tie * polycubeDiagonal}, "polycube");
+  std::vector<TunnelLoopPair> pairs;
+  for (std::size_t i : order) pairs.push_back({meshLoops[i], polycubeLoops[i]});
+  return pairs;
+}
+
+}  // namespace cubist
