@@ -76,6 +76,26 @@ vec3 cubistSampleTaps(sampler2DArray map, CubistTaps taps, int layer, int lod) {
                          texelFetch(map, ivec3(taps.x0, taps.y1, layer), lod).xyz,
                          texelFetch(map, ivec3(taps.x1, taps.y1, layer), lod).xyz, taps);
 }
+
+// The displacement `sampled` at the taps blended with the morph targets': the same four taps
+// in each target's copy of the tile (a slot whose weight is 0 reads a valid layer and adds
+// nothing), each target's weight masked by its painted weights where it has them.
+vec3 cubistMorphedDisplacement(vec3 sampled, CubistTaps taps, int layer, int lod) {
+  int layers = textureSize(displacementMap, 0).z;
+  int lastMorphLayer = textureSize(morphMap, 0).z - 1;
+  vec3 b[CUBIST_MAX_MORPH_TARGETS];
+  vec4 weights = pc.morphWeights;
+  bool perTexel = (pc.list.w & CUBIST_PATCH_FLAG_MORPH_WEIGHTS) != 0u;
+  vec4 painted = vec4(1.0);
+  for (int t = 0; t < CUBIST_MAX_MORPH_TARGETS; ++t) {
+    int ml = min(t * layers + layer, lastMorphLayer);
+    b[t] = cubistSampleTaps(morphMap, taps, ml, lod);
+    // The target's painted weights at the same taps (1 where it has none).
+    if (perTexel) painted[t] = cubistSampleTaps(morphWeightMap, taps, ml, lod).x;
+  }
+  if (perTexel) weights = cubistMaskedMorphWeights(weights, painted);
+  return cubistMorphBlend(sampled, weights, b[0], b[1], b[2], b[3]);
+}
 #endif
 
 // The canonical parameter (0 at the edge's lower vertex id) of the tessellator's parameter w
@@ -148,23 +168,7 @@ void main() {
     vec3 sampled = cubistSampleTaps(displacementMap, taps, layer, lod);
     precise vec3 d;
     if (pc.morphWeights != vec4(0.0)) {
-      // Morph targets: the same four taps in each target's copy of the tile (a slot whose
-      // weight is 0 reads a valid layer and adds nothing), blended with the base displacement.
-      int layers = textureSize(displacementMap, 0).z;
-      int lastMorphLayer = textureSize(morphMap, 0).z - 1;
-      vec3 b[CUBIST_MAX_MORPH_TARGETS];
-      vec4 weights = pc.morphWeights;
-      bool perTexel = (pc.list.w & CUBIST_PATCH_FLAG_MORPH_WEIGHTS) != 0u;
-      vec4 painted = vec4(1.0);
-      for (int t = 0; t < CUBIST_MAX_MORPH_TARGETS; ++t) {
-        int ml = min(t * layers + layer, lastMorphLayer);
-        b[t] = cubistSampleTaps(morphMap, taps, ml, lod);
-        // The target's painted weights at the same taps (1 where it has none).
-        if (perTexel) painted[t] = cubistSampleTaps(morphWeightMap, taps, ml, lod).x;
-      }
-      if (perTexel) weights = cubistMaskedMorphWeights(weights, painted);
-      d = pc.headlight.w *
-          cubistMorphBlend(sampled, weights, b[0], b[1], b[2], b[3]);
+      d = pc.headlight.w * cubistMorphedDisplacement(sampled, taps, layer, lod);  // morph targets
     } else {
       d = pc.headlight.w * sampled;
     }

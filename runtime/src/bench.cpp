@@ -120,6 +120,66 @@ std::string mib(VkDeviceSize bytes) {
   return text;
 }
 
+// The table's preamble: what is measured, on what, and how.
+void printHeader(std::ostream& out, const BenchOptions& options, const PatchMesh& patches, VkExtent2D extent,
+                 const char* deviceName, bool displaced) {
+  const uint32_t faces = static_cast<uint32_t>(patches.acc.patches.size());
+  out << "cubist-view --bench: " << faces << " faces (" << patches.regular.count << " Regular, "
+      << patches.gregory.count << " Gregory), " << extent.width << "x" << extent.height << ", " << deviceName
+      << "; equal spacing, uniform levels, " << options.vertexBudget << " evaluated vertices per patch draw; ACC "
+      << (displaced ? (options.normalMap == NormalMapSampling::Pixel ? "with displacement and normal map per pixel"
+                                                                      : "with displacement and normal map per vertex")
+                    : "(the asset has no displacement)")
+      << ", bilinear without, mesh = the same triangles pre-tessellated on the CPU"
+      << (displaced ? " (displaced, normal-mapped normals per vertex)" : "") << "; median of " << options.timedFrames
+      << " rounds of one fence-timed frame per variant, after " << options.warmupFrames
+      << " warm-up rounds; ACC / mesh is the median of the per-round frame-rate ratios\n\n";
+  out << "| level | triangles | ACC fps | ACC Mtri/s | ACC draws | bilinear fps | bilinear Mtri/s | mesh fps | mesh "
+         "Mtri/s | ACC / mesh | ACC without displacement fps | memory MiB: ACC / bilinear / mesh |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+}
+
+// Device memory of each variant: ACC, bilinear, and the pre-tessellated mesh.
+struct VariantBytes {
+  VkDeviceSize acc = 0;
+  VkDeviceSize bilinear = 0;
+  VkDeviceSize mesh = 0;
+};
+
+// One row of the table; `t` holds the variants in the order ACC, bilinear, bare ACC, mesh.
+std::string tableRow(uint32_t level, double triangles, const Timings& t, bool displaced, const VariantBytes& bytes) {
+  char row[512];
+  std::snprintf(row, sizeof(row),
+                "| %u | %.0f | %.2f | %.2f | %u | %.2f | %.2f | %.2f | %.2f | %.2f | %s | %s / %s / %s |\n", level,
+                triangles, t.fps[0], triangles * t.fps[0] * 1e-6, t.drawCalls[0], t.fps[1],
+                triangles * t.fps[1] * 1e-6, t.fps[3], triangles * t.fps[3] * 1e-6, t.accOverMesh,
+                displaced ? std::to_string(t.fps[2]).substr(0, std::to_string(t.fps[2]).find('.') + 3).c_str() : "-",
+                mib(bytes.acc).c_str(), mib(bytes.bilinear).c_str(), mib(bytes.mesh).c_str());
+  return row;
+}
+
+// The pre-tessellated mesh on the device, with the base pipeline that draws it.
+struct PlainMeshDraw {
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  gpu::DrawConstants constants{};
+  VkBuffer vertices = VK_NULL_HANDLE;
+  VkBuffer indices = VK_NULL_HANDLE;
+  uint32_t indexCount = 0;
+};
+
+uint32_t recordPlainMesh(VkCommandBuffer cmd, const PlainMeshDraw& draw) {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, draw.pipeline);
+  vkCmdPushConstants(cmd, draw.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                     sizeof(draw.constants), &draw.constants);
+  VkDeviceSize offset = 0;
+  VkBuffer vertexBuffer = draw.vertices;
+  vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
+  vkCmdBindIndexBuffer(cmd, draw.indices, 0, VK_INDEX_TYPE_UINT32);
+  vkCmdDrawIndexed(cmd, draw.indexCount, 1, 0, 0, 0);
+  return 1u;
+}
+
 }  // namespace
 
 void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOptions& gpu, std::ostream& out) {
@@ -146,19 +206,7 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
   vkGetPhysicalDeviceProperties(device.physical(), &props);
 
   const bool displaced = acc.hasDisplacement();
-  out << "cubist-view --bench: " << faces << " faces (" << patches.regular.count << " Regular, "
-      << patches.gregory.count << " Gregory), " << extent.width << "x" << extent.height << ", " << props.deviceName
-      << "; equal spacing, uniform levels, " << options.vertexBudget << " evaluated vertices per patch draw; ACC "
-      << (displaced ? (options.normalMap == NormalMapSampling::Pixel ? "with displacement and normal map per pixel"
-                                                                      : "with displacement and normal map per vertex")
-                    : "(the asset has no displacement)")
-      << ", bilinear without, mesh = the same triangles pre-tessellated on the CPU"
-      << (displaced ? " (displaced, normal-mapped normals per vertex)" : "") << "; median of " << options.timedFrames
-      << " rounds of one fence-timed frame per variant, after " << options.warmupFrames
-      << " warm-up rounds; ACC / mesh is the median of the per-round frame-rate ratios\n\n";
-  out << "| level | triangles | ACC fps | ACC Mtri/s | ACC draws | bilinear fps | bilinear Mtri/s | mesh fps | mesh "
-         "Mtri/s | ACC / mesh | ACC without displacement fps | memory MiB: ACC / bilinear / mesh |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  printHeader(out, options, patches, extent, props.deviceName, displaced);
   for (uint32_t level : options.levels) {
     view.tess.uniformLevel = static_cast<float>(level);
     const double triangles = 2.0 * faces * level * level;
@@ -167,7 +215,9 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
     PlainMesh plain = pretessellate(patches, asset, level);
     vk::Buffer vertices = vk::createDeviceBuffer(device, bytesOf(plain.vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
     vk::Buffer indices = vk::createDeviceBuffer(device, bytesOf(plain.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
-    const gpu::DrawConstants baseConstants = vk::baseConstants(framing, view);
+    const PlainMeshDraw meshDraw{basePipeline.get(), baseLayout.get(), vk::baseConstants(framing, view),
+                                 vertices.buffer.get(), indices.buffer.get(),
+                                 static_cast<uint32_t>(plain.indices.size())};
     gpu::PatchConstants bare = constants;
     bare.list.w &= ~CUBIST_PATCH_FLAG_DISPLACEMENT;
     const std::vector<FrameFn> variants = {
@@ -185,27 +235,12 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
         },
         [&](VkCommandBuffer cmd) {
           setViewport(cmd, extent);
-          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, basePipeline.get());
-          vkCmdPushConstants(cmd, baseLayout.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                             sizeof(baseConstants), &baseConstants);
-          VkDeviceSize offset = 0;
-          VkBuffer vertexBuffer = vertices.buffer.get();
-          vkCmdBindVertexBuffers(cmd, 0, 1, &vertexBuffer, &offset);
-          vkCmdBindIndexBuffer(cmd, indices.buffer.get(), 0, VK_INDEX_TYPE_UINT32);
-          vkCmdDrawIndexed(cmd, static_cast<uint32_t>(plain.indices.size()), 1, 0, 0, 0);
-          return 1u;
+          return recordPlainMesh(cmd, meshDraw);
         }};
     const Timings t = timeInterleaved(device, target, options, variants, 0, 3);
-
-    char row[512];
-    std::snprintf(row, sizeof(row),
-                  "| %u | %.0f | %.2f | %.2f | %u | %.2f | %.2f | %.2f | %.2f | %.2f | %s | %s / %s / %s |\n", level,
-                  triangles, t.fps[0], triangles * t.fps[0] * 1e-6, t.drawCalls[0], t.fps[1],
-                  triangles * t.fps[1] * 1e-6, t.fps[3], triangles * t.fps[3] * 1e-6, t.accOverMesh,
-                  displaced ? std::to_string(t.fps[2]).substr(0, std::to_string(t.fps[2]).find('.') + 3).c_str() : "-",
-                  mib(acc.deviceBytes()).c_str(), mib(bilinear.deviceBytes()).c_str(),
-                  mib(vertices.allocated + indices.allocated).c_str());
-    out << row << std::flush;
+    out << tableRow(level, triangles, t, displaced,
+                    {acc.deviceBytes(), bilinear.deviceBytes(), vertices.allocated + indices.allocated})
+        << std::flush;
   }
 }
 

@@ -35,6 +35,98 @@ std::span<const uint32_t> evaluationSpirv(PatchVariant variant, runtime::TessSpa
   return {};
 }
 
+// The descriptor set's bindings; the capture buffer's only for the Capture variant.
+std::vector<VkDescriptorSetLayoutBinding> patchBindings(bool capture) {
+  std::vector<VkDescriptorSetLayoutBinding> bindings = {
+      {CUBIST_BINDING_POINTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
+      {CUBIST_BINDING_PATCHES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT,
+       nullptr},
+  };
+  const VkShaderStageFlags tileStages = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  bindings.push_back({CUBIST_BINDING_TILES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, tileStages, nullptr});
+  bindings.push_back({CUBIST_BINDING_DISPLACEMENT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
+  bindings.push_back({CUBIST_BINDING_NORMALS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
+  bindings.push_back({CUBIST_BINDING_MORPH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
+  bindings.push_back({CUBIST_BINDING_MORPH_WEIGHTS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
+  if (capture)
+    bindings.push_back({CUBIST_BINDING_CAPTURE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
+                        VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
+  return bindings;
+}
+
+// A pool for the one descriptor set of patchBindings(capture).
+UniqueDescriptorPool createPatchPool(VkDevice device, bool capture) {
+  VkDescriptorPoolSize poolSizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, capture ? 4u : 3u},
+                                       {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4u}};
+  VkDescriptorPoolCreateInfo poolInfo{};
+  poolInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+  poolInfo.maxSets = 1;
+  poolInfo.poolSizeCount = 2;
+  poolInfo.pPoolSizes = poolSizes;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  CUBIST_VK(vkCreateDescriptorPool, device, &poolInfo, nullptr, &pool);
+  return UniqueDescriptorPool(device, pool);
+}
+
+VkDescriptorSet allocateSet(VkDevice device, VkDescriptorPool pool, VkDescriptorSetLayout setLayout) {
+  VkDescriptorSetAllocateInfo alloc{};
+  alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+  alloc.descriptorPool = pool;
+  alloc.descriptorSetCount = 1;
+  alloc.pSetLayouts = &setLayout;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  CUBIST_VK(vkAllocateDescriptorSets, device, &alloc, &set);
+  return set;
+}
+
+// What the descriptor set points at (capture may be null when it has no capture binding).
+struct PatchResources {
+  VkBuffer points = VK_NULL_HANDLE;
+  VkBuffer records = VK_NULL_HANDLE;
+  VkBuffer capture = VK_NULL_HANDLE;
+  const DisplacementTextures& textures;
+};
+
+void writePatchDescriptors(VkDevice device, VkDescriptorSet set,
+                           const std::vector<VkDescriptorSetLayoutBinding>& bindings, const PatchResources& r) {
+  const DisplacementTextures& t = r.textures;
+  VkDescriptorBufferInfo buffers[4] = {{r.points, 0, VK_WHOLE_SIZE},
+                                       {r.records, 0, VK_WHOLE_SIZE},
+                                       {t.tiles.buffer.get(), 0, VK_WHOLE_SIZE},
+                                       {r.capture, 0, VK_WHOLE_SIZE}};
+  VkDescriptorImageInfo images[4] = {
+      {t.sampler.get(), t.displacement.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+      {t.sampler.get(), t.normals.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+      {t.sampler.get(), t.morph.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+      {t.sampler.get(), t.morphWeights.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+  std::vector<VkWriteDescriptorSet> writes;
+  for (const VkDescriptorSetLayoutBinding& binding : bindings) {
+    VkWriteDescriptorSet write{};
+    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    write.dstSet = set;
+    write.dstBinding = binding.binding;
+    write.descriptorCount = 1;
+    write.descriptorType = binding.descriptorType;
+    switch (binding.binding) {
+      case CUBIST_BINDING_POINTS: write.pBufferInfo = &buffers[0]; break;
+      case CUBIST_BINDING_PATCHES: write.pBufferInfo = &buffers[1]; break;
+      case CUBIST_BINDING_TILES: write.pBufferInfo = &buffers[2]; break;
+      case CUBIST_BINDING_CAPTURE: write.pBufferInfo = &buffers[3]; break;
+      case CUBIST_BINDING_DISPLACEMENT: write.pImageInfo = &images[0]; break;
+      case CUBIST_BINDING_NORMALS: write.pImageInfo = &images[1]; break;
+      case CUBIST_BINDING_MORPH: write.pImageInfo = &images[2]; break;
+      case CUBIST_BINDING_MORPH_WEIGHTS: write.pImageInfo = &images[3]; break;
+      default: CUBIST_ASSERT(false, "every binding is written");
+    }
+    writes.push_back(write);
+  }
+  vkUpdateDescriptorSets(device, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+}
+
 }  // namespace
 
 PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mesh,
@@ -62,76 +154,14 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
                             VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
   }
 
-  std::vector<VkDescriptorSetLayoutBinding> bindings = {
-      {CUBIST_BINDING_POINTS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_VERTEX_BIT, nullptr},
-      {CUBIST_BINDING_PATCHES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT,
-       nullptr},
-  };
-  const VkShaderStageFlags tileStages = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-  bindings.push_back({CUBIST_BINDING_TILES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, tileStages, nullptr});
-  bindings.push_back({CUBIST_BINDING_DISPLACEMENT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
-  bindings.push_back({CUBIST_BINDING_NORMALS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
-  bindings.push_back({CUBIST_BINDING_MORPH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
-  bindings.push_back({CUBIST_BINDING_MORPH_WEIGHTS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
-  if (capture)
-    bindings.push_back({CUBIST_BINDING_CAPTURE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
-                        VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
+  const std::vector<VkDescriptorSetLayoutBinding> bindings = patchBindings(capture);
   setLayout_ = createDescriptorSetLayout(device.get(), bindings);
-
-  VkDescriptorPoolSize poolSizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, capture ? 4u : 3u},
-                                       {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4u}};
-  VkDescriptorPoolCreateInfo poolInfo{};
-  poolInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
-  poolInfo.maxSets = 1;
-  poolInfo.poolSizeCount = 2;
-  poolInfo.pPoolSizes = poolSizes;
-  VkDescriptorPool pool = VK_NULL_HANDLE;
-  CUBIST_VK(vkCreateDescriptorPool, device.get(), &poolInfo, nullptr, &pool);
-  pool_ = UniqueDescriptorPool(device.get(), pool);
-
+  pool_ = createPatchPool(device.get(), capture);
   VkDescriptorSetLayout setLayout = setLayout_.get();
-  VkDescriptorSetAllocateInfo alloc{};
-  alloc.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
-  alloc.descriptorPool = pool;
-  alloc.descriptorSetCount = 1;
-  alloc.pSetLayouts = &setLayout;
-  CUBIST_VK(vkAllocateDescriptorSets, device.get(), &alloc, &set_);
-
-  VkDescriptorBufferInfo buffers[4] = {{points_.buffer.get(), 0, VK_WHOLE_SIZE},
-                                       {records_.buffer.get(), 0, VK_WHOLE_SIZE},
-                                       {textures_.tiles.buffer.get(), 0, VK_WHOLE_SIZE},
-                                       {capture ? capture_.buffer.get() : VK_NULL_HANDLE, 0, VK_WHOLE_SIZE}};
-  VkDescriptorImageInfo images[4] = {
-      {textures_.sampler.get(), textures_.displacement.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {textures_.sampler.get(), textures_.normals.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {textures_.sampler.get(), textures_.morph.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {textures_.sampler.get(), textures_.morphWeights.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
-  std::vector<VkWriteDescriptorSet> writes;
-  for (const VkDescriptorSetLayoutBinding& binding : bindings) {
-    VkWriteDescriptorSet write{};
-    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    write.dstSet = set_;
-    write.dstBinding = binding.binding;
-    write.descriptorCount = 1;
-    write.descriptorType = binding.descriptorType;
-    switch (binding.binding) {
-      case CUBIST_BINDING_POINTS: write.pBufferInfo = &buffers[0]; break;
-      case CUBIST_BINDING_PATCHES: write.pBufferInfo = &buffers[1]; break;
-      case CUBIST_BINDING_TILES: write.pBufferInfo = &buffers[2]; break;
-      case CUBIST_BINDING_CAPTURE: write.pBufferInfo = &buffers[3]; break;
-      case CUBIST_BINDING_DISPLACEMENT: write.pImageInfo = &images[0]; break;
-      case CUBIST_BINDING_NORMALS: write.pImageInfo = &images[1]; break;
-      case CUBIST_BINDING_MORPH: write.pImageInfo = &images[2]; break;
-      case CUBIST_BINDING_MORPH_WEIGHTS: write.pImageInfo = &images[3]; break;
-      default: CUBIST_ASSERT(false, "every binding is written");
-    }
-    writes.push_back(write);
-  }
-  vkUpdateDescriptorSets(device.get(), static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+  set_ = allocateSet(device.get(), pool_.get(), setLayout);
+  writePatchDescriptors(device.get(), set_, bindings,
+                        {points_.buffer.get(), records_.buffer.get(),
+                         capture ? capture_.buffer.get() : VK_NULL_HANDLE, textures_});
 
   layout_ = createPipelineLayout(device.get(), std::span<const VkDescriptorSetLayout>(&setLayout, 1), kPushStages,
                                  sizeof(gpu::PatchConstants));

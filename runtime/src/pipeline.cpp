@@ -92,26 +92,37 @@ UniqueShaderModule createShaderModule(VkDevice device, std::span<const uint32_t>
   return UniqueShaderModule(device, module);
 }
 
-}  // namespace
+// The packed 32-bit constants of one stage and the VkSpecializationInfo pointing at them.
+struct Specialization {
+  std::vector<VkSpecializationMapEntry> entries;
+  std::vector<uint32_t> data;
+  VkSpecializationInfo info{};
+};
 
-UniquePipeline createGraphicsPipeline(VkDevice device, const PipelineDesc& desc,
-                                      VkPipelineLayout layout, VkRenderPass pass) {
-  const bool tessellated = !desc.tessControlSpirv.empty();
-  CUBIST_ASSERT(tessellated == !desc.tessEvaluationSpirv.empty(), "tessellation needs both stages");
-  CUBIST_ASSERT(tessellated == (desc.topology == VK_PRIMITIVE_TOPOLOGY_PATCH_LIST && desc.patchControlPoints > 0),
-                "tessellation stages go with a patch list");
+void fillSpecialization(Specialization& s, const SpecializationConstants& constants) {
+  for (const auto& [id, value] : constants) {
+    s.entries.push_back({id, static_cast<uint32_t>(s.data.size() * sizeof(uint32_t)), sizeof(uint32_t)});
+    s.data.push_back(value);
+  }
+  s.info.mapEntryCount = static_cast<uint32_t>(s.entries.size());
+  s.info.pMapEntries = s.entries.data();
+  s.info.dataSize = s.data.size() * sizeof(uint32_t);
+  s.info.pData = s.data.data();
+}
+
+// The shader stages of one pipeline with stable storage for what their infos point to
+// (modules and specialization data); built in place and never moved.
+struct ShaderStages {
   std::vector<UniqueShaderModule> modules;
-  std::vector<VkPipelineShaderStageCreateInfo> stages;
-  // Stable storage for the specialization data the stage infos point to.
-  struct Specialization {
-    std::vector<VkSpecializationMapEntry> entries;
-    std::vector<uint32_t> data;
-    VkSpecializationInfo info{};
-  };
+  std::vector<VkPipelineShaderStageCreateInfo> infos;
   std::vector<Specialization> specializations;
-  specializations.reserve(4);
-  auto addStage = [&](VkShaderStageFlagBits stage, std::span<const uint32_t> spirv,
-                      const SpecializationConstants& constants) {
+
+  ShaderStages() { specializations.reserve(4); }
+  ShaderStages(const ShaderStages&) = delete;
+  ShaderStages& operator=(const ShaderStages&) = delete;
+
+  void add(VkDevice device, VkShaderStageFlagBits stage, std::span<const uint32_t> spirv,
+           const SpecializationConstants& constants) {
     modules.push_back(createShaderModule(device, spirv));
     VkPipelineShaderStageCreateInfo info{};
     info.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
@@ -120,50 +131,57 @@ UniquePipeline createGraphicsPipeline(VkDevice device, const PipelineDesc& desc,
     info.pName = "main";
     if (!constants.empty()) {
       Specialization& s = specializations.emplace_back();
-      for (const auto& [id, value] : constants) {
-        s.entries.push_back({id, static_cast<uint32_t>(s.data.size() * sizeof(uint32_t)), sizeof(uint32_t)});
-        s.data.push_back(value);
-      }
-      s.info.mapEntryCount = static_cast<uint32_t>(s.entries.size());
-      s.info.pMapEntries = s.entries.data();
-      s.info.dataSize = s.data.size() * sizeof(uint32_t);
-      s.info.pData = s.data.data();
+      fillSpecialization(s, constants);
       info.pSpecializationInfo = &s.info;
     }
-    stages.push_back(info);
-  };
-  addStage(VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv, {});
-  if (tessellated) {
-    addStage(VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv, {});
-    addStage(VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv, desc.tessEvaluationConstants);
+    infos.push_back(info);
   }
-  addStage(VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragmentSpirv, desc.fragmentConstants);
+};
 
-  VkPipelineTessellationStateCreateInfo tessellation{};
-  tessellation.sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO;
-  tessellation.patchControlPoints = desc.patchControlPoints;
+void addShaderStages(ShaderStages& stages, VkDevice device, const PipelineDesc& desc, bool tessellated) {
+  stages.add(device, VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv, {});
+  if (tessellated) {
+    stages.add(device, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv, {});
+    stages.add(device, VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv,
+               desc.tessEvaluationConstants);
+  }
+  stages.add(device, VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragmentSpirv, desc.fragmentConstants);
+}
 
+VkPipelineVertexInputStateCreateInfo vertexInputState(const PipelineDesc& desc) {
   VkPipelineVertexInputStateCreateInfo vertexInput{};
-
   vertexInput.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
   vertexInput.vertexBindingDescriptionCount = static_cast<uint32_t>(desc.bindings.size());
   vertexInput.pVertexBindingDescriptions = desc.bindings.data();
   vertexInput.vertexAttributeDescriptionCount = static_cast<uint32_t>(desc.attributes.size());
   vertexInput.pVertexAttributeDescriptions = desc.attributes.data();
+  return vertexInput;
+}
 
+VkPipelineInputAssemblyStateCreateInfo inputAssemblyState(const PipelineDesc& desc) {
   VkPipelineInputAssemblyStateCreateInfo assembly{};
-
   assembly.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
   assembly.topology = desc.topology;
+  return assembly;
+}
 
+VkPipelineTessellationStateCreateInfo tessellationState(const PipelineDesc& desc) {
+  VkPipelineTessellationStateCreateInfo tessellation{};
+  tessellation.sType = VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO;
+  tessellation.patchControlPoints = desc.patchControlPoints;
+  return tessellation;
+}
+
+VkPipelineViewportStateCreateInfo viewportState() {
   VkPipelineViewportStateCreateInfo viewport{};
-
   viewport.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
   viewport.viewportCount = 1;
   viewport.scissorCount = 1;
+  return viewport;
+}
 
+VkPipelineRasterizationStateCreateInfo rasterizationState(const PipelineDesc& desc) {
   VkPipelineRasterizationStateCreateInfo raster{};
-
   raster.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
   raster.polygonMode = desc.polygonMode;
   raster.rasterizerDiscardEnable = desc.rasterizerDiscard ? VK_TRUE : VK_FALSE;
@@ -175,47 +193,86 @@ UniquePipeline createGraphicsPipeline(VkDevice device, const PipelineDesc& desc,
     raster.depthBiasSlopeFactor = desc.depthBias->slopeFactor;
   }
   raster.lineWidth = 1.0f;
+  return raster;
+}
 
+VkPipelineMultisampleStateCreateInfo multisampleState() {
   VkPipelineMultisampleStateCreateInfo multisample{};
-
   multisample.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
   multisample.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+  return multisample;
+}
 
+VkPipelineDepthStencilStateCreateInfo depthStencilState(const PipelineDesc& desc) {
   VkPipelineDepthStencilStateCreateInfo depth{};
-
   depth.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
   depth.depthTestEnable = VK_TRUE;
   depth.depthWriteEnable = desc.depthWrite ? VK_TRUE : VK_FALSE;
   depth.depthCompareOp = desc.depthCompare;
+  return depth;
+}
 
+// The fixed-function states of one pipeline as a value: each built by its own function from
+// the description, the pointers between them set once the struct is in place.
+struct PipelineStates {
+  VkPipelineVertexInputStateCreateInfo vertexInput{};
+  VkPipelineInputAssemblyStateCreateInfo assembly{};
+  VkPipelineTessellationStateCreateInfo tessellation{};
+  VkPipelineViewportStateCreateInfo viewport{};
+  VkPipelineRasterizationStateCreateInfo raster{};
+  VkPipelineMultisampleStateCreateInfo multisample{};
+  VkPipelineDepthStencilStateCreateInfo depth{};
   VkPipelineColorBlendAttachmentState blendAttachment{};
-  blendAttachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
-                                   VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
   VkPipelineColorBlendStateCreateInfo blend{};
-  blend.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
-  blend.attachmentCount = 1;
-  blend.pAttachments = &blendAttachment;
-
-  VkDynamicState dynamicStates[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkDynamicState dynamicStates[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
   VkPipelineDynamicStateCreateInfo dynamic{};
-  dynamic.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
-  dynamic.dynamicStateCount = 2;
-  dynamic.pDynamicStates = dynamicStates;
+
+  explicit PipelineStates(const PipelineDesc& desc)
+      : vertexInput(vertexInputState(desc)),
+        assembly(inputAssemblyState(desc)),
+        tessellation(tessellationState(desc)),
+        viewport(viewportState()),
+        raster(rasterizationState(desc)),
+        multisample(multisampleState()),
+        depth(depthStencilState(desc)) {
+    blendAttachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                     VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+    blend.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
+    blend.attachmentCount = 1;
+    blend.pAttachments = &blendAttachment;
+    dynamic.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
+    dynamic.dynamicStateCount = 2;
+    dynamic.pDynamicStates = dynamicStates;
+  }
+  PipelineStates(const PipelineStates&) = delete;
+  PipelineStates& operator=(const PipelineStates&) = delete;
+};
+
+}  // namespace
+
+UniquePipeline createGraphicsPipeline(VkDevice device, const PipelineDesc& desc,
+                                      VkPipelineLayout layout, VkRenderPass pass) {
+  const bool tessellated = !desc.tessControlSpirv.empty();
+  CUBIST_ASSERT(tessellated == !desc.tessEvaluationSpirv.empty(), "tessellation needs both stages");
+  CUBIST_ASSERT(tessellated == (desc.topology == VK_PRIMITIVE_TOPOLOGY_PATCH_LIST && desc.patchControlPoints > 0),
+                "tessellation stages go with a patch list");
+  ShaderStages stages;
+  addShaderStages(stages, device, desc, tessellated);
+  const PipelineStates states(desc);
 
   VkGraphicsPipelineCreateInfo info{};
-
   info.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
-  info.stageCount = static_cast<uint32_t>(stages.size());
-  info.pStages = stages.data();
-  info.pVertexInputState = &vertexInput;
-  info.pInputAssemblyState = &assembly;
-  info.pTessellationState = tessellated ? &tessellation : nullptr;
-  info.pViewportState = &viewport;
-  info.pRasterizationState = &raster;
-  info.pMultisampleState = &multisample;
-  info.pDepthStencilState = &depth;
-  info.pColorBlendState = &blend;
-  info.pDynamicState = &dynamic;
+  info.stageCount = static_cast<uint32_t>(stages.infos.size());
+  info.pStages = stages.infos.data();
+  info.pVertexInputState = &states.vertexInput;
+  info.pInputAssemblyState = &states.assembly;
+  info.pTessellationState = tessellated ? &states.tessellation : nullptr;
+  info.pViewportState = &states.viewport;
+  info.pRasterizationState = &states.raster;
+  info.pMultisampleState = &states.multisample;
+  info.pDepthStencilState = &states.depth;
+  info.pColorBlendState = &states.blend;
+  info.pDynamicState = &states.dynamic;
   info.layout = layout;
   info.renderPass = pass;
   info.subpass = 0;

@@ -180,39 +180,24 @@ bool submitAndPresent(const vk::Device& device, const FrameSync& frame, const vk
   return false;
 }
 
-}  // namespace
-
-void runWindow(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu,
-               std::optional<uint64_t> frameLimit) {
-  DrawMesh mesh = buildDrawMesh(asset);
-  std::optional<PatchMesh> patches;
-  if (!options.base) patches = buildPatchMesh(asset);
-  GlfwSession glfw;
+std::unique_ptr<GLFWwindow, WindowDeleter> createWindow(const RenderOptions& options) {
   if (!glfwVulkanSupported()) throw InputError("no Vulkan loader or driver usable for windows was found");
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
   std::unique_ptr<GLFWwindow, WindowDeleter> window(glfwCreateWindow(
       static_cast<int>(options.width), static_cast<int>(options.height), "cubist-view", nullptr, nullptr));
   if (!window) throw InputError("cannot create a window (" + lastGlfwError() + ")");
+  return window;
+}
 
-  vk::Instance instance(requiredInstanceExtensions(), gpu.validation, gpu.log);
+vk::UniqueSurface createSurface(const vk::Instance& instance, GLFWwindow* window) {
   VkSurfaceKHR surfaceHandle = VK_NULL_HANDLE;
-  vk::check(glfwCreateWindowSurface(instance.get(), window.get(), nullptr, &surfaceHandle),
-            "glfwCreateWindowSurface");
-  vk::UniqueSurface surface(instance.get(), surfaceHandle);
+  vk::check(glfwCreateWindowSurface(instance.get(), window, nullptr, &surfaceHandle), "glfwCreateWindowSurface");
+  return vk::UniqueSurface(instance.get(), surfaceHandle);
+}
 
-  std::vector<vk::PhysicalDeviceInfo> devices = vk::listPhysicalDevices(instance.get(), surface.get());
-  vk::Device device(vk::choosePhysicalDevice(devices, gpu.device), {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
-  VkSurfaceFormatKHR format = vk::chooseSurfaceFormat(device.physical(), surface.get());
-  VkFormat depthFormat = vk::chooseDepthFormat(device.physical());
-  vk::UniqueRenderPass pass =
-      vk::createRenderPass(device.get(), format.format, depthFormat, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
-  if (patches && !device.features().tessellationShader)
-    throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
-  const std::vector<MorphWeight> morphTargets = windowMorphTargets(asset, options.morph);
-  const vk::MorphSelection morph = vk::selectMorphTargets(asset, morphTargets, "the asset");
-  vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, pass.get(),
-                             options.tess.spacing, morph.targets);
-
+// The window's starting controls: the options' view, framed on the mesh.
+Controls initialControls(const RenderOptions& options, const DrawMesh& mesh, const vk::SceneRenderer& renderer,
+                         const std::vector<MorphWeight>& morphTargets, const vk::MorphSelection& morph) {
   Controls controls;
   controls.azimuth = options.azimuthDegrees;
   controls.elevation = options.elevationDegrees;
@@ -229,64 +214,152 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
   controls.displacementScale = options.displacementScale;
   for (const MorphWeight& target : morphTargets) controls.morphNames.push_back(target.name);
   controls.morphWeights = morph.weights;
+  return controls;
+}
+
+// What the window draws into: its surface's swapchain, rebuilt whole when the window changes.
+struct Presentation {
+  const vk::Device& device;
+  VkSurfaceKHR surface = VK_NULL_HANDLE;
+  VkSurfaceFormatKHR format{};
+  VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+  VkRenderPass pass = VK_NULL_HANDLE;
+  GLFWwindow* window = nullptr;
+  std::unique_ptr<vk::Swapchain> swapchain;
+
+  void create() {
+    VkSwapchainKHR old = swapchain ? swapchain->get() : VK_NULL_HANDLE;
+    swapchain = std::make_unique<vk::Swapchain>(device, surface, format, depthFormat, pass,
+                                                framebufferSize(window), old);
+  }
+  void rebuild(Controls& controls) {
+    CUBIST_VK(vkDeviceWaitIdle, device.get());
+    create();
+    controls.resized = false;
+  }
+};
+
+// Polls input; false while the window is minimised (nothing to draw into), after waiting for
+// the next event.
+bool pollInput(GLFWwindow* window) {
+  glfwPollEvents();
+  VkExtent2D size = framebufferSize(window);
+  if (size.width == 0 || size.height == 0) {
+    glfwWaitEvents();
+    return false;
+  }
+  return true;
+}
+
+// Waits for the frame's previous use and acquires a swapchain image for it; nullopt when the
+// swapchain is out of date (the frame's fence is then left signalled).
+std::optional<uint32_t> acquireImage(const vk::Device& device, const FrameSync& frame, const vk::Swapchain& swapchain) {
+  VkFence fence = frame.done.get();
+  CUBIST_VK(vkWaitForFences, device.get(), 1, &fence, VK_TRUE, UINT64_MAX);
+  uint32_t image = 0;
+  VkResult acquired = vkAcquireNextImageKHR(device.get(), swapchain.get(), UINT64_MAX, frame.imageReady.get(),
+                                            VK_NULL_HANDLE, &image);
+  if (acquired == VK_ERROR_OUT_OF_DATE_KHR) return std::nullopt;
+  if (acquired != VK_SUBOPTIMAL_KHR) vk::check(acquired, "vkAcquireNextImageKHR");
+  CUBIST_VK(vkResetFences, device.get(), 1, &fence);  // only now: a skipped frame must not leave it unsignalled
+  return image;
+}
+
+vk::FrameView frameView(const Controls& controls, const RenderOptions& options, VkExtent2D extent) {
+  return {extent, controls.azimuth, controls.elevation, controls.distance,
+          controls.wireframe, controls.color, controls.base, controls.tess,
+          controls.displacement, controls.displacementScale, options.normalMap, controls.morphWeights};
+}
+
+// Frame time: between consecutive frames (FIFO paces them), smoothed; title twice a second.
+class FrameTimer {
+public:
+  void tick(GLFWwindow* window, const Controls& controls) {
+    Clock::time_point now = Clock::now();
+    double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    last_ = now;
+    averageMs_ = averageMs_ == 0.0 ? ms : 0.9 * averageMs_ + 0.1 * ms;
+    if (now - titled_ > std::chrono::milliseconds(500)) {
+      glfwSetWindowTitle(window, windowTitle(controls, averageMs_).c_str());
+      titled_ = now;
+    }
+  }
+
+private:
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point last_ = Clock::now(), titled_ = last_;
+  double averageMs_ = 0.0;
+};
+
+// Everything one window frame uses, set up before the loop.
+struct WindowLoop {
+  GLFWwindow* window = nullptr;
+  const vk::Device& device;
+  VkRenderPass pass = VK_NULL_HANDLE;
+  const vk::SceneRenderer& renderer;
+  const RenderOptions& options;
+  Controls& controls;
+  Presentation& presentation;
+};
+
+// Draws and presents one frame until the window closes or `frameLimit` frames were presented.
+void runFrames(const WindowLoop& loop, std::optional<uint64_t> frameLimit) {
+  std::array<FrameSync, 2> frames{createFrameSync(loop.device), createFrameSync(loop.device)};  // frames in flight
+  uint64_t presented = 0;
+  FrameTimer timer;
+  for (std::size_t frameIndex = 0; !glfwWindowShouldClose(loop.window); frameIndex = (frameIndex + 1) % 2) {
+    if (!pollInput(loop.window)) continue;
+    if (loop.controls.resized) loop.presentation.rebuild(loop.controls);
+
+    FrameSync& frame = frames[frameIndex];
+    const vk::Swapchain& swapchain = *loop.presentation.swapchain;
+    std::optional<uint32_t> image = acquireImage(loop.device, frame, swapchain);
+    if (!image) {
+      loop.presentation.rebuild(loop.controls);
+      continue;
+    }
+    recordFrame(frame.cmd, loop.pass, swapchain, *image, loop.renderer,
+                frameView(loop.controls, loop.options, swapchain.extent()));
+    timer.tick(loop.window, loop.controls);
+
+    if (submitAndPresent(loop.device, frame, swapchain, *image)) loop.controls.resized = true;
+    if (frameLimit && ++presented >= *frameLimit) break;
+  }
+  CUBIST_VK(vkDeviceWaitIdle, loop.device.get());
+}
+
+}  // namespace
+
+void runWindow(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu,
+               std::optional<uint64_t> frameLimit) {
+  DrawMesh mesh = buildDrawMesh(asset);
+  std::optional<PatchMesh> patches;
+  if (!options.base) patches = buildPatchMesh(asset);
+  GlfwSession glfw;
+  std::unique_ptr<GLFWwindow, WindowDeleter> window = createWindow(options);
+
+  vk::Instance instance(requiredInstanceExtensions(), gpu.validation, gpu.log);
+  vk::UniqueSurface surface = createSurface(instance, window.get());
+  std::vector<vk::PhysicalDeviceInfo> devices = vk::listPhysicalDevices(instance.get(), surface.get());
+  vk::Device device(vk::choosePhysicalDevice(devices, gpu.device), {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
+  VkSurfaceFormatKHR format = vk::chooseSurfaceFormat(device.physical(), surface.get());
+  VkFormat depthFormat = vk::chooseDepthFormat(device.physical());
+  vk::UniqueRenderPass pass =
+      vk::createRenderPass(device.get(), format.format, depthFormat, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
+  if (patches && !device.features().tessellationShader)
+    throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
+  const std::vector<MorphWeight> morphTargets = windowMorphTargets(asset, options.morph);
+  const vk::MorphSelection morph = vk::selectMorphTargets(asset, morphTargets, "the asset");
+  vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, pass.get(),
+                             options.tess.spacing, morph.targets);
+
+  Controls controls = initialControls(options, mesh, renderer, morphTargets, morph);
   glfwSetWindowUserPointer(window.get(), &controls);
   installCallbacks(window.get());
 
-  auto swapchain = std::make_unique<vk::Swapchain>(device, surface.get(), format, depthFormat, pass.get(),
-                                                   framebufferSize(window.get()), VK_NULL_HANDLE);
-  auto rebuild = [&] {
-    CUBIST_VK(vkDeviceWaitIdle, device.get());
-    swapchain = std::make_unique<vk::Swapchain>(device, surface.get(), format, depthFormat, pass.get(),
-                                                framebufferSize(window.get()), swapchain->get());
-    controls.resized = false;
-  };
-  std::array<FrameSync, 2> frames{createFrameSync(device), createFrameSync(device)};  // frames in flight
-
-  uint64_t presented = 0;
-  using Clock = std::chrono::steady_clock;
-  Clock::time_point last = Clock::now(), titled = last;
-  double averageMs = 0.0;
-  for (std::size_t frameIndex = 0; !glfwWindowShouldClose(window.get()); frameIndex = (frameIndex + 1) % 2) {
-    glfwPollEvents();
-    VkExtent2D size = framebufferSize(window.get());
-    if (size.width == 0 || size.height == 0) {  // minimised: nothing to draw into
-      glfwWaitEvents();
-      continue;
-    }
-    if (controls.resized) rebuild();
-
-    FrameSync& frame = frames[frameIndex];
-    VkFence fence = frame.done.get();
-    CUBIST_VK(vkWaitForFences, device.get(), 1, &fence, VK_TRUE, UINT64_MAX);
-    uint32_t image = 0;
-    VkResult acquired = vkAcquireNextImageKHR(device.get(), swapchain->get(), UINT64_MAX, frame.imageReady.get(),
-                                              VK_NULL_HANDLE, &image);
-    if (acquired == VK_ERROR_OUT_OF_DATE_KHR) {
-      rebuild();
-      continue;
-    }
-    if (acquired != VK_SUBOPTIMAL_KHR) vk::check(acquired, "vkAcquireNextImageKHR");
-    CUBIST_VK(vkResetFences, device.get(), 1, &fence);  // only now: a skipped frame must not leave it unsignalled
-
-    vk::FrameView view{swapchain->extent(), controls.azimuth, controls.elevation, controls.distance,
-                       controls.wireframe, controls.color, controls.base, controls.tess,
-                       controls.displacement, controls.displacementScale, options.normalMap, controls.morphWeights};
-    recordFrame(frame.cmd, pass.get(), *swapchain, image, renderer, view);
-
-    // Frame time: between consecutive frames (FIFO paces them), smoothed; title twice a second.
-    Clock::time_point now = Clock::now();
-    double ms = std::chrono::duration<double, std::milli>(now - last).count();
-    last = now;
-    averageMs = averageMs == 0.0 ? ms : 0.9 * averageMs + 0.1 * ms;
-    if (now - titled > std::chrono::milliseconds(500)) {
-      glfwSetWindowTitle(window.get(), windowTitle(controls, averageMs).c_str());
-      titled = now;
-    }
-
-    if (submitAndPresent(device, frame, *swapchain, image)) controls.resized = true;
-    if (frameLimit && ++presented >= *frameLimit) break;
-  }
-  CUBIST_VK(vkDeviceWaitIdle, device.get());
+  Presentation presentation{device, surface.get(), format, depthFormat, pass.get(), window.get(), nullptr};
+  presentation.create();
+  runFrames({window.get(), device, pass.get(), renderer, options, controls, presentation}, frameLimit);
 }
 
 }  // namespace cubist::runtime

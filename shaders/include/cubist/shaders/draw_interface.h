@@ -5,16 +5,10 @@
 #ifndef CUBIST_SHADERS_DRAW_INTERFACE_H
 #define CUBIST_SHADERS_DRAW_INTERFACE_H
 
+#include "cubist/shaders/glsl_types.h"
+
 #ifdef __cplusplus
-#include <cstdint>
-
-#include <glm/mat4x4.hpp>
-#include <glm/vec4.hpp>
-
 namespace cubist::gpu {
-using mat4 = glm::mat4;
-using vec4 = glm::vec4;
-using uint = std::uint32_t;
 #endif
 
 // Vertex attributes of the surface pass (one binding, interleaved).

@@ -6,24 +6,15 @@
 #ifndef CUBIST_SHADERS_PATCH_INTERFACE_H
 #define CUBIST_SHADERS_PATCH_INTERFACE_H
 
+#include "cubist/shaders/glsl_types.h"
+
 #ifdef __cplusplus
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 
 #include <glm/geometric.hpp>
-#include <glm/mat4x4.hpp>
-#include <glm/vec2.hpp>
-#include <glm/vec3.hpp>
-#include <glm/vec4.hpp>
 
 namespace cubist::gpu {
-using mat4 = glm::mat4;
-using vec2 = glm::vec2;
-using vec3 = glm::vec3;
-using vec4 = glm::vec4;
-using uvec4 = glm::uvec4;
-using uint = std::uint32_t;
 using glm::clamp;
 using glm::length;
 using glm::max;
