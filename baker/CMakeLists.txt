@@ -3,8 +3,8 @@ file(GLOB_RECURSE CUBIST_BAKER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 add_library(cubist_baker STATIC ${CUBIST_BAKER_SOURCES})
 target_include_directories(cubist_baker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(cubist_baker
-  PUBLIC cubist_engine Eigen3::Eigen
-  PRIVATE OpenMeshCore embree nlohmann_json::nlohmann_json PkgConfig::XXHASH OpenMP::OpenMP_CXX cubist_openimageio
+  PUBLIC cubist_engine Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE OpenMeshCore embree PkgConfig::XXHASH OpenMP::OpenMP_CXX cubist_openimageio
           OpenSubdiv::osdCPU)
 cubist_target_warnings(cubist_baker)
 

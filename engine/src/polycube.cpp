@@ -50,7 +50,7 @@ glm::ivec3 unitAxis(int dim) {
 
 const Json& requireField(const Json& root, const char* field, const std::string& source) {
   const auto it = root.find(field);
-  if (it == root.end()) fail(source, std::string("missing field '") + field + "'; add it (see DESIGN.md, polycube.json)");
+  if (it == root.end()) fail(source, std::string("missing field '") + field + "'; add it (see docs/polycube-format.md)");
   return *it;
 }
 

@@ -9,11 +9,11 @@
 // gl_VertexIndex / points-per-patch.
 //
 // Batching: lavapipe garbles a draw whose 1024-control-point chunk emits more than 65536
-// evaluated vertices, and its cost grows with the square of the vertices one draw emits
-// (about 4096 per draw was best). So each list is drawn in consecutive ranges of patches
-// whose estimated evaluated vertices (from the same edge levels the control stage computes,
-// see patch_interface.h) stay within a budget; a single patch (at most 65^2 = 4225 vertices)
-// always fits the hard limit.
+// evaluated vertices, and its cost grows with the square of the vertices one draw emits (the
+// budget's default, 4096, is an empirical balance). So each list is drawn in consecutive
+// ranges of patches whose estimated evaluated vertices (from the same edge levels the control
+// stage computes, see patch_interface.h) stay within a budget; a single patch (at most
+// 65^2 = 4225 vertices) always fits the hard limit.
 #include <array>
 #include <cstdint>
 #include <span>

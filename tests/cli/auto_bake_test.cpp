@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cubist/baker/input/mesh_input.h"
+#include "cubist/baker/pipeline/bake.h"
 #include "cubist/engine/polycube.h"
 #include "generated_meshes.h"
 #include "run_process.h"
@@ -57,6 +58,21 @@ protected:
     args.insert(args.end(), extra.begin(), extra.end());
     const auto result = runProcess(args);
     EXPECT_EQ(result.exitCode, 0) << result.output;
+    std::ifstream in(dir_ / "report.json");
+    return nlohmann::json::parse(in);
+  }
+
+  // A bake at the issue's settings through the library (bake.h), with a simplified map bar
+  // other than the default; the report it writes.
+  nlohmann::json bakeInProcess(const fs::path& mesh, const cubist::SimplifiedMapBar& bar) {
+    fs::remove(dir_ / "out.polycube.json");
+    fs::remove(dir_ / "out.strokes.json");
+    cubist::BakeSettings settings;
+    settings.meshPath = mesh;
+    settings.outputPath = dir_ / "out.cubist";
+    settings.reportPath = dir_ / "report.json";
+    settings.automatic.simplifiedMapBar = bar;
+    cubist::runBake(settings);
     std::ifstream in(dir_ / "report.json");
     return nlohmann::json::parse(in);
   }
@@ -205,11 +221,11 @@ TEST_F(AutomaticBake, SpotAndThreeHolesAreWithinTenPercentOfTheirHandMadePolycub
   }
 }
 
-// A carried map that misses the bar (--simplify-bar; by default the zero-input numbers) makes
-// the bake try the simplification at half the tolerance, carried from the same map. Spot at a
-// bar of angle 1.05: measured 1.058 at 0.25, 1.039 at 0.125, which is kept.
+// A carried map that misses the bar (AutomaticPolycubeSettings::simplifiedMapBar; by default
+// the zero-input numbers) makes the bake try the simplification at half the tolerance, carried
+// from the same map. Spot at a bar of angle 1.05: 1.058 at 0.25, 1.039 at 0.125, which is kept.
 TEST_F(AutomaticBake, WhereTheCarriedMapMissesTheBarALighterSimplificationIsTried) {
-  const auto r = bakeAtTheIssuesSettings(kMeshes / "spot.obj", {"--simplify-bar", "1.05", "1.25", "0.006"});
+  const auto r = bakeInProcess(kMeshes / "spot.obj", {1.05, 1.25, 0.006});
   const auto& simplification = r["polycube"]["simplification"];
   ASSERT_EQ(simplification["tried"].size(), 2u);
   EXPECT_NE(simplification["tried"][0]["missed"].get<std::string>().find("angle distortion"), std::string::npos);
@@ -220,13 +236,14 @@ TEST_F(AutomaticBake, WhereTheCarriedMapMissesTheBarALighterSimplificationIsTrie
   EXPECT_EQ(simplification["cells_changed"], simplification["offered"][1]["cells_changed"]);
   EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.05);
   EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
+  EXPECT_FALSE(r["warnings"].empty());  // the try that missed
 }
 
 // Where no carried map meets the bar, the voxelisation and its own map are kept, with the
 // polycube.json and strokes.json the unsimplified bake writes, byte for byte. bunny-small at a
 // bar of angle 1.06: its carried maps measured 1.074, 1.068 and 1.068, its own map 1.053.
 TEST_F(AutomaticBake, WhereNoCarriedMapMeetsTheBarTheVoxelisationIsKept) {
-  const auto r = bakeAtTheIssuesSettings(kMeshes / "bunny-small.off", {"--simplify-bar", "1.06", "1.25", "0.006"});
+  const auto r = bakeInProcess(kMeshes / "bunny-small.off", {1.06, 1.25, 0.006});
   const auto& simplification = r["polycube"]["simplification"];
   EXPECT_EQ(simplification["dropped"], true);
   EXPECT_TRUE(simplification["kept_tolerance"].is_null());
@@ -423,10 +440,37 @@ TEST_F(AutomaticBake, NoRelaxOverridesTheAutomaticStrokes) {
   const auto r = bake(kMeshes / "3holes.off", {"--no-relax"});
   EXPECT_EQ(r["strokes"]["relax"], true);  // what the file asks for ...
   EXPECT_EQ(r["polycube_map"]["relaxation_iterations"], 0);  // ... and what the bake did
-  const auto both = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "3holes.off").string(), "--relax", "--no-relax",
-                                "-o", (dir_ / "both.cubist").string()});
-  EXPECT_NE(both.exitCode, 0);
-  EXPECT_NE(both.output.find("excludes"), std::string::npos) << both.output;
+}
+
+// The files a person looks at are written from the kept bake and never decide it: the cow at
+// 490 squares, whose thin part's column folds the map so that the bake without it is made and
+// compared, writes the same asset with --debug-dir and every --export-* as without them.
+TEST_F(AutomaticBake, DebugAndExportFilesNeverChangeTheAsset) {
+  const std::vector<std::string> common = {CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--base-faces",
+                                           "490", "--report", (dir_ / "report.json").string()};
+  std::vector<std::string> plain = common;
+  plain.insert(plain.end(), {"-o", (dir_ / "plain.cubist").string()});
+  const auto first = runProcess(plain);
+  ASSERT_EQ(first.exitCode, 0) << first.output;
+  const std::string plainReport = bytesOf(dir_ / "report.json");
+  fs::create_directories(dir_ / "debug");
+  std::vector<std::string> extras = common;
+  extras.insert(extras.end(), {"-o", (dir_ / "extras.cubist").string(), "--debug-dir", (dir_ / "debug").string(),
+                               "--export-grid", (dir_ / "sn.obj").string(), "--export-base", (dir_ / "s0.obj").string(),
+                               "--export-dense", (dir_ / "dense.obj").string(), "--export-textures",
+                               (dir_ / "textures").string()});
+  const auto second = runProcess(extras);
+  ASSERT_EQ(second.exitCode, 0) << second.output;
+  const nlohmann::json r = nlohmann::json::parse(bytesOf(dir_ / "report.json"));
+  EXPECT_TRUE(r["polycube"].contains("thin_part_columns_compared")) << "the comparison this test is about did not run";
+  EXPECT_TRUE(bytesOf(dir_ / "plain.cubist") == bytesOf(dir_ / "extras.cubist"))
+      << "the asset depends on --debug-dir or an --export-* flag";
+  EXPECT_TRUE(bytesOf(dir_ / "plain.polycube.json") == bytesOf(dir_ / "extras.polycube.json"));
+  EXPECT_TRUE(bytesOf(dir_ / "plain.strokes.json") == bytesOf(dir_ / "extras.strokes.json"));
+  for (const char* written : {"debug/mesh.obj", "debug/grid-sn.cubist", "debug/segmentation-mesh.ply", "sn.obj", "s0.obj",
+                              "dense.obj", "textures/displacement.exr"})
+    EXPECT_TRUE(fs::exists(dir_ / written)) << written;
+  EXPECT_EQ(nlohmann::json::parse(plainReport)["polycube_map"], r["polycube_map"]);
 }
 
 TEST_F(AutomaticBake, RotatedBunnyGetsAPolycubeOnItsPrincipalAxes) {

@@ -16,7 +16,9 @@
 #include "cubist/baker/export/dense_export.h"
 #include "cubist/baker/common/surface_distance.h"
 #include "cubist/baker/displacement/displacement.h"
+#include "cubist/baker/pipeline/displacement_stage.h"
 #include "cubist/baker/pipeline/map_pipeline.h"
+#include "cubist/baker/export/texture_export.h"
 #include "cubist/baker/input/mesh_input.h"
 #include "cubist/baker/strokes/strokes.h"
 #include "cubist/baker/common/surface_query.h"
@@ -66,7 +68,7 @@ const Bake& bunny() {
 
 struct Baked {
   Asset asset;
-  DisplacementStageReport report;
+  DisplacementStageResult report;
 };
 
 Baked bakeWith(uint32_t tile, DisplacementMode mode, const DisplacementStageOptions& extra = {}) {
@@ -207,7 +209,7 @@ TEST(Displacement, SharedEdgesGiveTheSamePositionFromBothFacesBetweenTexels) {
 
 TEST(Displacement, DenseSurfaceFollowsTheMesh) {
   const Baked& baked = vectorBake();
-  const DisplacementStageReport& r = baked.report;
+  const DisplacementStageResult& r = baked.report;
   EXPECT_EQ(r.tileSize, 8u);
   EXPECT_EQ(r.texels, bunny().base.quads.size() * 81);
   EXPECT_LT(r.fallbackShare, 0.75);
@@ -298,9 +300,10 @@ TEST(DisplacementExport, DenseObjGltfAndExrTextures) {
   fs::remove_all(out);
   fs::create_directories(out);
   DisplacementStageOptions options;
-  options.exportDense = out / "dense.gltf";
-  options.exportTextures = out / "textures";
+  options.keepDenseSurface = true;
   const Baked baked = bakeWith(8, DisplacementMode::Vector, options);
+  writeDenseSurface(out / "dense.gltf", *baked.report.denseSurface);
+  writeTextureArrays(out / "textures", *baked.asset.displacement);
   std::ifstream gltfFile(out / "dense.gltf");
   const nlohmann::json gltf = nlohmann::json::parse(gltfFile);
   EXPECT_EQ(gltf["asset"]["version"], "2.0");

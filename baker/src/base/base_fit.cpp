@@ -158,9 +158,9 @@ struct NormalEquations {
 // rows form a small dense block W whose Gram matrix W^T W is formed densely (fast) and then
 // scattered into the global sparse A^T A. The faces run in parallel, each product on one
 // thread: Eigen does not split a product inside a parallel region, and splitting every small
-// one spun its threads badly whenever other bakes shared the cores (two armadillo bakes on
-// 2 cores: 20 s each for this stage, now 5 s; alone 1.9 s, now 1.6 s). The blocks are
-// scattered in face order, so the sums do not depend on the thread count.
+// one spun its threads badly whenever other bakes shared the cores (several times slower
+// there, and slower alone too). The blocks are scattered in face order, so the sums do not
+// depend on the thread count.
 struct FaceBlock {
   std::vector<int> support;  // the face's control vertices
   Eigen::MatrixXd gram;

@@ -32,7 +32,7 @@ SurfaceDistance measureSurfaceDistance(const TriangleMesh& mesh, const SurfaceQu
     for (std::size_t i = 0; i < meshSamples; ++i) {
       const glm::dvec3 p = meshDistanceSample(mesh, i);
       // Only the largest distance is wanted: a point that cannot be farther than the largest
-      // so far needs no search (the armadillo's S_5: most of them).
+      // so far needs no search (on a fine grid, most of them).
       if (closest.distanceBound(p) > toDense) toDense = std::max(toDense, closest(p).distance);
     }
   }

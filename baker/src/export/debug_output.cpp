@@ -1,5 +1,7 @@
 #include "cubist/baker/export/debug_output.h"
 #include "cubist/baker/common/obj_writer.h"
+#include "cubist/baker/common/surface_query.h"
+#include "cubist/engine/asset.h"
 
 
 #include <cmath>
@@ -31,6 +33,22 @@ void writeStrokeLines(const std::filesystem::path& path, const std::vector<Surfa
     out << '\n';
   }
   writeFileAtomically(path, out.str());
+}
+
+// S_n on M as an asset whose quads carry their patch id, so that
+// `cubist-view grid-sn.cubist --color patches` shows the map coloured by patch.
+void writeGridAsset(const std::filesystem::path& path, const GridSurface& grid, const MapSamples& map,
+                    const Segmentation& segmentation, const SurfaceQuery& polycubeQuery) {
+  Asset asset;
+  for (const glm::dvec3& p : map.position) asset.base.positions.emplace_back(p);
+  asset.base.quads = grid.domain.quads;
+  for (const auto& q : grid.domain.quads) {
+    const auto& P = grid.domain.positions;
+    const auto onP = polycubeQuery.closestPoint(0.25 * (P[q[0]] + P[q[1]] + P[q[2]] + P[q[3]]));
+    asset.base.quadSquare.push_back(segmentation.polycubeTrianglePatch[onP->triangle]);
+  }
+  asset.metadataJson = R"({"generator":"cubist-bake --debug-dir","content":"S_n on M, quads by patch"})";
+  writeAsset(path, asset);
 }
 
 }  // namespace
@@ -97,6 +115,12 @@ void writeDebugOutput(const std::filesystem::path& directory, const TriangleMesh
     writeStrokeLines(directory / "strokes-mesh.obj", strokes->meshStrokes);
     writeStrokeLines(directory / "strokes-polycube.obj", strokes->polycubeStrokes);
   }
+}
+
+void writeDebugGrid(const std::filesystem::path& directory, const GridSurface& grid, const MapSamples& map,
+                    const Segmentation& segmentation, const TriangleMesh& segmentedPolycube) {
+  writeObj(directory / "grid-sn.obj", mappedGrid(grid, map));
+  writeGridAsset(directory / "grid-sn.cubist", grid, map, segmentation, SurfaceQuery(segmentedPolycube));
 }
 
 }  // namespace cubist

@@ -119,7 +119,7 @@ DenseSurface reconstructDenseSurface(const Asset& asset, const AccPatches& patch
         dense.mesh.quads.push_back({at(0, 0), at(1, 0), at(1, 1), at(0, 1)});
       }
   // An edge used by one quad only is open: every edge as (smaller, larger) vertex, sorted, and
-  // the runs of one counted (a tree of the armadillo's four million edge uses took a second).
+  // the runs of one counted (a tree over millions of edge uses is far slower).
   std::vector<uint64_t> edges;
   edges.reserve(4 * dense.mesh.quads.size());
   for (const auto& q : dense.mesh.quads)

@@ -4,7 +4,7 @@
 #include <memory>
 #include <system_error>
 
-#include "cubist/baker/displacement/tile_packing.h"
+#include "cubist/baker/export/texture_export.h"
 #include "cubist/engine/error.h"
 
 namespace cubist {

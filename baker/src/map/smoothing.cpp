@@ -16,7 +16,7 @@ using detail::tangentialLaplacianStep;
 
 // The step waits mostly on loading the vertex's triangle frame (M's triangles are visited in
 // grid order, not in their own); asking for it this many vertices ahead overlaps the loads
-// (armadillo: 6.4 -> 5.0 s on two threads, 8.5 -> 6.5 s on one; 64 or more was slower).
+// (a distance chosen by timing: much further ahead, the prefetched lines are evicted again).
 constexpr std::size_t kPrefetchDistance = 32;
 
 namespace {

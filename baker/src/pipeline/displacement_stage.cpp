@@ -1,4 +1,6 @@
-// The displacement stage of cubist-bake (displacement.h).
+// The displacement stage of a bake (displacement_stage.h).
+#include "cubist/baker/pipeline/displacement_stage.h"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -9,6 +11,7 @@
 #include "cubist/baker/displacement/displacement_metrics.h"
 #include "cubist/baker/displacement/displacement.h"
 #include "cubist/baker/input/mesh_input.h"
+#include "cubist/baker/displacement/tile_packing.h"
 #include "cubist/baker/common/stage_timer.h"
 #include "cubist/baker/common/surface_query.h"
 #include "cubist/baker/displacement/tile_packing.h"
@@ -17,7 +20,7 @@
 
 namespace cubist {
 
-DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& mesh,
+DisplacementStageResult runDisplacementStage(Asset& asset, const TriangleMesh& mesh,
                                              const GridSurface& grid, const MapSamples& map,
                                              const DisplacementStageOptions& options, StageTimer* timer) {
   const auto begin = [&](const char* name) {
@@ -26,7 +29,7 @@ DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& m
   const auto end = [&] {
     if (timer) timer->end();
   };
-  DisplacementStageReport report;
+  DisplacementStageResult report;
   begin("acc patches");
   QuadMesh base;
   for (const glm::vec3& p : asset.base.positions) base.positions.emplace_back(p);
@@ -73,12 +76,7 @@ DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& m
   report.accLimitSamples = accLimit.samples;
   end();
 
-  if (options.exportDense) writeDenseSurface(*options.exportDense, dense.mesh);
-  if (options.exportTextures) {
-    begin("texture export");
-    writeTextureArrays(*options.exportTextures, d);
-    end();
-  }
+  if (options.keepDenseSurface) report.denseSurface = dense.mesh;
   return report;
 }
 

@@ -32,47 +32,6 @@ std::vector<StrokePaths> strokePaths(const SnappedStrokes& snapped) {
   return paths;
 }
 
-// S_n on M as an asset whose quads carry their patch id, so that
-// `cubist-view grid-sn.cubist --color patches` shows the map coloured by patch.
-void writeGridAsset(const std::filesystem::path& path, const PolycubeMapResult& result,
-                    const SurfaceQuery& polycubeQuery) {
-  Asset asset;
-  for (const glm::dvec3& p : result.map.position) asset.base.positions.emplace_back(p);
-  asset.base.quads = result.grid.domain.quads;
-  for (const auto& q : result.grid.domain.quads) {
-    const auto& P = result.grid.domain.positions;
-    const auto onP = polycubeQuery.closestPoint(0.25 * (P[q[0]] + P[q[1]] + P[q[2]] + P[q[3]]));
-    asset.base.quadSquare.push_back(result.segmentation.polycubeTrianglePatch[onP->triangle]);
-  }
-  asset.metadataJson = R"({"generator":"cubist-bake --debug-dir","content":"S_n on M, quads by patch"})";
-  writeAsset(path, asset);
-}
-
-// Per grid quad, (A_M / A_P of its patch pair over the global ratio)^(blend / 2): the factor
-// relaxMap applies to its target scale there. Empty when blend is 0.
-std::vector<double> patchScales(const GridSurface& grid, const SurfaceQuery& polycubeQuery, const Segmentation& s,
-                                const TriangleMesh& mesh, const TriangleMesh& polycube, double blend) {
-  if (blend == 0.0) return {};
-  std::vector<double> meshArea(s.meshPatches.size(), 0.0), polycubeArea(s.meshPatches.size(), 0.0);
-  double meshTotal = 0.0, polycubeTotal = 0.0;
-  for (std::size_t p = 0; p < s.meshPatches.size(); ++p) {
-    for (uint32_t t : s.meshPatches[p].triangleOrigin) meshArea[p] += triangleArea(mesh, mesh.triangles[t]);
-    for (uint32_t t : s.polycubePatches[p].triangleOrigin) polycubeArea[p] += triangleArea(polycube, polycube.triangles[t]);
-    meshTotal += meshArea[p];
-    polycubeTotal += polycubeArea[p];
-  }
-  std::vector<double> scale;
-  scale.reserve(grid.domain.quads.size());
-  const auto& P = grid.domain.positions;
-  for (const auto& q : grid.domain.quads) {
-    const auto onP = polycubeQuery.closestPoint(0.25 * (P[q[0]] + P[q[1]] + P[q[2]] + P[q[3]]));
-    const uint32_t patch = s.polycubeTrianglePatch[onP->triangle];
-    const double ratio = (meshArea[patch] / polycubeArea[patch]) / (meshTotal / polycubeTotal);
-    scale.push_back(std::pow(ratio, 0.5 * blend));
-  }
-  return scale;
-}
-
 // The finest level from 1 to `levels` whose grid, about squares x 4^k vertices, fits the budget
 // (at least 1).
 int relaxationCoarseLevel(std::size_t squares, int levels, int vertexBudget) {
@@ -123,9 +82,8 @@ bool onlyGeneratedStrokes(const SnappedStrokes& snapped) {
   return std::none_of(snapped.meshStrokes.begin(), snapped.meshStrokes.end(), [](const SurfaceStroke& s) { return !s.generated; });
 }
 
-// The map's last stages on its grid: capture, untangling, metrics (and S_n to the debug folder
-// where `polycubeQuery`, over the segmented polycube, is given).
-void finishMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const SurfaceQuery* polycubeQuery,
+// The map's last stages on its grid: capture, untangling, metrics.
+void finishMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
                const PolycubeMapOptions& options, StageTimer* timer, PolycubeMapResult& result, bool capture = true) {
   const auto begin = [&](const char* stage) { if (timer) timer->begin(stage); };
   const auto end = [&] { if (timer) timer->end(); };
@@ -156,10 +114,6 @@ void finishMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const Su
   result.metrics.unfoldedFlipped = unfolded.flipped.size();
   result.metrics.unfoldedMeasured = unfolded.measured;
   end();
-  if (options.debugDir && polycubeQuery) {
-    writeObj(*options.debugDir / "grid-sn.obj", mappedGrid(result.grid, result.map));
-    writeGridAsset(*options.debugDir / "grid-sn.cubist", result, *polycubeQuery);
-  }
 }
 
 }  // namespace
@@ -183,12 +137,8 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
   result.defaultCorrespondences = onlyGeneratedStrokes(snapped);
   result.segmentation = segmentForMap(snapped, surface, options);
   result.samples = result.segmentation.mesh.sampleVertex.size();
-  if (options.debugDir) writeSegmentationDebug(*options.debugDir, result.segmentation);
-  if (!result.segmentation.inconsistency.empty()) {
-    std::string message = strokesName + ": " + result.segmentation.inconsistency;
-    if (options.debugDir) message += " (see segmentation-mesh.ply and segmentation-polycube.ply in " + options.debugDir->string() + ")";
-    throw InputError(message);
-  }
+  if (!result.segmentation.inconsistency.empty())
+    throw SegmentationMismatch(strokesName + ": " + result.segmentation.inconsistency, result.segmentation);
 
   end();
 
@@ -227,8 +177,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
       }
       const RelaxationResult r =
           relaxMap(snapped.mesh, meshQuery, result.grid, result.map, nearestGridVertices(result.grid, samplePoints),
-                   levelOptions, patchScales(result.grid, polycubeQuery, result.segmentation, snapped.mesh,
-                                             snapped.polycube, options.relaxation.patchScaleBlend));
+                   levelOptions);
       if (level == firstLevel) {
         result.relaxation = r;
       } else {
@@ -257,7 +206,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
     result.smoothing = smoothMap(snapped.mesh, result.grid, result.map, options.smoothing);
     end();
   }
-  finishMap(snapped.mesh, meshQuery, &polycubeQuery, options, timer, result);
+  finishMap(snapped.mesh, meshQuery, options, timer, result);
   return result;
 }
 
@@ -285,14 +234,10 @@ PolycubeMapResult carryPolycubeMap(const PolycubeMapResult& made, const SnappedS
                     options.carrySmoothingRings, options.carrySmoothingSteps, options.smoothing.step);
   // One stage: the map's own capture, untangling and metrics stages came before. The debug grid
   // is the kept map's (writeDebugGrid), which a later carrying may not be.
-  finishMap(snapped.mesh, meshQuery, nullptr, options, nullptr, result, false);
+  finishMap(snapped.mesh, meshQuery, options, nullptr, result, false);
   if (timer) timer->end();
   return result;
 }
 
-void writeDebugGrid(const std::filesystem::path& dir, const PolycubeMapResult& map, const SnappedStrokes& snapped) {
-  writeObj(dir / "grid-sn.obj", mappedGrid(map.grid, map.map));
-  writeGridAsset(dir / "grid-sn.cubist", map, SurfaceQuery(snapped.polycube));  // quads by the segmentation's patches
-}
 
 }  // namespace cubist

@@ -141,14 +141,14 @@ std::vector<uint8_t> cellsOnSurface(const Voxels& v, const TriangleMesh& mesh, c
   return onSurface;
 }
 
-// A part of M thinner than a cell and longer than two (the cow's legs) leaves vertices that no
+// A part of M thinner than a cell and longer than two (legs) leaves vertices that no
 // kept cell comes near: coverVertices gave them cells, but cells with no face contact to the
 // body were dropped with every piece but the largest. Each vertex with no filled cell within
 // `reach` cells instead gets the shortest face-connected run of cells that M's surface passes
 // through from its own cell to the body, so the part becomes a column of cubes along M.
 // Nearer parts are left to the map, whose coverage springs and capture reach them: joining
-// every vertex with none within one cell re-rolled the zero-input armadillo (claw tips 1.75
-// cells out: 0 -> 7 folds, Hausdorff 0.0056 -> 0.0081) and knight (0.0047 -> 0.0102).
+// every vertex with none within one cell re-rolls the polycube for short tips such as claws,
+// and the new draw's map is worse (more folds, a larger distance).
 // Returns whether any cell was filled.
 bool connectThinParts(Voxels& v, const TriangleMesh& mesh, const std::vector<uint8_t>& onSurface,
                       const LatticeFrame& frame, int reach) {

@@ -397,7 +397,7 @@ bool strokeAroundTheRun(const Context& ctx, GluedPart& p, const std::vector<glm:
 }
 
 // A run with no stroke of its own beside a part's slot, on the same side of the body, is the
-// other half of that part across a cell boundary (the cow's tail at 450 squares).
+// other half of that part across a cell boundary.
 void widenBesideParts(std::vector<GluedPart>& parts, const std::vector<const Run*>& unplaced) {
   for (const Run* r : unplaced)
     for (GluedPart& p : parts) {
@@ -496,7 +496,7 @@ void separateGluedParts(Voxels& voxels, const std::vector<GluedPart>& parts, std
     for (const glm::ivec3& c : p.joins) voxels.filled[voxels.index(c)] = kept[voxels.index(c)] = 1;
   }
   // Where a column cell now meets a body cell only along an edge or at a corner (beside the
-  // root of the cow's tail), the one body cell whose removal mends that block goes.
+  // root of the part), the one body cell whose removal mends that block goes.
   for (int pass = 0; pass < 8; ++pass) {
     bool changed = false;
     for (const glm::ivec3& c : columns)

@@ -8,8 +8,8 @@ namespace cubist::detail {
 
 // The pattern is built column by column from each vertex's neighbours (the vertices it shares
 // a triangle with, and itself), as setFromTriplets would order it (row indices ascending in each
-// column) but without sorting millions of triplets: on the armadillo's S_3 that took 0.34 s of
-// its relaxation's 2.3 s.
+// column) but without sorting millions of triplets, which took a large share of a fine level's
+// relaxation.
 BlockAssembly::BlockAssembly(int unknowns, const std::vector<Corners>& triangles)
     : matrix_(unknowns, unknowns), blockSlots_(triangles.size()), diagonalSlots_(std::size_t(unknowns)) {
   CUBIST_ASSERT(unknowns % 2 == 0, "two tangent unknowns per vertex");

@@ -32,8 +32,8 @@ struct FarSample {
 
 // The samples that no grid vertex is within the threshold of. A grid vertex lies on M's
 // triangle map.meshTriangle: that triangle's corners and centroid are at most their distance
-// to it from the image. Only these are measured (the content armadillo's capture: 0.7 s with a
-// BVH for all samples, 0.1 s so).
+// to it from the image. Only these are measured, which keeps the capture far cheaper than a
+// BVH over all samples.
 std::vector<uint32_t> unsureSamples(const TriangleMesh& mesh, const MapSamples& map, double threshold) {
   const std::size_t corners = mesh.positions.size(), samples = corners + mesh.triangles.size();
   std::vector<double> bound(samples, std::numeric_limits<double>::infinity());
@@ -86,7 +86,7 @@ std::vector<FarSample> farSamples(const TriangleMesh& mesh, const GridSurface& g
   if (unsure.empty()) return {};
   std::vector<FarSample> far;
   if (unsure.size() <= fewSamples) {
-    // So few that every image quad is cheaper than a BVH over them (the armadillo's: 17).
+    // So few that every image quad is cheaper than a BVH over them.
     std::vector<double> distance(unsure.size(), std::numeric_limits<double>::infinity());
     std::vector<uint32_t> quadOf(unsure.size(), 0);
     std::vector<glm::dvec3> points;
@@ -272,7 +272,7 @@ CaptureResult captureUncoveredPoints(const TriangleMesh& mesh, const GridSurface
   const Adjacency& neighbours = capture.neighbours();
   // Built when the image's samples are first measured. A quick build, not the pipeline's
   // thorough one: closest points are the same but for ties between equally close triangles,
-  // and with the pipeline's the zero-input armadillo ended with 1 fold (area 1.213).
+  // which can change which corner a capture takes and so the map it leaves.
   std::optional<SurfaceQuery> meshQuery;
   std::vector<uint8_t> blocked(n, 0);  // captured corners and their neighbours
   const auto hold = [&](uint32_t corner) {

@@ -25,8 +25,8 @@ using detail::Adjacency;
 
 // A disc of M's triangles mapped to the unit disc by the patch maps' harmonic map (mean-value
 // weights, arc-length boundary): a chart without folds whatever M's creases and saddles. (Laid
-// flat by polar angle around the vertex beside the zero-input knight's fold, the grid there was
-// folded in 8-20 triangles before any change; across M's edges, Tutte's embedding folded 7-59.)
+// flat by polar angle around a vertex at a saddle, the grid is folded in the chart before any
+// change; laid flat across M's edges, Tutte's embedding in it folds as well.)
 class DiscChart {
 public:
   DiscChart(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) : mesh_(mesh), triangles_(triangles) {
@@ -227,7 +227,7 @@ ChartRepairResult repairFoldsInCharts(const TriangleMesh& mesh, const GridSurfac
     glm::dvec2 centre(0.0);
     for (uint32_t v : seeds) centre += *inChart(*chart, mesh, map, v) / 3.0;
     // A circle of the chart keeps the region's edge nearly convex, which Tutte's embedding
-    // needs: regions of the grid's own rings around the knight's fold folded 8-149 triangles.
+    // needs: regions of the grid's own rings around a fold are far from convex there.
     for (double share : options.radii) {
       const double radius = share * (1.0 - glm::length(centre));
       if (!regionInCircle(*chart, mesh, grid, map, neighbours, trianglesOfVertex, seeds, centre, radius, held, plane, region,
@@ -247,7 +247,7 @@ ChartRepairResult repairFoldsInCharts(const TriangleMesh& mesh, const GridSurfac
         map.meshTriangle[v] = t;
       }
       // Laid out without folds on M, the region can still cross a sharp crease against M's
-      // normals (the knight's: 5-10 such); the untangling's vertex moves take those.
+      // normals; the untangling's vertex moves take those.
       if (mapped) untangleMap(mesh, grid, map, untangling, held);
       const std::size_t chordAfter = mapped ? flippedGridTriangles(mesh, grid, map).size() : result.after;
       const std::size_t onMAfter = mapped ? unfoldedFlips(mesh, grid, map).flipped.size() : onM;

@@ -127,8 +127,8 @@ public:
   }
 
   // The barrier's normal: smooth normals at the corners, so that a small step changes it little.
-  // With surfaceNormal's (M's face normals) the armadillo's first step folded some triangle at a
-  // thousandth of its length, as a corner walked onto a face turned 50-60 degrees.
+  // With surfaceNormal's (M's face normals) a step as short as a thousandth of a triangle can
+  // fold it, when a corner walks onto a face turned far from its own.
   // `corners`: cornerNormals(map), once per map rather than once per triangle corner.
   glm::dvec3 barrierNormal(const ArapTriangle& t, const std::vector<glm::dvec3>& corners) const {
     glm::dvec3 n(0.0);
@@ -299,7 +299,8 @@ void addCoverageTerms(const std::vector<CoverageSpring>& springs, double weight,
 // grid triangle and barycentric weights). That same point of the image, wherever the grid has
 // moved it since, is no nearer than the nearest one: a vertex still within the threshold of it
 // is certainly covered, and is not searched for again. (Bounding instead by the largest move of
-// any grid vertex since the last search left the armadillo's relaxation 0.5 s of searches.)
+// any grid vertex since the last search searches far more often, for one long move anywhere
+// defeats it.)
 struct SpringSearch {
   std::vector<uint32_t> triangle;  // UINT32_MAX: not searched for yet
   std::vector<glm::dvec3> barycentric;
@@ -475,7 +476,7 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
     bool accepted = false;
     while (!accepted && damping <= options.maxDamping) {
       // Damped in place (each diagonal entry d becomes d + damping d, restored below): a copy of
-      // the armadillo's S_3 system is 19 MB per solve.
+      // a fine level's system costs tens of megabytes per solve.
       for (int k = 0; k < unknowns; ++k) system.setDiagonal(k, diagonal[k] + damping * diagonal[k]);
       iterative.compute(system.matrix());
       const Eigen::VectorXd step = iterative.solve(rhs);  // short of converging, still a descent direction

@@ -284,8 +284,8 @@ UntangleResult untanglePass(const TriangleMesh& mesh, const GridSurface& grid, M
       result.rounds = round;
     }
   }
-  // Tangles the vertex moves and the smoothing could not undo (the zero-input knight's, inside
-  // flat mesh faces): the foldover-free energy over the folds and a few rings, held at its
+  // Tangles the vertex moves and the smoothing could not undo (such as those inside flat mesh
+  // faces): the foldover-free energy over the folds and a few rings, held at its
   // edge, opens them from inside; each round widens the region. A round is kept if it leaves
   // fewer flipped and sliver triangles in its region, as a vertex move must.
   for (int round = 0; round < options.energyRounds && result.flipsAfter > 0; ++round) {
@@ -320,8 +320,7 @@ UntangleResult untangleMap(const TriangleMesh& mesh, const GridSurface& grid, Ma
                            const UntangleOptions& options, const std::vector<uint8_t>& held) {
   UntangleResult result = untanglePass(mesh, grid, map, options, held);
   // A pass from what the last one left: its fold regions are smaller, and the energy starts
-  // from there (after their captures, the zero-input knight's folds: 2 after one pass, 1 after
-  // two; the armadillo's: 6, then none).
+  // from there, so a second pass can undo folds the first could not.
   for (int pass = 1; pass < options.passes && result.flipsAfter > 0 && !result.skipped; ++pass) {
     const UntangleResult again = untanglePass(mesh, grid, map, options, held);
     if (again.flipsAfter >= result.flipsAfter) break;
@@ -362,15 +361,15 @@ SurfaceUntangleResult untangleOnSurface(const TriangleMesh& mesh, const GridSurf
     repairByVertexMoves(repair, grid, neighbours, turned, inRegion, options, held);
   }
   // Opening them on M can turn a triangle across the crease against M's normals: the vertex
-  // moves and Laplacian rounds again (the knight's 5 such to 2; with the energy and a second
-  // pass as well the same, in 8 s instead of 0.4).
+  // moves and Laplacian rounds again (the energy and a second pass as well do no better here,
+  // at many times the cost).
   UntangleOptions withoutEnergy = options;
   withoutEnergy.energyRounds = 0;
   withoutEnergy.passes = 1;
   untangleMap(mesh, grid, map, withoutEnergy, held);
-  // The issues' numbers count the chord test's flips: a step after the untangling may not
-  // raise them, however many it opens on M (the knight: 160 -> 13 either way, but 1 -> 2 by
-  // the chord test), unless the charts take them back down (the knight's 2 -> 0).
+  // The reported flip counts are the chord test's: a step after the untangling may not raise
+  // them, however many it opens on M (opening many on M can still turn one against M's
+  // normals), unless the charts take them back down.
   std::vector<uint32_t> chordAfter = flippedGridTriangles(mesh, grid, map);
   std::size_t repaired = 0;
   if (charts && chordAfter.size() > chord.size()) {

@@ -1,7 +1,7 @@
 #pragma once
-// The .cubist asset (DESIGN.md, "The asset"): a fixed header, then tagged chunks, each with
-// its size and an XXH3-64 checksum. Readers verify every size and checksum before they use a
-// byte; writers write a temporary file and rename it into place.
+// The .cubist asset (docs/design/pipeline.md, "The asset"): a fixed header, then tagged chunks,
+// each with its size and an XXH3-64 checksum. Readers verify every size and checksum before
+// they use a byte; writers write a temporary file and rename it into place.
 #include <array>
 #include <cstdint>
 #include <filesystem>
@@ -62,8 +62,8 @@ struct AssetDisplacement {
   AssetTextureArray normals;            // 3 channels: unit object-space normals of the mesh
 };
 
-// A morph target (DESIGN.md, "morph-target blending"): a vector displacement set B_i with the
-// layout of the displacement array (same layer size, layers and tiles). The targets share the
+// A morph target (docs/design/pipeline.md, "morph-target blending"): a vector displacement set
+// B_i with the layout of the displacement array (same layer size, layers and tiles). The targets share the
 // base mesh S_0 and its tiles: B_i is the difference between phi_i (the polycube map of the
 // target's mesh) and the ACC surface of this asset's S_0, so the displaced point is
 // p + (1 - sum w) D + sum w_i B_i for the base displacement D.

@@ -317,8 +317,8 @@ CUBIST_DS_FN vec3 cubistApplyDisplacement(uint mode, CUBIST_DS_IN(vec3) p, CUBIS
   return cubistApplyVectorDisplacement(p, d);
 }
 
-// Morph-target blending (DESIGN.md): with the base displacement d (= B_0) and up to four
-// targets' displacements b0..b3 sampled at the same taps, and weights w (0 for unused
+// Morph-target blending (docs/design/pipeline.md): with the base displacement d (= B_0) and up
+// to four targets' displacements b0..b3 sampled at the same taps, and weights w (0 for unused
 // targets), (1 - sum w) d + sum w_i b_i: the weights blend between the base mesh's
 // displacement and the targets'. One float expression in a fixed order, the same on both
 // faces of an edge, so shared-edge vertices stay bit-identical.

@@ -1,6 +1,6 @@
 #pragma once
-// The polycube P (DESIGN.md, "polycube.json"): a set of unit lattice cells, and its surface,
-// the cell faces between a filled and an empty cell, as a welded quad mesh.
+// The polycube P (docs/design/pipeline.md, "polycube.json"): a set of unit lattice cells, and
+// its surface, the cell faces between a filled and an empty cell, as a welded quad mesh.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -25,8 +25,8 @@ struct Polycube {
   glm::dvec3 origin{0.0};
   // Optional "rotation" (rows of a proper rotation matrix): cell [i,j,k] spans
   // origin + rotation * (cell_size * [i,j,k] .. [i+1,j+1,k+1]). Identity when absent, as in
-  // DESIGN.md's axis-aligned polycubes; an automatic polycube aligned to the mesh's principal
-  // axes (--align pca) carries one.
+  // docs/design/pipeline.md's axis-aligned polycubes; an automatic polycube aligned to the
+  // mesh's principal axes (--align pca) carries one.
   glm::dmat3 rotation{1.0};
   std::vector<glm::ivec3> cells;  // in file order, no duplicates
   int baseSplit = 1;              // each surface square becomes baseSplit x baseSplit quads

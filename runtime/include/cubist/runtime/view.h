@@ -41,7 +41,7 @@ struct TessOptions {
   std::optional<float> uniformLevel;
   float pixelsPerSegment = 12.0f;
   TessSpacing spacing = TessSpacing::FractionalOdd;
-  // Evaluated vertices one draw call may emit (estimated from the levels); see DESIGN notes
+  // Evaluated vertices one draw call may emit (estimated from the levels); see the notes
   // in patch_mesh.h for why draws are split.
   uint32_t vertexBudget = 4096;
 };

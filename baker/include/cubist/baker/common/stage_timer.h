@@ -2,6 +2,7 @@
 // Per-stage wall time and peak resident memory, for report.json and tools/bench.
 #include <chrono>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cubist {
@@ -28,5 +29,21 @@ private:
 };
 
 double peakResidentMemoryMiB();
+
+// One stage of `timer` (if any) for the scope's lifetime.
+class StageScope {
+public:
+  StageScope(StageTimer* timer, std::string name) : timer_(timer) {
+    if (timer_) timer_->begin(std::move(name));
+  }
+  ~StageScope() {
+    if (timer_) timer_->end();
+  }
+  StageScope(const StageScope&) = delete;
+  StageScope& operator=(const StageScope&) = delete;
+
+private:
+  StageTimer* timer_;
+};
 
 }  // namespace cubist

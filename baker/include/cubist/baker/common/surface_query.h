@@ -39,7 +39,7 @@ public:
   // check those). Throws InputError if Embree cannot start.
   explicit SurfaceQuery(TriangleMesh mesh, BvhQuality quality = BvhQuality::thorough);
   // The same queries on triangulate(quads) (quad q is triangles 2q and 2q + 1), with a BVH over
-  // the quads: about a third of the triangles' build time on a grid of a million quads.
+  // the quads, which builds in a fraction of the time of one over the triangles.
   SurfaceQuery(const QuadMesh& quads, BvhQuality quality);
   ~SurfaceQuery();
   SurfaceQuery(SurfaceQuery&& other) noexcept;

@@ -1,8 +1,8 @@
 #pragma once
-// Displacement baking (DESIGN.md step 8, paper 4.4 steps 2-3): per base face a tile of
-// (R+1)^2 corner-sampled texels (displacement_sampling.h) on the ACC surface of the fitted
-// S_0, displaced onto the input mesh M; shared edge and corner texels made identical, and
-// the tile mip chains built with those texels enforced at every level.
+// Displacement baking (docs/design/pipeline.md step 8, paper 4.4 steps 2-3): per base face a
+// tile of (R+1)^2 corner-sampled texels (displacement_sampling.h) on the ACC surface of the
+// fitted S_0, displaced onto the input mesh M; shared edge and corner texels made identical,
+// and the tile mip chains built with those texels enforced at every level.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -40,12 +40,11 @@ struct DisplacementOptions {
   DisplacementMode mode = DisplacementMode::Vector;
   // A ray hit is trusted when it lies within acceptSpacings local texel spacings of phi(u,v)
   // plus acceptOffsetShare of the ACC point's distance from phi; rays reach twice that far.
-  // (bunny-small, tile 32: 2 spacings gave 11% fallback but Hausdorff 0.0068; 0.5 gives 51%
-  // and 0.0048, against S_n's 0.0045.) Where the base mesh is coarse for the part (a relaxed
-  // map's fingertips) the ACC point is far from phi and a hit half that far off can be on the
-  // next finger, leaving part of M bare: the relaxed armadillo's dense surface 0.0072 against
-  // S_n's 0.0048 at a share of 0.5, 0.0048 at 0.25 (fallback 23% -> 46%); at 0.25 bunny-small
-  // 0.0048 -> 0.0045, spot 0.0053 -> 0.0024, 3holes 0.0021 -> 0.0014.
+  // Tight, for a wider window trusts more hits but lets rays land on the wrong sheet of M, and
+  // the fallback (phi itself) is never far from M: a higher fallback share costs less distance
+  // than wrong hits do. Where the base mesh is coarse for the part (a relaxed map's fingertips)
+  // the ACC point is far from phi and a hit half that far off can be on the next finger,
+  // leaving part of M bare; hence the offset share of a quarter rather than a half.
   double acceptSpacings = 0.5;
   double acceptOffsetShare = 0.25;
 };
@@ -112,50 +111,5 @@ std::vector<std::vector<SharedTexel>> sharedTexelGroups(const QuadMesh& base, ui
 namespace cubist {
 
 class StageTimer;
-
-struct DisplacementStageOptions {
-  DisplacementOptions bake;
-  std::optional<std::filesystem::path> exportDense;     // .obj or .gltf
-  std::optional<std::filesystem::path> exportTextures;  // folder for the EXR arrays
-};
-
-struct DisplacementStageReport {
-  uint32_t tileSize = 0, tileLevels = 0, layerSize = 0, layers = 0, textureLevels = 0;
-  std::size_t texels = 0, fallbackTexels = 0;
-  double fallbackShare = 0.0, texelsPerSecond = 0.0;
-  std::size_t denseVertices = 0, denseQuads = 0, denseOpenEdges = 0;
-  double hausdorff = 0.0, meshToDense = 0.0, denseToMesh = 0.0;  // relative to M's diagonal
-  double accLimitMax = 0.0, accLimitRms = 0.0;                   // relative to the limit's diagonal
-  std::size_t accLimitSamples = 0;
-  std::size_t displacementBytes = 0;  // both arrays, all levels, as stored
-  std::size_t denseMeshBytes = 0;     // float positions + uint32 triangle indices
-};
-
-// Fills asset.displacement from asset.base (the ACC patches are built from its float
-// positions, as the runtime builds them), writes the exports, and measures.
-DisplacementStageReport runDisplacementStage(Asset& asset, const TriangleMesh& mesh,
-                                             const GridSurface& grid, const MapSamples& map,
-                                             const DisplacementStageOptions& options,
-                                             StageTimer* timer = nullptr);
-
-// Appends the morph target `name` to asset.morphTargets: bakeMapDifference on asset.base's
-// S_0 (patches from its float positions, as the runtime builds them) at the displacement's
-// tile size, the same mips as the displacement (buildTileMips) and the same packing, so the
-// array has the displacement array's layout; with `painted`, its per-texel weights
-// (bakeWeightTiles) the same way. Needs vector displacement in `asset`.
-struct PaintedSurface;
-// Painted per-texel weights with the query over their surface (built once by the caller).
-struct PaintedWeights {
-  const PaintedSurface& surface;
-  const SurfaceQuery& query;
-};
-struct MorphTargetReport {
-  double largestOffset = 0.0;     // the largest |B|, object units
-  double weightsDistance = 0.0;   // with painted weights: the farthest texel from them, relative to M's diagonal
-  double meanWeight = 0.0;        // with painted weights: over the level-0 texels
-};
-MorphTargetReport addMorphTarget(Asset& asset, const std::string& name, const TriangleMesh& mesh,
-                                 const GridSurface& grid, const MapSamples& map,
-                                 const PaintedWeights* painted = nullptr);
 
 }  // namespace cubist

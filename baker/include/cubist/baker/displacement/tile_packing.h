@@ -36,8 +36,5 @@ AssetDisplacement packDisplacement(const std::vector<std::array<uint32_t, 4>>& q
                                    DisplacementMode mode, const std::vector<FaceTiles>& displacementMips,
                                    const std::vector<FaceTiles>& normalMips);
 
-// Writes displacement.exr and normals.exr into `directory` (created if missing): one
-// subimage per layer, each with all mip levels, half floats. Throws InputError on failure.
-void writeTextureArrays(const std::filesystem::path& directory, const AssetDisplacement& displacement);
 
 }  // namespace cubist

@@ -2,6 +2,7 @@
 // --debug-dir: files a person opens in a mesh viewer to see what the baker saw.
 #include <filesystem>
 
+#include "cubist/baker/map/grid_surface.h"
 #include "cubist/engine/mesh.h"
 
 namespace cubist {
@@ -25,5 +26,11 @@ void writeColouredPly(const std::filesystem::path& path, const TriangleMesh& mes
 
 // A stable, well-spread colour for an integer id.
 std::array<uint8_t, 3> colourForId(uint32_t id);
+
+// grid-sn.obj (S_n on M) and grid-sn.cubist, whose quads carry their patch, so that
+// `cubist-view grid-sn.cubist --base --color patches` shows the map by patch.
+// `segmentedPolycube` is the refined P the segmentation was made on.
+void writeDebugGrid(const std::filesystem::path& directory, const GridSurface& grid, const MapSamples& map,
+                    const Segmentation& segmentation, const TriangleMesh& segmentedPolycube);
 
 }  // namespace cubist

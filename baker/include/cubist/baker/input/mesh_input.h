@@ -1,5 +1,5 @@
 #pragma once
-// Loading and validating the input mesh M (DESIGN.md, baker step 1).
+// Loading and validating the input mesh M (docs/design/pipeline.md, baker step 1).
 //
 // The file is read as a raw polygon soup (so that nothing the reader dislikes is dropped
 // silently), then cleaned and checked in a fixed order. Repairs that cannot change the

@@ -31,9 +31,8 @@ std::vector<glm::dvec2> circleBoundary(const std::vector<glm::dvec3>& positions,
 // mesh parameterization", SMI 2004), beyond the paper: after the mean-value map, each weight
 // toward vertex j is divided by the map's L2 stretch around j to a power, and the map solved
 // again, as long as the patch's L2 stretch falls. The weights stay positive, so every
-// iteration is still an embedding. A full power (1) over 5 iterations measured best for
-// Hausdorff distance on bunny-small (0.0037) but angle distortion 1.63 and 162 flips of S_n;
-// 0.25 is the default.
+// iteration is still an embedding. A full power (1) lowers the Hausdorff distance but raises
+// angle distortion and the flips of S_n far more; 0.25 is the default.
 struct DiscMapOptions {
   int stretchIterations = 0;  // 0: the mean-value map only
   double stretchExponent = 0.25;

@@ -31,8 +31,8 @@ struct Adjacency {
 };
 
 // Each grid vertex's neighbours along quad edges, quad by quad: an interior edge's two quads
-// list it twice each way, so a neighbour appears twice (the untangling's measured results
-// depend on this order and count).
+// list it twice each way, so a neighbour appears twice (the untangling's results depend
+// on this order and count).
 inline Adjacency gridEdgeNeighbours(const GridSurface& grid) {
   Adjacency neighbours;
   neighbours.build(grid.domain.positions.size(), [&](auto add) {

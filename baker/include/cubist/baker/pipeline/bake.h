@@ -1,75 +1,123 @@
 #pragma once
-// The cubist-bake pipeline as a library call, so tests and tools can drive it directly.
+// The cubist-bake pipeline as a library call: bake() runs the paper's steps on typed values and
+// returns what they made; writeBakeOutputs() writes it. cubist-bake is these two calls.
+#include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "cubist/baker/common/stage_timer.h"
+#include "cubist/baker/input/mesh_input.h"
+#include "cubist/baker/pipeline/bake_settings.h"
+#include "cubist/baker/pipeline/displacement_stage.h"
+#include "cubist/baker/pipeline/map_pipeline.h"
+#include "cubist/baker/pipeline/warnings.h"
+#include "cubist/baker/base/base_fit.h"
+#include "cubist/baker/polycube/auto_polycube.h"
+#include "cubist/baker/strokes/tunnel_loops.h"
+#include "cubist/engine/asset.h"
+#include "cubist/engine/polycube.h"
 
 namespace cubist {
 
-// A further mesh of the same polycube, baked as a morph target (DESIGN.md, "morph-target
-// blending"): its own polycube map phi_i (same polycube, same levels), and the vector
-// displacement B_i = phi_i - p on the FIRST mesh's S_0 and tiles. Named by the file's stem.
-struct MorphInput {
-  std::filesystem::path meshPath;
-  std::optional<std::filesystem::path> strokesPath;
-  // The target's per-texel weights (asset.h), painted as vertex colours over a copy of its
-  // mesh (--morph-weights NAME=FILE; mesh_input.h, loadPaintedSurface).
-  std::optional<std::filesystem::path> weightsPath;
+struct MeshStage {
+  std::filesystem::path path;
+  std::string contentHash;
+  LoadedMesh loaded;
 };
 
-struct BakeOptions {
-  std::filesystem::path meshPath;
-  std::filesystem::path polycubePath;  // empty: an automatic polycube (and strokes)
-  int automaticBaseFaces = 500;        // the automatic polycube's target square count
-  bool automaticAlignPca = false;      // the automatic polycube on M's principal axes (--align pca)
-  bool automaticKeepGluedParts = false;  // no columns for thin parts beside the body (--no-thin-part-columns)
-  double automaticSimplifyTolerance = 0.25;  // --simplify-tolerance (AutoPolycubeOptions::simplifyTolerance)
-  // A simplified automatic polycube is kept only where the map carried to it meets these (the
-  // zero-input numbers: flip-free and within them); the first simplification offered that does
-  // is kept, and where none does the unsimplified polycube and its map.
-  struct SimplifiedMapBar {
-    double maxAngle = 1.15, maxArea = 1.25;
-    double maxHausdorff = 0.006;  // of M's bounding-box diagonal
-  } simplifiedMapBar;
-  bool polycubeOnly = false;           // write the automatic polycube.json and strokes.json, then stop
-  std::optional<std::filesystem::path> strokesPath;
-  std::filesystem::path outputPath;  // may be empty with checkInputsOnly
-  std::optional<std::filesystem::path> reportPath;
-  std::optional<std::filesystem::path> debugDir;
-  bool fillHoles = false;
-  bool largestComponent = false;
-  double snapToleranceFraction = 0.02;
-  int levels = 5;                 // S_n resolution: 2^levels grid quads per base quad side
-  int smoothingIterations = 300;  // 0 turns global smoothing off
-  double smoothingStep = 0.05;    // delta of each explicit smoothing step
-  bool relax = false;             // relaxation of phi (ARAP, or the barrier) before the smoothing, whatever strokes.json says
-  bool noRelax = false;           // none, whatever strokes.json says
-  double relaxPatchScale = 0.0;   // RelaxationOptions::patchScaleBlend
-  double relaxCoverage = 10.0;    // RelaxationOptions::coverageStiffness
-  bool relaxInjective = false;    // RelaxationOptions::injective, or strokes.json's
-  std::optional<double> relaxConformal;  // RelaxationOptions::conformalBlend, over strokes.json's
-  std::optional<int> stretchIterations;  // DiscMapOptions::stretchIterations (--stretch); else strokes.json's, else 0
-  bool noCapture = false;         // PolycubeMapOptions::capture off
-  bool noChartRepair = false;     // PolycubeMapOptions::repairInCharts off
-  bool latticeSamples = false;    // add the polycube's lattice vertices as samples beside strokes
-  std::optional<std::filesystem::path> exportGrid;  // S_n on M as a quad OBJ
-  std::optional<std::filesystem::path> exportBase;  // S_0 as a quad OBJ
-  int tileSize = 0;                     // displacement tile resolution; 0: 2^levels
-  bool displacementAlongNormal = false;  // scalar (R16F) displacement instead of vector
-  std::optional<std::filesystem::path> exportDense;     // reconstructed surface (.obj, .gltf)
-  std::optional<std::filesystem::path> exportTextures;  // folder for the EXR texture arrays
-  bool checkInputsOnly = false;  // load and validate M, P and S, write the report, no asset
-  std::vector<MorphInput> morphTargets;  // after the first mesh, in order
-  bool showProgress = false;  // one line per stage on stderr (only when it is a terminal)
+// The strokes as read (or made), with their tunnel loops appended, snapped onto M and P.
+struct StrokeStage {
+  std::string name;  // for messages: the file's name, "automatic strokes" or "default strokes"
+  std::optional<std::filesystem::path> path;
+  enum class Source { File, Automatic, None } source = Source::None;
+  std::string contentHash;
+  std::size_t sketched = 0;  // strokes in the file, before the tunnel loops
+  StrokeFile file;           // as read, tunnel loops appended
+  std::vector<TunnelLoopPair> tunnels;
+  // Held on the heap: the map's segmentation points at these surfaces, so a result may be moved.
+  std::shared_ptr<const SnappedStrokes> snappedStrokes;
+  const SnappedStrokes& snapped() const { return *snappedStrokes; }
 };
 
-// Where an automatic bake writes its polycube and strokes: beside the asset, named by its stem.
-std::filesystem::path automaticPolycubePath(const std::filesystem::path& asset);
-std::filesystem::path automaticStrokesPath(const std::filesystem::path& asset);
+// One simplification of the automatic polycube tried by carrying the map to it.
+struct SimplificationTry {
+  double tolerance = 0.0;
+  MapMetrics metrics;
+  std::string missed;  // what of the bar it missed; empty when kept
+};
 
-// Runs every stage that exists, then writes the asset (and the report) atomically.
-// Throws InputError for bad input; on any error nothing is left at the output paths.
-void runBake(const BakeOptions& options);
+// The polycube the map is made on, and the one it is carried to (a simplification), if any.
+struct PolycubeStage {
+  bool automatic = false;
+  std::filesystem::path path;  // the file read, or where the automatic one is written
+  AutoPolycube autoPolycube;   // automatic only
+  Polycube mapPolycube;        // what the map is made on
+  PolycubeSurface mapSurface;
+  std::vector<SimplifiedPolycube> simplifications;  // offered, most changed first
+  std::vector<PolycubeSurface> simplifiedSurfaces;
+  std::optional<std::size_t> kept;  // into simplifications: the one the map was carried to
+  std::vector<SimplificationTry> tried;
+  std::string keptJson;  // automatic only: the polycube.json written
+  std::string keptHash;
+  const Polycube& keptPolycube() const { return kept ? simplifications[*kept].polycube : mapPolycube; }
+  const PolycubeSurface& keptSurface() const { return kept ? simplifiedSurfaces[*kept] : mapSurface; }
+};
+
+struct MorphStage {
+  MorphInput input;
+  std::string name;
+  MeshStage mesh;
+  StrokeStage strokes;
+  std::optional<PaintedSurface> painted;
+  std::optional<std::string> weightsHash;
+  PolycubeMapOptions mapOptions;
+  PolycubeMapResult map;
+  MorphTargetReport added;
+};
+
+// Where the thin parts' columns were compared against the bake without them: both maps' numbers.
+struct ThinPartComparison {
+  MapMetrics withColumns, withoutColumns;
+};
+
+struct BakeResult {
+  BakeMode mode = BakeMode::Asset;
+  MeshStage mesh;
+  PolycubeStage polycube;
+  StrokeStage strokes;
+  std::string automaticStrokesJson;  // automatic only: the strokes.json written
+  std::vector<MorphStage> morphs;
+  // The stages below are made for BakeMode::Asset only.
+  PolycubeMapOptions mapOptions;
+  std::optional<PolycubeMapResult> map;
+  std::optional<BaseFitResult> base;
+  std::optional<DisplacementStageResult> displacement;
+  std::optional<Asset> asset;
+  std::optional<ThinPartComparison> thinPartColumnsCompared;
+  std::vector<StageRecord> stages;
+  double totalSeconds = 0.0;
+  std::vector<std::string> warnings;
+
+  nlohmann::json report(const BakeSettings& settings) const;
+  // The automatic polycube.json and strokes.json to write beside the asset (automatic only).
+  std::vector<std::pair<std::filesystem::path, std::string>> generatedFiles(const BakeSettings& settings) const;
+};
+
+// Runs every stage the settings ask for, in memory: nothing is written. Throws InputError for
+// bad input (validateBakeSettings first, so bad settings fail before any work).
+BakeResult bake(const BakeSettings& settings, WarningSink& warnings);
+
+// Writes the result: the automatic polycube and strokes, the asset and the report (all or
+// none), then the extra files the settings ask for.
+void writeBakeOutputs(const BakeSettings& settings, const BakeResult& result);
+
+// bake() then writeBakeOutputs(), warnings printed to stderr as they come.
+BakeResult runBake(const BakeSettings& settings);
 
 }  // namespace cubist

@@ -2,6 +2,8 @@
 // Steps 3-6 of the bake as one call: segmentation, patch maps, global smoothing, metrics.
 #include <filesystem>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "cubist/baker/map/grid_surface.h"
 #include "cubist/baker/map/patch_maps.h"
@@ -15,6 +17,7 @@
 #include "cubist/baker/segmentation/segmentation.h"
 #include "cubist/baker/common/stage_timer.h"
 #include "cubist/baker/strokes/strokes.h"
+#include "cubist/engine/error.h"
 #include "cubist/engine/polycube.h"
 
 namespace cubist {
@@ -59,7 +62,6 @@ struct PolycubeMapOptions {
   // polycubes, far from M's shape, the closest point is better (a square ring on a round
   // torus: angle 1.15 against 1.28). Set from strokes.json's "lattice_pairing".
   bool latticeAlongNormals = false;
-  std::optional<std::filesystem::path> debugDir;  // segmentations (PLY) and S_n (OBJ) go here
 };
 
 struct PolycubeMapResult {
@@ -81,9 +83,17 @@ struct PolycubeMapResult {
   std::size_t samples = 0;
 };
 
+// Strokes that do not cut M and P alike: the message, and the two segmentations for a person
+// to look at (export/debug_output.h).
+class SegmentationMismatch : public InputError {
+public:
+  SegmentationMismatch(const std::string& message, Segmentation segments)
+      : InputError(message), segmentation(std::move(segments)) {}
+  Segmentation segmentation;
+};
+
 // `snapped` holds M and the refined P with the strokes on them (possibly none). Throws
-// InputError when the strokes do not cut M and P alike, after writing the two segmentations
-// to options.debugDir when one is given.
+// SegmentationMismatch when the strokes do not cut M and P alike.
 // `timer`, when given, records the sub-stages.
 PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube& polycube,
                                    const PolycubeSurface& surface, const PolycubeMapOptions& options,
@@ -95,10 +105,6 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
 PolycubeMapResult carryPolycubeMap(const PolycubeMapResult& made, const SnappedStrokes& snapped, const Polycube& from,
                                    const Polycube& to, const PolycubeSurface& toSurface,
                                    const PolycubeMapOptions& options, StageTimer* timer = nullptr);
-
-// S_n on M as grid-sn.obj and grid-sn.cubist (quads by patch) in `dir`, as buildPolycubeMap
-// writes them with a debug folder; for a carried map, which does not write them itself.
-void writeDebugGrid(const std::filesystem::path& dir, const PolycubeMapResult& map, const SnappedStrokes& snapped);
 
 // The map's first stage alone: M and P cut by the strokes (and the lattice samples where the
 // options ask for them, or where there are no sketched strokes). Its `inconsistency` says

@@ -34,19 +34,19 @@ struct AutoPolycubeOptions {
   // Mesh vertices with no filled cell within this many cells are joined to the body by a run
   // of cells along M (thin parts such as legs; see connectThinParts); 0: none joined.
   int thinPartReach = 2;
-  // Give a thin part that hangs less than a cell from the body, far from it along M (the cow's
-  // tail beside its rump), a column of its own one cell out and a stroke around it
+  // Give a thin part that hangs less than a cell from the body, far from it along M (a tail
+  // lying along a flank), a column of its own one cell out and a stroke around it
   // (glued_parts.h), where that keeps the polycube valid and of the mesh's genus.
   bool separateGluedParts = true;
   // Cells that M crosses near their centre (their fraction inside M within this of one half)
   // may take whichever state leaves fewer irregular lattice vertices (voxel_simplify.h); 0: the
   // voxelisation as it is. The map is made on the voxelisation as it is and carried to the
   // simplified polycube (map_carry.h), for a map made on the simplified polycube from scratch is
-  // a new draw (the zero-input knight folds 146 times when only polycube.json's cell order is
-  // changed). `simplifyTries` simplifications are offered, each with half the tolerance of the
+  // a new draw (a change to polycube.json's cell order alone can turn a clean map into one
+  // with many folds). `simplifyTries` simplifications are offered, each with half the tolerance of the
   // one before, for cubist-bake to keep the first whose carried map meets its bar.
   double simplifyTolerance = 0.25;
-  int simplifyTries = 4;  // the cow keeps only the fourth (0.03125: 3 cells, angle 1.146)
+  int simplifyTries = 4;  // the last at 1/32, which changes only a few cells
 };
 
 // A simplification of the automatic polycube: `polycube` names the cells it changed

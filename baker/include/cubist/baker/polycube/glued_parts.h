@@ -1,6 +1,6 @@
 #pragma once
-// A thin part of M that hangs less than a cell from the body (the zero-input cow's tail along
-// its rump) leaves no empty cell between the two: the body's cube faces there lie beside two
+// A thin part of M that hangs less than a cell from the body (a tail lying along a flank)
+// leaves no empty cell between the two: the body's cube faces there lie beside two
 // sheets of M that are near in space but far apart along M, and the map can give each face to
 // only one of them, so the part is left uncovered. Such a part is found from the body's faces
 // whose empty cell beside them (or whose own cell, before the sheet M first crosses from its
@@ -27,9 +27,9 @@ struct GluedPartOptions {
   // A vertex in the cell beside a body face lies on another sheet when M's edge paths to it from
   // where the body's surface crosses the face's axis are longer than this many cells.
   double farAlongM = 4.0;
-  // Runs of such cells shorter than this along the body are left to the map. Two finds the
-  // cow's tail at 490 squares; the zero-input knight's runs of two have no closed cross-section
-  // of M inside them, so they get no column.
+  // Runs of such cells shorter than this along the body are left to the map. Two is short
+  // enough to find a thin part at about the default square count; a run with no closed
+  // cross-section of M inside it gets no column, so a low value adds no false parts.
   int minRun = 2;
   int maxLoopVertices = 64;  // a part whose cross-section has more of M's vertices is no thin part
 };

@@ -1,5 +1,6 @@
 #pragma once
-// Strokes S (DESIGN.md, "strokes.json"): paired sketches on the mesh M and the polycube P.
+// Strokes S (docs/design/pipeline.md, "strokes.json"): paired sketches on the mesh M and the
+// polycube P.
 // Each point snaps to its surface and consecutive points are joined by shortest paths, so the
 // strokes become vertex paths on M and on a refined P; strokes that cross are split there.
 //
@@ -44,16 +45,18 @@ struct StrokeFile {
   std::vector<StrokeSpec> strokes;
   // Optional "lattice_pairing": "closest" (the default) or "normal": how the polycube's lattice
   // vertices are paired with M where they serve as samples (PolycubeMapOptions::
-  // latticeAlongNormals). Automatic bakes write "normal"; an addition to DESIGN.md's contract.
+  // latticeAlongNormals). Automatic bakes write "normal"; an addition to
+  // docs/design/pipeline.md's contract.
   bool latticeAlongNormals = false;
   // Optional "lattice_samples": true adds the lattice vertices, paired that way, as samples beside
   // the strokes (cubist-bake --lattice-samples), where a file's strokes pin a few features and
   // the lattice the rest; without strokes they are the samples anyway. An addition to
-  // DESIGN.md's contract.
+  // docs/design/pipeline.md's contract.
   bool latticeSamples = false;
   // Optional "relax": true asks the bake to relax phi toward an isometry (cubist-bake --relax;
   // --no-relax overrides it). Automatic bakes write true: their polycube lies within a cell of
-  // M, so there is nothing for the relaxation to slide off. An addition to DESIGN.md's contract.
+  // M, so there is nothing for the relaxation to slide off. An addition to
+  // docs/design/pipeline.md's contract.
   bool relax = false;
   // Optional "relax_conformal": 0..1, how far that relaxation gives up area for angles
   // (RelaxationOptions::conformalBlend; cubist-bake --relax-conformal overrides it).
@@ -63,7 +66,7 @@ struct StrokeFile {
   bool relaxInjective = false;
   // Optional "stretch": N asks for N stretch-minimising reweightings of the patch maps' discs
   // (cubist-bake --stretch, which overrides it): strokes placed for a stretched map carry the
-  // setting they were placed for. An addition to DESIGN.md's contract.
+  // setting they were placed for. An addition to docs/design/pipeline.md's contract.
   std::optional<int> stretch;
 };
 

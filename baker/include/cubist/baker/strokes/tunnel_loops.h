@@ -1,5 +1,5 @@
 #pragma once
-// Tunnel loops for meshes of genus g > 0 (paper 3.2.1, DESIGN.md step 2).
+// Tunnel loops for meshes of genus g > 0 (paper 3.2.1, docs/design/pipeline.md step 2).
 //
 // Two control points give a harmonic field f on each surface (cotangent Laplacian, f = 0 at
 // the first point and 1 at the second). Its level sets are cut at K levels; each level is a

@@ -1,10 +1,10 @@
 #pragma once
 // Carrying a map made on one polycube to another on the same lattice (beyond the paper). The
 // automatic polycube's simplification changes a few cells, but a map made on the simplified
-// polycube from scratch is a new draw (README: zero-input bakes), so the map is made on the
-// polycube as voxelised and carried over: grid vertices the two surfaces share keep their
-// images, and the squares only the target has are filled harmonically from their border and
-// projected onto M. The untangling then mends what the filling folded.
+// polycube from scratch is a new draw (docs/benchmarks.md: zero-input bakes), so the map is
+// made on the polycube as voxelised and carried over: grid vertices the two surfaces share
+// keep their images, and the squares only the target has are filled harmonically from their
+// border and projected onto M. The untangling then mends what the filling folded.
 #include <cstddef>
 #include <cstdint>
 #include <vector>

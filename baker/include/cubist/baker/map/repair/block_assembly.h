@@ -1,10 +1,9 @@
 #pragma once
 // Internal to the relaxation: a sparse system whose pattern is fixed (the 6 x 6 blocks of the
 // grid triangles' two tangent unknowns per corner, and the diagonal), filled each iteration by
-// adding into the values in place. Rebuilding it from triplets each Gauss-Newton iteration
-// took twice as long as the solve on the armadillo's S_3 (2.9 s against 1.5 s over 20
-// iterations; 0.8 s this way, the blocks computed in parallel); the sums here are taken in the
-// order the triplets were, so the values are the same to the bit.
+// adding into the values in place, for rebuilding it from triplets each Gauss-Newton
+// iteration costs more than the solve (and here the blocks are computed in parallel); the
+// sums here are taken in the order the triplets were, so the values are the same to the bit.
 #include <array>
 #include <cstdint>
 #include <vector>

@@ -17,12 +17,12 @@ namespace cubist {
 // corner of the image quad nearest to it (no two captured corners neighbours), and `rings`
 // rings around that corner follow it by projected uniform-Laplacian steps; a capture that
 // leaves more than `foldAllowance` more flipped or nearly degenerate triangles there than
-// before is undone (the untangling undoes a few: a stricter test refused the knight's and the
-// armadillo's largest gaps). `passes`
-// times, each measuring again. The captured corners are then held by the untangling. Where
-// more than `maxUncoveredShare` of the samples are far, a part of M is missing from the
-// polycube (the automatic cow's legs: 17%) rather than a tip passed by, and nothing is
-// captured (there the captures left 38 folds against none).
+// before is undone (an allowance, for the untangling undoes a few: a stricter test refuses
+// the largest gaps, which most need capturing). `passes` times, each measuring again. The
+// captured corners are then held by the untangling. Where more than `maxUncoveredShare` of
+// the samples are far, a part of M is missing from the polycube (a limb thinner than its
+// cells) rather than a tip passed by, and nothing is captured (captures pulling the grid
+// toward a missing part leave folds).
 struct CaptureOptions {
   double threshold = 0.003;
   int passes = 3;
@@ -37,8 +37,9 @@ struct CaptureOptions {
   std::size_t fewSamples = 64;
   // The other way, S_n -> M: a centroid or edge midpoint of an image quad farther than this
   // from M pulls the quad's nearest corner not held onto M's point nearest to it (quads
-  // stretched over the gaps between the zero-input armadillo's claws: 0.0066 -> 0.0056).
-  // Higher than `threshold`, for those quads are long: at 0.003 the armadillo kept 36 folds.
+  // stretched over the gaps between claws or fingers).
+  // Higher than `threshold`, for those quads are long: a lower one pulls so many corners
+  // that folds are left.
   // 0 measures nothing.
   double imageThreshold = 0.005;
 };

@@ -11,15 +11,16 @@
 namespace cubist {
 
 // Beyond the paper: each fold the metrics' test still counts after the untangling (and the
-// untangling on M, below) is laid out again in a chart of M around it. M's triangles within a few rings of those under
-// the fold (as many as still make a disc) get the patch maps' harmonic map to the unit disc;
-// the grid vertices connected to the fold within a circle of that chart around it (captured
-// ones excepted) get Tutte's embedding there, their other neighbours held, and are carried
-// back onto M through the chart; the untangling then takes what crosses a sharp crease against
-// M's normals. Kept, at the first circle that works, if fewer grid triangles are flipped by the
-// metrics' test and no more are turned over on M (unfoldedFlips). The zero-input knight's last
-// fold sat at a saddle whose angles sum to 484 degrees, where the grid was folded on M in 19-22
-// triangles around it, most of which the metrics' test passes.
+// untangling on M, below) is laid out again in a chart of M around it. M's triangles within a
+// few rings of those under the fold (as many as still make a disc) get the patch maps'
+// harmonic map to the unit disc; the grid vertices connected to the fold within a circle of
+// that chart around it (captured ones excepted) get Tutte's embedding there, their other
+// neighbours held, and are carried back onto M through the chart; the untangling then takes
+// what crosses a sharp crease against M's normals. Kept, at the first circle that works, if
+// fewer grid triangles are flipped by the metrics' test and no more are turned over on M
+// (unfoldedFlips). A chart, for a fold the untangling leaves can sit at a saddle of M (angles
+// summing well over 360 degrees), where the grid is folded on M in a whole ring of triangles
+// around it, most of which the metrics' test passes.
 struct ChartRepairOptions {
   std::vector<double> radii = {0.1, 0.2, 0.35, 0.5, 0.7};  // of the way from the fold to the chart's edge
   int chartRings = 3;                // rings of M's triangles around the fold's, at most once a disc

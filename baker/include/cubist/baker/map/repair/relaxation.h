@@ -19,10 +19,10 @@ class SurfaceQuery;
 struct RelaxationOptions {
   // The pipeline relaxes on the finest S_k with at most coarseVertexBudget grid vertices
   // (about squares x 4^k; k >= 1), then on finerLevels more, and carries phi on to S_n, where
-  // the paper's smoothing cleans up after the carrying. A Gauss-Newton step costs about a
-  // second per 50k grid vertices on 2 cores. A budget rather than a fixed level: S_3 of
-  // spot's 600 squares (38k vertices) took 12 s and S_2 / S_3 2.7 s, with lower distortion
-  // and distance; 200-square polycubes keep S_3 / S_4.
+  // the paper's smoothing cleans up after the carrying. A budget rather than a fixed level,
+  // for a Gauss-Newton step's cost grows with the grid: on a polycube of many squares a coarser
+  // level and a finer one after it cost far less than the finer level alone and reach lower
+  // distortion and distance, while a polycube of few squares can start finer.
   int coarseVertexBudget = 16000;
   int finerLevels = 1;
   int maxIterations = 40;   // on the coarse level
@@ -43,14 +43,13 @@ struct RelaxationOptions {
   double patchScaleBlend = 0.0;
   // How far the target gives up area for angles: 0 an isometry (ARAP); 1 the similarity nearest
   // to each triangle's Jacobian (as-similar-as-possible: a conformal map, any scale); between,
-  // that similarity's scale blended toward the isometry's. Stanford bunny, content strokes:
-  // 0 -> angle 1.064, area 1.054; 0.7 -> 1.041, 1.117; 1 -> 1.036, 1.243 and the grid slides.
+  // that similarity's scale blended toward the isometry's. Raising it lowers angle distortion
+  // and raises area distortion; at 1 nothing holds the scale and the grid slides over M.
   double conformalBlend = 0.0;
   // Coverage springs: every mesh vertex farther than coverageThreshold mean grid edges from
   // phi's image pulls the closest point of that image toward it (stiffness relative to a grid
   // vertex's), found again each iteration, so the relaxation cannot leave a thin part
-  // uncovered. 0 turns them off. Relaxed Hausdorff distance without -> with: spot 0.046 ->
-  // 0.0022, bunny-small 0.0062 -> 0.0040, the armadillo 0.032 -> 0.0054 (but folds).
+  // uncovered. 0 turns them off.
   double coverageStiffness = 10.0;
   double coverageThreshold = 0.5;
   // Injective: every grid triangle that faces along M at an iteration's start (and whose
@@ -58,28 +57,27 @@ struct RelaxationOptions {
   // energy instead of the target above: the symmetric Dirichlet energy (|J|^2 + |J^-1|^2)
   // blended by conformalBlend with the angle distortion, both infinite as the triangle
   // degenerates, minimised through SLIM's reweighted proxy; a step is halved until none of them
-  // folds. Folded triangles keep the target above until they unfold. Stanford bunny, content
-  // strokes at blend 0.8: angle 1.035 / area 1.117 (1.032 / 1.116 with withBarrier()'s
-  // carrying) against 1.045 / 1.098 at 0.6 without (whose blend 1 stops at 1.036 / 1.243).
-  // The threshold: at 0.1 the automatic cow's relaxation crushed some excluded triangles
-  // (area 6.4, 163 folds); at 0.02 it did not (1.12, 0 folds).
+  // folds. Folded triangles keep the target above until they unfold. With the barrier a high
+  // conformalBlend reaches nearly the angles of a conformal target without the grid sliding.
+  // The threshold is low, for the triangles it leaves out have only the target above to hold
+  // them, and a higher one lets the relaxation crush and fold some of them.
   bool injective = false;
   double barrierMinSingular = 0.02;
   bool carryThroughPatches = false;
   // Each Gauss-Newton step is solved by conjugate gradients from zero. A sparse Cholesky
-  // factorisation gave the same maps on the content models at four times the cost (0.17 s a
-  // factorisation at 25k unknowns, one per refused step too); on the finer levels phi is
-  // already right at large scales, so the step is mostly local.
+  // factorisation gives the same maps at several times the cost (one factorisation per
+  // refused step too); on the finer levels phi is already right at large scales, so the step
+  // is mostly local.
   int cgIterations = 300;
   double cgTolerance = 1e-4;
 };
 // `options` with the barrier, the way cubist-bake --relax-injective relaxes: phi carried onto
 // the finer level through the patch maps and relaxed there for 20 iterations, each step's
-// solve cut at 50 conjugate-gradient iterations. The armadillo's S_3 (from its relaxed S_2):
-// by closest points 21 folds and Hausdorff 0.0075 after 5 iterations, so its S_5 kept 8 folds
-// at 0.0066; through the patch maps 406 folds and 0.0037, after 20 iterations 6, and its S_5
-// none at 0.0048. (With the solve cut at 100 or 300, 1 fold at 0.0054; with 10 or 40
-// iterations and 300, 6 folds at 0.0065 and 3 at 0.0055: the folds left are few, not stable.)
+// solve cut at 50 conjugate-gradient iterations. Carried by closest points, phi loses some of
+// its coverage of thin parts and keeps folds that the finer levels do not undo; through the
+// patch maps it keeps that coverage and brings back many more folds, but ones the barrier's
+// iterations undo. (Other cuts and iteration counts leave a few folds as well, varying
+// without a trend: the folds left are few, not stable.)
 RelaxationOptions withBarrier(RelaxationOptions options);
 struct RelaxationResult {
   int iterations = 0;

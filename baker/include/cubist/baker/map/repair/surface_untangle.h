@@ -15,11 +15,9 @@ namespace cubist {
 // most of which the metrics' test passes, opened by the untangling's vertex moves judged by
 // both tests; the folds that leaves for the metrics' test (a triangle opened on M can face
 // away from M's normals across a crease) untangled again; kept if fewer triangles are flipped
-// by either test than before and no more by the metrics' test (zero-input, 5 levels: the cow
-// 30 -> 0 and both armadillos 1 -> 0, their other metrics the same). Where that raises the
+// by either test than before and no more by the metrics' test. Where that raises the
 // metrics' count, its folds are first laid out again in charts of M (repairFoldsInCharts,
-// given `charts`): the knight's 160 -> 12 turned over on M, its count by the metrics' test
-// 1 -> 2 -> 0.
+// given `charts`), which can bring that count back down.
 struct SurfaceUntangleResult {
   std::size_t before = 0, after = 0;  // flipped by either test
   bool kept = false;

@@ -20,9 +20,8 @@ namespace cubist {
 // fewer); few rounds, because wide regions of strong smoothing slide the grid off small features.
 struct UntangleOptions {
   // A map with more folds than this is left as it is (UntangleResult::skipped): the untangling
-  // repairs local tangles, a few hundred at most in every content and zero-input bake, and its
-  // cost grows with them (the Stanford bunny's 800-square polycube with only its two ear loops:
-  // 20,869 folds on S_3, 8 s a pass, then 42,000 on S_5, minutes each).
+  // repairs local tangles, a few hundred at most in a usable map, and its cost grows with them
+  // (a polycube and strokes that fit M badly can leave tens of thousands, at minutes a pass).
   std::size_t maxFolds = 3000;
   int maxRounds = 4;
   int firstRings = 2;
@@ -34,9 +33,9 @@ struct UntangleOptions {
   int energyRounds = 3;
   int energyRings = 2;
   // A round whose region has more grid vertices than this is not run: the energy is for local
-  // tangles (every content and zero-input bake's region has under 600), and it costs up to
-  // 200 x 20 Gauss-Seidel sweeps of the region (the Stanford bunny's 800-square polycube with
-  // only its two ear loops: 5,188 folds, a region of 15,888, over 12 minutes without an end).
+  // tangles (a usable map's regions stay well under this), and it costs up to 200 x 20
+  // Gauss-Seidel sweeps of the region (a region of many thousands of vertices runs for many
+  // minutes without an end).
   std::size_t energyMaxRegion = 2000;
   // All of that again from where it left off, while each pass leaves fewer folds.
   int passes = 2;

@@ -1,0 +1,31 @@
+#pragma once
+// The bake's inputs loaded and checked: meshes, strokes (from a file, made, or none), morph
+// targets; and the map options they and the settings give.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "cubist/baker/pipeline/bake.h"
+
+namespace cubist {
+
+std::string textHash(const std::string& bytes);  // "xxh3:" and 16 hex digits
+std::string contentHash(const std::filesystem::path& path);
+
+MeshStage loadMeshStage(const BakeSettings& settings, const std::filesystem::path& path);
+
+// Strokes from a file (or none), or the automatic ones (`generated` holds their text).
+struct StrokeSource {
+  std::optional<std::filesystem::path> path;
+  const std::string* generated = nullptr;
+};
+StrokeStage loadStrokeStage(const BakeSettings& settings, const StrokeSource& source, const TriangleMesh& mesh,
+                            const TriangleMesh& polycubeTriangles, int genus, const Polycube& polycube);
+
+// A morph target's mesh, strokes and painted weights, checked against the first mesh's polycube.
+MorphStage loadMorphStage(const BakeSettings& settings, const MorphInput& input, const PolycubeStage& polycube,
+                          const TriangleMesh& polycubeTriangles);
+
+PolycubeMapOptions mapOptionsFor(const BakeSettings& settings, const StrokeFile& strokes);
+
+}  // namespace cubist

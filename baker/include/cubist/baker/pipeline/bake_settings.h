@@ -1,0 +1,100 @@
+#pragma once
+// Everything a bake is asked to do, resolved once into typed values (the command line, a test
+// or a tool fills it in); validateBakeSettings checks it before any work starts.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cubist {
+
+// A further mesh of the same polycube, baked as a morph target (docs/design/pipeline.md,
+// "morph-target blending"): its own polycube map phi_i (same polycube, same levels), and the
+// vector displacement B_i = phi_i - p on the FIRST mesh's S_0 and tiles. Named by the file's stem.
+struct MorphInput {
+  std::filesystem::path meshPath;
+  std::optional<std::filesystem::path> strokesPath;
+  // The target's per-texel weights, painted as vertex colours over a copy of its mesh
+  // (mesh_input.h, loadPaintedSurface).
+  std::optional<std::filesystem::path> weightsPath;
+};
+
+// What a bake writes: the asset (and report), or only the checked inputs' report, or only the
+// automatic polycube.json and strokes.json.
+enum class BakeMode { Asset, CheckInputs, PolycubeOnly };
+
+enum class PolycubeAlignment { World, PrincipalAxes };  // the automatic polycube's cell axes
+
+enum class DisplacementKind { Vector, AlongNormal };  // RGB16F offsets, or R16F along the ACC normal
+
+// A simplified automatic polycube is kept only where the map carried to it is flip-free and
+// within these (the zero-input numbers): fewer corners should never cost the map the
+// voxelisation has. Not on the command line; library callers may change it.
+struct SimplifiedMapBar {
+  double maxAngle = 1.15, maxArea = 1.25;
+  double maxHausdorff = 0.006;  // of M's bounding-box diagonal
+};
+
+// Without a polycube: how the automatic one is made (auto_polycube.h).
+struct AutomaticPolycubeSettings {
+  int baseFaces = 500;  // about this many polycube squares
+  PolycubeAlignment alignment = PolycubeAlignment::World;
+  bool simplify = true;  // cells near half full may change toward fewer corners (voxel_simplify.h)
+  // Developer switches (--help-all): ablations, not settings a model should need.
+  bool thinPartColumns = true;    // thin parts beside the body get columns of their own
+  double simplifyTolerance = 0.25;  // AutoPolycubeOptions::simplifyTolerance
+  SimplifiedMapBar simplifiedMapBar;
+};
+
+// The map's beyond-the-paper steps, each on by default; off only to measure what it does.
+struct MapAblations {
+  bool relax = true;
+  bool capture = true;
+  bool chartRepair = true;
+};
+
+// Files written beside the asset for a person to look at; they never change the asset.
+struct ExtraOutputs {
+  std::optional<std::filesystem::path> debugDir;        // M, P, strokes, segmentations, S_n
+  std::optional<std::filesystem::path> exportGrid;      // S_n on M as a quad OBJ
+  std::optional<std::filesystem::path> exportBase;      // S_0 as a quad OBJ
+  std::optional<std::filesystem::path> exportDense;     // reconstructed surface (.obj, .gltf)
+  std::optional<std::filesystem::path> exportTextures;  // folder for the EXR texture arrays
+  bool any() const { return debugDir || exportGrid || exportBase || exportDense || exportTextures; }
+};
+
+struct BakeSettings {
+  std::filesystem::path meshPath;
+  std::optional<std::filesystem::path> polycubePath;  // none: an automatic polycube (and strokes)
+  std::optional<std::filesystem::path> strokesPath;
+  std::vector<MorphInput> morphTargets;  // after the first mesh, in order
+  BakeMode mode = BakeMode::Asset;
+  std::filesystem::path outputPath;  // may be empty with BakeMode::CheckInputs
+  std::optional<std::filesystem::path> reportPath;
+  bool fillHoles = false;
+  bool largestComponent = false;
+  double snapToleranceFraction = 0.02;  // of the mesh's bounding-box diagonal
+  int levels = 5;                       // S_n: 2^levels grid quads along each base quad's side
+  std::optional<int> tileSize;          // displacement tile resolution; none: 2^levels
+  DisplacementKind displacement = DisplacementKind::Vector;
+  AutomaticPolycubeSettings automatic;
+  MapAblations ablations;
+  ExtraOutputs extras;
+  bool showProgress = false;  // one line per stage on stderr
+};
+
+inline constexpr int kMaxLevels = 7;
+inline constexpr int kMaxTileSize = 1024;
+
+// Throws InputError, naming the flag or file and what to do, for any value the bake would
+// refuse later: so a bad setting fails before any work starts.
+void validateBakeSettings(const BakeSettings& settings);
+
+// Where an automatic bake writes its polycube and strokes: beside the asset, named by its stem.
+std::filesystem::path automaticPolycubePath(const std::filesystem::path& asset);
+std::filesystem::path automaticStrokesPath(const std::filesystem::path& asset);
+
+// A morph target is named by its mesh file's stem.
+std::string morphTargetName(const MorphInput& input);
+
+}  // namespace cubist
