@@ -6,14 +6,11 @@
 #include <glm/geometric.hpp>
 
 #include "cubist/engine/error.h"
+#include "cubist/baker/common/edge_key.h"
 
 namespace cubist {
 namespace {
 
-uint64_t pairKey(uint32_t a, uint32_t b) {
-  if (a > b) std::swap(a, b);
-  return (uint64_t{a} << 32) | b;
-}
 
 }  // namespace
 
@@ -24,7 +21,7 @@ SurfaceGraph::SurfaceGraph(const TriangleMesh& mesh) {
   for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
     for (int c = 0; c < 3; ++c) {
       const uint32_t a = mesh.triangles[t][(c + 1) % 3], b = mesh.triangles[t][(c + 2) % 3];
-      auto [it, inserted] = edgeOfPair_.try_emplace(pairKey(a, b), uint32_t(edges_.size()));
+      auto [it, inserted] = edgeOfPair_.try_emplace(detail::undirectedEdgeKey(a, b), uint32_t(edges_.size()));
       if (inserted) {
         edges_.push_back({std::min(a, b), std::max(a, b)});
         edgeTriangles_.push_back({t, kNone});
@@ -56,7 +53,7 @@ SurfaceGraph::SurfaceGraph(const TriangleMesh& mesh) {
 }
 
 uint32_t SurfaceGraph::findEdge(uint32_t a, uint32_t b) const {
-  const auto it = edgeOfPair_.find(pairKey(a, b));
+  const auto it = edgeOfPair_.find(detail::undirectedEdgeKey(a, b));
   return it == edgeOfPair_.end() ? kNone : it->second;
 }
 

@@ -1,5 +1,6 @@
 // Dense surface reconstruction, welding, OBJ / glTF export (dense_export.h).
 #include "cubist/baker/export/dense_export.h"
+#include "cubist/baker/common/edge_key.h"
 #include "cubist/baker/common/obj_writer.h"
 
 #include <algorithm>
@@ -125,7 +126,7 @@ DenseSurface reconstructDenseSurface(const Asset& asset, const AccPatches& patch
   for (const auto& q : dense.mesh.quads)
     for (int k = 0; k < 4; ++k) {
       const uint32_t a = q[std::size_t(k)], b = q[std::size_t((k + 1) % 4)];
-      edges.push_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b));
+      edges.push_back(detail::undirectedEdgeKey(a, b));
     }
   std::sort(edges.begin(), edges.end());
   for (std::size_t run = 0; run < edges.size();) {

@@ -21,12 +21,14 @@
 
 #include "cubist/engine/error.h"
 #include "cubist/baker/input/mesh_checks.h"
+#include "cubist/baker/common/dirichlet_system.h"
+#include "cubist/baker/common/edge_key.h"
 
 namespace cubist {
 
 namespace {
 
-using mesh_checks::edgeKey;
+using detail::undirectedEdgeKey;
 using Triangle = std::array<uint32_t, 3>;
 constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
 
@@ -105,7 +107,7 @@ std::vector<Triangle> triangulateHole(const std::vector<glm::dvec3>& positions, 
   std::vector<uint8_t> chordTaken(n * n, 0);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t k = i + 2; k < n; ++k)
-      if (!(i == 0 && k == n - 1)) chordTaken[at(i, k)] = meshEdges.count(edgeKey(v[i], v[k])) ? 1 : 0;
+      if (!(i == 0 && k == n - 1)) chordTaken[at(i, k)] = meshEdges.count(undirectedEdgeKey(v[i], v[k])) ? 1 : 0;
 
   std::vector<Weight> weight(n * n);
   std::vector<uint32_t> split(n * n, kNone);
@@ -167,7 +169,7 @@ void relaxPatch(const std::vector<glm::dvec3>& positions, std::vector<Triangle>&
   std::unordered_map<uint64_t, std::array<uint32_t, 2>> faces;
   for (uint32_t t = 0; t < patch.size(); ++t)
     for (int c = 0; c < 3; ++c) {
-      auto [it, fresh] = faces.try_emplace(edgeKey(patch[t][c], patch[t][(c + 1) % 3]), std::array{t, kNone});
+      auto [it, fresh] = faces.try_emplace(undirectedEdgeKey(patch[t][c], patch[t][(c + 1) % 3]), std::array{t, kNone});
       if (!fresh) it->second[1] = t;
     }
   auto replace = [&](uint64_t key, uint32_t from, uint32_t to) {
@@ -180,22 +182,22 @@ void relaxPatch(const std::vector<glm::dvec3>& positions, std::vector<Triangle>&
     for (uint32_t t = 0; t < patch.size(); ++t) {
       for (int c = 0; c < 3; ++c) {
         const uint32_t a = patch[t][c], b = patch[t][(c + 1) % 3], x = patch[t][(c + 2) % 3];
-        const auto& pair = faces.at(edgeKey(a, b));
+        const auto& pair = faces.at(undirectedEdgeKey(a, b));
         const uint32_t u = pair[0] == t ? pair[1] : pair[0];
         if (u == kNone) continue;
         const Triangle& other = patch[u];
         const uint32_t y = other[0] != a && other[0] != b ? other[0] : (other[1] != a && other[1] != b ? other[1] : other[2]);
         const glm::dvec3 &pa = positions[a], &pb = positions[b], &px = positions[x], &py = positions[y];
         if (angleAt(px, pa, pb) + angleAt(py, pa, pb) <= std::numbers::pi + 1e-9) continue;
-        const uint64_t diagonal = edgeKey(x, y);
+        const uint64_t diagonal = undirectedEdgeKey(x, y);
         if (faces.count(diagonal) || meshEdges.count(diagonal)) continue;
         if (glm::dot(unitNormal(px, pa, py), unitNormal(py, pb, px)) <= 0.0) continue;  // would fold
-        faces.erase(edgeKey(a, b));
+        faces.erase(undirectedEdgeKey(a, b));
         patch[t] = {x, a, y};
         patch[u] = {y, b, x};
         faces[diagonal] = {t, u};
-        replace(edgeKey(a, y), u, t);
-        replace(edgeKey(b, x), t, u);
+        replace(undirectedEdgeKey(a, y), u, t);
+        replace(undirectedEdgeKey(b, x), t, u);
         flipped = true;
         break;  // triangle t changed; its edges are looked at again next sweep
       }
@@ -283,27 +285,18 @@ void fairNewVertices(TriangleMesh& mesh, std::size_t firstNewVertex) {
     const uint32_t v = global[static_cast<std::size_t>(l)];
     return v >= firstNewVertex ? static_cast<Eigen::Index>(v - firstNewVertex) : -1;
   };
-  std::vector<Eigen::Triplet<double>> system;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(freeCount, 3);
+  detail::DirichletSystem system(freeCount, 3);
   for (Eigen::Index row = 0; row < n; ++row) {
     const Eigen::Index r = freeIndex(row);
     if (r < 0) continue;
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(bilaplacian, row); it; ++it) {
-      const Eigen::Index c = freeIndex(it.col());
-      if (c >= 0) {
-        system.emplace_back(r, c, it.value());
-      } else {
-        const glm::dvec3& x = mesh.positions[global[static_cast<std::size_t>(it.col())]];
-        rhs.row(r) -= it.value() * Eigen::RowVector3d(x.x, x.y, x.z);
-      }
-    }
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(bilaplacian, row); it; ++it)
+      system.add(r, freeIndex(it.col()), it.value(),
+                 [&] { return mesh.positions[global[static_cast<std::size_t>(it.col())]]; });
   }
-  Eigen::SparseMatrix<double> matrix(freeCount, freeCount);
-  matrix.setFromTriplets(system.begin(), system.end());
   Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
-  solver.compute(matrix);
+  solver.compute(system.matrix());
   if (solver.info() != Eigen::Success) return;  // keep the refined, unfaired patch: still valid
-  const Eigen::MatrixXd x = solver.solve(rhs);
+  const Eigen::MatrixXd x = solver.solve(system.rhs());
   if (solver.info() != Eigen::Success || !x.allFinite()) return;
   for (Eigen::Index i = 0; i < freeCount; ++i)
     mesh.positions[firstNewVertex + static_cast<std::size_t>(i)] = {x(i, 0), x(i, 1), x(i, 2)};
@@ -333,7 +326,7 @@ HoleFillingResult fillHoles(TriangleMesh& mesh, const HoleFillingOptions& option
   for (const Triangle& t : mesh.triangles)
     for (int c = 0; c < 3; ++c) {
       const uint32_t a = t[c], b = t[(c + 1) % 3];
-      meshEdges.insert(edgeKey(a, b));
+      meshEdges.insert(undirectedEdgeKey(a, b));
       if (!onHole[a] && !onHole[b]) continue;
       const double length = glm::length(mesh.positions[a] - mesh.positions[b]);
       for (uint32_t v : {a, b}) {
@@ -361,7 +354,7 @@ HoleFillingResult fillHoles(TriangleMesh& mesh, const HoleFillingOptions& option
     }
     if (options.refine) refinePatch(mesh.positions, sigma, patch, meshEdges, options);
     for (const Triangle& t : patch)
-      for (int c = 0; c < 3; ++c) meshEdges.insert(edgeKey(t[c], t[(c + 1) % 3]));
+      for (int c = 0; c < 3; ++c) meshEdges.insert(undirectedEdgeKey(t[c], t[(c + 1) % 3]));
     mesh.triangles.insert(mesh.triangles.end(), patch.begin(), patch.end());
     ++result.holesFilled;
   }

@@ -13,6 +13,7 @@
 
 #include "cubist/engine/error.h"
 #include "cubist/engine/mesh.h"
+#include "cubist/baker/common/edge_key.h"
 
 namespace cubist::mesh_checks {
 
@@ -177,15 +178,11 @@ std::size_t dropUnreferencedVertices(std::vector<glm::dvec3>& positions, std::ve
   return dropped;
 }
 
-uint64_t edgeKey(uint32_t a, uint32_t b) {
-  return (uint64_t{std::min(a, b)} << 32) | uint64_t{std::max(a, b)};
-}
-
 std::vector<EdgeUse> sortedEdgeUses(const std::vector<Triangle>& triangles) {
   std::vector<EdgeUse> uses;
   uses.reserve(triangles.size() * 3);
   for (uint32_t f = 0; f < triangles.size(); ++f)
-    for (uint32_t c = 0; c < 3; ++c) uses.push_back({edgeKey(triangles[f][c], triangles[f][(c + 1) % 3]), f, c});
+    for (uint32_t c = 0; c < 3; ++c) uses.push_back({detail::undirectedEdgeKey(triangles[f][c], triangles[f][(c + 1) % 3]), f, c});
   std::sort(uses.begin(), uses.end(), [](const EdgeUse& a, const EdgeUse& b) {
     return a.key < b.key || (a.key == b.key && a.face < b.face);
   });

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "cubist/engine/error.h"
+#include "cubist/baker/common/dirichlet_system.h"
 
 namespace cubist {
 namespace {
@@ -141,26 +142,16 @@ std::vector<glm::dvec2> harmonicDiscMap(const std::vector<glm::dvec3>& positions
   Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
   bool analysed = false;
   const auto solve = [&] {
-    std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(edges.size() * 2);
-    Eigen::VectorXd rhsU = Eigen::VectorXd::Zero(count), rhsV = Eigen::VectorXd::Zero(count);
-    for (const WeightedEdge& e : edges) {
-      const double w = e.weight * factor[e.other];
-      entries.emplace_back(e.row, e.row, w);
-      if (unknown[e.other] >= 0) {
-        entries.emplace_back(e.row, unknown[e.other], -w);
-      } else {
-        rhsU[e.row] += w * uv[e.other].x;
-        rhsV[e.row] += w * uv[e.other].y;
-      }
-    }
-    Eigen::SparseMatrix<double> system(count, count);
-    system.setFromTriplets(entries.begin(), entries.end());
+    detail::DirichletSystem dirichlet(count, 2);
+    dirichlet.reserve(edges.size() * 2);
+    for (const WeightedEdge& e : edges)
+      dirichlet.couple(e.row, unknown[e.other], e.weight * factor[e.other], [&] { return uv[e.other]; });
+    const Eigen::SparseMatrix<double> system = dirichlet.matrix();
     if (!analysed) solver.analyzePattern(system);
     analysed = true;
     solver.factorize(system);
     CUBIST_ASSERT(solver.info() == Eigen::Success, "mean-value system of a disc is non-singular");
-    const Eigen::VectorXd u = solver.solve(rhsU), v = solver.solve(rhsV);
+    const Eigen::VectorXd u = solver.solve(dirichlet.rhs().col(0)), v = solver.solve(dirichlet.rhs().col(1));
     for (std::size_t vertex = 0; vertex < positions.size(); ++vertex)
       if (unknown[vertex] >= 0) uv[vertex] = {u[unknown[vertex]], v[unknown[vertex]]};
   };

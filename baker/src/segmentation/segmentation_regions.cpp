@@ -7,6 +7,7 @@
 #include <unordered_map>
 
 #include "cubist/baker/segmentation/segmentation_graph.h"
+#include "cubist/baker/common/edge_key.h"
 #include "cubist/baker/common/union_find.h"
 
 namespace cubist::detail {
@@ -19,12 +20,11 @@ std::vector<uint32_t> strokeRegionKeys(const TriangleMesh& surface, const std::v
   const std::size_t triangleCount = surface.triangles.size();
   // Directed stroke edge (a -> b) -> key of the side to its left.
   std::unordered_map<uint64_t, uint32_t> leftKey;
-  const auto directed = [](uint32_t a, uint32_t b) { return (uint64_t{a} << 32) | b; };
   for (uint32_t e = 0; e < strokeEdges.size(); ++e) {
     const auto& path = meshSide ? strokeEdges[e].meshPath : strokeEdges[e].polycubePath;
     for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-      leftKey[directed(path[i], path[i + 1])] = 2 * e;
-      leftKey[directed(path[i + 1], path[i])] = 2 * e + 1;
+      leftKey[detail::directedEdgeKey(path[i], path[i + 1])] = 2 * e;
+      leftKey[detail::directedEdgeKey(path[i + 1], path[i])] = 2 * e + 1;
     }
   }
 
@@ -34,16 +34,16 @@ std::vector<uint32_t> strokeRegionKeys(const TriangleMesh& surface, const std::v
   triangleOfDirected.reserve(3 * triangleCount);
   for (uint32_t t = 0; t < triangleCount; ++t)
     for (int c = 0; c < 3; ++c)
-      triangleOfDirected[directed(surface.triangles[t][c], surface.triangles[t][(c + 1) % 3])] = t;
+      triangleOfDirected[detail::directedEdgeKey(surface.triangles[t][c], surface.triangles[t][(c + 1) % 3])] = t;
   std::vector<uint32_t> regionKey(triangleCount, kNone);
   for (uint32_t t = 0; t < triangleCount; ++t)
     for (int c = 0; c < 3; ++c) {
       const uint32_t a = surface.triangles[t][c], b = surface.triangles[t][(c + 1) % 3];
-      if (const auto cut = leftKey.find(directed(a, b)); cut != leftKey.end()) {
+      if (const auto cut = leftKey.find(detail::directedEdgeKey(a, b)); cut != leftKey.end()) {
         regionKey[t] = std::min(regionKey[t], cut->second);
         continue;
       }
-      const auto other = triangleOfDirected.find(directed(b, a));
+      const auto other = triangleOfDirected.find(detail::directedEdgeKey(b, a));
       if (other != triangleOfDirected.end()) pieces.unite(t, other->second);
     }
   std::unordered_map<uint32_t, uint32_t> keyOfRoot;

@@ -9,13 +9,13 @@
 #include <glm/geometric.hpp>
 
 #include "cubist/baker/strokes/strokes.h"
+#include "cubist/baker/common/edge_key.h"
 #include "cubist/baker/common/surface_query.h"
 #include "cubist/engine/error.h"
 
 namespace cubist {
 namespace {
 
-uint64_t directedKey(uint32_t a, uint32_t b) { return (static_cast<uint64_t>(a) << 32) | b; }
 
 // A triangle mesh into which points can be inserted as vertices. Keeps, per triangle of the
 // mesh it started from, the triangles that replaced it, so a closest-point hit on the original
@@ -30,7 +30,7 @@ public:
       children_[t] = {t};
       const auto& f = mesh.triangles[t];
       for (int e = 0; e < 3; ++e) {
-        const bool fresh = halfEdges_.emplace(directedKey(f[e], f[(e + 1) % 3]), t).second;
+        const bool fresh = halfEdges_.emplace(detail::directedEdgeKey(f[e], f[(e + 1) % 3]), t).second;
         CUBIST_ASSERT(fresh, "stroke surface is not edge-manifold (the loaders check this)");
       }
     }
@@ -74,7 +74,7 @@ private:
 
   void setTriangle(uint32_t t, std::array<uint32_t, 3> f) {
     mesh_.triangles[t] = f;
-    for (int e = 0; e < 3; ++e) halfEdges_[directedKey(f[e], f[(e + 1) % 3])] = t;
+    for (int e = 0; e < 3; ++e) halfEdges_[detail::directedEdgeKey(f[e], f[(e + 1) % 3])] = t;
   }
 
   uint32_t addTriangle(uint32_t originalOf, std::array<uint32_t, 3> f) {
@@ -99,7 +99,7 @@ private:
   uint32_t splitEdge(uint32_t u, uint32_t v, const glm::dvec3& p) {
     const uint32_t m = addVertex(p);
     for (auto [from, to] : {std::pair{u, v}, std::pair{v, u}}) {
-      const auto it = halfEdges_.find(directedKey(from, to));
+      const auto it = halfEdges_.find(detail::directedEdgeKey(from, to));
       if (it == halfEdges_.end()) continue;  // a boundary edge: only one side exists
       const uint32_t t = it->second;
       halfEdges_.erase(it);
@@ -205,7 +205,7 @@ TriangleMesh refineTriangles(const TriangleMesh& mesh, int n) {
   std::unordered_map<uint64_t, uint32_t> edgeVertices;
   auto edgeVertex = [&](uint32_t a, uint32_t b, int step) {  // step-th of n-1 from a toward b
     const uint32_t lo = std::min(a, b), hi = std::max(a, b);
-    const auto [it, inserted] = edgeVertices.try_emplace(directedKey(lo, hi), static_cast<uint32_t>(out.positions.size()));
+    const auto [it, inserted] = edgeVertices.try_emplace(detail::undirectedEdgeKey(a, b), static_cast<uint32_t>(out.positions.size()));
     if (inserted)
       for (int i = 1; i < n; ++i)
         out.positions.push_back(out.positions[lo] + (out.positions[hi] - out.positions[lo]) * (double(i) / n));

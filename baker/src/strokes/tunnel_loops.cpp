@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "cubist/engine/error.h"
+#include "cubist/baker/common/dirichlet_system.h"
 
 namespace cubist {
 namespace {
@@ -29,14 +30,13 @@ std::vector<double> harmonicField(const TriangleMesh& mesh, uint32_t source, uin
   int count = 0;
   for (std::size_t v = 0; v < n; ++v)
     if (v != source && v != sink) unknown[v] = count++;
-  std::vector<Eigen::Triplet<double>> triplets;
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(count);
+  detail::DirichletSystem dirichlet(count, 1);
   const auto couple = [&](uint32_t a, uint32_t b, double w) {
     // Row a of L f = 0 with L the cotangent Laplacian (weight w between a and b).
     if (unknown[a] < 0) return;
-    triplets.emplace_back(unknown[a], unknown[a], w);
-    if (unknown[b] >= 0) triplets.emplace_back(unknown[a], unknown[b], -w);
-    else if (b == sink) rhs[unknown[a]] += w;  // f(sink) = 1, f(source) = 0
+    dirichlet.add(unknown[a], unknown[a], w);
+    if (unknown[b] >= 0) dirichlet.add(unknown[a], unknown[b], -w);
+    else if (b == sink) dirichlet.moveToRhs(unknown[a], -w, 1.0);  // f(sink) = 1, f(source) = 0
   };
   for (const auto& t : mesh.triangles)
     for (int c = 0; c < 3; ++c) {
@@ -45,11 +45,9 @@ std::vector<double> harmonicField(const TriangleMesh& mesh, uint32_t source, uin
       couple(a, b, w);
       couple(b, a, w);
     }
-  Eigen::SparseMatrix<double> system(count, count);
-  system.setFromTriplets(triplets.begin(), triplets.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(system);
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(dirichlet.matrix());
   CUBIST_ASSERT(solver.info() == Eigen::Success, "the harmonic field's system did not factor");
-  const Eigen::VectorXd x = solver.solve(rhs);
+  const Eigen::VectorXd x = solver.solve(dirichlet.rhs().col(0));
   std::vector<double> field(n);
   for (std::size_t v = 0; v < n; ++v) field[v] = unknown[v] >= 0 ? x[unknown[v]] : (v == sink ? 1.0 : 0.0);
   return field;

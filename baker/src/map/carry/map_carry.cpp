@@ -1,7 +1,6 @@
 #include "cubist/baker/map/carry/map_carry.h"
 
 #include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 #include <Eigen/SparseLU>
 
 #include <algorithm>
@@ -13,6 +12,8 @@
 #include <vector>
 
 #include "cubist/engine/error.h"
+#include "cubist/baker/common/dirichlet_system.h"
+#include "cubist/baker/common/edge_key.h"
 #include "cubist/baker/common/union_find.h"
 
 namespace cubist {
@@ -51,16 +52,15 @@ std::vector<Region> regionsAround(const GridSurface& grid, const std::vector<uin
   for (Region& region : regions) {
     // Boundary edges are met once among the region's quads, in their counter-clockwise order.
     std::unordered_map<uint64_t, int> edgeCount;
-    const auto edgeKey = [](uint32_t a, uint32_t b) { return (uint64_t(std::min(a, b)) << 32) | std::max(a, b); };
     for (uint32_t q : region.quads)
       for (int k = 0; k < 4; ++k)
-        ++edgeCount[edgeKey(grid.domain.quads[q][std::size_t(k)], grid.domain.quads[q][std::size_t((k + 1) % 4)])];
+        ++edgeCount[detail::undirectedEdgeKey(grid.domain.quads[q][std::size_t(k)], grid.domain.quads[q][std::size_t((k + 1) % 4)])];
     std::unordered_map<uint32_t, uint32_t> next;
     bool simple = true;
     for (uint32_t q : region.quads)
       for (int k = 0; k < 4; ++k) {
         const uint32_t a = grid.domain.quads[q][std::size_t(k)], b = grid.domain.quads[q][std::size_t((k + 1) % 4)];
-        if (edgeCount[edgeKey(a, b)] != 1) continue;
+        if (edgeCount[detail::undirectedEdgeKey(a, b)] != 1) continue;
         if (only[a] || only[b] || !next.emplace(a, b).second) simple = false;
       }
     if (!simple || next.empty()) continue;
@@ -95,19 +95,14 @@ std::unordered_map<uint32_t, glm::dvec2> discLayout(const GridSurface& grid, con
     for (uint32_t v : grid.domain.quads[q])
       if (!uv.count(v)) inner.try_emplace(v, int(inner.size()));
   if (inner.empty()) return uv;
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Eigen::Index(inner.size()), 2);
+  detail::DirichletSystem system(Eigen::Index(inner.size()), 2);
   // Mean-value weights of `shape`: at each quad's corner, tan(half its angle) over the length
   // of each of the corner's two edges (positive, so the layout is one to one).
   const auto add = [&](uint32_t i, uint32_t j, double weight) {
     const auto row = inner.find(i);
     if (row == inner.end()) return;
-    entries.emplace_back(row->second, row->second, weight);
-    if (const auto column = inner.find(j); column != inner.end()) {
-      entries.emplace_back(row->second, column->second, -weight);
-    } else {
-      rhs.row(row->second) += weight * Eigen::RowVector2d(uv[j].x, uv[j].y);
-    }
+    const auto column = inner.find(j);
+    system.couple(row->second, column == inner.end() ? -1 : column->second, weight, [&] { return uv[j]; });
   };
   for (uint32_t q : region.quads)
     for (int k = 0; k < 4; ++k) {
@@ -120,13 +115,10 @@ std::unordered_map<uint32_t, glm::dvec2> discLayout(const GridSurface& grid, con
       add(i, a, t / la);
       add(i, b, t / lb);
     }
-  Eigen::SparseMatrix<double> laplacian(Eigen::Index(inner.size()), Eigen::Index(inner.size()));
-  laplacian.setFromTriplets(entries.begin(), entries.end());
-  laplacian.makeCompressed();
   Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;  // mean-value weights are not symmetric
-  solver.compute(laplacian);
+  solver.compute(system.matrix());
   CUBIST_ASSERT(solver.info() == Eigen::Success, "a disc's Tutte layout is solvable");
-  const Eigen::MatrixXd x = solver.solve(rhs);
+  const Eigen::MatrixXd x = solver.solve(system.rhs());
   for (const auto& [v, row] : inner) uv[v] = {x(row, 0), x(row, 1)};
   return uv;
 }
@@ -207,27 +199,14 @@ void fillHarmonically(const SurfaceQuery& meshQuery, const PolycubeSurface& surf
   for (uint32_t v = 0; v < count; ++v)
     if (unknown[v]) index[v] = unknowns++;
   // Each edge is met once from each of its two quads, which only doubles every weight.
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 3);
-  std::vector<double> diagonal(std::size_t(unknowns), 0.0);
+  detail::DirichletSystem system(unknowns, 3);
   for (const auto& quad : grid.domain.quads)
     for (int k = 0; k < 4; ++k) {
       const uint32_t a = quad[std::size_t(k)], b = quad[std::size_t((k + 1) % 4)];
-      for (const auto& [i, j] : {std::pair{a, b}, std::pair{b, a}}) {
-        if (index[i] < 0) continue;
-        diagonal[std::size_t(index[i])] += 1.0;
-        if (index[j] >= 0) {
-          entries.emplace_back(index[i], index[j], -1.0);
-        } else {
-          const glm::dvec3& p = map.position[j];
-          rhs.row(index[i]) += Eigen::RowVector3d(p.x, p.y, p.z);
-        }
-      }
+      for (const auto& [i, j] : {std::pair{a, b}, std::pair{b, a}})
+        if (index[i] >= 0) system.couple(index[i], index[j], 1.0, [&] { return map.position[j]; });
     }
-  for (int i = 0; i < unknowns; ++i) entries.emplace_back(i, i, diagonal[std::size_t(i)]);
-  Eigen::SparseMatrix<double> laplacian(unknowns, unknowns);
-  laplacian.setFromTriplets(entries.begin(), entries.end());
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(laplacian);
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(system.matrix());
   if (solver.info() != Eigen::Success) {
     // Singular: some part of the polycube has no carried vertex to be filled from.
     for (uint32_t v = 0; v < count; ++v)
@@ -239,7 +218,7 @@ void fillHarmonically(const SurfaceQuery& meshQuery, const PolycubeSurface& surf
                          "\"unsimplified\" from polycube.json to map this polycube directly");
       }
   }
-  const Eigen::MatrixXd filled = solver.solve(rhs);
+  const Eigen::MatrixXd filled = solver.solve(system.rhs());
   for (uint32_t v = 0; v < count; ++v) {
     if (index[v] < 0) continue;
     const std::optional<SurfacePoint> onMesh =
@@ -247,6 +226,68 @@ void fillHarmonically(const SurfaceQuery& meshQuery, const PolycubeSurface& surf
     CUBIST_ASSERT(onMesh.has_value(), "a closest point on M exists");
     map.position[v] = onMesh->point;
     map.meshTriangle[v] = onMesh->triangle;
+  }
+}
+
+// Sets the image of target vertex v to the closest point of M to x.
+void projectOnto(const SurfaceQuery& meshQuery, MapSamples& map, uint32_t v, const glm::dvec3& x) {
+  const std::optional<SurfacePoint> onMesh = meshQuery.closestPoint(x);
+  CUBIST_ASSERT(onMesh.has_value(), "a closest point on M exists");
+  map.position[v] = onMesh->point;
+  map.meshTriangle[v] = onMesh->triangle;
+}
+
+// The region's loop as lattice keys, rotated (with the loop) to start at its least key, so that
+// the two grids' loops compare.
+std::vector<uint64_t> loopKeys(const Polycube& polycube, const GridSurface& grid, Region& region) {
+  std::vector<uint64_t> keys;
+  for (uint32_t v : region.loop) keys.push_back(gridLatticeKey(polycube, grid.resolution, grid.domain.positions[v]));
+  if (keys.empty()) return keys;
+  const std::size_t first = std::size_t(std::min_element(keys.begin(), keys.end()) - keys.begin());
+  std::rotate(keys.begin(), keys.begin() + std::ptrdiff_t(first), keys.end());
+  std::rotate(region.loop.begin(), region.loop.begin() + std::ptrdiff_t(first), region.loop.end());
+  return keys;
+}
+
+// The side carried from: its grid, its map and which of its vertices the target grid lacks.
+struct CarrySide {
+  const GridSurface& grid;
+  const MapSamples& map;
+  const std::vector<uint8_t>& only;
+};
+
+// What only `to` has in one region laid onto what only `from` has in its counterpart, through
+// the unit disc: `to`'s region as it lies on P, `from`'s as its image lies on M.
+void carryThroughDisc(const SurfaceQuery& meshQuery, const CarrySide& from, const Region& fromRegion,
+                      const GridSurface& toGrid, const Region& toRegion, const std::vector<uint8_t>& fromHeld,
+                      CarriedMap& carried, std::vector<uint8_t>& harmonic) {
+  const std::vector<uint8_t>& onlyTo = carried.filledVertex;
+  const std::unordered_map<uint32_t, glm::dvec2> toUv = discLayout(toGrid, toRegion, toGrid.domain.positions),
+                                                 fromUv = discLayout(from.grid, fromRegion, from.map.position);
+  const DiscLocator locator(from.grid, fromRegion, fromUv);
+  for (const auto& [v, uv] : toUv) {
+    if (!onlyTo[v]) continue;  // on the loop, or shared inside the region: carried as it is
+    const auto [corners, weights] = locator.locate(uv);
+    projectOnto(meshQuery, carried.map, v,
+                weights.x * from.map.position[corners[0]] + weights.y * from.map.position[corners[1]] +
+                    weights.z * from.map.position[corners[2]]);
+    harmonic[v] = 0;
+  }
+  // A held tip interpolated would be cut off by a chord: the nearest target vertex takes it.
+  for (const auto& [w, uv] : fromUv) {
+    if (fromHeld.empty() || !fromHeld[w] || !from.only[w]) continue;
+    constexpr uint32_t kNone = 0xffffffffu;
+    uint32_t nearest = kNone;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [v, at] : toUv)
+      if (onlyTo[v] && !carried.held[v] && glm::dot(at - uv, at - uv) < best) {
+        best = glm::dot(at - uv, at - uv);
+        nearest = v;
+      }
+    if (nearest == kNone) continue;
+    carried.map.position[nearest] = from.map.position[w];
+    carried.map.meshTriangle[nearest] = from.map.meshTriangle[w];
+    carried.held[nearest] = 1;
   }
 }
 
@@ -291,31 +332,15 @@ CarriedMap carryMap(const SurfaceQuery& meshQuery, const Polycube& from,
     }
   }
   if (carried.filled == 0) return carried;
-  const auto project = [&](uint32_t v, const glm::dvec3& x) {
-    const std::optional<SurfacePoint> onMesh = meshQuery.closestPoint(x);
-    CUBIST_ASSERT(onMesh.has_value(), "a closest point on M exists");
-    carried.map.position[v] = onMesh->point;
-    carried.map.meshTriangle[v] = onMesh->triangle;
-  };
 
   // Where the squares only `to` has and those only `from` has are discs within one loop of
   // shared vertices, the one is laid onto the other through the unit disc and the map carried
   // through that: what a harmonic filling would leave bare (a tip under a flattened step) is
   // still covered.
-  const std::vector<uint8_t>& onlyTo = carried.filledVertex;
   std::vector<uint8_t> onlyFrom(fromCount, 0);
   for (uint32_t w = 0; w < fromCount; ++w) onlyFrom[w] = !toVertexOfKey.count(fromKeys[w]);
-  std::vector<Region> toRegions = regionsAround(toGrid, onlyTo), fromRegions = regionsAround(fromGrid, onlyFrom);
-  // Loops as keys, from their least key, so that the two grids' loops compare.
-  const auto loopKeys = [](const Polycube& polycube, const GridSurface& grid, Region& region) {
-    std::vector<uint64_t> keys;
-    for (uint32_t v : region.loop) keys.push_back(gridLatticeKey(polycube, grid.resolution, grid.domain.positions[v]));
-    if (keys.empty()) return keys;
-    const std::size_t first = std::size_t(std::min_element(keys.begin(), keys.end()) - keys.begin());
-    std::rotate(keys.begin(), keys.begin() + std::ptrdiff_t(first), keys.end());
-    std::rotate(region.loop.begin(), region.loop.begin() + std::ptrdiff_t(first), region.loop.end());
-    return keys;
-  };
+  std::vector<Region> toRegions = regionsAround(toGrid, carried.filledVertex),
+                      fromRegions = regionsAround(fromGrid, onlyFrom);
   std::unordered_map<uint64_t, std::size_t> fromRegionOfFirstKey;
   std::vector<std::vector<uint64_t>> fromLoops;
   for (std::size_t r = 0; r < fromRegions.size(); ++r) {
@@ -323,7 +348,8 @@ CarriedMap carryMap(const SurfaceQuery& meshQuery, const Polycube& from,
     if (!fromLoops.back().empty()) fromRegionOfFirstKey.emplace(fromLoops.back().front(), r);
   }
   // Vertices to fill harmonically: those of regions with no disc counterpart.
-  std::vector<uint8_t> harmonic = onlyTo;
+  std::vector<uint8_t> harmonic = carried.filledVertex;
+  const CarrySide fromSide{fromGrid, fromMap, onlyFrom};
   for (Region& region : toRegions) {
     const std::vector<uint64_t> keys = loopKeys(to, toGrid, region);
     const auto match = keys.empty() ? fromRegionOfFirstKey.end() : fromRegionOfFirstKey.find(keys.front());
@@ -331,34 +357,7 @@ CarriedMap carryMap(const SurfaceQuery& meshQuery, const Polycube& from,
       ++carried.harmonicRegions;
       continue;
     }
-    const Region& fromRegion = fromRegions[match->second];
-    // The one laid out as it lies on P, the other as its image lies on M.
-    const std::unordered_map<uint32_t, glm::dvec2> toUv = discLayout(toGrid, region, toGrid.domain.positions),
-                                                   fromUv = discLayout(fromGrid, fromRegion, fromMap.position);
-    const DiscLocator locator(fromGrid, fromRegion, fromUv);
-    for (const auto& [v, uv] : toUv) {
-      if (!onlyTo[v]) continue;  // on the loop, or shared inside the region: carried as it is
-      const auto [corners, weights] = locator.locate(uv);
-      project(v, weights.x * fromMap.position[corners[0]] + weights.y * fromMap.position[corners[1]] +
-                     weights.z * fromMap.position[corners[2]]);
-      harmonic[v] = 0;
-    }
-    // A held tip interpolated would be cut off by a chord: the nearest target vertex takes it.
-    for (const auto& [w, uv] : fromUv) {
-      if (fromHeld.empty() || !fromHeld[w] || !onlyFrom[w]) continue;
-      constexpr uint32_t kNone = 0xffffffffu;
-      uint32_t nearest = kNone;
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& [v, at] : toUv)
-        if (onlyTo[v] && !carried.held[v] && glm::dot(at - uv, at - uv) < best) {
-          best = glm::dot(at - uv, at - uv);
-          nearest = v;
-        }
-      if (nearest == kNone) continue;
-      carried.map.position[nearest] = fromMap.position[w];
-      carried.map.meshTriangle[nearest] = fromMap.meshTriangle[w];
-      carried.held[nearest] = 1;
-    }
+    carryThroughDisc(meshQuery, fromSide, fromRegions[match->second], toGrid, region, fromHeld, carried, harmonic);
     ++carried.discRegions;
   }
   if (carried.harmonicRegions > 0) fillHarmonically(meshQuery, toSurface, toGrid, harmonic, carried.map);

@@ -17,6 +17,7 @@
 #include "cubist/baker/map/repair/untangle.h"
 #include "cubist/baker/map/repair/chart_repair.h"
 #include "cubist/baker/map/mesh_projector.h"
+#include "cubist/baker/common/edge_key.h"
 
 namespace cubist {
 namespace {
@@ -30,13 +31,12 @@ using detail::Adjacency;
 class DiscChart {
 public:
   DiscChart(const TriangleMesh& mesh, const std::vector<uint32_t>& triangles) : mesh_(mesh), triangles_(triangles) {
-    const auto key = [](uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | uint64_t(b); };
     std::unordered_map<uint64_t, int> directed;
     std::unordered_map<uint32_t, int> vertices;
     for (uint32_t t : triangles) {
       const auto& f = mesh.triangles[t];
       for (int e = 0; e < 3; ++e) {
-        ++directed[key(f[std::size_t(e)], f[std::size_t((e + 1) % 3)])];
+        ++directed[detail::directedEdgeKey(f[std::size_t(e)], f[std::size_t((e + 1) % 3)])];
         vertices[f[std::size_t(e)]] = 1;
       }
     }
@@ -45,7 +45,7 @@ public:
     for (const auto& [k, count] : directed) {
       if (count != 1) return;  // not manifold
       const uint32_t u = uint32_t(k >> 32), w = uint32_t(k & 0xffffffffu);
-      if (directed.count(key(w, u))) {
+      if (directed.count(detail::directedEdgeKey(w, u))) {
         if (u < w) ++edges;
         continue;
       }

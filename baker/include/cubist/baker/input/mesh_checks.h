@@ -56,7 +56,6 @@ struct EdgeUse {
   uint32_t face;
   uint32_t corner;
 };
-uint64_t edgeKey(uint32_t a, uint32_t b);
 std::vector<EdgeUse> sortedEdgeUses(const std::vector<Triangle>& triangles);
 
 // Throws on an edge with more than two faces, or a vertex whose faces form several fans.
