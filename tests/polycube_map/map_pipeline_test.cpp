@@ -192,20 +192,6 @@ TEST(PolycubeMap, ThreeHolesRelaxedMeetsThePapersHoles3Row) {
   EXPECT_LE(result.metrics.hausdorff, 0.0045);
 }
 
-TEST(PolycubeMap, ThreeHolesRelaxedPerPatchScaleStaysFlipFree) {
-  const Inputs in = loadThreeHoles();
-  cubist::PolycubeMapOptions options;
-  options.levels = 4;
-  options.relax = true;
-  options.relaxation.patchScaleBlend = 1.0;  // each patch of P scaled to its patch of M
-  const auto result = cubist::buildPolycubeMap(in.strokes, in.polycube, in.surface, options, "strokes");
-  EXPECT_LT(result.relaxation.energyAfter, 0.5 * result.relaxation.energyBefore);
-  EXPECT_EQ(result.metrics.flippedElements, 0u);
-  EXPECT_LT(result.metrics.angleDistortion, 1.08);  // measured at 5 levels: 1.041 / 1.021 / 0.0011
-  EXPECT_LT(result.metrics.areaDistortion, 1.06);
-  EXPECT_LT(result.metrics.hausdorff, 0.0025);
-}
-
 TEST(PolycubeMap, ThreeHolesWithTheDefaultsIsFlipFree) {
   const Inputs in = loadThreeHoles();
   cubist::PolycubeMapOptions options;

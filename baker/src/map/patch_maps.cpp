@@ -185,11 +185,4 @@ MapSamples composePatchMaps(const PatchParameterization& patches, const SurfaceQ
   return carryToMesh(patches, polycubeQuery, grid.domain.positions);
 }
 
-MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery& polycubeQuery,
-                            const GridSurface& grid, PatchMapStats* stats, const DiscMapOptions& discs) {
-  const PatchParameterization patches(segmentation, discs);
-  if (stats) *stats = patches.stats();
-  return composePatchMaps(patches, polycubeQuery, grid);
-}
-
 }  // namespace cubist

@@ -350,6 +350,103 @@ double meanImageEdge(const std::vector<ArapTriangle>& triangles, const MapSample
   return triangles.empty() ? 0.0 : sum / double(triangles.size());
 }
 
+// Each grid triangle's Gauss-Newton block and gradient, kept between iterations (a fine
+// level's are hundreds of megabytes to allocate again).
+struct TriangleBlocks {
+  std::vector<std::array<double, detail::BlockAssembly::kBlockEntries>> blocks;
+  std::vector<std::array<double, 6>> rhs;
+};
+
+// A (J(x + T a) - R)^T W (J(x + T a) - R) for each triangle, R and W from the local step at
+// the current x: Gauss-Newton blocks A (g_k . g_m) T_k^T W T_m and gradient A T_k^T W (J - R) g_k,
+// into `system` and `rhs` (vertex v's tangent move is unknowns 2v, 2v + 1), both cleared first.
+void assembleTriangleTerms(const std::vector<ArapTriangle>& triangles, const ArapEnergy& arapEnergy,
+                           const MapSamples& map, const std::vector<glm::dvec3>& smoothNormals,
+                           const std::vector<char>& barrier, const std::vector<std::array<glm::dvec3, 2>>& basis,
+                           TriangleBlocks& assembly, detail::BlockAssembly& system, Eigen::VectorXd& rhs) {
+  auto& blocks = assembly.blocks;
+  auto& blockRhs = assembly.rhs;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const ArapTriangle& t = triangles[i];
+    const Jacobian j = jacobianOf(t, map.position);
+    const LocalFit fit = arapEnergy.fit(t, map, smoothNormals, !barrier.empty() && barrier[i]);
+    const glm::dvec3 du = j.du - fit.target.du, dv = j.dv - fit.target.dv;
+    std::array<std::array<glm::dvec3, 2>, 3> weighted;  // W T_k's columns
+    for (int k = 0; k < 3; ++k)
+      for (int row = 0; row < 2; ++row) weighted[k][row] = fit.metric * basis[t.v[k]][row];
+    std::size_t e = 0;
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 residual = du * t.gradient[k].x + dv * t.gradient[k].y;
+      for (int row = 0; row < 2; ++row) {
+        blockRhs[i][std::size_t(2 * k + row)] = t.area * glm::dot(weighted[k][row], residual);
+        for (int m = 0; m < 3; ++m) {
+          const double weight = t.area * glm::dot(t.gradient[k], t.gradient[m]);
+          for (int col = 0; col < 2; ++col) blocks[i][e++] = weight * glm::dot(weighted[k][row], basis[t.v[m]][col]);
+        }
+      }
+    }
+  }
+  system.clear();
+  rhs.setZero();
+  for (std::size_t i = 0; i < triangles.size(); ++i) {  // in order: the same sums whatever the threads
+    system.addBlock(i, blocks[i]);
+    for (int k = 0; k < 3; ++k)
+      for (int row = 0; row < 2; ++row) rhs[int(2 * triangles[i].v[k]) + row] -= blockRhs[i][std::size_t(2 * k + row)];
+  }
+}
+
+// `trial`: `map` with every vertex moved by `length` times its part of `step` in its tangent
+// plane and projected back onto M.
+void moveAlongSurface(const MapSamples& map, const Eigen::VectorXd& step, double length,
+                      const std::vector<std::array<glm::dvec3, 2>>& basis, const MeshProjector& projector,
+                      const SurfaceQuery& meshQuery, MapSamples& trial) {
+  trial = map;
+#pragma omp parallel for schedule(static)
+  for (std::size_t v = 0; v < map.position.size(); ++v) {
+    const glm::dvec3 move = length * (step[int(2 * v)] * basis[v][0] + step[int(2 * v) + 1] * basis[v][1]);
+    const glm::dvec3 target = map.position[v] + move;
+    glm::dvec3 projected = projector.project(target, trial.meshTriangle[v]);
+    // The walk follows the surface from the old triangle; a long move can leave it stuck in
+    // a local minimum, so it is checked against the global closest point.
+    if (glm::length(projected - target) > glm::length(move)) {
+      if (const auto closest = meshQuery.closestPoint(target)) {
+        projected = closest->point;
+        trial.meshTriangle[v] = closest->triangle;
+      }
+    }
+    trial.position[v] = projected;
+  }
+}
+
+// The pins' springs w |x_v - target|^2 linearised in v's tangent moves (unknowns 2v, 2v + 1).
+void addPinTerms(const std::vector<uint32_t>& pinned, const std::vector<glm::dvec3>& pinTarget, double pinWeight,
+                 const std::vector<glm::dvec3>& x, const std::vector<std::array<glm::dvec3, 2>>& basis,
+                 Eigen::VectorXd& rhs, detail::BlockAssembly& system) {
+  for (std::size_t p = 0; p < pinned.size(); ++p) {
+    const uint32_t v = pinned[p];
+    for (int row = 0; row < 2; ++row) {
+      rhs[int(2 * v) + row] -= pinWeight * glm::dot(basis[v][row], x[v] - pinTarget[p]);
+      system.addDiagonal(int(2 * v) + row, pinWeight);
+    }
+  }
+}
+
+using ConjugateGradient = Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper>;
+
+// The Levenberg-Marquardt step: `system` damped in place (each diagonal entry d becomes
+// d + damping d, restored after; a copy of a fine level's system costs tens of megabytes per
+// solve), solved by conjugate gradients. Short of converging it is still a descent direction.
+Eigen::VectorXd dampedStep(detail::BlockAssembly& system, const Eigen::VectorXd& diagonal, double damping,
+                           const Eigen::VectorXd& rhs, ConjugateGradient& iterative) {
+  const int unknowns = int(diagonal.size());
+  for (int k = 0; k < unknowns; ++k) system.setDiagonal(k, diagonal[k] + damping * diagonal[k]);
+  iterative.compute(system.matrix());
+  Eigen::VectorXd step = iterative.solve(rhs);
+  for (int k = 0; k < unknowns; ++k) system.setDiagonal(k, diagonal[k]);
+  return step;
+}
+
 }  // namespace
 
 RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const GridSurface& grid,
@@ -358,7 +455,6 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   const std::size_t n = map.position.size();
   const auto triangles = arapTriangles(grid, map.position, quadScale);
   const int unknowns = int(2 * n);  // vertex v's tangent move is (2v, 2v + 1)
-  const auto unknown = [](std::size_t v) { return int(2 * v); };
   // Pins are springs to where the patch maps put the stroke samples, as stiff as the grid's
   // average vertex: hard pins leave their neighbours to fold around them.
   std::vector<glm::dvec3> pinTarget;
@@ -419,9 +515,10 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
   corners.reserve(triangles.size());
   for (const ArapTriangle& t : triangles) corners.push_back(t.v);
   detail::BlockAssembly system(unknowns, corners);
-  std::vector<std::array<double, detail::BlockAssembly::kBlockEntries>> blocks(triangles.size());
-  std::vector<std::array<double, 6>> blockRhs(triangles.size());
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> iterative;
+  TriangleBlocks assembly;
+  assembly.blocks.resize(triangles.size());
+  assembly.rhs.resize(triangles.size());
+  ConjugateGradient iterative;
   iterative.setMaxIterations(options.cgIterations);
   iterative.setTolerance(options.cgTolerance);
   std::vector<std::array<glm::dvec3, 2>> basis(n);
@@ -434,74 +531,19 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
     if (iteration > 0 && coverage) findSprings();   // the springs follow the grid
     if (iteration > 0 && (options.injective || coverage)) result.energyAfter = energyOf(map, smoothNormals);
     for (std::size_t v = 0; v < n; ++v) basis[v] = tangentBasis(projector.normal(map.meshTriangle[v]));
-    // A (J(x + T a) - R)^T W (J(x + T a) - R) for each triangle, R and W from the local step at
-    // the current x: Gauss-Newton blocks A (g_k . g_m) T_k^T W T_m and gradient A T_k^T W (J - R) g_k.
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < triangles.size(); ++i) {
-      const ArapTriangle& t = triangles[i];
-      const Jacobian j = jacobianOf(t, map.position);
-      const LocalFit fit = arapEnergy.fit(t, map, smoothNormals, !barrier.empty() && barrier[i]);
-      const glm::dvec3 du = j.du - fit.target.du, dv = j.dv - fit.target.dv;
-      std::array<std::array<glm::dvec3, 2>, 3> weighted;  // W T_k's columns
-      for (int k = 0; k < 3; ++k)
-        for (int row = 0; row < 2; ++row) weighted[k][row] = fit.metric * basis[t.v[k]][row];
-      std::size_t e = 0;
-      for (int k = 0; k < 3; ++k) {
-        const glm::dvec3 residual = du * t.gradient[k].x + dv * t.gradient[k].y;
-        for (int row = 0; row < 2; ++row) {
-          blockRhs[i][std::size_t(2 * k + row)] = t.area * glm::dot(weighted[k][row], residual);
-          for (int m = 0; m < 3; ++m) {
-            const double weight = t.area * glm::dot(t.gradient[k], t.gradient[m]);
-            for (int col = 0; col < 2; ++col) blocks[i][e++] = weight * glm::dot(weighted[k][row], basis[t.v[m]][col]);
-          }
-        }
-      }
-    }
-    system.clear();
-    rhs.setZero();
-    for (std::size_t i = 0; i < triangles.size(); ++i) {  // in order: the same sums whatever the threads
-      system.addBlock(i, blocks[i]);
-      for (int k = 0; k < 3; ++k)
-        for (int row = 0; row < 2; ++row) rhs[unknown(triangles[i].v[k]) + row] -= blockRhs[i][std::size_t(2 * k + row)];
-    }
-    for (std::size_t p = 0; p < pinned.size(); ++p) {
-      const uint32_t v = pinned[p];
-      for (int row = 0; row < 2; ++row) {
-        rhs[unknown(v) + row] -= pinWeight * glm::dot(basis[v][row], map.position[v] - pinTarget[p]);
-        system.addDiagonal(unknown(v) + row, pinWeight);
-      }
-    }
+    assembleTriangleTerms(triangles, arapEnergy, map, smoothNormals, barrier, basis, assembly, system, rhs);
+    addPinTerms(pinned, pinTarget, pinWeight, map.position, basis, rhs, system);
     addCoverageTerms(springs, coverageWeight, map.position, basis, rhs, system);
     const Eigen::VectorXd diagonal = system.matrix().diagonal();
     bool accepted = false;
     while (!accepted && damping <= options.maxDamping) {
-      // Damped in place (each diagonal entry d becomes d + damping d, restored below): a copy of
-      // a fine level's system costs tens of megabytes per solve.
-      for (int k = 0; k < unknowns; ++k) system.setDiagonal(k, diagonal[k] + damping * diagonal[k]);
-      iterative.compute(system.matrix());
-      const Eigen::VectorXd step = iterative.solve(rhs);  // short of converging, still a descent direction
-      for (int k = 0; k < unknowns; ++k) system.setDiagonal(k, diagonal[k]);
+      const Eigen::VectorXd step = dampedStep(system, diagonal, damping, rhs, iterative);
 
       // Under the barrier a step that folds a triangle has infinite energy: it is halved until
       // none folds, before the damping is raised.
       double energy = std::numeric_limits<double>::infinity();
       for (double length = 1.0; !std::isfinite(energy) && length > 1e-3; length *= 0.5) {
-        trial = map;
-#pragma omp parallel for schedule(static)
-        for (std::size_t v = 0; v < n; ++v) {
-          const glm::dvec3 move = length * (step[unknown(v)] * basis[v][0] + step[unknown(v) + 1] * basis[v][1]);
-          const glm::dvec3 target = map.position[v] + move;
-          glm::dvec3 projected = projector.project(target, trial.meshTriangle[v]);
-          // The walk follows the surface from the old triangle; a long move can leave it stuck in
-          // a local minimum, so it is checked against the global closest point.
-          if (glm::length(projected - target) > glm::length(move)) {
-            if (const auto closest = meshQuery.closestPoint(target)) {
-              projected = closest->point;
-              trial.meshTriangle[v] = closest->triangle;
-            }
-          }
-          trial.position[v] = projected;
-        }
+        moveAlongSurface(map, step, length, basis, projector, meshQuery, trial);
         energy = energyOf(trial, normalsUnder(trial));
         if (!options.injective) break;
       }

@@ -41,9 +41,5 @@ MapSamples carryToMesh(const PatchParameterization& patches, const SurfaceQuery&
                        const std::vector<glm::dvec3>& points);
 MapSamples composePatchMaps(const PatchParameterization& patches, const SurfaceQuery& polycubeQuery,
                             const GridSurface& grid);
-// `discs`: both discs of every pair with the same options (disc_map.h).
-MapSamples composePatchMaps(const Segmentation& segmentation, const SurfaceQuery& polycubeQuery,
-                            const GridSurface& grid, PatchMapStats* stats = nullptr,
-                            const DiscMapOptions& discs = {});
 
 }  // namespace cubist

@@ -36,11 +36,6 @@ struct RelaxationOptions {
   double maxDamping = 1e4;
   double pinStiffness = 0.1;     // of each stroke sample's spring, relative to a grid vertex's
   double tolerance = 1e-4;       // stop when an iteration lowers the energy by less than this share
-  // How far each patch pair's own area ratio replaces the global one in the isometry's
-  // target (0: one global scale; 1: each patch of P scaled to its patch of M). With one
-  // global scale, a part of P smaller than its part of M (a short run of cubes for a long
-  // limb) pulls the grid off the part's tip, beyond the last stroke.
-  double patchScaleBlend = 0.0;
   // How far the target gives up area for angles: 0 an isometry (ARAP); 1 the similarity nearest
   // to each triangle's Jacobian (as-similar-as-possible: a conformal map, any scale); between,
   // that similarity's scale blended toward the isometry's. Raising it lowers angle distortion
