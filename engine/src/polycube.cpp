@@ -1,4 +1,5 @@
 #include "cubist/engine/polycube.h"
+#include "cubist/engine/versioned_json.h"
 
 #include <algorithm>
 #include <cmath>
@@ -232,34 +233,7 @@ int surfaceGenus(const PolycubeSurface& s, const std::string& source) {
   return genusFromEuler(eulerCharacteristic(m.positions.size(), edgeUses.size(), m.quads.size()), 1);
 }
 
-}  // namespace
-
-Polycube parsePolycube(std::string_view text, const std::string& source) {
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    fail(source, std::string("not valid JSON (") + e.what() + "); fix the syntax");
-  }
-  if (!root.is_object()) fail(source, "the top level must be a JSON object");
-  const Json& format = requireField(root, "format", source);
-  if (!format.is_string() || format.get<std::string>() != "cubist-polycube")
-    fail(source, "field 'format' is " + format.dump() + ", expected \"cubist-polycube\"; is this a polycube file?");
-  const Json& version = requireField(root, "version", source);
-  if (!version.is_number_integer()) fail(source, "field 'version' must be an integer, got " + version.dump());
-  if (version.get<long long>() != kPolycubeFormatVersion)
-    fail(source, "version " + version.dump() + " is not supported (this build reads version " +
-                     std::to_string(kPolycubeFormatVersion) + "); convert the file or update Cubist");
-
-  Polycube p;
-  p.cellSize = parseNumber(requireField(root, "cell_size", source), "field 'cell_size'", source);
-  if (p.cellSize <= 0.0) fail(source, "field 'cell_size' must be greater than 0, got " + root["cell_size"].dump());
-  const Json& origin = requireField(root, "origin", source);
-  if (!origin.is_array() || origin.size() != 3)
-    fail(source, "field 'origin' must be an array of 3 numbers, got " + origin.dump());
-  for (int d = 0; d < 3; ++d)
-    p.origin[d] = parseNumber(origin[static_cast<std::size_t>(d)], "field 'origin'", source);
-
+void parseRotation(const Json& root, const std::string& source, Polycube& p) {
   if (const auto it = root.find("rotation"); it != root.end()) {
     const std::string expected = "field 'rotation' must be 3 rows of 3 numbers (a rotation matrix), got ";
     if (!it->is_array() || it->size() != 3) fail(source, expected + it->dump());
@@ -277,28 +251,10 @@ Polycube parsePolycube(std::string_view text, const std::string& source) {
       fail(source, "field 'rotation' is not a rotation (orthonormal rows, determinant +1; off by " +
                        std::to_string(error) + "); fix it or leave it out for an axis-aligned polycube");
   }
+}
 
-  const Json& cells = requireField(root, "cells", source);
-  if (!cells.is_array()) fail(source, "field 'cells' must be an array of [i,j,k] cells, got " + cells.dump());
-  if (cells.empty()) fail(source, "field 'cells' is empty; a polycube needs at least one cell");
-  CellSet seen;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    const glm::ivec3 cell = parseCell(cells[i], i, source);
-    if (!seen.insert(cell).second)
-      fail(source, "cell " + cellName(cell) + " is listed more than once (again at cells[" + std::to_string(i) +
-                       "]); remove the duplicate");
-    p.cells.push_back(cell);
-  }
-
-  if (const auto it = root.find("base_split"); it != root.end()) {
-    if (!it->is_number_integer()) fail(source, "field 'base_split' must be an integer, got " + it->dump());
-    const long long k = it->get<long long>();
-    if (k < 1 || k > kPolycubeMaxBaseSplit)
-      fail(source, "field 'base_split' is " + std::to_string(k) + ", must be between 1 and " +
-                       std::to_string(kPolycubeMaxBaseSplit));
-    p.baseSplit = static_cast<int>(k);
-  }
-
+// `seen`: the polycube's cells.
+void parseUnsimplified(const Json& root, const std::string& source, const CellSet& seen, Polycube& p) {
   if (const auto it = root.find("unsimplified"); it != root.end()) {
     if (!it->is_object())
       fail(source, "field 'unsimplified' must be an object with 'add_cells' and 'remove_cells', got " + it->dump());
@@ -324,6 +280,49 @@ Polycube parsePolycube(std::string_view text, const std::string& source) {
     if (p.unsimplifiedRemove.size() >= p.cells.size() + p.unsimplifiedAdd.size())
       fail(source, "field 'unsimplified' removes every cell; fix it or remove it to map this polycube directly");
   }
+}
+
+}  // namespace
+
+Polycube parsePolycube(std::string_view text, const std::string& source) {
+  const Json root = parseVersionedJson(text, source, "cubist-polycube", kPolycubeFormatVersion, "polycube");
+  Polycube p;
+  p.cellSize = parseNumber(requireField(root, "cell_size", source), "field 'cell_size'", source);
+  if (p.cellSize <= 0.0) fail(source, "field 'cell_size' must be greater than 0, got " + root["cell_size"].dump());
+  const Json& origin = requireField(root, "origin", source);
+  if (!origin.is_array() || origin.size() != 3)
+    fail(source, "field 'origin' must be an array of 3 numbers, got " + origin.dump());
+  for (int d = 0; d < 3; ++d)
+    p.origin[d] = parseNumber(origin[static_cast<std::size_t>(d)], "field 'origin'", source);
+
+  parseRotation(root, source, p);
+
+  const Json& cells = requireField(root, "cells", source);
+  if (!cells.is_array()) fail(source, "field 'cells' must be an array of [i,j,k] cells, got " + cells.dump());
+  if (cells.empty()) fail(source, "field 'cells' is empty; a polycube needs at least one cell");
+  CellSet seen;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const glm::ivec3 cell = parseCell(cells[i], i, source);
+    if (!seen.insert(cell).second)
+      fail(source, "cell " + cellName(cell) + " is listed more than once (again at cells[" + std::to_string(i) +
+                       "]); remove the duplicate");
+    p.cells.push_back(cell);
+  }
+
+  if (const auto it = root.find("automatic"); it != root.end()) {
+    if (!it->is_boolean()) fail(source, "field 'automatic' must be true or false, got " + it->dump());
+    p.automatic = it->get<bool>();
+  }
+  if (const auto it = root.find("base_split"); it != root.end()) {
+    if (!it->is_number_integer()) fail(source, "field 'base_split' must be an integer, got " + it->dump());
+    const long long k = it->get<long long>();
+    if (k < 1 || k > kPolycubeMaxBaseSplit)
+      fail(source, "field 'base_split' is " + std::to_string(k) + ", must be between 1 and " +
+                       std::to_string(kPolycubeMaxBaseSplit));
+    p.baseSplit = static_cast<int>(k);
+  }
+
+  parseUnsimplified(root, source, seen, p);
   return p;
 }
 

@@ -108,9 +108,9 @@ protected:
     EXPECT_GT(r["polycube"]["squares"].get<int>(), 100);
     EXPECT_LT(r["polycube"]["squares"].get<int>(), 400);
     EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
-    // Automatic strokes ask for the relaxation; with it the distortion is inside the issue's
-    // bounds (angle 1.15, area 1.25) even at these small settings (measured 1.04-1.07 for both).
-    EXPECT_EQ(r["strokes"]["relax"], true);
+    // The relaxation is on; with it the distortion is inside the issue's bounds (angle 1.15,
+    // area 1.25) even at these small settings (measured 1.04-1.07 for both).
+    EXPECT_EQ(r["polycube_map"]["relaxed"], true);
     EXPECT_GT(r["polycube_map"]["relaxation_iterations"].get<int>(), 0);
     EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.1);
     EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.12);
@@ -295,7 +295,7 @@ TEST_F(AutomaticBake, TheCowsTailGetsAColumnAndAStrokeAndTheCowMeetsTheIssuesNum
   EXPECT_EQ(r["polycube"]["thin_parts_separated"], 1);
   EXPECT_EQ(r["polycube"]["thin_parts_unmatched"], 0);
   EXPECT_EQ(r["strokes"]["strokes_in_file"], 1);
-  EXPECT_EQ(r["strokes"]["lattice_samples"], true);
+  EXPECT_EQ(r["polycube_map"]["lattice_samples"], true);
   EXPECT_EQ(r["polycube_map"]["relaxed"], true);
   EXPECT_EQ(r["polycube_map"]["capture_skipped"], false);
   EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
@@ -436,10 +436,10 @@ TEST_F(AutomaticBake, ArmadillosClawGapsAreCapturedWithinTheIssuesDistance) {
   EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
 }
 
-TEST_F(AutomaticBake, NoRelaxOverridesTheAutomaticStrokes) {
+TEST_F(AutomaticBake, NoRelaxTurnsTheRelaxationOff) {
   const auto r = bake(kMeshes / "3holes.off", {"--no-relax"});
-  EXPECT_EQ(r["strokes"]["relax"], true);  // what the file asks for ...
-  EXPECT_EQ(r["polycube_map"]["relaxation_iterations"], 0);  // ... and what the bake did
+  EXPECT_EQ(r["polycube_map"]["relaxed"], false);
+  EXPECT_EQ(r["polycube_map"]["relaxation_iterations"], 0);
 }
 
 // The files a person looks at are written from the kept bake and never decide it: the cow at

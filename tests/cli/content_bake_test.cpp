@@ -1,7 +1,8 @@
-// The content models as tools/bench bakes them: the armadillo's strokes ask for the stretched
-// disc maps they were placed for and a relaxation with the barrier, and its map and dense
-// surface then stay within the paper's armadillo row (Garcia et al. 2013, Table 2: angle 1.16,
-// area 1.18, 0.0054 of the diagonal), flip-free.
+// The content models as tools/bench bakes them, at the one set of defaults: on a hand-made
+// polycube the stretched disc maps and the barrier's relaxation, on an automatic one the
+// lattice samples and the plain relaxation. The armadillo's map and dense surface stay within
+// the paper's armadillo row (Garcia et al. 2013, Table 2: angle 1.16, area 1.18, 0.0054 of the
+// diagonal), flip-free.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -46,13 +47,15 @@ TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersRow) {
                                    (kContent / "armadillo.polycube.json").string(), "--strokes",
                                    (kContent / "armadillo.strokes.json").string(), "--levels", "5"});
   ASSERT_FALSE(r.is_null());
-  EXPECT_EQ(r["strokes"]["stretch"], 9);
+  EXPECT_TRUE(r["strokes"]["ignored_settings"].empty());
   const auto& map = r["polycube_map"];
   EXPECT_EQ(map["relaxed"], true);
   EXPECT_EQ(map["relax_injective"], true);
+  EXPECT_EQ(map["stretch_iterations"], 4);
+  EXPECT_EQ(map["lattice_samples"], false);
   EXPECT_EQ(map["flipped_elements"], 0);
-  // Measured 2026-12-17: angle 1.081, area 1.054, map 0.0048, dense surface 0.0048. Not
-  // relaxed: 1.394, 1.184, 0.0043, 0.0049; relaxed without the barrier: 22 folds.
+  // Measured 2026-12-23: angle 1.069, area 1.056, map 0.0045, dense surface 0.0051. Relaxed
+  // without the barrier and the stretch: 14 folds; with the barrier alone: 3 folds, 0.0147.
   EXPECT_LT(map["hausdorff"].get<double>(), 0.0054);
   EXPECT_LT(map["area_distortion"].get<double>(), 1.10);
   EXPECT_LT(map["angle_distortion"].get<double>(), 1.12);
@@ -61,55 +64,60 @@ TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersRow) {
   EXPECT_EQ(displacement["dense_open_edges"], 0);
 }
 
-// The Stanford bunny's polycube is the automatic one at 800 squares; its strokes.json gives two
-// ear loops, asks for the lattice vertices as samples beside them, and for the barrier's
-// relaxation 0.92 of the way from an isometry to a conformal map: within the paper's bunny row
-// (Table 2: angle 1.01, area 1.13, Hausdorff 0.0072) on every number, flip-free.
-TEST(ContentBake, StanfordBunnyMeetsThePapersBunnyRow) {
+// The Stanford bunny's polycube is the automatic one at 800 squares (its polycube.json says so),
+// its strokes.json two ear loops: the lattice vertices are samples beside them, paired along
+// their normals, and the map relaxed without the barrier. Within the paper's bunny row (Table 2:
+// angle 1.01, area 1.13, Hausdorff 0.0072) on area and distance, flip-free; its angle (1.034)
+// is over the row's since the per-file relaxation settings went (1.008 with the barrier at
+// conformal blend 0.92): docs/benchmarks.md, "Before and after the settings move".
+TEST(ContentBake, StanfordBunnyIsFlipFreeWithinThePapersAreaAndDistance) {
   const nlohmann::json r = bake(freshDir("stanford-bunny"),
                                 {"--mesh", (kContent / "meshes" / "stanford-bunny.obj").string(), "--fill-holes",
                                  "--polycube", (kContent / "stanford-bunny.polycube.json").string(), "--strokes",
                                  (kContent / "stanford-bunny.strokes.json").string(), "--levels", "5"});
   ASSERT_FALSE(r.is_null());
-  EXPECT_EQ(r["strokes"]["lattice_samples"], true);
   const auto& map = r["polycube_map"];
+  EXPECT_EQ(map["lattice_samples"], true);
+  EXPECT_EQ(map["lattice_pairing"], "normal");
   EXPECT_EQ(map["relaxed"], true);
-  EXPECT_EQ(map["relax_conformal"], 0.92);
-  EXPECT_EQ(map["relax_injective"], true);
+  EXPECT_EQ(map["relax_injective"], false);
   EXPECT_GT(map["lattice_samples_kept"].get<int>(), 100);
   EXPECT_EQ(map["flipped_elements"], 0);
-  // Measured 2026-12-19: angle 1.0076, area 1.1191, map 0.0019, dense surface 0.0019. The
-  // bunny-small polycube (200 squares) and five loops it had before: 1.032, 1.116, 0.0024; this
-  // polycube with those loops' polycube side re-placed: 1.014, 1.125 (at 0.9); with no strokes: 1.0081,
-  // 1.1255 (at 0.91).
+  // Measured 2026-12-23: angle 1.034, area 1.041, map 0.0017, dense surface 0.0013.
   EXPECT_LT(map["area_distortion"].get<double>(), 1.13);
-  EXPECT_LT(map["angle_distortion"].get<double>(), 1.01);
+  EXPECT_LT(map["angle_distortion"].get<double>(), 1.04);
   EXPECT_LT(map["hausdorff"].get<double>(), 0.0072);
   const auto& displacement = r["displacement"];
   EXPECT_LT(displacement["hausdorff"].get<double>(), 0.0072);
   EXPECT_EQ(displacement["dense_open_edges"], 0);
 }
 
-// The bunny's ear loops alone, without the lattice beside them, leave a map folded all over
-// (the body one patch with two holes, cut by paths between the loops' samples): the untangling
-// leaves it as it is instead of working on it for minutes a pass, and cubist-bake says so.
-TEST(ContentBake, AMapFoldedAllOverIsReportedNotUntangled) {
-  const fs::path dir = freshDir("ears-only");
+// strokes.json carries strokes only: an older file's map settings are read past with one
+// warning each (on stderr and in report.json), and the bake is the one without them.
+TEST(ContentBake, OldSettingsInStrokesJsonAreIgnoredWithAWarning) {
+  const fs::path dir = freshDir("old-settings");
   nlohmann::json strokes;
-  std::ifstream(kContent / "stanford-bunny.strokes.json") >> strokes;
-  strokes.erase("lattice_samples");
-  std::ofstream(dir / "ears.strokes.json") << strokes.dump(1);
-  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kContent / "meshes" / "stanford-bunny.obj").string(),
-                                  "--fill-holes", "--polycube", (kContent / "stanford-bunny.polycube.json").string(),
-                                  "--strokes", (dir / "ears.strokes.json").string(), "--levels", "5", "-o",
-                                  (dir / "out.cubist").string(), "--report", (dir / "report.json").string()});
-  ASSERT_EQ(result.exitCode, 0) << result.output;
-  EXPECT_NE(result.output.find("ears.strokes.json: the map folds"), std::string::npos) << result.output;
-  EXPECT_NE(result.output.find("too many to untangle"), std::string::npos) << result.output;
-  std::ifstream in(dir / "report.json");
-  const nlohmann::json map = nlohmann::json::parse(in)["polycube_map"];
-  EXPECT_EQ(map["untangle_skipped"], true);
-  EXPECT_GT(map["flipped_elements"].get<int>(), 3000);  // measured 328,039
+  std::ifstream(kContent / "bunny-small.strokes.json") >> strokes;
+  strokes["stretch"] = 9;
+  strokes["relax"] = false;
+  std::ofstream(dir / "old.strokes.json") << strokes.dump(1);
+  const auto bakeWith = [&](const fs::path& strokesFile) {
+    return bake(dir, {"--mesh", (kContent / "meshes" / "bunny-small.off").string(), "--polycube",
+                      (kContent / "bunny-small.polycube.json").string(), "--strokes", strokesFile.string(),
+                      "--levels", "3"});
+  };
+  const nlohmann::json old = bakeWith(dir / "old.strokes.json");
+  const nlohmann::json current = bakeWith(kContent / "bunny-small.strokes.json");
+  ASSERT_FALSE(old.is_null());
+  ASSERT_FALSE(current.is_null());
+  EXPECT_EQ(old["strokes"]["ignored_settings"], (nlohmann::json{"relax", "stretch"}));
+  ASSERT_EQ(old["warnings"].size(), 2u);
+  EXPECT_NE(old["warnings"][0].get<std::string>().find(
+                "old.strokes.json: \"relax\" ignored; settings are no longer read from strokes.json"),
+            std::string::npos)
+      << old["warnings"];
+  EXPECT_TRUE(current["warnings"].empty());
+  EXPECT_EQ(old["polycube_map"], current["polycube_map"]);
 }
 
 }  // namespace

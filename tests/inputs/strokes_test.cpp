@@ -60,66 +60,16 @@ std::string parseError(const std::string& json) {
   return errorOf([&] { parseStrokes(json, "strokes.json"); });
 }
 
-TEST(Strokes, LatticePairingIsClosestUnlessTheFileSaysNormal) {
-  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").latticeAlongNormals);
-  EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "lattice_pairing": "normal"})", "s.json")
-                  .latticeAlongNormals);
-  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "lattice_pairing": "closest"})", "s.json")
-                   .latticeAlongNormals);
-  EXPECT_NE(parseError(R"({"format": "cubist-strokes", "version": 1, "lattice_pairing": "nearest"})")
-                .find("field 'lattice_pairing' must be \"closest\" or \"normal\""),
-            std::string::npos);
-}
-
-TEST(Strokes, LatticeSamplesAreOffUnlessTheFileAsks) {
-  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").latticeSamples);
-  EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "lattice_samples": true})", "s.json")
-                  .latticeSamples);
-  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "lattice_samples": false})", "s.json")
-                   .latticeSamples);
-  EXPECT_NE(parseError(R"({"format": "cubist-strokes", "version": 1, "lattice_samples": "yes"})")
-                .find("strokes.json: field 'lattice_samples' must be true or false"),
-            std::string::npos);
-}
-
-TEST(Strokes, StretchIsUnsetUnlessTheFileGivesIt) {
-  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").stretch.has_value());
-  EXPECT_EQ(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "stretch": 9})", "s.json").stretch, 9);
-  for (const char* bad : {R"("stretch": 2.5)", R"("stretch": -1)", R"("stretch": 21)", R"("stretch": "9")"})
-    EXPECT_NE(parseError(std::string(R"({"format": "cubist-strokes", "version": 1, )") + bad + "}")
-                  .find("strokes.json: field 'stretch' must be a whole number of reweightings from 0 to 20"),
-              std::string::npos)
-        << bad;
-}
-
-TEST(Strokes, RelaxConformalIsUnsetUnlessTheFileGivesIt) {
-  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").relaxConformal.has_value());
-  EXPECT_EQ(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "relax_conformal": 0.6})", "s.json").relaxConformal,
-            0.6);
-  EXPECT_EQ(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "relax_conformal": 1})", "s.json").relaxConformal,
-            1.0);
-  for (const char* bad : {R"("relax_conformal": -0.1)", R"("relax_conformal": 1.5)", R"("relax_conformal": "0.5")"})
-    EXPECT_NE(parseError(std::string(R"({"format": "cubist-strokes", "version": 1, )") + bad + "}")
-                  .find("strokes.json: field 'relax_conformal' must be a number from 0 (an isometry) to 1"),
-              std::string::npos)
-        << bad;
-}
-
-TEST(Strokes, RelaxIsOffUnlessTheFileAsks) {
-  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").relax);
-  EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "relax": true})", "s.json").relax);
-  EXPECT_NE(parseError(R"({"format": "cubist-strokes", "version": 1, "relax": "yes"})")
-                .find("strokes.json: field 'relax' must be true or false, got \"yes\""),
-            std::string::npos);
-}
-
-TEST(Strokes, RelaxInjectiveIsOffUnlessTheFileAsks) {
-  EXPECT_FALSE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").relaxInjective);
-  EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1, "relax_injective": true})", "s.json")
-                  .relaxInjective);
-  EXPECT_NE(parseError(R"({"format": "cubist-strokes", "version": 1, "relax_injective": 1})")
-                .find("strokes.json: field 'relax_injective' must be true or false, got 1"),
-            std::string::npos);
+// Strokes are artist data: the map settings older files carried are read past and named, for
+// the bake to warn once for each; their values are not looked at.
+TEST(Strokes, OldSettingsFieldsAreIgnoredAndNamed) {
+  EXPECT_TRUE(parseStrokes(R"({"format": "cubist-strokes", "version": 1})", "s.json").ignoredSettings.empty());
+  const cubist::StrokeFile file = parseStrokes(
+      R"({"format": "cubist-strokes", "version": 1, "relax": true, "stretch": 9, "lattice_pairing": "nearest",
+          "lattice_samples": "yes", "relax_conformal": 2, "relax_injective": 1})",
+      "s.json");
+  EXPECT_EQ(file.ignoredSettings, (std::vector<std::string>{"lattice_pairing", "lattice_samples", "relax",
+                                                            "relax_conformal", "relax_injective", "stretch"}));
 }
 
 TEST(Strokes, ParseErrors) {

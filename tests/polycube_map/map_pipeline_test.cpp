@@ -584,4 +584,26 @@ TEST(PatchParameterization, CarryingThroughThePatchMapsReproducesThem) {
   EXPECT_GT(byClosestPoints, 0.5);
 }
 
+// The Stanford bunny's ear loops alone, without the lattice beside them, and relaxed with the
+// barrier at conformal blend 0.92, leave a map folded all over (the body one patch with two
+// holes): the untangling leaves it as it is instead of working on it for minutes a pass, and
+// says so (UntangleResult::skipped, which cubist-bake turns into a warning).
+TEST(PolycubeMap, AMapFoldedAllOverIsReportedNotUntangled) {
+  const cubist::LoadedMesh mesh = cubist::loadMesh(kContent / "meshes" / "stanford-bunny.obj", {.fillHoles = true});
+  const cubist::Polycube polycube = cubist::readPolycube(kContent / "stanford-bunny.polycube.json");
+  const cubist::PolycubeSurface surface = cubist::buildPolycubeSurface(polycube, "stanford-bunny.polycube.json");
+  const cubist::SnappedStrokes strokes = cubist::snapStrokes(cubist::readStrokes(kContent / "stanford-bunny.strokes.json"),
+                                                              mesh.mesh, cubist::triangulate(surface.mesh));
+  cubist::PolycubeMapOptions options;
+  options.levels = 5;
+  options.latticeAlongNormals = true;
+  options.relax = true;
+  options.relaxation.conformalBlend = 0.92;
+  options.relaxation = cubist::withBarrier(options.relaxation);
+  const auto result = cubist::buildPolycubeMap(strokes, polycube, surface, options, "ears");
+  EXPECT_TRUE(result.untangle.skipped);
+  EXPECT_GT(result.untangle.flipsBefore, options.untangling.maxFolds);  // measured 328,039 flipped at the end
+  EXPECT_GT(result.metrics.flippedElements, options.untangling.maxFolds);
+}
+
 }  // namespace

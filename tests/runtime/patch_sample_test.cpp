@@ -67,6 +67,9 @@ TEST_F(SamplePatches, GpuEvaluationEqualsCpu) {
     for (const auto& [level, spacing] : cases) {
       runtime::RenderOptions o = options(level, spacing);
       o.displacement = displaced;
+      // Screen-space levels on a view large enough that patches of different screen sizes
+      // need different tile levels: on 400 pixels the relaxed sample's even grid needs one.
+      if (!level) o.width = o.height = 1024;
       SCOPED_TRACE(describe(o.tess) + (displaced ? ", displaced" : ", bare ACC"));
       runtime::TessCapture capture = captureOnGpu(asset_, mesh_, o);
       GpuCpuReport report = compareWithCpu(asset_, mesh_, capture, 1e-5, displaced);

@@ -5,10 +5,7 @@ pairs correspond in order and direction.
 
   make_strokes.py RECIPE.json -o OUT.strokes.json
 
-Recipe: {"mesh": "...", "polycube": "...polycube.json", "stretch": N, "relax": true|false,
-"relax_conformal": X, "relax_injective": true|false, "lattice_pairing": "closest"|"normal",
-"lattice_samples": true|false (each optional, copied into the output: the map settings these
-strokes were placed for), "strokes": [...]}; a stroke is
+Recipe: {"mesh": "...", "polycube": "...polycube.json", "strokes": [...]}; a stroke is
   {"name": N, "type": "loop", "axis": "y", "at": W, "region": [[lo, hi], [lo, hi]],
    "rect": [[lo, hi], [lo, hi]], "n": 8, "pc_at": W2}
       closed loop in the plane axis = W (pc_at for the polycube, default W): on the mesh
@@ -279,18 +276,6 @@ def main():
         out.append((s['name'], s['type'] in ('loop', 'slice', 'traced'), m, p))
     with open(o.output, 'w') as f:
         f.write('{\n  "format": "cubist-strokes", "version": 1,\n')
-        if 'lattice_pairing' in r:
-            f.write('  "lattice_pairing": %s,\n' % json.dumps(r['lattice_pairing']))
-        if 'lattice_samples' in r:
-            f.write('  "lattice_samples": %s,\n' % ('true' if r['lattice_samples'] else 'false'))
-        if 'relax' in r:
-            f.write('  "relax": %s,\n' % ('true' if r['relax'] else 'false'))
-        if 'relax_conformal' in r:
-            f.write('  "relax_conformal": %s,\n' % json.dumps(r['relax_conformal']))
-        if 'relax_injective' in r:
-            f.write('  "relax_injective": %s,\n' % ('true' if r['relax_injective'] else 'false'))
-        if 'stretch' in r:
-            f.write('  "stretch": %d,\n' % r['stretch'])
         f.write('  "strokes": [\n')
         items = []
         for name, closed, m, p in out:

@@ -35,7 +35,7 @@ AutoPolycube automaticPolycube(const BakeSettings& settings, const TriangleMesh&
       const AutoStrokes strokes = automaticStrokes(mesh, triangles, genus, built.polycube.rotation, built.thinPartLoops);
       const StrokeStage stage = loadStrokeStage(settings, {std::nullopt, &strokes.json}, mesh, triangles, genus,
                                                 built.polycube);
-      return segmentForMap(stage.snapped(), surface, mapOptionsFor(settings, stage.file)).inconsistency;
+      return segmentForMap(stage.snapped(), surface, mapOptionsFor(settings, built.polycube)).inconsistency;
     } catch (const InputError& error) {
       return error.what();
     }
@@ -52,6 +52,11 @@ AutoPolycube automaticPolycube(const BakeSettings& settings, const TriangleMesh&
   result = buildAutomaticPolycube(mesh, meshQuery, genus, autoOptions);
   result.thinPartsUnmatched = parts;
   return result;
+}
+
+void warnOfIgnoredSettings(const StrokeStage& strokes, WarningSink& warnings) {
+  for (const std::string& field : strokes.file.ignoredSettings)
+    warnings.warn(strokes.name + ": \"" + field + "\" ignored; settings are no longer read from strokes.json");
 }
 
 void checkGenus(const BakeSettings& settings, const PolycubeSurface& surface, const std::filesystem::path& meshPath,
@@ -160,7 +165,7 @@ void keepPolycubeJson(PolycubeStage& polycube, bool decided) {
 }
 
 void mapStage(const BakeSettings& settings, BakeResult& result, StageTimer& timer, WarningSink& warnings) {
-  result.mapOptions = mapOptionsFor(settings, result.strokes.file);
+  result.mapOptions = mapOptionsFor(settings, result.polycube.mapPolycube);
   const PolycubeMapResult made = buildPolycubeMap(result.strokes.snapped(), result.polycube.mapPolycube,
                                                   result.polycube.mapSurface, result.mapOptions, result.strokes.name,
                                                   &timer);
@@ -251,6 +256,8 @@ BakeResult bakeOnce(const BakeSettings& settings, WarningSink& warnings) {
     StageScope scope(&timer, "load morph target");
     result.morphs.push_back(loadMorphStage(settings, input, result.polycube, polycubeTriangles));
   }
+  warnOfIgnoredSettings(result.strokes, warnings);
+  for (const MorphStage& morph : result.morphs) warnOfIgnoredSettings(morph.strokes, warnings);
   keepPolycubeJson(result.polycube, false);
   if (settings.mode == BakeMode::Asset) {
     try {

@@ -106,21 +106,23 @@ MorphStage loadMorphStage(const BakeSettings& settings, const MorphInput& input,
   checkGenusOf(settings, polycube.mapSurface, input.meshPath, morph.mesh.loaded.report.genus);
   morph.strokes = loadStrokeStage(settings, {input.strokesPath, nullptr}, mesh, polycubeTriangles,
                                   morph.mesh.loaded.report.genus, polycube.mapPolycube);
-  morph.mapOptions = mapOptionsFor(settings, morph.strokes.file);
+  morph.mapOptions = mapOptionsFor(settings, polycube.mapPolycube);
   return morph;
 }
 
-PolycubeMapOptions mapOptionsFor(const BakeSettings& settings, const StrokeFile& strokes) {
+PolycubeMapOptions mapOptionsFor(const BakeSettings& settings, const Polycube& mapPolycube) {
   PolycubeMapOptions options;
   options.levels = settings.levels;
   options.capture = settings.ablations.capture;
   options.repairInCharts = settings.ablations.chartRepair;
-  options.latticeSamples = strokes.latticeSamples;
-  options.latticeAlongNormals = strokes.latticeAlongNormals;
-  options.relax = settings.ablations.relax && strokes.relax;
-  options.discs.stretchIterations = strokes.stretch.value_or(0);
-  options.relaxation.conformalBlend = strokes.relaxConformal.value_or(0.0);
-  if (strokes.relaxInjective) options.relaxation = withBarrier(options.relaxation);
+  options.relax = settings.ablations.relax;
+  if (mapPolycube.automatic) {
+    options.latticeSamples = true;
+    options.latticeAlongNormals = true;
+  } else {
+    options.discs.stretchIterations = kHandMadeStretchIterations;
+    options.relaxation = withBarrier(options.relaxation);
+  }
   return options;
 }
 

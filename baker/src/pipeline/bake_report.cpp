@@ -50,12 +50,7 @@ void to_json(json& j, const StrokeStage& s) {
        {"source", source},
        {"content_hash", s.contentHash},
        {"strokes_in_file", s.sketched},
-       {"lattice_pairing", f.latticeAlongNormals ? "normal" : "closest"},
-       {"lattice_samples", f.latticeSamples},
-       {"relax", f.relax},
-       {"relax_conformal", f.relaxConformal ? json(*f.relaxConformal) : json(nullptr)},
-       {"relax_injective", f.relaxInjective},
-       {"stretch", f.stretch ? json(*f.stretch) : json(nullptr)},
+       {"ignored_settings", f.ignoredSettings},
        {"tunnel_loops", tunnels},
        {"strokes_after_crossing_splits", s.snapped().meshStrokes.size()},
        {"crossings", s.snapped().crossingCount},
@@ -72,6 +67,8 @@ namespace {
 
 json mapOptionsReport(const PolycubeMapOptions& options) {
   return {{"levels", options.levels},
+          {"lattice_samples", options.latticeSamples},
+          {"lattice_pairing", options.latticeAlongNormals ? "normal" : "closest"},
           {"relaxed", options.relax},
           {"stretch_iterations", options.discs.stretchIterations},
           {"relax_conformal", options.relax ? json(options.relaxation.conformalBlend) : json(nullptr)},

@@ -207,6 +207,7 @@ struct Attempt {
 
 Attempt attemptOf(const Voxels& v, const LatticeFrame& frame) {
   Attempt attempt;
+  attempt.polycube.automatic = true;
   attempt.polycube.cellSize = frame.cellSize;
   attempt.polycube.origin = frame.origin;
   attempt.polycube.rotation = frame.rotation;
@@ -430,6 +431,7 @@ std::string polycubeJson(const Polycube& polycube) {
   std::snprintf(head, sizeof head, "{\n  \"format\": \"cubist-polycube\", \"version\": 1,\n  \"cell_size\": %.17g, \"origin\": [%.17g, %.17g, %.17g],\n",
                 polycube.cellSize, polycube.origin.x, polycube.origin.y, polycube.origin.z);
   std::string out = head;
+  if (polycube.automatic) out += "  \"automatic\": true,\n";
   if (polycube.baseSplit != 1) out += "  \"base_split\": " + std::to_string(polycube.baseSplit) + ",\n";
   if (polycube.rotation != glm::dmat3(1.0)) {
     const glm::dmat3& r = polycube.rotation;  // written by rows; glm indexes [column][row]
@@ -559,11 +561,8 @@ AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polyc
                "\", \"closed\": true,\n     \"mesh\": [" + points(thinPartLoops[k].meshPoints) +
                "],\n     \"polycube\": [" + points(thinPartLoops[k].polycubePoints) + "]}";
   }
-  // The lattice vertices of a voxel polycube lie within a cell of M: pair them along normals,
-  // keep them beside a thin part's stroke, and relax the map (nothing to slide off).
   AutoStrokes out;
-  out.json = "{\n  \"format\": \"cubist-strokes\", \"version\": 1,\n  \"lattice_pairing\": \"normal\", " +
-             std::string(strokes.empty() ? "" : "\"lattice_samples\": true, ") + "\"relax\": true,\n  \"control_points\": [" +
+  out.json = "{\n  \"format\": \"cubist-strokes\", \"version\": 1,\n  \"control_points\": [" +
              controls + (controls.empty() ? "" : "\n  ") + "],\n  \"strokes\": [" + strokes + (strokes.empty() ? "" : "\n  ") +
              "]\n}\n";
   out.file = parseStrokes(out.json, "automatic strokes");

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cubist/engine/error.h"
+#include "cubist/engine/versioned_json.h"
 
 namespace cubist {
 namespace {
@@ -73,24 +74,7 @@ StrokeSpec parseStroke(const Json& s, std::size_t index, const std::string& sour
 }  // namespace
 
 StrokeFile parseStrokes(std::string_view text, const std::string& source) {
-  Json root;
-  try {
-    root = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    fail(source, std::string("not valid JSON (") + e.what() + "); fix the syntax");
-  }
-  if (!root.is_object()) fail(source, "the top level must be a JSON object");
-  const auto format = root.find("format");
-  if (format == root.end()) fail(source, "missing field 'format'; add \"format\": \"cubist-strokes\"");
-  if (!format->is_string() || format->get<std::string>() != "cubist-strokes")
-    fail(source, "field 'format' is " + format->dump() + ", expected \"cubist-strokes\"; is this a strokes file?");
-  const auto version = root.find("version");
-  if (version == root.end()) fail(source, "missing field 'version'; add \"version\": 1");
-  if (!version->is_number_integer()) fail(source, "field 'version' must be an integer, got " + version->dump());
-  if (version->get<long long>() != kStrokesFormatVersion)
-    fail(source, "version " + version->dump() + " is not supported (this build reads version " +
-                     std::to_string(kStrokesFormatVersion) + "); convert the file or update Cubist");
-
+  const Json root = parseVersionedJson(text, source, "cubist-strokes", kStrokesFormatVersion, "strokes");
   StrokeFile file;
   if (const auto cps = root.find("control_points"); cps != root.end() && !cps->is_null()) {
     if (!cps->is_array()) fail(source, "field 'control_points' must be an array, got " + cps->dump());
@@ -105,35 +89,8 @@ StrokeFile parseStrokes(std::string_view text, const std::string& source) {
                                     parsePoint(cp["polycube"], what + ".polycube'", source)});
     }
   }
-  if (const auto pairing = root.find("lattice_pairing"); pairing != root.end()) {
-    if (!pairing->is_string() || (*pairing != "closest" && *pairing != "normal"))
-      fail(source, "field 'lattice_pairing' must be \"closest\" or \"normal\", got " + pairing->dump());
-    file.latticeAlongNormals = *pairing == "normal";
-  }
-  if (const auto lattice = root.find("lattice_samples"); lattice != root.end()) {
-    if (!lattice->is_boolean()) fail(source, "field 'lattice_samples' must be true or false, got " + lattice->dump());
-    file.latticeSamples = lattice->get<bool>();
-  }
-  if (const auto relax = root.find("relax"); relax != root.end()) {
-    if (!relax->is_boolean()) fail(source, "field 'relax' must be true or false, got " + relax->dump());
-    file.relax = relax->get<bool>();
-  }
-  if (const auto blend = root.find("relax_conformal"); blend != root.end()) {
-    if (!blend->is_number() || *blend < 0.0 || *blend > 1.0)
-      fail(source, "field 'relax_conformal' must be a number from 0 (an isometry) to 1 (a conformal map), got " +
-                       blend->dump());
-    file.relaxConformal = blend->get<double>();
-  }
-  if (const auto injective = root.find("relax_injective"); injective != root.end()) {
-    if (!injective->is_boolean())
-      fail(source, "field 'relax_injective' must be true or false, got " + injective->dump());
-    file.relaxInjective = injective->get<bool>();
-  }
-  if (const auto stretch = root.find("stretch"); stretch != root.end()) {
-    if (!stretch->is_number_integer() || *stretch < 0 || *stretch > 20)
-      fail(source, "field 'stretch' must be a whole number of reweightings from 0 to 20, got " + stretch->dump());
-    file.stretch = stretch->get<int>();
-  }
+  for (const char* setting : {"lattice_pairing", "lattice_samples", "relax", "relax_conformal", "relax_injective", "stretch"})
+    if (root.contains(setting)) file.ignoredSettings.push_back(setting);
   if (const auto strokes = root.find("strokes"); strokes != root.end() && !strokes->is_null()) {
     if (!strokes->is_array()) fail(source, "field 'strokes' must be an array, got " + strokes->dump());
     for (std::size_t i = 0; i < strokes->size(); ++i) file.strokes.push_back(parseStroke((*strokes)[i], i, source));

@@ -33,6 +33,9 @@ struct Polycube {
   // Optional "unsimplified" (an automatic polycube's simplification undone): the cells to add
   // to and to remove from `cells` for the polycube the map is made on and carried from.
   std::vector<glm::ivec3> unsimplifiedAdd, unsimplifiedRemove;
+  // Optional "automatic": true on a polycube cubist-bake made from the mesh (a voxelisation,
+  // within a cell of M) rather than one an artist built; the map's defaults follow from it.
+  bool automatic = false;
 };
 
 // Parse and validate polycube.json. Throws InputError (one line naming the file and the

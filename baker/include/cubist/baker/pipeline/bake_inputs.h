@@ -26,6 +26,15 @@ StrokeStage loadStrokeStage(const BakeSettings& settings, const StrokeSource& so
 MorphStage loadMorphStage(const BakeSettings& settings, const MorphInput& input, const PolycubeStage& polycube,
                           const TriangleMesh& polycubeTriangles);
 
-PolycubeMapOptions mapOptionsFor(const BakeSettings& settings, const StrokeFile& strokes);
+// The map's settings for a polycube: one set of defaults, chosen by what the polycube is (see
+// docs/design/relaxation.md). An automatic polycube lies within a cell of M: its lattice
+// vertices, paired with M along their normals, are samples beside any strokes, and the plain
+// relaxation has nothing to slide off. A hand-made one is coarse against M's shape (limbs as
+// short runs of cubes): the patch maps' discs get stretch-minimising reweightings, so limb ends
+// are not compressed, and the relaxation keeps every unfolded grid triangle unfolded.
+PolycubeMapOptions mapOptionsFor(const BakeSettings& settings, const Polycube& mapPolycube);
+
+// Stretch-minimising reweightings of the patch maps' discs on a hand-made polycube.
+inline constexpr int kHandMadeStretchIterations = 4;
 
 }  // namespace cubist

@@ -43,31 +43,9 @@ struct StrokeSpec {
 struct StrokeFile {
   std::vector<StrokeControlPoint> controlPoints;  // none or exactly two
   std::vector<StrokeSpec> strokes;
-  // Optional "lattice_pairing": "closest" (the default) or "normal": how the polycube's lattice
-  // vertices are paired with M where they serve as samples (PolycubeMapOptions::
-  // latticeAlongNormals). Automatic bakes write "normal"; an addition to
-  // docs/design/pipeline.md's contract.
-  bool latticeAlongNormals = false;
-  // Optional "lattice_samples": true adds the lattice vertices, paired that way, as samples beside
-  // the strokes (cubist-bake --lattice-samples), where a file's strokes pin a few features and
-  // the lattice the rest; without strokes they are the samples anyway. An addition to
-  // docs/design/pipeline.md's contract.
-  bool latticeSamples = false;
-  // Optional "relax": true asks the bake to relax phi toward an isometry (cubist-bake --relax;
-  // --no-relax overrides it). Automatic bakes write true: their polycube lies within a cell of
-  // M, so there is nothing for the relaxation to slide off. An addition to
-  // docs/design/pipeline.md's contract.
-  bool relax = false;
-  // Optional "relax_conformal": 0..1, how far that relaxation gives up area for angles
-  // (RelaxationOptions::conformalBlend; cubist-bake --relax-conformal overrides it).
-  std::optional<double> relaxConformal;
-  // Optional "relax_injective": true asks that relaxation to keep every unfolded grid triangle
-  // unfolded (RelaxationOptions::injective; cubist-bake --relax-injective sets it too).
-  bool relaxInjective = false;
-  // Optional "stretch": N asks for N stretch-minimising reweightings of the patch maps' discs
-  // (cubist-bake --stretch, which overrides it): strokes placed for a stretched map carry the
-  // setting they were placed for. An addition to docs/design/pipeline.md's contract.
-  std::optional<int> stretch;
+  // Fields of older files that carried map settings (relax, stretch, lattice_samples, ...):
+  // strokes are artist data, so they are read past, and the bake warns once for each.
+  std::vector<std::string> ignoredSettings;
 };
 
 // Parse and validate strokes.json. Throws InputError naming the file, the stroke (index and
