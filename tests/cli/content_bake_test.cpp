@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <utility>
 #include <vector>
@@ -118,6 +119,30 @@ TEST(ContentBake, OldSettingsInStrokesJsonAreIgnoredWithAWarning) {
       << old["warnings"];
   EXPECT_TRUE(current["warnings"].empty());
   EXPECT_EQ(old["polycube_map"], current["polycube_map"]);
+}
+
+// Debug and export files never change a content bake's asset (the zero-input case, where a
+// comparison of two bakes runs, is in auto_bake_test).
+TEST(ContentBake, DebugAndExportFilesNeverChangeTheAsset) {
+  const fs::path dir = freshDir("extras");
+  const std::vector<std::string> inputs = {"--mesh", (kContent / "meshes" / "bunny-small.off").string(), "--polycube",
+                                           (kContent / "bunny-small.polycube.json").string(), "--strokes",
+                                           (kContent / "bunny-small.strokes.json").string(), "--levels", "3"};
+  ASSERT_FALSE(bake(dir, inputs).is_null());
+  fs::rename(dir / "out.cubist", dir / "plain.cubist");
+  std::vector<std::string> extras = inputs;
+  extras.insert(extras.end(), {"--debug-dir", (dir / "debug").string(), "--export-grid", (dir / "sn.obj").string(),
+                               "--export-base", (dir / "s0.obj").string(), "--export-dense", (dir / "dense.gltf").string(),
+                               "--export-textures", (dir / "textures").string()});
+  ASSERT_FALSE(bake(dir, extras).is_null());
+  const auto bytes = [](const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  EXPECT_TRUE(bytes(dir / "plain.cubist") == bytes(dir / "out.cubist"));
+  for (const char* written : {"debug/grid-sn.cubist", "debug/strokes-mesh.obj", "sn.obj", "s0.obj", "dense.gltf",
+                              "textures/normals.exr"})
+    EXPECT_TRUE(fs::exists(dir / written)) << written;
 }
 
 }  // namespace
