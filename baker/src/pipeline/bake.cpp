@@ -59,14 +59,6 @@ void warnOfIgnoredSettings(const StrokeStage& strokes, WarningSink& warnings) {
     warnings.warn(strokes.name + ": \"" + field + "\" ignored; settings are no longer read from strokes.json");
 }
 
-void checkGenus(const BakeSettings& settings, const PolycubeSurface& surface, const std::filesystem::path& meshPath,
-                int genus) {
-  if (surface.genus != genus)
-    throw InputError(settings.polycubePath->string() + ": the polycube has genus " + std::to_string(surface.genus) +
-                     " but the mesh " + meshPath.filename().string() + " has genus " + std::to_string(genus) +
-                     "; add or remove tunnels in the polycube so the two genera match");
-}
-
 // The polycube the map is made on (the voxelisation as it is, or the unsimplified one a
 // polycube.json names) and the simplifications it may be carried to (map_carry.h).
 PolycubeStage polycubeStage(const BakeSettings& settings, const MeshStage& mesh, WarningSink& warnings) {

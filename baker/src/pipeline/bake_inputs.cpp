@@ -27,14 +27,6 @@ int cubesAlongLongestAxis(const Polycube& polycube) {
   return std::max({extent.x, extent.y, extent.z});
 }
 
-void checkGenusOf(const BakeSettings& settings, const PolycubeSurface& surface, const std::filesystem::path& meshPath,
-                  int genus) {
-  if (surface.genus != genus)
-    throw InputError(settings.polycubePath->string() + ": the polycube has genus " + std::to_string(surface.genus) +
-                     " but the mesh " + meshPath.filename().string() + " has genus " + std::to_string(genus) +
-                     "; add or remove tunnels in the polycube so the two genera match");
-}
-
 // The painted weights must lie on the target's surface: a target vertex farther than this
 // from them (relative to the mesh's diagonal) means another mesh was painted.
 constexpr double kMaxWeightsDistance = 0.01;
@@ -63,6 +55,14 @@ std::string textHash(const std::string& bytes) {
 std::string contentHash(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   return textHash(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+}
+
+void checkGenus(const BakeSettings& settings, const PolycubeSurface& surface, const std::filesystem::path& meshPath,
+                  int genus) {
+  if (surface.genus != genus)
+    throw InputError(settings.polycubePath->string() + ": the polycube has genus " + std::to_string(surface.genus) +
+                     " but the mesh " + meshPath.filename().string() + " has genus " + std::to_string(genus) +
+                     "; add or remove tunnels in the polycube so the two genera match");
 }
 
 MeshStage loadMeshStage(const BakeSettings& settings, const std::filesystem::path& path) {
@@ -103,7 +103,7 @@ MorphStage loadMorphStage(const BakeSettings& settings, const MorphInput& input,
     checkPaintedCopy(*morph.painted, mesh, morph.name, *input.weightsPath, input.meshPath);
     morph.weightsHash = contentHash(*input.weightsPath);
   }
-  checkGenusOf(settings, polycube.mapSurface, input.meshPath, morph.mesh.loaded.report.genus);
+  checkGenus(settings, polycube.mapSurface, input.meshPath, morph.mesh.loaded.report.genus);
   morph.strokes = loadStrokeStage(settings, {input.strokesPath, nullptr}, mesh, polycubeTriangles,
                                   morph.mesh.loaded.report.genus, polycube.mapPolycube);
   morph.mapOptions = mapOptionsFor(settings, polycube.mapPolycube);

@@ -12,6 +12,10 @@ namespace cubist {
 std::string textHash(const std::string& bytes);  // "xxh3:" and 16 hex digits
 std::string contentHash(const std::filesystem::path& path);
 
+// Throws InputError naming the polycube and the mesh when their genera differ.
+void checkGenus(const BakeSettings& settings, const PolycubeSurface& surface, const std::filesystem::path& meshPath,
+                int genus);
+
 MeshStage loadMeshStage(const BakeSettings& settings, const std::filesystem::path& path);
 
 // Strokes from a file (or none), or the automatic ones (`generated` holds their text).
