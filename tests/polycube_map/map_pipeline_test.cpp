@@ -490,28 +490,31 @@ TEST(PolycubeMap, CaptureBringsChordsThroughTheInsideOntoTheSurface) {
   EXPECT_EQ(cubist::flippedGridTriangles(none.mesh, result.grid, captured).size(), 0u);
 }
 
-// A face of the cube told to grow (its target scale 4 times the rest's) squeezes the faces
-// around it: the as-rigid-as-possible energy stays finite as a triangle collapses, so some
-// fold; the barrier's grows without bound, so none does.
+// A face of the cube made 4 times as wide on P (its grid vertices moved apart) squeezes the
+// faces around it on M: the as-rigid-as-possible energy stays finite as a triangle collapses,
+// so some fold; the barrier's grows without bound, so none does.
 TEST(PolycubeMap, InjectiveRelaxationFoldsNothingWhereARAPFolds) {
   const auto [cube, surface, none] = cubeOntoSphere();
   cubist::PolycubeMapOptions options;
   options.levels = 3;
   const auto harmonic = cubist::buildPolycubeMap(none, cube, surface, options, "no strokes");
   ASSERT_EQ(harmonic.metrics.flippedElements, 0u);
-  std::vector<double> quadScale;
-  for (const auto& q : harmonic.grid.domain.quads) {
-    const auto& P = harmonic.grid.domain.positions;
-    quadScale.push_back((P[q[0]] + P[q[1]] + P[q[2]] + P[q[3]]).x > 4.0 * 0.59 ? 4.0 : 1.0);
-  }
-  ASSERT_GT(std::count(quadScale.begin(), quadScale.end(), 4.0), 0);
+  cubist::GridSurface grown = harmonic.grid;
+  std::size_t moved = 0;
+  for (glm::dvec3& p : grown.domain.positions)
+    if (p.x > 0.59) {  // the +x face, x = 0.6: scaled about its centre in its own plane
+      p.y *= 4.0;
+      p.z *= 4.0;
+      ++moved;
+    }
+  ASSERT_GT(moved, 0u);
   const cubist::SurfaceQuery meshQuery(none.mesh);
   const auto relaxed = [&](bool injective) {
     cubist::MapSamples map = harmonic.map;
     cubist::RelaxationOptions relaxation;
     relaxation.injective = injective;
     relaxation.coverageStiffness = 0.0;
-    const auto r = cubist::relaxMap(none.mesh, meshQuery, harmonic.grid, map, {}, relaxation, quadScale);
+    const auto r = cubist::relaxMap(none.mesh, meshQuery, grown, map, {}, relaxation);
     std::printf("%s: %d iterations, energy %.4f -> %.4f, flipped %zu -> %zu\n", injective ? "injective" : "ARAP",
                 r.iterations, r.energyBefore, r.energyAfter, r.flipsBefore, r.flipsAfter);
     EXPECT_GT(r.iterations, 5);

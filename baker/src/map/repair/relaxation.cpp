@@ -52,9 +52,7 @@ struct ArapTriangle {
   double area;
 };
 
-// `quadScale` (optional) multiplies the global scale per grid quad: see RelaxationOptions.
-std::vector<ArapTriangle> arapTriangles(const GridSurface& grid, const std::vector<glm::dvec3>& image,
-                                        const std::vector<double>& quadScale) {
+std::vector<ArapTriangle> arapTriangles(const GridSurface& grid, const std::vector<glm::dvec3>& image) {
   const auto& P = grid.domain.positions;
   double domainArea = 0.0, imageArea = 0.0;
   for (const auto& q : grid.domain.quads)
@@ -65,14 +63,13 @@ std::vector<ArapTriangle> arapTriangles(const GridSurface& grid, const std::vect
   const double globalScale = std::sqrt(imageArea / domainArea);
   std::vector<ArapTriangle> triangles;
   triangles.reserve(grid.domain.quads.size() * 2);
-  for (std::size_t quad = 0; quad < grid.domain.quads.size(); ++quad) {
-    const auto& q = grid.domain.quads[quad];
-    const double scale = globalScale * (quadScale.empty() ? 1.0 : quadScale[quad]);
+  for (const auto& q : grid.domain.quads) {
     for (const auto& t : {std::array<uint32_t, 3>{q[0], q[1], q[2]}, std::array<uint32_t, 3>{q[0], q[2], q[3]}}) {
       const glm::dvec3 e1 = P[t[1]] - P[t[0]], e2 = P[t[2]] - P[t[0]];
       const glm::dvec3 x = glm::normalize(e1);
       const glm::dvec3 y = glm::normalize(e2 - glm::dot(e2, x) * x);
-      const double u1 = scale * glm::dot(e1, x), u2 = scale * glm::dot(e2, x), v2 = scale * glm::dot(e2, y);
+      const double u1 = globalScale * glm::dot(e1, x), u2 = globalScale * glm::dot(e2, x);
+      const double v2 = globalScale * glm::dot(e2, y);
       const glm::dvec2 r1(1.0 / u1, -u2 / (u1 * v2)), r2(0.0, 1.0 / v2);  // rows of [e1 e2]^-1
       triangles.push_back({t, {-r1 - r2, r1, r2}, 0.5 * u1 * v2});
     }
@@ -447,41 +444,32 @@ Eigen::VectorXd dampedStep(detail::BlockAssembly& system, const Eigen::VectorXd&
   return step;
 }
 
-}  // namespace
+// What relaxMap descends besides the grid triangles' ARAP terms: the pins' springs to where the
+// patch maps put the stroke samples, the coverage springs that follow the grid, and which
+// triangles are under the barrier; energyOf sums them all.
+struct RelaxationTerms {
+  bool coverage() const { return options.coverageStiffness > 0.0; }
 
-RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const GridSurface& grid,
-                          MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options,
-                          const std::vector<double>& quadScale) {
-  const std::size_t n = map.position.size();
-  const auto triangles = arapTriangles(grid, map.position, quadScale);
-  const int unknowns = int(2 * n);  // vertex v's tangent move is (2v, 2v + 1)
-  // Pins are springs to where the patch maps put the stroke samples, as stiff as the grid's
-  // average vertex: hard pins leave their neighbours to fold around them.
-  std::vector<glm::dvec3> pinTarget;
-  for (uint32_t v : pinned) pinTarget.push_back(map.position[v]);
-  double meanVertexStiffness = 0.0;
-  for (const ArapTriangle& t : triangles)
-    for (int k = 0; k < 3; ++k) meanVertexStiffness += t.area * glm::dot(t.gradient[k], t.gradient[k]);
-  const double pinWeight = options.pinStiffness * meanVertexStiffness / double(n);
-
-  const MeshProjector projector(mesh);
-  const ArapEnergy arapEnergy(projector, triangles, options.conformalBlend);
-  const double coverageWeight = options.coverageStiffness * meanVertexStiffness / double(n);
-  const double meshScale = boundingBox(mesh.positions).diagonal();
-  std::vector<CoverageSpring> springs;
-  SpringSearch springSearch;
-  const bool coverage = options.coverageStiffness > 0.0;
-  const auto findSprings = [&] {
-    if (coverage)
+  void findSprings(const MapSamples& map) {
+    if (coverage())
       springs = coverageSprings(mesh, triangles, map, options.coverageThreshold * meanImageEdge(triangles, map),
                                 meshScale, springSearch);
-  };
-  std::vector<char> barrier;  // per triangle, under the barrier this iteration (RelaxationOptions::injective)
+  }
+
   // M's smooth normals under a map's grid vertices, which the barrier measures in (none without it).
-  const auto normalsUnder = [&](const MapSamples& m) {
+  std::vector<glm::dvec3> normalsUnder(const MapSamples& m) const {
     return options.injective ? arapEnergy.cornerNormals(m) : std::vector<glm::dvec3>{};
-  };
-  const auto energyOf = [&](const MapSamples& m, const std::vector<glm::dvec3>& normals) {
+  }
+
+  void findBarrier(const MapSamples& map, const std::vector<glm::dvec3>& smoothNormals) {
+    if (!options.injective) return;
+    barrier.resize(triangles.size());
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < triangles.size(); ++i)
+      barrier[i] = arapEnergy.underBarrier(triangles[i], map, smoothNormals, options.barrierMinSingular);
+  }
+
+  double energyOf(const MapSamples& m, const std::vector<glm::dvec3>& normals) const {
     double e = arapEnergy(m, barrier, normals);
     for (const CoverageSpring& c : springs) {
       const glm::dvec3 d = c.residual(m.position);
@@ -492,74 +480,137 @@ RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuer
       e += pinWeight * glm::dot(d, d);
     }
     return e;
-  };
-  const auto findBarrier = [&](const std::vector<glm::dvec3>& smoothNormals) {
-    if (!options.injective) return;
-    barrier.resize(triangles.size());
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < triangles.size(); ++i)
-      barrier[i] = arapEnergy.underBarrier(triangles[i], map, smoothNormals, options.barrierMinSingular);
-  };
+  }
+
+  const TriangleMesh& mesh;
+  const std::vector<ArapTriangle>& triangles;
+  const ArapEnergy& arapEnergy;
+  const std::vector<uint32_t>& pinned;
+  const RelaxationOptions& options;
+  std::vector<glm::dvec3> pinTarget{};
+  double pinWeight = 0.0, coverageWeight = 0.0, meshScale = 0.0;
+  std::vector<CoverageSpring> springs{};
+  SpringSearch springSearch{};
+  std::vector<char> barrier{};  // per triangle, under the barrier this iteration (RelaxationOptions::injective)
+};
+
+RelaxationTerms relaxationTerms(const TriangleMesh& mesh, const std::vector<ArapTriangle>& triangles,
+                                const ArapEnergy& arapEnergy, const MapSamples& map, const std::vector<uint32_t>& pinned,
+                                const RelaxationOptions& options) {
+  RelaxationTerms terms{mesh, triangles, arapEnergy, pinned, options};
+  // Pins are springs, as stiff as the grid's average vertex: hard pins leave their neighbours
+  // to fold around them.
+  for (uint32_t v : pinned) terms.pinTarget.push_back(map.position[v]);
+  double meanVertexStiffness = 0.0;
+  for (const ArapTriangle& t : triangles)
+    for (int k = 0; k < 3; ++k) meanVertexStiffness += t.area * glm::dot(t.gradient[k], t.gradient[k]);
+  const double n = double(map.position.size());
+  terms.pinWeight = options.pinStiffness * meanVertexStiffness / n;
+  terms.coverageWeight = options.coverageStiffness * meanVertexStiffness / n;
+  terms.meshScale = boundingBox(mesh.positions).diagonal();
+  return terms;
+}
+
+// The Gauss-Newton system on the grid vertices' tangent moves, its storage kept between
+// iterations.
+struct TangentSystem {
+  TangentSystem(const std::vector<ArapTriangle>& triangles, std::size_t vertices, const RelaxationOptions& options)
+      : system(int(2 * vertices), cornersOf(triangles)), basis(vertices), rhs(int(2 * vertices)) {
+    assembly.blocks.resize(triangles.size());
+    assembly.rhs.resize(triangles.size());
+    iterative.setMaxIterations(options.cgIterations);
+    iterative.setTolerance(options.cgTolerance);
+  }
+
+  static std::vector<detail::BlockAssembly::Corners> cornersOf(const std::vector<ArapTriangle>& triangles) {
+    std::vector<detail::BlockAssembly::Corners> corners;
+    corners.reserve(triangles.size());
+    for (const ArapTriangle& t : triangles) corners.push_back(t.v);
+    return corners;
+  }
+
+  // Every term linearised at `map`, in the tangent planes of M under its vertices.
+  void assemble(const RelaxationTerms& terms, const MeshProjector& projector, const MapSamples& map,
+                const std::vector<glm::dvec3>& smoothNormals) {
+    for (std::size_t v = 0; v < basis.size(); ++v) basis[v] = tangentBasis(projector.normal(map.meshTriangle[v]));
+    assembleTriangleTerms(terms.triangles, terms.arapEnergy, map, smoothNormals, terms.barrier, basis, assembly,
+                          system, rhs);
+    addPinTerms(terms.pinned, terms.pinTarget, terms.pinWeight, map.position, basis, rhs, system);
+    addCoverageTerms(terms.springs, terms.coverageWeight, map.position, basis, rhs, system);
+  }
+
+  detail::BlockAssembly system;
+  TriangleBlocks assembly;
+  ConjugateGradient iterative;
+  std::vector<std::array<glm::dvec3, 2>> basis;
+  Eigen::VectorXd rhs;
+};
+
+enum class StepOutcome { refused, accepted, converged };
+
+// One Levenberg-Marquardt iteration on the assembled `solver`: steps damped more and more until
+// one lowers the energy (`map` moved there, the damping lowered again) or the damping passes
+// its bound.
+StepOutcome descend(TangentSystem& solver, const RelaxationTerms& terms, const MeshProjector& projector,
+                    const SurfaceQuery& meshQuery, const RelaxationOptions& options, MapSamples& map,
+                    MapSamples& trial, double& damping, RelaxationResult& result) {
+  const Eigen::VectorXd diagonal = solver.system.matrix().diagonal();
+  while (damping <= options.maxDamping) {
+    const Eigen::VectorXd step = dampedStep(solver.system, diagonal, damping, solver.rhs, solver.iterative);
+
+    // Under the barrier a step that folds a triangle has infinite energy: it is halved until
+    // none folds, before the damping is raised.
+    double energy = std::numeric_limits<double>::infinity();
+    for (double length = 1.0; !std::isfinite(energy) && length > 1e-3; length *= 0.5) {
+      moveAlongSurface(map, step, length, solver.basis, projector, meshQuery, trial);
+      energy = terms.energyOf(trial, terms.normalsUnder(trial));
+      if (!options.injective) break;
+    }
+    if (energy < result.energyAfter) {
+      const double decrease = (result.energyAfter - energy) / result.energyAfter;
+      map = std::move(trial);
+      result.energyAfter = energy;
+      ++result.iterations;
+      damping = std::max(options.initialDamping, damping / 4.0);
+      return decrease < options.tolerance ? StepOutcome::converged : StepOutcome::accepted;
+    }
+    damping *= 4.0;
+  }
+  return StepOutcome::refused;
+}
+
+}  // namespace
+
+RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const GridSurface& grid,
+                          MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options) {
+  const auto triangles = arapTriangles(grid, map.position);
+  const MeshProjector projector(mesh);
+  const ArapEnergy arapEnergy(projector, triangles, options.conformalBlend);
+  RelaxationTerms terms = relaxationTerms(mesh, triangles, arapEnergy, map, pinned, options);
   RelaxationResult result;
   result.pinned = pinned.size();
-  findSprings();
+  terms.findSprings(map);
   {
-    const std::vector<glm::dvec3> smoothNormals = normalsUnder(map);
-    findBarrier(smoothNormals);  // energyBefore is the same energy as energyAfter
-    result.energyBefore = result.energyAfter = energyOf(map, smoothNormals);
+    const std::vector<glm::dvec3> smoothNormals = terms.normalsUnder(map);
+    terms.findBarrier(map, smoothNormals);  // energyBefore is the same energy as energyAfter
+    result.energyBefore = result.energyAfter = terms.energyOf(map, smoothNormals);
   }
   result.flipsBefore = result.flipsAfter = distortionMetrics(mesh, grid, map).flippedElements;
-  if (unknowns == 0) return result;
+  if (map.position.empty()) return result;
 
-  std::vector<detail::BlockAssembly::Corners> corners;
-  corners.reserve(triangles.size());
-  for (const ArapTriangle& t : triangles) corners.push_back(t.v);
-  detail::BlockAssembly system(unknowns, corners);
-  TriangleBlocks assembly;
-  assembly.blocks.resize(triangles.size());
-  assembly.rhs.resize(triangles.size());
-  ConjugateGradient iterative;
-  iterative.setMaxIterations(options.cgIterations);
-  iterative.setTolerance(options.cgTolerance);
-  std::vector<std::array<glm::dvec3, 2>> basis(n);
-  Eigen::VectorXd rhs(unknowns);
+  TangentSystem solver(triangles, map.position.size(), options);
   double damping = options.initialDamping;
   MapSamples trial;
   for (int iteration = 0; iteration < options.maxIterations; ++iteration) {
-    const std::vector<glm::dvec3> smoothNormals = normalsUnder(map);
-    if (iteration > 0) findBarrier(smoothNormals);  // triangles that unfolded come under the barrier
-    if (iteration > 0 && coverage) findSprings();   // the springs follow the grid
-    if (iteration > 0 && (options.injective || coverage)) result.energyAfter = energyOf(map, smoothNormals);
-    for (std::size_t v = 0; v < n; ++v) basis[v] = tangentBasis(projector.normal(map.meshTriangle[v]));
-    assembleTriangleTerms(triangles, arapEnergy, map, smoothNormals, barrier, basis, assembly, system, rhs);
-    addPinTerms(pinned, pinTarget, pinWeight, map.position, basis, rhs, system);
-    addCoverageTerms(springs, coverageWeight, map.position, basis, rhs, system);
-    const Eigen::VectorXd diagonal = system.matrix().diagonal();
-    bool accepted = false;
-    while (!accepted && damping <= options.maxDamping) {
-      const Eigen::VectorXd step = dampedStep(system, diagonal, damping, rhs, iterative);
-
-      // Under the barrier a step that folds a triangle has infinite energy: it is halved until
-      // none folds, before the damping is raised.
-      double energy = std::numeric_limits<double>::infinity();
-      for (double length = 1.0; !std::isfinite(energy) && length > 1e-3; length *= 0.5) {
-        moveAlongSurface(map, step, length, basis, projector, meshQuery, trial);
-        energy = energyOf(trial, normalsUnder(trial));
-        if (!options.injective) break;
-      }
-      if (energy < result.energyAfter) {
-        const double decrease = (result.energyAfter - energy) / result.energyAfter;
-        map = std::move(trial);
-        result.energyAfter = energy;
-        ++result.iterations;
-        damping = std::max(options.initialDamping, damping / 4.0);
-        accepted = true;
-        if (decrease < options.tolerance) iteration = options.maxIterations;
-      } else {
-        damping *= 4.0;
-      }
-    }
-    if (!accepted) break;  // no damping makes a step that helps: a local minimum on M
+    const std::vector<glm::dvec3> smoothNormals = terms.normalsUnder(map);
+    if (iteration > 0) terms.findBarrier(map, smoothNormals);  // triangles that unfolded come under the barrier
+    if (iteration > 0 && terms.coverage()) terms.findSprings(map);  // the springs follow the grid
+    if (iteration > 0 && (options.injective || terms.coverage()))
+      result.energyAfter = terms.energyOf(map, smoothNormals);
+    solver.assemble(terms, projector, map, smoothNormals);
+    // refused: no damping makes a step that helps, a local minimum on M
+    if (descend(solver, terms, projector, meshQuery, options, map, trial, damping, result) != StepOutcome::accepted)
+      break;
   }
   result.flipsAfter = distortionMetrics(mesh, grid, map).flippedElements;
   return result;

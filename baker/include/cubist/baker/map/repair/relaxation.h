@@ -79,11 +79,7 @@ struct RelaxationResult {
   std::size_t pinned = 0, flipsBefore = 0, flipsAfter = 0;
   double energyBefore = 0.0, energyAfter = 0.0;
 };
-// `quadScale` (per grid quad, optional) scales the isometry's target there relative to the
-// global scale that makes P's area M's; the pipeline gives each quad its patch pair's
-// (A_M / A_P)^(patchScaleBlend / 2) over the same power of the global ratio.
 RelaxationResult relaxMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery, const GridSurface& grid,
-                          MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options = {},
-                          const std::vector<double>& quadScale = {});
+                          MapSamples& map, const std::vector<uint32_t>& pinned, const RelaxationOptions& options = {});
 
 }  // namespace cubist
