@@ -52,24 +52,55 @@ private:
 
 }  // namespace
 
-LevelSetGraph::LevelSetGraph(const TriangleMesh& mesh, const std::vector<double>& field, int levelCount)
-    : mesh_(mesh), field_(field), graph_(std::make_shared<SurfaceGraph>(mesh)),
-      levels_(quantileLevels(field, levelCount)) {
-  const SurfaceGraph& graph = *graph_;
-  const auto below = [&](uint32_t v, std::size_t k) { return field_[v] < levels_[k]; };
-  const auto crosses = [&](uint32_t e, std::size_t k) {
-    return below(graph.edges()[e][0], k) != below(graph.edges()[e][1], k);
-  };
+// Builds the graph level by level: a level's contours are nodes, and so are the pieces of
+// surface between it and the level above, each linked to the contours it touches.
+class LevelSetGraph::Builder {
+public:
+  Builder(const TriangleMesh& mesh, const std::vector<double>& field, const std::vector<double>& levels,
+          const SurfaceGraph& graph, std::vector<Node>& nodes)
+      : mesh_(mesh), field_(field), levels_(levels), graph_(graph), nodes_(nodes),
+        bandVertices_(mesh.positions.size()) {}
+
+  // Every level and band into the nodes; the number of links between them.
+  std::size_t build() {
+    LocalIds lowerIds(graph_.edgeCount()), upperIds(graph_.edgeCount());
+    std::vector<uint32_t> lowerNode, upperNode;
+    buildLevel(0, lowerIds, lowerNode);
+    for (std::size_t k = 0; k + 1 < levels_.size(); ++k) {
+      buildLevel(k + 1, upperIds, upperNode);
+      buildBand(k, lowerIds, lowerNode, upperIds, upperNode);
+      std::swap(lowerIds, upperIds);
+      std::swap(lowerNode, upperNode);
+    }
+    return edgesOfGraph_;
+  }
+
+  // Independent cycles: E - V + (connected components).
+  static int independentCycles(const std::vector<Node>& nodes, std::size_t edges) {
+    detail::UnionFind components(nodes.size());
+    for (uint32_t a = 0; a < nodes.size(); ++a)
+      for (uint32_t b : nodes[a].neighbours) components.unite(a, b);
+    std::size_t componentCount = 0;
+    for (uint32_t a = 0; a < nodes.size(); ++a) componentCount += components.find(a) == a ? 1 : 0;
+    return int(edges) - int(nodes.size()) + int(componentCount);
+  }
+
+private:
+  bool below(uint32_t v, std::size_t k) const { return field_[v] < levels_[k]; }
+  bool crosses(uint32_t e, std::size_t k) const {
+    return below(graph_.edges()[e][0], k) != below(graph_.edges()[e][1], k);
+  }
+
   // Contours of one level: the crossed edges, joined through the triangles they share.
-  const auto buildLevel = [&](std::size_t k, LocalIds& ids, std::vector<uint32_t>& contourOfLocal) {
+  void buildLevel(std::size_t k, LocalIds& ids, std::vector<uint32_t>& contourOfLocal) {
     ids.clear();
-    for (uint32_t e = 0; e < graph.edgeCount(); ++e)
+    for (uint32_t e = 0; e < graph_.edgeCount(); ++e)
       if (crosses(e, k)) ids.add(e);
     detail::UnionFind pieces(ids.size());
-    for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (uint32_t t = 0; t < mesh_.triangles.size(); ++t) {
       uint32_t first = kNone;
       for (int c = 0; c < 3; ++c) {
-        const uint32_t local = ids.get(graph.triangleEdge(t, c));
+        const uint32_t local = ids.get(graph_.triangleEdge(t, c));
         if (local == kNone) continue;
         if (first == kNone) first = local;
         else pieces.unite(first, local);
@@ -85,36 +116,34 @@ LevelSetGraph::LevelSetGraph(const TriangleMesh& mesh, const std::vector<double>
       }
       contourOfLocal[local] = node;
     }
-    for (uint32_t e = 0; e < graph.edgeCount(); ++e)
+    for (uint32_t e = 0; e < graph_.edgeCount(); ++e)
       if (const uint32_t local = ids.get(e); local != kNone) nodes_[contourOfLocal[local]].crossingEdges.push_back(e);
-  };
+  }
 
   // The pieces of surface between levels k and k + 1: every triangle that reaches into the
   // band joins the band's elements it touches (its vertices inside, its edges crossing
   // either level), since a triangle's part of the band is convex.
-  std::size_t edgesOfGraph = 0;
-  LocalIds bandVertices(mesh.positions.size());
-  const auto buildBand = [&](std::size_t k, const LocalIds& lower, const std::vector<uint32_t>& lowerNode,
-                             const LocalIds& upper, const std::vector<uint32_t>& upperNode) {
-    bandVertices.clear();
-    for (uint32_t v = 0; v < mesh.positions.size(); ++v)
-      if (!below(v, k) && below(v, k + 1)) bandVertices.add(v);
+  void buildBand(std::size_t k, const LocalIds& lower, const std::vector<uint32_t>& lowerNode, const LocalIds& upper,
+                 const std::vector<uint32_t>& upperNode) {
+    bandVertices_.clear();
+    for (uint32_t v = 0; v < mesh_.positions.size(); ++v)
+      if (!below(v, k) && below(v, k + 1)) bandVertices_.add(v);
     const uint32_t upperBase = uint32_t(lower.size()), vertexBase = uint32_t(lower.size() + upper.size());
-    detail::UnionFind band(lower.size() + upper.size() + bandVertices.size());
-    for (uint32_t t = 0; t < mesh.triangles.size(); ++t) {
+    detail::UnionFind band(lower.size() + upper.size() + bandVertices_.size());
+    for (uint32_t t = 0; t < mesh_.triangles.size(); ++t) {
       uint32_t first = kNone;
       const auto join = [&](uint32_t element) {
         if (first == kNone) first = element;
         else band.unite(first, element);
       };
       for (int c = 0; c < 3; ++c) {
-        const uint32_t e = graph.triangleEdge(t, c);
+        const uint32_t e = graph_.triangleEdge(t, c);
         if (const uint32_t l = lower.get(e); l != kNone) join(l);
         if (const uint32_t u = upper.get(e); u != kNone) join(upperBase + u);
-        if (const uint32_t v = bandVertices.get(mesh.triangles[t][c]); v != kNone) join(vertexBase + v);
+        if (const uint32_t v = bandVertices_.get(mesh_.triangles[t][c]); v != kNone) join(vertexBase + v);
       }
     }
-    std::vector<uint32_t> nodeOfRoot(lower.size() + upper.size() + bandVertices.size(), kNone);
+    std::vector<uint32_t> nodeOfRoot(lower.size() + upper.size() + bandVertices_.size(), kNone);
     const auto link = [&](uint32_t element, uint32_t contourNode) {
       uint32_t& node = nodeOfRoot[band.find(element)];
       if (node == kNone) {
@@ -125,30 +154,27 @@ LevelSetGraph::LevelSetGraph(const TriangleMesh& mesh, const std::vector<double>
       if (std::find(around.begin(), around.end(), contourNode) != around.end()) return;
       around.push_back(contourNode);
       nodes_[contourNode].neighbours.push_back(node);
-      ++edgesOfGraph;
+      ++edgesOfGraph_;
     };
     for (uint32_t l = 0; l < lower.size(); ++l) link(l, lowerNode[l]);
     for (uint32_t u = 0; u < upper.size(); ++u) link(upperBase + u, upperNode[u]);
-  };
-
-  LocalIds lowerIds(graph.edgeCount()), upperIds(graph.edgeCount());
-  std::vector<uint32_t> lowerNode, upperNode;
-  buildLevel(0, lowerIds, lowerNode);
-  for (std::size_t k = 0; k + 1 < levels_.size(); ++k) {
-    buildLevel(k + 1, upperIds, upperNode);
-    buildBand(k, lowerIds, lowerNode, upperIds, upperNode);
-    std::swap(lowerIds, upperIds);
-    std::swap(lowerNode, upperNode);
   }
-  removed_.assign(nodes_.size(), false);
 
-  // Independent cycles: E - V + (connected components).
-  detail::UnionFind components(nodes_.size());
-  for (uint32_t a = 0; a < nodes_.size(); ++a)
-    for (uint32_t b : nodes_[a].neighbours) components.unite(a, b);
-  std::size_t componentCount = 0;
-  for (uint32_t a = 0; a < nodes_.size(); ++a) componentCount += components.find(a) == a ? 1 : 0;
-  cycles_ = int(edgesOfGraph) - int(nodes_.size()) + int(componentCount);
+  const TriangleMesh& mesh_;
+  const std::vector<double>& field_;
+  const std::vector<double>& levels_;
+  const SurfaceGraph& graph_;
+  std::vector<Node>& nodes_;
+  LocalIds bandVertices_;
+  std::size_t edgesOfGraph_ = 0;
+};
+
+LevelSetGraph::LevelSetGraph(const TriangleMesh& mesh, const std::vector<double>& field, int levelCount)
+    : mesh_(mesh), field_(field), graph_(std::make_shared<SurfaceGraph>(mesh)),
+      levels_(quantileLevels(field, levelCount)) {
+  const std::size_t links = Builder(mesh, field_, levels_, *graph_, nodes_).build();
+  removed_.assign(nodes_.size(), false);
+  cycles_ = Builder::independentCycles(nodes_, links);
 }
 
 double LevelSetGraph::level(uint32_t node) const { return levels_[std::size_t(nodes_[node].levelIndex)]; }

@@ -74,6 +74,7 @@ public:
   void cut(uint32_t node);
 
 private:
+  class Builder;  // the construction, level by level
   bool connectedWithout(uint32_t node) const;
 
   const TriangleMesh& mesh_;
