@@ -266,13 +266,6 @@ CUBIST_DS_FN vec3 cubistLerp(CUBIST_DS_IN(vec3) a, CUBIST_DS_IN(vec3) b, float f
   return value;
 }
 
-CUBIST_DS_FN float cubistLerpScalar(float a, float b, float f) {
-  if (f == 0.0f) return a;
-  if (f == 1.0f) return b;
-  CUBIST_DS_PRECISE float value = (1.0f - f) * a + f * b;
-  return value;
-}
-
 // The bilinear blend of the four taps. Where one weight is exactly 0 (every point on a tile
 // edge, and texel rows / columns inside) it is one cubistLerp of the other pair, so that the
 // two faces of an edge evaluate the same expression on the same texels and weight.
@@ -287,14 +280,11 @@ CUBIST_DS_FN vec3 cubistBlendTaps(CUBIST_DS_IN(vec3) t00, CUBIST_DS_IN(vec3) t10
   return value;
 }
 
+// The same blend of one channel (normal displacement): each component of the vec3 blend is
+// this expression.
 CUBIST_DS_FN float cubistBlendTapsScalar(float t00, float t10, float t01, float t11,
                                          CUBIST_DS_IN(CubistTaps) taps) {
-  if (taps.fy == 0.0f) return cubistLerpScalar(t00, t10, taps.fx);
-  if (taps.fx == 0.0f) return cubistLerpScalar(t00, t01, taps.fy);
-  CUBIST_DS_PRECISE float row0 = (1.0f - taps.fx) * t00 + taps.fx * t10;
-  CUBIST_DS_PRECISE float row1 = (1.0f - taps.fx) * t01 + taps.fx * t11;
-  CUBIST_DS_PRECISE float value = (1.0f - taps.fy) * row0 + taps.fy * row1;
-  return value;
+  return cubistBlendTaps(vec3(t00), vec3(t10), vec3(t01), vec3(t11), taps).x;
 }
 
 // The displaced surface point from the ACC position p and unit normal n (patch_eval.h's

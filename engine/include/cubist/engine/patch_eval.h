@@ -201,27 +201,40 @@ CUBIST_FN void cubistEvalGregory(CUBIST_IN_ARRAY(vec3, g, 20), float u, float v,
 CUBIST_FN void cubistEdgeControlPoints(uint kind, int edge, CUBIST_IN_ARRAY(vec3, cp, 20),
                                        CUBIST_OUT(vec3) p0, CUBIST_OUT(vec3) p1,
                                        CUBIST_OUT(vec3) p2, CUBIST_OUT(vec3) p3) {
+  int i0;
+  int i1;
+  int i2;
+  int i3;
   if (kind == kCubistPatchRegular) {
-    if (edge == 0) {
-      p0 = cp[0]; p1 = cp[1]; p2 = cp[2]; p3 = cp[3];
-    } else if (edge == 1) {
-      p0 = cp[3]; p1 = cp[7]; p2 = cp[11]; p3 = cp[15];
-    } else if (edge == 2) {
-      p0 = cp[12]; p1 = cp[13]; p2 = cp[14]; p3 = cp[15];
-    } else {
-      p0 = cp[0]; p1 = cp[4]; p2 = cp[8]; p3 = cp[12];
-    }
+    // A row of b[4*j + i] (edge 0 is row 0, edge 2 row 3) or a column (edge 1 is column 3,
+    // edge 3 column 0).
+    int first = edge == 1 ? 3 : (edge == 2 ? 12 : 0);
+    int stride = edge == 1 || edge == 3 ? 4 : 1;
+    i0 = first;
+    i1 = first + stride;
+    i2 = first + 2 * stride;
+    i3 = first + 3 * stride;
   } else {
-    if (edge == 0) {
-      p0 = cp[0]; p1 = cp[1]; p2 = cp[7]; p3 = cp[5];
-    } else if (edge == 1) {
-      p0 = cp[5]; p1 = cp[6]; p2 = cp[12]; p3 = cp[10];
-    } else if (edge == 2) {
-      p0 = cp[15]; p1 = cp[17]; p2 = cp[11]; p3 = cp[10];
+    // Edge k runs from corner a = k to b = k+1 as P_a, Ep_a, Em_b, P_b (corner c's P, Ep, Em
+    // at 5c, 5c+1, 5c+2); edges 2 and 3 run the other way in u / v.
+    int a = 5 * edge;
+    int b = 5 * ((edge + 1) & 3);
+    if (edge < 2) {
+      i0 = a;
+      i1 = a + 1;
+      i2 = b + 2;
+      i3 = b;
     } else {
-      p0 = cp[0]; p1 = cp[2]; p2 = cp[16]; p3 = cp[15];
+      i0 = b;
+      i1 = b + 2;
+      i2 = a + 1;
+      i3 = a;
     }
   }
+  p0 = cp[i0];
+  p1 = cp[i1];
+  p2 = cp[i2];
+  p3 = cp[i3];
 }
 
 // Bit k of edgeFlags set: edge k's canonical direction runs against increasing u / v.
