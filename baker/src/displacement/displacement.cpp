@@ -89,6 +89,57 @@ private:
   uint32_t r_;
 };
 
+// The local texel spacing on M: the mean distance between neighbouring phi samples of a tile.
+double texelSpacing(const std::vector<PhiSample>& phis, uint32_t R) {
+  double spacing = 0.0;
+  for (uint32_t j = 0; j <= R; ++j)
+    for (uint32_t i = 0; i < R; ++i)
+      spacing += glm::distance(phis[j * (R + 1) + i].point, phis[j * (R + 1) + i + 1].point) +
+                 glm::distance(phis[i * (R + 1) + j].point, phis[(i + 1) * (R + 1) + j].point);
+  return spacing / double(2 * R * (R + 1));
+}
+
+// Where a texel's displacement lands on M, and M's normal there.
+struct TexelTarget {
+  glm::dvec3 point;
+  glm::dvec3 normal;
+  bool fallback;  // phi itself: no ray hit near enough to it
+};
+
+// The ray hit from the ACC point `p` along +-n nearest to phi, if it lies near enough.
+TexelTarget texelTarget(const glm::dvec3& p, const glm::dvec3& n, const PhiSample& target, double spacing,
+                        const TriangleMesh& mesh, const std::vector<glm::dvec3>& normals,
+                        const SurfaceQuery& meshQuery, const DisplacementOptions& options) {
+  const double offset = glm::distance(p, target.point);
+  const double accept = options.acceptSpacings * spacing + options.acceptOffsetShare * offset;
+  const double reach = 2.0 * (accept + offset);
+  std::optional<RayHit> best;
+  double bestDistance = std::numeric_limits<double>::infinity();
+  for (const double sign : {1.0, -1.0}) {
+    const std::optional<RayHit> hit = meshQuery.intersect(p, sign * n, 0.0, reach);
+    if (!hit) continue;
+    const double d = glm::distance(hit->point, target.point);
+    if (d < bestDistance) {
+      bestDistance = d;
+      best = hit;
+    }
+  }
+  if (best && bestDistance <= accept)
+    return {best->point, interpolatedNormal(mesh, normals, best->triangle, best->barycentric), false};
+  return {target.point, interpolatedNormal(mesh, normals, target.triangle, target.barycentric), true};
+}
+
+void checkBakeInputs(const QuadMesh& base, const AccPatches& patches, const GridSurface& grid, uint32_t R) {
+  const std::size_t faces = base.quads.size();
+  CUBIST_ASSERT(R >= 1 && (R & (R - 1)) == 0, "tile size is a power of two");
+  CUBIST_ASSERT(patches.patches.size() == faces, "one ACC patch per base face");
+  CUBIST_ASSERT(grid.domain.quads.size() == faces * std::size_t(grid.resolution) * grid.resolution,
+                "S_n holds resolution^2 quads per base face");
+  for (std::size_t f = 0; f < faces; ++f)
+    CUBIST_ASSERT(grid.quadBaseFace[f * std::size_t(grid.resolution) * grid.resolution] == f,
+                  "S_n's quads are in base-face order");
+}
+
 }  // namespace
 
 DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patches,
@@ -97,13 +148,7 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
                                   const DisplacementOptions& options) {
   const std::size_t faces = base.quads.size();
   const uint32_t R = options.tileSize == 0 ? uint32_t(grid.resolution) : options.tileSize;
-  CUBIST_ASSERT(R >= 1 && (R & (R - 1)) == 0, "tile size is a power of two");
-  CUBIST_ASSERT(patches.patches.size() == faces, "one ACC patch per base face");
-  CUBIST_ASSERT(grid.domain.quads.size() == faces * std::size_t(grid.resolution) * grid.resolution,
-                "S_n holds resolution^2 quads per base face");
-  for (std::size_t f = 0; f < faces; ++f)
-    CUBIST_ASSERT(grid.quadBaseFace[f * std::size_t(grid.resolution) * grid.resolution] == f,
-                  "S_n's quads are in base-face order");
+  checkBakeInputs(base, patches, grid, R);
   const bool vectorMode = options.mode == DisplacementMode::Vector;
   const std::vector<glm::dvec3> normals = vertexNormals(mesh);
   const PhiLookup phi(mesh, meshQuery, grid, map);
@@ -132,54 +177,25 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
           phis[k] = phi.at(face, i, j, R);
           acc[k] = evaluate(patches, face, float(i) / float(R), float(j) / float(R));
         }
-      // The local texel spacing on M: the mean distance between neighbouring phi samples.
-      double spacing = 0.0;
-      for (uint32_t j = 0; j <= R; ++j)
-        for (uint32_t i = 0; i < R; ++i)
-          spacing += glm::distance(phis[j * (R + 1) + i].point, phis[j * (R + 1) + i + 1].point) +
-                     glm::distance(phis[i * (R + 1) + j].point, phis[(i + 1) * (R + 1) + j].point);
-      spacing /= double(2 * R * (R + 1));
+      const double spacing = texelSpacing(phis, R);
       for (std::size_t k = 0; k < perFace; ++k) {
         const glm::dvec3 p(acc[k].position), n(acc[k].normal);
-        const PhiSample& target = phis[k];
-        const double offset = glm::distance(p, target.point);
-        const double accept = options.acceptSpacings * spacing + options.acceptOffsetShare * offset;
-        const double reach = 2.0 * (accept + offset);
-        std::optional<RayHit> best;
-        double bestDistance = std::numeric_limits<double>::infinity();
-        for (const double sign : {1.0, -1.0}) {
-          const std::optional<RayHit> hit = meshQuery.intersect(p, sign * n, 0.0, reach);
-          if (!hit) continue;
-          const double d = glm::distance(hit->point, target.point);
-          if (d < bestDistance) {
-            bestDistance = d;
-            best = hit;
-          }
-        }
-        glm::dvec3 point;
-        glm::dvec3 normal;
-        if (best && bestDistance <= accept) {
-          point = best->point;
-          normal = interpolatedNormal(mesh, normals, best->triangle, best->barycentric);
-        } else {
-          ++fallbacks;
-          point = target.point;
-          normal = interpolatedNormal(mesh, normals, target.triangle, target.barycentric);
-        }
+        const TexelTarget target = texelTarget(p, n, phis[k], spacing, mesh, normals, meshQuery, options);
+        if (target.fallback) ++fallbacks;
         float* d = out.displacement.data.data() + (f * perFace + k) * out.displacement.channels;
         if (vectorMode) {
-          // Relative to the float position the runtime evaluates: p + d lands on `point`.
-          const glm::dvec3 delta = point - p;
+          // Relative to the float position the runtime evaluates: p + d lands on the target.
+          const glm::dvec3 delta = target.point - p;
           d[0] = float(delta.x);
           d[1] = float(delta.y);
           d[2] = float(delta.z);
         } else {
-          d[0] = float(glm::dot(point - p, n));
+          d[0] = float(glm::dot(target.point - p, n));
         }
         float* nm = out.normals.data.data() + (f * perFace + k) * 3;
-        nm[0] = float(normal.x);
-        nm[1] = float(normal.y);
-        nm[2] = float(normal.z);
+        nm[0] = float(target.normal.x);
+        nm[1] = float(target.normal.y);
+        nm[2] = float(target.normal.z);
       }
     }
   }
