@@ -144,10 +144,7 @@ std::optional<PolycubeMapResult> carryToTheFirstWithinTheBar(PolycubeStage& poly
 }
 
 void keepPolycubeJson(PolycubeStage& polycube, bool decided) {
-  // Before the map decides (--polycube-only, --check-inputs), the most simplified is offered.
-  const std::optional<std::size_t> shown = decided ? polycube.kept
-                                                   : (polycube.simplifications.empty() ? std::nullopt
-                                                                                       : std::optional<std::size_t>(0));
+  const std::optional<std::size_t> shown = polycube.shown(decided);
   if (polycube.automatic) {
     polycube.keptJson = shown ? polycube.simplifications[*shown].json : polycube.autoPolycube.json;
     polycube.keptHash = textHash(polycube.keptJson);

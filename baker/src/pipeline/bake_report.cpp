@@ -144,8 +144,7 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
 json polycubeReport(const BakeSettings& settings, const BakeResult& result) {
   const PolycubeStage& p = result.polycube;
   const bool decided = result.map.has_value();
-  const std::optional<std::size_t> shown =
-      decided ? p.kept : (p.simplifications.empty() ? std::nullopt : std::optional<std::size_t>(0));
+  const std::optional<std::size_t> shown = p.shown(decided);
   const Polycube& polycube = shown ? p.simplifications[*shown].polycube : p.mapPolycube;
   const PolycubeSurface& surface = shown ? p.simplifiedSurfaces[*shown] : p.mapSurface;
   json r = {{"path", p.path.string()},

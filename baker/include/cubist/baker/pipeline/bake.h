@@ -65,6 +65,12 @@ struct PolycubeStage {
   std::vector<SimplificationTry> tried;
   std::string keptJson;  // automatic only: the polycube.json written
   std::string keptHash;
+  // The simplification the bake stands by: once the map has decided, the kept one; before
+  // (--polycube-only, --check-inputs), the most simplified offered. None: the voxelisation.
+  std::optional<std::size_t> shown(bool mapDecided) const {
+    if (mapDecided) return kept;
+    return simplifications.empty() ? std::nullopt : std::optional<std::size_t>(0);
+  }
   const Polycube& keptPolycube() const { return kept ? simplifications[*kept].polycube : mapPolycube; }
   const PolycubeSurface& keptSurface() const { return kept ? simplifiedSurfaces[*kept] : mapSurface; }
 };
