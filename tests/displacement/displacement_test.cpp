@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -247,6 +249,132 @@ TEST(Displacement, SurfaceDistanceIsTheLargestSampleDistance) {
   EXPECT_NEAR(d.surfaceToMesh, toMesh / diagonal, 1e-12);
   EXPECT_GT(d.surfaceToMesh, 0.03);  // the tallest spike
   EXPECT_EQ(d.hausdorff, std::max(d.meshToSurface, d.surfaceToMesh));
+  EXPECT_EQ(d.rms, 0.0);  // not asked for
+
+  // With the RMS: the same largest distances, and the RMS of every sample's distance, M's and
+  // the surface's pooled. The triangle overload on the same surface samples its triangles.
+  double squares = 0.0, triangleSquares = 0.0;
+  for (std::size_t i = 0; i < mesh.positions.size() + mesh.triangles.size(); ++i) {
+    const double e = surfaceQuery.closestPoint(meshDistanceSample(mesh, i))->distance;
+    squares += e * e;
+  }
+  triangleSquares = squares;
+  for (std::size_t q = 0; q < surface.quads.size(); ++q)
+    for (const glm::dvec3& p : quadDistanceSamples(surface, q)) {
+      const double e = meshQuery.closestPoint(p)->distance;
+      squares += e * e;
+    }
+  const std::size_t meshSamples = mesh.positions.size() + mesh.triangles.size();
+  const SurfaceDistance withRms = measureSurfaceDistance(mesh, meshQuery, surface, DistanceStatistics::largestAndRms);
+  EXPECT_EQ(withRms.meshToSurface, d.meshToSurface);
+  EXPECT_EQ(withRms.surfaceToMesh, d.surfaceToMesh);
+  EXPECT_EQ(withRms.hausdorff, d.hausdorff);
+  EXPECT_NEAR(withRms.rms, std::sqrt(squares / double(meshSamples + 4 * surface.quads.size())) / diagonal, 1e-12);
+  EXPECT_GT(withRms.rms, 0.0);
+  EXPECT_LT(withRms.rms, withRms.hausdorff);
+
+  const TriangleMesh triangles = triangulate(surface);
+  const std::vector<glm::dvec3> samples = triangleDistanceSamples(triangles);
+  // Vertices, centroids and edges once each: V + F + 3F/2 on a closed triangle mesh.
+  EXPECT_EQ(samples.size(), triangles.positions.size() + triangles.triangles.size() * 5 / 2);
+  double toTriangles = 0.0;
+  for (const glm::dvec3& p : samples) {
+    const double e = meshQuery.closestPoint(p)->distance;
+    toTriangles = std::max(toTriangles, e);
+    triangleSquares += e * e;
+  }
+  const SurfaceDistance t = measureSurfaceDistance(mesh, meshQuery, triangles, DistanceStatistics::largestAndRms);
+  EXPECT_NEAR(t.meshToSurface, toSurface / diagonal, 1e-12);
+  EXPECT_NEAR(t.surfaceToMesh, toTriangles / diagonal, 1e-12);
+  EXPECT_EQ(t.hausdorff, std::max(t.meshToSurface, t.surfaceToMesh));
+  EXPECT_NEAR(t.rms, std::sqrt(triangleSquares / double(meshSamples + samples.size())) / diagonal, 1e-12);
+  const SurfaceDistance largestOnly = measureSurfaceDistance(mesh, meshQuery, triangles);
+  EXPECT_EQ(largestOnly.hausdorff, t.hausdorff);
+  EXPECT_EQ(largestOnly.rms, 0.0);
+}
+
+// A cube of n x n squares a face (corners shared between faces, not welded: only the surface
+// matters here), side 1 from the origin, moved by `offset`.
+TriangleMesh cubeMesh(int n, const glm::dvec3& offset) {
+  TriangleMesh cube;
+  for (int axis = 0; axis < 3; ++axis)
+    for (const double side : {0.0, 1.0}) {
+      const uint32_t first = uint32_t(cube.positions.size());
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+          glm::dvec3 p;
+          p[axis] = side;
+          p[(axis + 1) % 3] = double(i) / n;
+          p[(axis + 2) % 3] = double(j) / n;
+          cube.positions.push_back(p + offset);
+        }
+      const auto at = [&](int i, int j) { return first + uint32_t(i * (n + 1) + j); };
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          cube.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+          cube.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+        }
+    }
+  return cube;
+}
+
+// A unit sphere of `rings` latitude bands and 2 * rings longitude segments.
+TriangleMesh sphereMesh(int rings, const glm::dvec3& offset) {
+  TriangleMesh sphere;
+  const int segments = 2 * rings;
+  const double pi = 3.14159265358979323846;
+  sphere.positions.push_back(offset + glm::dvec3(0, 0, 1));
+  for (int r = 1; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const double theta = pi * r / rings, phi = 2.0 * pi * s / segments;
+      sphere.positions.push_back(offset +
+                                 glm::dvec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)));
+    }
+  sphere.positions.push_back(offset + glm::dvec3(0, 0, -1));
+  const uint32_t south = uint32_t(sphere.positions.size() - 1);
+  const auto at = [&](int r, int s) { return uint32_t(1 + (r - 1) * segments + (s % segments)); };
+  for (int s = 0; s < segments; ++s) {
+    sphere.triangles.push_back({0, at(1, s), at(1, s + 1)});
+    sphere.triangles.push_back({south, at(rings - 1, s + 1), at(rings - 1, s)});
+    for (int r = 1; r + 1 < rings; ++r) {
+      sphere.triangles.push_back({at(r, s), at(r + 1, s), at(r + 1, s + 1)});
+      sphere.triangles.push_back({at(r, s), at(r + 1, s + 1), at(r, s + 1)});
+    }
+  }
+  return sphere;
+}
+
+// A triangle surface against itself is 0 away; against a copy moved by t, |t| (of the
+// diagonal) at the samples that lie ahead of the move, and never more: p + t is on the copy.
+TEST(SurfaceDistance, TriangleSurfaceAgainstAMovedCopy) {
+  const TriangleMesh cube = cubeMesh(8, glm::dvec3(0.0));
+  const SurfaceQuery cubeQuery(cube);
+  const double diagonal = std::sqrt(3.0);
+  const SurfaceDistance self = measureSurfaceDistance(cube, cubeQuery, cube, DistanceStatistics::largestAndRms);
+  EXPECT_LT(self.hausdorff, 1e-12);
+  EXPECT_LT(self.rms, 1e-12);
+  // Along an axis: the faces across it are t apart, everywhere but within t of their edges.
+  const double t = 0.01;
+  const SurfaceDistance moved = measureSurfaceDistance(cube, cubeQuery, cubeMesh(8, glm::dvec3(t, 0.0, 0.0)),
+                                                       DistanceStatistics::largestAndRms);
+  EXPECT_NEAR(moved.hausdorff, t / diagonal, 1e-9);
+  EXPECT_NEAR(moved.meshToSurface, t / diagonal, 1e-9);
+  EXPECT_NEAR(moved.surfaceToMesh, t / diagonal, 1e-9);
+  EXPECT_GT(moved.rms, 0.0);
+  EXPECT_LT(moved.rms, moved.hausdorff);  // the faces along the move stay in place
+
+  // Along any direction, on a sphere: |t| where the surface faces the move, less by the
+  // facets' sag.
+  const TriangleMesh sphere = sphereMesh(48, glm::dvec3(0.0));
+  const SurfaceQuery sphereQuery(sphere);
+  const glm::dvec3 move = 0.05 * glm::normalize(glm::dvec3(1.0, -2.0, 0.5));
+  const double sphereDiagonal = boundingBox(sphere.positions).diagonal();
+  const SurfaceDistance skew =
+      measureSurfaceDistance(sphere, sphereQuery, sphereMesh(48, move), DistanceStatistics::largestAndRms);
+  EXPECT_LE(skew.hausdorff, 0.05 / sphereDiagonal + 1e-12);
+  EXPECT_NEAR(skew.hausdorff, 0.05 / sphereDiagonal, 0.01 * 0.05 / sphereDiagonal);
+  EXPECT_GT(skew.rms, 0.0);
+  EXPECT_LT(skew.rms, skew.hausdorff);
 }
 
 TEST(Displacement, AssetRoundTripKeepsTheSampledSurface) {
