@@ -30,6 +30,8 @@ find_package(embree 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+# Optional: only cubist-mesh-reference (the benchmark's reference mesh) needs it.
+find_package(meshoptimizer CONFIG QUIET)
 
 add_subdirectory(engine)
 add_subdirectory(baker)

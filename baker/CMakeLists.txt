@@ -12,3 +12,14 @@ cubist_target_warnings(cubist_baker)
 add_executable(cubist-bake app/main.cpp)
 target_link_libraries(cubist-bake PRIVATE cubist_baker CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 cubist_target_warnings(cubist-bake)
+
+# The reference a game would ship instead of an asset, for the benchmark: M simplified by
+# meshoptimizer, measured as the bake measures. Built only where meshoptimizer is found.
+if(TARGET meshoptimizer::meshoptimizer)
+  add_executable(cubist-mesh-reference app/mesh_reference.cpp)
+  target_link_libraries(cubist-mesh-reference
+    PRIVATE cubist_baker meshoptimizer::meshoptimizer CLI11::CLI11 nlohmann_json::nlohmann_json)
+  cubist_target_warnings(cubist-mesh-reference)
+else()
+  message(STATUS "meshoptimizer not found (Debian: libmeshoptimizer-dev): cubist-mesh-reference is not built")
+endif()

@@ -54,3 +54,13 @@ set_tests_properties(bake_3holes_asset PROPERTIES FIXTURES_SETUP CubistSampleAss
 
 # Zero-input bakes: an automatic polycube and control points, written beside the asset.
 cubist_add_generated_bake_test(auto_bake_test)
+
+# cubist-mesh-reference, the benchmark's meshoptimizer reference: skipped where it is not built.
+cubist_add_gtest(mesh_reference_cli_test
+  SOURCES mesh_reference_cli_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
+  LIBS nlohmann_json::nlohmann_json)
+if(TARGET cubist-mesh-reference)
+  target_compile_definitions(mesh_reference_cli_test PRIVATE
+    CUBIST_MESH_REFERENCE_EXE="$<TARGET_FILE:cubist-mesh-reference>")
+  add_dependencies(mesh_reference_cli_test cubist-mesh-reference)
+endif()
