@@ -38,19 +38,13 @@ layout(quads, fractional_odd_spacing, ccw) in;
 
 layout(push_constant) uniform Push { PatchConstants pc; };
 layout(constant_id = CUBIST_SPEC_DISPLACEMENT) const bool kDisplacement = false;
-// With displacement: the shading normal from the normal map at the vertex, with the
-// displacement's taps (else patch.frag samples it per pixel, or the ACC normal is used).
-layout(constant_id = CUBIST_SPEC_VERTEX_NORMAL_MAP) const bool kVertexNormalMap = false;
 
 layout(location = 0) in vec3 inPoint[];
 layout(location = 1) patch in uvec4 inRecord;
 
 #ifndef CUBIST_BILINEAR
-layout(std430, set = 0, binding = CUBIST_BINDING_TILES) readonly buffer Tiles { CubistTile tiles[]; };
-layout(set = 0, binding = CUBIST_BINDING_DISPLACEMENT) uniform sampler2DArray displacementMap;
-layout(set = 0, binding = CUBIST_BINDING_NORMALS) uniform sampler2DArray normalMap;
-layout(set = 0, binding = CUBIST_BINDING_MORPH) uniform sampler2DArray morphMap;
-layout(set = 0, binding = CUBIST_BINDING_MORPH_WEIGHTS) uniform sampler2DArray morphWeightMap;
+layout(std430, set = 0, binding = CUBIST_BINDING_TILES) readonly buffer Tiles { uint tileWords[]; };
+layout(std430, set = 0, binding = CUBIST_BINDING_TEXELS) readonly buffer Texels { uint texels[]; };
 #endif
 
 layout(location = 0) out vec3 outNormal;
@@ -68,32 +62,80 @@ layout(std430, set = 0, binding = CUBIST_BINDING_CAPTURE) buffer Capture {
 #endif
 
 #ifndef CUBIST_BILINEAR
-// An array's four texels at the taps (a 1-channel array's as (m, 0, 0), as the CPU fetches
-// them), blended with displacement_sampling.h's cubistBlendTaps.
-vec3 cubistSampleTaps(sampler2DArray map, CubistTaps taps, int layer, int lod) {
-  return cubistBlendTaps(texelFetch(map, ivec3(taps.x0, taps.y0, layer), lod).xyz,
-                         texelFetch(map, ivec3(taps.x1, taps.y0, layer), lod).xyz,
-                         texelFetch(map, ivec3(taps.x0, taps.y1, layer), lod).xyz,
-                         texelFetch(map, ivec3(taps.x1, taps.y1, layer), lod).xyz, taps);
+// Texel (i, j) of `level` of the run at `run` (channels 1 or 3; a 1-channel value as (v, 0, 0),
+// as the CPU fetches it), decoded with displacement_sampling.h.
+vec3 cubistFetchTexel(uint run, uint channels, uint size, uint level, uint i, uint j) {
+  uint header = texels[run];
+  uint bits = cubistTileValueBits(header);
+  int exponent = cubistTileExponent(header);
+  uint mask = (1u << bits) - 1u;
+  vec3 value = vec3(0.0);
+  for (uint c = 0u; c < channels; ++c) {
+    uint word;
+    uint shift;
+    cubistTexelAddress(size, channels, bits, level, i, j, c, word, shift);
+    uint q = (texels[run + 1u + channels + word] >> shift) & mask;
+    value[c] = cubistDecodeTexel(uintBitsToFloat(texels[run + 1u + c]), exponent, q);
+  }
+  return value;
 }
 
-// The displacement `sampled` at the taps blended with the morph targets': the same four taps
-// in each target's copy of the tile (a slot whose weight is 0 reads a valid layer and adds
-// nothing), each target's weight masked by its painted weights where it has them.
-vec3 cubistMorphedDisplacement(vec3 sampled, CubistTaps taps, int layer, int lod) {
-  int layers = textureSize(displacementMap, 0).z;
-  int lastMorphLayer = textureSize(morphMap, 0).z - 1;
-  vec3 b[CUBIST_MAX_MORPH_TARGETS];
+struct CubistTexels {
+  vec3 t00;
+  vec3 t10;
+  vec3 t01;
+  vec3 t11;
+};
+
+// The four texels at the taps of face `face` in tile set `set` (an index of the header words).
+CubistTexels cubistFetchTaps(uint set, uint channels, uint face, CubistTile tile, CubistTaps taps) {
+  uint run = texels[texels[set] + face];
+  CubistTexels t;
+  t.t00 = cubistFetchTexel(run, channels, tile.size, taps.level, taps.i0, taps.j0);
+  t.t10 = cubistFetchTexel(run, channels, tile.size, taps.level, taps.i1, taps.j0);
+  t.t01 = cubistFetchTexel(run, channels, tile.size, taps.level, taps.i0, taps.j1);
+  t.t11 = cubistFetchTexel(run, channels, tile.size, taps.level, taps.i1, taps.j1);
+  return t;
+}
+
+vec3 cubistBlend(CubistTexels t, CubistTaps taps) { return cubistBlendTaps(t.t00, t.t10, t.t01, t.t11, taps); }
+
+// The drawn morph targets' weights at the taps: the global weights, each masked by the
+// target's painted weights where it has them.
+vec4 cubistMorphWeightsAt(uint face, CubistTile tile, CubistTaps taps) {
   vec4 weights = pc.morphWeights;
-  bool perTexel = (pc.list.w & CUBIST_PATCH_FLAG_MORPH_WEIGHTS) != 0u;
+  if ((pc.list.w & CUBIST_PATCH_FLAG_MORPH_WEIGHTS) == 0u) return weights;
   vec4 painted = vec4(1.0);
-  for (int t = 0; t < CUBIST_MAX_MORPH_TARGETS; ++t) {
-    int ml = min(t * layers + layer, lastMorphLayer);
-    b[t] = cubistSampleTaps(morphMap, taps, ml, lod);
-    // The target's painted weights at the same taps (1 where it has none).
-    if (perTexel) painted[t] = cubistSampleTaps(morphWeightMap, taps, ml, lod).x;
+  for (uint t = 0u; t < uint(CUBIST_MAX_MORPH_TARGETS); ++t)
+    if (texels[CUBIST_TEXEL_SET_MORPH_WEIGHTS + t] != CUBIST_NO_SET)
+      painted[t] = cubistBlend(cubistFetchTaps(CUBIST_TEXEL_SET_MORPH_WEIGHTS + t, 1u, face, tile, taps), taps).x;
+  return cubistMaskedMorphWeights(weights, painted);
+}
+
+// Every texel of the taps blended with the morph targets' (each through the same taps; a
+// target that is not drawn has weight 0 and reads the displacement's set).
+CubistTexels cubistMorphedTexels(CubistTexels d, uint face, CubistTile tile, CubistTaps taps, vec4 weights) {
+  CubistTexels b[CUBIST_MAX_MORPH_TARGETS];
+  for (uint t = 0u; t < uint(CUBIST_MAX_MORPH_TARGETS); ++t) {
+    uint set = texels[CUBIST_TEXEL_SET_MORPH + t] != CUBIST_NO_SET ? CUBIST_TEXEL_SET_MORPH + t : CUBIST_TEXEL_SET_DISPLACEMENT;
+    b[t] = cubistFetchTaps(set, 3u, face, tile, taps);
   }
-  if (perTexel) weights = cubistMaskedMorphWeights(weights, painted);
+  CubistTexels m;
+  m.t00 = cubistMorphBlend(d.t00, weights, b[0].t00, b[1].t00, b[2].t00, b[3].t00);
+  m.t10 = cubistMorphBlend(d.t10, weights, b[0].t10, b[1].t10, b[2].t10, b[3].t10);
+  m.t01 = cubistMorphBlend(d.t01, weights, b[0].t01, b[1].t01, b[2].t01, b[3].t01);
+  m.t11 = cubistMorphBlend(d.t11, weights, b[0].t11, b[1].t11, b[2].t11, b[3].t11);
+  return m;
+}
+
+// The morphed displacement at the taps: the four blended values, each the morph blend of the
+// displacement's and the targets' values (cubistMorphBlend on the blended taps).
+vec3 cubistMorphedDisplacement(vec3 sampled, uint face, CubistTile tile, CubistTaps taps, vec4 weights) {
+  vec3 b[CUBIST_MAX_MORPH_TARGETS];
+  for (uint t = 0u; t < uint(CUBIST_MAX_MORPH_TARGETS); ++t) {
+    uint set = texels[CUBIST_TEXEL_SET_MORPH + t] != CUBIST_NO_SET ? CUBIST_TEXEL_SET_MORPH + t : CUBIST_TEXEL_SET_DISPLACEMENT;
+    b[t] = cubistBlend(cubistFetchTaps(set, 3u, face, tile, taps), taps);
+  }
   return cubistMorphBlend(sampled, weights, b[0], b[1], b[2], b[3]);
 }
 #endif
@@ -158,26 +200,35 @@ void main() {
     position = cubistEvalEdge(kind, edgeFlags, cp, edge, s);
   }
   if (kDisplacement) {
-    CubistTile tile = tiles[inRecord.x];
+    uint face = inRecord.x;
+    CubistTile tile = cubistUnpackTile(tileWords[face]);
+    bool normalMode = (pc.list.w & CUBIST_PATCH_FLAG_NORMAL_MODE) != 0u;
+    uint mode = normalMode ? kCubistDisplacementNormal : kCubistDisplacementVector;
+    uint channels = normalMode ? 1u : 3u;
     float density = edge >= 0 ? gl_TessLevelOuter[(edge + 1) % 4] : max(gl_TessLevelInner[0], gl_TessLevelInner[1]);
-    level = cubistDisplacementLevelForTessLevel(tile, density);
-    CubistTaps taps = edge >= 0 ? cubistDisplacementEdgeTaps(tile, edge, s, level) : cubistDisplacementTaps(tile, u, v, level);
+    CubistTaps taps = edge >= 0 ? cubistDisplacementEdgeTaps(tile, edge, s, density) : cubistDisplacementTaps(tile, u, v, density);
     level = taps.level;
-    int lod = int(taps.level);
-    int layer = int(tile.layer);
-    vec3 sampled = cubistSampleTaps(displacementMap, taps, layer, lod);
+    bool morphed = pc.morphWeights != vec4(0.0);
+    vec4 weights = morphed ? cubistMorphWeightsAt(face, tile, taps) : vec4(0.0);
+    CubistTexels t = cubistFetchTaps(CUBIST_TEXEL_SET_DISPLACEMENT, channels, face, tile, taps);
+    vec3 sampled = cubistBlend(t, taps);
     precise vec3 d;
-    if (pc.morphWeights != vec4(0.0)) {
-      d = pc.headlight.w * cubistMorphedDisplacement(sampled, taps, layer, lod);  // morph targets
+    if (morphed) {
+      d = pc.headlight.w * cubistMorphedDisplacement(sampled, face, tile, taps, weights);  // morph targets
     } else {
       d = pc.headlight.w * sampled;
     }
-    uint mode = (pc.list.w & CUBIST_PATCH_FLAG_NORMAL_MODE) != 0u ? kCubistDisplacementNormal : kCubistDisplacementVector;
     position = cubistApplyDisplacement(mode, position, normal, d);
-    if (kVertexNormalMap) {
-      vec3 mapped = cubistSampleTaps(normalMap, taps, layer, lod);
-      if (dot(mapped, mapped) > 1e-12) shadingNormal = normalize(mapped);
-    }
+    // The shading normal: the face's own texel cell around (u, v) (the same taps inside).
+    CubistTaps cell = cubistShadingTaps(tile, u, v, density);
+    CubistTexels g = edge < 0 && cell.i0 == taps.i0 && cell.j0 == taps.j0 && cell.level == taps.level
+                         ? t
+                         : cubistFetchTaps(CUBIST_TEXEL_SET_DISPLACEMENT, channels, face, tile, cell);
+    if (morphed) g = cubistMorphedTexels(g, face, tile, cell, weights);
+    vec3 gu;
+    vec3 gv;
+    cubistBlendTapsGradient(g.t00, g.t10, g.t01, g.t11, cell, gu, gv);
+    shadingNormal = cubistDisplacedNormal(mode, du, dv, normal, pc.headlight.w * gu, pc.headlight.w * gv);
   }
 #endif
 

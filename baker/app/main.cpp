@@ -67,9 +67,12 @@ void addOutputOptions(CLI::App& app, CommandLine& c) {
   app.add_option("--levels", c.settings.levels, "S_n levels: each base face becomes a 2^n x 2^n grid (0-7, 5)")
       ->type_name("N")
       ->check(quiet(CLI::Range(0, cubist::kMaxLevels)));
-  app.add_option("--tile", c.tile, "displacement tile resolution, a power of two (2^levels)")
+  app.add_option("--max-error", c.settings.maxError,
+                 "error a face's displacement tile may add, of the diagonal; sets tile sizes and precision (0.0005)")
+      ->type_name("E");
+  app.add_option("--tile", c.tile, "one tile resolution for every face, 4 to 64 (default: chosen per face)")
       ->type_name("N")
-      ->check(quiet(CLI::Range(1, cubist::kMaxTileSize)) & CLI::Validator(
+      ->check(quiet(CLI::Range(cubist::kMinTileSize, cubist::kMaxTileSize)) & CLI::Validator(
                                                           [](std::string& v) {
                                                             const int t = std::stoi(v);
                                                             return (t & (t - 1)) == 0
@@ -77,7 +80,7 @@ void addOutputOptions(CLI::App& app, CommandLine& c) {
                                                                        : v + " is not a power of two; choose 8, 16, 32, ...";
                                                           },
                                                           ""));
-  app.add_option("--displacement", c.displacement, "offsets as RGB16F vectors, or R16F along the ACC normal")
+  app.add_option("--displacement", c.displacement, "offsets as 3-vectors, or heights along the ACC normal")
       ->type_name("vector|normal")
       ->check(quiet(CLI::IsMember({"vector", "normal"})));
   app.add_option("--debug-dir", c.debugDir, "folder for debug files: M, P, strokes, segmentations, S_n")->type_name("DIR");

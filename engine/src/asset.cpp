@@ -12,6 +12,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
+#include <map>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -118,124 +120,67 @@ AssetDisplacement& displacementOf(Asset& asset) {
   return *asset.displacement;
 }
 
-// DHDR: u32 mode (0 vector, 1 normal), u32 tile size R.
+// DHDR: u32 mode (0 vector, 1 normal), u32 reserved (0).
 void encodeDisplacementHeader(const Asset& asset, std::vector<uint8_t>& out) {
   appendU32(out, static_cast<uint32_t>(asset.displacement->mode));
-  appendU32(out, asset.displacement->tileSize);
+  appendU32(out, 0);
 }
 void decodeDisplacementHeader(const Payload& payload, Asset& asset) {
   if (payload.count(8, "header") != 1) payload.fail("has the wrong size", "expected 8 bytes");
   AssetDisplacement& d = displacementOf(asset);
   d.mode = static_cast<DisplacementMode>(loadU32(payload.at(0, 4)));
-  d.tileSize = loadU32(payload.at(4, 4));
+  if (loadU32(payload.at(4, 4)) != 0) payload.fail("has a reserved field that is not zero", "bytes 4..7");
 }
 
-// DTIL: per base quad one tile record, 8 x u32 in DisplacementTile's order.
+// DTIL: per base quad its geometry word (cubistPackTile).
 void encodeTiles(const Asset& asset, std::vector<uint8_t>& out) {
-  for (const DisplacementTile& tile : asset.displacement->tiles) {
-    for (const uint32_t word : {tile.layer, tile.slot, tile.size, tile.levels, tile.edgeFlags,
-                                tile.layerSize, tile.offsetX, tile.offsetY})
-      appendU32(out, word);
-  }
+  for (const uint32_t word : asset.displacement->tiles) appendU32(out, word);
 }
 void decodeTiles(const Payload& payload, Asset& asset) {
-  const std::size_t count = payload.count(32, "8 x uint32 tile record");
-  std::vector<DisplacementTile>& tiles = displacementOf(asset).tiles;
+  const std::size_t count = payload.count(4, "uint32 tile word");
+  std::vector<uint32_t>& tiles = displacementOf(asset).tiles;
   tiles.resize(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    const uint8_t* w = payload.at(32 * i, 32);
-    tiles[i] = {loadU32(w),      loadU32(w + 4),  loadU32(w + 8),  loadU32(w + 12),
-                loadU32(w + 16), loadU32(w + 20), loadU32(w + 24), loadU32(w + 28)};
-  }
+  for (std::size_t i = 0; i < count; ++i) tiles[i] = loadU32(payload.at(4 * i, 4));
 }
 
-// DMAP / NMAP: u32 layer size, u32 layers, u32 channels, u32 levels, then every level's
-// halves (u16) back to back, level 0 first, in AssetTextureArray's order.
-constexpr uint32_t kMaxLayerSize = 4096;
-constexpr uint32_t kMaxLayers = 2048;
-
-uint32_t levelCountFor(uint32_t layerSize) {
-  uint32_t levels = 1;
-  while ((layerSize >> levels) != 0) ++levels;
-  return levels;
+// A tile set: u32 channels, u32 word count, the words. The per-face offsets are derived by
+// walking the runs once the tiles are known (tileSetProblem).
+void encodeTileSet(const AssetTileSet& set, std::vector<uint8_t>& out) {
+  appendU32(out, set.channels);
+  appendU32(out, static_cast<uint32_t>(set.words.size()));
+  out.reserve(out.size() + 4 * set.words.size());
+  for (const uint32_t w : set.words) appendU32(out, w);
 }
-
-void encodeTextureArray(const AssetTextureArray& array, std::vector<uint8_t>& out) {
-  appendU32(out, array.layerSize);
-  appendU32(out, array.layers);
-  appendU32(out, array.channels);
-  appendU32(out, static_cast<uint32_t>(array.levels.size()));
-  std::size_t total = 0;
-  for (const auto& level : array.levels) total += level.size();
-  out.reserve(out.size() + 2 * total);
-  for (const auto& level : array.levels) {
-    for (const uint16_t h : level) {
-      out.push_back(static_cast<uint8_t>(h & 0xffu));
-      out.push_back(static_cast<uint8_t>(h >> 8));
-    }
-  }
-}
-void decodeTextureArray(const Payload& payload, AssetTextureArray& array) {
-  const std::size_t bytes = payload.count(2, "half float");
-  if (bytes < 8) payload.fail("has no texture header", "expected at least 16 bytes");
-  const uint8_t* h = payload.at(0, 16);
-  array.layerSize = loadU32(h);
-  array.layers = loadU32(h + 4);
-  array.channels = loadU32(h + 8);
-  const uint32_t levels = loadU32(h + 12);
-  const uint32_t size = array.layerSize;
-  if (size == 0 || size > kMaxLayerSize || (size & (size - 1)) != 0)
-    payload.fail("has an invalid layer size",
-                 std::to_string(size) + ", expected a power of two up to 4096");
-  if (array.layers == 0 || array.layers > kMaxLayers)
-    payload.fail("has an invalid layer count", std::to_string(array.layers) + ", expected 1..2048");
-  if (array.channels != 1 && array.channels != 3)
-    payload.fail("has an invalid channel count", std::to_string(array.channels) + ", expected 1 or 3");
-  if (levels != levelCountFor(size))
-    payload.fail("does not hold a full mip chain",
-                 std::to_string(levels) + " levels for layers " + std::to_string(size) + " wide");
-  uint64_t expected = 0;
-  for (uint32_t m = 0; m < levels; ++m)
-    expected += uint64_t(array.layers) * (size >> m) * (size >> m) * array.channels;
-  if (uint64_t(bytes) - 8 != expected)
-    payload.fail("has the wrong size", std::to_string(2 * expected + 16) + " bytes expected, " +
-                                           std::to_string(2 * bytes) + " found");
-  array.levels.assign(levels, {});
-  std::size_t offset = 16;
-  for (uint32_t m = 0; m < levels; ++m) {
-    std::vector<uint16_t>& level = array.levels[m];
-    level.resize(std::size_t(array.layers) * (size >> m) * (size >> m) * array.channels);
-    const uint8_t* data = payload.at(offset, 2 * level.size());
-    for (std::size_t i = 0; i < level.size(); ++i)
-      level[i] = static_cast<uint16_t>(data[2 * i] | (data[2 * i + 1] << 8));
-    offset += 2 * level.size();
-  }
+void decodeTileSet(const Payload& payload, AssetTileSet& set) {
+  const std::size_t words = payload.count(4, "uint32 word");
+  if (words < 2) payload.fail("has no tile-set header", "expected at least 8 bytes");
+  set.channels = loadU32(payload.at(0, 4));
+  const uint32_t count = loadU32(payload.at(4, 4));
+  if (set.channels != 1 && set.channels != 3)
+    payload.fail("has an invalid channel count", std::to_string(set.channels) + ", expected 1 or 3");
+  if (uint64_t(count) != words - 2)
+    payload.fail("has the wrong size", std::to_string(count) + " words declared, " + std::to_string(words - 2) + " found");
+  set.words.resize(count);
+  for (std::size_t i = 0; i < count; ++i) set.words[i] = loadU32(payload.at(8 + 4 * i, 4));
 }
 void encodeDisplacementArray(const Asset& asset, std::vector<uint8_t>& out) {
-  encodeTextureArray(asset.displacement->displacement, out);
+  encodeTileSet(asset.displacement->displacement, out);
 }
 void decodeDisplacementArray(const Payload& payload, Asset& asset) {
-  decodeTextureArray(payload, displacementOf(asset).displacement);
-}
-void encodeNormalArray(const Asset& asset, std::vector<uint8_t>& out) {
-  encodeTextureArray(asset.displacement->normals, out);
-}
-void decodeNormalArray(const Payload& payload, Asset& asset) {
-  decodeTextureArray(payload, displacementOf(asset).normals);
+  decodeTileSet(payload, displacementOf(asset).displacement);
 }
 
-// A u64 byte length, then the array encoded as in DMAP; length 0 for none.
-void appendSizedArray(const AssetTextureArray* array, std::vector<uint8_t>& out) {
+// A u64 byte length, then the set encoded as in DMAP; length 0 for none.
+void appendSizedSet(const AssetTileSet* set, std::vector<uint8_t>& out) {
   std::vector<uint8_t> bytes;
-  if (array) encodeTextureArray(*array, bytes);
+  if (set) encodeTileSet(*set, bytes);
   const uint64_t size = bytes.size();
   appendU32(out, static_cast<uint32_t>(size & 0xffffffffu));
   appendU32(out, static_cast<uint32_t>(size >> 32));
   out.insert(out.end(), bytes.begin(), bytes.end());
 }
-// Reads what appendSizedArray wrote at `offset` (advanced past it); `what` names it in messages.
-std::optional<AssetTextureArray> decodeSizedArray(const Payload& payload, std::size_t& offset,
-                                                  const std::string& what) {
+// Reads what appendSizedSet wrote at `offset` (advanced past it); `what` names it in messages.
+std::optional<AssetTileSet> decodeSizedSet(const Payload& payload, std::size_t& offset, const std::string& what) {
   const std::size_t total = payload.chunk().payload.size();
   if (8 > total - offset)
     payload.fail("is truncated", "no room for the length of " + what + " at byte " + std::to_string(offset));
@@ -248,14 +193,14 @@ std::optional<AssetTextureArray> decodeSizedArray(const Payload& payload, std::s
   if (size == 0) return std::nullopt;
   const Chunk& chunk = payload.chunk();
   const Chunk part{chunk.tag, chunk.payload.subspan(offset, std::size_t(size)), chunk.offset};
-  AssetTextureArray array;
-  decodeTextureArray(Payload(part, payload.sourceName()), array);
+  AssetTileSet set;
+  decodeTileSet(Payload(part, payload.sourceName()), set);
   offset += std::size_t(size);
-  return array;
+  return set;
 }
 
 // ---- MTGT: morph targets. u32 count; per target u32 name length and the name's bytes;
-// then per target u64 byte length and a texture array encoded as in DMAP. ----
+// then per target u64 byte length and a tile set encoded as in DMAP. ----
 bool hasMorphTargets(const Asset& asset) { return !asset.morphTargets.empty(); }
 void encodeMorphTargets(const Asset& asset, std::vector<uint8_t>& out) {
   appendU32(out, static_cast<uint32_t>(asset.morphTargets.size()));
@@ -263,7 +208,7 @@ void encodeMorphTargets(const Asset& asset, std::vector<uint8_t>& out) {
     appendU32(out, static_cast<uint32_t>(target.name.size()));
     out.insert(out.end(), target.name.begin(), target.name.end());
   }
-  for (const AssetMorphTarget& target : asset.morphTargets) appendSizedArray(&target.displacement, out);
+  for (const AssetMorphTarget& target : asset.morphTargets) appendSizedSet(&target.displacement, out);
 }
 void decodeMorphTargets(const Payload& payload, Asset& asset) {
   const std::size_t total = payload.count(1, "byte");
@@ -291,16 +236,16 @@ void decodeMorphTargets(const Payload& payload, Asset& asset) {
     offset += length;
   }
   for (AssetMorphTarget& target : asset.morphTargets) {
-    std::optional<AssetTextureArray> array = decodeSizedArray(payload, offset, "target '" + target.name + "'");
-    if (!array) payload.fail("has an empty array", "target '" + target.name + "' has no displacement");
-    target.displacement = std::move(*array);
+    std::optional<AssetTileSet> set = decodeSizedSet(payload, offset, "target '" + target.name + "'");
+    if (!set) payload.fail("has an empty tile set", "target '" + target.name + "' has no displacement");
+    target.displacement = std::move(*set);
   }
   if (offset != total)
     payload.fail("has trailing bytes", std::to_string(total - offset) + " after the last target");
 }
 
 // ---- MWGT: per-texel morph weights, after MTGT. u32 count (= MTGT's); per target a u64 byte
-// length (0: the target has none) and a 1-channel texture array encoded as in DMAP. ----
+// length (0: the target has none) and a 1-channel tile set encoded as in DMAP. ----
 bool hasMorphWeights(const Asset& asset) {
   return std::any_of(asset.morphTargets.begin(), asset.morphTargets.end(),
                      [](const AssetMorphTarget& t) { return t.weights.has_value(); });
@@ -308,7 +253,7 @@ bool hasMorphWeights(const Asset& asset) {
 void encodeMorphWeights(const Asset& asset, std::vector<uint8_t>& out) {
   appendU32(out, static_cast<uint32_t>(asset.morphTargets.size()));
   for (const AssetMorphTarget& target : asset.morphTargets)
-    appendSizedArray(target.weights ? &*target.weights : nullptr, out);
+    appendSizedSet(target.weights ? &*target.weights : nullptr, out);
 }
 void decodeMorphWeights(const Payload& payload, Asset& asset) {
   const std::size_t total = payload.count(1, "byte");
@@ -321,7 +266,7 @@ void decodeMorphWeights(const Payload& payload, Asset& asset) {
                                                    std::to_string(asset.morphTargets.size()));
   std::size_t offset = 4;
   for (AssetMorphTarget& target : asset.morphTargets)
-    target.weights = decodeSizedArray(payload, offset, "the weights of target '" + target.name + "'");
+    target.weights = decodeSizedSet(payload, offset, "the weights of target '" + target.name + "'");
   if (offset != total)
     payload.fail("has trailing bytes", std::to_string(total - offset) + " after the last target");
 }
@@ -344,14 +289,12 @@ constexpr ChunkSchema kSchema[] = {
     {chunkTag("BPOS"), "base mesh positions", true, encodePositions, decodePositions, nullptr, nullptr},
     {chunkTag("BQAD"), "base mesh quads", true, encodeQuads, decodeQuads, nullptr, nullptr},
     {chunkTag("BQSQ"), "base quad squares", true, encodeQuadSquare, decodeQuadSquare, nullptr, nullptr},
-    {chunkTag("DHDR"), "displacement mode and tile size", false, encodeDisplacementHeader,
+    {chunkTag("DHDR"), "displacement mode", false, encodeDisplacementHeader,
      decodeDisplacementHeader, hasDisplacement, "displacement"},
-    {chunkTag("DTIL"), "displacement tile records", false, encodeTiles, decodeTiles,
+    {chunkTag("DTIL"), "displacement tile sizes", false, encodeTiles, decodeTiles,
      hasDisplacement, "displacement"},
-    {chunkTag("DMAP"), "displacement texture array", false, encodeDisplacementArray,
+    {chunkTag("DMAP"), "displacement tiles", false, encodeDisplacementArray,
      decodeDisplacementArray, hasDisplacement, "displacement"},
-    {chunkTag("NMAP"), "normal texture array", false, encodeNormalArray, decodeNormalArray,
-     hasDisplacement, "displacement"},
     {chunkTag("MTGT"), "morph targets", false, encodeMorphTargets, decodeMorphTargets,
      hasMorphTargets, nullptr},
     {chunkTag("MWGT"), "per-texel morph weights", false, encodeMorphWeights, decodeMorphWeights,
@@ -401,123 +344,120 @@ uint32_t edgeFlagsOf(const std::array<uint32_t, 4>& q) {  // = AccPatch::edgeFla
          (q[0] > q[3] ? 8u : 0u);
 }
 
-std::optional<Problem> textureProblem(const AssetTextureArray& array, const char* name,
-                                      uint32_t channels) {
-  if (array.channels != channels)
-    return Problem{std::string(name) + " has the wrong channel count",
-                   std::to_string(array.channels) + ", expected " + std::to_string(channels)};
-  const uint32_t size = array.layerSize;
-  if (size == 0 || size > kMaxLayerSize || (size & (size - 1)) != 0 || array.layers == 0 ||
-      array.layers > kMaxLayers || array.levels.size() != levelCountFor(size))
-    return Problem{std::string(name) + " has an invalid layout",
-                   std::to_string(array.layers) + " layers " + std::to_string(size) + " wide, " +
-                       std::to_string(array.levels.size()) + " levels"};
-  for (uint32_t m = 0; m < array.levels.size(); ++m) {
-    const std::vector<uint16_t>& level = array.levels[m];
-    if (level.size() != std::size_t(array.layers) * (size >> m) * (size >> m) * channels)
-      return Problem{std::string(name) + " level " + std::to_string(m) + " has the wrong size",
-                     std::to_string(level.size()) + " halves"};
-    for (std::size_t i = 0; i < level.size(); ++i) {
-      if ((level[i] & 0x7c00u) == 0x7c00u)
-        return Problem{std::string(name) + " holds a value that is not finite",
-                       "level " + std::to_string(m) + ", half #" + std::to_string(i) + " = " +
-                           hex(level[i])};
+// Every run of `set` over the tiles: header, finite biases on the set's grid, a width and a
+// range that decode exactly; fills set.offsets. `range01`: every decoded value in [0, 1].
+std::optional<Problem> tileSetProblem(AssetTileSet& set, const std::vector<uint32_t>& tiles, const std::string& name,
+                                      uint32_t channels, bool range01) {
+  namespace ds = displacement_sampling;
+  if (set.channels != channels)
+    return Problem{name + " has the wrong channel count",
+                   std::to_string(set.channels) + ", expected " + std::to_string(channels)};
+  set.offsets.assign(tiles.size(), 0);
+  std::size_t at = 0;
+  for (std::size_t f = 0; f < tiles.size(); ++f) {
+    const std::string where = name + ", tile " + std::to_string(f);
+    const ds::CubistTile tile = ds::cubistUnpackTile(tiles[f]);
+    if (1 + std::size_t(channels) > set.words.size() - std::min(at, set.words.size()))
+      return Problem{where + " is truncated", "no room for its header at word " + std::to_string(at)};
+    const uint32_t header = set.words[at];
+    if ((header & 3u) == 3u || (header & ~0xff03u) != 0)
+      return Problem{where + " has an invalid header", hex(header)};
+    const uint32_t bits = ds::cubistTileValueBits(header);
+    const int exponent = ds::cubistTileExponent(header);
+    if (exponent < -100 || exponent > 20)
+      return Problem{where + " has an invalid quantisation step", "2^" + std::to_string(exponent)};
+    const uint32_t words = ds::cubistTileWords(tile.size, channels, bits);
+    if (words > set.words.size() - at)
+      return Problem{where + " is truncated", std::to_string(words) + " words needed, " +
+                                                  std::to_string(set.words.size() - at) + " left"};
+    const double step = std::ldexp(1.0, exponent);
+    for (uint32_t c = 0; c < channels; ++c) {
+      const float bias = std::bit_cast<float>(set.words[at + 1 + c]);
+      const double k = double(bias) / step;
+      if (!std::isfinite(bias) || k != std::floor(k) || std::fabs(k) + std::ldexp(1.0, int(bits)) >= 8388608.0)
+        return Problem{where + " has a bias off its quantisation grid", "channel " + std::to_string(c)};
+      if (range01) {
+        const double most = double(bias) + step * (std::ldexp(1.0, int(bits)) - 1.0);
+        if (bias < 0.0f || (most > 1.0 && tile.size > 0)) {
+          // The grid may reach past 1; the stored values may not: decode them.
+          for (uint32_t m = 0; m < tile.levels; ++m) {
+            const uint32_t r = tile.size >> m;
+            for (uint32_t j = 0; j <= r; ++j)
+              for (uint32_t i = 0; i <= r; ++i) {
+                uint32_t word = 0, shift = 0;
+                ds::cubistTexelAddress(tile.size, channels, bits, m, i, j, c, word, shift);
+                const uint32_t q = (set.words[at + 1 + channels + word] >> shift) & ((1u << bits) - 1u);
+                const float v = ds::cubistDecodeTexel(bias, exponent, q);
+                if (!(v >= 0.0f && v <= 1.0f))
+                  return Problem{where + " holds a value outside [0, 1]",
+                                 "level " + std::to_string(m) + ", texel " + std::to_string(i) + ", " +
+                                     std::to_string(j) + " = " + std::to_string(v)};
+              }
+          }
+        }
+      }
     }
+    set.offsets[f] = static_cast<uint32_t>(at);
+    at += words;
   }
+  if (at != set.words.size())
+    return Problem{name + " has trailing words", std::to_string(set.words.size() - at) + " after the last tile"};
   return std::nullopt;
 }
 
-std::optional<Problem> displacementProblem(const Asset& asset) {
+std::optional<Problem> displacementProblem(Asset& asset) {
   namespace ds = displacement_sampling;
-  const AssetDisplacement& d = *asset.displacement;
+  AssetDisplacement& d = *asset.displacement;
   if (d.mode != DisplacementMode::Vector && d.mode != DisplacementMode::Normal)
     return Problem{"displacement mode is unknown",
                    std::to_string(static_cast<uint32_t>(d.mode)) + ", expected 0 or 1"};
-  const uint32_t r = d.tileSize;
-  if (r == 0 || r > kMaxLayerSize / 2 || (r & (r - 1)) != 0)
-    return Problem{"displacement tile size is invalid",
-                   std::to_string(r) + ", expected a power of two up to 2048"};
-  if (std::optional<Problem> p = textureProblem(
-          d.displacement, "displacement array", d.mode == DisplacementMode::Vector ? 3u : 1u))
-    return p;
-  if (std::optional<Problem> p = textureProblem(d.normals, "normal array", 3u)) return p;
-  if (d.normals.layerSize != d.displacement.layerSize || d.normals.layers != d.displacement.layers)
-    return Problem{"normal and displacement arrays differ in layout",
-                   std::to_string(d.normals.layers) + " x " + std::to_string(d.normals.layerSize) +
-                       " against " + std::to_string(d.displacement.layers) + " x " +
-                       std::to_string(d.displacement.layerSize)};
   if (d.tiles.size() != asset.base.quads.size())
     return Problem{"displacement tiles do not match the quads",
                    std::to_string(d.tiles.size()) + " tiles for " +
                        std::to_string(asset.base.quads.size()) + " quads"};
-  const uint32_t levels = ds::cubistTileLevelCount(r);
-  std::vector<std::vector<bool>> used(d.displacement.layers);
+  // Each edge's resolution is the smaller of its two faces' (displacement_sampling.h).
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> edgeSize;
   for (std::size_t f = 0; f < d.tiles.size(); ++f) {
-    const DisplacementTile& tile = d.tiles[f];
+    const uint32_t word = d.tiles[f];
     const std::string name = "displacement tile " + std::to_string(f);
-    if (tile.size != r || tile.levels != levels || tile.layerSize != d.displacement.layerSize ||
-        tile.layer >= d.displacement.layers)
-      return Problem{name + " does not match the arrays",
-                     "size " + std::to_string(tile.size) + ", levels " + std::to_string(tile.levels) +
-                         ", layer " + std::to_string(tile.layer) + " of a " +
-                         std::to_string(tile.layerSize) + " texel layer"};
+    const uint32_t log2Size = word & 7u;
+    if (log2Size < 2 || log2Size > 6 || (word >> 20) != 0 || (word & 0x80u) != 0)
+      return Problem{name + " is invalid", hex(word) + ": a size of 4..64 and no stray bits"};
+    const ds::CubistTile tile = d.tile(uint32_t(f));
     if (tile.edgeFlags != edgeFlagsOf(asset.base.quads[f]))
       return Problem{name + " has the wrong edge flags",
-                     hex(tile.edgeFlags) + ", the quad's vertex ids give " +
-                         hex(edgeFlagsOf(asset.base.quads[f]))};
-    for (uint32_t m = 0; m < levels; ++m) {
-      const uint32_t columns = ds::cubistTileColumns(tile.layerSize, r, m);
-      const uint64_t rows = columns == 0 ? 0 : uint64_t(tile.slot) / columns + 1;
-      if (columns == 0 || rows * ds::cubistTilePitch(r, m) > (tile.layerSize >> m))
-        return Problem{name + " does not fit its layer",
-                       "slot " + std::to_string(tile.slot) + " at level " + std::to_string(m)};
+                     hex(tile.edgeFlags) + ", the quad's vertex ids give " + hex(edgeFlagsOf(asset.base.quads[f]))};
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t a = asset.base.quads[f][std::size_t(k)], b = asset.base.quads[f][std::size_t((k + 1) % 4)];
+      auto [it, first] = edgeSize.emplace(std::pair(std::min(a, b), std::max(a, b)), tile.size);
+      if (!first) it->second = std::min(it->second, tile.size);
     }
-    uint32_t x = 0;
-    uint32_t y = 0;
-    ds::cubistTileOrigin(tile, 0, x, y);
-    if (tile.offsetX != x || tile.offsetY != y)
-      return Problem{name + " has an offset that does not match its slot",
-                     std::to_string(tile.offsetX) + ", " + std::to_string(tile.offsetY) +
-                         " for slot " + std::to_string(tile.slot)};
-    std::vector<bool>& slots = used[tile.layer];
-    if (slots.size() <= tile.slot) slots.resize(std::size_t(tile.slot) + 1, false);
-    if (slots[tile.slot])
-      return Problem{name + " shares its slot with another tile",
-                     "layer " + std::to_string(tile.layer) + ", slot " + std::to_string(tile.slot)};
-    slots[tile.slot] = true;
   }
-  return std::nullopt;
-}
-
-// Per-texel weights: one channel, the displacement's layout, every value in [0, 1].
-std::optional<Problem> morphWeightsProblem(const AssetTextureArray& weights, const std::string& target,
-                                           const AssetTextureArray& d) {
-  const std::string arrayName = "morph target '" + target + "' weights";
-  if (std::optional<Problem> p = textureProblem(weights, arrayName.c_str(), 1u)) return p;
-  if (weights.layerSize != d.layerSize || weights.layers != d.layers)
-    return Problem{arrayName + " do not match the displacement layout",
-                   std::to_string(weights.layers) + " x " + std::to_string(weights.layerSize) + " against " +
-                       std::to_string(d.layers) + " x " + std::to_string(d.layerSize)};
-  for (std::size_t m = 0; m < weights.levels.size(); ++m)
-    for (std::size_t i = 0; i < weights.levels[m].size(); ++i) {
-      const uint16_t h = weights.levels[m][i];
-      if (h > 0x3c00u && h != 0x8000u)  // above 1.0, or negative (but -0)
-        return Problem{arrayName + " hold a value outside [0, 1]",
-                       "level " + std::to_string(m) + ", texel #" + std::to_string(i) + " = " + hex(h)};
+  for (std::size_t f = 0; f < d.tiles.size(); ++f) {
+    const ds::CubistTile tile = d.tile(uint32_t(f));
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t a = asset.base.quads[f][std::size_t(k)], b = asset.base.quads[f][std::size_t((k + 1) % 4)];
+      const uint32_t expected = edgeSize.at(std::pair(std::min(a, b), std::max(a, b)));
+      if (ds::cubistTileEdgeSize(tile, k) != expected)
+        return Problem{"displacement tile " + std::to_string(f) + " has the wrong size on edge " + std::to_string(k),
+                       std::to_string(ds::cubistTileEdgeSize(tile, k)) + ", the smaller face's is " +
+                           std::to_string(expected)};
     }
-  return std::nullopt;
+  }
+  return tileSetProblem(d.displacement, d.tiles, "displacement",
+                        d.mode == DisplacementMode::Vector ? 3u : 1u, false);
 }
 
-std::optional<Problem> morphTargetProblem(const Asset& asset) {
+std::optional<Problem> morphTargetProblem(Asset& asset) {
   if (asset.morphTargets.size() > kMaxMorphTargets)
     return Problem{"too many morph targets", std::to_string(asset.morphTargets.size()) +
                                                  ", at most " + std::to_string(kMaxMorphTargets)};
   if (!asset.displacement || asset.displacement->mode != DisplacementMode::Vector)
     return Problem{"morph targets need vector displacement",
                    asset.displacement ? "the displacement is along the normal" : "the asset has none"};
-  const AssetTextureArray& d = asset.displacement->displacement;
+  const std::vector<uint32_t>& tiles = asset.displacement->tiles;
   for (std::size_t t = 0; t < asset.morphTargets.size(); ++t) {
-    const AssetMorphTarget& target = asset.morphTargets[t];
+    AssetMorphTarget& target = asset.morphTargets[t];
     const std::string name = "morph target " + std::to_string(t);
     if (target.name.empty() || target.name.size() > kMaxMorphTargetName)
       return Problem{name + " has an invalid name", std::to_string(target.name.size()) + " bytes"};
@@ -529,22 +469,20 @@ std::optional<Problem> morphTargetProblem(const Asset& asset) {
       if (asset.morphTargets[u].name == target.name)
         return Problem{"morph target name '" + target.name + "' appears twice",
                        "targets " + std::to_string(u) + " and " + std::to_string(t)};
-    const std::string arrayName = "morph target '" + target.name + "' array";
-    if (std::optional<Problem> p = textureProblem(target.displacement, arrayName.c_str(), 3u)) return p;
-    if (target.displacement.layerSize != d.layerSize || target.displacement.layers != d.layers)
-      return Problem{"morph target '" + target.name + "' does not match the displacement layout",
-                     std::to_string(target.displacement.layers) + " x " +
-                         std::to_string(target.displacement.layerSize) + " against " +
-                         std::to_string(d.layers) + " x " + std::to_string(d.layerSize)};
+    if (std::optional<Problem> p =
+            tileSetProblem(target.displacement, tiles, "morph target '" + target.name + "'", 3u, false))
+      return p;
     if (target.weights) {
-      if (std::optional<Problem> p = morphWeightsProblem(*target.weights, target.name, d)) return p;
+      if (std::optional<Problem> p =
+              tileSetProblem(*target.weights, tiles, "morph target '" + target.name + "' weights", 1u, true))
+        return p;
     }
   }
   return std::nullopt;
 }
 
 // What must hold in every asset, whoever wrote it.
-std::optional<Problem> findInconsistency(const Asset& asset) {
+std::optional<Problem> findInconsistency(Asset& asset) {
   const AssetBaseMesh& base = asset.base;
   for (std::size_t i = 0; i < base.positions.size(); ++i) {
     const glm::vec3& p = base.positions[i];
@@ -608,7 +546,8 @@ std::vector<uint8_t> readWholeFile(const std::filesystem::path& path) {
 }  // namespace
 
 std::vector<uint8_t> encodeAsset(const Asset& asset) {
-  const std::optional<Problem> problem = findInconsistency(asset);
+  Asset checked = asset;  // the checks derive the tile sets' offsets
+  const std::optional<Problem> problem = findInconsistency(checked);
   CUBIST_ASSERT(!problem, problem ? (problem->what + " (" + problem->detail + ")").c_str() : "");
   ChunkWriter writer;
   std::vector<uint8_t> payload;

@@ -60,69 +60,95 @@ float halfToFloat(uint16_t half) {
   return std::bit_cast<float>(bits);
 }
 
+float tileValue(const AssetTileSet& set, const displacement_sampling::CubistTile& tile, uint32_t face,
+                uint32_t level, uint32_t i, uint32_t j, uint32_t c) {
+  namespace ds = displacement_sampling;
+  CUBIST_ASSERT(face < set.offsets.size(), "the set's offsets are derived (decodeAsset or the encoder)");
+  CUBIST_ASSERT(level < tile.levels && i <= (tile.size >> level) && j <= (tile.size >> level) && c < set.channels,
+                "taps lie inside the tile");
+  const uint32_t at = set.offsets[face];
+  const uint32_t header = set.words[at];
+  const uint32_t bits = ds::cubistTileValueBits(header);
+  uint32_t word = 0, shift = 0;
+  ds::cubistTexelAddress(tile.size, set.channels, bits, level, i, j, c, word, shift);
+  const std::size_t index = std::size_t(at) + 1 + set.channels + word;
+  CUBIST_ASSERT(index < set.words.size(), "taps lie inside the set");
+  const uint32_t q = (set.words[index] >> shift) & ((1u << bits) - 1u);
+  return ds::cubistDecodeTexel(std::bit_cast<float>(set.words[at + 1 + c]), ds::cubistTileExponent(header), q);
+}
+
 namespace {
 
-glm::vec3 fetch(const AssetTextureArray& array, uint32_t layer, uint32_t level, uint32_t x,
-                uint32_t y) {
-  CUBIST_ASSERT(level < array.levels.size() && x < array.levelSize(level) &&
-                    y < array.levelSize(level) && layer < array.layers,
-                "taps lie inside the texture array");
-  const std::vector<uint16_t>& data = array.levels[level];
-  const std::size_t i = array.texelIndex(level, layer, x, y);
+glm::vec3 fetch(const AssetTileSet& set, const displacement_sampling::CubistTile& tile, uint32_t face,
+                uint32_t level, uint32_t i, uint32_t j) {
   glm::vec3 value(0.0f);
-  for (uint32_t c = 0; c < array.channels && c < 3; ++c) value[int(c)] = halfToFloat(data[i + c]);
+  for (uint32_t c = 0; c < set.channels && c < 3; ++c) value[int(c)] = tileValue(set, tile, face, level, i, j, c);
   return value;
 }
 
-glm::vec3 sampleArray(const Asset& asset, const AssetTextureArray& array, uint32_t face, float u,
-                      float v, uint32_t level) {
+struct Texels {
+  glm::vec3 t00, t10, t01, t11;
+};
+
+Texels fetchTaps(const AssetTileSet& set, const displacement_sampling::CubistTile& tile, uint32_t face,
+                 const displacement_sampling::CubistTaps& taps) {
+  return {fetch(set, tile, face, taps.level, taps.i0, taps.j0), fetch(set, tile, face, taps.level, taps.i1, taps.j0),
+          fetch(set, tile, face, taps.level, taps.i0, taps.j1), fetch(set, tile, face, taps.level, taps.i1, taps.j1)};
+}
+
+glm::vec3 sampleSet(const Asset& asset, const AssetTileSet& set, uint32_t face, float u, float v, float density) {
   namespace ds = displacement_sampling;
   CUBIST_ASSERT(asset.displacement.has_value(), "the asset has displacement");
   CUBIST_ASSERT(face < asset.displacement->tiles.size(), "face within the tiles");
-  const ds::CubistTile& tile = asset.displacement->tiles[face];
-  const ds::CubistTaps taps = ds::cubistDisplacementTaps(tile, u, v, level);
-  return ds::cubistBlendTaps(fetch(array, tile.layer, taps.level, taps.x0, taps.y0),
-                             fetch(array, tile.layer, taps.level, taps.x1, taps.y0),
-                             fetch(array, tile.layer, taps.level, taps.x0, taps.y1),
-                             fetch(array, tile.layer, taps.level, taps.x1, taps.y1), taps);
+  const ds::CubistTile tile = asset.displacement->tile(face);
+  const ds::CubistTaps taps = ds::cubistDisplacementTaps(tile, u, v, density);
+  const Texels t = fetchTaps(set, tile, face, taps);
+  return ds::cubistBlendTaps(t.t00, t.t10, t.t01, t.t11, taps);
 }
 
 }  // namespace
 
-glm::vec3 sampleDisplacement(const Asset& asset, uint32_t face, float u, float v, uint32_t level) {
+glm::vec3 sampleDisplacement(const Asset& asset, uint32_t face, float u, float v, float density) {
   CUBIST_ASSERT(asset.displacement.has_value(), "the asset has displacement");
-  return sampleArray(asset, asset.displacement->displacement, face, u, v, level);
-}
-
-glm::vec3 sampleNormalMap(const Asset& asset, uint32_t face, float u, float v, uint32_t level) {
-  CUBIST_ASSERT(asset.displacement.has_value(), "the asset has displacement");
-  return sampleArray(asset, asset.displacement->normals, face, u, v, level);
+  return sampleSet(asset, asset.displacement->displacement, face, u, v, density);
 }
 
 glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint32_t face, float u,
-                            float v, uint32_t level) {
+                            float v, float density) {
   const AccSample s = evaluate(patches, face, u, v);
-  const glm::vec3 d = sampleDisplacement(asset, face, u, v, level);
+  const glm::vec3 d = sampleDisplacement(asset, face, u, v, density);
   return displacement_sampling::cubistApplyDisplacement(
       static_cast<uint32_t>(asset.displacement->mode), s.position, s.normal, d);
 }
 
+glm::vec3 displacedNormal(const Asset& asset, const AccPatches& patches, uint32_t face, float u, float v,
+                          float density) {
+  namespace ds = displacement_sampling;
+  const AccSample s = evaluate(patches, face, u, v);
+  const ds::CubistTile tile = asset.displacement->tile(face);
+  const ds::CubistTaps taps = ds::cubistShadingTaps(tile, u, v, density);
+  const Texels t = fetchTaps(asset.displacement->displacement, tile, face, taps);
+  glm::vec3 du, dv;
+  ds::cubistBlendTapsGradient(t.t00, t.t10, t.t01, t.t11, taps, du, dv);
+  return ds::cubistDisplacedNormal(static_cast<uint32_t>(asset.displacement->mode), s.du, s.dv, s.normal, du, dv);
+}
+
 glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint32_t face, float u,
-                            float v, uint32_t level, const MorphBlend& morph) {
+                            float v, float density, const MorphBlend& morph) {
   CUBIST_ASSERT(asset.displacement && asset.displacement->mode == DisplacementMode::Vector,
                 "morph targets blend vector displacement");
   CUBIST_ASSERT(morph.count <= 4, "at most four morph targets");
   const AccSample s = evaluate(patches, face, u, v);
-  const glm::vec3 d = sampleDisplacement(asset, face, u, v, level);
+  const glm::vec3 d = sampleDisplacement(asset, face, u, v, density);
   glm::vec3 b[4] = {glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f), glm::vec3(0.0f)};
   glm::vec4 w(0.0f);
   glm::vec4 m(1.0f);
   for (uint32_t t = 0; t < morph.count; ++t) {
     CUBIST_ASSERT(morph.targets[t] < asset.morphTargets.size(), "morph target index in range");
     const AssetMorphTarget& target = asset.morphTargets[morph.targets[t]];
-    b[t] = sampleArray(asset, target.displacement, face, u, v, level);
+    b[t] = sampleSet(asset, target.displacement, face, u, v, density);
     w[int(t)] = morph.weights[int(t)];
-    if (target.weights) m[int(t)] = sampleArray(asset, *target.weights, face, u, v, level).x;
+    if (target.weights) m[int(t)] = sampleSet(asset, *target.weights, face, u, v, density).x;
   }
   w = displacement_sampling::cubistMaskedMorphWeights(w, m);
   return displacement_sampling::cubistApplyVectorDisplacement(

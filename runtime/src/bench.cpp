@@ -40,12 +40,10 @@ PlainMesh pretessellate(const PatchMesh& patches, const Asset& asset, uint32_t l
         const float u = static_cast<float>(i) / static_cast<float>(level);
         const float v = static_cast<float>(j) / static_cast<float>(level);
         AccSample s = evaluate(patches.acc, face, u, v);
-        if (asset.displacement) {  // as the ACC pipeline draws it: displaced, normal-mapped
-          const uint32_t tileLevel =
-              ds::cubistDisplacementLevelForTessLevel(asset.displacement->tiles[face], static_cast<float>(level));
-          s.position = displacedPosition(asset, patches.acc, face, u, v, tileLevel);
-          const glm::vec3 n = sampleNormalMap(asset, face, u, v, tileLevel);
-          if (glm::dot(n, n) > 1e-12f) s.normal = glm::normalize(n);
+        if (asset.displacement) {  // as the ACC pipeline draws it: displaced, with its own normals
+          const float density = static_cast<float>(level);
+          s.position = displacedPosition(asset, patches.acc, face, u, v, density);
+          s.normal = displacedNormal(asset, patches.acc, face, u, v, density);
         }
         mesh.vertices.push_back({s.position, s.normal, asset.base.quadSquare[face], irregular[face]});
       }
@@ -127,11 +125,10 @@ void printHeader(std::ostream& out, const BenchOptions& options, const PatchMesh
   out << "cubist-view --bench: " << faces << " faces (" << patches.regular.count << " Regular, "
       << patches.gregory.count << " Gregory), " << extent.width << "x" << extent.height << ", " << deviceName
       << "; equal spacing, uniform levels, " << options.vertexBudget << " evaluated vertices per patch draw; ACC "
-      << (displaced ? (options.normalMap == NormalMapSampling::Pixel ? "with displacement and normal map per pixel"
-                                                                      : "with displacement and normal map per vertex")
+      << (displaced ? "with displacement (normals of the displaced surface per vertex)"
                     : "(the asset has no displacement)")
       << ", bilinear without, mesh = the same triangles pre-tessellated on the CPU"
-      << (displaced ? " (displaced, normal-mapped normals per vertex)" : "") << "; median of " << options.timedFrames
+      << (displaced ? " (displaced, the same normals)" : "") << "; median of " << options.timedFrames
       << " rounds of one fence-timed frame per variant, after " << options.warmupFrames
       << " warm-up rounds; ACC / mesh is the median of the per-round frame-rate ratios\n\n";
   out << "| level | triangles | ACC fps | ACC Mtri/s | ACC draws | bilinear fps | bilinear Mtri/s | mesh fps | mesh "
@@ -223,7 +220,7 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
     const std::vector<FrameFn> variants = {
         [&](VkCommandBuffer cmd) {
           setViewport(cmd, extent);
-          return acc.record(cmd, constants, false, view.tess.vertexBudget, options.normalMap).drawCalls;
+          return acc.record(cmd, constants, false, view.tess.vertexBudget).drawCalls;
         },
         [&](VkCommandBuffer cmd) {
           setViewport(cmd, extent);

@@ -1,9 +1,9 @@
 #pragma once
-// The asset's displacement and normal texture arrays on the device: half-float 2D arrays with
-// their full mip chains (RGB data goes up as RGBA16F, which every device can sample), a
-// NEAREST sampler (displacement_sampling.h blends four texelFetch taps itself), and the
-// per-face tile records as a storage buffer. Without displacement in the asset, 1x1
-// placeholders keep the descriptor set complete; the shaders then never read them.
+// The asset's displacement on the device as the asset stores it: the tile geometry words and
+// one texel buffer with the displacement's tile set, the drawn morph targets' and their
+// weights (patch_interface.h, CUBIST_BINDING_TEXELS), nothing expanded: the shaders decode
+// the quantised values themselves (displacement_sampling.h). Without displacement in the
+// asset, one-word placeholders keep the descriptor set complete; the shaders never read them.
 #include <optional>
 
 #include <string>
@@ -17,35 +17,18 @@
 
 namespace cubist::vk {
 
-struct SampledArray {
-  UniqueImage image;
-  UniqueMemory memory;
-  UniqueImageView view;
-  VkDeviceSize allocated = 0;
-};
-
 struct DisplacementTextures {
-  SampledArray displacement;
-  SampledArray normals;
-  UniqueSampler sampler;
-  Buffer tiles;
-  // The selected morph targets' arrays, target t in layers [t L, (t + 1) L); a 1x1
-  // placeholder without targets.
-  SampledArray morph;
+  Buffer tiles;   // one geometry word per base face
+  Buffer texels;  // the set-start header, then the sets
   uint32_t morphTargets = 0;
-  // Their per-texel weights (R16F) in the same layers, 1 for a target without any; a 1x1
-  // placeholder when none of them has weights (hasMorphWeights false).
-  SampledArray morphWeights;
-  bool hasMorphWeights = false;
-  bool present = false;  // the asset has displacement
+  bool hasMorphWeights = false;  // a drawn target has per-texel weights
+  bool present = false;          // the asset has displacement
   DisplacementMode mode = DisplacementMode::Vector;
 
-  VkDeviceSize deviceBytes() const {
-    return displacement.allocated + normals.allocated + tiles.allocated + morph.allocated + morphWeights.allocated;
-  }
+  VkDeviceSize deviceBytes() const { return tiles.allocated + texels.allocated; }
 };
 
-// `morphs`: up to CUBIST_MAX_MORPH_TARGETS targets in the displacement's layout (asset.h
+// `morphs`: up to CUBIST_MAX_MORPH_TARGETS targets on the displacement's tiles (asset.h
 // checks that), in the order of the weights.
 DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement,
                                         const std::vector<const AssetMorphTarget*>& morphs = {});

@@ -25,7 +25,6 @@ struct Arguments {
   std::optional<uint64_t> frames;
   std::string color = "shaded";
   std::string spacing = "fractional-odd";
-  std::string normalMap = "pixel";
   std::optional<float> tess;
   std::vector<std::string> morph;
   bool bench = false;
@@ -70,12 +69,7 @@ void defineOptions(CLI::App& app, Arguments& a) {
                  "per-texel weights where it has them")
       ->take_all();
   app.add_flag("!--no-displacement", a.render.displacement,
-               "draw the bare ACC surface, without the asset's displacement and normal map");
-  app.add_option("--normal-map", a.normalMap,
-                 "where the displaced surface's normal map is sampled: pixel, or vertex (fewer fetches where pixels "
-                 "outnumber vertices; on lavapipe slower, its evaluation-stage fetches are costly)")
-      ->check(CLI::IsMember({"pixel", "vertex"}))
-      ->capture_default_str();
+               "draw the bare ACC surface, without the asset's displacement");
   app.add_option("--vertex-budget", a.render.tess.vertexBudget,
                  "evaluated vertices one patch draw call may emit (draws are split to stay within it)")
       ->check(CLI::Range(256u, 32768u))
@@ -120,8 +114,6 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
   a.render.tess.spacing =
       a.spacing == "equal" ? cubist::runtime::TessSpacing::Equal : cubist::runtime::TessSpacing::FractionalOdd;
   a.render.tess.uniformLevel = a.tess;
-  a.render.normalMap = a.normalMap == "vertex" ? cubist::runtime::NormalMapSampling::Vertex
-                                               : cubist::runtime::NormalMapSampling::Pixel;
   a.render.width = a.width.value_or(a.headless ? 512 : 1024);
   a.render.height = a.height.value_or(a.headless ? 512 : 768);
 
@@ -155,7 +147,6 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
     bench.vertexBudget = a.render.tess.vertexBudget;
     bench.levels = a.benchLevels;
     bench.timedFrames = a.benchFrames;
-    bench.normalMap = a.render.normalMap;
     cubist::runtime::runBenchmark(asset, bench, a.gpu, std::cout);
   } else if (a.headless) {
     cubist::runtime::RgbaImage image = cubist::runtime::renderOffscreen(asset, a.render, a.gpu);

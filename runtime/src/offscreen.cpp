@@ -106,7 +106,6 @@ vk::FrameView frameView(const RenderOptions& options, const DrawMesh& mesh, cons
                        options.tess,
                        options.displacement,
                        options.displacementScale,
-                       options.normalMap,
                        morphWeights};
 }
 

@@ -42,15 +42,9 @@ std::vector<VkDescriptorSetLayoutBinding> patchBindings(bool capture) {
       {CUBIST_BINDING_PATCHES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT,
        nullptr},
   };
-  const VkShaderStageFlags tileStages = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  const VkShaderStageFlags tileStages = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
   bindings.push_back({CUBIST_BINDING_TILES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, tileStages, nullptr});
-  bindings.push_back({CUBIST_BINDING_DISPLACEMENT, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
-  bindings.push_back({CUBIST_BINDING_NORMALS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
-  bindings.push_back({CUBIST_BINDING_MORPH, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
-                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
-  bindings.push_back({CUBIST_BINDING_MORPH_WEIGHTS, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1,
+  bindings.push_back({CUBIST_BINDING_TEXELS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                       VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
   if (capture)
     bindings.push_back({CUBIST_BINDING_CAPTURE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
@@ -60,12 +54,11 @@ std::vector<VkDescriptorSetLayoutBinding> patchBindings(bool capture) {
 
 // A pool for the one descriptor set of patchBindings(capture).
 UniqueDescriptorPool createPatchPool(VkDevice device, bool capture) {
-  VkDescriptorPoolSize poolSizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, capture ? 4u : 3u},
-                                       {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 4u}};
+  VkDescriptorPoolSize poolSizes[1] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, capture ? 5u : 4u}};
   VkDescriptorPoolCreateInfo poolInfo{};
   poolInfo.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
   poolInfo.maxSets = 1;
-  poolInfo.poolSizeCount = 2;
+  poolInfo.poolSizeCount = 1;
   poolInfo.pPoolSizes = poolSizes;
   VkDescriptorPool pool = VK_NULL_HANDLE;
   CUBIST_VK(vkCreateDescriptorPool, device, &poolInfo, nullptr, &pool);
@@ -94,15 +87,11 @@ struct PatchResources {
 void writePatchDescriptors(VkDevice device, VkDescriptorSet set,
                            const std::vector<VkDescriptorSetLayoutBinding>& bindings, const PatchResources& r) {
   const DisplacementTextures& t = r.textures;
-  VkDescriptorBufferInfo buffers[4] = {{r.points, 0, VK_WHOLE_SIZE},
+  VkDescriptorBufferInfo buffers[5] = {{r.points, 0, VK_WHOLE_SIZE},
                                        {r.records, 0, VK_WHOLE_SIZE},
                                        {t.tiles.buffer.get(), 0, VK_WHOLE_SIZE},
-                                       {r.capture, 0, VK_WHOLE_SIZE}};
-  VkDescriptorImageInfo images[4] = {
-      {t.sampler.get(), t.displacement.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {t.sampler.get(), t.normals.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {t.sampler.get(), t.morph.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
-      {t.sampler.get(), t.morphWeights.view.get(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL}};
+                                       {r.capture, 0, VK_WHOLE_SIZE},
+                                       {t.texels.buffer.get(), 0, VK_WHOLE_SIZE}};
   std::vector<VkWriteDescriptorSet> writes;
   for (const VkDescriptorSetLayoutBinding& binding : bindings) {
     VkWriteDescriptorSet write{};
@@ -116,10 +105,7 @@ void writePatchDescriptors(VkDevice device, VkDescriptorSet set,
       case CUBIST_BINDING_PATCHES: write.pBufferInfo = &buffers[1]; break;
       case CUBIST_BINDING_TILES: write.pBufferInfo = &buffers[2]; break;
       case CUBIST_BINDING_CAPTURE: write.pBufferInfo = &buffers[3]; break;
-      case CUBIST_BINDING_DISPLACEMENT: write.pImageInfo = &images[0]; break;
-      case CUBIST_BINDING_NORMALS: write.pImageInfo = &images[1]; break;
-      case CUBIST_BINDING_MORPH: write.pImageInfo = &images[2]; break;
-      case CUBIST_BINDING_MORPH_WEIGHTS: write.pImageInfo = &images[3]; break;
+      case CUBIST_BINDING_TEXELS: write.pBufferInfo = &buffers[4]; break;
       default: CUBIST_ASSERT(false, "every binding is written");
     }
     writes.push_back(write);
@@ -170,12 +156,8 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
   lineMode_ = !capture && features.fillModeNonSolid;
 }
 
-VkPipeline PatchRenderer::pipeline(int list, bool line, uint32_t colorMode, bool displaced,
-                                   runtime::NormalMapSampling normals) const {
-  const bool perPixel = displaced && normals == runtime::NormalMapSampling::Pixel;
-  const bool perVertex = displaced && normals == runtime::NormalMapSampling::Vertex;
-  const uint32_t key = static_cast<uint32_t>(list) | (line ? 2u : 0u) | (perPixel ? 4u : 0u) |
-                       (perVertex ? 8u : 0u) | (displaced ? 16u : 0u) | (colorMode << 5);
+VkPipeline PatchRenderer::pipeline(int list, bool line, uint32_t colorMode, bool displaced) const {
+  const uint32_t key = static_cast<uint32_t>(list) | (line ? 2u : 0u) | (displaced ? 16u : 0u) | (colorMode << 5);
   auto found = pipelines_.find(key);
   if (found != pipelines_.end()) return found->second.get();
   const uint32_t pointsPerList[2] = {kAccRegularPointCount, kAccGregoryPointCount};
@@ -184,10 +166,8 @@ VkPipeline PatchRenderer::pipeline(int list, bool line, uint32_t colorMode, bool
   desc.tessControlSpirv = shaders::patch_tesc();
   desc.tessEvaluationSpirv = evaluationSpirv(variant_, spacing_);
   desc.fragmentSpirv = line ? shaders::patch_wire_frag() : shaders::patch_frag();
-  desc.tessEvaluationConstants = {{CUBIST_SPEC_DISPLACEMENT, displaced ? 1u : 0u},
-                                  {CUBIST_SPEC_VERTEX_NORMAL_MAP, perVertex ? 1u : 0u}};
-  if (!line)
-    desc.fragmentConstants = {{CUBIST_SPEC_NORMAL_MAP, perPixel ? 1u : 0u}, {CUBIST_SPEC_COLOR_MODE, colorMode}};
+  desc.tessEvaluationConstants = {{CUBIST_SPEC_DISPLACEMENT, displaced ? 1u : 0u}};
+  if (!line) desc.fragmentConstants = {{CUBIST_SPEC_COLOR_MODE, colorMode}};
   desc.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
   desc.patchControlPoints = pointsPerList[list];
   desc.rasterizerDiscard = variant_ == PatchVariant::Capture;
@@ -207,7 +187,7 @@ VkPipeline PatchRenderer::pipeline(int list, bool line, uint32_t colorMode, bool
 }
 
 PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
-                                     uint32_t vertexBudget, runtime::NormalMapSampling normals) const {
+                                     uint32_t vertexBudget) const {
   PatchDrawStats stats;
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 0, nullptr);
   const runtime::PatchList* lists[2] = {&mesh_->regular, &mesh_->gregory};
@@ -226,7 +206,7 @@ PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConsta
     for (int list = 0; list < 2; ++list) {
       const runtime::PatchList& patches = *lists[list];
       if (patches.count == 0) continue;
-      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline(list, line != 0, flags & 255u, displaced, normals));
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline(list, line != 0, flags & 255u, displaced));
       gpu::PatchConstants pc = constants;
       pc.list = glm::uvec4(patches.firstPoint, patches.firstRecord, patches.pointsPerPatch, flags);
       vkCmdPushConstants(cmd, layout_.get(), kPushStages, 0, sizeof(pc), &pc);

@@ -38,8 +38,7 @@ public:
   // carries the camera, tessellation and colour; the list fields are filled in here, and the
   // displacement flag is dropped where there is none to draw (no data, bilinear variant).
   PatchDrawStats record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
-                        uint32_t vertexBudget,
-                        runtime::NormalMapSampling normals = runtime::NormalMapSampling::Pixel) const;
+                        uint32_t vertexBudget) const;
 
   // Capture: zeroes the counter (call before submitting), and reads what the last frame
   // wrote (after its fence). `written` is how many vertices the shader tried to append.
@@ -49,7 +48,7 @@ public:
   void recordCaptureBarrier(VkCommandBuffer cmd) const;
 
   // Bytes of device memory this renderer's buffers and textures take (control points,
-  // records, displacement and normal arrays, tiles, capture).
+  // records, tile words and texel buffer, capture).
   VkDeviceSize deviceBytes() const;
   bool hasDisplacement() const { return textures_.present; }
 
@@ -71,8 +70,7 @@ private:
   bool lineMode_ = false;  // the wireframe pass is available
   // Built on first use, one per list (Regular, Gregory), pass (fill, line), colour mode and
   // displacement on/off (specialization constants; see patch_interface.h).
-  VkPipeline pipeline(int list, bool line, uint32_t colorMode, bool displaced,
-                      runtime::NormalMapSampling normals) const;
+  VkPipeline pipeline(int list, bool line, uint32_t colorMode, bool displaced) const;
   mutable std::map<uint32_t, UniquePipeline> pipelines_;
 };
 

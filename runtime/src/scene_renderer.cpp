@@ -139,7 +139,7 @@ PatchDrawStats SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view)
   vkCmdSetScissor(cmd, 0, 1, &scissor);
   if (!view.base) {
     CUBIST_ASSERT(patches_.has_value(), "the ACC surface needs the patch renderer");
-    return patches_->record(cmd, patchConstants(mesh_, view), view.wireframe, view.tess.vertexBudget, view.normalMap);
+    return patches_->record(cmd, patchConstants(mesh_, view), view.wireframe, view.tess.vertexBudget);
   }
   vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                      sizeof(constants), &constants);

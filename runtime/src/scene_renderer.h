@@ -25,7 +25,6 @@ struct FrameView {
   runtime::TessOptions tess;
   bool displacement = true;
   float displacementScale = 1.0f;
-  runtime::NormalMapSampling normalMap = runtime::NormalMapSampling::Pixel;
   glm::vec4 morphWeights{0.0f};  // of the morph targets the renderer was built with
 };
 

@@ -265,10 +265,10 @@ std::optional<uint32_t> acquireImage(const vk::Device& device, const FrameSync& 
   return image;
 }
 
-vk::FrameView frameView(const Controls& controls, const RenderOptions& options, VkExtent2D extent) {
+vk::FrameView frameView(const Controls& controls, VkExtent2D extent) {
   return {extent, controls.azimuth, controls.elevation, controls.distance,
           controls.wireframe, controls.color, controls.base, controls.tess,
-          controls.displacement, controls.displacementScale, options.normalMap, controls.morphWeights};
+          controls.displacement, controls.displacementScale, controls.morphWeights};
 }
 
 // Frame time: between consecutive frames (FIFO paces them), smoothed; title twice a second.
@@ -319,7 +319,7 @@ void runFrames(const WindowLoop& loop, std::optional<uint64_t> frameLimit) {
       continue;
     }
     recordFrame(frame.cmd, loop.pass, swapchain, *image, loop.renderer,
-                frameView(loop.controls, loop.options, swapchain.extent()));
+                frameView(loop.controls, swapchain.extent()));
     timer.tick(loop.window, loop.controls);
 
     if (submitAndPresent(loop.device, frame, swapchain, *image)) loop.controls.resized = true;

@@ -2,6 +2,8 @@
 // damaged targets or weights, or of either when they do not match the displacement's layout.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
 #include <functional>
 #include <string>
 
@@ -14,17 +16,17 @@ namespace {
 
 using test::displacedAsset;
 using test::expectWellFormedMessage;
-using test::patternArray;
+using test::patternSet;
 using test::refusal;
 using test::rewrite;
 using test::storeU32;
 
-// displacedAsset with two morph targets in the displacement's layout.
-Asset morphAsset() {
-  Asset asset = displacedAsset(3, 4, 32, DisplacementMode::Vector);
-  const AssetTextureArray& d = asset.displacement->displacement;
-  asset.morphTargets.push_back({"bunny-bent", patternArray(d.layerSize, d.layers, 3, 0.02f), std::nullopt});
-  asset.morphTargets.push_back({"bunny-fat", patternArray(d.layerSize, d.layers, 3, -0.03f), std::nullopt});
+// displacedAsset with two morph targets on the displacement's tiles.
+Asset morphAsset(bool mixed = true) {
+  Asset asset = displacedAsset(3, 8, DisplacementMode::Vector, mixed);
+  const std::vector<uint32_t>& tiles = asset.displacement->tiles;
+  asset.morphTargets.push_back({"bunny-bent", patternSet(tiles, 3, 0.02f), std::nullopt});
+  asset.morphTargets.push_back({"bunny-fat", patternSet(tiles, 3, -0.03f), std::nullopt});
   return asset;
 }
 
@@ -36,16 +38,15 @@ TEST(AssetMorph, RoundTrip) {
   for (std::size_t t = 0; t < 2; ++t) {
     const AssetMorphTarget &a = asset.morphTargets[t], &b = decoded.morphTargets[t];
     EXPECT_EQ(a.name, b.name);
-    EXPECT_EQ(a.displacement.layerSize, b.displacement.layerSize);
-    EXPECT_EQ(a.displacement.layers, b.displacement.layers);
     EXPECT_EQ(a.displacement.channels, b.displacement.channels);
-    EXPECT_EQ(a.displacement.levels, b.displacement.levels);
+    EXPECT_EQ(a.displacement.words, b.displacement.words);
+    EXPECT_EQ(a.displacement.offsets, b.displacement.offsets);
   }
-  EXPECT_NE(decoded.morphTargets[0].displacement.levels, decoded.morphTargets[1].displacement.levels);
+  EXPECT_NE(decoded.morphTargets[0].displacement.words, decoded.morphTargets[1].displacement.words);
 }
 
 TEST(AssetMorph, AssetWithoutTargetsHasNoChunk) {
-  const std::vector<uint8_t> bytes = encodeAsset(displacedAsset(3, 4, 32, DisplacementMode::Vector));
+  const std::vector<uint8_t> bytes = encodeAsset(displacedAsset(3, 8, DisplacementMode::Vector));
   for (const Chunk& chunk : parseChunkFile(bytes, "plain.cubist", kAssetFormatVersion))
     EXPECT_NE(chunk.tag.str(), "MTGT");
   EXPECT_TRUE(decodeAsset(bytes, "plain.cubist").morphTargets.empty());
@@ -53,9 +54,9 @@ TEST(AssetMorph, AssetWithoutTargetsHasNoChunk) {
 
 TEST(AssetMorph, DamagedOrInconsistentTargetsAreRefused) {
   const std::vector<uint8_t> bytes = encodeAsset(morphAsset());
-  // Name bytes: u32 count, then u32 10 + "bunny-bent", u32 9 + "bunny-fat"; then the arrays.
-  const std::size_t firstArray = 4 + 4 + 10 + 4 + 9;
-  const std::size_t firstHeader = firstArray + 8;  // after the u64 length
+  // Name bytes: u32 count, then u32 10 + "bunny-bent", u32 9 + "bunny-fat"; then the sets.
+  const std::size_t firstSet = 4 + 4 + 10 + 4 + 9;
+  const std::size_t firstHeader = firstSet + 8;  // after the u64 length: channels, word count
   struct Case {
     const char* tag;
     std::function<bool(std::vector<uint8_t>&)> edit;
@@ -69,9 +70,9 @@ TEST(AssetMorph, DamagedOrInconsistentTargetsAreRefused) {
       {"MTGT", [](auto& p) { p.resize(p.size() - 2); return true; }, "is truncated"},
       {"MTGT", [](auto& p) { p.push_back(0); return true; }, "trailing bytes"},
       {"MTGT", [&](auto& p) { storeU32(p, firstHeader + 4, 2); return true; }, "has the wrong size"},
-      {"MTGT", [&](auto& p) { storeU32(p, firstHeader + 8, 1); return true; }, "has the wrong size"},
-      {"MTGT", [&](auto& p) { p[firstHeader + 16] = 0x00; p[firstHeader + 17] = 0x7c; return true; },
-       "not finite"},
+      {"MTGT", [&](auto& p) { storeU32(p, firstHeader, 1); return true; }, "wrong channel count"},
+      {"MTGT", [&](auto& p) { storeU32(p, firstHeader + 8, 3); return true; }, "invalid header"},
+      {"MTGT", [&](auto& p) { storeU32(p, firstHeader + 12, 0x7fc00000u); return true; }, "off its quantisation grid"},
       {"DHDR", [](auto& p) { storeU32(p, 0, 1); return true; }, "wrong channel count"},
   };
   for (const Case& c : cases) {
@@ -90,13 +91,13 @@ TEST(AssetMorph, TargetsAreCheckedAgainstTheDisplacement) {
   {  // Without the displacement chunks the targets have no tiles.
     const std::string message = refused(morphAsset(), [](const ChunkTag& tag, std::vector<uint8_t>&) {
       const std::string t = tag.str();
-      return t != "DHDR" && t != "DTIL" && t != "DMAP" && t != "NMAP";
+      return t != "DHDR" && t != "DTIL" && t != "DMAP";
     });
     expectWellFormedMessage(message);
     EXPECT_NE(message.find("need vector displacement"), std::string::npos) << message;
   }
   {  // Along-the-normal displacement (its arrays swapped in from a normal-mode asset).
-    const std::vector<uint8_t> normal = encodeAsset(displacedAsset(3, 4, 32, DisplacementMode::Normal));
+    const std::vector<uint8_t> normal = encodeAsset(displacedAsset(3, 8, DisplacementMode::Normal));
     std::vector<std::vector<uint8_t>> normalChunks;
     for (const Chunk& chunk : parseChunkFile(normal, "n.cubist", kAssetFormatVersion))
       if (chunk.tag.str() == "DHDR" || chunk.tag.str() == "DMAP")
@@ -109,18 +110,12 @@ TEST(AssetMorph, TargetsAreCheckedAgainstTheDisplacement) {
     expectWellFormedMessage(message);
     EXPECT_NE(message.find("need vector displacement"), std::string::npos) << message;
   }
-  {  // A target of another layout: a layer more than the displacement.
+  {  // Targets on other tiles: every face at 8 against the mixed sizes of morphAsset's.
     // encodeAsset refuses inconsistent assets, so the MTGT comes from a consistent asset
-    // whose arrays have one layer more, and is put into morphAsset's file.
-    Asset bigger = morphAsset();
-    const AssetTextureArray d = bigger.displacement->displacement;
-    bigger.displacement->displacement = patternArray(d.layerSize, d.layers + 1, 3, 0.01f);
-    bigger.displacement->normals = patternArray(d.layerSize, d.layers + 1, 3, 1.0f);
-    for (AssetMorphTarget& t : bigger.morphTargets)
-      t.displacement = patternArray(d.layerSize, d.layers + 1, 3, 0.02f);
+    // of other tile sizes, and is put into morphAsset's file.
+    const std::vector<uint8_t> otherBytes = encodeAsset(morphAsset(false));  // the payloads point into it
     std::vector<uint8_t> mtgt;
-    const std::vector<uint8_t> biggerBytes = encodeAsset(bigger);  // the chunks' payloads point into it
-    for (const Chunk& chunk : parseChunkFile(biggerBytes, "b.cubist", kAssetFormatVersion))
+    for (const Chunk& chunk : parseChunkFile(otherBytes, "b.cubist", kAssetFormatVersion))
       if (chunk.tag.str() == "MTGT") mtgt.assign(chunk.payload.begin(), chunk.payload.end());
     ASSERT_FALSE(mtgt.empty());
     const std::string message = refused(morphAsset(), [&](const ChunkTag& tag, std::vector<uint8_t>& p) {
@@ -128,7 +123,8 @@ TEST(AssetMorph, TargetsAreCheckedAgainstTheDisplacement) {
       return true;
     });
     expectWellFormedMessage(message);
-    EXPECT_NE(message.find("does not match the displacement layout"), std::string::npos) << message;
+    EXPECT_NE(message.find("morph target 'bunny-bent'"), std::string::npos) << message;
+    EXPECT_NE(message.find("invalid header"), std::string::npos) << message;  // a run read at the wrong size
   }
   {  // The same name twice.
     const std::string message = refused(morphAsset(), [](const ChunkTag& tag, std::vector<uint8_t>& p) {
@@ -145,19 +141,29 @@ TEST(AssetMorph, TargetsAreCheckedAgainstTheDisplacement) {
   }
 }
 
-// Weights in [0, 1]: 0.5 + 0.5 sin, as halves.
-AssetTextureArray weightArray(uint32_t layerSize, uint32_t layers) {
-  AssetTextureArray a = patternArray(layerSize, layers, 1, 1.0f);
-  for (std::vector<uint16_t>& level : a.levels)
-    for (uint16_t& h : level) h = floatToHalf(0.5f + 0.5f * halfToFloat(h));
-  return a;
+// Weights in [0, 1] on the grid 2^-7: 8-bit values 0..128 from 0, a pattern.
+AssetTileSet weightSet(const std::vector<uint32_t>& tiles) {
+  namespace ds = displacement_sampling;
+  AssetTileSet set;
+  set.channels = 1;
+  for (std::size_t f = 0; f < tiles.size(); ++f) {
+    const ds::CubistTile tile = ds::cubistUnpackTile(tiles[f]);
+    set.offsets.push_back(uint32_t(set.words.size()));
+    set.words.push_back(ds::cubistTileHeader(1, -7));
+    set.words.push_back(0u);  // bias 0.0f
+    const std::size_t first = set.words.size();
+    const uint32_t words = ds::cubistTileWords(tile.size, 1, 8) - 2;
+    set.words.resize(first + words, 0u);
+    for (std::size_t k = 0; k < std::size_t(words) * 4; ++k)
+      set.words[first + k / 4] |= uint32_t(64.0 + 64.0 * std::sin(0.37 * double(k))) << (8 * (k % 4));
+  }
+  return set;
 }
 
 // morphAsset with per-texel weights on its second target only.
 Asset weightedAsset() {
   Asset asset = morphAsset();
-  const AssetTextureArray& d = asset.displacement->displacement;
-  asset.morphTargets[1].weights = weightArray(d.layerSize, d.layers);
+  asset.morphTargets[1].weights = weightSet(asset.displacement->tiles);
   return asset;
 }
 
@@ -168,7 +174,7 @@ TEST(AssetMorphWeights, RoundTrip) {
   EXPECT_FALSE(decoded.morphTargets[0].weights.has_value());
   ASSERT_TRUE(decoded.morphTargets[1].weights.has_value());
   EXPECT_EQ(decoded.morphTargets[1].weights->channels, 1u);
-  EXPECT_EQ(decoded.morphTargets[1].weights->levels, asset.morphTargets[1].weights->levels);
+  EXPECT_EQ(decoded.morphTargets[1].weights->words, asset.morphTargets[1].weights->words);
   // Without weights the chunk is not written at all.
   for (const Chunk& chunk : parseChunkFile(encodeAsset(morphAsset()), "m.cubist", kAssetFormatVersion))
     EXPECT_NE(chunk.tag.str(), "MWGT");
@@ -176,10 +182,10 @@ TEST(AssetMorphWeights, RoundTrip) {
 
 TEST(AssetMorphWeights, DamagedOrInconsistentWeightsAreRefused) {
   const std::vector<uint8_t> bytes = encodeAsset(weightedAsset());
-  // MWGT: u32 count; target 0: u64 0; target 1: u64 length, then the array's 16-byte header
-  // (layer size, layers, channels, levels) and its halves.
+  // MWGT: u32 count; target 0: u64 0; target 1: u64 length, then the set's channels and word
+  // count, then face 0's run: its header, its bias and its values.
   const std::size_t secondHeader = 4 + 8 + 8;
-  const std::size_t firstHalf = secondHeader + 16;
+  const std::size_t firstRun = secondHeader + 8;
   struct Case {
     std::function<bool(const ChunkTag&, std::vector<uint8_t>&)> edit;
     const char* expected;
@@ -195,10 +201,10 @@ TEST(AssetMorphWeights, DamagedOrInconsistentWeightsAreRefused) {
       {mwgt([](auto& p) { p.resize(p.size() - 2); }), "is truncated"},
       {mwgt([](auto& p) { p.resize(6); }), "is truncated"},
       {mwgt([](auto& p) { p.push_back(0); }), "trailing bytes"},
-      {mwgt([&](auto& p) { p[firstHalf] = 0x01; p[firstHalf + 1] = 0x3c; }), "outside [0, 1]"},  // 1.0009765625
-      {mwgt([&](auto& p) { p[firstHalf] = 0x00; p[firstHalf + 1] = 0xb8; }), "outside [0, 1]"},  // -0.5
-      {mwgt([&](auto& p) { p[firstHalf] = 0x00; p[firstHalf + 1] = 0x7e; }), "not finite"},
-      {mwgt([&](auto& p) { storeU32(p, secondHeader + 8, 3); }), "has the wrong size"},
+      {mwgt([&](auto& p) { p[firstRun + 8] = 0xff; }), "outside [0, 1]"},  // 255 / 128
+      {mwgt([&](auto& p) { storeU32(p, firstRun + 4, std::bit_cast<uint32_t>(-0.5f)); }), "outside [0, 1]"},
+      {mwgt([&](auto& p) { storeU32(p, firstRun + 4, 0x7f800000u); }), "off its quantisation grid"},
+      {mwgt([&](auto& p) { storeU32(p, secondHeader, 3); }), "wrong channel count"},
       // Without the targets, the weights belong to nothing.
       {[](const ChunkTag& tag, std::vector<uint8_t>&) { return tag.str() != "MTGT"; }, "without it"},
   };
@@ -210,16 +216,12 @@ TEST(AssetMorphWeights, DamagedOrInconsistentWeightsAreRefused) {
 }
 
 TEST(AssetMorphWeights, WeightsOfAnotherLayoutAreRefused) {
-  // The MWGT of a consistent asset whose arrays have one layer more, put into weightedAsset's file.
-  Asset bigger = weightedAsset();
-  const AssetTextureArray d = bigger.displacement->displacement;
-  bigger.displacement->displacement = patternArray(d.layerSize, d.layers + 1, 3, 0.01f);
-  bigger.displacement->normals = patternArray(d.layerSize, d.layers + 1, 3, 1.0f);
-  for (AssetMorphTarget& t : bigger.morphTargets) t.displacement = patternArray(d.layerSize, d.layers + 1, 3, 0.02f);
-  bigger.morphTargets[1].weights = weightArray(d.layerSize, d.layers + 1);
-  const std::vector<uint8_t> biggerBytes = encodeAsset(bigger);
+  // The MWGT of a consistent asset with other tile sizes, put into weightedAsset's file.
+  Asset other = morphAsset(false);
+  other.morphTargets[1].weights = weightSet(other.displacement->tiles);
+  const std::vector<uint8_t> otherBytes = encodeAsset(other);
   std::vector<uint8_t> mwgt;
-  for (const Chunk& chunk : parseChunkFile(biggerBytes, "b.cubist", kAssetFormatVersion))
+  for (const Chunk& chunk : parseChunkFile(otherBytes, "b.cubist", kAssetFormatVersion))
     if (chunk.tag.str() == "MWGT") mwgt.assign(chunk.payload.begin(), chunk.payload.end());
   ASSERT_FALSE(mwgt.empty());
   const std::string message = refusal(rewrite(encodeAsset(weightedAsset()), [&](const ChunkTag& tag, std::vector<uint8_t>& p) {
@@ -227,7 +229,7 @@ TEST(AssetMorphWeights, WeightsOfAnotherLayoutAreRefused) {
     return true;
   }));
   expectWellFormedMessage(message);
-  EXPECT_NE(message.find("do not match the displacement layout"), std::string::npos) << message;
+  EXPECT_NE(message.find("'bunny-fat' weights"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -160,13 +160,13 @@ TEST_F(AssetMutation, WrongMagicIsNotAnAsset) {
 }
 
 TEST_F(AssetMutation, OtherVersionsNameBothVersions) {
-  for (const uint32_t version : {0u, 2u, 0x01000000u}) {
+  for (const uint32_t version : {0u, 1u, 3u, 0x01000000u}) {
     std::vector<uint8_t> bytes = smallBytes_;
     storeU32(bytes, 8, version);
     resealHeader(bytes);
     EXPECT_EQ(refusal(bytes),
               "sample.cubist: format version " + std::to_string(version) +
-                  " is not supported (this build reads version 1 only); re-bake the asset with "
+                  " is not supported (this build reads version 2 only); re-bake the asset with "
                   "this build's cubist-bake");
   }
 }

@@ -9,6 +9,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <map>
 #include <vector>
 
 #include "cubist/engine/asset.h"
@@ -91,50 +92,63 @@ inline std::vector<uint8_t> rewrite(const std::vector<uint8_t>& bytes,
   return writer.finish(kAssetFormatVersion);
 }
 
-inline uint32_t levelCount(uint32_t size) {
-  uint32_t levels = 1;
-  while ((size >> levels) != 0) ++levels;
-  return levels;
-}
-
-inline AssetTextureArray patternArray(uint32_t layerSize, uint32_t layers, uint32_t channels, float scale) {
-  AssetTextureArray a;
-  a.layerSize = layerSize;
-  a.layers = layers;
-  a.channels = channels;
-  for (uint32_t m = 0; m < levelCount(layerSize); ++m) {
-    std::vector<uint16_t>& level = a.levels.emplace_back();
-    const std::size_t n = std::size_t(layers) * (layerSize >> m) * (layerSize >> m) * channels;
-    for (std::size_t i = 0; i < n; ++i)
-      level.push_back(floatToHalf(scale * std::sin(0.37f * float(i) + float(m))));
+// A tile set over `tiles` with `channels` values per texel: runs of every width (face f
+// stores 4, 8 or 16 bits by f % 3), a pattern scaled by `scale`, on the grid 2^-12 (the
+// reader's checks hold; the shared texels are not made equal).
+inline AssetTileSet patternSet(const std::vector<uint32_t>& tiles, uint32_t channels, float scale) {
+  namespace ds = displacement_sampling;
+  AssetTileSet set;
+  set.channels = channels;
+  const int exponent = -12;
+  for (std::size_t f = 0; f < tiles.size(); ++f) {
+    const ds::CubistTile tile = ds::cubistUnpackTile(tiles[f]);
+    const uint32_t code = uint32_t(f % 3), bits = 4u << code;
+    set.offsets.push_back(uint32_t(set.words.size()));
+    set.words.push_back(ds::cubistTileHeader(code, exponent));
+    for (uint32_t c = 0; c < channels; ++c)
+      set.words.push_back(std::bit_cast<uint32_t>(std::ldexp(std::round(scale * 4096.0f * float(c + 1) - 7.0f), exponent)));
+    const std::size_t first = set.words.size();
+    const uint32_t words = ds::cubistTileWords(tile.size, channels, bits) - 1 - channels;
+    set.words.resize(first + words, 0u);
+    for (std::size_t k = 0; k < std::size_t(words) * 32 / bits; ++k) {
+      const uint32_t q = uint32_t(std::fabs(std::sin(0.37 * double(k) + double(f))) * double((1u << bits) - 1));
+      set.words[first + k * bits / 32] |= q << (k * bits % 32);
+    }
   }
-  return a;
+  return set;
 }
 
-// gridAsset(n) with tiles of resolution r in layers `layerSize` wide.
-inline Asset displacedAsset(uint32_t n, uint32_t r, uint32_t layerSize, DisplacementMode mode) {
+// The geometry words of gridAsset's quads with face sizes `sizes` (each edge at the smaller).
+inline std::vector<uint32_t> tileWords(const AssetBaseMesh& base, const std::vector<uint32_t>& sizes) {
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> edge;
+  const auto key = [&](std::size_t f, int k) {
+    const uint32_t a = base.quads[f][std::size_t(k)], b = base.quads[f][std::size_t((k + 1) % 4)];
+    return std::pair(std::min(a, b), std::max(a, b));
+  };
+  for (std::size_t f = 0; f < sizes.size(); ++f)
+    for (int k = 0; k < 4; ++k) {
+      auto [it, first] = edge.emplace(key(f, k), sizes[f]);
+      if (!first) it->second = std::min(it->second, sizes[f]);
+    }
+  std::vector<uint32_t> words;
+  for (std::size_t f = 0; f < sizes.size(); ++f) {
+    const auto& q = base.quads[f];
+    const uint32_t flags = (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) | (q[0] > q[3] ? 8u : 0u);
+    words.push_back(displacement_sampling::cubistPackTile(sizes[f], flags, edge.at(key(f, 0)), edge.at(key(f, 1)),
+                                                          edge.at(key(f, 2)), edge.at(key(f, 3))));
+  }
+  return words;
+}
+
+// gridAsset(n) with tiles of resolution r, every other face r / 2 when `mixed`.
+inline Asset displacedAsset(uint32_t n, uint32_t r, DisplacementMode mode, bool mixed = true) {
   Asset asset = gridAsset(n);
+  std::vector<uint32_t> sizes;
+  for (std::size_t f = 0; f < asset.base.quads.size(); ++f) sizes.push_back(mixed && f % 2 == 1 ? r / 2 : r);
   AssetDisplacement d;
   d.mode = mode;
-  d.tileSize = r;
-  uint32_t perLayer = UINT32_MAX;
-  for (uint32_t m = 0; m < displacement_sampling::cubistTileLevelCount(r); ++m) {
-    const uint32_t side = displacement_sampling::cubistTileColumns(layerSize, r, m);
-    perLayer = std::min(perLayer, side * side);
-  }
-  const auto faces = uint32_t(asset.base.quads.size());
-  const uint32_t layers = (faces + perLayer - 1) / perLayer;
-  for (uint32_t f = 0; f < faces; ++f) {
-    const auto& q = asset.base.quads[f];
-    DisplacementTile t{f / perLayer, f % perLayer, r, displacement_sampling::cubistTileLevelCount(r),
-                       (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) |
-                           (q[0] > q[3] ? 8u : 0u),
-                       layerSize, 0, 0};
-    displacement_sampling::cubistTileOrigin(t, 0, t.offsetX, t.offsetY);
-    d.tiles.push_back(t);
-  }
-  d.displacement = patternArray(layerSize, layers, mode == DisplacementMode::Vector ? 3 : 1, 0.01f);
-  d.normals = patternArray(layerSize, layers, 3, 1.0f);
+  d.tiles = tileWords(asset.base, sizes);
+  d.displacement = patternSet(d.tiles, mode == DisplacementMode::Vector ? 3 : 1, 0.01f);
   asset.displacement = d;
   return asset;
 }

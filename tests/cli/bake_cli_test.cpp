@@ -456,7 +456,7 @@ TEST_F(MorphBake, WritesThePaintedMorphSampleAsset) {
 
 // The painted weights reach the asset through the target's own map: at every texel where the
 // target moves, the blend at weight 1 moves the surface by the painted weight at the target's
-// point, the linear paintedWeight there (to the colours' 8 bits and the halves' precision).
+// point, the linear paintedWeight there (to the colours' 8 bits and the weights' grid of 1/128).
 TEST_F(MorphBake, PaintedWeightsFollowTheTargetsMap) {
   writeWideBunny();
   const auto result = bakeMorph({"--morph-weights", "bunny-wide=" + paintedMesh_.string()});
@@ -477,16 +477,17 @@ TEST_F(MorphBake, PaintedWeightsFollowTheTargetsMap) {
   cubist::MorphBlend full;
   full.count = 1;
   full.weights = glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
-  const uint32_t r = painted.displacement->tileSize;
+  uint32_t r = 0;  // every face at the finest tile size: texels where they are, interpolated between
+  for (uint32_t f = 0; f < painted.base.quads.size(); ++f) r = std::max(r, painted.displacement->tile(f).size);
   std::size_t checked = 0;
   double worst = 0.0;
   for (uint32_t f = 0; f < painted.base.quads.size(); ++f)
     for (uint32_t j = 0; j <= r; ++j)
       for (uint32_t i = 0; i <= r; ++i) {
         const float u = float(i) / float(r), v = float(j) / float(r);
-        const glm::dvec3 rest(cubist::displacedPosition(plain, patches, f, u, v, 0));
-        const glm::dvec3 moved(cubist::displacedPosition(plain, patches, f, u, v, 0, full));
-        const glm::dvec3 blended(cubist::displacedPosition(painted, patches, f, u, v, 0, full));
+        const glm::dvec3 rest(cubist::displacedPosition(plain, patches, f, u, v, float(r)));
+        const glm::dvec3 moved(cubist::displacedPosition(plain, patches, f, u, v, float(r), full));
+        const glm::dvec3 blended(cubist::displacedPosition(painted, patches, f, u, v, float(r), full));
         const glm::dvec3 step = moved - rest;
         if (glm::length(step) < 0.004) continue;  // too short a move to read its weight from
         const double weight = glm::dot(blended - rest, step) / glm::dot(step, step);

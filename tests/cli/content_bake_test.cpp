@@ -141,7 +141,7 @@ TEST(ContentBake, DebugAndExportFilesNeverChangeTheAsset) {
   };
   EXPECT_TRUE(bytes(dir / "plain.cubist") == bytes(dir / "out.cubist"));
   for (const char* written : {"debug/grid-sn.cubist", "debug/strokes-mesh.obj", "sn.obj", "s0.obj", "dense.gltf",
-                              "textures/normals.exr"})
+                              "textures/displacement.exr"})
     EXPECT_TRUE(fs::exists(dir / written)) << written;
 }
 

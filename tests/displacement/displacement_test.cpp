@@ -1,5 +1,6 @@
-// Displacement on the bunny-small bake (levels 3): shared texels bit-identical at every mip
-// level, a crack-free CPU reconstruction, packing limits, and the exports.
+// Displacement on the bunny-small bake (levels 3): tiles of mixed sizes from the error, shared
+// texels bit-identical at every level, a crack-free CPU reconstruction, the quantisation, and
+// the exports.
 #include <gtest/gtest.h>
 
 #include <OpenImageIO/imageio.h>
@@ -73,95 +74,134 @@ struct Baked {
   DisplacementStageResult report;
 };
 
-Baked bakeWith(uint32_t tile, DisplacementMode mode, const DisplacementStageOptions& extra = {}) {
+// Baked at `tile` (every face) or, with coarsen, from `tile` down where the error allows.
+Baked bakeWith(uint32_t tile, DisplacementMode mode, bool coarsen, const DisplacementStageOptions& extra = {}) {
   const Bake& b = bunny();
   Baked out{b.asset, {}};
   DisplacementStageOptions options = extra;
   options.bake.tileSize = tile;
   options.bake.mode = mode;
+  options.coarsenTiles = coarsen;
+  options.maxError = 0.002;
   out.report = runDisplacementStage(out.asset, b.strokes.mesh, b.map.grid, b.map.map, options);
   return out;
 }
 
+// Baked at 16 and coarsened: faces of every size from 4 to 16.
 const Baked& vectorBake() {
-  static const Baked baked = bakeWith(0, DisplacementMode::Vector);
+  static const Baked baked = bakeWith(16, DisplacementMode::Vector, true);
   return baked;
 }
 
-// Halves of texel (i, j) of face f's tile at level m.
-std::vector<uint16_t> texel(const AssetTextureArray& a, const DisplacementTile& t, uint32_t m,
-                            uint32_t i, uint32_t j) {
-  uint32_t x = 0, y = 0;
-  ds::cubistTileOrigin(t, m, x, y);
-  const std::size_t at = a.texelIndex(m, t.layer, x + i, y + j);
-  return {a.levels[m].begin() + long(at), a.levels[m].begin() + long(at + a.channels)};
+uint32_t largestTile(const Asset& asset) {
+  uint32_t r = 0;
+  for (uint32_t f = 0; f < asset.base.quads.size(); ++f) r = std::max(r, asset.displacement->tile(f).size);
+  return r;
 }
 
+// Decoded values of texel (i, j) of face f's tile at level m, as bits.
+std::vector<uint32_t> texel(const Asset& asset, uint32_t f, uint32_t m, uint32_t i, uint32_t j) {
+  const AssetDisplacement& d = *asset.displacement;
+  std::vector<uint32_t> bits;
+  for (uint32_t c = 0; c < d.displacement.channels; ++c)
+    bits.push_back(std::bit_cast<uint32_t>(tileValue(d.displacement, d.tile(f), f, m, i, j, c)));
+  return bits;
+}
+
+// Tile coordinates of canonical texel t of edge k at resolution r (displacement_mips.cpp's).
+std::pair<uint32_t, uint32_t> edgeTexel(int k, bool reversed, uint32_t t, uint32_t r) {
+  const uint32_t w = reversed ? r - t : t;
+  switch (k) {
+    case 0: return {w, 0};
+    case 1: return {r, w};
+    case 2: return {w, r};
+    default: return {0, w};
+  }
+}
+
+// Every edge at every resolution its chain has: both faces' texels, each at its own level of
+// that resolution, decode to the same bits; every corner holds one value at every level.
 void expectSharedTexelsIdentical(const Asset& asset, const QuadMesh& base) {
   const AssetDisplacement& d = *asset.displacement;
-  const uint32_t levels = d.tiles.front().levels;
-  ASSERT_GT(levels, 1u);
-  for (uint32_t m = 0; m < levels; ++m) {
-    const uint32_t r = d.tileSize >> m;
-    std::size_t checked = 0;
-    for (const auto& group : sharedTexelGroups(base, r)) {
-      for (const AssetTextureArray* a : {&d.displacement, &d.normals}) {
-        const auto first = texel(*a, d.tiles[group[0].face], m, group[0].i, group[0].j);
-        for (const SharedTexel& s : group) {
-          ASSERT_EQ(texel(*a, d.tiles[s.face], m, s.i, s.j), first)
-              << "level " << m << " face " << s.face << " texel " << s.i << "," << s.j;
-          ++checked;
-        }
-      }
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<std::pair<uint32_t, int>>> edges;
+  for (uint32_t f = 0; f < base.quads.size(); ++f)
+    for (int k = 0; k < 4; ++k) {
+      const uint32_t a = base.quads[f][std::size_t(k)], b = base.quads[f][std::size_t((k + 1) % 4)];
+      edges[{std::min(a, b), std::max(a, b)}].push_back({f, k});
     }
-    EXPECT_GT(checked, 0u);
+  std::size_t checked = 0, levelsChecked = 0;
+  for (const auto& [key, uses] : edges) {
+    ASSERT_EQ(uses.size(), 2u);
+    const auto [fa, ea] = uses[0];
+    const auto [fb, eb] = uses[1];
+    const ds::CubistTile ta = d.tile(fa), tb = d.tile(fb);
+    const uint32_t e = ds::cubistTileEdgeSize(ta, ea);
+    ASSERT_EQ(e, ds::cubistTileEdgeSize(tb, eb));
+    ASSERT_EQ(e, std::min(ta.size, tb.size));
+    for (uint32_t r = e; r >= ds::kCubistTileMinResolution; r /= 2) {
+      const uint32_t ma = ds::cubistLog2(ta.size / r), mb = ds::cubistLog2(tb.size / r);
+      for (uint32_t t = 0; t <= r; ++t) {
+        const auto [ia, ja] = edgeTexel(ea, ds::cubistTileEdgeReversed(ta.edgeFlags, ea), t, r);
+        const auto [ib, jb] = edgeTexel(eb, ds::cubistTileEdgeReversed(tb.edgeFlags, eb), t, r);
+        ASSERT_EQ(texel(asset, fa, ma, ia, ja), texel(asset, fb, mb, ib, jb))
+            << "faces " << fa << "/" << fb << " resolution " << r << " texel " << t;
+        ++checked;
+      }
+      ++levelsChecked;
+      if (r == ds::kCubistTileMinResolution) break;
+    }
   }
+  EXPECT_GT(checked, 0u);
+  EXPECT_GT(levelsChecked, edges.size());  // coarser levels too
+  std::map<uint32_t, std::vector<uint32_t>> vertexValue;
+  for (uint32_t f = 0; f < base.quads.size(); ++f)
+    for (int c = 0; c < 4; ++c)
+      for (uint32_t m = 0; m < d.tile(f).levels; ++m) {
+        const uint32_t r = d.tile(f).size >> m;
+        const std::vector<uint32_t> value = texel(asset, f, m, (c == 1 || c == 2) ? r : 0, c >= 2 ? r : 0);
+        const auto [it, inserted] = vertexValue.try_emplace(base.quads[f][std::size_t(c)], value);
+        ASSERT_EQ(it->second, value) << "vertex " << base.quads[f][std::size_t(c)] << " face " << f << " level " << m;
+      }
+}
+
+TEST(Displacement, TilesOfEverySizeFromTheError) {
+  const Baked& baked = vectorBake();
+  EXPECT_EQ(baked.report.bakedTileSize, 16u);
+  EXPECT_GT(baked.report.tileSizeCounts[2], 0u);  // 4
+  EXPECT_GT(baked.report.tileSizeCounts[3], 0u);  // 8
+  EXPECT_GT(baked.report.tileSizeCounts[4], 0u);  // 16
+  EXPECT_EQ(baked.report.tileSizeCounts[2] + baked.report.tileSizeCounts[3] + baked.report.tileSizeCounts[4],
+            bunny().base.quads.size());
+  // The quantisation stays within its quarter of the error.
+  EXPECT_LE(baked.report.quantisationError, 0.002 / 4.0);
+  EXPECT_GT(baked.report.quantisationError, 0.0);
 }
 
 TEST(Displacement, SharedEdgeAndCornerTexelsAreBitIdenticalAtEveryLevel) {
   expectSharedTexelsIdentical(vectorBake().asset, bunny().base);
 }
 
-TEST(Displacement, IrregularVerticesHoldOneValueAtEveryLevel) {
-  const Baked& baked = vectorBake();
-  const AssetDisplacement& d = *baked.asset.displacement;
-  const AccPatches patches = buildAccPatches(bunny().base);
-  std::size_t irregular = 0;
-  std::map<uint32_t, std::vector<uint16_t>> level0;
-  for (uint32_t f = 0; f < bunny().base.quads.size(); ++f)
-    for (int c = 0; c < 4; ++c) {
-      const uint32_t v = bunny().base.quads[f][std::size_t(c)];
-      if (patches.valences[v] == 4) continue;
-      ++irregular;
-      for (uint32_t m = 0; m < d.tiles[f].levels; ++m) {
-        const uint32_t r = d.tileSize >> m;
-        const uint32_t i = (c == 1 || c == 2) ? r : 0, j = c >= 2 ? r : 0;
-        const auto value = texel(d.displacement, d.tiles[f], m, i, j);
-        const auto [it, inserted] = level0.try_emplace(v, value);
-        EXPECT_EQ(it->second, value) << "vertex " << v << " face " << f << " level " << m;
-      }
-    }
-  EXPECT_GT(irregular, 0u);
-}
-
-TEST(Displacement, ReconstructedSurfaceIsClosedAtEveryLevel) {
+TEST(Displacement, ReconstructedSurfaceIsClosedAtEveryDensity) {
   const Baked& baked = vectorBake();
   const AccPatches patches = buildAccPatches(bunny().base);
-  for (uint32_t m = 0; m < baked.asset.displacement->tiles.front().levels; ++m) {
-    const DenseSurface dense = reconstructDenseSurface(baked.asset, patches, m);
-    EXPECT_EQ(dense.openEdges, 0u) << "level " << m;
+  for (const uint32_t r : {32u, 16u, 8u, 4u, 2u}) {
+    const DenseSurface dense = reconstructDenseSurface(baked.asset, patches, r);
+    EXPECT_EQ(dense.openEdges, 0u) << "resolution " << r;
     // Closed genus 0: V - E + F = 2 with E = 2F for quads.
-    EXPECT_EQ(long(dense.mesh.positions.size()) - long(dense.mesh.quads.size()), 2) << "level " << m;
+    EXPECT_EQ(long(dense.mesh.positions.size()) - long(dense.mesh.quads.size()), 2) << "resolution " << r;
   }
-  // One face's copy of a texel in the middle of its first edge, changed: that face's point
-  // there no longer welds to its neighbour's, which opens the two edges on each side.
+  // One face's copy of the texel in the middle of an edge of its own resolution, one step
+  // off: that face's point there no longer welds to its neighbour's.
   Asset cracked = baked.asset;
   AssetDisplacement& d = *cracked.displacement;
-  uint32_t x = 0, y = 0;
-  ds::cubistTileOrigin(d.tiles[0], 0, x, y);
-  const std::size_t at = d.displacement.texelIndex(0, d.tiles[0].layer, x + d.tileSize / 2, y);
-  for (uint32_t c = 0; c < d.displacement.channels; ++c) d.displacement.levels[0][at + c] ^= 0x0200;
-  EXPECT_EQ(reconstructDenseSurface(cracked, patches, 0).openEdges, 4u);
+  uint32_t face = 0;
+  while (ds::cubistTileEdgeSize(d.tile(face), 0) != d.tile(face).size) ++face;
+  const ds::CubistTile tile = d.tile(face);
+  const uint32_t run = d.displacement.offsets[face], bits = ds::cubistTileValueBits(d.displacement.words[run]);
+  uint32_t word = 0, shift = 0;
+  ds::cubistTexelAddress(tile.size, 3, bits, 0, tile.size / 2, 0, 0, word, shift);
+  d.displacement.words[run + 1 + 3 + word] ^= 1u << shift;
+  EXPECT_GT(reconstructDenseSurface(cracked, patches, tile.size).openEdges, 0u);
 }
 
 TEST(Displacement, SharedEdgesGiveTheSamePositionFromBothFacesBetweenTexels) {
@@ -182,38 +222,39 @@ TEST(Displacement, SharedEdgesGiveTheSamePositionFromBothFacesBetweenTexels) {
       default: return glm::vec2(0.0f, w);
     }
   };
-  std::size_t checked = 0;
+  std::size_t checked = 0, mixed = 0;
   for (const auto& [key, uses] : edges) {
     ASSERT_EQ(uses.size(), 2u);
     const auto [fa, ea] = uses[0];
     const auto [fb, eb] = uses[1];
+    mixed += baked.asset.displacement->tile(fa).size != baked.asset.displacement->tile(fb).size;
     const bool ra = ds::cubistTileEdgeReversed(patches.patches[fa].edgeFlags, ea);
     const bool rb = ds::cubistTileEdgeReversed(patches.patches[fb].edgeFlags, eb);
-    for (uint32_t m = 0; m < baked.asset.displacement->tiles.front().levels; ++m)
+    for (const float density : {64.0f, 16.0f, 11.0f, 8.0f, 5.0f, 4.0f, 1.0f})
       for (int k = 0; k <= 64; ++k) {
         const float s = float(k) / 64.0f;  // canonical; w = s or 1 - s, both exact
         const glm::vec2 a = uvOn(ea, ra ? 1.0f - s : s), b = uvOn(eb, rb ? 1.0f - s : s);
-        const glm::vec3 pa = displacedPosition(baked.asset, patches, fa, a.x, a.y, m);
-        const glm::vec3 pb = displacedPosition(baked.asset, patches, fb, b.x, b.y, m);
-        const glm::vec3 da = sampleDisplacement(baked.asset, fa, a.x, a.y, m);
-        const glm::vec3 db = sampleDisplacement(baked.asset, fb, b.x, b.y, m);
+        const glm::vec3 pa = displacedPosition(baked.asset, patches, fa, a.x, a.y, density);
+        const glm::vec3 pb = displacedPosition(baked.asset, patches, fb, b.x, b.y, density);
+        const glm::vec3 da = sampleDisplacement(baked.asset, fa, a.x, a.y, density);
+        const glm::vec3 db = sampleDisplacement(baked.asset, fb, b.x, b.y, density);
         for (int c = 0; c < 3; ++c) {
           ASSERT_EQ(std::bit_cast<uint32_t>(da[c]), std::bit_cast<uint32_t>(db[c]))
-              << "displacement: faces " << fa << "/" << fb << " s " << s << " level " << m;
+              << "displacement: faces " << fa << "/" << fb << " s " << s << " density " << density;
           ASSERT_EQ(std::bit_cast<uint32_t>(pa[c]), std::bit_cast<uint32_t>(pb[c]))
-              << "faces " << fa << "/" << fb << " s " << s << " level " << m;
+              << "faces " << fa << "/" << fb << " s " << s << " density " << density;
         }
         ++checked;
       }
   }
   EXPECT_GT(checked, 1000u);
+  EXPECT_GT(mixed, 10u);  // edges between faces of different sizes
 }
 
 TEST(Displacement, DenseSurfaceFollowsTheMesh) {
   const Baked& baked = vectorBake();
   const DisplacementStageResult& r = baked.report;
-  EXPECT_EQ(r.tileSize, 8u);
-  EXPECT_EQ(r.texels, bunny().base.quads.size() * 81);
+  EXPECT_EQ(r.texels, bunny().base.quads.size() * 289);
   EXPECT_LT(r.fallbackShare, 0.75);
   EXPECT_EQ(r.denseOpenEdges, 0u);
   // The dense surface is about as close to M as S_n is (it lands on M at the texels).
@@ -385,81 +426,113 @@ TEST(Displacement, AssetRoundTripKeepsTheSampledSurface) {
   for (uint32_t f = 0; f < decoded.base.quads.size(); f += 7)
     for (const float u : {0.0f, 0.3f, 1.0f})
       for (const float v : {0.0f, 0.55f, 1.0f}) {
-        const glm::vec3 a = displacedPosition(baked.asset, patches, f, u, v, 0);
-        const glm::vec3 b = displacedPosition(decoded, patches, f, u, v, 0);
+        const glm::vec3 a = displacedPosition(baked.asset, patches, f, u, v, 16.0f);
+        const glm::vec3 b = displacedPosition(decoded, patches, f, u, v, 16.0f);
         EXPECT_EQ(a, b);
       }
 }
 
+TEST(Displacement, CoarseTilesCostLittleDistance) {
+  const Baked fine = bakeWith(16, DisplacementMode::Vector, false);
+  const Baked& coarse = vectorBake();
+  EXPECT_LT(coarse.report.displacementBytes, fine.report.displacementBytes);
+  EXPECT_LT(coarse.report.hausdorff, fine.report.hausdorff + 0.002);
+  EXPECT_EQ(fine.report.tileSizeCounts[4], bunny().base.quads.size());
+}
+
 TEST(Displacement, NormalModeAndOtherTileSizes) {
-  const Baked normal = bakeWith(16, DisplacementMode::Normal);
+  const Baked normal = bakeWith(16, DisplacementMode::Normal, false);
   ASSERT_TRUE(normal.asset.displacement.has_value());
   EXPECT_EQ(normal.asset.displacement->displacement.channels, 1u);
-  EXPECT_EQ(normal.report.tileSize, 16u);
+  EXPECT_EQ(largestTile(normal.asset), 16u);
   expectSharedTexelsIdentical(normal.asset, bunny().base);
   // Scalar displacement along ACC normals is not bit-watertight, but close to M.
   EXPECT_LT(normal.report.hausdorff, 2.0 * bunny().map.metrics.hausdorff + 2e-3);
-  const Baked coarse = bakeWith(4, DisplacementMode::Vector);
+  const Baked coarse = bakeWith(4, DisplacementMode::Vector, false);
   EXPECT_EQ(coarse.report.denseOpenEdges, 0u);
-  EXPECT_EQ(coarse.asset.displacement->tiles.front().levels, 1u);
+  EXPECT_EQ(coarse.asset.displacement->tile(0).levels, 1u);
   (void)decodeAsset(encodeAsset(normal.asset), "normal.cubist");
 }
 
-TEST(TilePacking, LayoutsRespectTheLimits) {
-  const TileLayout one = chooseTileLayout(200, 16);
-  EXPECT_EQ(one.layers, 1u);
-  EXPECT_GE(one.tilesPerLayer, 200u);
-  EXPECT_LT(slotsPerLayer(one.layerSize / 2, 16), 200u);  // the smallest that fits
-  const TileLayout many = chooseTileLayout(100000, 32);
-  EXPECT_EQ(many.layerSize, 2048u);
-  EXPECT_GT(many.layers, 1u);
-  EXPECT_LE(many.layers, 2048u);
-  EXPECT_GE(std::size_t(many.layers) * many.tilesPerLayer, 100000u);
-  try {
-    (void)chooseTileLayout(100000, 1024);
-    FAIL() << "a layout that cannot exist was accepted";
-  } catch (const InputError& error) {
-    EXPECT_NE(std::string(error.what()).find("--tile"), std::string::npos) << error.what();
-  }
+// A tile of (r+1)^2 texels per face from f(u, v), one channel.
+FaceTiles fieldTiles(uint32_t r, std::size_t faces, double (*field)(double, double)) {
+  FaceTiles t;
+  t.size = r;
+  t.channels = 1;
+  t.data.resize(faces * (r + 1) * (r + 1));
+  for (std::size_t f = 0; f < faces; ++f)
+    for (uint32_t j = 0; j <= r; ++j)
+      for (uint32_t i = 0; i <= r; ++i) *t.at(f, i, j) = float(field(double(i) / r, double(j) / r) * double(f + 1));
+  return t;
 }
 
-TEST(DisplacementExport, DenseObjGltfAndExrTextures) {
+TEST(TileSizes, FlatTilesGoCoarseAndDetailedOnesStay) {
+  const FaceTiles planar = fieldTiles(32, 2, [](double u, double v) { return 0.01 * u + 0.02 * v; });
+  for (const uint32_t r : chooseTileSizes(planar, {1e-6})) EXPECT_EQ(r, 4u);
+  const FaceTiles bumpy = fieldTiles(32, 2, [](double u, double v) { return 0.01 * std::sin(40.0 * u) * std::cos(31.0 * v); });
+  for (const uint32_t r : chooseTileSizes(bumpy, {1e-5})) EXPECT_EQ(r, 32u);
+  // Between: the coarsest whose interpolation stays within the error, measured here.
+  const FaceTiles wave = fieldTiles(32, 1, [](double u, double) { return 0.01 * std::sin(6.0 * u); });
+  const uint32_t r = chooseTileSizes(wave, {2e-4}).front();
+  EXPECT_GT(r, 4u);
+  EXPECT_LT(r, 32u);
+}
+
+TEST(TileEncoding, ValuesDecodeWithinHalfAStepInTheNarrowestWidth) {
+  const QuadMesh& base = bunny().base;
+  FaceTiles fine = fieldTiles(8, base.quads.size(), [](double u, double v) { return 0.003 * std::sin(9.0 * u + 4.0 * v); });
+  shareTexels(base, fine);
+  const TileChains chains = buildTileChains(base, fine, std::vector<uint32_t>(base.quads.size(), 8));
+  const EncodedTileSet encoded = encodeTileSet(chains, 1e-4);
+  EXPECT_EQ(encoded.exponent, -14);  // the largest power of two at most 1e-4
+  EXPECT_LE(encoded.largestError, std::ldexp(0.5, encoded.exponent));
+  EXPECT_GT(encoded.values[1] + encoded.values[2], 0u);  // the larger faces' ranges need 8 or 16 bits
+  EXPECT_EQ(encoded.set.offsets.size(), base.quads.size());
+  // A constant field is 0 wide: 4 bits.
+  FaceTiles flat = fieldTiles(8, base.quads.size(), [](double, double) { return 0.0; });
+  const EncodedTileSet zero = encodeTileSet(buildTileChains(base, flat, std::vector<uint32_t>(base.quads.size(), 8)), 1e-4);
+  EXPECT_EQ(zero.values[0], chains.faces.size() * (81 + 25));
+  EXPECT_EQ(zero.largestError, 0.0);
+}
+
+TEST(DisplacementExport, DenseObjGltfAndExrTiles) {
   const fs::path out = fs::path(CUBIST_TEST_OUTPUT_DIR) / "displacement-export";
   fs::remove_all(out);
   fs::create_directories(out);
   DisplacementStageOptions options;
   options.keepDenseSurface = true;
-  const Baked baked = bakeWith(8, DisplacementMode::Vector, options);
+  options.keepFineTiles = true;
+  const Baked baked = bakeWith(8, DisplacementMode::Vector, true, options);
   writeDenseSurface(out / "dense.gltf", *baked.report.denseSurface);
-  writeTextureArrays(out / "textures", *baked.asset.displacement);
+  writeTextureArrays(out / "textures", *baked.report.fineTiles);
   std::ifstream gltfFile(out / "dense.gltf");
   const nlohmann::json gltf = nlohmann::json::parse(gltfFile);
   EXPECT_EQ(gltf["asset"]["version"], "2.0");
   EXPECT_EQ(gltf["accessors"][0]["count"], baked.report.denseVertices);
   EXPECT_EQ(gltf["accessors"][1]["count"], 6 * baked.report.denseQuads);
 
-  writeDenseSurface(out / "dense.obj", reconstructDenseSurface(baked.asset, buildAccPatches(bunny().base)).mesh);
+  writeDenseSurface(out / "dense.obj", reconstructDenseSurface(baked.asset, buildAccPatches(bunny().base), 8).mesh);
   std::ifstream obj(out / "dense.obj");
   std::size_t vertices = 0;
   for (std::string line; std::getline(obj, line);) vertices += line.rfind("v ", 0) == 0;
   EXPECT_EQ(vertices, baked.report.denseVertices);
   EXPECT_THROW(writeDenseSurface(out / "dense.ply", QuadMesh{}), InputError);
 
-  const AssetDisplacement& d = *baked.asset.displacement;
-  for (const auto& [name, array] : {std::pair{"displacement.exr", &d.displacement}, std::pair{"normals.exr", &d.normals}}) {
-    auto in = OIIO::ImageInput::open((out / "textures" / name).string());
-    ASSERT_TRUE(in) << name << ": " << OIIO::geterror();
-    int subimages = 0;
-    while (in->seek_subimage(subimages, 0)) ++subimages;
-    EXPECT_EQ(subimages, int(array->layers));
-    int levels = 0;
-    while (in->seek_subimage(0, levels)) ++levels;
-    EXPECT_EQ(levels, int(array->levels.size()));
-    ASSERT_TRUE(in->seek_subimage(0, 1));
-    std::vector<uint16_t> pixels(array->levels[1].size() / array->layers);
-    ASSERT_TRUE(in->read_image(0, 1, 0, int(array->channels), OIIO::TypeDesc::HALF, pixels.data()));
-    EXPECT_TRUE(std::equal(pixels.begin(), pixels.end(), array->levels[1].begin()));
-  }
+  // The EXR holds every face's full-precision fine tile, float, face by face.
+  const FaceTiles& fine = *baked.report.fineTiles;
+  auto in = OIIO::ImageInput::open((out / "textures" / "displacement.exr").string());
+  ASSERT_TRUE(in) << OIIO::geterror();
+  const OIIO::ImageSpec& spec = in->spec();
+  EXPECT_EQ(spec.nchannels, 3);
+  EXPECT_EQ(spec.get_int_attribute("cubist:tile_size"), 8);
+  EXPECT_EQ(spec.get_int_attribute("cubist:faces"), int(bunny().base.quads.size()));
+  std::vector<float> pixels(std::size_t(spec.width) * spec.height * 3);
+  ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::FLOAT, pixels.data()));
+  const int columns = spec.width / 9;
+  for (std::size_t f = 0; f < bunny().base.quads.size(); f += 5)
+    for (uint32_t c = 0; c < 3; ++c)
+      EXPECT_EQ(pixels[(((f / columns) * 9 + 1) * std::size_t(spec.width) + (f % columns) * 9 + 1) * 3 + c],
+                fine.at(f, 1, 1)[c]);
 }
 
 }  // namespace

@@ -76,8 +76,8 @@ GpuCpuReport compareWithCpu(const Asset& asset, const runtime::PatchMesh& patche
     }
     glm::vec3 cpu = evaluate(patches.acc, v.face, u, w).position;
     if (displaced) {
-      cpu = morph ? displacedPosition(asset, patches.acc, v.face, u, w, v.level, *morph)
-                  : displacedPosition(asset, patches.acc, v.face, u, w, v.level);
+      cpu = morph ? displacedPosition(asset, patches.acc, v.face, u, w, captureDensity(asset, v), *morph)
+                  : displacedPosition(asset, patches.acc, v.face, u, w, captureDensity(asset, v));
     } else {
       EXPECT_EQ(v.level, 0u);
     }

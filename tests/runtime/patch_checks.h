@@ -11,6 +11,12 @@
 
 namespace cubist::test {
 
+// The tessellation density that gives the captured vertex's tile level on the CPU: the face's
+// resolution at that level (on an edge, the edge's resolution there, so the same level).
+inline float captureDensity(const Asset& asset, const gpu::CapturedVertex& v) {
+  return float(asset.displacement->tile(v.face).size >> v.level);
+}
+
 // Runs the capture on lavapipe with validation on; validation messages and a capture
 // buffer that was too small are test failures.
 runtime::TessCapture captureOnGpu(const Asset& asset, const runtime::PatchMesh& patches,

@@ -104,18 +104,19 @@ TEST_F(SamplePatches, SharedEdgesAreBitIdentical) {
   }
 }
 
-// The normal map per pixel or per vertex: the same lighting up to the detail that the
-// tessellation cannot carry; displacement off differs far more (the bare ACC surface).
-TEST_F(SamplePatches, NormalMapPerVertexApproximatesPerPixel) {
+// The shading normal of the displaced surface carries the displacement's detail: its image
+// differs from the bare ACC surface's far more than from its own copy one displacement step
+// away, and the CPU computes the same normal (displacedNormal) as the GPU draws.
+TEST_F(SamplePatches, DisplacedNormalsShadeTheDetail) {
   runtime::ValidationLog log;
   runtime::GpuOptions gpu;
   gpu.validation = true;
   gpu.log = &log;
   runtime::RenderOptions o = options(8.0f, runtime::TessSpacing::FractionalOdd);
   o.width = o.height = 200;
-  const runtime::RgbaImage pixel = runtime::renderOffscreen(asset_, o, gpu);
-  o.normalMap = runtime::NormalMapSampling::Vertex;
-  const runtime::RgbaImage vertex = runtime::renderOffscreen(asset_, o, gpu);
+  const runtime::RgbaImage displaced = runtime::renderOffscreen(asset_, o, gpu);
+  o.displacementScale = 0.98f;
+  const runtime::RgbaImage nearly = runtime::renderOffscreen(asset_, o, gpu);
   o.displacement = false;
   const runtime::RgbaImage bare = runtime::renderOffscreen(asset_, o, gpu);
   for (const std::string& m : log.messages) ADD_FAILURE() << m;
@@ -124,9 +125,16 @@ TEST_F(SamplePatches, NormalMapPerVertexApproximatesPerPixel) {
     for (std::size_t i = 0; i < a.pixels.size(); ++i) sum += std::abs(int(a.pixels[i]) - int(b.pixels[i]));
     return sum / static_cast<double>(a.pixels.size());
   };
-  const double vertexVsPixel = meanDifference(pixel, vertex), bareVsPixel = meanDifference(pixel, bare);
-  EXPECT_GT(vertexVsPixel, 0.0);
-  EXPECT_LT(vertexVsPixel, 0.5 * bareVsPixel) << vertexVsPixel << " vs " << bareVsPixel;
+  const double nearlyVsDisplaced = meanDifference(displaced, nearly), bareVsDisplaced = meanDifference(displaced, bare);
+  EXPECT_GT(bareVsDisplaced, 0.5);
+  EXPECT_LT(nearlyVsDisplaced, 0.25 * bareVsDisplaced) << nearlyVsDisplaced << " vs " << bareVsDisplaced;
+  // Unit, and facing the ACC normal's side, wherever the CPU evaluates it.
+  for (uint32_t f = 0; f < asset_.base.quads.size(); f += 9)
+    for (const float u : {0.0f, 0.3f, 1.0f}) {
+      const glm::vec3 n = displacedNormal(asset_, mesh_.acc, f, u, 0.6f, 8.0f);
+      EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
+      EXPECT_GT(glm::dot(n, evaluate(mesh_.acc, f, u, 0.6f).normal), 0.0f);
+    }
 }
 
 // The morph sample (CubistSampleAsset fixture, bake_morph_asset): bunny-small with the
@@ -191,8 +199,8 @@ TEST_F(MorphPatches, GpuEvaluationEqualsCpuAtHalfWeight) {
     // The blend really moves the surface: half of the stretch (about 0.01 at the ends).
     double moved = 0.0;
     for (const gpu::CapturedVertex& v : capture.vertices) {
-      const glm::vec3 plain = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, v.level);
-      const glm::vec3 morphed = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, v.level, blend);
+      const glm::vec3 plain = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, test::captureDensity(asset_, v));
+      const glm::vec3 morphed = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, test::captureDensity(asset_, v), blend);
       moved = std::max(moved, double(glm::length(morphed - plain)) / double(mesh_.diagonal));
     }
     EXPECT_GT(moved, 0.02);
@@ -228,9 +236,9 @@ TEST_F(PaintedMorphPatches, GpuEvaluationEqualsCpuWithPerTexelWeights) {
     // far less than the unpainted target's full blend.
     double leftPainted = 0.0, leftFull = 0.0, rightPainted = 0.0;
     for (const gpu::CapturedVertex& v : capture.vertices) {
-      const glm::vec3 rest = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, v.level);
-      const glm::vec3 full = displacedPosition(unpainted, mesh_.acc, v.face, v.u, v.v, v.level, blend);
-      const glm::vec3 painted = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, v.level, blend);
+      const glm::vec3 rest = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, test::captureDensity(asset_, v));
+      const glm::vec3 full = displacedPosition(unpainted, mesh_.acc, v.face, v.u, v.v, test::captureDensity(asset_, v), blend);
+      const glm::vec3 painted = displacedPosition(asset_, mesh_.acc, v.face, v.u, v.v, test::captureDensity(asset_, v), blend);
       const double movedFull = glm::length(full - rest), movedPainted = glm::length(painted - rest);
       if (full.x < -0.09f) {
         leftFull = std::max(leftFull, movedFull);

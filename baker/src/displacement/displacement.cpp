@@ -1,5 +1,5 @@
 // Displacement texels: the ACC point and normal at each texel, Embree rays to M checked
-// against phi, vector fallback (displacement.h).
+// against phi, phi itself as the fallback (displacement.h).
 #include "cubist/baker/displacement/displacement.h"
 
 #include <algorithm>
@@ -14,29 +14,6 @@
 
 namespace cubist {
 namespace {
-
-std::vector<glm::dvec3> vertexNormals(const TriangleMesh& mesh) {
-  std::vector<glm::dvec3> normals(mesh.positions.size(), glm::dvec3(0.0));
-  for (const auto& t : mesh.triangles) {
-    const glm::dvec3 n = glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]],
-                                    mesh.positions[t[2]] - mesh.positions[t[0]]);
-    for (uint32_t v : t) normals[v] += n;  // area-weighted
-  }
-  for (glm::dvec3& n : normals) {
-    const double len = glm::length(n);
-    n = len > 0.0 ? n / len : glm::dvec3(0.0, 0.0, 1.0);
-  }
-  return normals;
-}
-
-glm::dvec3 interpolatedNormal(const TriangleMesh& mesh, const std::vector<glm::dvec3>& normals,
-                              uint32_t triangle, const glm::dvec3& barycentric) {
-  const auto& t = mesh.triangles[triangle];
-  const glm::dvec3 n = barycentric.x * normals[t[0]] + barycentric.y * normals[t[1]] +
-                       barycentric.z * normals[t[2]];
-  const double len = glm::length(n);
-  return len > 0.0 ? n / len : normals[t[0]];
-}
 
 // phi at (face, u, v) with its triangle and barycentric weights on M.
 struct PhiSample {
@@ -99,16 +76,14 @@ double texelSpacing(const std::vector<PhiSample>& phis, uint32_t R) {
   return spacing / double(2 * R * (R + 1));
 }
 
-// Where a texel's displacement lands on M, and M's normal there.
+// Where a texel's displacement lands on M.
 struct TexelTarget {
   glm::dvec3 point;
-  glm::dvec3 normal;
   bool fallback;  // phi itself: no ray hit near enough to it
 };
 
 // The ray hit from the ACC point `p` along +-n nearest to phi, if it lies near enough.
 TexelTarget texelTarget(const glm::dvec3& p, const glm::dvec3& n, const PhiSample& target, double spacing,
-                        const TriangleMesh& mesh, const std::vector<glm::dvec3>& normals,
                         const SurfaceQuery& meshQuery, const DisplacementOptions& options) {
   const double offset = glm::distance(p, target.point);
   const double accept = options.acceptSpacings * spacing + options.acceptOffsetShare * offset;
@@ -124,9 +99,8 @@ TexelTarget texelTarget(const glm::dvec3& p, const glm::dvec3& n, const PhiSampl
       best = hit;
     }
   }
-  if (best && bestDistance <= accept)
-    return {best->point, interpolatedNormal(mesh, normals, best->triangle, best->barycentric), false};
-  return {target.point, interpolatedNormal(mesh, normals, target.triangle, target.barycentric), true};
+  if (best && bestDistance <= accept) return {best->point, false};
+  return {target.point, true};
 }
 
 void checkBakeInputs(const QuadMesh& base, const AccPatches& patches, const GridSurface& grid, uint32_t R) {
@@ -150,16 +124,13 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
   const uint32_t R = options.tileSize == 0 ? uint32_t(grid.resolution) : options.tileSize;
   checkBakeInputs(base, patches, grid, R);
   const bool vectorMode = options.mode == DisplacementMode::Vector;
-  const std::vector<glm::dvec3> normals = vertexNormals(mesh);
   const PhiLookup phi(mesh, meshQuery, grid, map);
 
   DisplacementBake out;
-  out.displacement.size = out.normals.size = R;
+  out.displacement.size = R;
   out.displacement.channels = vectorMode ? 3 : 1;
-  out.normals.channels = 3;
   const std::size_t perFace = std::size_t(R + 1) * (R + 1);
   out.displacement.data.assign(faces * perFace * out.displacement.channels, 0.0f);
-  out.normals.data.assign(faces * perFace * 3, 0.0f);
   out.texels = faces * perFace;
 
   const auto start = std::chrono::steady_clock::now();
@@ -180,7 +151,7 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
       const double spacing = texelSpacing(phis, R);
       for (std::size_t k = 0; k < perFace; ++k) {
         const glm::dvec3 p(acc[k].position), n(acc[k].normal);
-        const TexelTarget target = texelTarget(p, n, phis[k], spacing, mesh, normals, meshQuery, options);
+        const TexelTarget target = texelTarget(p, n, phis[k], spacing, meshQuery, options);
         if (target.fallback) ++fallbacks;
         float* d = out.displacement.data.data() + (f * perFace + k) * out.displacement.channels;
         if (vectorMode) {
@@ -192,17 +163,12 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
         } else {
           d[0] = float(glm::dot(target.point - p, n));
         }
-        float* nm = out.normals.data.data() + (f * perFace + k) * 3;
-        nm[0] = float(target.normal.x);
-        nm[1] = float(target.normal.y);
-        nm[2] = float(target.normal.z);
       }
     }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.fallbackTexels = fallbacks;
-  shareTexels(base, out.displacement, false);
-  shareTexels(base, out.normals, true);
+  shareTexels(base, out.displacement);
   return out;
 }
 
@@ -235,7 +201,7 @@ FaceTiles bakeMapDifference(const QuadMesh& base, const AccPatches& patches,
         d[2] = float(delta.z);
       }
   }
-  shareTexels(base, out, false);
+  shareTexels(base, out);
   return out;
 }
 
@@ -269,7 +235,7 @@ FaceTiles bakeWeightTiles(const QuadMesh& base, const TriangleMesh& mesh, const 
       }
   }
   farthest = far;
-  shareTexels(base, out, false);
+  shareTexels(base, out);
   return out;
 }
 

@@ -71,12 +71,6 @@ Topology topologyOf(const QuadMesh& base) {
   return t;
 }
 
-void normaliseTexel(float* t) {
-  const double len = std::sqrt(double(t[0]) * double(t[0]) + double(t[1]) * double(t[1]) + double(t[2]) * double(t[2]));
-  if (len > 0.0)
-    for (int c = 0; c < 3; ++c) t[c] = float(double(t[c]) / len);
-}
-
 // Writes `value` (channels floats) into every texel of the group.
 void writeGroup(FaceTiles& tiles, const std::vector<SharedTexel>& group, const float* value) {
   for (const SharedTexel& s : group) std::copy(value, value + tiles.channels, tiles.at(s.face, s.i, s.j));
@@ -108,87 +102,166 @@ std::vector<std::vector<SharedTexel>> sharedTexelGroups(const QuadMesh& base, ui
   return groups;
 }
 
-std::vector<FaceTiles> buildTileMips(const QuadMesh& base, const FaceTiles& level0, bool normalise) {
-  CUBIST_ASSERT(level0.size >= 1 && (level0.size & (level0.size - 1)) == 0, "tile size is a power of two");
+std::vector<std::array<uint32_t, 4>> edgeSizes(const QuadMesh& base, const std::vector<uint32_t>& sizes) {
+  CUBIST_ASSERT(sizes.size() == base.quads.size(), "one size per face");
+  const Topology topology = topologyOf(base);
+  std::vector<std::array<uint32_t, 4>> result(base.quads.size(), {0, 0, 0, 0});
+  for (const std::vector<EdgeUse>& uses : topology.edges) {
+    const uint32_t e = std::min(sizes[uses[0].face], sizes[uses[1].face]);
+    for (const EdgeUse& use : uses) result[use.face][std::size_t(use.edge)] = e;
+  }
+  return result;
+}
+
+namespace {
+
+// (r+1) canonical values of an edge at resolution r at `t`, `channels` each.
+struct EdgeChain {
+  uint32_t size = 0;
+  std::vector<std::vector<float>> levels;  // level n: resolution size >> n
+};
+
+// Writes the edge's values for a face level of resolution r into that face's edge row: the
+// edge's own level where the edge has resolution r, else its finest level interpolated.
+void writeEdgeRow(TileChains& chains, const EdgeChain& edge, const EdgeUse& use, bool reversed, uint32_t level) {
+  namespace ds = displacement_sampling;
+  const uint32_t ch = chains.channels;
+  const uint32_t r = chains.faces[use.face].size >> level;
+  if (r <= edge.size) {
+    const std::vector<float>& values = edge.levels[ds::cubistLog2(edge.size) - ds::cubistLog2(r)];
+    for (uint32_t t = 0; t <= r; ++t) {
+      const auto [i, j] = edgeTexel(use.edge, reversed, t, r);
+      std::copy_n(&values[std::size_t(t) * ch], ch, chains.at(use.face, level, i, j));
+    }
+    return;
+  }
+  const std::vector<float>& values = edge.levels.front();
+  const uint32_t ratio = r / edge.size;
+  for (uint32_t t = 0; t <= r; ++t) {
+    const uint32_t k = std::min(t / ratio, edge.size - 1);
+    const double f = double(t - k * ratio) / double(ratio);
+    const auto [i, j] = edgeTexel(use.edge, reversed, t, r);
+    float* out = chains.at(use.face, level, i, j);
+    for (uint32_t c = 0; c < ch; ++c)
+      out[c] = f == 0.0 ? values[std::size_t(k) * ch + c]
+                        : float((1.0 - f) * double(values[std::size_t(k) * ch + c]) +
+                                f * double(values[std::size_t(k + 1) * ch + c]));
+  }
+}
+
+EdgeChain edgeChainOf(const QuadMesh& base, const FaceTiles& fine, const std::vector<EdgeUse>& uses, uint32_t e) {
+  const EdgeUse& a = uses.front();
+  const bool reversedA = ((flagsOf(base.quads[a.face]) >> a.edge) & 1u) != 0;
+  const uint32_t ch = fine.channels;
+  const uint32_t stride = fine.size / e;
+  EdgeChain edge;
+  edge.size = e;
+  std::vector<float>& level0 = edge.levels.emplace_back(std::size_t(e + 1) * ch);
+  for (uint32_t t = 0; t <= e; ++t) {
+    const auto [i, j] = edgeTexel(a.edge, reversedA, t * stride, fine.size);
+    std::copy_n(fine.at(a.face, i, j), ch, &level0[std::size_t(t) * ch]);
+  }
+  const uint32_t levels = displacement_sampling::cubistTileLevelCount(e);
+  for (uint32_t n = 1; n < levels; ++n) {
+    const std::vector<float>& above = edge.levels.back();
+    const uint32_t r = e >> n;
+    std::vector<float> values(std::size_t(r + 1) * ch);
+    std::copy_n(above.begin(), ch, values.begin());
+    std::copy_n(above.end() - ch, ch, values.end() - ch);
+    for (uint32_t t = 1; t < r; ++t)
+      for (uint32_t c = 0; c < ch; ++c)
+        values[std::size_t(t) * ch + c] =
+            float((double(above[std::size_t(2 * t - 1) * ch + c]) + 2.0 * double(above[std::size_t(2 * t) * ch + c]) +
+                   double(above[std::size_t(2 * t + 1) * ch + c])) /
+                  4.0);
+    edge.levels.push_back(std::move(values));
+  }
+  return edge;
+}
+
+}  // namespace
+
+TileChains buildTileChains(const QuadMesh& base, const FaceTiles& fine, const std::vector<uint32_t>& sizes) {
+  namespace ds = displacement_sampling;
+  CUBIST_ASSERT(fine.size >= 1 && (fine.size & (fine.size - 1)) == 0, "tile size is a power of two");
+  CUBIST_ASSERT(sizes.size() == base.quads.size(), "one size per face");
   const Topology topology = topologyOf(base);
   const std::size_t faces = base.quads.size();
-  const uint32_t ch = level0.channels;
-  // The vertices' values: level 0's corner texel (identical in every face already).
+  const uint32_t ch = fine.channels;
+  TileChains chains;
+  chains.channels = ch;
+  chains.faces.resize(faces);
+  // Level 0 inside: the nested texels of the fine tile.
+  for (std::size_t f = 0; f < faces; ++f) {
+    const uint32_t R = sizes[f];
+    CUBIST_ASSERT(R >= 1 && R <= fine.size && (R & (R - 1)) == 0 && fine.size % R == 0, "sizes nest in the fine tile");
+    TileChain& chain = chains.faces[f];
+    chain.size = R;
+    chain.levels.resize(ds::cubistTileLevelCount(R));
+    for (uint32_t m = 0; m < chain.levels.size(); ++m)
+      chain.levels[m].assign(std::size_t((R >> m) + 1) * ((R >> m) + 1) * ch, 0.0f);
+    const uint32_t stride = fine.size / R;
+    for (uint32_t j = 0; j <= R; ++j)
+      for (uint32_t i = 0; i <= R; ++i) std::copy_n(fine.at(f, i * stride, j * stride), ch, chains.at(f, 0, i, j));
+  }
+  // Edges: each one's chain, once, at the smaller face's resolution.
+  std::vector<EdgeChain> edgeChains;
+  edgeChains.reserve(topology.edges.size());
+  for (const std::vector<EdgeUse>& uses : topology.edges)
+    edgeChains.push_back(
+        edgeChainOf(base, fine, uses, std::min(sizes[uses[0].face], sizes[uses[1].face])));
+  const auto writeEdges = [&](uint32_t level) {
+    for (std::size_t e = 0; e < topology.edges.size(); ++e)
+      for (const EdgeUse& use : topology.edges[e]) {
+        if (level >= chains.faces[use.face].levels.size()) continue;
+        const bool reversed = ((flagsOf(base.quads[use.face]) >> use.edge) & 1u) != 0;
+        writeEdgeRow(chains, edgeChains[e], use, reversed, level);
+      }
+  };
+  writeEdges(0);
+  // The vertices' values: the fine corner texel (identical in every face already).
   std::vector<std::vector<float>> vertexValue(topology.vertexCorners.size());
   for (std::size_t v = 0; v < topology.vertexCorners.size(); ++v) {
     if (topology.vertexCorners[v].empty()) continue;
     const auto [f, c] = topology.vertexCorners[v].front();
-    const auto [i, j] = cornerTexel(c, level0.size);
-    const float* t = level0.at(f, i, j);
-    vertexValue[v].assign(t, t + ch);
+    const auto [i, j] = cornerTexel(c, fine.size);
+    vertexValue[v].assign(fine.at(f, i, j), fine.at(f, i, j) + ch);
   }
-
-  std::vector<FaceTiles> levels{level0};
-  std::vector<float> edgeValues;
-  const uint32_t tileLevels = displacement_sampling::cubistTileLevelCount(level0.size);
-  while (levels.size() < tileLevels) {
-    const FaceTiles& fine = levels.back();
-    FaceTiles coarse;
-    coarse.size = fine.size / 2;
-    coarse.channels = ch;
-    coarse.data.assign(faces * (coarse.size + 1) * (coarse.size + 1) * ch, 0.0f);
-    const uint32_t r = coarse.size;
-    // Interior: 3x3 tent around (2i, 2j).
+  uint32_t deepest = 0;
+  for (const TileChain& chain : chains.faces) deepest = std::max(deepest, uint32_t(chain.levels.size()));
+  for (uint32_t m = 1; m < deepest; ++m) {
 #pragma omp parallel for schedule(static)
     for (std::size_t f = 0; f < faces; ++f) {
+      if (m >= chains.faces[f].levels.size()) continue;
+      const uint32_t r = chains.faces[f].size >> m;
       for (uint32_t j = 1; j < r; ++j)
         for (uint32_t i = 1; i < r; ++i) {
-          float* out = coarse.at(f, i, j);
+          float* out = chains.at(f, m, i, j);
           for (uint32_t c = 0; c < ch; ++c) {
             double s = 0.0;
             for (int dj = -1; dj <= 1; ++dj)
               for (int di = -1; di <= 1; ++di) {
                 const double w = (di == 0 ? 2.0 : 1.0) * (dj == 0 ? 2.0 : 1.0);
-                s += w * double(fine.at(f, uint32_t(int(2 * i) + di), uint32_t(int(2 * j) + dj))[c]);
+                s += w * double(chains.at(f, m - 1, uint32_t(int(2 * i) + di), uint32_t(int(2 * j) + dj))[c]);
               }
             out[c] = float(s / 16.0);
           }
-          if (normalise) normaliseTexel(out);
         }
     }
-    // Edges: 1D tent in canonical order from the first face's texels, written to both.
-    for (const std::vector<EdgeUse>& uses : topology.edges) {
-      const EdgeUse& a = uses.front();
-      const bool reversedA = ((flagsOf(base.quads[a.face]) >> a.edge) & 1u) != 0;
-      edgeValues.assign(std::size_t(r + 1) * ch, 0.0f);
-      for (uint32_t t = 1; t < r; ++t) {
-        for (uint32_t c = 0; c < ch; ++c) {
-          double s = 0.0;
-          for (int dt = -1; dt <= 1; ++dt) {
-            const auto [i, j] = edgeTexel(a.edge, reversedA, uint32_t(int(2 * t) + dt), fine.size);
-            s += (dt == 0 ? 2.0 : 1.0) * double(fine.at(a.face, i, j)[c]);
-          }
-          edgeValues[t * ch + c] = float(s / 4.0);
-        }
-        if (normalise) normaliseTexel(&edgeValues[t * ch]);
-      }
-      for (const EdgeUse& e : uses) {
-        const bool reversed = ((flagsOf(base.quads[e.face]) >> e.edge) & 1u) != 0;
-        for (uint32_t t = 1; t < r; ++t) {
-          const auto [i, j] = edgeTexel(e.edge, reversed, t, r);
-          std::copy_n(&edgeValues[t * ch], ch, coarse.at(e.face, i, j));
-        }
-      }
-    }
-    // Corners: the vertex's one value, at every level.
-    for (std::size_t v = 0; v < topology.vertexCorners.size(); ++v) {
-      for (const auto& [f, c] : topology.vertexCorners[v]) {
-        const auto [i, j] = cornerTexel(c, r);
-        std::copy(vertexValue[v].begin(), vertexValue[v].end(), coarse.at(f, i, j));
-      }
-    }
-    levels.push_back(std::move(coarse));
+    writeEdges(m);
   }
-  return levels;
+  // Corners: the vertex's one value, at every level.
+  for (std::size_t v = 0; v < topology.vertexCorners.size(); ++v)
+    for (const auto& [f, c] : topology.vertexCorners[v])
+      for (uint32_t m = 0; m < chains.faces[f].levels.size(); ++m) {
+        const auto [i, j] = cornerTexel(c, chains.faces[f].size >> m);
+        std::copy(vertexValue[v].begin(), vertexValue[v].end(), chains.at(f, m, i, j));
+      }
+  return chains;
 }
 
 // Level 0: average every shared group and write it back to all its texels.
-void shareTexels(const QuadMesh& base, FaceTiles& tiles, bool normalise) {
+void shareTexels(const QuadMesh& base, FaceTiles& tiles) {
   std::vector<double> sum(tiles.channels);
   std::vector<float> value(tiles.channels);
   for (const std::vector<SharedTexel>& group : sharedTexelGroups(base, tiles.size)) {
@@ -196,7 +269,6 @@ void shareTexels(const QuadMesh& base, FaceTiles& tiles, bool normalise) {
     for (const SharedTexel& s : group)
       for (uint32_t c = 0; c < tiles.channels; ++c) sum[c] += double(tiles.at(s.face, s.i, s.j)[c]);
     for (uint32_t c = 0; c < tiles.channels; ++c) value[c] = float(sum[c] / double(group.size()));
-    if (normalise) normaliseTexel(value.data());
     writeGroup(tiles, group, value.data());
   }
 }

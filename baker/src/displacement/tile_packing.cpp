@@ -1,115 +1,136 @@
-// Tile packing (tile_packing.h) by displacement_sampling.h's slot grids.
+// Tile sizes by detail, tile geometry words and quantised tile sets (tile_packing.h).
 #include "cubist/baker/displacement/tile_packing.h"
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 
 #include "cubist/engine/displacement_sampling.h"
 #include "cubist/engine/error.h"
 
 namespace cubist {
+namespace {
+
 namespace ds = displacement_sampling;
 
-namespace {
-uint32_t levelCount(uint32_t size) {
-  uint32_t levels = 1;
-  while ((size >> levels) != 0) ++levels;
-  return levels;
+// The largest distance between face f's fine texels and the bilinear interpolation of every
+// `stride`-th of them.
+double coarseningError(const FaceTiles& fine, std::size_t f, uint32_t stride) {
+  const uint32_t ch = fine.channels;
+  double worst = 0.0;
+  for (uint32_t j = 0; j <= fine.size; ++j)
+    for (uint32_t i = 0; i <= fine.size; ++i) {
+      const uint32_t i0 = std::min(i / stride, fine.size / stride - 1) * stride;
+      const uint32_t j0 = std::min(j / stride, fine.size / stride - 1) * stride;
+      const double fx = double(i - i0) / stride, fy = double(j - j0) / stride;
+      const float* a = fine.at(f, i0, j0);
+      const float* b = fine.at(f, i0 + stride, j0);
+      const float* c = fine.at(f, i0, j0 + stride);
+      const float* d = fine.at(f, i0 + stride, j0 + stride);
+      const float* t = fine.at(f, i, j);
+      double e2 = 0.0;
+      for (uint32_t k = 0; k < ch; ++k) {
+        const double v = (1 - fy) * ((1 - fx) * double(a[k]) + fx * double(b[k])) +
+                         fy * ((1 - fx) * double(c[k]) + fx * double(d[k]));
+        e2 += (v - double(t[k])) * (v - double(t[k]));
+      }
+      worst = std::max(worst, e2);
+    }
+  return std::sqrt(worst);
 }
+
+uint32_t flagsOf(const std::array<uint32_t, 4>& q) {  // = AccPatch::edgeFlags
+  return (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) | (q[0] > q[3] ? 8u : 0u);
+}
+
 }  // namespace
 
-uint32_t slotsPerLayer(uint32_t layerSize, uint32_t r) {
-  uint64_t slots = UINT32_MAX;
-  for (uint32_t m = 0; m < ds::cubistTileLevelCount(r); ++m) {
-    const uint64_t perSide = (layerSize >> m) / ds::cubistTilePitch(r, m);
-    slots = std::min(slots, perSide * perSide);
+std::vector<uint32_t> chooseTileSizes(const FaceTiles& fine, const TileSizeOptions& options) {
+  CUBIST_ASSERT(options.minSize >= 1 && (options.minSize & (options.minSize - 1)) == 0, "sizes are powers of two");
+  const std::size_t faces = fine.data.size() / (std::size_t(fine.size + 1) * (fine.size + 1) * fine.channels);
+  std::vector<uint32_t> sizes(faces, fine.size);
+#pragma omp parallel for schedule(dynamic, 8)
+  for (std::size_t f = 0; f < faces; ++f) {
+    for (uint32_t r = std::min(options.minSize, fine.size); r < fine.size; r *= 2)
+      if (coarseningError(fine, f, fine.size / r) <= options.maxError) {
+        sizes[f] = r;
+        break;
+      }
   }
-  return uint32_t(slots);
+  return sizes;
 }
 
-TileLayout chooseTileLayout(std::size_t tiles, uint32_t r, uint32_t maxLayerSize, uint32_t maxLayers) {
-  CUBIST_ASSERT(tiles > 0 && r >= 1, "there are tiles to pack");
-  for (uint32_t size = 1; size <= maxLayerSize; size *= 2) {
-    const uint32_t slots = slotsPerLayer(size, r);
-    if (slots >= tiles) return {size, 1, slots};
-  }
-  const uint32_t slots = slotsPerLayer(maxLayerSize, r);
-  const std::size_t layers = slots == 0 ? SIZE_MAX : (tiles + slots - 1) / slots;
-  if (layers > maxLayers)
-    throw InputError("--tile " + std::to_string(r) + ": " + std::to_string(tiles) +
-                     " tiles do not fit in " + std::to_string(maxLayers) + " layers of " +
-                     std::to_string(maxLayerSize) + "x" + std::to_string(maxLayerSize) +
-                     " texels; choose a smaller --tile");
-  return {maxLayerSize, uint32_t(layers), slots};
+std::vector<uint32_t> packTileGeometry(const QuadMesh& base, const std::vector<uint32_t>& sizes) {
+  const std::vector<std::array<uint32_t, 4>> edges = edgeSizes(base, sizes);
+  std::vector<uint32_t> words(sizes.size());
+  for (std::size_t f = 0; f < sizes.size(); ++f)
+    words[f] = ds::cubistPackTile(sizes[f], flagsOf(base.quads[f]), edges[f][0], edges[f][1], edges[f][2], edges[f][3]);
+  return words;
 }
 
-AssetTextureArray packTileArray(const std::vector<FaceTiles>& mips, const TileLayout& layout) {
-  CUBIST_ASSERT(!mips.empty(), "tiles have level 0");
-  const uint32_t r = mips.front().size, ch = mips.front().channels;
-  const std::size_t faces = mips.front().data.size() / (std::size_t(r + 1) * (r + 1) * ch);
-  AssetTextureArray array;
-  array.layerSize = layout.layerSize;
-  array.layers = layout.layers;
-  array.channels = ch;
-  const uint32_t levels = levelCount(layout.layerSize);
-  array.levels.resize(levels);
-  for (uint32_t m = 0; m < levels; ++m)
-    array.levels[m].assign(std::size_t(layout.layers) * array.levelSize(m) * array.levelSize(m) * ch, 0);
-  CUBIST_ASSERT(mips.size() == ds::cubistTileLevelCount(r), "the tile's levels");
-  for (uint32_t m = 0; m < mips.size(); ++m) {
-    const FaceTiles& tiles = mips[m];
-    const uint32_t rm = tiles.size;
-    std::vector<uint16_t>& out = array.levels[m];
-#pragma omp parallel for schedule(static)
-    for (std::size_t f = 0; f < faces; ++f) {
-      ds::CubistTile tile{uint32_t(f / layout.tilesPerLayer), uint32_t(f % layout.tilesPerLayer), r,
-                          uint32_t(mips.size()), 0, layout.layerSize, 0, 0};
-      uint32_t x0 = 0, y0 = 0;
-      ds::cubistTileOrigin(tile, m, x0, y0);
-      for (uint32_t j = 0; j <= rm; ++j)
-        for (uint32_t i = 0; i <= rm; ++i) {
-          const float* t = tiles.at(f, i, j);
-          const std::size_t at = array.texelIndex(m, tile.layer, x0 + i, y0 + j);
-          for (uint32_t c = 0; c < ch; ++c) out[at + c] = floatToHalf(t[c]);
-        }
+namespace {
+
+// One face's run at `exponent`, or nothing when its range needs more than 16 bits or its
+// values leave the exactly decodable range.
+bool encodeFace(const TileChain& chain, uint32_t ch, int exponent, std::vector<uint32_t>& words, double& largestError,
+                std::size_t* values) {
+  const double step = std::ldexp(1.0, exponent);
+  int64_t lo[3] = {INT64_MAX, INT64_MAX, INT64_MAX}, hi[3] = {INT64_MIN, INT64_MIN, INT64_MIN};
+  for (const std::vector<float>& level : chain.levels)
+    for (std::size_t k = 0; k < level.size(); ++k) {
+      const int64_t q = std::llround(double(level[k]) / step);
+      lo[k % ch] = std::min(lo[k % ch], q);
+      hi[k % ch] = std::max(hi[k % ch], q);
     }
+  int64_t range = 0;
+  for (uint32_t c = 0; c < ch; ++c) {
+    range = std::max(range, hi[c] - lo[c]);
+    if (std::max(std::llabs(lo[c]), std::llabs(hi[c])) + 65536 >= (int64_t(1) << 23)) return false;
   }
-  // Texture levels below the tiles: plain 2x2 averages, so that the chain is complete.
-  for (uint32_t m = uint32_t(mips.size()); m < levels; ++m) {
-    const uint32_t size = array.levelSize(m);
-    for (uint32_t l = 0; l < array.layers; ++l)
-      for (uint32_t y = 0; y < size; ++y)
-        for (uint32_t x = 0; x < size; ++x)
-          for (uint32_t c = 0; c < ch; ++c) {
-            float s = 0.0f;
-            for (uint32_t k = 0; k < 4; ++k)
-              s += halfToFloat(array.levels[m - 1][array.texelIndex(m - 1, l, 2 * x + (k & 1), 2 * y + (k >> 1)) + c]);
-            array.levels[m][array.texelIndex(m, l, x, y) + c] = floatToHalf(0.25f * s);
-          }
-  }
-  return array;
+  const uint32_t code = range < 16 ? 0u : range < 256 ? 1u : range < 65536 ? 2u : 3u;
+  if (code == 3u) return false;
+  const uint32_t bits = 4u << code;
+  const std::size_t start = words.size();
+  words.push_back(ds::cubistTileHeader(code, exponent));
+  for (uint32_t c = 0; c < ch; ++c) words.push_back(std::bit_cast<uint32_t>(float(double(lo[c]) * step)));
+  std::size_t bit = 0;
+  const std::size_t first = words.size();
+  for (const std::vector<float>& level : chain.levels)
+    for (std::size_t k = 0; k < level.size(); ++k) {
+      const int64_t q = std::llround(double(level[k]) / step);
+      const uint32_t stored = uint32_t(q - lo[k % ch]);
+      if ((bit >> 5) + first >= words.size()) words.push_back(0);
+      words[first + (bit >> 5)] |= stored << (bit & 31);
+      bit += bits;
+      const float decoded = ds::cubistDecodeTexel(float(double(lo[k % ch]) * step), exponent, stored);
+      largestError = std::max(largestError, std::fabs(double(decoded) - double(level[k])));
+    }
+  CUBIST_ASSERT(words.size() - start == ds::cubistTileWords(chain.size, ch, bits), "a run has the words it declares");
+  values[code] += bit / bits;
+  return true;
 }
 
-AssetDisplacement packDisplacement(const std::vector<std::array<uint32_t, 4>>& quads,
-                                   DisplacementMode mode, const std::vector<FaceTiles>& displacementMips,
-                                   const std::vector<FaceTiles>& normalMips) {
-  const uint32_t r = displacementMips.front().size;
-  const TileLayout layout = chooseTileLayout(quads.size(), r);
-  AssetDisplacement d;
-  d.mode = mode;
-  d.tileSize = r;
-  d.tiles.resize(quads.size());
-  for (std::size_t f = 0; f < quads.size(); ++f) {
-    const auto& q = quads[f];
-    DisplacementTile& tile = d.tiles[f];
-    tile = {uint32_t(f / layout.tilesPerLayer), uint32_t(f % layout.tilesPerLayer), r,
-            uint32_t(displacementMips.size()),
-            (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) | (q[0] > q[3] ? 8u : 0u),
-            layout.layerSize, 0, 0};
-    ds::cubistTileOrigin(tile, 0, tile.offsetX, tile.offsetY);
+}  // namespace
+
+EncodedTileSet encodeTileSet(const TileChains& chains, double step) {
+  CUBIST_ASSERT(step > 0.0 && std::isfinite(step), "a positive quantisation step");
+  EncodedTileSet out;
+  out.exponent = std::max(-100, int(std::floor(std::log2(step))));
+  for (;; ++out.exponent) {
+    CUBIST_ASSERT(out.exponent <= 20, "a grid coarse enough for any finite tile");
+    out.set = AssetTileSet{chains.channels, {}, {}};
+    out.largestError = 0.0;
+    std::fill(std::begin(out.values), std::end(out.values), 0);
+    bool fits = true;
+    for (const TileChain& chain : chains.faces) {
+      out.set.offsets.push_back(uint32_t(out.set.words.size()));
+      if (!encodeFace(chain, chains.channels, out.exponent, out.set.words, out.largestError, out.values)) {
+        fits = false;
+        break;
+      }
+    }
+    if (fits) return out;
   }
-  d.displacement = packTileArray(displacementMips, layout);
-  d.normals = packTileArray(normalMips, layout);
-  return d;
 }
 
 }  // namespace cubist

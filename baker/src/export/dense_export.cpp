@@ -91,10 +91,12 @@ void writeGltf(const std::filesystem::path& path, const QuadMesh& mesh) {
 
 }  // namespace
 
-DenseSurface reconstructDenseSurface(const Asset& asset, const AccPatches& patches, uint32_t level) {
+DenseSurface reconstructDenseSurface(const Asset& asset, const AccPatches& patches, uint32_t resolution) {
   CUBIST_ASSERT(asset.displacement.has_value(), "the asset has displacement");
   const std::size_t faces = asset.base.quads.size();
-  const uint32_t r = asset.displacement->tileSize >> std::min(level, asset.displacement->tiles.front().levels - 1);
+  uint32_t r = resolution;
+  if (r == 0)
+    for (uint32_t f = 0; f < faces; ++f) r = std::max(r, asset.displacement->tile(f).size);
   const std::size_t perFace = std::size_t(r + 1) * (r + 1);
   std::vector<glm::vec3> points(faces * perFace);
 #pragma omp parallel for schedule(static)
@@ -102,7 +104,7 @@ DenseSurface reconstructDenseSurface(const Asset& asset, const AccPatches& patch
     for (uint32_t j = 0; j <= r; ++j)
       for (uint32_t i = 0; i <= r; ++i)
         points[f * perFace + j * (r + 1) + i] =
-            displacedPosition(asset, patches, uint32_t(f), float(i) / float(r), float(j) / float(r), level);
+            displacedPosition(asset, patches, uint32_t(f), float(i) / float(r), float(j) / float(r), float(r));
   DenseSurface dense;
   std::unordered_map<PositionKey, uint32_t, PositionHash> welded;
   welded.reserve(points.size());

@@ -1,6 +1,7 @@
-// --export-textures: the asset's texture arrays as multi-subimage, mip-mapped EXR files.
+// --export-textures: the bake's full-precision level-0 tiles as one EXR image (texture_export.h).
 #include <OpenImageIO/imageio.h>
 
+#include <cmath>
 #include <memory>
 #include <system_error>
 
@@ -8,58 +9,37 @@
 #include "cubist/engine/error.h"
 
 namespace cubist {
-namespace {
 
-void writeArray(const std::filesystem::path& path, const AssetTextureArray& array, const char* name) {
+void writeTextureArrays(const std::filesystem::path& directory, const FaceTiles& tiles) {
   namespace oiio = OIIO;
-  std::unique_ptr<oiio::ImageOutput> out = oiio::ImageOutput::create(path.string());
-  if (!out) throw InputError(path.string() + ": OpenImageIO cannot write EXR (" + oiio::geterror() + ")");
-  if (!out->supports("multiimage") || !out->supports("mipmap"))
-    throw InputError(path.string() + ": this OpenImageIO's EXR writer lacks subimages or mipmaps");
-  std::vector<oiio::ImageSpec> specs;
-  for (uint32_t l = 0; l < array.layers; ++l) {
-    oiio::ImageSpec spec(int(array.layerSize), int(array.layerSize), int(array.channels), oiio::TypeDesc::HALF);
-    spec.channelnames.clear();
-    const char* names[] = {"R", "G", "B"};
-    for (uint32_t c = 0; c < array.channels; ++c) spec.channelnames.emplace_back(array.channels == 1 ? "Y" : names[c]);
-    spec.attribute("oiio:subimagename", std::string(name) + "-layer-" + std::to_string(l));
-    spec.attribute("textureformat", "Plain Texture");  // OpenEXR: tiled, MIPMAP_LEVELS
-    spec.attribute("openexr:levelmode", 1);
-    spec.tile_width = spec.tile_height = std::min(64, int(array.layerSize));
-    specs.push_back(spec);
-  }
-  if (!out->open(path.string(), int(specs.size()), specs.data()))
-    throw InputError(path.string() + ": cannot write (" + out->geterror() + ")");
-  for (uint32_t l = 0; l < array.layers; ++l) {
-    if (l > 0 && !out->open(path.string(), specs[l], oiio::ImageOutput::AppendSubimage))
-      throw InputError(path.string() + ": cannot append layer " + std::to_string(l) + " (" + out->geterror() + ")");
-    for (uint32_t m = 0; m < array.levels.size(); ++m) {
-      if (m > 0) {
-        oiio::ImageSpec level = specs[l];
-        level.width = level.full_width = int(array.levelSize(m));
-        level.height = level.full_height = int(array.levelSize(m));
-        if (!out->open(path.string(), level, oiio::ImageOutput::AppendMIPLevel))
-          throw InputError(path.string() + ": cannot append mip level " + std::to_string(m) + " (" + out->geterror() + ")");
-      }
-      const uint16_t* data = array.levels[m].data() + array.texelIndex(m, l, 0, 0);
-      if (!out->write_image(oiio::TypeDesc::HALF, data))
-        throw InputError(path.string() + ": cannot write layer " + std::to_string(l) + " level " +
-                         std::to_string(m) + " (" + out->geterror() + ")");
-    }
-  }
-  if (!out->close()) throw InputError(path.string() + ": cannot finish (" + out->geterror() + ")");
-}
-
-}  // namespace
-
-void writeTextureArrays(const std::filesystem::path& directory, const AssetDisplacement& displacement) {
   std::error_code error;
   std::filesystem::create_directories(directory, error);
   if (error)
     throw InputError(directory.string() + ": cannot create the folder (" + error.message() +
                      "); choose another --export-textures");
-  writeArray(directory / "displacement.exr", displacement.displacement, "displacement");
-  writeArray(directory / "normals.exr", displacement.normals, "normals");
+  const std::filesystem::path path = directory / "displacement.exr";
+  const uint32_t side = tiles.size + 1;
+  const std::size_t faces = tiles.data.size() / (std::size_t(side) * side * tiles.channels);
+  const uint32_t columns = std::max<uint32_t>(1, uint32_t(std::ceil(std::sqrt(double(faces)))));
+  const uint32_t rows = uint32_t((faces + columns - 1) / columns);
+  std::unique_ptr<oiio::ImageOutput> out = oiio::ImageOutput::create(path.string());
+  if (!out) throw InputError(path.string() + ": OpenImageIO cannot write EXR (" + oiio::geterror() + ")");
+  oiio::ImageSpec spec(int(columns * side), int(rows * side), int(tiles.channels), oiio::TypeDesc::FLOAT);
+  spec.channelnames.clear();
+  const char* names[] = {"R", "G", "B"};
+  for (uint32_t c = 0; c < tiles.channels; ++c) spec.channelnames.emplace_back(tiles.channels == 1 ? "Y" : names[c]);
+  spec.attribute("cubist:tile_size", int(tiles.size));
+  spec.attribute("cubist:faces", int(faces));
+  spec.attribute("cubist:layout", "face f's (size+1)^2 texels at column f % columns, row f / columns");
+  std::vector<float> pixels(std::size_t(spec.width) * spec.height * tiles.channels, 0.0f);
+  for (std::size_t f = 0; f < faces; ++f)
+    for (uint32_t j = 0; j < side; ++j)
+      for (uint32_t i = 0; i < side; ++i) {
+        const std::size_t x = (f % columns) * side + i, y = (f / columns) * side + j;
+        std::copy_n(tiles.at(f, i, j), tiles.channels, &pixels[(y * spec.width + x) * tiles.channels]);
+      }
+  if (!out->open(path.string(), spec) || !out->write_image(oiio::TypeDesc::FLOAT, pixels.data()) || !out->close())
+    throw InputError(path.string() + ": cannot write (" + out->geterror() + ")");
 }
 
 }  // namespace cubist

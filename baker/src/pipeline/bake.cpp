@@ -186,7 +186,13 @@ void baseAndDisplacementStages(const BakeSettings& settings, BakeResult& result,
     result.asset = assetFromBaseMesh(result.base->base, surface);
   }
   DisplacementStageOptions options;
-  options.bake.tileSize = uint32_t(settings.tileSize.value_or(0));
+  // Tiles are baked at the grid's resolution (within the tile sizes) and coarsened per face,
+  // or at --tile for every face.
+  options.bake.tileSize = uint32_t(
+      settings.tileSize.value_or(std::clamp(1 << settings.levels, kMinTileSize, kMaxTileSize)));
+  options.maxError = settings.maxError;
+  options.coarsenTiles = !settings.tileSize.has_value();
+  options.keepFineTiles = settings.extras.exportTextures.has_value();
   options.bake.mode =
       settings.displacement == DisplacementKind::AlongNormal ? DisplacementMode::Normal : DisplacementMode::Vector;
   options.keepDenseSurface = settings.extras.exportDense.has_value();
@@ -196,7 +202,7 @@ void baseAndDisplacementStages(const BakeSettings& settings, BakeResult& result,
 
 // Each morph target's own map on the same polycube and levels (carried to the kept
 // simplification where there is one), its displacement taken on the first mesh's S_0 and tiles.
-void morphStages(BakeResult& result, StageTimer& timer) {
+void morphStages(const BakeSettings& settings, BakeResult& result, StageTimer& timer) {
   const PolycubeStage& polycube = result.polycube;
   for (MorphStage& morph : result.morphs) {
     const PolycubeMapResult made = buildPolycubeMap(morph.strokes.snapped(), polycube.mapPolycube, polycube.mapSurface,
@@ -213,7 +219,7 @@ void morphStages(BakeResult& result, StageTimer& timer) {
       painted.emplace(PaintedWeights{*morph.painted, *paintedQuery});
     }
     morph.added = addMorphTarget(*result.asset, morph.name, morph.strokes.snapped().mesh, morph.map.grid, morph.map.map,
-                                 painted ? &*painted : nullptr);
+                                 result.displacement->bakedTileSize, settings.maxError, painted ? &*painted : nullptr);
   }
 }
 
@@ -258,7 +264,7 @@ BakeResult bakeOnce(const BakeSettings& settings, WarningSink& warnings) {
                        settings.extras.debugDir->string() + ")");
     }
     baseAndDisplacementStages(settings, result, timer);
-    morphStages(result, timer);
+    morphStages(settings, result, timer);
   }
   result.stages = timer.records();
   result.totalSeconds = timer.totalSeconds();

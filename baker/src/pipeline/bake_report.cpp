@@ -214,13 +214,23 @@ json baseReport(const QuadMesh& mesh, const BaseFitResult& fit) {
           {"fit_max_residual", fit.maxResidual}};
 }
 
+// Faces per tile size, by size.
+json tileSizeCounts(const DisplacementStageResult& d) {
+  json counts = json::object();
+  for (std::size_t k = 0; k < std::size(d.tileSizeCounts); ++k)
+    if (d.tileSizeCounts[k] != 0) counts[std::to_string(1u << k)] = d.tileSizeCounts[k];
+  return counts;
+}
+
 json displacementReport(const BakeSettings& settings, const DisplacementStageResult& d, const MapMetrics& map) {
   return {{"mode", settings.displacement == DisplacementKind::AlongNormal ? "normal" : "vector"},
-          {"tile_size", d.tileSize},
-          {"tile_levels", d.tileLevels},
-          {"layer_size", d.layerSize},
-          {"layers", d.layers},
-          {"texture_levels", d.textureLevels},
+          {"baked_tile_size", d.bakedTileSize},
+          {"tile_sizes", tileSizeCounts(d)},
+          {"stored_texels", d.storedTexels},
+          {"values_by_width", {{"4", d.valuesByWidth[0]}, {"8", d.valuesByWidth[1]}, {"16", d.valuesByWidth[2]}}},
+          {"quantisation_step", d.quantisationStep},
+          {"quantisation_error", d.quantisationError},
+          {"vector_share", settings.displacement == DisplacementKind::AlongNormal ? 0.0 : 1.0},
           {"texels", d.texels},
           {"fallback_texels", d.fallbackTexels},
           {"fallback_share", d.fallbackShare},
@@ -235,7 +245,7 @@ json displacementReport(const BakeSettings& settings, const DisplacementStageRes
           {"hausdorff_mesh_to_dense", d.meshToDense},
           {"hausdorff_dense_to_mesh", d.denseToMesh},
           {"hausdorff_grid", map.hausdorff},
-          {"texture_bytes", d.displacementBytes},
+          {"displacement_bytes", d.displacementBytes},
           {"dense_mesh_bytes", d.denseMeshBytes}};
 }
 
@@ -270,7 +280,9 @@ std::string assetMetadata(const BakeSettings& settings, const BakeResult& result
         {"relax_conformal", o.relax ? json(o.relaxation.conformalBlend) : json(nullptr)},
         {"relax_coverage", o.relax ? json(o.relaxation.coverageStiffness) : json(nullptr)},
         {"relax_injective", o.relax ? json(o.relaxation.injective) : json(nullptr)},
-        {"tile_size", result.displacement->tileSize},
+        {"tile_size", settings.tileSize ? json(*settings.tileSize) : json(nullptr)},
+        {"baked_tile_size", result.displacement->bakedTileSize},
+        {"max_error", settings.maxError},
         {"displacement", settings.displacement == DisplacementKind::AlongNormal ? "normal" : "vector"}}},
       {"base_mesh", base}};
   if (!result.morphs.empty()) {
@@ -362,7 +374,7 @@ void writeExtraOutputs(const ExtraOutputs& extras, const BakeResult& result) {
   if (extras.exportGrid) writeObj(*extras.exportGrid, mappedGrid(map.grid, map.map));
   if (extras.exportBase) writeObj(*extras.exportBase, result.base->base);
   if (extras.exportDense) writeDenseSurface(*extras.exportDense, *result.displacement->denseSurface);
-  if (extras.exportTextures) writeTextureArrays(*extras.exportTextures, *result.asset->displacement);
+  if (extras.exportTextures) writeTextureArrays(*extras.exportTextures, *result.displacement->fineTiles);
   if (extras.debugDir) {
     const SnappedStrokes& strokes = result.strokes.snapped();
     writeSegmentationDebug(*extras.debugDir, map.segmentation);

@@ -32,10 +32,12 @@ void checkRanges(const BakeSettings& s) {
                      std::to_string(kMaxLevels));
   if (s.tileSize) {
     const int t = *s.tileSize;
-    if (t < 1 || t > kMaxTileSize || (t & (t - 1)) != 0)
-      throw InputError("--tile " + std::to_string(t) + " is not a power of two from 1 to " +
-                       std::to_string(kMaxTileSize) + "; choose 8, 16, 32, ...");
+    if (t < kMinTileSize || t > kMaxTileSize || (t & (t - 1)) != 0)
+      throw InputError("--tile " + std::to_string(t) + " is not a power of two from " + std::to_string(kMinTileSize) +
+                       " to " + std::to_string(kMaxTileSize) + "; choose 8, 16, 32 or 64");
   }
+  if (!(s.maxError > 0.0 && s.maxError <= 0.1))
+    throw InputError("--max-error must lie in (0, 0.1] (a fraction of the mesh's bounding-box diagonal)");
   if (!(s.snapToleranceFraction > 0.0))
     throw InputError("--snap-tolerance must be positive (a fraction of the mesh's bounding-box diagonal)");
   if (s.automatic.baseFaces < 6 || s.automatic.baseFaces > 100000)

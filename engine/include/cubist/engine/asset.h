@@ -16,7 +16,9 @@
 
 namespace cubist {
 
-inline constexpr uint32_t kAssetFormatVersion = 1;
+// Version 2: quantised tiles of per-face resolution in word arrays, no normal map. Version 1
+// files (half-float texture arrays) are refused with a message to re-bake.
+inline constexpr uint32_t kAssetFormatVersion = 2;
 
 // The coarse all-quad base mesh S_0 (counter-clockwise quads seen from outside).
 struct AssetBaseMesh {
@@ -26,44 +28,38 @@ struct AssetBaseMesh {
   std::vector<uint32_t> quadSquare;
 };
 
-// ---- Displacement (displacement_sampling.h documents the tiles, packing and sampling) ----
-
-// One base face's tile: layer, slot, size, levels, edge flags, layer size, level-0 origin.
-using DisplacementTile = displacement_sampling::CubistTile;
-static_assert(sizeof(DisplacementTile) == 32, "DisplacementTile mirrors a 32-byte std430 struct");
+// ---- Displacement (displacement_sampling.h documents the tiles, storage and sampling) ----
 
 enum class DisplacementMode : uint32_t {
-  Vector = displacement_sampling::kCubistDisplacementVector,  // RGB16F d: p + d
-  Normal = displacement_sampling::kCubistDisplacementNormal,  // R16F h: p + h * n
+  Vector = displacement_sampling::kCubistDisplacementVector,  // 3 channels d: p + d
+  Normal = displacement_sampling::kCubistDisplacementNormal,  // 1 channel h: p + h * n
 };
 
-// A 2D texture array of IEEE half floats (as their bit patterns) with a full mip chain.
-struct AssetTextureArray {
-  uint32_t layerSize = 0;  // width = height of a layer at level 0, a power of two
-  uint32_t layers = 0;
-  uint32_t channels = 0;   // 1 or 3
-  // levels[m]: layer by layer, row (y) by row, texel (x) by texel, channel by channel;
-  // layers * (layerSize >> m)^2 * channels halves. levels.size() == log2(layerSize) + 1.
-  std::vector<std::vector<uint16_t>> levels;
+// One set of quantised tiles over the base faces (the displacement, a morph target, a
+// target's weights): per face a run of 32-bit words (header, a bias per channel, the packed
+// values of every tile level) at offsets[face], the runs back to back in face order.
+struct AssetTileSet {
+  uint32_t channels = 0;  // 1 or 3
+  std::vector<uint32_t> words;
+  // Derived on decoding (and by the encoder): where each face's run starts in `words`.
+  std::vector<uint32_t> offsets;
 
-  uint32_t levelSize(uint32_t level) const { return layerSize >> level; }
-  // Index of channel 0 of texel (x, y) of `layer` in levels[level].
-  std::size_t texelIndex(uint32_t level, uint32_t layer, uint32_t x, uint32_t y) const {
-    const std::size_t size = levelSize(level);
-    return ((std::size_t(layer) * size + y) * size + x) * channels;
-  }
+  std::size_t bytes() const { return 4 * words.size(); }
 };
 
 struct AssetDisplacement {
   DisplacementMode mode = DisplacementMode::Vector;
-  uint32_t tileSize = 0;                // R, the same for every face
-  std::vector<DisplacementTile> tiles;  // one per base quad, in the quads' order
-  AssetTextureArray displacement;       // 3 channels (Vector) or 1 (Normal)
-  AssetTextureArray normals;            // 3 channels: unit object-space normals of the mesh
+  // One geometry word per base quad, in the quads' order (cubistPackTile: R, edge flags, E_k).
+  std::vector<uint32_t> tiles;
+  AssetTileSet displacement;  // 3 channels (Vector) or 1 (Normal)
+
+  displacement_sampling::CubistTile tile(uint32_t face) const {
+    return displacement_sampling::cubistUnpackTile(tiles[face]);
+  }
 };
 
 // A morph target (docs/design/pipeline.md, "morph-target blending"): a vector displacement set
-// B_i with the layout of the displacement array (same layer size, layers and tiles). The targets share the
+// B_i on the displacement's tiles (the same sizes and edge resolutions, its own quantisation). The targets share the
 // base mesh S_0 and its tiles: B_i is the difference between phi_i (the polycube map of the
 // target's mesh) and the ACC surface of this asset's S_0, so the displaced point is
 // p + (1 - sum w) D + sum w_i B_i for the base displacement D.
@@ -75,16 +71,16 @@ inline constexpr std::size_t kMaxMorphTargets = 64;      // in an asset
 inline constexpr std::size_t kMaxMorphTargetName = 128;  // bytes of UTF-8
 struct AssetMorphTarget {
   std::string name;                  // the target mesh's file stem: non-empty, no '=', no controls
-  AssetTextureArray displacement;    // 3 channels, the layout of AssetDisplacement::displacement
-  // Chunk MWGT: 1 channel, every value in [0, 1], the same layout; shared texels identical.
-  std::optional<AssetTextureArray> weights;
+  AssetTileSet displacement;         // 3 channels, on AssetDisplacement::tiles
+  // Chunk MWGT: 1 channel, every value in [0, 1], on the same tiles; shared texels identical.
+  std::optional<AssetTileSet> weights;
 };
 
 struct Asset {
   AssetBaseMesh base;
   // JSON text: inputs' content hashes, bake settings, metrics. Always a JSON object.
   std::string metadataJson = "{}";
-  // Per-face displacement and normal tiles (chunks DHDR, DTIL, DMAP, NMAP, all or none).
+  // Per-face displacement tiles (chunks DHDR, DTIL, DMAP, all or none).
   std::optional<AssetDisplacement> displacement;
   // Morph targets (chunk MTGT, and MWGT after it for per-texel weights; needs vector
   // displacement). Names are unique.

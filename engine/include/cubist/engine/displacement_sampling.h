@@ -1,61 +1,51 @@
 #ifndef CUBIST_ENGINE_DISPLACEMENT_SAMPLING_H
 #define CUBIST_ENGINE_DISPLACEMENT_SAMPLING_H
-// The one source of truth for addressing and sampling the per-face displacement (and normal)
-// tiles of an asset. Like patch_eval.h it compiles as C++ (engine's CPU reconstruction,
-// sampleDisplacement at the end of this file) and as GLSL (a shader does `#define CUBIST_GLSL 1`
-// and includes it with GL_GOOGLE_include_directive), so the CPU and the GPU compute the
-// same texel coordinates, weights and sums in the same order.
+// The one source of truth for addressing, decoding and sampling the per-face displacement
+// tiles of an asset (and of its morph targets and their painted weights). Like patch_eval.h it
+// compiles as C++ (engine's CPU reconstruction, sampleDisplacement at the end of this file) and
+// as GLSL (a shader does `#define CUBIST_GLSL 1` and includes it with
+// GL_GOOGLE_include_directive), so the CPU and the GPU compute the same texel addresses,
+// decoded values, weights and sums in the same order. docs/design/displacement.md gives the
+// reasoning; docs/asset-format.md the bytes.
 //
-// Tiles. Every base face f has a tile of (R+1) x (R+1) texels at mip level 0, R = 2^k the
-// tile resolution (`size`, the same for every face of an asset). Texel-CORNER sampling:
-// texel (i, j) of a level-m tile (resolution R_m = R >> m) holds the value at
-// (u, v) = (i / R_m, j / R_m), i, j = 0..R_m; i runs along u (corner 0 -> 1), j along v
-// (corner 0 -> 3), with the face's (u,v) convention of patch_eval.h. So the texels of the
-// boundary row/column lie exactly on the face's edges and corners: those texels are the
-// shared ones, stored bit-identically in every face that has the edge or corner.
-// A tile has cubistTileLevelCount(R) levels: R_m = R, R/2, ... down to
-// kCubistTileMinResolution (5 x 5 texels), or just level 0 when R is smaller. Coarser levels
-// would cost more than they give: the corner texels' "+1" does not shrink with the level, so
-// 2 x 2 tiles would pack at a quarter of level 0's density and set the layer size.
+// Tiles. Every base face f has its own tile resolution R_f = 2^k, 4 <= R_f <= 64, chosen by the
+// baker from the detail the face needs. Texel-CORNER sampling: texel (i, j) of a level-m tile
+// (resolution r = R_f >> m) holds the value at (u, v) = (i / r, j / r), i, j = 0..r; i runs
+// along u (corner 0 -> 1), j along v (corner 0 -> 3), with the face's (u,v) convention of
+// patch_eval.h. The boundary rows and columns lie on the face's edges and corners. A tile has
+// cubistTileLevelCount(R_f) levels, R_f, R_f / 2, ... down to kCubistTileMinResolution.
 //
-// Packing. Tiles sit in the layers of a 2D texture array of square layers, `layerSize`
-// texels wide at level 0 (a power of two, at most 4096), with a full mip chain
-// (log2(layerSize) + 1 levels; levels below the tiles' last one hold plain 2x2 averages and
-// are never addressed). A face's tile is slot `slot` of layer `layer`. At tile level m the
-// slots of a layer form a grid of square cells, `pitch(m) = R_m + 1 + 2 * gutter` texels
-// apart, `columns(m) = (layerSize >> m) / pitch(m)` per row, filled row by row; the tile's
-// texel (i, j) is at texel (x0 + i, y0 + j) of mip level m of the layer, with
-// x0 = (slot % columns(m)) * pitch(m) + gutter, y0 = (slot / columns(m)) * pitch(m) + gutter.
-// (A per-level grid and not shifted level-0 offsets, because the corner texel's "+1" does not
-// halve with the level.) The gutter is 0 texels: sampling is by texelFetch of four texels and
-// the bilinear blend below, and every tap lies inside the tile's own (R_m+1)^2 texels, so no
-// texel of another tile (or undefined texel) is ever read. Do not sample tiles with hardware
-// filtering (sampler2DArray with LINEAR or mip interpolation).
+// Edges of mixed resolution. Edge k of a face has its own resolution E_k = min(R_f, R_g) over
+// the two faces f, g that share it, and an edge mip chain E_k, E_k / 2, ... (>= 4). At tile
+// level m, where the face's resolution r = R_f >> m is at most E_k, the tile's row along edge
+// k holds that edge's chain at resolution r, bit for bit the same in both faces; where r is
+// above E_k the row holds the edge's finest values linearly interpolated (for the interior
+// samples next to it; no edge sample reads it). A point ON an edge is always sampled from a
+// level whose resolution the edge has, chosen from the edge's density alone
+// (cubistDisplacementEdgeTaps), so both faces read the same texels. Corner texels hold the
+// vertex's one value at every level of every face.
 //
-// Texel data: displacement RGB16F (vector mode: d, so that the surface is p + d) or R16F
-// (normal mode: h, so that the surface is p + h * n), normals RGB16F (unit, object space, of
-// the input mesh). The runtime may upload RGB as RGBA16F.
+// Storage. A tile set (the displacement, each morph target, each target's weights) is one
+// array of 32-bit words: per face, a run of words at the face's offset: a header word
+// (bits 0-1: the value width, 4, 8 or 16 bits; bits 8-15: the exponent e + 128 of the set's
+// quantisation step 2^e), then one IEEE float bias per channel, then the quantised values of
+// every level (level 0 first; row j, texel i, channel c) packed low bits first, back to back
+// across levels, the last word zero-padded. A value q decodes to bias_c + 2^e * q. The bias
+// is a multiple of 2^e and every decoded value is k * 2^e with |k| < 2^23, so the decoding is
+// exact in float on both sides: a shared texel, quantised once on the set's one grid, decodes
+// to the same float in every face whatever its bias or width. No texel of the set is unused:
+// a set is as large as its tiles and their mips. Values are fetched with plain loads and
+// blended here (cubistBlendTaps); there is no hardware filtering to keep bit-identical.
 //
-// Mip level m of a tile: texel (i, j) of level m+1 is the [1 2 1] x [1 2 1] / 16 tent filter
-// of level m around texel (2i, 2j). Then the shared texels are enforced: each edge's texels
-// are the 1D [1 2 1] / 4 tent of the level-m edge texels, computed once per edge in its
-// canonical direction (lower vertex id -> higher) and written to both faces; each vertex's
-// texel keeps its single level-0 value at every level (at irregular vertices, valence != 4,
-// this explicit value is the only one any face uses). So every level has bit-identical
-// shared edge and corner texels.
-//
-// Watertightness. A point on edge k of a face (u or v exactly 0 or 1; edges as in
-// patch_eval.h) is sampled by a 1D interpolation of that edge's texels read in the edge's
-// canonical direction: the canonical parameter is s = w or 1 - w by bit k of edgeFlags (the
-// same bits as AccPatch::edgeFlags). Two faces that give complementary parameters w and
-// 1 - w (exact for any k / 2^m) therefore fetch the same two texel values (shared texels are
-// identical), with the same weight, and blend them with the same float expression: the same
-// displacement bit for bit. Vector mode adds it to the ACC position, which patch_eval.h makes
-// bit-identical on shared edges, so p + d matches exactly: no cracks. A caller whose two
-// parameters are not exactly complementary computes the canonical s itself and calls
-// cubistDisplacementEdgeTaps. The level at a point of an edge must depend on that edge only
-// (e.g. cubistDisplacementLevelForTessLevel of the edge's outer tessellation level), so both
-// faces read the same level. In normal mode the ACC normal n is not shared bit for bit across
+// Watertightness. A point on edge k (u or v exactly 0 or 1; edges as in patch_eval.h) is
+// sampled by a 1D interpolation of that edge's texels read in its canonical direction: the
+// canonical parameter s = w or 1 - w by bit k of the edge flags (AccPatch::edgeFlags). Two
+// faces that give complementary parameters (exact for any k / 2^m) fetch the same two
+// decoded values with the same weight and blend them with the same float expression: the
+// same displacement bit for bit. Vector mode adds it to the ACC position, which patch_eval.h
+// makes bit-identical on shared edges, so p + d matches exactly. A caller whose parameters
+// are not exactly complementary computes the canonical s itself and calls
+// cubistDisplacementEdgeTaps. In normal mode the ACC normal n is not shared bit for bit across
 // an edge (ACC-2 normals are only approximately continuous), so p + h * n can open cracks of
 // size |h| * |n_f - n_g|: use vector mode (the default) where exact closure matters.
 
@@ -64,10 +54,12 @@
 #define CUBIST_DS_IN(T) in T
 #define CUBIST_DS_OUT(T) out T
 #define CUBIST_DS_PRECISE precise
+#define cubistExp2(e) ldexp(1.0, e)
 #else
 #include <cmath>
 #include <cstdint>
 
+#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -81,41 +73,45 @@ using vec3 = glm::vec3;
 using vec4 = glm::vec4;
 using uint = std::uint32_t;
 using std::floor;
+using std::sqrt;
+using glm::cross;
+using glm::dot;
+inline float cubistExp2(int e) { return std::ldexp(1.0f, e); }
 #endif
 
-const uint kCubistDisplacementVector = 0u;  // RGB16F d: p + d
-const uint kCubistDisplacementNormal = 1u;  // R16F h: p + h * n
-const uint kCubistTileGutter = 0u;
+const uint kCubistDisplacementVector = 0u;  // 3 channels d: p + d
+const uint kCubistDisplacementNormal = 1u;  // 1 channel h: p + h * n
+const uint kCubistTileMinResolution = 4u;
+const uint kCubistTileMaxResolution = 64u;
 
-// A face's tile record: eight 32-bit words, so an array of them is a std430 buffer
-// (asset chunk DTIL holds exactly these words, in this order).
+// A face's tile, unpacked from its geometry word (asset chunk DTIL, one u32 per face):
+// bits 0-2 log2 R, bits 3-6 edge flags, bits 8-19 log2 E_k of edges 0..3 (3 bits each).
 struct CubistTile {
-  uint layer;      // texture-array layer
-  uint slot;       // slot within the layer (see "Packing")
   uint size;       // R: tile resolution in quads at level 0, a power of two
   uint levels;     // tile mip levels: cubistTileLevelCount(size)
   uint edgeFlags;  // bit k: edge k runs from the higher to the lower vertex id (AccPatch)
-  uint layerSize;  // layer width and height at texture level 0
-  uint offsetX;    // texel of the tile's (0,0) at level 0 (= the level-0 origin, redundant)
-  uint offsetY;
+  uint edgeSizes;  // bits 3k..3k+2: log2 of edge k's resolution E_k
 };
 
-// The four texels to fetch (mip level `level`, layer tile.layer) and the blend weights:
-// value = cubistBlendTaps(t00, t10, t01, t11, taps) where t00 is the texel at (x0, y0),
-// t10 at (x1, y0), t01 at (x0, y1), t11 at (x1, y1).
+// The four texels to read (tile level `level`, tile-local indices) and the blend weights:
+// value = cubistBlendTaps(t00, t10, t01, t11, taps) where t00 is texel (i0, j0), t10 (i1, j0),
+// t01 (i0, j1), t11 (i1, j1).
 struct CubistTaps {
   uint level;
-  uint x0;
-  uint y0;
-  uint x1;
-  uint y1;
-  float fx;  // weight of the x1 column
-  float fy;  // weight of the y1 row
+  uint r;  // the tile's resolution at that level
+  uint i0;
+  uint j0;
+  uint i1;
+  uint j1;
+  float fx;  // weight of the i1 column
+  float fy;  // weight of the j1 row
 };
 
-const uint kCubistTileMinResolution = 4u;
-
-CUBIST_DS_FN uint cubistTileResolution(uint size, uint level) { return size >> level; }
+CUBIST_DS_FN uint cubistLog2(uint x) {
+  uint k = 0u;
+  while ((x >> (k + 1u)) != 0u) k += 1u;
+  return k;
+}
 
 CUBIST_DS_FN uint cubistTileLevelCount(uint size) {
   uint levels = 1u;
@@ -123,33 +119,73 @@ CUBIST_DS_FN uint cubistTileLevelCount(uint size) {
   return levels;
 }
 
-CUBIST_DS_FN uint cubistTilePitch(uint size, uint level) {
-  return (size >> level) + 1u + 2u * kCubistTileGutter;
+CUBIST_DS_FN uint cubistPackTile(uint size, uint edgeFlags, uint e0, uint e1, uint e2, uint e3) {
+  return cubistLog2(size) | ((edgeFlags & 15u) << 3) | (cubistLog2(e0) << 8) | (cubistLog2(e1) << 11) |
+         (cubistLog2(e2) << 14) | (cubistLog2(e3) << 17);
 }
 
-CUBIST_DS_FN uint cubistTileColumns(uint layerSize, uint size, uint level) {
-  return (layerSize >> level) / cubistTilePitch(size, level);
+CUBIST_DS_FN CubistTile cubistUnpackTile(uint word) {
+  CubistTile tile;
+  tile.size = 1u << (word & 7u);
+  tile.levels = cubistTileLevelCount(tile.size);
+  tile.edgeFlags = (word >> 3) & 15u;
+  tile.edgeSizes = (word >> 8) & 4095u;
+  return tile;
 }
 
-// Texel of the tile's (0, 0) at mip level `level` of its layer.
-CUBIST_DS_FN void cubistTileOrigin(CUBIST_DS_IN(CubistTile) tile, uint level,
-                                   CUBIST_DS_OUT(uint) x, CUBIST_DS_OUT(uint) y) {
-  uint pitch = cubistTilePitch(tile.size, level);
-  uint columns = cubistTileColumns(tile.layerSize, tile.size, level);
-  x = (tile.slot % columns) * pitch + kCubistTileGutter;
-  y = (tile.slot / columns) * pitch + kCubistTileGutter;
+CUBIST_DS_FN uint cubistTileEdgeSize(CUBIST_DS_IN(CubistTile) tile, int edge) {
+  return 1u << ((tile.edgeSizes >> (3u * uint(edge))) & 7u);
 }
 
-CUBIST_DS_FN uint cubistClampTileLevel(CUBIST_DS_IN(CubistTile) tile, uint level) {
-  return level < tile.levels ? level : tile.levels - 1u;
+CUBIST_DS_FN uint cubistTileResolution(uint size, uint level) { return size >> level; }
+
+// Values (texels x channels) before level `level` of a tile: where that level starts.
+CUBIST_DS_FN uint cubistTileLevelStart(uint size, uint level, uint channels) {
+  uint start = 0u;
+  for (uint m = 0u; m < level; ++m) {
+    uint r = size >> m;
+    start += (r + 1u) * (r + 1u) * channels;
+  }
+  return start;
 }
 
-// The coarsest tile level whose resolution is still at least `tessLevel` (level 0 when the
-// tessellation is finer than the tile).
-CUBIST_DS_FN uint cubistDisplacementLevelForTessLevel(CUBIST_DS_IN(CubistTile) tile,
-                                                      float tessLevel) {
+// Words of a tile's run in a set: header, biases, and the packed values of every level.
+CUBIST_DS_FN uint cubistTileWords(uint size, uint channels, uint bits) {
+  uint values = cubistTileLevelStart(size, cubistTileLevelCount(size), channels);
+  return 1u + channels + (values * bits + 31u) / 32u;
+}
+
+// The header word and its parts. Widths: code 0 -> 4 bits, 1 -> 8, 2 -> 16.
+CUBIST_DS_FN uint cubistTileHeader(uint bitsCode, int exponent) {
+  return (bitsCode & 3u) | (uint(exponent + 128) << 8);
+}
+CUBIST_DS_FN uint cubistTileValueBits(uint header) { return 4u << (header & 3u); }
+CUBIST_DS_FN int cubistTileExponent(uint header) { return int((header >> 8) & 255u) - 128; }
+
+// Where value (i, j, c) of `level` sits: the word after the tile's first texel word and the
+// bit shift within it. Values never straddle words (widths divide 32).
+CUBIST_DS_FN void cubistTexelAddress(uint size, uint channels, uint bits, uint level, uint i, uint j, uint c,
+                                     CUBIST_DS_OUT(uint) word, CUBIST_DS_OUT(uint) shift) {
+  uint r = size >> level;
+  uint value = cubistTileLevelStart(size, level, channels) + (j * (r + 1u) + i) * channels + c;
+  uint bit = value * bits;
+  word = bit >> 5;
+  shift = bit & 31u;
+}
+
+// bias + 2^exponent * q, exact (see "Storage").
+CUBIST_DS_FN float cubistDecodeTexel(float bias, int exponent, uint q) {
+  CUBIST_DS_PRECISE float scaled = float(q) * cubistExp2(exponent);
+  CUBIST_DS_PRECISE float value = bias + scaled;
+  return value;
+}
+
+// The coarsest level of a chain of `levels` levels from `size` whose resolution is still at
+// least `density` (level 0 when the density is above the finest).
+CUBIST_DS_FN uint cubistLevelForDensity(uint size, float density) {
+  uint levels = cubistTileLevelCount(size);
   uint m = 0u;
-  while (m + 1u < tile.levels && float(tile.size >> (m + 1u)) >= tessLevel) m += 1u;
+  while (m + 1u < levels && float(size >> (m + 1u)) >= density) m += 1u;
   return m;
 }
 
@@ -179,46 +215,46 @@ CUBIST_DS_FN bool cubistTileEdgeReversed(uint edgeFlags, int edge) {
 }
 
 // Taps for the point of edge `edge` (0: v = 0, 1: u = 1, 2: v = 1, 3: u = 0) at canonical
-// parameter s (0 at the edge's lower vertex id): a 1D blend of two edge texels in canonical
-// order, (x0, y0) then (x1, y0) with weight fx and fy = 0 on edges 0 and 2, (x0, y0) then
-// (x0, y1) with weight fy and fx = 0 on edges 1 and 3. cubistBlendTaps evaluates both with
-// the same cubistLerp, so either face of an edge computes the same expression.
-CUBIST_DS_FN CubistTaps cubistDisplacementEdgeTaps(CUBIST_DS_IN(CubistTile) tile, int edge,
-                                                   float s, uint level) {
+// parameter s (0 at the edge's lower vertex id), for the edge's tessellation density: the
+// edge's own level for that density (from E_k alone, so both faces agree), at the tile level
+// of the same resolution. A 1D blend of two edge texels in canonical order, (i0, j0) then
+// (i1, j0) with weight fx and fy = 0 on edges 0 and 2, (i0, j0) then (i0, j1) with weight fy
+// and fx = 0 on edges 1 and 3; cubistBlendTaps evaluates both with the same cubistLerp.
+CUBIST_DS_FN CubistTaps cubistDisplacementEdgeTaps(CUBIST_DS_IN(CubistTile) tile, int edge, float s,
+                                                   float density) {
+  uint edgeSize = cubistTileEdgeSize(tile, edge);
+  uint r = edgeSize >> cubistLevelForDensity(edgeSize, density);
   CubistTaps taps;
-  taps.level = cubistClampTileLevel(tile, level);
-  uint r = cubistTileResolution(tile.size, taps.level);
-  uint ox;
-  uint oy;
-  cubistTileOrigin(tile, taps.level, ox, oy);
+  taps.level = cubistLog2(tile.size) - cubistLog2(r);
+  taps.r = r;
   bool reversed = cubistTileEdgeReversed(tile.edgeFlags, edge);
   uint a;
   uint b;
   float f;
   cubistTileAxis(s, r, reversed, a, b, f);
   if (edge == 0 || edge == 2) {
-    uint y = edge == 0 ? oy : oy + r;
-    taps.x0 = ox + a;
-    taps.x1 = ox + b;
-    taps.y0 = y;
-    taps.y1 = y;
+    uint j = edge == 0 ? 0u : r;
+    taps.i0 = a;
+    taps.i1 = b;
+    taps.j0 = j;
+    taps.j1 = j;
     taps.fx = f;
     taps.fy = 0.0f;
   } else {
-    uint x = edge == 3 ? ox : ox + r;
-    taps.x0 = x;
-    taps.x1 = x;
-    taps.y0 = oy + a;
-    taps.y1 = oy + b;
+    uint i = edge == 3 ? 0u : r;
+    taps.i0 = i;
+    taps.i1 = i;
+    taps.j0 = a;
+    taps.j1 = b;
     taps.fx = 0.0f;
     taps.fy = f;
   }
   return taps;
 }
 
-// Taps for (u, v) in [0, 1]^2 at tile level `level` (clamped to the tile's levels).
-CUBIST_DS_FN CubistTaps cubistDisplacementTaps(CUBIST_DS_IN(CubistTile) tile, float u, float v,
-                                               uint level) {
+// Taps for (u, v) in [0, 1]^2 at the density `density` (texels per face side wanted): on an
+// edge as cubistDisplacementEdgeTaps, inside at the tile's own level for that density.
+CUBIST_DS_FN CubistTaps cubistDisplacementTaps(CUBIST_DS_IN(CubistTile) tile, float u, float v, float density) {
   int edge = -1;
   float w = 0.0f;
   if (v == 0.0f) {
@@ -236,24 +272,13 @@ CUBIST_DS_FN CubistTaps cubistDisplacementTaps(CUBIST_DS_IN(CubistTile) tile, fl
   }
   if (edge >= 0) {
     float s = cubistTileEdgeReversed(tile.edgeFlags, edge) ? 1.0f - w : w;
-    return cubistDisplacementEdgeTaps(tile, edge, s, level);
+    return cubistDisplacementEdgeTaps(tile, edge, s, density);
   }
   CubistTaps taps;
-  taps.level = cubistClampTileLevel(tile, level);
-  uint r = cubistTileResolution(tile.size, taps.level);
-  uint ox;
-  uint oy;
-  cubistTileOrigin(tile, taps.level, ox, oy);
-  uint i0;
-  uint i1;
-  uint j0;
-  uint j1;
-  cubistTileAxis(u, r, false, i0, i1, taps.fx);
-  cubistTileAxis(v, r, false, j0, j1, taps.fy);
-  taps.x0 = ox + i0;
-  taps.x1 = ox + i1;
-  taps.y0 = oy + j0;
-  taps.y1 = oy + j1;
+  taps.level = cubistLevelForDensity(tile.size, density);
+  taps.r = cubistTileResolution(tile.size, taps.level);
+  cubistTileAxis(u, taps.r, false, taps.i0, taps.i1, taps.fx);
+  cubistTileAxis(v, taps.r, false, taps.j0, taps.j1, taps.fy);
   return taps;
 }
 
@@ -285,6 +310,39 @@ CUBIST_DS_FN vec3 cubistBlendTaps(CUBIST_DS_IN(vec3) t00, CUBIST_DS_IN(vec3) t10
 CUBIST_DS_FN float cubistBlendTapsScalar(float t00, float t10, float t01, float t11,
                                          CUBIST_DS_IN(CubistTaps) taps) {
   return cubistBlendTaps(vec3(t00), vec3(t10), vec3(t01), vec3(t11), taps).x;
+}
+
+// The derivatives along u and v of the bilinear blend at interior taps (not an edge's): for the
+// shading normal of the displaced surface, which needs no bit-identical edges.
+CUBIST_DS_FN void cubistBlendTapsGradient(CUBIST_DS_IN(vec3) t00, CUBIST_DS_IN(vec3) t10, CUBIST_DS_IN(vec3) t01,
+                                          CUBIST_DS_IN(vec3) t11, CUBIST_DS_IN(CubistTaps) taps,
+                                          CUBIST_DS_OUT(vec3) du, CUBIST_DS_OUT(vec3) dv) {
+  float r = float(taps.r);
+  du = r * ((1.0f - taps.fy) * (t10 - t00) + taps.fy * (t11 - t01));
+  dv = r * ((1.0f - taps.fx) * (t01 - t00) + taps.fx * (t11 - t10));
+}
+
+// Interior taps for a shading normal at (u, v): the point pulled inside the face by a
+// thousandth so that edge points use the face's own bilinear cell.
+CUBIST_DS_FN CubistTaps cubistShadingTaps(CUBIST_DS_IN(CubistTile) tile, float u, float v, float density) {
+  float lo = 1.0f / 1024.0f;
+  float hi = 1.0f - lo;
+  return cubistDisplacementTaps(tile, u < lo ? lo : (u > hi ? hi : u), v < lo ? lo : (v > hi ? hi : v), density);
+}
+
+// The displaced surface's unit normal from the ACC derivatives pu, pv and normal n and the
+// displacement d with its derivatives ddu, ddv (vector mode: p + d; normal mode: p + h n with
+// h = d.x, n's own derivatives left out). Normals come from the displacement itself: an asset
+// stores no normal map.
+CUBIST_DS_FN vec3 cubistDisplacedNormal(uint mode, CUBIST_DS_IN(vec3) pu, CUBIST_DS_IN(vec3) pv, CUBIST_DS_IN(vec3) n,
+                                        CUBIST_DS_IN(vec3) ddu, CUBIST_DS_IN(vec3) ddv) {
+  vec3 tu = mode == kCubistDisplacementNormal ? pu + ddu.x * n : pu + ddu;
+  vec3 tv = mode == kCubistDisplacementNormal ? pv + ddv.x * n : pv + ddv;
+  vec3 c = cross(tu, tv);
+  float len2 = dot(c, c);
+  if (!(len2 > 1e-30f)) return n;
+  c = c * (1.0f / sqrt(len2));
+  return dot(c, n) < 0.0f ? -c : c;
 }
 
 // The displaced surface point from the ACC position p and unit normal n (patch_eval.h's
@@ -346,16 +404,25 @@ struct AccPatches;
 uint16_t floatToHalf(float value);
 float halfToFloat(uint16_t half);
 
-// The asset's displacement of `face` at (u, v) and tile level `level` (clamped), through
-// cubistDisplacementTaps and cubistBlendTaps on the stored halves: exactly what the shader
-// computes. Normal mode gives (h, 0, 0). Asserts that the asset has displacement.
-glm::vec3 sampleDisplacement(const Asset& asset, uint32_t face, float u, float v, uint32_t level);
-// The stored normal map at the same taps (not renormalised).
-glm::vec3 sampleNormalMap(const Asset& asset, uint32_t face, float u, float v, uint32_t level);
+// A tile set's value (i, j, c) of `level` of face `face`, decoded (displacement_sampling.h,
+// "Storage"); asserts that the address lies in the set.
+struct AssetTileSet;
+float tileValue(const AssetTileSet& set, const displacement_sampling::CubistTile& tile, uint32_t face, uint32_t level, uint32_t i,
+                uint32_t j, uint32_t c);
+
+// The asset's displacement of `face` at (u, v) for the tessellation density `density` (the
+// level of the face, or on an edge of the edge, whose resolution is the coarsest still at
+// least the density), through cubistDisplacementTaps and cubistBlendTaps on the decoded
+// values: exactly what the shader computes. Normal mode gives (h, 0, 0). Asserts that the
+// asset has displacement.
+glm::vec3 sampleDisplacement(const Asset& asset, uint32_t face, float u, float v, float density);
 // The reconstructed surface point: the ACC patch (patches built from asset.base with
 // buildAccPatches) evaluated at (u, v), plus the sampled displacement by the asset's mode.
 glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint32_t face, float u,
-                            float v, uint32_t level);
+                            float v, float density);
+// The shading normal the evaluation shader computes there (cubistDisplacedNormal).
+glm::vec3 displacedNormal(const Asset& asset, const AccPatches& patches, uint32_t face, float u, float v,
+                          float density);
 
 // Morph weights for up to four of the asset's morph targets (by index into
 // Asset::morphTargets); unused slots have weight 0.
@@ -369,7 +436,7 @@ struct MorphBlend {
 // (cubistMaskedMorphWeights): what the evaluation shader computes with morph weights (scale
 // 1). Needs vector displacement.
 glm::vec3 displacedPosition(const Asset& asset, const AccPatches& patches, uint32_t face, float u,
-                            float v, uint32_t level, const MorphBlend& morph);
+                            float v, float density, const MorphBlend& morph);
 
 }  // namespace cubist
 #endif

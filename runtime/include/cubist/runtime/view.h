@@ -19,12 +19,6 @@ namespace cubist::runtime {
 // extraordinary corners (valence != 4), as the paper's Fig. 12a. Normals: the unit normal.
 enum class ColorMode { Shaded, Patches, Irregular, Normals };
 
-// Where the normal map is sampled for the shading normal of the displaced surface: per
-// pixel in the fragment stage (the detail finer than the tessellation stays), or per
-// evaluated vertex (fewer fetches where pixels outnumber vertices; on lavapipe slower,
-// because texel fetches in its evaluation stage cost far more than in its fragment stage).
-enum class NormalMapSampling { Pixel, Vertex };
-
 // One morph target to blend (--morph NAME=W): the target's name in the asset and its weight.
 struct MorphWeight {
   std::string name;
@@ -64,7 +58,6 @@ struct RenderOptions {
   // surface is p + scale * d (vector mode) or p + scale * h * n (normal mode).
   bool displacement = true;
   float displacementScale = 1.0f;
-  NormalMapSampling normalMap = NormalMapSampling::Pixel;
   // Up to four of the asset's morph targets: the displacement becomes
   // (1 - sum w) D + sum w_i B_i (with vector displacement).
   std::vector<MorphWeight> morph;
@@ -113,7 +106,6 @@ struct BenchOptions {
   float azimuthDegrees = 35.0f;
   float elevationDegrees = 25.0f;
   uint32_t vertexBudget = TessOptions{}.vertexBudget;
-  NormalMapSampling normalMap = NormalMapSampling::Pixel;  // of the ACC pipelines
 };
 
 // Renders the asset offscreen at each uniform level (equal spacing, so the triangle counts

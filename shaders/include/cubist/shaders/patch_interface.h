@@ -31,28 +31,28 @@ using glm::max;
 #define CUBIST_BINDING_POINTS 0   // storage buffer: vec4 control points, lists back to back
 #define CUBIST_BINDING_PATCHES 1  // storage buffer: PatchRecord per drawn patch
 #define CUBIST_BINDING_CAPTURE 2  // storage buffer: captured evaluation-stage vertices
-#define CUBIST_BINDING_TILES 3    // storage buffer: CubistTile per base face (displacement_sampling.h)
-#define CUBIST_BINDING_DISPLACEMENT 4  // sampler2DArray: displacement tiles (texelFetch only)
-#define CUBIST_BINDING_NORMALS 5       // sampler2DArray: normal-map tiles (texelFetch only)
-// sampler2DArray: the blended morph targets' vector displacement (texelFetch only), target t
-// of the drawn selection in layers [t L, (t + 1) L) for the displacement's L layers.
-#define CUBIST_BINDING_MORPH 6
-// sampler2DArray: the same targets' per-texel weights (R16F, texelFetch only) in the same
-// layers, 1 for a target without any (asset.h); read only with CUBIST_PATCH_FLAG_MORPH_WEIGHTS.
-#define CUBIST_BINDING_MORPH_WEIGHTS 7
+#define CUBIST_BINDING_TILES 3    // storage buffer: uint tile geometry word per base face (cubistPackTile)
+// Storage buffer of uint: the asset's tile sets (displacement_sampling.h, "Storage") as the
+// device holds them. Words 0..CUBIST_TEXEL_SETS-1 give where each set starts (the
+// displacement, then the drawn morph targets, then their weights; CUBIST_NO_SET for none); a
+// set is one word per face, the absolute index of the face's run, then the runs.
+#define CUBIST_BINDING_TEXELS 4
 #define CUBIST_MAX_MORPH_TARGETS 4  // blended at once (PatchConstants::morphWeights)
+#define CUBIST_TEXEL_SETS 9u        // 1 + 2 * CUBIST_MAX_MORPH_TARGETS
+#define CUBIST_TEXEL_SET_DISPLACEMENT 0u
+#define CUBIST_TEXEL_SET_MORPH 1u          // + t
+#define CUBIST_TEXEL_SET_MORPH_WEIGHTS 5u  // + t
+#define CUBIST_NO_SET 0xffffffffu
 
-// PatchConstants::list.w bits 0..7: the colour mode; bit 8: displacement (and the normal
-// map) on; bit 9: the asset's displacement is scalar along the normal (else a vector); bit
-// 10: a drawn morph target has per-texel weights.
+// PatchConstants::list.w bits 0..7: the colour mode; bit 8: displacement on; bit 9: the
+// asset's displacement is scalar along the normal (else a vector); bit 10: a drawn morph
+// target has per-texel weights.
 // The colour mode and displacement also pick the pipeline: they are specialization
 // constants of the evaluation and fragment stages (a shader compiler for a SIMD CPU, as
-// lavapipe's, runs both sides of a branch under a mask, so a disabled normal map would
-// otherwise still cost its texel fetches on every pixel).
+// lavapipe's, runs both sides of a branch under a mask, so disabled displacement would
+// otherwise still cost its fetches on every vertex).
 #define CUBIST_SPEC_DISPLACEMENT 0  // patch.tese: bool, displacement on
-#define CUBIST_SPEC_NORMAL_MAP 1    // patch.frag: bool, shading normal from the normal map
 #define CUBIST_SPEC_COLOR_MODE 2    // patch.frag: uint, the colour mode
-#define CUBIST_SPEC_VERTEX_NORMAL_MAP 3  // patch.tese: bool, shading normal from the normal map per vertex
 #define CUBIST_PATCH_COLOR_SHADED 0u
 #define CUBIST_PATCH_COLOR_PATCHES 1u
 #define CUBIST_PATCH_COLOR_IRREGULAR 2u

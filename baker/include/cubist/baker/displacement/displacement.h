@@ -3,6 +3,7 @@
 // tile of (R+1)^2 corner-sampled texels (displacement_sampling.h) on the ACC surface of the
 // fitted S_0, displaced onto the input mesh M; shared edge and corner texels made identical,
 // and the tile mip chains built with those texels enforced at every level.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -51,7 +52,6 @@ struct DisplacementOptions {
 
 struct DisplacementBake {
   FaceTiles displacement;  // level 0, shared texels identical; 3 channels (d) or 1 (h)
-  FaceTiles normals;       // level 0, unit mesh normals, 3 channels
   std::size_t texels = 0;          // texels computed (before sharing)
   std::size_t fallbackTexels = 0;  // where no trusted ray hit was found: phi(u,v) - p used
   double seconds = 0.0;            // of the texel loop alone
@@ -86,13 +86,40 @@ FaceTiles bakeWeightTiles(const QuadMesh& base, const TriangleMesh& mesh, const 
                           const std::vector<float>& paintedWeights, const SurfaceQuery& paintedQuery,
                           uint32_t tileSize, double& farthest);
 
-// Tile level 0 (shared texels already identical) -> levels 0..log2(R): tent filter, then
-// every edge's texels recomputed once in canonical order and every vertex's texel set to
-// its level-0 value, in all faces. `normalise`: renormalise the 3-vectors (normal maps).
-std::vector<FaceTiles> buildTileMips(const QuadMesh& base, const FaceTiles& level0, bool normalise);
+// Every face's tile at its own resolution with its mip chain (displacement_sampling.h, "Edges
+// of mixed resolution"), in float: levels[m] of face f holds (r+1)^2 texels, r = size >> m,
+// row j, texel i, channel c.
+struct TileChain {
+  uint32_t size = 0;
+  std::vector<std::vector<float>> levels;
+};
+struct TileChains {
+  uint32_t channels = 0;
+  std::vector<TileChain> faces;
+
+  const float* at(std::size_t face, uint32_t level, uint32_t i, uint32_t j) const {
+    const TileChain& t = faces[face];
+    return t.levels[level].data() + (std::size_t(j) * ((t.size >> level) + 1) + i) * channels;
+  }
+  float* at(std::size_t face, uint32_t level, uint32_t i, uint32_t j) {
+    TileChain& t = faces[face];
+    return t.levels[level].data() + (std::size_t(j) * ((t.size >> level) + 1) + i) * channels;
+  }
+};
+
+// Each edge's resolution: the smaller of its two faces' sizes, per face and edge k.
+std::vector<std::array<uint32_t, 4>> edgeSizes(const QuadMesh& base, const std::vector<uint32_t>& sizes);
+
+// Fine level-0 tiles (every face at fine.size, shared texels identical) -> every face's chain
+// at sizes[f] (each a power of two from 4 to fine.size): level 0 by taking every
+// (fine.size / sizes[f])-th texel (corner-sampled grids nest); each edge's chain computed once
+// in canonical order at its own resolution (the 1D [1 2 1] / 4 tent per level) and written
+// into both faces, interpolated where a face is finer than the edge; inside, each level the
+// [1 2 1] x [1 2 1] / 16 tent of the one above; every vertex's texel its level-0 value.
+TileChains buildTileChains(const QuadMesh& base, const FaceTiles& fine, const std::vector<uint32_t>& sizes);
 
 // Averages every group of shared texels (below) and writes the average into all of them.
-void shareTexels(const QuadMesh& base, FaceTiles& tiles, bool normalise);
+void shareTexels(const QuadMesh& base, FaceTiles& tiles);
 
 // The faces and tile positions that hold one shared texel: used by the bake and by tests.
 struct SharedTexel {

@@ -1,8 +1,7 @@
 #pragma once
-// Packing per-face tiles (displacement.h) into texture-array layers with full mip chains,
-// by the slot scheme of displacement_sampling.h, and exporting the arrays as EXR.
+// From float tiles to the asset's compact tiles (displacement_sampling.h, "Storage"): each
+// face's resolution chosen by the detail it holds, its values quantised on one grid per set.
 #include <cstdint>
-#include <filesystem>
 #include <vector>
 
 #include "cubist/baker/displacement/displacement.h"
@@ -10,31 +9,32 @@
 
 namespace cubist {
 
-struct TileLayout {
-  uint32_t layerSize = 0;      // power of two
-  uint32_t layers = 0;
-  uint32_t tilesPerLayer = 0;  // slots that fit at every tile level
+struct TileSizeOptions {
+  // The largest distance, in object units, between a face's fine displaced surface and the
+  // same surface rebuilt from a coarser tile of it; the coarsest tile within it is kept.
+  double maxError = 0.0;
+  uint32_t minSize = displacement_sampling::kCubistTileMinResolution;
 };
 
-// Slots of a layer `layerSize` wide that fit at every level of a tile of resolution r.
-uint32_t slotsPerLayer(uint32_t layerSize, uint32_t r);
+// Per face the smallest power-of-two resolution from options.minSize to fine.size whose
+// tile (every (fine.size / r)-th texel of the fine one), bilinearly interpolated, stays within
+// options.maxError of every fine texel (the distance of the 3-vectors, or of the heights).
+std::vector<uint32_t> chooseTileSizes(const FaceTiles& fine, const TileSizeOptions& options);
 
-// The smallest square power-of-two layer (up to maxLayerSize) that holds all tiles in one
-// layer, else maxLayerSize-wide layers, as many as needed (at most maxLayers). Throws
-// InputError when even that does not hold them, naming --tile.
-TileLayout chooseTileLayout(std::size_t tiles, uint32_t r, uint32_t maxLayerSize = 2048,
-                            uint32_t maxLayers = 2048);
+// The geometry words of asset chunk DTIL (cubistPackTile): size, edge flags, edge sizes.
+std::vector<uint32_t> packTileGeometry(const QuadMesh& base, const std::vector<uint32_t>& sizes);
 
-// mips[m]: every face's tile at level m (buildTileMips). Converts to half floats, places face
-// f in slot f % tilesPerLayer of layer f / tilesPerLayer, fills the texture levels below the
-// tiles' last one with 2x2 averages.
-AssetTextureArray packTileArray(const std::vector<FaceTiles>& mips, const TileLayout& layout);
-
-// The whole displacement part of an asset: tile records (edge flags from base's quads) and
-// both arrays.
-AssetDisplacement packDisplacement(const std::vector<std::array<uint32_t, 4>>& quads,
-                                   DisplacementMode mode, const std::vector<FaceTiles>& displacementMips,
-                                   const std::vector<FaceTiles>& normalMips);
-
+// Quantises every value of the chains to the nearest multiple of 2^exponent, the largest
+// power of two at most `step` (one grid for the whole set, so that a shared texel is the same
+// integer in every face), and packs each face's run with the narrowest width (4, 8 or 16 bits)
+// that holds its range. Where a face's range would need more than 16 bits the grid is
+// coarsened for the whole set. `largestError` gets the largest |decoded - value|.
+struct EncodedTileSet {
+  AssetTileSet set;
+  int exponent = 0;
+  double largestError = 0.0;
+  std::size_t values[3] = {0, 0, 0};  // values stored at 4, 8 and 16 bits
+};
+EncodedTileSet encodeTileSet(const TileChains& chains, double step);
 
 }  // namespace cubist

@@ -14,15 +14,16 @@ namespace cubist {
 class SurfaceQuery;
 
 struct DenseSurface {
-  QuadMesh mesh;  // R x R quads per base face, in face order; vertices welded
+  QuadMesh mesh;  // r x r quads per base face, in face order; vertices welded
   // Edges used by one quad only after welding: zero exactly when the surface is watertight.
   std::size_t openEdges = 0;
 };
 
-// Evaluates every face at u = i / R_m, v = j / R_m (tile level `level`, R_m = R >> level)
-// with displacedPosition (displacement_sampling.h) and welds vertices whose float positions
-// are identical bit for bit (so a crack leaves two vertices, and open edges).
-DenseSurface reconstructDenseSurface(const Asset& asset, const AccPatches& patches, uint32_t level = 0);
+// Evaluates every face at u = i / r, v = j / r, i, j = 0..r (r = `resolution`, a power of two;
+// 0: the largest tile size) with displacedPosition at density r (displacement_sampling.h), so
+// faces of any tile size give r x r quads, and welds vertices whose float positions are
+// identical bit for bit (so a crack leaves two vertices, and open edges).
+DenseSurface reconstructDenseSurface(const Asset& asset, const AccPatches& patches, uint32_t resolution = 0);
 
 // .obj (quads) or .gltf (triangles, buffer embedded as a data URI), by the extension;
 // throws InputError for any other extension or a failed write.

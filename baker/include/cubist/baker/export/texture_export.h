@@ -1,13 +1,15 @@
 #pragma once
-// --export-textures: the asset's texture arrays as EXR files.
+// --export-textures: the bake's displacement tiles, at full precision, as EXR.
 #include <filesystem>
 
-#include "cubist/engine/asset.h"
+#include "cubist/baker/displacement/displacement.h"
 
 namespace cubist {
 
-// Writes displacement.exr and normals.exr into `directory` (created if missing): one
-// subimage per layer, each with all mip levels, half floats. Throws InputError on failure.
-void writeTextureArrays(const std::filesystem::path& directory, const AssetDisplacement& displacement);
+// Writes displacement.exr into `directory` (created if missing): every face's level-0 tile at
+// the baked resolution (before the per-face coarsening and the quantisation), float, laid out
+// face by face in rows of a square grid (attributes cubist:tile_size, cubist:faces). Throws
+// InputError on failure.
+void writeTextureArrays(const std::filesystem::path& directory, const FaceTiles& tiles);
 
 }  // namespace cubist

@@ -25,7 +25,7 @@ enum class BakeMode { Asset, CheckInputs, PolycubeOnly };
 
 enum class PolycubeAlignment { World, PrincipalAxes };  // the automatic polycube's cell axes
 
-enum class DisplacementKind { Vector, AlongNormal };  // RGB16F offsets, or R16F along the ACC normal
+enum class DisplacementKind { Vector, AlongNormal };  // 3-vector offsets, or heights along the ACC normal
 
 // A simplified automatic polycube is kept only where the map carried to it is flip-free and
 // within these (the zero-input numbers): fewer corners should never cost the map the
@@ -75,7 +75,8 @@ struct BakeSettings {
   bool largestComponent = false;
   double snapToleranceFraction = 0.02;  // of the mesh's bounding-box diagonal
   int levels = 5;                       // S_n: 2^levels grid quads along each base quad's side
-  std::optional<int> tileSize;          // displacement tile resolution; none: 2^levels
+  std::optional<int> tileSize;          // every face's tile resolution; none: chosen per face
+  double maxError = 0.0005;             // the error a face's tile may add, of the diagonal
   DisplacementKind displacement = DisplacementKind::Vector;
   AutomaticPolycubeSettings automatic;
   MapAblations ablations;
@@ -84,7 +85,8 @@ struct BakeSettings {
 };
 
 inline constexpr int kMaxLevels = 7;
-inline constexpr int kMaxTileSize = 1024;
+inline constexpr int kMinTileSize = 4;
+inline constexpr int kMaxTileSize = 64;
 
 // Throws InputError, naming the flag or file and what to do, for any value the bake would
 // refuse later: so a bad setting fails before any work starts.
