@@ -68,7 +68,7 @@ void addOutputOptions(CLI::App& app, CommandLine& c) {
       ->type_name("N")
       ->check(quiet(CLI::Range(0, cubist::kMaxLevels)));
   app.add_option("--max-error", c.settings.maxError,
-                 "error a face's displacement tile may add, of the diagonal; sets tile sizes and precision (0.0005)")
+                 "error a face's displacement tile may add, of the diagonal; sets tile sizes and precision (0.002)")
       ->type_name("E");
   app.add_option("--tile", c.tile, "one tile resolution for every face, 4 to 64 (default: chosen per face)")
       ->type_name("N")

@@ -255,7 +255,7 @@ TEST(Displacement, DenseSurfaceFollowsTheMesh) {
   const Baked& baked = vectorBake();
   const DisplacementStageResult& r = baked.report;
   EXPECT_EQ(r.texels, bunny().base.quads.size() * 289);
-  EXPECT_LT(r.fallbackShare, 0.75);
+  EXPECT_EQ(r.fallbackTexels, 0u);  // vector mode casts no rays: phi at every texel
   EXPECT_EQ(r.denseOpenEdges, 0u);
   // The dense surface is about as close to M as S_n is (it lands on M at the texels).
   EXPECT_LT(r.hausdorff, 1.5 * bunny().map.metrics.hausdorff + 1e-3);

@@ -1,5 +1,6 @@
-// Displacement texels: the ACC point and normal at each texel, Embree rays to M checked
-// against phi, phi itself as the fallback (displacement.h).
+// Displacement texels: at each texel the ACC point and phi, the map's point of M (vector
+// mode), or the height along the ACC normal of an Embree ray's hit near phi (normal mode)
+// (displacement.h).
 #include "cubist/baker/displacement/displacement.h"
 
 #include <algorithm>
@@ -151,18 +152,19 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
       const double spacing = texelSpacing(phis, R);
       for (std::size_t k = 0; k < perFace; ++k) {
         const glm::dvec3 p(acc[k].position), n(acc[k].normal);
-        const TexelTarget target = texelTarget(p, n, phis[k], spacing, meshQuery, options);
-        if (target.fallback) ++fallbacks;
         float* d = out.displacement.data.data() + (f * perFace + k) * out.displacement.channels;
         if (vectorMode) {
-          // Relative to the float position the runtime evaluates: p + d lands on the target.
-          const glm::dvec3 delta = target.point - p;
+          // phi itself, relative to the float position the runtime evaluates: p + d lands on
+          // M where the map puts (u, v).
+          const glm::dvec3 delta = phis[k].point - p;
           d[0] = float(delta.x);
           d[1] = float(delta.y);
           d[2] = float(delta.z);
-        } else {
-          d[0] = float(glm::dot(target.point - p, n));
+          continue;
         }
+        const TexelTarget target = texelTarget(p, n, phis[k], spacing, meshQuery, options);
+        if (target.fallback) ++fallbacks;
+        d[0] = float(glm::dot(target.point - p, n));
       }
     }
   }

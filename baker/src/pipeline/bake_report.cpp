@@ -223,6 +223,7 @@ json tileSizeCounts(const DisplacementStageResult& d) {
 }
 
 json displacementReport(const BakeSettings& settings, const DisplacementStageResult& d, const MapMetrics& map) {
+  const bool normalMode = settings.displacement == DisplacementKind::AlongNormal;  // rays: fallbacks
   return {{"mode", settings.displacement == DisplacementKind::AlongNormal ? "normal" : "vector"},
           {"baked_tile_size", d.bakedTileSize},
           {"tile_sizes", tileSizeCounts(d)},
@@ -232,8 +233,8 @@ json displacementReport(const BakeSettings& settings, const DisplacementStageRes
           {"quantisation_error", d.quantisationError},
           {"vector_share", settings.displacement == DisplacementKind::AlongNormal ? 0.0 : 1.0},
           {"texels", d.texels},
-          {"fallback_texels", d.fallbackTexels},
-          {"fallback_share", d.fallbackShare},
+          {"fallback_texels", normalMode ? json(d.fallbackTexels) : json(nullptr)},
+          {"fallback_share", normalMode ? json(d.fallbackShare) : json(nullptr)},
           {"texels_per_second", d.texelsPerSecond},
           {"acc_to_limit_max", d.accLimitMax},
           {"acc_to_limit_rms", d.accLimitRms},

@@ -38,8 +38,13 @@ struct FaceTiles {
 
 struct DisplacementOptions {
   uint32_t tileSize = 0;  // R, a power of two; 0: the grid's resolution 2^levels
+  // Vector mode stores phi - p, the map's own correspondence, at every texel: no rays. Ray hits
+  // near phi would move each texel along M by up to the trust window below, and that jitter
+  // between neighbouring texels (a hit here, phi there) is what makes tiles rough: coarser
+  // tiles and narrower values serve the smooth map far better, at the same distance to M
+  // (docs/design/displacement.md). Normal mode, which can only store a height, casts them.
   DisplacementMode mode = DisplacementMode::Vector;
-  // A ray hit is trusted when it lies within acceptSpacings local texel spacings of phi(u,v)
+  // Normal mode: a ray hit is trusted when it lies within acceptSpacings local texel spacings of phi(u,v)
   // plus acceptOffsetShare of the ACC point's distance from phi; rays reach twice that far.
   // Tight, for a wider window trusts more hits but lets rays land on the wrong sheet of M, and
   // the fallback (phi itself) is never far from M: a higher fallback share costs less distance
@@ -53,7 +58,7 @@ struct DisplacementOptions {
 struct DisplacementBake {
   FaceTiles displacement;  // level 0, shared texels identical; 3 channels (d) or 1 (h)
   std::size_t texels = 0;          // texels computed (before sharing)
-  std::size_t fallbackTexels = 0;  // where no trusted ray hit was found: phi(u,v) - p used
+  std::size_t fallbackTexels = 0;  // normal mode: where no trusted ray hit was found, phi used
   double seconds = 0.0;            // of the texel loop alone
 };
 

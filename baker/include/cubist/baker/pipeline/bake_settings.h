@@ -76,7 +76,7 @@ struct BakeSettings {
   double snapToleranceFraction = 0.02;  // of the mesh's bounding-box diagonal
   int levels = 5;                       // S_n: 2^levels grid quads along each base quad's side
   std::optional<int> tileSize;          // every face's tile resolution; none: chosen per face
-  double maxError = 0.0005;             // the error a face's tile may add, of the diagonal
+  double maxError = 0.002;              // the error a face's tile may add, of the diagonal
   DisplacementKind displacement = DisplacementKind::Vector;
   AutomaticPolycubeSettings automatic;
   MapAblations ablations;

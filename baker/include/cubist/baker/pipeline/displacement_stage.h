@@ -21,7 +21,7 @@ struct DisplacementStageOptions {
   // The error each face's tile may add, relative to M's bounding-box diagonal: the coarsening
   // of a tile from bake.tileSize (chooseTileSizes) may cost up to it, the quantisation a quarter
   // of it.
-  double maxError = 0.0005;
+  double maxError = 0.002;
   bool coarsenTiles = true;       // else every face keeps bake.tileSize
   bool keepDenseSurface = false;  // for --export-dense, written after the bake
   bool keepFineTiles = false;     // for --export-textures: the full-precision level-0 tiles
