@@ -19,6 +19,12 @@ void appendSet(std::vector<uint32_t>& words, const AssetTileSet& set) {
   words.insert(words.end(), set.words.begin(), set.words.end());
 }
 
+Buffer storageBuffer(const Device& device, const std::vector<uint32_t>& words) {
+  return createDeviceBuffer(device, std::as_bytes(std::span<const uint32_t>(words)), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+}
+
+}  // namespace
+
 std::vector<uint32_t> texelWords(const AssetDisplacement& displacement, const std::vector<const AssetMorphTarget*>& morphs) {
   std::vector<uint32_t> words(CUBIST_TEXEL_SETS, CUBIST_NO_SET);
   words[CUBIST_TEXEL_SET_DISPLACEMENT] = static_cast<uint32_t>(words.size());
@@ -33,12 +39,6 @@ std::vector<uint32_t> texelWords(const AssetDisplacement& displacement, const st
   }
   return words;
 }
-
-Buffer storageBuffer(const Device& device, const std::vector<uint32_t>& words) {
-  return createDeviceBuffer(device, std::as_bytes(std::span<const uint32_t>(words)), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-}
-
-}  // namespace
 
 MorphSelection selectMorphTargets(const Asset& asset, const std::vector<runtime::MorphWeight>& morph,
                                   const std::string& source) {

@@ -28,6 +28,10 @@ struct DisplacementTextures {
   VkDeviceSize deviceBytes() const { return tiles.allocated + texels.allocated; }
 };
 
+// The texel buffer's words (patch_interface.h, CUBIST_BINDING_TEXELS): the set-start header,
+// then the displacement's set and the morph targets' and their weights'.
+std::vector<uint32_t> texelWords(const AssetDisplacement& displacement, const std::vector<const AssetMorphTarget*>& morphs);
+
 // `morphs`: up to CUBIST_MAX_MORPH_TARGETS targets on the displacement's tiles (asset.h
 // checks that), in the order of the weights.
 DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement,

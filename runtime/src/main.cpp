@@ -12,6 +12,7 @@
 #include "cubist/engine/error.h"
 #include "cubist/runtime/view.h"
 #include "displacement_textures.h"
+#include "patch_mesh.h"
 
 namespace {
 
@@ -28,6 +29,7 @@ struct Arguments {
   std::optional<float> tess;
   std::vector<std::string> morph;
   bool bench = false;
+  bool memory = false;
   std::vector<uint32_t> benchLevels = {4, 8, 16, 32};
   uint32_t benchFrames = 15;
   cubist::runtime::RenderOptions render;
@@ -87,6 +89,9 @@ void defineOptions(CLI::App& app, Arguments& a) {
   app.add_option("--bench-frames", a.benchFrames, "timed frames per variant and level for --bench")
       ->check(CLI::Range(1u, 1000u))
       ->capture_default_str();
+  app.add_flag("--memory", a.memory,
+               "print the bytes the ACC surface puts on the device (control points, patch records, tiles, texels) "
+               "as JSON, then exit; needs no GPU");
   app.add_option("--device", a.gpu.device, "Vulkan device: index or name substring (see --list-devices)");
   app.add_flag("--list-devices", a.listDevices, "print the Vulkan devices and exit");
   app.add_flag("--validate", a.validate,
@@ -136,7 +141,19 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
   }
 
   cubist::Asset asset = cubist::readAsset(a.asset);
-  (void)cubist::vk::selectMorphTargets(asset, a.render.morph, a.asset);  // names the file on a bad --morph
+  const cubist::vk::MorphSelection morphs = cubist::vk::selectMorphTargets(asset, a.render.morph, a.asset);
+  if (a.memory) {
+    // The buffers PatchRenderer uploads, from the same data.
+    const cubist::runtime::PatchMesh mesh = cubist::runtime::buildPatchMesh(asset);
+    const std::size_t points = mesh.points.size() * sizeof(mesh.points[0]);
+    const std::size_t records = mesh.records.size() * sizeof(mesh.records[0]);
+    const std::size_t tiles = asset.displacement ? 4 * asset.displacement->tiles.size() : 0;
+    const std::size_t texels =
+        asset.displacement ? 4 * cubist::vk::texelWords(*asset.displacement, morphs.targets).size() : 0;
+    std::cout << "{\"control_points\": " << points << ", \"patch_records\": " << records << ", \"tiles\": " << tiles
+              << ", \"texels\": " << texels << ", \"total\": " << points + records + tiles + texels << "}\n";
+    return 0;
+  }
   if (a.bench) {
     if (a.headless || !a.output.empty()) throw cubist::InputError("--bench renders offscreen; drop --headless and -o");
     cubist::runtime::BenchOptions bench;

@@ -243,6 +243,7 @@ json displacementReport(const BakeSettings& settings, const DisplacementStageRes
           {"dense_quads", d.denseQuads},
           {"dense_open_edges", d.denseOpenEdges},
           {"hausdorff", d.hausdorff},
+          {"rms", d.rms},
           {"hausdorff_mesh_to_dense", d.meshToDense},
           {"hausdorff_dense_to_mesh", d.denseToMesh},
           {"hausdorff_grid", map.hausdorff},

@@ -85,8 +85,10 @@ DisplacementStageResult runDisplacementStage(Asset& asset, const TriangleMesh& m
   report.denseQuads = dense.mesh.quads.size();
   report.denseOpenEdges = dense.openEdges;
   report.denseMeshBytes = 12 * dense.mesh.positions.size() + 2 * 12 * dense.mesh.quads.size();
-  const SurfaceDistance distance = measureSurfaceDistance(mesh, meshQuery, dense.mesh);
+  const SurfaceDistance distance =
+      measureSurfaceDistance(mesh, meshQuery, dense.mesh, DistanceStatistics::largestAndRms);
   report.hausdorff = distance.hausdorff;
+  report.rms = distance.rms;
   report.meshToDense = distance.meshToSurface;
   report.denseToMesh = distance.surfaceToMesh;
   const AccLimitDistance accLimit = measureAccToLimit(base, patches);

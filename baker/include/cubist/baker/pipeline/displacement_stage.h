@@ -38,6 +38,7 @@ struct DisplacementStageResult {
   double fallbackShare = 0.0, texelsPerSecond = 0.0;
   std::size_t denseVertices = 0, denseQuads = 0, denseOpenEdges = 0;
   double hausdorff = 0.0, meshToDense = 0.0, denseToMesh = 0.0;  // relative to M's diagonal
+  double rms = 0.0;  // both directions' samples pooled, relative to M's diagonal
   double accLimitMax = 0.0, accLimitRms = 0.0;                   // relative to the limit's diagonal
   std::size_t accLimitSamples = 0;
   std::size_t displacementBytes = 0;  // the tile geometry words and the tile set, as stored
