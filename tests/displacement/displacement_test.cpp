@@ -478,6 +478,31 @@ TEST(TileSizes, FlatTilesGoCoarseAndDetailedOnesStay) {
   EXPECT_LT(r, 32u);
 }
 
+// Three channels: a wave along x on a surface whose normal is z or x.
+FaceTiles waveAlongX(uint32_t r) {
+  FaceTiles t;
+  t.size = r;
+  t.channels = 3;
+  t.data.assign(std::size_t(r + 1) * (r + 1) * 3, 0.0f);
+  for (uint32_t j = 0; j <= r; ++j)
+    for (uint32_t i = 0; i <= r; ++i) t.at(0, i, j)[0] = float(0.01 * std::sin(6.0 * double(i) / r));
+  return t;
+}
+
+TEST(TileSizes, MovesAlongTheSurfaceCountAtTheirShare) {
+  const FaceTiles wave = waveAlongX(32);
+  FaceTiles normalZ = wave, normalX = wave;
+  for (std::size_t k = 0; k < wave.data.size(); k += 3) {
+    normalZ.data[k] = 0.0f, normalZ.data[k + 1] = 0.0f, normalZ.data[k + 2] = 1.0f;
+    normalX.data[k] = 1.0f, normalX.data[k + 1] = 0.0f, normalX.data[k + 2] = 0.0f;
+  }
+  const uint32_t plain = chooseTileSizes(wave, {2e-4}).front();
+  const uint32_t across = chooseTileSizes(wave, {2e-4, 4, &normalX}).front();  // the wave moves off M
+  const uint32_t along = chooseTileSizes(wave, {2e-4, 4, &normalZ}).front();   // the wave slides along M
+  EXPECT_EQ(across, plain);
+  EXPECT_LT(along, plain);
+}
+
 TEST(TileEncoding, ValuesDecodeWithinHalfAStepInTheNarrowestWidth) {
   const QuadMesh& base = bunny().base;
   FaceTiles fine = fieldTiles(8, base.quads.size(), [](double u, double v) { return 0.003 * std::sin(9.0 * u + 4.0 * v); });

@@ -16,6 +16,28 @@
 namespace cubist {
 namespace {
 
+// M's area-weighted vertex normals, and their blend at a point of a triangle.
+std::vector<glm::dvec3> vertexNormals(const TriangleMesh& mesh) {
+  std::vector<glm::dvec3> normals(mesh.positions.size(), glm::dvec3(0.0));
+  for (const auto& t : mesh.triangles) {
+    const glm::dvec3 n = glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]);
+    for (uint32_t v : t) normals[v] += n;
+  }
+  for (glm::dvec3& n : normals) {
+    const double len = glm::length(n);
+    n = len > 0.0 ? n / len : glm::dvec3(0.0, 0.0, 1.0);
+  }
+  return normals;
+}
+
+glm::dvec3 interpolatedNormal(const TriangleMesh& mesh, const std::vector<glm::dvec3>& normals, uint32_t triangle,
+                              const glm::dvec3& barycentric) {
+  const auto& t = mesh.triangles[triangle];
+  const glm::dvec3 n = barycentric.x * normals[t[0]] + barycentric.y * normals[t[1]] + barycentric.z * normals[t[2]];
+  const double len = glm::length(n);
+  return len > 0.0 ? n / len : normals[t[0]];
+}
+
 // phi at (face, u, v) with its triangle and barycentric weights on M.
 struct PhiSample {
   glm::dvec3 point;
@@ -132,6 +154,10 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
   out.displacement.channels = vectorMode ? 3 : 1;
   const std::size_t perFace = std::size_t(R + 1) * (R + 1);
   out.displacement.data.assign(faces * perFace * out.displacement.channels, 0.0f);
+  out.surfaceNormals.size = R;
+  out.surfaceNormals.channels = 3;
+  out.surfaceNormals.data.assign(faces * perFace * 3, 0.0f);
+  const std::vector<glm::dvec3> meshNormals = vertexNormals(mesh);
   out.texels = faces * perFace;
 
   const auto start = std::chrono::steady_clock::now();
@@ -153,6 +179,11 @@ DisplacementBake bakeDisplacement(const QuadMesh& base, const AccPatches& patche
       for (std::size_t k = 0; k < perFace; ++k) {
         const glm::dvec3 p(acc[k].position), n(acc[k].normal);
         float* d = out.displacement.data.data() + (f * perFace + k) * out.displacement.channels;
+        const glm::dvec3 surfaceNormal = interpolatedNormal(mesh, meshNormals, phis[k].triangle, phis[k].barycentric);
+        float* sn = out.surfaceNormals.data.data() + (f * perFace + k) * 3;
+        sn[0] = float(surfaceNormal.x);
+        sn[1] = float(surfaceNormal.y);
+        sn[2] = float(surfaceNormal.z);
         if (vectorMode) {
           // phi itself, relative to the float position the runtime evaluates: p + d lands on
           // M where the map puts (u, v).

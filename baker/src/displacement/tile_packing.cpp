@@ -15,7 +15,7 @@ namespace ds = displacement_sampling;
 
 // The largest distance between face f's fine texels and the bilinear interpolation of every
 // `stride`-th of them.
-double coarseningError(const FaceTiles& fine, std::size_t f, uint32_t stride) {
+double coarseningError(const FaceTiles& fine, std::size_t f, uint32_t stride, const TileSizeOptions& options) {
   const uint32_t ch = fine.channels;
   double worst = 0.0;
   for (uint32_t j = 0; j <= fine.size; ++j)
@@ -28,11 +28,19 @@ double coarseningError(const FaceTiles& fine, std::size_t f, uint32_t stride) {
       const float* c = fine.at(f, i0, j0 + stride);
       const float* d = fine.at(f, i0 + stride, j0 + stride);
       const float* t = fine.at(f, i, j);
+      double e[3] = {0.0, 0.0, 0.0};
       double e2 = 0.0;
       for (uint32_t k = 0; k < ch; ++k) {
         const double v = (1 - fy) * ((1 - fx) * double(a[k]) + fx * double(b[k])) +
                          fy * ((1 - fx) * double(c[k]) + fx * double(d[k]));
-        e2 += (v - double(t[k])) * (v - double(t[k]));
+        e[k % 3] = v - double(t[k]);
+        e2 += e[k % 3] * e[k % 3];
+      }
+      if (options.normals && ch == 3) {
+        const float* n = options.normals->at(f, i, j);
+        const double along = e[0] * double(n[0]) + e[1] * double(n[1]) + e[2] * double(n[2]);
+        const double tangential2 = std::max(0.0, e2 - along * along);
+        e2 = along * along + options.tangentialShare * options.tangentialShare * tangential2;
       }
       worst = std::max(worst, e2);
     }
@@ -52,7 +60,7 @@ std::vector<uint32_t> chooseTileSizes(const FaceTiles& fine, const TileSizeOptio
 #pragma omp parallel for schedule(dynamic, 8)
   for (std::size_t f = 0; f < faces; ++f) {
     for (uint32_t r = std::min(options.minSize, fine.size); r < fine.size; r *= 2)
-      if (coarseningError(fine, f, fine.size / r) <= options.maxError) {
+      if (coarseningError(fine, f, fine.size / r, options) <= options.maxError) {
         sizes[f] = r;
         break;
       }

@@ -62,7 +62,9 @@ DisplacementStageResult runDisplacementStage(Asset& asset, const TriangleMesh& m
   begin("displacement mips and packing");
   const double diagonal = boundingBox(mesh.positions).diagonal();
   const std::vector<uint32_t> sizes =
-      options.coarsenTiles ? chooseTileSizes(baked.displacement, {options.maxError * diagonal})
+      options.coarsenTiles ? chooseTileSizes(baked.displacement, {options.maxError * diagonal,
+                                                                   displacement_sampling::kCubistTileMinResolution,
+                                                                   &baked.surfaceNormals})
                            : std::vector<uint32_t>(base.quads.size(), baked.displacement.size);
   const EncodedTileSet encoded = encodeTileSet(buildTileChains(base, baked.displacement, sizes),
                                                quantisationStep(options.maxError * diagonal, baked.displacement.channels));

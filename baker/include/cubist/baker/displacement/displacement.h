@@ -57,6 +57,7 @@ struct DisplacementOptions {
 
 struct DisplacementBake {
   FaceTiles displacement;  // level 0, shared texels identical; 3 channels (d) or 1 (h)
+  FaceTiles surfaceNormals;  // M's unit normal at each texel's phi, 3 channels (not shared)
   std::size_t texels = 0;          // texels computed (before sharing)
   std::size_t fallbackTexels = 0;  // normal mode: where no trusted ray hit was found, phi used
   double seconds = 0.0;            // of the texel loop alone

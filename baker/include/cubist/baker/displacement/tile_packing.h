@@ -14,6 +14,11 @@ struct TileSizeOptions {
   // same surface rebuilt from a coarser tile of it; the coarsest tile within it is kept.
   double maxError = 0.0;
   uint32_t minSize = displacement_sampling::kCubistTileMinResolution;
+  // With M's unit normals at the fine texels (3 channels): an error's part along the normal
+  // counts whole, its part along M only at tangentialShare. A rebuilt point moved along M stays
+  // near M (to second order in the move, at M's curvature); it is the move off M that shows.
+  const FaceTiles* normals = nullptr;
+  double tangentialShare = 0.25;
 };
 
 // Per face the smallest power-of-two resolution from options.minSize to fine.size whose
