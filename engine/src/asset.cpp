@@ -80,29 +80,57 @@ void decodePositions(const Payload& payload, Asset& asset) {
   }
 }
 
-// ---- BQAD: base mesh quads, 4 x uint32 position indices each ----
-void encodeQuads(const Asset& asset, std::vector<uint8_t>& out) {
-  for (const auto& quad : asset.base.quads) {
-    for (const uint32_t v : quad) appendU32(out, v);
+// ---- Index arrays: u32 width (2 or 4 bytes), then the values at that width; 2 when every
+// value fits, which halves the base mesh's connectivity for all but the largest meshes ----
+void encodeIndices(const std::vector<uint32_t>& values, std::vector<uint8_t>& out) {
+  const bool narrow = std::all_of(values.begin(), values.end(), [](uint32_t v) { return v <= 0xffffu; });
+  appendU32(out, narrow ? 2u : 4u);
+  for (const uint32_t v : values) {
+    out.push_back(static_cast<uint8_t>(v & 0xffu));
+    out.push_back(static_cast<uint8_t>((v >> 8) & 0xffu));
+    if (!narrow) {
+      out.push_back(static_cast<uint8_t>((v >> 16) & 0xffu));
+      out.push_back(static_cast<uint8_t>(v >> 24));
+    }
   }
 }
-void decodeQuads(const Payload& payload, Asset& asset) {
-  const std::size_t count = payload.count(16, "4 x uint32 quad");
-  asset.base.quads.resize(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    const uint8_t* q = payload.at(16 * i, 16);
-    for (std::size_t k = 0; k < 4; ++k) asset.base.quads[i][k] = loadU32(q + 4 * k);
+// `group` values make one element (4 for quads); `elementName` names it in messages.
+std::vector<uint32_t> decodeIndices(const Payload& payload, std::size_t group, const char* elementName) {
+  const std::size_t bytes = payload.count(1, "byte");
+  if (bytes < 4) payload.fail("has no index width", "expected at least 4 bytes");
+  const uint32_t width = loadU32(payload.at(0, 4));
+  if (width != 2 && width != 4)
+    payload.fail("has an invalid index width", std::to_string(width) + ", expected 2 or 4 bytes");
+  if ((bytes - 4) % (group * width) != 0)
+    payload.fail("size is not a whole number of elements", std::to_string(bytes - 4) + " bytes after the width, each " +
+                                                                elementName + " takes " + std::to_string(group * width));
+  std::vector<uint32_t> values((bytes - 4) / width);
+  const uint8_t* data = payload.at(4, bytes - 4);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const uint8_t* v = data + i * width;
+    values[i] = uint32_t(v[0]) | (uint32_t(v[1]) << 8) | (width == 4 ? (uint32_t(v[2]) << 16) | (uint32_t(v[3]) << 24) : 0u);
   }
+  return values;
 }
 
-// ---- BQSQ: per base quad, the polycube surface square it came from, uint32 each ----
-void encodeQuadSquare(const Asset& asset, std::vector<uint8_t>& out) {
-  for (const uint32_t square : asset.base.quadSquare) appendU32(out, square);
+// ---- BQAD: base mesh quads, 4 position indices each ----
+void encodeQuads(const Asset& asset, std::vector<uint8_t>& out) {
+  std::vector<uint32_t> values;
+  values.reserve(4 * asset.base.quads.size());
+  for (const auto& quad : asset.base.quads) values.insert(values.end(), quad.begin(), quad.end());
+  encodeIndices(values, out);
 }
+void decodeQuads(const Payload& payload, Asset& asset) {
+  const std::vector<uint32_t> values = decodeIndices(payload, 4, "quad");
+  asset.base.quads.resize(values.size() / 4);
+  for (std::size_t i = 0; i < asset.base.quads.size(); ++i)
+    for (std::size_t k = 0; k < 4; ++k) asset.base.quads[i][k] = values[4 * i + k];
+}
+
+// ---- BQSQ: per base quad, the polycube surface square it came from ----
+void encodeQuadSquare(const Asset& asset, std::vector<uint8_t>& out) { encodeIndices(asset.base.quadSquare, out); }
 void decodeQuadSquare(const Payload& payload, Asset& asset) {
-  const std::size_t count = payload.count(4, "uint32 square index");
-  asset.base.quadSquare.resize(count);
-  for (std::size_t i = 0; i < count; ++i) asset.base.quadSquare[i] = loadU32(payload.at(4 * i, 4));
+  asset.base.quadSquare = decodeIndices(payload, 1, "square index");
 }
 
 // ---- META: the metadata JSON object, UTF-8 text without a terminator ----

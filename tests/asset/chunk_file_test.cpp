@@ -38,8 +38,8 @@ std::vector<uint8_t> text(std::string_view s) { return {s.begin(), s.end()}; }
 std::vector<RawChunk> validChunks() {
   return {{chunkTag("META"), text(R"({"a":1})")},
           {chunkTag("BPOS"), f32s({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0})},
-          {chunkTag("BQAD"), u32s({0, 1, 2, 3})},
-          {chunkTag("BQSQ"), u32s({7})}};
+          {chunkTag("BQAD"), u32s({4, 0, 1, 2, 3})},
+          {chunkTag("BQSQ"), u32s({4, 7})}};
 }
 
 std::vector<uint8_t> build(const std::vector<RawChunk>& chunks,
@@ -112,21 +112,23 @@ TEST(ChunkFile, PartialElementsAreRefused) {
   expectRefusedWith(replaced(chunkTag("BPOS"), positions),
                     "chunk 'BPOS' size is not a whole number of elements (49 bytes, each 3 x "
                     "float32 position takes 12)");
-  expectRefusedWith(replaced(chunkTag("BQAD"), u32s({0, 1, 2})), "chunk 'BQAD' size is not");
-  std::vector<uint8_t> squares = u32s({7});
+  expectRefusedWith(replaced(chunkTag("BQAD"), u32s({4, 0, 1, 2})), "chunk 'BQAD' size is not");
+  expectRefusedWith(replaced(chunkTag("BQAD"), u32s({3, 0, 1, 2, 3})), "chunk 'BQAD' has an invalid index width");
+  expectRefusedWith(replaced(chunkTag("BQAD"), {}), "chunk 'BQAD' has no index width");
+  std::vector<uint8_t> squares = u32s({4, 7});
   squares.pop_back();
   expectRefusedWith(replaced(chunkTag("BQSQ"), squares), "chunk 'BQSQ' size is not");
 }
 
 TEST(ChunkFile, InconsistentMeshesAreRefused) {
-  expectRefusedWith(replaced(chunkTag("BQAD"), u32s({0, 1, 2, 4})),
+  expectRefusedWith(replaced(chunkTag("BQAD"), u32s({4, 0, 1, 2, 4})),
                     "base mesh quad 0 refers to a missing position (index 4, the mesh has 4 "
                     "positions)");
-  expectRefusedWith(replaced(chunkTag("BQAD"), u32s({0, 1, 2, 0xffffffffu})),
+  expectRefusedWith(replaced(chunkTag("BQAD"), u32s({4, 0, 1, 2, 0xffffffffu})),
                     "refers to a missing position");
-  expectRefusedWith(replaced(chunkTag("BQSQ"), u32s({7, 8})),
+  expectRefusedWith(replaced(chunkTag("BQSQ"), u32s({4, 7, 8})),
                     "base quad squares do not match the quads (2 squares for 1 quads)");
-  expectRefusedWith(replaced(chunkTag("BQSQ"), {}), "(0 squares for 1 quads)");
+  expectRefusedWith(replaced(chunkTag("BQSQ"), u32s({4})), "(0 squares for 1 quads)");
 
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
