@@ -62,20 +62,41 @@ layout(std430, set = 0, binding = CUBIST_BINDING_CAPTURE) buffer Capture {
 #endif
 
 #ifndef CUBIST_BILINEAR
-// Texel (i, j) of `level` of the run at `run` (channels 1 or 3; a 1-channel value as (v, 0, 0),
-// as the CPU fetches it), decoded with displacement_sampling.h.
-vec3 cubistFetchTexel(uint run, uint channels, uint size, uint level, uint i, uint j) {
+// One run's level as the taps read it: the header and biases loaded once, where the level's
+// values start, and its resolution (displacement_sampling.h, "Storage").
+struct CubistRunLevel {
+  uint data;  // the run's first value word
+  uint bits;
+  uint mask;
+  int exponent;
+  vec3 bias;
+  uint start;  // values before the level
+  uint r;
+  uint channels;
+};
+
+CubistRunLevel cubistOpenRun(uint run, uint channels, uint size, uint level) {
   uint header = texels[run];
-  uint bits = cubistTileValueBits(header);
-  int exponent = cubistTileExponent(header);
-  uint mask = (1u << bits) - 1u;
+  CubistRunLevel l;
+  l.data = run + 1u + channels;
+  l.bits = cubistTileValueBits(header);
+  l.mask = (1u << l.bits) - 1u;
+  l.exponent = cubistTileExponent(header);
+  l.bias = vec3(0.0);
+  for (uint c = 0u; c < channels; ++c) l.bias[c] = uintBitsToFloat(texels[run + 1u + c]);
+  l.start = cubistTileLevelStart(size, level, channels);
+  l.r = size >> level;
+  l.channels = channels;
+  return l;
+}
+
+// Texel (i, j) of the level (a 1-channel value as (v, 0, 0), as the CPU fetches it), decoded.
+vec3 cubistFetchTexel(CubistRunLevel l, uint i, uint j) {
   vec3 value = vec3(0.0);
-  for (uint c = 0u; c < channels; ++c) {
-    uint word;
-    uint shift;
-    cubistTexelAddress(size, channels, bits, level, i, j, c, word, shift);
-    uint q = (texels[run + 1u + channels + word] >> shift) & mask;
-    value[c] = cubistDecodeTexel(uintBitsToFloat(texels[run + 1u + c]), exponent, q);
+  for (uint c = 0u; c < l.channels; ++c) {
+    uint bit = cubistTexelBit(l.start, l.r, l.channels, l.bits, i, j, c);
+    uint q = (texels[l.data + (bit >> 5)] >> (bit & 31u)) & l.mask;
+    value[c] = cubistDecodeTexel(l.bias[c], l.exponent, q);
   }
   return value;
 }
@@ -89,12 +110,25 @@ struct CubistTexels {
 
 // The four texels at the taps of face `face` in tile set `set` (an index of the header words).
 CubistTexels cubistFetchTaps(uint set, uint channels, uint face, CubistTile tile, CubistTaps taps) {
-  uint run = texels[texels[set] + face];
+  CubistRunLevel l = cubistOpenRun(texels[texels[set] + face], channels, tile.size, taps.level);
   CubistTexels t;
-  t.t00 = cubistFetchTexel(run, channels, tile.size, taps.level, taps.i0, taps.j0);
-  t.t10 = cubistFetchTexel(run, channels, tile.size, taps.level, taps.i1, taps.j0);
-  t.t01 = cubistFetchTexel(run, channels, tile.size, taps.level, taps.i0, taps.j1);
-  t.t11 = cubistFetchTexel(run, channels, tile.size, taps.level, taps.i1, taps.j1);
+  t.t00 = cubistFetchTexel(l, taps.i0, taps.j0);
+  t.t10 = cubistFetchTexel(l, taps.i1, taps.j0);
+  t.t01 = cubistFetchTexel(l, taps.i0, taps.j1);
+  t.t11 = cubistFetchTexel(l, taps.i1, taps.j1);
+  return t;
+}
+
+// An edge's two texels (cubistDisplacementEdgeTaps: along i where fy is 0, along j where fx
+// is), as the four cubistBlendTaps reads; the pair it does not read repeats them.
+CubistTexels cubistFetchEdgeTaps(uint set, uint channels, uint face, CubistTile tile, CubistTaps taps) {
+  CubistRunLevel l = cubistOpenRun(texels[texels[set] + face], channels, tile.size, taps.level);
+  CubistTexels t;
+  t.t00 = cubistFetchTexel(l, taps.i0, taps.j0);
+  vec3 other = cubistFetchTexel(l, taps.i1, taps.j1);
+  t.t10 = other;
+  t.t01 = other;
+  t.t11 = other;
   return t;
 }
 
@@ -206,11 +240,18 @@ void main() {
     uint mode = normalMode ? kCubistDisplacementNormal : kCubistDisplacementVector;
     uint channels = normalMode ? 1u : 3u;
     float density = edge >= 0 ? gl_TessLevelOuter[(edge + 1) % 4] : max(gl_TessLevelInner[0], gl_TessLevelInner[1]);
-    CubistTaps taps = edge >= 0 ? cubistDisplacementEdgeTaps(tile, edge, s, density) : cubistDisplacementTaps(tile, u, v, density);
+    // The face's own cell around (u, v): the taps inside, and the shading normal's everywhere.
+    CubistTaps cell = cubistCellTaps(tile, u, v, density);
+    CubistTexels g = cubistFetchTaps(CUBIST_TEXEL_SET_DISPLACEMENT, channels, face, tile, cell);
+    CubistTaps taps = cell;
+    CubistTexels t = g;
+    if (edge >= 0) {  // an edge's two texels at the edge's own level (displacement_sampling.h)
+      taps = cubistDisplacementEdgeTaps(tile, edge, s, density);
+      t = cubistFetchEdgeTaps(CUBIST_TEXEL_SET_DISPLACEMENT, channels, face, tile, taps);
+    }
     level = taps.level;
     bool morphed = pc.morphWeights != vec4(0.0);
     vec4 weights = morphed ? cubistMorphWeightsAt(face, tile, taps) : vec4(0.0);
-    CubistTexels t = cubistFetchTaps(CUBIST_TEXEL_SET_DISPLACEMENT, channels, face, tile, taps);
     vec3 sampled = cubistBlend(t, taps);
     precise vec3 d;
     if (morphed) {
@@ -219,11 +260,6 @@ void main() {
       d = pc.headlight.w * sampled;
     }
     position = cubistApplyDisplacement(mode, position, normal, d);
-    // The shading normal: the face's own texel cell around (u, v) (the same taps inside).
-    CubistTaps cell = cubistShadingTaps(tile, u, v, density);
-    CubistTexels g = edge < 0 && cell.i0 == taps.i0 && cell.j0 == taps.j0 && cell.level == taps.level
-                         ? t
-                         : cubistFetchTaps(CUBIST_TEXEL_SET_DISPLACEMENT, channels, face, tile, cell);
     if (morphed) g = cubistMorphedTexels(g, face, tile, cell, weights);
     vec3 gu;
     vec3 gv;

@@ -126,7 +126,7 @@ glm::vec3 displacedNormal(const Asset& asset, const AccPatches& patches, uint32_
   namespace ds = displacement_sampling;
   const AccSample s = evaluate(patches, face, u, v);
   const ds::CubistTile tile = asset.displacement->tile(face);
-  const ds::CubistTaps taps = ds::cubistShadingTaps(tile, u, v, density);
+  const ds::CubistTaps taps = ds::cubistCellTaps(tile, u, v, density);
   const Texels t = fetchTaps(asset.displacement->displacement, tile, face, taps);
   glm::vec3 du, dv;
   ds::cubistBlendTapsGradient(t.t00, t.t10, t.t01, t.t11, taps, du, dv);

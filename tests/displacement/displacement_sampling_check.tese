@@ -69,7 +69,7 @@ void main() {
   float h = cubistBlendTapsScalar(d.x, d.y, d.z, d.x, taps);
   vec3 gu;
   vec3 gv;
-  cubistBlendTapsGradient(t00, t10, t01, t11, cubistShadingTaps(tile, u, v, push.tessLevel), gu, gv);
+  cubistBlendTapsGradient(t00, t10, t01, t11, cubistCellTaps(tile, u, v, push.tessLevel), gu, gv);
   vec3 q = cubistApplyDisplacement(push.mode, p, n, d) + cubistApplyNormalDisplacement(p, n, h);
   outNormal = cubistDisplacedNormal(push.mode, du, dv, n, gu, gv);
   gl_Position = vec4(q, 1.0);

@@ -164,11 +164,12 @@ CUBIST_DS_FN int cubistTileExponent(uint header) { return int((header >> 8) & 25
 
 // Where value (i, j, c) of `level` sits: the word after the tile's first texel word and the
 // bit shift within it. Values never straddle words (widths divide 32).
+CUBIST_DS_FN uint cubistTexelBit(uint levelStart, uint r, uint channels, uint bits, uint i, uint j, uint c) {
+  return (levelStart + (j * (r + 1u) + i) * channels + c) * bits;
+}
 CUBIST_DS_FN void cubistTexelAddress(uint size, uint channels, uint bits, uint level, uint i, uint j, uint c,
                                      CUBIST_DS_OUT(uint) word, CUBIST_DS_OUT(uint) shift) {
-  uint r = size >> level;
-  uint value = cubistTileLevelStart(size, level, channels) + (j * (r + 1u) + i) * channels + c;
-  uint bit = value * bits;
+  uint bit = cubistTexelBit(cubistTileLevelStart(size, level, channels), size >> level, channels, bits, i, j, c);
   word = bit >> 5;
   shift = bit & 31u;
 }
@@ -252,6 +253,18 @@ CUBIST_DS_FN CubistTaps cubistDisplacementEdgeTaps(CUBIST_DS_IN(CubistTile) tile
   return taps;
 }
 
+// The face's own bilinear cell around (u, v) at its level for the density, even on an edge
+// (where cubistDisplacementTaps would take the edge's 1D taps): for the shading normal, and
+// the same taps as cubistDisplacementTaps everywhere inside.
+CUBIST_DS_FN CubistTaps cubistCellTaps(CUBIST_DS_IN(CubistTile) tile, float u, float v, float density) {
+  CubistTaps taps;
+  taps.level = cubistLevelForDensity(tile.size, density);
+  taps.r = cubistTileResolution(tile.size, taps.level);
+  cubistTileAxis(u, taps.r, false, taps.i0, taps.i1, taps.fx);
+  cubistTileAxis(v, taps.r, false, taps.j0, taps.j1, taps.fy);
+  return taps;
+}
+
 // Taps for (u, v) in [0, 1]^2 at the density `density` (texels per face side wanted): on an
 // edge as cubistDisplacementEdgeTaps, inside at the tile's own level for that density.
 CUBIST_DS_FN CubistTaps cubistDisplacementTaps(CUBIST_DS_IN(CubistTile) tile, float u, float v, float density) {
@@ -274,12 +287,7 @@ CUBIST_DS_FN CubistTaps cubistDisplacementTaps(CUBIST_DS_IN(CubistTile) tile, fl
     float s = cubistTileEdgeReversed(tile.edgeFlags, edge) ? 1.0f - w : w;
     return cubistDisplacementEdgeTaps(tile, edge, s, density);
   }
-  CubistTaps taps;
-  taps.level = cubistLevelForDensity(tile.size, density);
-  taps.r = cubistTileResolution(tile.size, taps.level);
-  cubistTileAxis(u, taps.r, false, taps.i0, taps.i1, taps.fx);
-  cubistTileAxis(v, taps.r, false, taps.j0, taps.j1, taps.fy);
-  return taps;
+  return cubistCellTaps(tile, u, v, density);
 }
 
 // (1 - f) a + f b; a itself at f = 0 and b at f = 1 (bits, signed zeros included, and
@@ -320,14 +328,6 @@ CUBIST_DS_FN void cubistBlendTapsGradient(CUBIST_DS_IN(vec3) t00, CUBIST_DS_IN(v
   float r = float(taps.r);
   du = r * ((1.0f - taps.fy) * (t10 - t00) + taps.fy * (t11 - t01));
   dv = r * ((1.0f - taps.fx) * (t01 - t00) + taps.fx * (t11 - t10));
-}
-
-// Interior taps for a shading normal at (u, v): the point pulled inside the face by a
-// thousandth so that edge points use the face's own bilinear cell.
-CUBIST_DS_FN CubistTaps cubistShadingTaps(CUBIST_DS_IN(CubistTile) tile, float u, float v, float density) {
-  float lo = 1.0f / 1024.0f;
-  float hi = 1.0f - lo;
-  return cubistDisplacementTaps(tile, u < lo ? lo : (u > hi ? hi : u), v < lo ? lo : (v > hi ? hi : v), density);
 }
 
 // The displaced surface's unit normal from the ACC derivatives pu, pv and normal n and the
