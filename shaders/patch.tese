@@ -8,15 +8,17 @@
 //   CUBIST_BILINEAR       a bare bilinear patch through the four corners, no displacement
 //                         (benchmark baseline)
 //
-// Displacement (specialization constant kDisplacement): the asset's tile of the face, sampled
-// with the engine's displacement_sampling.h (four texelFetch taps, blended in the shader) at
-// the tile level that matches the tessellation density: the edge's own outer level on an
-// edge, the larger inner level inside. Vector displacement adds p + S d, S the displacement
-// scale; the tile's edge texels are shared bit for bit, the edge taps use the canonical s,
-// so displaced shared-edge vertices stay bit-identical (scalar mode, p + S h n, does not:
-// the ACC normal differs across edges). Morph targets (PatchConstants::morphWeights not all
-// 0; vector mode): p + S ((1 - sum w) D + sum w_i B_i), every B_i through the same taps, each
-// w_i scaled by the target's per-texel weights at those taps where it has them.
+// Displacement (specialization constant kDisplacement): the face's tile, decoded from the
+// texel buffer and blended with the engine's displacement_sampling.h (four taps) at the
+// density of the tessellation: the edge's own outer level on an edge (two texels at the
+// edge's level), the larger inner level inside. Vector displacement adds p + S d, S the
+// displacement scale; an edge's texels are shared bit for bit and decode exactly, the edge
+// taps use the canonical s, so displaced shared-edge vertices stay bit-identical (normal
+// mode, p + S h n, does not: the ACC normal differs across edges). Morph targets
+// (PatchConstants::morphWeights not all 0; vector mode): p + S ((1 - sum w) D + sum w_i B_i),
+// every B_i through the same taps, each w_i scaled by the target's per-texel weights at those
+// taps where it has them. The shading normal is the displaced surface's, from the ACC
+// derivatives and the displacement's gradient in the face's own texel cell.
 //
 // Watertightness: on a patch edge (u or v exactly 0 or 1) the position comes from
 // cubistEvalEdge at a canonical parameter s that both faces of the edge compute as the same

@@ -54,8 +54,8 @@ struct RenderOptions {
   // Draw the flat base quads instead of the tessellated ACC surface.
   bool base = false;
   TessOptions tess;
-  // The asset's displacement (and normal map) on the ACC surface, when it has them: the
-  // surface is p + scale * d (vector mode) or p + scale * h * n (normal mode).
+  // The asset's displacement on the ACC surface, when it has one: the surface is
+  // p + scale * d (vector mode) or p + scale * h * n (normal mode).
   bool displacement = true;
   float displacementScale = 1.0f;
   // Up to four of the asset's morph targets: the displacement becomes

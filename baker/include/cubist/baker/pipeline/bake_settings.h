@@ -59,7 +59,7 @@ struct ExtraOutputs {
   std::optional<std::filesystem::path> exportGrid;      // S_n on M as a quad OBJ
   std::optional<std::filesystem::path> exportBase;      // S_0 as a quad OBJ
   std::optional<std::filesystem::path> exportDense;     // reconstructed surface (.obj, .gltf)
-  std::optional<std::filesystem::path> exportTextures;  // folder for the EXR texture arrays
+  std::optional<std::filesystem::path> exportTextures;  // folder for the full-precision tiles (EXR)
   bool any() const { return debugDir || exportGrid || exportBase || exportDense || exportTextures; }
 };
 
