@@ -9,13 +9,15 @@
 
 layout(push_constant) uniform Push { PatchConstants pc; };
 
-layout(std430, set = 0, binding = CUBIST_BINDING_POINTS) readonly buffer Points { vec4 points[]; };
+// Three floats a point, packed: a vec3 array would take std430's 16-byte stride.
+layout(std430, set = 0, binding = CUBIST_BINDING_POINTS) readonly buffer Points { float points[]; };
 
 layout(location = 0) out vec3 outPoint;
 layout(location = 1) out uint outPatch;
 
 void main() {
   uint local = uint(gl_VertexIndex);
-  outPoint = points[pc.list.x + local].xyz;
+  uint at = 3u * (pc.list.x + local);
+  outPoint = vec3(points[at], points[at + 1u], points[at + 2u]);
   outPatch = pc.list.y + local / pc.list.z;
 }

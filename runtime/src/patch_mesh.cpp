@@ -31,7 +31,7 @@ QuadMesh quadMeshOf(const AssetBaseMesh& base) {
 }
 
 void appendList(const AccPatches& acc, const AssetBaseMesh& base, AccPatchKind kind,
-                PatchList& list, std::vector<glm::vec4>& points, std::vector<gpu::PatchRecord>& records) {
+                PatchList& list, std::vector<glm::vec3>& points, std::vector<gpu::PatchRecord>& records) {
   list.firstRecord = static_cast<uint32_t>(records.size());
   list.firstPoint = static_cast<uint32_t>(points.size());
   list.pointsPerPatch = kind == AccPatchKind::Regular ? kAccRegularPointCount : kAccGregoryPointCount;
@@ -40,7 +40,7 @@ void appendList(const AccPatches& acc, const AssetBaseMesh& base, AccPatchKind k
     if (patch.kind != kind) continue;
     CUBIST_ASSERT(patch.pointCount == list.pointsPerPatch, "ACC patch point count matches its kind");
     const float* p = acc.controlPoints.data() + patch.firstFloat;
-    for (uint32_t i = 0; i < patch.pointCount; ++i) points.emplace_back(p[3 * i], p[3 * i + 1], p[3 * i + 2], 1.0f);
+    for (uint32_t i = 0; i < patch.pointCount; ++i) points.emplace_back(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
     uint32_t irregular = 0;
     for (uint32_t v : base.quads[face]) irregular += acc.valences[v] != 4 ? 1u : 0u;
     gpu::PatchRecord record{};
@@ -67,13 +67,13 @@ PatchMesh buildPatchMesh(const Asset& asset) {
     ++mesh.valenceHistogram[valence];
   }
   glm::vec3 lo(INFINITY), hi(-INFINITY);
-  for (const glm::vec4& p : mesh.points) {
-    lo = glm::min(lo, glm::vec3(p));
-    hi = glm::max(hi, glm::vec3(p));
+  for (const glm::vec3& p : mesh.points) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
   }
   mesh.center = 0.5f * (lo + hi);
   float radius = 0.0f;
-  for (const glm::vec4& p : mesh.points) radius = std::max(radius, glm::length(glm::vec3(p) - mesh.center));
+  for (const glm::vec3& p : mesh.points) radius = std::max(radius, glm::length(p - mesh.center));
   mesh.radius = radius > 0.0f ? radius : 1.0f;
   glm::vec3 blo(INFINITY), bhi(-INFINITY);
   for (const glm::vec3& p : asset.base.positions) {

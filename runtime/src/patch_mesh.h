@@ -3,7 +3,7 @@
 // batching that works around lavapipe's limits.
 //
 // Layout: two patch lists, Regular faces (16 control points each) then Gregory faces (20),
-// each list's control points unshared and sequential in one vec4 storage buffer, and one
+// each list's control points unshared and sequential in one storage buffer of packed floats, and one
 // PatchRecord per drawn patch (face, edge flags, kind, polycube square, irregular corners).
 // The vertex stage pulls point gl_VertexIndex of its list and derives the record index as
 // gl_VertexIndex / points-per-patch.
@@ -41,7 +41,7 @@ struct PatchList {
 
 struct PatchMesh {
   AccPatches acc;  // buildAccPatches of the asset's base mesh, face order kept
-  std::vector<glm::vec4> points;
+  std::vector<glm::vec3> points;  // 3 floats each, packed (a float array in the shader)
   std::vector<gpu::PatchRecord> records;
   PatchList regular;
   PatchList gregory;

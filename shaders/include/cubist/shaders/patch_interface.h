@@ -28,7 +28,7 @@ using glm::max;
 #endif
 
 // Descriptor set 0 of the patch pipelines.
-#define CUBIST_BINDING_POINTS 0   // storage buffer: vec4 control points, lists back to back
+#define CUBIST_BINDING_POINTS 0   // storage buffer: control points as 3 floats, lists back to back
 #define CUBIST_BINDING_PATCHES 1  // storage buffer: PatchRecord per drawn patch
 #define CUBIST_BINDING_CAPTURE 2  // storage buffer: captured evaluation-stage vertices
 #define CUBIST_BINDING_TILES 3    // storage buffer: uint tile geometry word per base face (cubistPackTile)
