@@ -273,9 +273,9 @@ void appendGregory(const QuadMesh& mesh, const Connectivity& c, const LimitData&
   }
 }
 
-// Bit k: edge k, read in increasing u (edges 0, 2: corners 0->1, 3->2) or v (edges 1, 3:
-// corners 1->2, 0->3), goes from the higher to the lower vertex id.
-uint32_t edgeFlags(const std::array<uint32_t, 4>& q) {
+}  // namespace
+
+uint32_t quadEdgeFlags(const std::array<uint32_t, 4>& q) {
   uint32_t flags = 0;
   if (q[0] > q[1]) flags |= 1u;
   if (q[1] > q[2]) flags |= 2u;
@@ -283,8 +283,6 @@ uint32_t edgeFlags(const std::array<uint32_t, 4>& q) {
   if (q[0] > q[3]) flags |= 8u;
   return flags;
 }
-
-}  // namespace
 
 AccPatches buildAccPatches(const QuadMesh& mesh, const AccBuildOptions& options) {
   checkQuads(mesh);
@@ -299,7 +297,7 @@ AccPatches buildAccPatches(const QuadMesh& mesh, const AccBuildOptions& options)
     for (uint32_t v : q) regular = regular && result.valences[v] == 4;
     AccPatch patch;
     patch.firstFloat = static_cast<uint32_t>(result.controlPoints.size());
-    patch.edgeFlags = edgeFlags(q);
+    patch.edgeFlags = quadEdgeFlags(q);
     if (regular) {
       patch.kind = AccPatchKind::Regular;
       patch.pointCount = kAccRegularPointCount;

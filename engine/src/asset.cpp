@@ -23,6 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cubist/engine/acc_patches.h"
 #include "cubist/engine/chunk_file.h"
 #include "cubist/engine/error.h"
 
@@ -367,11 +368,6 @@ std::optional<Problem> metadataProblem(const std::string& text) {
   return std::nullopt;
 }
 
-uint32_t edgeFlagsOf(const std::array<uint32_t, 4>& q) {  // = AccPatch::edgeFlags
-  return (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) |
-         (q[0] > q[3] ? 8u : 0u);
-}
-
 // Every run of `set` over the tiles: header, finite biases on the set's grid, a width and a
 // range that decode exactly; fills set.offsets. `range01`: every decoded value in [0, 1].
 std::optional<Problem> tileSetProblem(AssetTileSet& set, const std::vector<uint32_t>& tiles, const std::string& name,
@@ -452,9 +448,9 @@ std::optional<Problem> displacementProblem(Asset& asset) {
     if (log2Size < 2 || log2Size > 6 || (word >> 20) != 0 || (word & 0x80u) != 0)
       return Problem{name + " is invalid", hex(word) + ": a size of 4..64 and no stray bits"};
     const ds::CubistTile tile = d.tile(uint32_t(f));
-    if (tile.edgeFlags != edgeFlagsOf(asset.base.quads[f]))
+    if (tile.edgeFlags != quadEdgeFlags(asset.base.quads[f]))
       return Problem{name + " has the wrong edge flags",
-                     hex(tile.edgeFlags) + ", the quad's vertex ids give " + hex(edgeFlagsOf(asset.base.quads[f]))};
+                     hex(tile.edgeFlags) + ", the quad's vertex ids give " + hex(quadEdgeFlags(asset.base.quads[f]))};
     for (int k = 0; k < 4; ++k) {
       const uint32_t a = asset.base.quads[f][std::size_t(k)], b = asset.base.quads[f][std::size_t((k + 1) % 4)];
       auto [it, first] = edgeSize.emplace(std::pair(std::min(a, b), std::max(a, b)), tile.size);

@@ -12,6 +12,7 @@
 #include <map>
 #include <vector>
 
+#include "cubist/engine/acc_patches.h"
 #include "cubist/engine/asset.h"
 #include "cubist/engine/chunk_file.h"
 #include "cubist/engine/displacement_sampling.h"
@@ -133,8 +134,7 @@ inline std::vector<uint32_t> tileWords(const AssetBaseMesh& base, const std::vec
   std::vector<uint32_t> words;
   for (std::size_t f = 0; f < sizes.size(); ++f) {
     const auto& q = base.quads[f];
-    const uint32_t flags = (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) | (q[0] > q[3] ? 8u : 0u);
-    words.push_back(displacement_sampling::cubistPackTile(sizes[f], flags, edge.at(key(f, 0)), edge.at(key(f, 1)),
+    words.push_back(displacement_sampling::cubistPackTile(sizes[f], quadEdgeFlags(q), edge.at(key(f, 0)), edge.at(key(f, 1)),
                                                           edge.at(key(f, 2)), edge.at(key(f, 3))));
   }
   return words;

@@ -108,17 +108,6 @@ std::vector<uint32_t> texel(const Asset& asset, uint32_t f, uint32_t m, uint32_t
   return bits;
 }
 
-// Tile coordinates of canonical texel t of edge k at resolution r (displacement_mips.cpp's).
-std::pair<uint32_t, uint32_t> edgeTexel(int k, bool reversed, uint32_t t, uint32_t r) {
-  const uint32_t w = reversed ? r - t : t;
-  switch (k) {
-    case 0: return {w, 0};
-    case 1: return {r, w};
-    case 2: return {w, r};
-    default: return {0, w};
-  }
-}
-
 // Every edge at every resolution its chain has: both faces' texels, each at its own level of
 // that resolution, decode to the same bits; every corner holds one value at every level.
 void expectSharedTexelsIdentical(const Asset& asset, const QuadMesh& base) {
@@ -141,8 +130,8 @@ void expectSharedTexelsIdentical(const Asset& asset, const QuadMesh& base) {
     for (uint32_t r = e; r >= ds::kCubistTileMinResolution; r /= 2) {
       const uint32_t ma = ds::cubistLog2(ta.size / r), mb = ds::cubistLog2(tb.size / r);
       for (uint32_t t = 0; t <= r; ++t) {
-        const auto [ia, ja] = edgeTexel(ea, ds::cubistTileEdgeReversed(ta.edgeFlags, ea), t, r);
-        const auto [ib, jb] = edgeTexel(eb, ds::cubistTileEdgeReversed(tb.edgeFlags, eb), t, r);
+        const auto [ia, ja] = canonicalEdgeTexel(ea, ds::cubistTileEdgeReversed(ta.edgeFlags, ea), t, r);
+        const auto [ib, jb] = canonicalEdgeTexel(eb, ds::cubistTileEdgeReversed(tb.edgeFlags, eb), t, r);
         ASSERT_EQ(texel(asset, fa, ma, ia, ja), texel(asset, fb, mb, ib, jb))
             << "faces " << fa << "/" << fb << " resolution " << r << " texel " << t;
         ++checked;

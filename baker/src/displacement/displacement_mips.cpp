@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "cubist/baker/displacement/displacement.h"
+#include "cubist/engine/acc_patches.h"
 #include "cubist/engine/displacement_sampling.h"
 #include "cubist/engine/error.h"
 
@@ -19,23 +20,6 @@ std::pair<uint32_t, uint32_t> cornerTexel(int c, uint32_t r) {
     case 2: return {r, r};
     default: return {0, r};
   }
-}
-
-// Tile coordinates of canonical texel t (0..r) of edge k of a quad (bit k of edgeFlags:
-// canonical direction against increasing u / v).
-std::pair<uint32_t, uint32_t> edgeTexel(int k, bool reversed, uint32_t t, uint32_t r) {
-  const uint32_t w = reversed ? r - t : t;
-  switch (k) {
-    case 0: return {w, 0};
-    case 1: return {r, w};
-    case 2: return {w, r};
-    default: return {0, w};
-  }
-}
-
-uint32_t flagsOf(const std::array<uint32_t, 4>& q) {
-  return (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) |
-         (q[0] > q[3] ? 8u : 0u);
 }
 
 // Edge k of a quad runs between corners k and k+1.
@@ -78,6 +62,16 @@ void writeGroup(FaceTiles& tiles, const std::vector<SharedTexel>& group, const f
 
 }  // namespace
 
+std::pair<uint32_t, uint32_t> canonicalEdgeTexel(int k, bool reversed, uint32_t t, uint32_t r) {
+  const uint32_t w = reversed ? r - t : t;
+  switch (k) {
+    case 0: return {w, 0};
+    case 1: return {r, w};
+    case 2: return {w, r};
+    default: return {0, w};
+  }
+}
+
 std::vector<std::vector<SharedTexel>> sharedTexelGroups(const QuadMesh& base, uint32_t r) {
   const Topology topology = topologyOf(base);
   std::vector<std::vector<SharedTexel>> groups;
@@ -93,8 +87,8 @@ std::vector<std::vector<SharedTexel>> sharedTexelGroups(const QuadMesh& base, ui
     for (uint32_t t = 1; t < r; ++t) {
       std::vector<SharedTexel>& g = groups.emplace_back();
       for (const EdgeUse& e : uses) {
-        const bool reversed = ((flagsOf(base.quads[e.face]) >> e.edge) & 1u) != 0;
-        const auto [i, j] = edgeTexel(e.edge, reversed, t, r);
+        const bool reversed = ((quadEdgeFlags(base.quads[e.face]) >> e.edge) & 1u) != 0;
+        const auto [i, j] = canonicalEdgeTexel(e.edge, reversed, t, r);
         g.push_back({e.face, i, j});
       }
     }
@@ -130,7 +124,7 @@ void writeEdgeRow(TileChains& chains, const EdgeChain& edge, const EdgeUse& use,
   if (r <= edge.size) {
     const std::vector<float>& values = edge.levels[ds::cubistLog2(edge.size) - ds::cubistLog2(r)];
     for (uint32_t t = 0; t <= r; ++t) {
-      const auto [i, j] = edgeTexel(use.edge, reversed, t, r);
+      const auto [i, j] = canonicalEdgeTexel(use.edge, reversed, t, r);
       std::copy_n(&values[std::size_t(t) * ch], ch, chains.at(use.face, level, i, j));
     }
     return;
@@ -140,7 +134,7 @@ void writeEdgeRow(TileChains& chains, const EdgeChain& edge, const EdgeUse& use,
   for (uint32_t t = 0; t <= r; ++t) {
     const uint32_t k = std::min(t / ratio, edge.size - 1);
     const double f = double(t - k * ratio) / double(ratio);
-    const auto [i, j] = edgeTexel(use.edge, reversed, t, r);
+    const auto [i, j] = canonicalEdgeTexel(use.edge, reversed, t, r);
     float* out = chains.at(use.face, level, i, j);
     for (uint32_t c = 0; c < ch; ++c)
       out[c] = f == 0.0 ? values[std::size_t(k) * ch + c]
@@ -151,14 +145,14 @@ void writeEdgeRow(TileChains& chains, const EdgeChain& edge, const EdgeUse& use,
 
 EdgeChain edgeChainOf(const QuadMesh& base, const FaceTiles& fine, const std::vector<EdgeUse>& uses, uint32_t e) {
   const EdgeUse& a = uses.front();
-  const bool reversedA = ((flagsOf(base.quads[a.face]) >> a.edge) & 1u) != 0;
+  const bool reversedA = ((quadEdgeFlags(base.quads[a.face]) >> a.edge) & 1u) != 0;
   const uint32_t ch = fine.channels;
   const uint32_t stride = fine.size / e;
   EdgeChain edge;
   edge.size = e;
   std::vector<float>& level0 = edge.levels.emplace_back(std::size_t(e + 1) * ch);
   for (uint32_t t = 0; t <= e; ++t) {
-    const auto [i, j] = edgeTexel(a.edge, reversedA, t * stride, fine.size);
+    const auto [i, j] = canonicalEdgeTexel(a.edge, reversedA, t * stride, fine.size);
     std::copy_n(fine.at(a.face, i, j), ch, &level0[std::size_t(t) * ch]);
   }
   const uint32_t levels = displacement_sampling::cubistTileLevelCount(e);
@@ -214,7 +208,7 @@ TileChains buildTileChains(const QuadMesh& base, const FaceTiles& fine, const st
     for (std::size_t e = 0; e < topology.edges.size(); ++e)
       for (const EdgeUse& use : topology.edges[e]) {
         if (level >= chains.faces[use.face].levels.size()) continue;
-        const bool reversed = ((flagsOf(base.quads[use.face]) >> use.edge) & 1u) != 0;
+        const bool reversed = ((quadEdgeFlags(base.quads[use.face]) >> use.edge) & 1u) != 0;
         writeEdgeRow(chains, edgeChains[e], use, reversed, level);
       }
   };

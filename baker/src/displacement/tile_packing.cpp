@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 
+#include "cubist/engine/acc_patches.h"
 #include "cubist/engine/displacement_sampling.h"
 #include "cubist/engine/error.h"
 
@@ -47,10 +48,6 @@ double coarseningError(const FaceTiles& fine, std::size_t f, uint32_t stride, co
   return std::sqrt(worst);
 }
 
-uint32_t flagsOf(const std::array<uint32_t, 4>& q) {  // = AccPatch::edgeFlags
-  return (q[0] > q[1] ? 1u : 0u) | (q[1] > q[2] ? 2u : 0u) | (q[3] > q[2] ? 4u : 0u) | (q[0] > q[3] ? 8u : 0u);
-}
-
 }  // namespace
 
 std::vector<uint32_t> chooseTileSizes(const FaceTiles& fine, const TileSizeOptions& options) {
@@ -72,7 +69,7 @@ std::vector<uint32_t> packTileGeometry(const QuadMesh& base, const std::vector<u
   const std::vector<std::array<uint32_t, 4>> edges = edgeSizes(base, sizes);
   std::vector<uint32_t> words(sizes.size());
   for (std::size_t f = 0; f < sizes.size(); ++f)
-    words[f] = ds::cubistPackTile(sizes[f], flagsOf(base.quads[f]), edges[f][0], edges[f][1], edges[f][2], edges[f][3]);
+    words[f] = ds::cubistPackTile(sizes[f], quadEdgeFlags(base.quads[f]), edges[f][0], edges[f][1], edges[f][2], edges[f][3]);
   return words;
 }
 

@@ -55,6 +55,11 @@ struct AccBuildOptions {
   bool gregoryEverywhere = false;
 };
 
+// A quad's edge flags (AccPatch::edgeFlags): bit k when edge k, read in increasing u (edges 0,
+// 2: corners 0->1, 3->2) or v (edges 1, 3: corners 1->2, 0->3), goes from the higher to the
+// lower vertex id. The patches, the tiles and the asset's checks all read edges by them.
+uint32_t quadEdgeFlags(const std::array<uint32_t, 4>& q);
+
 // Throws InputError when the mesh is not a closed, edge- and vertex-manifold quad mesh,
 // a quad repeats a vertex or names one out of range, or a vertex has valence below 3.
 AccPatches buildAccPatches(const QuadMesh& mesh, const AccBuildOptions& options = {});

@@ -124,6 +124,10 @@ std::vector<std::array<uint32_t, 4>> edgeSizes(const QuadMesh& base, const std::
 // [1 2 1] x [1 2 1] / 16 tent of the one above; every vertex's texel its level-0 value.
 TileChains buildTileChains(const QuadMesh& base, const FaceTiles& fine, const std::vector<uint32_t>& sizes);
 
+// Tile coordinates (i, j) of canonical texel t (0..r) of edge k of a tile of resolution r
+// (reversed: bit k of the quad's edge flags, the canonical direction against increasing u / v).
+std::pair<uint32_t, uint32_t> canonicalEdgeTexel(int k, bool reversed, uint32_t t, uint32_t r);
+
 // Averages every group of shared texels (below) and writes the average into all of them.
 void shareTexels(const QuadMesh& base, FaceTiles& tiles);
 
