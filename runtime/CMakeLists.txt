@@ -8,10 +8,12 @@ add_library(cubist_runtime STATIC
   src/context.cpp
   src/displacement_textures.cpp
   src/draw_mesh.cpp
+  src/frame_stats.cpp
   src/offscreen.cpp
   src/patch_mesh.cpp
   src/patch_renderer.cpp
   src/pipeline.cpp
+  src/pipeline_statistics.cpp
   src/png.cpp
   src/resources.cpp
   src/scene_renderer.cpp

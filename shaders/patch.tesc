@@ -1,6 +1,7 @@
 #version 450
 // ACC patch pipelines, control stage: passes the control points through (20 per patch; a
-// Regular patch's last four are zero, as the CPU evaluator loads them) and sets crack-free
+// Regular patch's last four are zero, as the CPU evaluator loads them), culls patches that
+// cannot be seen (level 0; cubistPatchCulled in patch_interface.h) and sets crack-free
 // levels: each outer level comes from its own edge's four boundary control points only, read
 // in the edge's canonical direction, and those points are the same floats in both faces of
 // the edge, so both faces compute the bit-identical level for it.
@@ -27,10 +28,28 @@ void main() {
 
   PatchRecord record = records[inPatch[0]];
   outRecord = uvec4(record.face, record.kindFlags, record.square, record.irregular);
-  uint kind = (record.kindFlags & 16u) != 0u ? kCubistPatchGregory : kCubistPatchRegular;
+  uint kind = (record.kindFlags & CUBIST_RECORD_GREGORY) != 0u ? kCubistPatchGregory : kCubistPatchRegular;
   uint edgeFlags = record.kindFlags & 15u;
   vec3 cp[20];
   for (int i = 0; i < 20; ++i) cp[i] = i < gl_PatchVerticesIn ? inPoint[i] : vec3(0.0);
+
+  if ((pc.list.w & CUBIST_PATCH_FLAG_CULL) != 0u) {
+    vec3 lo = cp[0];
+    vec3 hi = cp[0];
+    for (int i = 1; i < gl_PatchVerticesIn; ++i) {
+      lo = min(lo, cp[i]);
+      hi = max(hi, cp[i]);
+    }
+    if (cubistPatchCulled(pc, record, lo, hi)) {
+      gl_TessLevelOuter[0] = 0.0;
+      gl_TessLevelOuter[1] = 0.0;
+      gl_TessLevelOuter[2] = 0.0;
+      gl_TessLevelOuter[3] = 0.0;
+      gl_TessLevelInner[0] = 0.0;
+      gl_TessLevelInner[1] = 0.0;
+      return;
+    }
+  }
 
   // patch_eval edge k (0: v = 0, 1: u = 1, 2: v = 1, 3: u = 0) is Vulkan outer level
   // (k + 1) % 4 (outer 0: u = 0, 1: v = 0, 2: u = 1, 3: v = 1).

@@ -300,6 +300,29 @@ void decodeMorphWeights(const Payload& payload, Asset& asset) {
     payload.fail("has trailing bytes", std::to_string(total - offset) + " after the last target");
 }
 
+// ---- PBND: per base quad 14 x float32: displacement box min, max, bare cone, displaced cone ----
+bool hasPatchBounds(const Asset& asset) { return !asset.patchBounds.empty(); }
+void encodePatchBounds(const Asset& asset, std::vector<uint8_t>& out) {
+  for (const AssetPatchBounds& b : asset.patchBounds) {
+    for (int k = 0; k < 3; ++k) appendF32(out, b.displacementMin[k]);
+    for (int k = 0; k < 3; ++k) appendF32(out, b.displacementMax[k]);
+    for (int k = 0; k < 4; ++k) appendF32(out, b.bareCone[k]);
+    for (int k = 0; k < 4; ++k) appendF32(out, b.displacedCone[k]);
+  }
+}
+void decodePatchBounds(const Payload& payload, Asset& asset) {
+  const std::size_t count = payload.count(56, "patch bound (14 x float32)");
+  asset.patchBounds.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const uint8_t* p = payload.at(56 * i, 56);
+    AssetPatchBounds& b = asset.patchBounds[i];
+    for (int k = 0; k < 3; ++k) b.displacementMin[k] = loadF32(p + 4 * k);
+    for (int k = 0; k < 3; ++k) b.displacementMax[k] = loadF32(p + 12 + 4 * k);
+    for (int k = 0; k < 4; ++k) b.bareCone[k] = loadF32(p + 24 + 4 * k);
+    for (int k = 0; k < 4; ++k) b.displacedCone[k] = loadF32(p + 40 + 4 * k);
+  }
+}
+
 struct ChunkSchema {
   ChunkTag tag;
   const char* contents;  // for messages
@@ -328,6 +351,7 @@ constexpr ChunkSchema kSchema[] = {
      hasMorphTargets, nullptr},
     {chunkTag("MWGT"), "per-texel morph weights", false, encodeMorphWeights, decodeMorphWeights,
      hasMorphWeights, nullptr},
+    {chunkTag("PBND"), "patch bounds", false, encodePatchBounds, decodePatchBounds, hasPatchBounds, nullptr},
 };
 
 std::string formatVec3(const glm::vec3& p) {
@@ -506,6 +530,31 @@ std::optional<Problem> morphTargetProblem(Asset& asset) {
 }
 
 // What must hold in every asset, whoever wrote it.
+// One bound per quad, finite, boxes ordered, cones with unit axes (or none); a damaged bound
+// would make the runtime skip a visible patch.
+std::optional<Problem> patchBoundsProblem(const Asset& asset) {
+  if (asset.patchBounds.size() != asset.base.quads.size())
+    return Problem{"patch bounds do not match the quads", std::to_string(asset.patchBounds.size()) + " bounds for " +
+                                                              std::to_string(asset.base.quads.size()) + " quads"};
+  for (std::size_t f = 0; f < asset.patchBounds.size(); ++f) {
+    const AssetPatchBounds& b = asset.patchBounds[f];
+    const std::string where = "patch bound " + std::to_string(f);
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(b.displacementMin[k]) || !std::isfinite(b.displacementMax[k]) ||
+          !(b.displacementMin[k] <= b.displacementMax[k]))
+        return Problem{where + " has an invalid displacement box",
+                       formatVec3(b.displacementMin) + " to " + formatVec3(b.displacementMax)};
+    for (const glm::vec4& cone : {b.bareCone, b.displacedCone}) {
+      const float axis = std::sqrt(cone.x * cone.x + cone.y * cone.y + cone.z * cone.z);
+      if (!std::isfinite(axis) || !std::isfinite(cone.w) || !(cone.w >= 0.0f) ||
+          (cone.w < 1.0f && std::fabs(axis - 1.0f) > 1e-4f))
+        return Problem{where + " has an invalid normal cone",
+                       "axis " + formatVec3(glm::vec3(cone)) + ", sine " + std::to_string(cone.w)};
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<Problem> findInconsistency(Asset& asset) {
   const AssetBaseMesh& base = asset.base;
   for (std::size_t i = 0; i < base.positions.size(); ++i) {
@@ -533,6 +582,9 @@ std::optional<Problem> findInconsistency(Asset& asset) {
   }
   if (!asset.morphTargets.empty()) {
     if (std::optional<Problem> problem = morphTargetProblem(asset)) return problem;
+  }
+  if (!asset.patchBounds.empty()) {
+    if (std::optional<Problem> problem = patchBoundsProblem(asset)) return problem;
   }
   return metadataProblem(asset.metadataJson);
 }

@@ -198,6 +198,7 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
   vk::FrameView view{extent, options.azimuthDegrees, options.elevationDegrees,
                      framingDistance(framing.radius, aspect), false, ColorMode::Shaded, false, TessOptions{}};
   view.tess.vertexBudget = options.vertexBudget;
+  view.tess.cull = false;  // every variant draws every patch, so that they draw the same triangles
   const uint32_t faces = static_cast<uint32_t>(patches.acc.patches.size());
   VkPhysicalDeviceProperties props;
   vkGetPhysicalDeviceProperties(device.physical(), &props);

@@ -200,13 +200,15 @@ Device::Device(const PhysicalDeviceInfo& physical, const std::vector<const char*
   queueInfo.pQueuePriorities = &priority;
 
   // The base-mesh passes need no optional feature; the patch pipelines want tessellation,
-  // fillModeNonSolid (their wireframe) and vertexPipelineStoresAndAtomics (the evaluation
-  // stage's capture buffer in the tests). Each is enabled where the device has it.
+  // fillModeNonSolid (their wireframe), vertexPipelineStoresAndAtomics (the evaluation
+  // stage's capture buffer in the tests) and pipelineStatisticsQuery (what a frame drew, for
+  // the statistics). Each is enabled where the device has it.
   VkPhysicalDeviceFeatures available{};
   vkGetPhysicalDeviceFeatures(physical_, &available);
   features_.tessellationShader = available.tessellationShader;
   features_.fillModeNonSolid = available.fillModeNonSolid;
   features_.vertexPipelineStoresAndAtomics = available.vertexPipelineStoresAndAtomics;
+  features_.pipelineStatisticsQuery = available.pipelineStatisticsQuery;
   VkPhysicalDeviceProperties properties;
   vkGetPhysicalDeviceProperties(physical_, &properties);
   limits_ = properties.limits;

@@ -30,6 +30,7 @@ struct Arguments {
   std::vector<std::string> morph;
   bool bench = false;
   bool memory = false;
+  bool stats = false;
   std::vector<uint32_t> benchLevels = {4, 8, 16, 32};
   uint32_t benchFrames = 15;
   cubist::runtime::RenderOptions render;
@@ -58,10 +59,12 @@ void defineOptions(CLI::App& app, Arguments& a) {
   app.add_flag("--base", a.render.base, "draw the flat base quads instead of the tessellated ACC surface");
   app.add_option("--tess", a.tess, "uniform tessellation level 1..64 (default: from each edge's length on screen)")
       ->check(CLI::Range(1.0f, 64.0f));
-  app.add_option("--tess-pixels", a.render.tess.pixelsPerSegment,
-                 "target segment length on screen in pixels, without --tess")
+  app.add_option("--pixels-per-edge", a.render.tess.pixelsPerSegment,
+                 "target length on screen of a tessellated triangle's edge in pixels, without --tess")
       ->check(CLI::Range(1.0f, 1000.0f))
       ->capture_default_str();
+  app.add_flag("!--no-cull", a.render.tess.cull,
+               "tessellate every patch, also those outside the view or facing wholly away");
   app.add_option("--displacement-scale", a.render.displacementScale,
                  "scale of the asset's displacement on the ACC surface (0: the bare ACC surface)")
       ->capture_default_str();
@@ -89,6 +92,9 @@ void defineOptions(CLI::App& app, Arguments& a) {
   app.add_option("--bench-frames", a.benchFrames, "timed frames per variant and level for --bench")
       ->check(CLI::Range(1u, 1000u))
       ->capture_default_str();
+  app.add_flag("--stats", a.stats,
+               "with --headless: print what the frame drew as JSON (patches, culled, the device's counts of "
+               "evaluated vertices and triangles, device bytes)");
   app.add_flag("--memory", a.memory,
                "print the bytes the ACC surface puts on the device (control points, patch records, tiles, texels) "
                "as JSON, then exit; needs no GPU");
@@ -111,6 +117,7 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
   if (a.asset.empty()) throw cubist::InputError("no asset given; usage: cubist-view ASSET [--headless -o out.png]");
   if (a.headless && a.output.empty()) throw cubist::InputError("--headless needs -o out.png");
   if (!a.headless && !a.output.empty()) throw cubist::InputError("-o is for --headless rendering");
+  if (a.stats && !a.headless) throw cubist::InputError("--stats is for --headless rendering (the window shows them)");
   using cubist::runtime::ColorMode;
   a.render.color = a.color == "patches"     ? ColorMode::Patches
                    : a.color == "irregular" ? ColorMode::Irregular
@@ -166,9 +173,11 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
     bench.timedFrames = a.benchFrames;
     cubist::runtime::runBenchmark(asset, bench, a.gpu, std::cout);
   } else if (a.headless) {
-    cubist::runtime::RgbaImage image = cubist::runtime::renderOffscreen(asset, a.render, a.gpu);
+    cubist::runtime::FrameStats stats;
+    cubist::runtime::RgbaImage image = cubist::runtime::renderOffscreen(asset, a.render, a.gpu, &stats);
     cubist::runtime::writePng(a.output, image);
     std::cout << a.output << '\n';
+    if (a.stats) stats.writeJson(std::cout);
   } else {
     cubist::runtime::runWindow(asset, a.render, a.gpu, a.frames);
   }

@@ -2,6 +2,8 @@
 // memory, and hand back the pixels.
 #include "offscreen.h"
 
+#include "pipeline_statistics.h"
+
 #include <cstring>
 
 #include "camera.h"
@@ -111,7 +113,7 @@ vk::FrameView frameView(const RenderOptions& options, const DrawMesh& mesh, cons
 
 }  // namespace
 
-RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu) {
+RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu, FrameStats* stats) {
   // Reject a bad asset before touching Vulkan.
   DrawMesh mesh = buildDrawMesh(asset);
   std::optional<PatchMesh> patches;
@@ -123,9 +125,17 @@ RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, cons
   vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, target.pass(),
                              options.tess.spacing, morph.targets);
   const vk::FrameView view = frameView(options, mesh, morph.weights);
+  const vk::PipelineStatistics counter(device);
+  vk::PatchDrawStats drawn;
   device.submitAndWait([&](VkCommandBuffer cmd) {
-    target.record(cmd, [&](VkCommandBuffer c) { renderer.record(c, view); }, true);
+    counter.reset(cmd);
+    target.record(cmd, [&](VkCommandBuffer c) {
+      counter.begin(c);
+      drawn = renderer.record(c, view);
+      counter.end(c);
+    }, true);
   });
+  if (stats) *stats = vk::frameStats(renderer, drawn, counter.results());
   return target.pixels();
 }
 

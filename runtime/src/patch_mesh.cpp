@@ -11,8 +11,6 @@
 namespace cubist::runtime {
 namespace {
 
-constexpr uint32_t kGregoryBit = 16u;
-
 QuadMesh quadMeshOf(const AssetBaseMesh& base) {
   if (base.quads.empty()) throw InputError("asset has no base quads; nothing to draw");
   if (base.quadSquare.size() != base.quads.size())
@@ -30,8 +28,8 @@ QuadMesh quadMeshOf(const AssetBaseMesh& base) {
   return mesh;
 }
 
-void appendList(const AccPatches& acc, const AssetBaseMesh& base, AccPatchKind kind,
-                PatchList& list, std::vector<glm::vec3>& points, std::vector<gpu::PatchRecord>& records) {
+void appendList(const AccPatches& acc, const AssetBaseMesh& base, const std::vector<AssetPatchBounds>& bounds,
+                AccPatchKind kind, PatchList& list, std::vector<glm::vec3>& points, std::vector<gpu::PatchRecord>& records) {
   list.firstRecord = static_cast<uint32_t>(records.size());
   list.firstPoint = static_cast<uint32_t>(points.size());
   list.pointsPerPatch = kind == AccPatchKind::Regular ? kAccRegularPointCount : kAccGregoryPointCount;
@@ -45,9 +43,19 @@ void appendList(const AccPatches& acc, const AssetBaseMesh& base, AccPatchKind k
     for (uint32_t v : base.quads[face]) irregular += acc.valences[v] != 4 ? 1u : 0u;
     gpu::PatchRecord record{};
     record.face = face;
-    record.kindFlags = patch.edgeFlags | (kind == AccPatchKind::Gregory ? kGregoryBit : 0u);
+    record.kindFlags = patch.edgeFlags | (kind == AccPatchKind::Gregory ? CUBIST_RECORD_GREGORY : 0u);
     record.square = base.quadSquare[face];
     record.irregular = irregular;
+    if (!bounds.empty()) {
+      const AssetPatchBounds& b = bounds[face];
+      record.kindFlags |= CUBIST_RECORD_BOUNDS;
+      record.displacementMin = glm::vec4(b.displacementMin, 0.0f);
+      record.displacementMax = glm::vec4(b.displacementMax, 0.0f);
+      record.bareCone = b.bareCone;
+      record.displacedCone = b.displacedCone;
+    } else {
+      record.bareCone = record.displacedCone = glm::vec4(0.0f, 0.0f, 1.0f, 2.0f);
+    }
     records.push_back(record);
     ++list.count;
   }
@@ -58,8 +66,9 @@ void appendList(const AccPatches& acc, const AssetBaseMesh& base, AccPatchKind k
 PatchMesh buildPatchMesh(const Asset& asset) {
   PatchMesh mesh;
   mesh.acc = buildAccPatches(quadMeshOf(asset.base));
-  appendList(mesh.acc, asset.base, AccPatchKind::Regular, mesh.regular, mesh.points, mesh.records);
-  appendList(mesh.acc, asset.base, AccPatchKind::Gregory, mesh.gregory, mesh.points, mesh.records);
+  appendList(mesh.acc, asset.base, asset.patchBounds, AccPatchKind::Regular, mesh.regular, mesh.points, mesh.records);
+  appendList(mesh.acc, asset.base, asset.patchBounds, AccPatchKind::Gregory, mesh.gregory, mesh.points, mesh.records);
+  mesh.hasBounds = !asset.patchBounds.empty();
 
   for (uint32_t valence : mesh.acc.valences) {
     if (valence == 0) continue;
@@ -125,32 +134,58 @@ std::array<float, 4> edgeLevels(const PatchMesh& mesh, uint32_t recordIndex, con
   return levels;
 }
 
-std::vector<DrawRange> planDraws(std::span<const uint32_t> vertexCounts, uint32_t budget) {
+bool patchCulled(const PatchMesh& mesh, uint32_t recordIndex, const gpu::PatchConstants& constants) {
+  if ((constants.list.w & CUBIST_PATCH_FLAG_CULL) == 0u) return false;
+  const gpu::PatchRecord& record = mesh.records[recordIndex];
+  const AccPatch& patch = mesh.acc.patches[record.face];
+  const float* p = mesh.acc.controlPoints.data() + patch.firstFloat;
+  glm::vec3 lo(p[0], p[1], p[2]), hi = lo;
+  for (uint32_t i = 1; i < patch.pointCount; ++i) {
+    const glm::vec3 q(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+    lo = glm::min(lo, q);
+    hi = glm::max(hi, q);
+  }
+  return gpu::cubistPatchCulled(constants, record, lo, hi);
+}
+
+std::vector<DrawRange> planDraws(std::span<const uint32_t> vertexCounts, uint32_t budget,
+                                 std::span<const uint32_t> unculledCounts) {
+  CUBIST_ASSERT(unculledCounts.empty() || unculledCounts.size() == vertexCounts.size(), "one unculled count a patch");
   std::vector<DrawRange> ranges;
   DrawRange current;
+  uint64_t unculled = 0;
   for (uint32_t i = 0; i < vertexCounts.size(); ++i) {
-    if (current.count > 0 && current.estimatedVertices + vertexCounts[i] > budget) {
+    const uint32_t ifDrawn = unculledCounts.empty() ? vertexCounts[i] : unculledCounts[i];
+    if (current.count > 0 &&
+        (current.estimatedVertices + vertexCounts[i] > budget || unculled + ifDrawn > kDrawVertexLimit)) {
       ranges.push_back(current);
       current = DrawRange{i, 0, 0};
+      unculled = 0;
     }
     ++current.count;
     current.estimatedVertices += vertexCounts[i];
+    unculled += ifDrawn;
   }
   if (current.count > 0) ranges.push_back(current);
   return ranges;
 }
 
-std::vector<DrawRange> planListDraws(const PatchMesh& mesh, const PatchList& list,
-                                     const gpu::PatchConstants& constants, TessSpacing spacing, uint32_t budget) {
-  std::vector<uint32_t> counts(list.count);
-  if (constants.tess.x > 0.0f) {
-    float level = constants.tess.x;
-    std::fill(counts.begin(), counts.end(), estimatedVertices({level, level, level, level}, spacing));
-  } else {
-    for (uint32_t i = 0; i < list.count; ++i)
-      counts[i] = estimatedVertices(edgeLevels(mesh, list.firstRecord + i, constants), spacing);
+ListPlan planListDraws(const PatchMesh& mesh, const PatchList& list, const gpu::PatchConstants& constants,
+                       TessSpacing spacing, uint32_t budget) {
+  ListPlan plan;
+  std::vector<uint32_t> counts(list.count), unculled(list.count);
+  for (uint32_t i = 0; i < list.count; ++i) {
+    const uint32_t record = list.firstRecord + i;
+    unculled[i] = constants.tess.x > 0.0f ? estimatedVertices({constants.tess.x, constants.tess.x, constants.tess.x,
+                                                               constants.tess.x},
+                                                              spacing)
+                                          : estimatedVertices(edgeLevels(mesh, record, constants), spacing);
+    const bool culled = patchCulled(mesh, record, constants);
+    counts[i] = culled ? 0u : unculled[i];
+    plan.culled += culled ? 1u : 0u;
   }
-  return planDraws(counts, budget);
+  plan.ranges = planDraws(counts, budget, unculled);
+  return plan;
 }
 
 }  // namespace cubist::runtime

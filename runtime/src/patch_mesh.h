@@ -4,7 +4,8 @@
 //
 // Layout: two patch lists, Regular faces (16 control points each) then Gregory faces (20),
 // each list's control points unshared and sequential in one storage buffer of packed floats, and one
-// PatchRecord per drawn patch (face, edge flags, kind, polycube square, irregular corners).
+// PatchRecord per drawn patch (face, edge flags, kind, polycube square, irregular corners,
+// and the asset's bounds for culling).
 // The vertex stage pulls point gl_VertexIndex of its list and derives the record index as
 // gl_VertexIndex / points-per-patch.
 //
@@ -49,6 +50,7 @@ struct PatchMesh {
   glm::vec3 center{0.0f};                  // bounding sphere of the control points
   float radius = 1.0f;
   float diagonal = 1.0f;  // of the base vertices' bounding box
+  bool hasBounds = false;  // the asset has patch bounds (culling possible)
 };
 
 // Throws InputError (naming the face or vertex) when the base mesh is not a closed manifold
@@ -66,6 +68,15 @@ uint32_t estimatedVertices(const std::array<float, 4>& edgeLevels, TessSpacing s
 // order), for the CPU's batching.
 std::array<float, 4> edgeLevels(const PatchMesh& mesh, uint32_t record, const gpu::PatchConstants& constants);
 
+// Whether the control stage culls record `record` under these constants (the same
+// cubistPatchCulled on the same floats; the GPU may differ on a patch at a boundary).
+bool patchCulled(const PatchMesh& mesh, uint32_t record, const gpu::PatchConstants& constants);
+
+// Lavapipe garbles a draw whose 1024-control-point chunk emits more than 65536 evaluated
+// vertices. A draw range is kept under this many vertices counting its culled patches as
+// drawn, so that a patch the GPU keeps where the CPU culled it cannot push a draw over.
+inline constexpr uint64_t kDrawVertexLimit = 60000;
+
 struct DrawRange {
   uint32_t first = 0;  // patch index within its list
   uint32_t count = 0;
@@ -73,11 +84,19 @@ struct DrawRange {
 };
 
 // Consecutive ranges covering all `vertexCounts.size()` patches, each as long as possible
-// with its summed vertex counts within `budget` (and never empty).
-std::vector<DrawRange> planDraws(std::span<const uint32_t> vertexCounts, uint32_t budget);
+// with its summed vertex counts within `budget` (and never empty), and, where the patches'
+// counts without culling are given, those within kDrawVertexLimit.
+std::vector<DrawRange> planDraws(std::span<const uint32_t> vertexCounts, uint32_t budget,
+                                 std::span<const uint32_t> unculledCounts = {});
 
-// planDraws for one list under the given constants (uniform or screen-space levels).
-std::vector<DrawRange> planListDraws(const PatchMesh& mesh, const PatchList& list,
-                                     const gpu::PatchConstants& constants, TessSpacing spacing, uint32_t budget);
+struct ListPlan {
+  std::vector<DrawRange> ranges;
+  uint32_t culled = 0;  // patches the CPU expects the control stage to cull
+};
+
+// planDraws for one list under the given constants (uniform or screen-space levels, culling
+// when the constants ask for it).
+ListPlan planListDraws(const PatchMesh& mesh, const PatchList& list, const gpu::PatchConstants& constants,
+                       TessSpacing spacing, uint32_t budget);
 
 }  // namespace cubist::runtime

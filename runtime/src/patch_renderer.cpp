@@ -191,16 +191,25 @@ PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConsta
   PatchDrawStats stats;
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 0, nullptr);
   const runtime::PatchList* lists[2] = {&mesh_->regular, &mesh_->gregory};
-  std::vector<runtime::DrawRange> ranges[2];
-  for (int list = 0; list < 2; ++list)
-    if (lists[list]->count > 0)
-      ranges[list] = runtime::planListDraws(*mesh_, *lists[list], constants, spacing_, vertexBudget);
-
   uint32_t flags = constants.list.w & ~(CUBIST_PATCH_FLAG_NORMAL_MODE | CUBIST_PATCH_FLAG_MORPH_WEIGHTS);
   if (!textures_.present) flags &= ~CUBIST_PATCH_FLAG_DISPLACEMENT;
   if (textures_.mode == DisplacementMode::Normal) flags |= CUBIST_PATCH_FLAG_NORMAL_MODE;
   if (textures_.hasMorphWeights) flags |= CUBIST_PATCH_FLAG_MORPH_WEIGHTS;
+  // The bounds are of the ACC surface and the asset's own displacement: not of the bilinear
+  // baseline, nor of a blend with morph targets.
+  if (variant_ == PatchVariant::Bilinear || constants.morphWeights != glm::vec4(0.0f) || !mesh_->hasBounds)
+    flags &= ~CUBIST_PATCH_FLAG_CULL;
   const bool displaced = (flags & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
+  gpu::PatchConstants planned = constants;
+  planned.list.w = flags;
+  std::vector<runtime::DrawRange> ranges[2];
+  for (int list = 0; list < 2; ++list)
+    if (lists[list]->count > 0) {
+      runtime::ListPlan plan = runtime::planListDraws(*mesh_, *lists[list], planned, spacing_, vertexBudget);
+      ranges[list] = std::move(plan.ranges);
+      stats.patches += lists[list]->count;
+      stats.patchesCulled += plan.culled;
+    }
   const int passes = wireframe && lineMode_ ? 2 : 1;
   for (int line = 0; line < passes; ++line) {
     for (int list = 0; list < 2; ++list) {

@@ -23,6 +23,8 @@ struct PatchDrawStats {
   uint32_t drawCalls = 0;
   uint32_t maxVerticesPerDraw = 0;  // estimated
   uint64_t estimatedVertices = 0;
+  uint32_t patches = 0;        // in the lists (per pass)
+  uint32_t patchesCulled = 0;  // of them, culled as the CPU repeats the control stage's test
 };
 
 class PatchRenderer {

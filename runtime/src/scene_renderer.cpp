@@ -100,7 +100,8 @@ gpu::PatchConstants patchConstants(const runtime::DrawMesh& framing, const Frame
   pc.tess = glm::vec4(view.tess.uniformLevel.value_or(0.0f), view.tess.pixelsPerSegment,
                       static_cast<float>(view.extent.width), static_cast<float>(view.extent.height));
   pc.headlight = glm::vec4(headlightDirection(camera), view.displacementScale);
-  pc.list = glm::uvec4(0u, 0u, 0u, patchColorMode(view.color) | (view.displacement ? CUBIST_PATCH_FLAG_DISPLACEMENT : 0u));
+  pc.list = glm::uvec4(0u, 0u, 0u, patchColorMode(view.color) | (view.displacement ? CUBIST_PATCH_FLAG_DISPLACEMENT : 0u) |
+                                       (view.tess.cull ? CUBIST_PATCH_FLAG_CULL : 0u));
   pc.morphWeights = view.morphWeights;
   return pc;
 }
@@ -116,6 +117,30 @@ SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh
       pass_(pass),
       wire_(createGraphicsPipeline(device.get(), wireDesc(), layout_.get(), pass)) {
   if (patches) patches_.emplace(device, *patches, displacement, pass, spacing, PatchVariant::Acc, 0, morphs);
+  patchMesh_ = patches;
+}
+
+VkDeviceSize SceneRenderer::deviceBytes() const {
+  return patches_ ? patches_->deviceBytes() : surfaceVertices_.allocated;
+}
+
+runtime::FrameStats frameStats(const SceneRenderer& renderer, const PatchDrawStats& drawn,
+                               const std::optional<DrawnCounts>& counts) {
+  runtime::FrameStats stats;
+  if (const runtime::PatchMesh* mesh = renderer.patchMesh()) {
+    stats.regularPatches = mesh->regular.count;
+    stats.gregoryPatches = mesh->gregory.count;
+  }
+  stats.patchesCulled = drawn.patchesCulled;
+  stats.drawCalls = drawn.drawCalls;
+  stats.deviceBytes = renderer.deviceBytes();
+  if (counts) {
+    stats.deviceCounts = true;
+    stats.controlPatches = counts->controlPatches;
+    stats.evaluatedVertices = counts->evaluatedVertices;
+    stats.triangles = counts->triangles;
+  }
+  return stats;
 }
 
 gpu::DrawConstants baseConstants(const runtime::DrawMesh& framing, const FrameView& view) {

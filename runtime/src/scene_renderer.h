@@ -9,6 +9,7 @@
 #include "cubist/shaders/draw_interface.h"
 #include "draw_mesh.h"
 #include "patch_renderer.h"
+#include "pipeline_statistics.h"
 #include "pipeline.h"
 #include "resources.h"
 
@@ -42,6 +43,9 @@ public:
   const runtime::DrawMesh& mesh() const { return mesh_; }
   bool hasPatches() const { return patches_.has_value(); }
   bool hasDisplacement() const { return patches_ && patches_->hasDisplacement(); }
+  // Of the ACC surface's buffers, or with no patches of the base mesh's.
+  VkDeviceSize deviceBytes() const;
+  const runtime::PatchMesh* patchMesh() const { return patchMesh_; }
 
 private:
   runtime::DrawMesh mesh_;
@@ -53,8 +57,13 @@ private:
   // The base surface pass per colour mode (a specialization constant), built on first use.
   mutable std::map<uint32_t, UniquePipeline> surfaces_;
   UniquePipeline wire_;
+  const runtime::PatchMesh* patchMesh_ = nullptr;
   std::optional<PatchRenderer> patches_;
 };
+
+// A frame's statistics from what record() returned and the device's counts, if any.
+runtime::FrameStats frameStats(const SceneRenderer& renderer, const PatchDrawStats& drawn,
+                               const std::optional<DrawnCounts>& counts);
 
 // The camera, light, tessellation and colour of a frame as the patch pipelines take them
 // (the list fields are left for PatchRenderer::record).

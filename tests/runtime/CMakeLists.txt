@@ -39,6 +39,13 @@ cubist_add_gtest(runtime_patch_sample_test
   PROPERTIES ${render_props} FIXTURES_REQUIRED CubistSampleAsset)
 target_include_directories(runtime_patch_sample_test PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 
+# Culling: its geometry against brute force, and images with it on and off from many cameras.
+cubist_add_gtest(runtime_culling_test
+  SOURCES culling_test.cpp
+  LIBS cubist_runtime cubist_runtime_test_support
+  PROPERTIES ${render_props} FIXTURES_REQUIRED CubistSampleAsset)
+target_include_directories(runtime_culling_test PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+
 cubist_add_gtest(runtime_cli_test
   SOURCES viewer_cli_test.cpp
   LIBS cubist_runtime_test_support

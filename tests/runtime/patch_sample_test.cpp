@@ -38,6 +38,7 @@ protected:
     o.width = o.height = 400;
     o.tess.uniformLevel = level;
     o.tess.spacing = spacing;
+    o.tess.cull = false;  // the checks want both faces of every edge
     return o;
   }
   Asset asset_;
@@ -102,6 +103,44 @@ TEST_F(SamplePatches, SharedEdgesAreBitIdentical) {
               << " vertex pairs and " << report.cornerVertices << " corners compared, " << report.mismatches
               << " differ\n";
   }
+}
+
+// Screen-space levels from cameras all around, near and far (some patches small on screen,
+// some large, some partly out of view): every shared edge still bit-identical.
+TEST_F(SamplePatches, SharedEdgesAreBitIdenticalUnderAdaptiveLevelsFromManyCameras) {
+  for (float distance : {0.0f, 0.5f})
+    for (float azimuth : {0.0f, 100.0f, 220.0f})
+      for (float elevation : {-45.0f, 30.0f}) {
+        runtime::RenderOptions o = options(std::nullopt, runtime::TessSpacing::FractionalOdd);
+        o.tess.pixelsPerSegment = 5.0f;
+        o.azimuthDegrees = azimuth;
+        o.elevationDegrees = elevation;
+        if (distance > 0.0f) o.distance = distance * mesh_.radius * 3.0f;
+        SCOPED_TRACE("azimuth " + std::to_string(azimuth) + ", elevation " + std::to_string(elevation) +
+                     (distance > 0.0f ? ", close" : ", framed"));
+        WatertightReport report = checkWatertight(asset_, captureOnGpu(asset_, mesh_, o), 0u);
+        EXPECT_EQ(report.mismatches, 0u);
+        EXPECT_GT(report.sharedEdges, 0u);
+      }
+}
+
+// The control stage culls exactly the patches the CPU's copy of its test culls (the CPU plans
+// the draws and counts the statistics with it).
+TEST_F(SamplePatches, CullingOnTheGpuMatchesTheCpu) {
+  std::size_t culledSomewhere = 0;
+  for (float azimuth : {0.0f, 90.0f, 180.0f, 270.0f})
+    for (float distance : {0.0f, 0.5f}) {
+      runtime::RenderOptions o = options(std::nullopt, runtime::TessSpacing::FractionalOdd);
+      o.tess.cull = true;
+      o.azimuthDegrees = azimuth;
+      if (distance > 0.0f) o.distance = distance * mesh_.radius * 3.0f;
+      const runtime::TessCapture capture = captureOnGpu(asset_, mesh_, o);
+      std::set<uint32_t> drawn;
+      for (const gpu::CapturedVertex& v : capture.vertices) drawn.insert(v.face);
+      EXPECT_EQ(capture.stats.patches - capture.stats.patchesCulled, drawn.size()) << "azimuth " << azimuth;
+      culledSomewhere += capture.stats.patchesCulled;
+    }
+  EXPECT_GT(culledSomewhere, 0u);
 }
 
 // The shading normal of the displaced surface carries the displacement's detail: its image

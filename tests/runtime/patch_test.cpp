@@ -38,6 +38,7 @@ protected:
     o.width = o.height = 256;
     o.tess.uniformLevel = level;
     o.tess.spacing = spacing;
+    o.tess.cull = false;  // the checks want both faces of every edge
     o.tess.pixelsPerSegment = 6.0f;
     return o;
   }

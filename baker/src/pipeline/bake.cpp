@@ -8,8 +8,10 @@
 #include <glm/common.hpp>
 
 #include "cubist/baker/common/surface_query.h"
+#include "cubist/baker/displacement/patch_bounds.h"
 #include "cubist/baker/export/debug_output.h"
 #include "cubist/baker/pipeline/bake_inputs.h"
+#include "cubist/engine/acc_patches.h"
 #include "cubist/engine/error.h"
 
 namespace cubist {
@@ -177,6 +179,14 @@ Asset assetFromBaseMesh(const QuadMesh& base, const PolycubeSurface& surface) {
   return asset;
 }
 
+// The ACC patches the runtime builds from the asset: from its float positions.
+AccPatches assetPatches(const AssetBaseMesh& base) {
+  QuadMesh mesh;
+  for (const glm::vec3& p : base.positions) mesh.positions.emplace_back(p);
+  mesh.quads = base.quads;
+  return buildAccPatches(mesh);
+}
+
 void baseAndDisplacementStages(const BakeSettings& settings, BakeResult& result, StageTimer& timer) {
   const PolycubeMapResult& map = *result.map;
   const PolycubeSurface& surface = result.polycube.keptSurface();
@@ -198,6 +208,10 @@ void baseAndDisplacementStages(const BakeSettings& settings, BakeResult& result,
   options.keepDenseSurface = settings.extras.exportDense.has_value();
   result.displacement = runDisplacementStage(*result.asset, result.strokes.snapped().mesh, map.grid, map.map, options,
                                              &timer);
+  {
+    StageScope scope(&timer, "patch bounds");
+    result.asset->patchBounds = computePatchBounds(*result.asset, assetPatches(result.asset->base));
+  }
 }
 
 // Each morph target's own map on the same polycube and levels (carried to the kept

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "cubist/engine/displacement_sampling.h"
 
@@ -76,6 +77,18 @@ struct AssetMorphTarget {
   std::optional<AssetTileSet> weights;
 };
 
+// What the runtime needs to skip a face's patch that cannot be seen (chunk PBND, optional; see
+// patch_bounds.h for how it is computed). A cone is a unit axis and the sine of its half
+// angle; a sine of 1 or more means the normals span a half space or more (no cone).
+struct AssetPatchBounds {
+  // The box of the face's displacement vectors over every level of its tile (displacement
+  // scale 1; in normal mode a cube of the largest |h|); all 0 without displacement.
+  glm::vec3 displacementMin{0.0f};
+  glm::vec3 displacementMax{0.0f};
+  glm::vec4 bareCone{0.0f, 0.0f, 1.0f, 2.0f};       // of the ACC surface's triangles
+  glm::vec4 displacedCone{0.0f, 0.0f, 1.0f, 2.0f};  // of the displaced surface's (scale 1)
+};
+
 struct Asset {
   AssetBaseMesh base;
   // JSON text: inputs' content hashes, bake settings, metrics. Always a JSON object.
@@ -85,6 +98,8 @@ struct Asset {
   // Morph targets (chunk MTGT, and MWGT after it for per-texel weights; needs vector
   // displacement). Names are unique.
   std::vector<AssetMorphTarget> morphTargets;
+  // Per base quad, in the quads' order (chunk PBND); empty when the asset has none.
+  std::vector<AssetPatchBounds> patchBounds;
 };
 
 // Throws InputError naming `path` on any I/O failure. Atomic: either the whole file appears

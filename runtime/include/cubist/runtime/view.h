@@ -35,6 +35,9 @@ struct TessOptions {
   std::optional<float> uniformLevel;
   float pixelsPerSegment = 12.0f;
   TessSpacing spacing = TessSpacing::FractionalOdd;
+  // Give level 0 to patches outside the view or facing wholly away (by the asset's patch
+  // bounds; not while morph targets are blended, whose bounds the asset does not hold).
+  bool cull = true;
   // Evaluated vertices one draw call may emit (estimated from the levels); see the notes
   // in patch_mesh.h for why draws are split.
   uint32_t vertexBudget = 4096;
@@ -84,7 +87,30 @@ struct RgbaImage {
   std::vector<uint8_t> pixels;
 };
 
-RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu);
+// What a frame drew: the asset's patches, those culled, and what the device counted.
+struct FrameStats {
+  uint32_t regularPatches = 0;
+  uint32_t gregoryPatches = 0;
+  uint32_t patchesCulled = 0;  // as the CPU repeats the control stage's test
+  uint32_t drawCalls = 0;
+  // From the device's pipeline statistics (deviceCounts false where it has none): patches
+  // into the control stage, vertices the evaluation stage ran, triangles that reached
+  // clipping (the base mesh's triangles with --base).
+  bool deviceCounts = false;
+  uint64_t controlPatches = 0;
+  uint64_t evaluatedVertices = 0;
+  uint64_t triangles = 0;
+  uint64_t deviceBytes = 0;  // of the drawn surface's buffers
+  double frameSeconds = 0.0;  // the window: the mean of the last frames; headless: 0
+
+  uint32_t patchesDrawn() const { return regularPatches + gregoryPatches - patchesCulled; }
+  // One JSON object on one line.
+  void writeJson(std::ostream& out) const;
+};
+
+// `stats`, when given, receives what the frame drew.
+RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu,
+                          FrameStats* stats = nullptr);
 
 // Throws InputError naming `path` if it cannot be written.
 void writePng(const std::filesystem::path& path, const RgbaImage& image);

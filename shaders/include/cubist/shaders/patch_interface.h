@@ -12,18 +12,25 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 namespace cubist::gpu {
+using glm::abs;
 using glm::clamp;
+using glm::cross;
+using glm::dot;
 using glm::length;
 using glm::max;
+using glm::min;
 #define CUBIST_PI_FN inline
 #define CUBIST_PI_IN(T) const T&
+#define CUBIST_PI_OUT(T) T&
 #define CUBIST_PI_PRECISE
 #else
 #define CUBIST_PI_FN
 #define CUBIST_PI_IN(T) in T
+#define CUBIST_PI_OUT(T) out T
 #define CUBIST_PI_PRECISE precise
 #endif
 
@@ -60,15 +67,20 @@ using glm::max;
 #define CUBIST_PATCH_FLAG_DISPLACEMENT 256u
 #define CUBIST_PATCH_FLAG_NORMAL_MODE 512u
 #define CUBIST_PATCH_FLAG_MORPH_WEIGHTS 1024u
+// Culling on: a patch whose bounds lie wholly outside the view frustum, or whose triangles
+// all face away from the eye, gets level 0 (the tessellator discards it).
+#define CUBIST_PATCH_FLAG_CULL 2048u
 
 // The largest level the pipelines ask for (every Vulkan tessellator supports 64).
 #define CUBIST_MAX_TESS_LEVEL 64.0f
 // The least inner level of a patch with an outer level above 1. A quad whose inner level is
-// 1 while an outer one is not gets a "picture frame" anyway (the tessellator raises the inner
-// level to just above 1); with fractional-odd spacing that frame's inner ring then lies within
-// the fixed-point step of the boundary, i.e. exactly on u or v = 0 or 1, where it is neither
-// needed nor wanted. Just above 1 the ring moves off the boundary and nothing else changes.
-#define CUBIST_MIN_FRAMED_INNER_LEVEL (1.0f + 1.0f / 256.0f)
+// 1 while an outer one is not gets a "picture frame" anyway: the tessellator raises the inner
+// level to just above 1, which with fractional-odd spacing makes 3 segments, two of them
+// slivers within a fixed-point step of the boundary. Slivers that thin can round to the wrong
+// orientation on screen, so that a patch facing away shows a pixel on its silhouette (and
+// culling it changes the image). Level 3 gives the same 3 segments evenly spaced (with equal
+// spacing, used for tests and benchmarks, one segment more than the least).
+#define CUBIST_MIN_FRAMED_INNER_LEVEL 3.0f
 
 // Push constants of every patch pipeline: 128 bytes, the minimum every device offers.
 // std430, all members 16-byte aligned, so C++ and GLSL agree on the layout.
@@ -86,13 +98,20 @@ struct PatchConstants {
   vec4 morphWeights;
 };
 
-// One drawn patch (std430: 16 bytes).
+// One drawn patch (std430: 80 bytes): the face, and its bounds for culling (the asset's
+// AssetPatchBounds; bit 5 of kindFlags says whether the asset has them).
 struct PatchRecord {
   uint face;        // base face (index into the asset's quads and into AccPatches)
-  uint kindFlags;   // bits 0..3: ACC edgeFlags; bit 4: Gregory
+  uint kindFlags;   // bits 0..3: ACC edgeFlags; bit 4: Gregory; bit 5: bounds known
   uint square;      // the polycube square the face came from
   uint irregular;   // corners of the face whose valence is not 4 (0..4)
+  vec4 displacementMin;  // xyz: the displacement box at scale 1 (w unused)
+  vec4 displacementMax;
+  vec4 bareCone;       // xyz: unit axis, w: sine of the half angle (>= 1: none)
+  vec4 displacedCone;  // the same for the displaced surface at scale 1
 };
+#define CUBIST_RECORD_GREGORY 16u
+#define CUBIST_RECORD_BOUNDS 32u
 
 // One vertex captured from the evaluation stage (tests): std430, 48 bytes.
 struct CapturedVertex {
@@ -139,13 +158,87 @@ CUBIST_PI_FN float cubistEdgeLevel(CUBIST_PI_IN(mat4) viewProjection, CUBIST_PI_
   return clamp(pixels / max(tess.y, 1e-3f), 1.0f, CUBIST_MAX_TESS_LEVEL);
 }
 
+// ---- Culling (the control stage decides; the CPU repeats it for batching and statistics) ----
+
+// The eye: the point the projection sends to clip x = y = w = 0 (rows 0, 1 and 3 of the
+// matrix), by Cramer's rule. `valid` is false for a projection without one (orthographic).
+CUBIST_PI_FN vec3 cubistEyePosition(CUBIST_PI_IN(mat4) m, CUBIST_PI_OUT(bool) valid) {
+  vec3 r0 = vec3(m[0][0], m[1][0], m[2][0]);
+  vec3 r1 = vec3(m[0][1], m[1][1], m[2][1]);
+  vec3 r3 = vec3(m[0][3], m[1][3], m[2][3]);
+  vec3 c12 = cross(r1, r3);
+  float det = dot(r0, c12);
+  valid = abs(det) > 1e-20f;
+  if (!valid) return vec3(0.0f);
+  return -(m[3][0] * c12 + m[3][1] * cross(r3, r0) + m[3][3] * cross(r0, r1)) / det;
+}
+
+// Whether the box [lo, hi] lies wholly on the outer side of one clip plane (x = -w, x = w,
+// y = -w, y = w, z = 0, z = w): its corners' outcodes have a bit in common. Linear in homogeneous
+// coordinates, so it holds for corners behind the eye too.
+CUBIST_PI_FN bool cubistBoxOutsideFrustum(CUBIST_PI_IN(mat4) viewProjection, CUBIST_PI_IN(vec3) lo,
+                                          CUBIST_PI_IN(vec3) hi) {
+  uint outside = 63u;
+  for (int k = 0; k < 8; ++k) {
+    vec3 p = vec3((k & 1) != 0 ? hi.x : lo.x, (k & 2) != 0 ? hi.y : lo.y, (k & 4) != 0 ? hi.z : lo.z);
+    vec4 c = viewProjection * vec4(p, 1.0f);
+    uint code = 0u;
+    if (c.x < -c.w) code |= 1u;
+    if (c.x > c.w) code |= 2u;
+    if (c.y < -c.w) code |= 4u;
+    if (c.y > c.w) code |= 8u;
+    if (c.z < 0.0f) code |= 16u;
+    if (c.z > c.w) code |= 32u;
+    outside &= code;
+  }
+  return outside != 0u;
+}
+
+// Whether every triangle with a normal in `cone` (axis, sine of the half angle) and its
+// points in the box [lo, hi] faces away from `eye`: (x - eye) . n > 0 for every such point x
+// and normal n, that is (x - eye) . axis > sin |x - eye|. The left side minus the right is
+// concave in x, so its least value over the box is at a corner: the eight corners decide.
+CUBIST_PI_FN bool cubistFacesAway(CUBIST_PI_IN(vec3) eye, CUBIST_PI_IN(vec3) lo, CUBIST_PI_IN(vec3) hi,
+                                  CUBIST_PI_IN(vec4) cone) {
+  if (cone.w >= 1.0f) return false;
+  vec3 axis = vec3(cone.x, cone.y, cone.z);
+  for (int k = 0; k < 8; ++k) {
+    vec3 d = vec3((k & 1) != 0 ? hi.x : lo.x, (k & 2) != 0 ? hi.y : lo.y, (k & 4) != 0 ? hi.z : lo.z) - eye;
+    if (!(dot(d, axis) > cone.w * length(d))) return false;
+  }
+  return true;
+}
+
+// The control stage's decision for one patch: its control points' box (the patch lies in
+// their convex hull, Regular and Gregory alike) widened by the displacement's box at scale S,
+// against the frustum; and the cone that matches what is drawn (the bare surface without
+// displacement or at S = 0, the displaced one at S = 1, none otherwise) against the eye.
+CUBIST_PI_FN bool cubistPatchCulled(CUBIST_PI_IN(PatchConstants) pc, CUBIST_PI_IN(PatchRecord) record,
+                                    CUBIST_PI_IN(vec3) pointsLo, CUBIST_PI_IN(vec3) pointsHi) {
+  if ((pc.list.w & CUBIST_PATCH_FLAG_CULL) == 0u || (record.kindFlags & CUBIST_RECORD_BOUNDS) == 0u) return false;
+  bool displaced = (pc.list.w & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0u && pc.headlight.w != 0.0f;
+  float scale = displaced ? pc.headlight.w : 0.0f;
+  vec3 a = scale * vec3(record.displacementMin.x, record.displacementMin.y, record.displacementMin.z);
+  vec3 b = scale * vec3(record.displacementMax.x, record.displacementMax.y, record.displacementMax.z);
+  vec3 lo = pointsLo + min(a, b);
+  vec3 hi = pointsHi + max(a, b);
+  if (cubistBoxOutsideFrustum(pc.viewProjection, lo, hi)) return true;
+  bool valid;
+  vec3 eye = cubistEyePosition(pc.viewProjection, valid);
+  if (!valid) return false;
+  if (!displaced) return cubistFacesAway(eye, lo, hi, record.bareCone);
+  if (scale == 1.0f) return cubistFacesAway(eye, lo, hi, record.displacedCone);
+  return false;
+}
+
 #ifdef __cplusplus
 static_assert(sizeof(PatchConstants) == 128, "push-constant layout must match std430");
-static_assert(sizeof(PatchRecord) == 16, "PatchRecord mirrors a 16-byte std430 struct");
+static_assert(sizeof(PatchRecord) == 80, "PatchRecord mirrors an 80-byte std430 struct");
 static_assert(sizeof(CapturedVertex) == 48, "CapturedVertex mirrors a 48-byte std430 struct");
 }  // namespace cubist::gpu
 #undef CUBIST_PI_FN
 #undef CUBIST_PI_IN
+#undef CUBIST_PI_OUT
 #undef CUBIST_PI_PRECISE
 #endif
 

@@ -1,0 +1,17 @@
+#include <ostream>
+
+#include "cubist/runtime/view.h"
+
+namespace cubist::runtime {
+
+void FrameStats::writeJson(std::ostream& out) const {
+  out << "{\"regular_patches\": " << regularPatches << ", \"gregory_patches\": " << gregoryPatches
+      << ", \"patches_culled\": " << patchesCulled << ", \"patches_drawn\": " << patchesDrawn()
+      << ", \"draw_calls\": " << drawCalls << ", \"device_counts\": " << (deviceCounts ? "true" : "false");
+  if (deviceCounts)
+    out << ", \"control_patches\": " << controlPatches << ", \"evaluated_vertices\": " << evaluatedVertices
+        << ", \"triangles\": " << triangles;
+  out << ", \"device_bytes\": " << deviceBytes << ", \"frame_seconds\": " << frameSeconds << "}\n";
+}
+
+}  // namespace cubist::runtime
