@@ -1,14 +1,20 @@
 // cubist-mesh-reference: what a game would ship instead of a Cubist asset. M, loaded and cleaned
 // as cubist-bake loads it, simplified by meshoptimizer to a fixed series of triangle counts; each
 // level's size as an indexed triangle mesh and its two-sided distance to M, measured as the bake
-// measures its own surfaces (common/surface_distance.h). One JSON object on stdout.
+// measures its own surfaces (common/surface_distance.h). One JSON object on stdout. With
+// --write-levels DIR, M and every level also go to DIR as binary PLY, with DIR/levels.json
+// listing them, for cubist-view --bench-scene to draw beside the asset.
 #include <meshoptimizer.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -17,6 +23,7 @@
 #include "cubist/baker/common/surface_distance.h"
 #include "cubist/baker/common/surface_query.h"
 #include "cubist/baker/pipeline/bake_inputs.h"
+#include "cubist/engine/error.h"
 
 namespace {
 
@@ -54,29 +61,116 @@ cubist::TriangleMesh simplified(const cubist::TriangleMesh& mesh, const std::vec
   return out;
 }
 
-nlohmann::ordered_json measureLevels(const cubist::TriangleMesh& mesh) {
+struct MeasuredLevel {
+  double ratio = 1.0;
+  cubist::TriangleMesh mesh;
+  cubist::SurfaceDistance distance;
+};
+
+// The levels in kRatios order, stopping where nothing is left.
+std::vector<MeasuredLevel> measureLevels(const cubist::TriangleMesh& mesh) {
   std::vector<float> positions;
   for (const glm::dvec3& p : mesh.positions)
     for (int k = 0; k < 3; ++k) positions.push_back(float(p[k]));
   std::vector<unsigned> indices;
   for (const auto& t : mesh.triangles) indices.insert(indices.end(), t.begin(), t.end());
   const cubist::SurfaceQuery meshQuery(mesh);
-  nlohmann::ordered_json levels = nlohmann::ordered_json::array();
+  std::vector<MeasuredLevel> levels;
   for (const double ratio : kRatios) {
-    const cubist::TriangleMesh level = simplified(mesh, positions, indices, ratio);
+    cubist::TriangleMesh level = simplified(mesh, positions, indices, ratio);
     if (level.triangles.empty()) break;  // nothing left to measure (a mesh of a few triangles)
     const cubist::SurfaceDistance d =
         cubist::measureSurfaceDistance(mesh, meshQuery, level, cubist::DistanceStatistics::largestAndRms);
-    levels.push_back({{"ratio", ratio},
-                      {"triangles", level.triangles.size()},
-                      {"vertices", level.positions.size()},
-                      {"bytes", meshBytes(level.positions.size(), level.triangles.size())},
-                      {"hausdorff", d.hausdorff},
-                      {"mesh_to_reference", d.meshToSurface},
-                      {"reference_to_mesh", d.surfaceToMesh},
-                      {"rms", d.rms}});
+    levels.push_back({ratio, std::move(level), d});
   }
   return levels;
+}
+
+nlohmann::ordered_json levelsJson(const std::vector<MeasuredLevel>& levels) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const MeasuredLevel& level : levels) {
+    const cubist::SurfaceDistance& d = level.distance;
+    out.push_back({{"ratio", level.ratio},
+                   {"triangles", level.mesh.triangles.size()},
+                   {"vertices", level.mesh.positions.size()},
+                   {"bytes", meshBytes(level.mesh.positions.size(), level.mesh.triangles.size())},
+                   {"hausdorff", d.hausdorff},
+                   {"mesh_to_reference", d.meshToSurface},
+                   {"reference_to_mesh", d.surfaceToMesh},
+                   {"rms", d.rms}});
+  }
+  return out;
+}
+
+void putU32(std::string& out, uint32_t v) {
+  for (int b = 0; b < 4; ++b) out.push_back(static_cast<char>((v >> (8 * b)) & 0xffu));
+}
+
+// Binary little-endian PLY in the one layout cubist-view's reader takes (runtime/src/
+// reference_mesh.h): float x, y, z per vertex; a uchar-counted list of uint indices per face.
+// Bytes are laid out one by one, so the file is the same on any host.
+void writePly(const std::filesystem::path& path, const cubist::TriangleMesh& mesh) {
+  std::string bytes = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(mesh.positions.size()) +
+                      "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                      std::to_string(mesh.triangles.size()) +
+                      "\nproperty list uchar uint vertex_indices\nend_header\n";
+  bytes.reserve(bytes.size() + 12 * mesh.positions.size() + 13 * mesh.triangles.size());
+  for (const glm::dvec3& p : mesh.positions)
+    for (int k = 0; k < 3; ++k) {
+      const float f = float(p[k]);
+      uint32_t bits = 0;
+      std::memcpy(&bits, &f, sizeof(bits));
+      putU32(bytes, bits);
+    }
+  for (const auto& t : mesh.triangles) {
+    bytes.push_back(3);
+    for (const uint32_t v : t) putU32(bytes, v);
+  }
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  file.write(bytes.data(), std::streamsize(bytes.size()));
+  file.close();
+  if (!file) throw cubist::InputError(path.string() + ": cannot be written");
+}
+
+// DIR/input.ply (M as the bake sees it: cleaned, holes filled where asked), DIR/level-K.ply per
+// level, and DIR/levels.json naming them with each level's Hausdorff distance to M, in M's units
+// and of its diagonal. The input mesh's content hash is the one the bake records in the asset
+// (META inputs.mesh), so a reader can tell which asset the levels belong to.
+void writeLevels(const std::filesystem::path& dir, const cubist::MeshStage& stage, const cubist::BakeSettings& settings,
+                 const std::vector<MeasuredLevel>& levels) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw cubist::InputError(dir.string() + ": cannot create the folder (" + error.message() + ")");
+  const cubist::TriangleMesh& mesh = stage.loaded.mesh;
+  const double diagonal = cubist::boundingBox(mesh.positions).diagonal();
+  writePly(dir / "input.ply", mesh);
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const std::string file = "level-" + std::to_string(k) + ".ply";
+    writePly(dir / file, levels[k].mesh);
+    list.push_back({{"file", file},
+                    {"ratio", levels[k].ratio},
+                    {"triangles", levels[k].mesh.triangles.size()},
+                    {"vertices", levels[k].mesh.positions.size()},
+                    {"hausdorff", levels[k].distance.hausdorff * diagonal},
+                    {"hausdorff_relative", levels[k].distance.hausdorff}});
+  }
+  const nlohmann::ordered_json out = {
+      {"format", "cubist-mesh-levels"},
+      {"version", 1},
+      {"mesh", stage.path.string()},
+      {"mesh_content_hash", stage.contentHash},
+      {"fill_holes", settings.fillHoles},
+      {"largest_component", settings.largestComponent},
+      {"diagonal", diagonal},
+      {"hausdorff_note", "hausdorff: the level's two-sided distance to input.ply in the mesh's units; "
+                         "hausdorff_relative: the same of the input's bounding-box diagonal"},
+      {"input", {{"file", "input.ply"}, {"triangles", mesh.triangles.size()}, {"vertices", mesh.positions.size()}}},
+      {"levels", list}};
+  std::ofstream file(dir / "levels.json", std::ios::trunc);
+  file << out.dump(2) << '\n';
+  file.close();
+  if (!file) throw cubist::InputError((dir / "levels.json").string() + ": cannot be written");
 }
 
 // The level with the fewest triangles within `maxHausdorff`, or null.
@@ -99,6 +193,7 @@ int main(int argc, char** argv) {
   std::string meshPath;
   cubist::BakeSettings settings;
   std::optional<double> maxHausdorff;
+  std::string writeDir;
   app.add_option("--mesh", meshPath, "input mesh (.obj .ply .off .stl)")->required()->type_name("FILE");
   app.add_flag("--fill-holes", settings.fillHoles, "close the mesh's open boundaries instead of refusing them");
   app.add_flag("--largest-component", settings.largestComponent, "keep only the mesh's largest connected component");
@@ -113,6 +208,10 @@ int main(int argc, char** argv) {
                        : v + " is not a distance; give a number of 0 or more (a fraction of the diagonal)";
           },
           ""));
+  app.add_option("--write-levels", writeDir,
+                 "also write M (input.ply) and each level (level-K.ply) as binary PLY into DIR, with DIR/levels.json "
+                 "listing each level's file, triangles and Hausdorff distance (in M's units and of its diagonal)")
+      ->type_name("DIR");
   app.get_formatter()->column_width(34);
   try {
     app.parse(argc, argv);
@@ -124,14 +223,19 @@ int main(int argc, char** argv) {
   try {
     const cubist::MeshStage stage = cubist::loadMeshStage(settings, meshPath);
     const cubist::TriangleMesh& mesh = stage.loaded.mesh;
+    const std::vector<MeasuredLevel> levels = measureLevels(mesh);
     nlohmann::ordered_json out = {{"mesh", meshPath},
                                   {"input_vertices", mesh.positions.size()},
                                   {"input_triangles", mesh.triangles.size()},
                                   {"bytes_rule", kBytesRule},
-                                  {"levels", measureLevels(mesh)}};
+                                  {"levels", levelsJson(levels)}};
     if (maxHausdorff) {
       out["max_hausdorff"] = *maxHausdorff;
       out["smallest_within"] = smallestWithin(out["levels"], *maxHausdorff);
+    }
+    if (!writeDir.empty()) {
+      writeLevels(writeDir, stage, settings, levels);
+      out["written"] = (std::filesystem::path(writeDir) / "levels.json").string();
     }
     std::printf("%s\n", out.dump(2).c_str());
   } catch (const std::exception& error) {
