@@ -9,13 +9,16 @@ add_library(cubist_runtime STATIC
   src/displacement_textures.cpp
   src/draw_mesh.cpp
   src/frame_stats.cpp
+  src/image_difference.cpp
   src/offscreen.cpp
   src/patch_mesh.cpp
   src/patch_renderer.cpp
   src/pipeline.cpp
   src/pipeline_statistics.cpp
   src/png.cpp
+  src/reference_mesh.cpp
   src/resources.cpp
+  src/scene_bench.cpp
   src/scene_renderer.cpp
   src/swapchain.cpp
   src/vk_check.cpp
@@ -26,7 +29,7 @@ target_include_directories(cubist_runtime
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(cubist_runtime
   PUBLIC cubist_engine
-  PRIVATE Vulkan::Vulkan glfw cubist_openimageio)
+  PRIVATE Vulkan::Vulkan glfw cubist_openimageio nlohmann_json::nlohmann_json)
 # The shaders' C++/GLSL interface headers appear in runtime/src headers that tests include.
 target_link_libraries(cubist_runtime PUBLIC cubist_shaders)
 cubist_target_warnings(cubist_runtime)

@@ -17,6 +17,12 @@ float framingDistance(float radius, float aspect) {
   return kMargin * radius / std::sin(half);
 }
 
+float distanceForHeightShare(float radius, double share) {
+  // The silhouette's half-angle a: tan a = share tan(fovY / 2); and sin a = radius / distance.
+  const double half = glm::radians(double(kFieldOfViewYDegrees)) * 0.5;
+  return static_cast<float>(double(radius) / std::sin(std::atan(share * std::tan(half))));
+}
+
 glm::vec3 eyePosition(const OrbitCamera& camera) {
   float az = glm::radians(camera.azimuthDegrees);
   float el = glm::radians(camera.elevationDegrees);

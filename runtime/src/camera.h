@@ -18,6 +18,10 @@ inline constexpr float kFieldOfViewYDegrees = 40.0f;
 // directions, for a viewport of `aspect` = width / height.
 float framingDistance(float radius, float aspect);
 
+// The distance at which a sphere of `radius` spans `share` (0..1] of the view's height: the
+// sphere's silhouette seen from the distance, not its centre's cross-section.
+float distanceForHeightShare(float radius, double share);
+
 glm::vec3 eyePosition(const OrbitCamera& camera);
 // `sceneRadius` bounds the depth range so the whole object stays between near and far.
 glm::mat4 viewProjection(const OrbitCamera& camera, float aspect, float sceneRadius);

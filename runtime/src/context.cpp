@@ -202,7 +202,7 @@ Device::Device(const PhysicalDeviceInfo& physical, const std::vector<const char*
   // The base-mesh passes need no optional feature; the patch pipelines want tessellation,
   // fillModeNonSolid (their wireframe), vertexPipelineStoresAndAtomics (the evaluation
   // stage's capture buffer in the tests) and pipelineStatisticsQuery (what a frame drew, for
-  // the statistics). Each is enabled where the device has it.
+  // the statistics and --bench-scene). Each is enabled where the device has it.
   VkPhysicalDeviceFeatures available{};
   vkGetPhysicalDeviceFeatures(physical_, &available);
   features_.tessellationShader = available.tessellationShader;

@@ -47,9 +47,9 @@ const PhysicalDeviceInfo& choosePhysicalDevice(const std::vector<PhysicalDeviceI
 
 class Device {
 public:
-  // Enables the optional features the patch pipelines use (tessellation, wireframe,
-  // storage writes from the evaluation stage) where the device has them; features() says
-  // which it got.
+  // Enables the optional features the patch pipelines and the benchmarks use (tessellation,
+  // wireframe, storage writes from the evaluation stage, pipeline statistics queries) where
+  // the device has them; features() says which it got.
   Device(const PhysicalDeviceInfo& physical, const std::vector<const char*>& extensions);
   Device(const Device&) = delete;
   Device& operator=(const Device&) = delete;

@@ -31,6 +31,10 @@ struct Arguments {
   bool bench = false;
   bool memory = false;
   bool stats = false;
+  bool benchScene = false;
+  std::string reference;
+  std::string benchImages;
+  double lodTau = cubist::runtime::SceneBenchOptions{}.lodTauPixels;
   std::vector<uint32_t> benchLevels = {4, 8, 16, 32};
   uint32_t benchFrames = 15;
   cubist::runtime::RenderOptions render;
@@ -89,12 +93,29 @@ void defineOptions(CLI::App& app, Arguments& a) {
       ->delimiter(',')
       ->check(CLI::Range(1u, 64u))
       ->capture_default_str();
-  app.add_option("--bench-frames", a.benchFrames, "timed frames per variant and level for --bench")
+  app.add_option("--bench-frames", a.benchFrames,
+                 "timed frames per variant and level for --bench (per variant and distance for --bench-scene)")
       ->check(CLI::Range(1u, 1000u))
       ->capture_default_str();
   app.add_flag("--stats", a.stats,
                "with --headless: print what the frame drew as JSON (patches, culled, the device's counts of "
                "evaluated vertices and triangles, device bytes)");
+  app.add_flag("--bench-scene", a.benchScene,
+               "print a Markdown table comparing the asset as the view draws it (adaptive levels, displacement) "
+               "with its input mesh drawn whole and through a meshoptimizer LOD chain (--reference), with the input's "
+               "bounding sphere spanning 100%, 30% and 10% of the frame height (default 1280x720): fps, triangles, "
+               "device memory, and each frame's difference from the whole mesh's; then exit");
+  app.add_option("--reference", a.reference,
+                 "for --bench-scene: the folder cubist-mesh-reference --write-levels wrote for the asset's input mesh")
+      ->type_name("DIR");
+  app.add_option("--bench-images", a.benchImages,
+                 "for --bench-scene: also write each distance's Cubist, mesh and LOD frames into DIR as PNG")
+      ->type_name("DIR");
+  app.add_option("--lod-tau", a.lodTau,
+                 "for --bench-scene: the LOD chain's level is the coarsest whose Hausdorff distance to the input, "
+                 "projected at the model's centre, is at most this many pixels")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--memory", a.memory,
                "print the bytes the ACC surface puts on the device (control points, patch records, tiles, texels) "
                "as JSON, then exit; needs no GPU");
@@ -161,7 +182,21 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
               << ", \"texels\": " << texels << ", \"total\": " << points + records + tiles + texels << "}\n";
     return 0;
   }
-  if (a.bench) {
+  if (a.benchScene) {
+    if (a.bench || a.headless || !a.output.empty())
+      throw cubist::InputError("--bench-scene renders offscreen on its own; drop --bench, --headless and -o");
+    if (a.reference.empty())
+      throw cubist::InputError("--bench-scene needs --reference DIR (from cubist-mesh-reference --write-levels DIR)");
+    if (!a.morph.empty()) throw cubist::InputError("--bench-scene draws the asset without morph targets; drop --morph");
+    cubist::runtime::SceneBenchOptions scene;
+    scene.reference = a.reference;
+    scene.width = a.width.value_or(scene.width);
+    scene.height = a.height.value_or(scene.height);
+    scene.lodTauPixels = a.lodTau;
+    scene.timedFrames = a.benchFrames;
+    if (!a.benchImages.empty()) scene.imagesDir = a.benchImages;
+    cubist::runtime::runSceneBenchmark(asset, a.asset, a.render, scene, a.gpu, std::cout);
+  } else if (a.bench) {
     if (a.headless || !a.output.empty()) throw cubist::InputError("--bench renders offscreen; drop --headless and -o");
     cubist::runtime::BenchOptions bench;
     bench.width = a.width.value_or(bench.width);

@@ -26,6 +26,12 @@ cubist_add_gtest(runtime_unit_test
   PROPERTIES ${render_props})
 target_include_directories(runtime_unit_test PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
 
+# cubist-view --bench-scene's untimed pieces: the reference reader, LOD choice, frame difference.
+cubist_add_gtest(runtime_scene_bench_test
+  SOURCES scene_bench_test.cpp
+  LIBS cubist_runtime cubist_runtime_test_support)
+target_include_directories(runtime_scene_bench_test PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
+
 # The patch pipelines in-process: layout, batching, GPU-vs-CPU evaluation and watertightness.
 cubist_add_gtest(runtime_patch_test
   SOURCES patch_test.cpp patch_checks.cpp
@@ -48,7 +54,7 @@ target_include_directories(runtime_culling_test PRIVATE ${PROJECT_SOURCE_DIR}/ru
 
 cubist_add_gtest(runtime_cli_test
   SOURCES viewer_cli_test.cpp
-  LIBS cubist_runtime_test_support
+  LIBS cubist_runtime_test_support nlohmann_json::nlohmann_json
   PROPERTIES ${render_props})
 
 cubist_add_gtest(runtime_golden_generated_test

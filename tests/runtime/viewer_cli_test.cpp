@@ -1,9 +1,13 @@
 // cubist-view as a user meets it: errors are one line and exit 1, nothing is written on
 // failure, devices can be listed. Every run has validation on and must stay silent.
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cubist/engine/acc_patches.h"
 
 #include "runtime_test_support.h"
 
@@ -135,6 +139,134 @@ TEST(ViewerCli, BenchPrintsAMarkdownTable) {
   EXPECT_NE(rows[0].find("mesh fps"), std::string::npos);
   EXPECT_EQ(rows[2].rfind("| 2 | 704 |", 0), 0u) << rows[2];  // 88 faces x 2 x 2^2 triangles
   EXPECT_EQ(rows[3].rfind("| 5 | 4400 |", 0), 0u) << rows[3];
+}
+
+// A reference for --bench-scene as cubist-mesh-reference --write-levels lays it out, made
+// here from the asset itself: the input is the ACC surface sampled on an n x n grid per face
+// (so the whole mesh and Cubist draw the same surface), levels at n and n / 4 per face with
+// stated distances.
+void writeGridPly(const std::filesystem::path& path, const cubist::AccPatches& acc, uint32_t n) {
+  std::string vertices, faces;
+  uint32_t vertexCount = 0, faceCount = 0;
+  const auto u32 = [](std::string& out, uint32_t v) {
+    for (int b = 0; b < 4; ++b) out.push_back(static_cast<char>((v >> (8 * b)) & 0xffu));
+  };
+  for (uint32_t face = 0; face < acc.patches.size(); ++face) {
+    const uint32_t first = vertexCount;
+    for (uint32_t j = 0; j <= n; ++j)
+      for (uint32_t i = 0; i <= n; ++i) {
+        const glm::vec3 p = cubist::evaluate(acc, face, float(i) / float(n), float(j) / float(n)).position;
+        for (int k = 0; k < 3; ++k) {
+          uint32_t bits = 0;
+          std::memcpy(&bits, &p[k], sizeof(bits));
+          u32(vertices, bits);
+        }
+        ++vertexCount;
+      }
+    for (uint32_t j = 0; j < n; ++j)
+      for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t a = first + j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+        for (const std::array<uint32_t, 3> t : {std::array<uint32_t, 3>{a, b, c}, {a, c, d}}) {
+          faces.push_back(3);
+          for (uint32_t v : t) u32(faces, v);
+          ++faceCount;
+        }
+      }
+  }
+  writeBytes(path, "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(vertexCount) +
+                       "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                       std::to_string(faceCount) + "\nproperty list uchar uint vertex_indices\nend_header\n" +
+                       vertices + faces);
+}
+
+std::filesystem::path writeSceneReference(const std::string& name, const Asset& asset, const std::string& hash) {
+  const std::filesystem::path dir = runtimeOutputDir() / name;
+  std::filesystem::create_directories(dir);
+  QuadMesh quads;
+  for (const glm::vec3& p : asset.base.positions) quads.positions.emplace_back(p);
+  quads.quads = asset.base.quads;
+  const AccPatches acc = buildAccPatches(quads);
+  const uint32_t faces = static_cast<uint32_t>(acc.patches.size());
+  writeGridPly(dir / "input.ply", acc, 16);
+  writeGridPly(dir / "level-0.ply", acc, 16);
+  writeGridPly(dir / "level-1.ply", acc, 4);
+  const nlohmann::json levels = {
+      {"format", "cubist-mesh-levels"},
+      {"version", 1},
+      {"mesh_content_hash", hash},
+      {"diagonal", 1.0},
+      {"input", {{"file", "input.ply"}, {"triangles", 512 * faces}}},
+      {"levels",
+       {{{"file", "level-0.ply"}, {"ratio", 1.0}, {"triangles", 512 * faces}, {"hausdorff", 0.0},
+         {"hausdorff_relative", 0.0}},
+        {{"file", "level-1.ply"}, {"ratio", 1.0 / 16}, {"triangles", 32 * faces}, {"hausdorff", 0.05},
+         {"hausdorff_relative", 0.05}}}}};
+  writeBytes(dir / "levels.json", levels.dump());
+  return dir;
+}
+
+// --bench-scene prints a row per distance; the triangles come from the pipeline statistics
+// (the whole mesh's are exactly its own), and with the mesh sampled from the ACC surface itself
+// and Cubist tessellated finely (2 px per segment) their frames agree where the object is large
+// enough for a pixel's shift at the silhouette not to dominate: the camera, the coordinates and
+// the shading of the two draws match. Frame rates are printed, not judged.
+TEST(ViewerCli, BenchScenePrintsARowPerDistance) {
+  Asset asset = lShapeAsset();
+  asset.metadataJson = R"({"inputs": {"mesh": "xxh3:00000000000000aa"}})";
+  const std::filesystem::path path = writeTestAsset("cli-bench-scene.cubist", asset);
+  const std::filesystem::path reference =
+      writeSceneReference("cli-bench-scene-reference", asset, "xxh3:00000000000000aa");
+  ProcessResult run = runViewer({path.string(), "--bench-scene", "--reference", reference.string(), "--validate",
+                                 "--bench-frames", "1", "--tess-pixels", "2", "--width", "640", "--height", "360"});
+  ASSERT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  std::istringstream lines(run.out);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("| ", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::istringstream cellStream(line.substr(2));
+    for (std::string cell; std::getline(cellStream, cell, '|');)
+      if (const std::size_t first = cell.find_first_not_of(' '); first != std::string::npos)
+        cells.push_back(cell.substr(first, cell.find_last_not_of(' ') + 1 - first));
+    rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 4u) << run.out;  // the header and three distances
+  EXPECT_EQ(rows[0][8], "mesh triangles");
+  EXPECT_EQ(rows[0][13], "Cubist vs mesh");
+  const char* shares[] = {"100%", "30%", "10%"};
+  for (std::size_t r = 1; r < 4; ++r) {
+    SCOPED_TRACE(run.out);
+    ASSERT_EQ(rows[r].size(), rows[0].size());
+    EXPECT_EQ(rows[r][0], shares[r - 1]);
+    EXPECT_EQ(rows[r][8], std::to_string(88 * 512));
+    double mad = 0.0, over = 0.0;
+    ASSERT_EQ(std::sscanf(rows[r][13].c_str(), "%lf / %lf%%", &mad, &over), 2) << rows[r][13];
+    if (r < 3) {  // 100% and 30%; at 10% the L is 36 pixels tall
+      EXPECT_LT(mad, 2.0);
+      EXPECT_LT(over, 4.0);
+    }
+  }
+  // Close up the full grid is the level within a pixel; far away the coarse one is.
+  EXPECT_EQ(rows[1][10], "1, 0.00");
+  EXPECT_EQ(rows[3][10].rfind("1/16, ", 0), 0u) << rows[3][10];
+}
+
+TEST(ViewerCli, BenchSceneRefusesAReferenceOfAnotherMesh) {
+  Asset asset = lShapeAsset();
+  const std::filesystem::path noHash = writeTestAsset("cli-bench-scene-nohash.cubist", asset);
+  asset.metadataJson = R"({"inputs": {"mesh": "xxh3:00000000000000bb"}})";
+  const std::filesystem::path path = writeTestAsset("cli-bench-scene-other.cubist", asset);
+  const std::filesystem::path reference = writeSceneReference("cli-bench-scene-other", asset, "xxh3:00000000000000cc");
+  expectOneLineError(runViewer({path.string(), "--bench-scene"}), "--reference");
+  expectOneLineError(runViewer({path.string(), "--bench-scene", "--reference", reference.string()}),
+                     "was written from a mesh of content hash xxh3:00000000000000cc");
+  expectOneLineError(runViewer({noHash.string(), "--bench-scene", "--reference", reference.string()}),
+                     "records no input mesh hash");
+  expectOneLineError(runViewer({path.string(), "--bench-scene", "--reference", (reference / "none").string()}),
+                     "levels.json: cannot be opened");
+  expectOneLineError(runViewer({path.string(), "--bench-scene", "--reference", reference.string(), "--tess", "4"}),
+                     "--tess");
 }
 
 TEST(ViewerCli, ListsDevicesAndMarksTheDefault) {

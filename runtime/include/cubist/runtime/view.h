@@ -140,4 +140,30 @@ struct BenchOptions {
 // indexed mesh. Prints a Markdown table (fps, triangle rate, device memory) to `out`.
 void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOptions& gpu, std::ostream& out);
 
+struct SceneBenchOptions {
+  // What cubist-mesh-reference --write-levels wrote for the asset's input mesh.
+  std::filesystem::path reference;
+  uint32_t width = 1280;
+  uint32_t height = 720;
+  // The input mesh's bounding sphere spans these shares of the frame height.
+  std::vector<double> heightShares = {1.0, 0.3, 0.1};
+  // The LOD chain's screen-space error bound: its level's Hausdorff distance to the input
+  // mesh, projected at the model's centre, stays within this many pixels.
+  double lodTauPixels = 1.0;
+  uint32_t warmupFrames = 3;
+  uint32_t timedFrames = 15;
+  // When set, each distance's three compared frames go there as PNG (cubist-100.png,
+  // mesh-100.png, lod-100.png for 100% of the height, ...), to see what the numbers measure.
+  std::optional<std::filesystem::path> imagesDir;
+};
+
+// The asset as the view draws it (`render`'s camera angles, adaptive tessellation, spacing and
+// displacement) against its own input mesh drawn whole and through a meshoptimizer LOD
+// chain, at each camera distance, in one interleaved timing loop per distance; with the
+// triangles each draws, their device memory, and each frame's difference from the whole
+// mesh's. Prints a Markdown table to `out`. Throws InputError when the reference is not of the
+// asset's input mesh, or the two are not in the same coordinates.
+void runSceneBenchmark(const Asset& asset, const std::string& assetName, const RenderOptions& render,
+                       const SceneBenchOptions& options, const GpuOptions& gpu, std::ostream& out);
+
 }  // namespace cubist::runtime

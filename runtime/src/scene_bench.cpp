@@ -1,0 +1,410 @@
+// cubist-view --bench-scene: the asset as the view draws it, against what a game ships today
+// (its input mesh whole, or a meshoptimizer LOD chain of it), at several camera distances;
+// frame rates in one interleaved loop per distance, triangles from a pipeline statistics
+// query, device memory, and each frame's difference from the whole mesh's (see view.h,
+// runSceneBenchmark).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "camera.h"
+#include "cubist/engine/asset.h"
+#include "cubist/engine/displacement_sampling.h"
+#include "cubist/engine/error.h"
+#include "cubist/shaders/embedded.h"
+#include "draw_mesh.h"
+#include "image_difference.h"
+#include "offscreen.h"
+#include "patch_mesh.h"
+#include "patch_renderer.h"
+#include "reference_mesh.h"
+#include "scene_renderer.h"
+
+namespace cubist::runtime {
+namespace {
+
+// What the mesh variants draw per vertex: what a game keeps (position and normal, 24 bytes).
+struct MeshVertex {
+  glm::vec3 position;
+  glm::vec3 normal;
+};
+
+// One indexed triangle mesh on the device; 16-bit indices where the vertices allow, as
+// cubist-mesh-reference's byte counts assume.
+struct MeshDraw {
+  vk::Buffer vertices;
+  vk::Buffer indices;
+  VkIndexType indexType = VK_INDEX_TYPE_UINT32;
+  uint32_t indexCount = 0;
+  VkDeviceSize bytes() const { return vertices.allocated + indices.allocated; }
+};
+
+template <typename T>
+std::span<const std::byte> bytesOf(const std::vector<T>& v) {
+  return std::as_bytes(std::span<const T>(v));
+}
+
+MeshDraw uploadMesh(const vk::Device& device, const IndexedMesh& mesh) {
+  const std::vector<glm::vec3> normals = vertexNormals(mesh);
+  std::vector<MeshVertex> vertices(mesh.positions.size());
+  for (std::size_t v = 0; v < vertices.size(); ++v) vertices[v] = {mesh.positions[v], normals[v]};
+  MeshDraw draw;
+  draw.vertices = vk::createDeviceBuffer(device, bytesOf(vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  draw.indexCount = static_cast<uint32_t>(mesh.indices.size());
+  if (mesh.positions.size() <= 65536) {
+    const std::vector<uint16_t> narrow(mesh.indices.begin(), mesh.indices.end());
+    draw.indices = vk::createDeviceBuffer(device, bytesOf(narrow), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    draw.indexType = VK_INDEX_TYPE_UINT16;
+  } else {
+    draw.indices = vk::createDeviceBuffer(device, bytesOf(mesh.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  }
+  return draw;
+}
+
+// The base surface pass (base.vert/base.frag, the `mesh` variant's shading) fed from
+// MeshVertex. The pass also takes a patch id and an irregular-corner count, which shaded
+// colour ignores: they come from a one-element per-instance buffer, so the vertices stay what
+// a game would keep. No depth bias: there is no wire overlay to win against.
+vk::PipelineDesc meshDesc() {
+  vk::PipelineDesc desc = vk::baseSurfaceDesc(CUBIST_COLOR_SHADED);
+  desc.bindings = {{0, sizeof(MeshVertex), VK_VERTEX_INPUT_RATE_VERTEX},
+                   {1, 2 * sizeof(uint32_t), VK_VERTEX_INPUT_RATE_INSTANCE}};
+  desc.attributes = {
+      {CUBIST_ATTRIB_POSITION, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, position)},
+      {CUBIST_ATTRIB_NORMAL, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(MeshVertex, normal)},
+      {CUBIST_ATTRIB_PATCH, 1, VK_FORMAT_R32_UINT, 0},
+      {CUBIST_ATTRIB_IRREGULAR, 1, VK_FORMAT_R32_UINT, sizeof(uint32_t)},
+  };
+  desc.depthBias.reset();
+  return desc;
+}
+
+void setViewport(VkCommandBuffer cmd, VkExtent2D extent) {
+  VkViewport viewport{0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height), 0.0f, 1.0f};
+  VkRect2D scissor{{0, 0}, extent};
+  vkCmdSetViewport(cmd, 0, 1, &viewport);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+
+using DrawFn = std::function<void(VkCommandBuffer)>;
+
+// One frame: submitted alone and waited for on its fence; seconds of wall time (as
+// bench.cpp's timeFrame).
+double timeFrame(const vk::Device& device, const vk::OffscreenTarget& target, const DrawFn& draw) {
+  const auto start = std::chrono::steady_clock::now();
+  device.submitAndWait([&](VkCommandBuffer cmd) { target.record(cmd, draw, false); });
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+// A frame drawn once, untimed: its pixels, and the primitives that reached the clipper
+// (VK_QUERY_PIPELINE_STATISTIC_CLIPPING_INVOCATIONS_BIT: every triangle the pipeline emitted,
+// after tessellation and before clipping and back-face culling), where the device counts them.
+struct Snapshot {
+  RgbaImage image;
+  std::optional<uint64_t> triangles;
+};
+
+Snapshot snapshot(const vk::Device& device, const vk::OffscreenTarget& target, VkQueryPool statistics,
+                  const DrawFn& draw) {
+  // The reset must be outside a render pass; its own submission keeps record() unchanged.
+  if (statistics != VK_NULL_HANDLE)
+    device.submitAndWait([&](VkCommandBuffer cmd) { vkCmdResetQueryPool(cmd, statistics, 0, 1); });
+  device.submitAndWait([&](VkCommandBuffer cmd) {
+    target.record(
+        cmd,
+        [&](VkCommandBuffer c) {
+          if (statistics != VK_NULL_HANDLE) vkCmdBeginQuery(c, statistics, 0, 0);
+          draw(c);
+          if (statistics != VK_NULL_HANDLE) vkCmdEndQuery(c, statistics, 0);
+        },
+        true);
+  });
+  Snapshot s{target.pixels(), std::nullopt};
+  if (statistics != VK_NULL_HANDLE) {
+    uint64_t count = 0;
+    CUBIST_VK(vkGetQueryPoolResults, device.get(), statistics, 0, 1, sizeof(count), &count, sizeof(count),
+              VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
+    s.triangles = count;
+  }
+  return s;
+}
+
+// The bake puts the displaced surface in the input mesh's own coordinates (the displacement
+// is taken to M's points; the asset records no transform). This checks it rather than
+// trusting it: the displaced surface sampled on a 9 x 9 grid per face against the input's
+// bounding box, their largest corner difference as a share of the input's diagonal.
+double boxMismatch(const Asset& asset, const PatchMesh& patches, const IndexedMesh& input) {
+  glm::vec3 lo(INFINITY), hi(-INFINITY);
+  constexpr int kSamples = 9;
+  const uint32_t faces = static_cast<uint32_t>(patches.acc.patches.size());
+  for (uint32_t face = 0; face < faces; ++face)
+    for (int j = 0; j < kSamples; ++j)
+      for (int i = 0; i < kSamples; ++i) {
+        const float u = float(i) / float(kSamples - 1), v = float(j) / float(kSamples - 1);
+        // The finest tile level (the density of a level-64 edge): the surface closest to M.
+        const glm::vec3 p = asset.displacement ? displacedPosition(asset, patches.acc, face, u, v, 64.0f)
+                                               : evaluate(patches.acc, face, u, v).position;
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+      }
+  glm::vec3 inputLo(INFINITY), inputHi(-INFINITY);
+  for (const glm::vec3& p : input.positions) {
+    inputLo = glm::min(inputLo, p);
+    inputHi = glm::max(inputHi, p);
+  }
+  const glm::vec3 corners = glm::max(glm::abs(lo - inputLo), glm::abs(hi - inputHi));
+  return double(std::max({corners.x, corners.y, corners.z})) / double(glm::length(inputHi - inputLo));
+}
+
+// A displaced surface whose box is off by more than this share of the diagonal is not the
+// input mesh in its coordinates: the bake's own distance to M is well under 1% (bench tables),
+// and 9 x 9 samples per face miss extremes by far less than a face.
+constexpr double kBoxTolerance = 0.03;
+
+// The input mesh's content hash the asset records (META inputs.mesh, written by cubist-bake).
+std::string assetMeshHash(const Asset& asset) {
+  const nlohmann::json meta = nlohmann::json::parse(asset.metadataJson, nullptr, false);
+  if (meta.is_object() && meta.contains("inputs") && meta["inputs"].is_object() && meta["inputs"].contains("mesh") &&
+      meta["inputs"]["mesh"].is_string())
+    return meta["inputs"]["mesh"].get<std::string>();
+  return "";
+}
+
+// The Cubist draw's own account of itself. The "patches drawn" cell: PatchDrawStats has no
+// count of patches drawn after culling yet, so the estimated evaluated vertices stand here;
+// print PatchDrawStats::patchesDrawn in this cell (and rename the column) once it exists.
+constexpr const char* kCubistDrawColumn = "Cubist est. evaluated vertices";
+std::string cubistDrawCell(const vk::PatchDrawStats& stats) { return std::to_string(stats.estimatedVertices); }
+
+std::string count(std::optional<uint64_t> n) { return n ? std::to_string(*n) : std::string("n/a"); }
+
+std::string kib(VkDeviceSize bytes) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.0f", static_cast<double>(bytes) / 1024.0);
+  return text;
+}
+
+std::string differenceCell(const ImageDifference& d) {
+  char text[96];
+  std::snprintf(text, sizeof(text), "%.2f / %.2f%% of %llu", d.meanAbsolute, 100.0 * d.overThresholdShare,
+                static_cast<unsigned long long>(d.covered));
+  return text;
+}
+
+// A level's share of the input's triangles as asked of meshoptimizer: 1, 1/2, 1/4, ...
+std::string ratioText(double ratio) {
+  if (ratio >= 1.0) return "1";
+  return "1/" + std::to_string(static_cast<long long>(std::llround(1.0 / ratio)));
+}
+
+std::string fixed(double v, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.*f", digits, v);
+  return text;
+}
+
+}  // namespace
+
+void runSceneBenchmark(const Asset& asset, const std::string& assetName, const RenderOptions& render,
+                       const SceneBenchOptions& options, const GpuOptions& gpu, std::ostream& out) {
+  if (render.tess.uniformLevel)
+    throw InputError("--bench-scene measures the view's adaptive levels; drop --tess");
+  // Everything that can be refused is checked before Vulkan starts.
+  const ReferenceLevels reference = readReferenceLevels(options.reference);
+  const std::string recorded = assetMeshHash(asset);
+  if (recorded.empty())
+    throw InputError(assetName + " records no input mesh hash (META inputs.mesh); --bench-scene needs an asset "
+                                 "from cubist-bake to match it with " + reference.json.string());
+  if (recorded != reference.meshContentHash)
+    throw InputError(reference.json.string() + " was written from a mesh of content hash " +
+                     reference.meshContentHash + ", but " + assetName + " was baked from " + recorded +
+                     "; write the levels from the asset's own input mesh");
+  const IndexedMesh input = readBinaryPly(reference.input);
+  std::vector<IndexedMesh> levels;
+  for (const ReferenceLevel& level : reference.levels) {
+    levels.push_back(readBinaryPly(level.file));
+    if (levels.back().indices.size() != 3 * level.triangles)
+      throw InputError(level.file.string() + " has " + std::to_string(levels.back().indices.size() / 3) +
+                       " triangles where " + reference.json.string() + " says " + std::to_string(level.triangles));
+  }
+  const PatchMesh patches = buildPatchMesh(asset);
+  const double mismatch = boxMismatch(asset, patches, input);
+  if (mismatch > kBoxTolerance)
+    throw InputError(assetName + "'s displaced surface and " + reference.input.string() +
+                     " are not in the same coordinates: their bounding boxes differ by " + fixed(100.0 * mismatch, 1) +
+                     "% of the diagonal");
+
+  // The camera of every variant: the orbit camera of the view around the input mesh's
+  // bounding-box centre, the bounding sphere about it spanning each share of the height.
+  DrawMesh framing;
+  {
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    for (const glm::vec3& p : input.positions) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    framing.center = 0.5f * (lo + hi);
+    for (const glm::vec3& p : input.positions)
+      framing.radius = std::max(framing.radius, glm::length(p - framing.center));
+  }
+
+  vk::HeadlessGpu headless = vk::createHeadlessGpu(gpu);
+  const vk::Device& device = *headless.device;
+  const VkExtent2D extent{options.width, options.height};
+  vk::OffscreenTarget target(device, extent);
+  if (!device.features().tessellationShader)
+    throw InputError("the Vulkan device has no tessellation shaders; --bench-scene draws the ACC surface with them");
+  vk::PatchRenderer cubist(device, patches, asset.displacement, target.pass(), render.tess.spacing,
+                           vk::PatchVariant::Acc);
+  vk::UniquePipelineLayout meshLayout = vk::createBaseLayout(device.get());
+  vk::UniquePipeline meshPipeline =
+      vk::createGraphicsPipeline(device.get(), meshDesc(), meshLayout.get(), target.pass());
+  const std::vector<uint32_t> instance = {0u, 0u};  // patch 0, no irregular corners: unused when shaded
+  vk::Buffer instanceBuffer = vk::createDeviceBuffer(device, bytesOf(instance), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  const MeshDraw whole = uploadMesh(device, input);
+  std::vector<MeshDraw> chain;
+  VkDeviceSize chainBytes = 0;
+  for (const IndexedMesh& level : levels) {
+    chain.push_back(uploadMesh(device, level));
+    chainBytes += chain.back().bytes();
+  }
+
+  vk::UniqueQueryPool statistics;
+  if (device.features().pipelineStatisticsQuery) {
+    VkQueryPoolCreateInfo info{};
+    info.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
+    info.queryType = VK_QUERY_TYPE_PIPELINE_STATISTICS;
+    info.queryCount = 1;
+    info.pipelineStatistics = VK_QUERY_PIPELINE_STATISTIC_CLIPPING_INVOCATIONS_BIT;
+    VkQueryPool pool = VK_NULL_HANDLE;
+    CUBIST_VK(vkCreateQueryPool, device.get(), &info, nullptr, &pool);
+    statistics = vk::UniqueQueryPool(device.get(), pool);
+  }
+
+  VkPhysicalDeviceProperties props;
+  vkGetPhysicalDeviceProperties(device.physical(), &props);
+  const uint32_t faces = static_cast<uint32_t>(patches.acc.patches.size());
+  out << "cubist-view --bench-scene: " << assetName << " (" << faces << " faces: " << patches.regular.count
+      << " Regular, " << patches.gregory.count << " Gregory) against " << reference.input.string() << " ("
+      << reference.inputTriangles << " triangles) and its " << reference.levels.size() << " meshoptimizer levels; "
+      << extent.width << "x" << extent.height << ", " << props.deviceName << ".\n\n"
+      << "Cubist: the view's draw, adaptive levels at " << render.tess.pixelsPerSegment << " pixels per segment, "
+      << (render.tess.spacing == TessSpacing::FractionalOdd ? "fractional-odd" : "equal") << " spacing, displacement "
+      << (render.displacement && cubist.hasDisplacement() ? "on" : "off") << ". Mesh: the input drawn whole "
+      << "(indexed, area-weighted vertex normals, the base pass's shading). LOD: the level with the fewest triangles "
+      << "whose Hausdorff distance to the input, times the pixels per unit at the model's centre, is at most "
+      << options.lodTauPixels << " px. Camera: azimuth " << render.azimuthDegrees << ", elevation "
+      << render.elevationDegrees << ", around the input's bounding-box centre; its bounding sphere (radius "
+      << framing.radius << ") spans the frame height share. Coordinates: the displaced surface's bounding box "
+      << "is within " << fixed(100.0 * mismatch, 2) << "% of the diagonal of the input's (same input mesh hash "
+      << recorded << "). fps: median of " << options.timedFrames << " interleaved rounds of one fence-timed frame "
+      << "per variant after " << options.warmupFrames << " warm-up rounds; ratios: median of per-round ratios. "
+      << "Triangles: clipping invocations (pipeline statistics). Difference from the mesh's frame: mean absolute "
+      << "RGB difference (1/255) / share of pixels with a channel off by more than 8/255, of the pixels covered in "
+      << "either frame. Device memory: Cubist " << kib(cubist.deviceBytes()) << " KiB, mesh " << kib(whole.bytes())
+      << " KiB, the whole LOD chain (" << chain.size() << " levels, the finest the input itself) " << kib(chainBytes)
+      << " KiB.\n\n";
+  out << "| frame height | px per unit | Cubist fps | mesh fps | LOD fps | Cubist / mesh | Cubist / LOD | "
+         "Cubist triangles | mesh triangles | LOD triangles | LOD level: ratio, error px | "
+      << kCubistDrawColumn
+      << " | memory KiB: Cubist / mesh / LOD level | Cubist vs mesh | LOD vs mesh | mesh rows covered |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n" << std::flush;
+
+  // The frame cleared and nothing drawn: the background as the target stores it.
+  const RgbaImage empty = snapshot(device, target, VK_NULL_HANDLE, [](VkCommandBuffer) {}).image;
+  const std::array<uint8_t, 3> background = {empty.pixels[0], empty.pixels[1], empty.pixels[2]};
+
+  for (const double share : options.heightShares) {
+    const vk::FrameView view{extent,
+                             render.azimuthDegrees,
+                             render.elevationDegrees,
+                             distanceForHeightShare(framing.radius, share),
+                             false,
+                             ColorMode::Shaded,
+                             false,
+                             render.tess,
+                             render.displacement,
+                             render.displacementScale,
+                             glm::vec4(0.0f)};
+    const gpu::PatchConstants patchConstants = vk::patchConstants(framing, view);
+    const gpu::DrawConstants meshConstants = vk::baseConstants(framing, view);
+    const double ppu = pixelsPerUnit(patchConstants.viewProjection, framing.center, extent.height);
+    const std::size_t chosen = chooseLevel(reference.levels, ppu, options.lodTauPixels);
+
+    vk::PatchDrawStats cubistStats;
+    const auto drawMesh = [&](const MeshDraw& mesh) {
+      return [&, mesh = &mesh](VkCommandBuffer cmd) {
+        setViewport(cmd, extent);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, meshPipeline.get());
+        vkCmdPushConstants(cmd, meshLayout.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof(meshConstants), &meshConstants);
+        const VkBuffer buffers[] = {mesh->vertices.buffer.get(), instanceBuffer.buffer.get()};
+        const VkDeviceSize offsets[] = {0, 0};
+        vkCmdBindVertexBuffers(cmd, 0, 2, buffers, offsets);
+        vkCmdBindIndexBuffer(cmd, mesh->indices.buffer.get(), 0, mesh->indexType);
+        vkCmdDrawIndexed(cmd, mesh->indexCount, 1, 0, 0, 0);
+      };
+    };
+    const std::vector<DrawFn> variants = {
+        [&](VkCommandBuffer cmd) {
+          setViewport(cmd, extent);
+          cubistStats = cubist.record(cmd, patchConstants, false, view.tess.vertexBudget);
+        },
+        drawMesh(whole), drawMesh(chain[chosen])};
+
+    std::vector<Snapshot> shots;
+    for (const DrawFn& draw : variants) shots.push_back(snapshot(device, target, statistics.get(), draw));
+    if (options.imagesDir) {
+      std::filesystem::create_directories(*options.imagesDir);
+      const std::string names[] = {"cubist", "mesh", "lod"};
+      for (std::size_t v = 0; v < shots.size(); ++v) {
+        std::string name = names[v];
+        name += "-";
+        name += fixed(100.0 * share, 0);
+        name += ".png";
+        writePng(*options.imagesDir / name, shots[v].image);
+      }
+    }
+    const ImageDifference cubistDiff = compareFrames(shots[0].image, shots[1].image, background);
+    const ImageDifference lodDiff = compareFrames(shots[2].image, shots[1].image, background);
+
+    // Warm-up rounds, then rounds of one frame of each in turn, so that the variants share
+    // whatever else the machine is doing (as --bench does).
+    for (uint32_t frame = 0; frame < options.warmupFrames; ++frame)
+      for (const DrawFn& draw : variants) timeFrame(device, target, draw);
+    std::vector<std::vector<double>> seconds(variants.size());
+    std::vector<double> overMesh, overLod;
+    for (uint32_t round = 0; round < options.timedFrames; ++round) {
+      for (std::size_t v = 0; v < variants.size(); ++v) seconds[v].push_back(timeFrame(device, target, variants[v]));
+      overMesh.push_back(seconds[1].back() / seconds[0].back());
+      overLod.push_back(seconds[2].back() / seconds[0].back());
+    }
+
+    const ReferenceLevel& level = reference.levels[chosen];
+    out << "| " << fixed(100.0 * share, 0) << "% | " << fixed(ppu, 1) << " | " << fixed(1.0 / median(seconds[0]), 1)
+        << " | " << fixed(1.0 / median(seconds[1]), 1) << " | " << fixed(1.0 / median(seconds[2]), 1) << " | "
+        << fixed(median(overMesh), 2) << " | " << fixed(median(overLod), 2) << " | " << count(shots[0].triangles)
+        << " | " << count(shots[1].triangles) << " | " << count(shots[2].triangles) << " | "
+        << ratioText(level.ratio) << ", "
+        << fixed(level.hausdorff * ppu, 2) << " | " << cubistDrawCell(cubistStats) << " | "
+        << kib(cubist.deviceBytes()) << " / " << kib(whole.bytes()) << " / " << kib(chain[chosen].bytes()) << " | "
+        << differenceCell(cubistDiff) << " | " << differenceCell(lodDiff) << " | "
+        << fixed(100.0 * coveredHeightShare(shots[1].image, background), 0) << "% |\n"
+        << std::flush;
+  }
+}
+
+}  // namespace cubist::runtime
