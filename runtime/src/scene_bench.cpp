@@ -186,8 +186,10 @@ std::string assetMeshHash(const Asset& asset) {
 // The Cubist draw's own account of itself. The "patches drawn" cell: PatchDrawStats has no
 // count of patches drawn after culling yet, so the estimated evaluated vertices stand here;
 // print PatchDrawStats::patchesDrawn in this cell (and rename the column) once it exists.
-constexpr const char* kCubistDrawColumn = "Cubist est. evaluated vertices";
-std::string cubistDrawCell(const vk::PatchDrawStats& stats) { return std::to_string(stats.estimatedVertices); }
+constexpr const char* kCubistDrawColumn = "Cubist patches drawn / culled";
+std::string cubistDrawCell(const vk::PatchDrawStats& stats) {
+  return std::to_string(stats.patches - stats.patchesCulled) + " / " + std::to_string(stats.patchesCulled);
+}
 
 std::string count(std::optional<uint64_t> n) { return n ? std::to_string(*n) : std::string("n/a"); }
 
