@@ -21,6 +21,7 @@ add_library(cubist_runtime STATIC
   src/scene_bench.cpp
   src/scene_renderer.cpp
   src/swapchain.cpp
+  src/uniform_surface.cpp
   src/vk_check.cpp
   src/window.cpp
   src/window_controls.cpp)

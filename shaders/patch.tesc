@@ -13,6 +13,7 @@
 layout(vertices = 20) out;
 
 layout(push_constant) uniform Push { PatchConstants pc; };
+layout(constant_id = CUBIST_SPEC_ODD_SPACING) const bool kOddSpacing = true;
 
 layout(std430, set = 0, binding = CUBIST_BINDING_PATCHES) readonly buffer Patches { PatchRecord records[]; };
 
@@ -68,7 +69,9 @@ void main() {
   gl_TessLevelOuter[3] = level[2];
   gl_TessLevelOuter[0] = level[3];
   // Inner 0 subdivides along u (like the v = 0 and v = 1 edges), inner 1 along v.
-  float framed = max(max(level[0], level[1]), max(level[2], level[3])) > 1.0 ? CUBIST_MIN_FRAMED_INNER_LEVEL : 1.0;
-  gl_TessLevelInner[0] = max(max(level[0], level[2]), framed);
-  gl_TessLevelInner[1] = max(max(level[1], level[3]), framed);
+  bool framed = max(max(level[0], level[1]), max(level[2], level[3])) > 1.0;
+  float inner0 = max(level[0], level[2]);
+  float inner1 = max(level[1], level[3]);
+  gl_TessLevelInner[0] = cubistInnerLevel(inner0, framed, kOddSpacing);
+  gl_TessLevelInner[1] = cubistInnerLevel(inner1, framed, kOddSpacing);
 }

@@ -40,6 +40,9 @@ layout(quads, fractional_odd_spacing, ccw) in;
 
 layout(push_constant) uniform Push { PatchConstants pc; };
 layout(constant_id = CUBIST_SPEC_DISPLACEMENT) const bool kDisplacement = false;
+// The list's patch kind: each list has its own pipeline, so the evaluation is compiled for
+// one kind (a SIMD shader compiler would otherwise run under masks whatever a patch is).
+layout(constant_id = CUBIST_SPEC_GREGORY) const bool kGregory = false;
 
 layout(location = 0) in vec3 inPoint[];
 layout(location = 1) patch in uvec4 inRecord;
@@ -206,7 +209,7 @@ float cubistCanonicalS(uint edgeFlags, int edge, float w) {
 void main() {
   float u = gl_TessCoord.x;
   float v = gl_TessCoord.y;
-  uint kind = (inRecord.y & 16u) != 0u ? kCubistPatchGregory : kCubistPatchRegular;
+  uint kind = kGregory ? kCubistPatchGregory : kCubistPatchRegular;
   uint edgeFlags = inRecord.y & 15u;
   vec3 cp[20];
   for (int i = 0; i < 20; ++i) cp[i] = inPoint[i];
@@ -229,7 +232,7 @@ void main() {
 #else
   vec3 du;
   vec3 dv;
-  cubistEvalPatch(kind, edgeFlags, cp, u, v, position, normal, du, dv);
+  cubistEvalPatchInterior(kind, cp, u, v, position, normal, du, dv);
   shadingNormal = normal;
   if (edge >= 0) {
     s = cubistCanonicalS(edgeFlags, edge, (edge == 0 || edge == 2) ? u : v);

@@ -7,7 +7,7 @@ namespace cubist::runtime {
 void FrameStats::writeJson(std::ostream& out) const {
   out << "{\"regular_patches\": " << regularPatches << ", \"gregory_patches\": " << gregoryPatches
       << ", \"patches_culled\": " << patchesCulled << ", \"patches_drawn\": " << patchesDrawn()
-      << ", \"draw_calls\": " << drawCalls << ", \"device_counts\": " << (deviceCounts ? "true" : "false");
+      << ", \"draw_calls\": " << drawCalls << ", \"far_field_level\": " << farFieldLevel << ", \"device_counts\": " << (deviceCounts ? "true" : "false");
   if (deviceCounts)
     out << ", \"control_patches\": " << controlPatches << ", \"evaluated_vertices\": " << evaluatedVertices
         << ", \"triangles\": " << triangles;

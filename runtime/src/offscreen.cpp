@@ -122,7 +122,7 @@ RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, cons
   vk::HeadlessGpu headless = vk::createHeadlessGpu(gpu);
   const vk::Device& device = *headless.device;
   vk::OffscreenTarget target(device, {options.width, options.height});
-  vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, target.pass(),
+  vk::SceneRenderer renderer(device, asset, mesh, patches ? &*patches : nullptr, target.pass(),
                              options.tess.spacing, morph.targets);
   const vk::FrameView view = frameView(options, mesh, morph.weights);
   const vk::PipelineStatistics counter(device);

@@ -104,10 +104,10 @@ uint32_t effectiveSegments(float level, TessSpacing spacing) {
 
 uint32_t estimatedVertices(const std::array<float, 4>& levels, TessSpacing spacing) {
   // Inner 0 runs along u (edges 0 and 2), inner 1 along v (edges 1 and 3), as patch.tesc.
-  const float framed = std::max({levels[0], levels[1], levels[2], levels[3]}) > 1.0f ? CUBIST_MIN_FRAMED_INNER_LEVEL
-                                                                                      : 1.0f;
-  uint32_t inner0 = effectiveSegments(std::max({levels[0], levels[2], framed}), spacing);
-  uint32_t inner1 = effectiveSegments(std::max({levels[1], levels[3], framed}), spacing);
+  const bool framed = std::max({levels[0], levels[1], levels[2], levels[3]}) > 1.0f;
+  const bool odd = spacing == TessSpacing::FractionalOdd;
+  uint32_t inner0 = effectiveSegments(gpu::cubistInnerLevel(std::max(levels[0], levels[2]), framed, odd), spacing);
+  uint32_t inner1 = effectiveSegments(gpu::cubistInnerLevel(std::max(levels[1], levels[3]), framed, odd), spacing);
   // The interior grid plus the outer ring; an upper bound on the distinct domain points.
   uint32_t outer = 0;
   for (float level : levels) outer += effectiveSegments(level, spacing);

@@ -166,7 +166,9 @@ VkPipeline PatchRenderer::pipeline(int list, bool line, uint32_t colorMode, bool
   desc.tessControlSpirv = shaders::patch_tesc();
   desc.tessEvaluationSpirv = evaluationSpirv(variant_, spacing_);
   desc.fragmentSpirv = line ? shaders::patch_wire_frag() : shaders::patch_frag();
-  desc.tessEvaluationConstants = {{CUBIST_SPEC_DISPLACEMENT, displaced ? 1u : 0u}};
+  desc.tessControlConstants = {{CUBIST_SPEC_ODD_SPACING, spacing_ == runtime::TessSpacing::FractionalOdd ? 1u : 0u}};
+  desc.tessEvaluationConstants = {{CUBIST_SPEC_DISPLACEMENT, displaced ? 1u : 0u},
+                                  {CUBIST_SPEC_GREGORY, list == 1 ? 1u : 0u}};
   if (!line) desc.fragmentConstants = {{CUBIST_SPEC_COLOR_MODE, colorMode}};
   desc.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
   desc.patchControlPoints = pointsPerList[list];
@@ -191,14 +193,7 @@ PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConsta
   PatchDrawStats stats;
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 0, nullptr);
   const runtime::PatchList* lists[2] = {&mesh_->regular, &mesh_->gregory};
-  uint32_t flags = constants.list.w & ~(CUBIST_PATCH_FLAG_NORMAL_MODE | CUBIST_PATCH_FLAG_MORPH_WEIGHTS);
-  if (!textures_.present) flags &= ~CUBIST_PATCH_FLAG_DISPLACEMENT;
-  if (textures_.mode == DisplacementMode::Normal) flags |= CUBIST_PATCH_FLAG_NORMAL_MODE;
-  if (textures_.hasMorphWeights) flags |= CUBIST_PATCH_FLAG_MORPH_WEIGHTS;
-  // The bounds are of the ACC surface and the asset's own displacement: not of the bilinear
-  // baseline, nor of a blend with morph targets.
-  if (variant_ == PatchVariant::Bilinear || constants.morphWeights != glm::vec4(0.0f) || !mesh_->hasBounds)
-    flags &= ~CUBIST_PATCH_FLAG_CULL;
+  const uint32_t flags = drawFlags(constants);
   const bool displaced = (flags & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
   gpu::PatchConstants planned = constants;
   planned.list.w = flags;
@@ -228,6 +223,29 @@ PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConsta
     }
   }
   return stats;
+}
+
+uint32_t PatchRenderer::drawFlags(const gpu::PatchConstants& constants) const {
+  uint32_t flags = constants.list.w & ~(CUBIST_PATCH_FLAG_NORMAL_MODE | CUBIST_PATCH_FLAG_MORPH_WEIGHTS);
+  if (!textures_.present) flags &= ~CUBIST_PATCH_FLAG_DISPLACEMENT;
+  if (textures_.mode == DisplacementMode::Normal) flags |= CUBIST_PATCH_FLAG_NORMAL_MODE;
+  if (textures_.hasMorphWeights) flags |= CUBIST_PATCH_FLAG_MORPH_WEIGHTS;
+  // The bounds are of the ACC surface and the asset's own displacement: not of the bilinear
+  // baseline, nor of a blend with morph targets.
+  if (variant_ == PatchVariant::Bilinear || constants.morphWeights != glm::vec4(0.0f) || !mesh_->hasBounds)
+    flags &= ~CUBIST_PATCH_FLAG_CULL;
+  return flags;
+}
+
+float PatchRenderer::largestEdgeLevel(const gpu::PatchConstants& constants) const {
+  gpu::PatchConstants planned = constants;
+  planned.list.w = drawFlags(constants);
+  float largest = 0.0f;
+  for (uint32_t r = 0; r < mesh_->records.size(); ++r) {
+    if (runtime::patchCulled(*mesh_, r, planned)) continue;
+    for (float level : runtime::edgeLevels(*mesh_, r, planned)) largest = std::max(largest, level);
+  }
+  return largest;
 }
 
 void PatchRenderer::resetCapture() const {

@@ -25,6 +25,7 @@ struct PatchDrawStats {
   uint64_t estimatedVertices = 0;
   uint32_t patches = 0;        // in the lists (per pass)
   uint32_t patchesCulled = 0;  // of them, culled as the CPU repeats the control stage's test
+  uint32_t farFieldLevel = 0;  // the uniform surface's level when it was drawn instead (0: not)
 };
 
 class PatchRenderer {
@@ -41,6 +42,11 @@ public:
   // displacement flag is dropped where there is none to draw (no data, bilinear variant).
   PatchDrawStats record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
                         uint32_t vertexBudget) const;
+
+  // The largest edge level any patch that is not culled asks for under `constants` (as the
+  // control stage computes it), and the flags record() would draw with.
+  float largestEdgeLevel(const gpu::PatchConstants& constants) const;
+  uint32_t drawFlags(const gpu::PatchConstants& constants) const;
 
   // Capture: zeroes the counter (call before submitting), and reads what the last frame
   // wrote (after its fence). `written` is how many vertices the shader tried to append.

@@ -141,7 +141,7 @@ struct ShaderStages {
 void addShaderStages(ShaderStages& stages, VkDevice device, const PipelineDesc& desc, bool tessellated) {
   stages.add(device, VK_SHADER_STAGE_VERTEX_BIT, desc.vertexSpirv, {});
   if (tessellated) {
-    stages.add(device, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv, {});
+    stages.add(device, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tessControlSpirv, desc.tessControlConstants);
     stages.add(device, VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tessEvaluationSpirv,
                desc.tessEvaluationConstants);
   }

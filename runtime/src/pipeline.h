@@ -35,6 +35,7 @@ struct PipelineDesc {
   std::span<const uint32_t> tessControlSpirv;
   std::span<const uint32_t> tessEvaluationSpirv;
   uint32_t patchControlPoints = 0;
+  SpecializationConstants tessControlConstants;
   SpecializationConstants tessEvaluationConstants;
   SpecializationConstants fragmentConstants;
   VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;

@@ -186,8 +186,9 @@ std::string assetMeshHash(const Asset& asset) {
 // The Cubist draw's own account of itself. The "patches drawn" cell: PatchDrawStats has no
 // count of patches drawn after culling yet, so the estimated evaluated vertices stand here;
 // print PatchDrawStats::patchesDrawn in this cell (and rename the column) once it exists.
-constexpr const char* kCubistDrawColumn = "Cubist patches drawn / culled";
+constexpr const char* kCubistDrawColumn = "Cubist patches drawn / culled (or the uniform far field)";
 std::string cubistDrawCell(const vk::PatchDrawStats& stats) {
+  if (stats.farFieldLevel > 0) return "uniform surface, level " + std::to_string(stats.farFieldLevel);
   return std::to_string(stats.patches - stats.patchesCulled) + " / " + std::to_string(stats.patchesCulled);
 }
 
@@ -269,8 +270,12 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
   vk::OffscreenTarget target(device, extent);
   if (!device.features().tessellationShader)
     throw InputError("the Vulkan device has no tessellation shaders; --bench-scene draws the ACC surface with them");
-  vk::PatchRenderer cubist(device, patches, asset.displacement, target.pass(), render.tess.spacing,
-                           vk::PatchVariant::Acc);
+  // The view's own renderer (culling, the uniform far field), framed as the meshes are: its
+  // DrawMesh's sphere sets the orbit target and the depth range.
+  DrawMesh cubistFraming = buildDrawMesh(asset);
+  cubistFraming.center = framing.center;
+  cubistFraming.radius = framing.radius;
+  vk::SceneRenderer cubist(device, asset, cubistFraming, &patches, target.pass(), render.tess.spacing);
   vk::UniquePipelineLayout meshLayout = vk::createBaseLayout(device.get());
   vk::UniquePipeline meshPipeline =
       vk::createGraphicsPipeline(device.get(), meshDesc(), meshLayout.get(), target.pass());
@@ -363,7 +368,7 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
     const std::vector<DrawFn> variants = {
         [&](VkCommandBuffer cmd) {
           setViewport(cmd, extent);
-          cubistStats = cubist.record(cmd, patchConstants, false, view.tess.vertexBudget);
+          cubistStats = cubist.record(cmd, view);
         },
         drawMesh(whole), drawMesh(chain[chosen])};
 

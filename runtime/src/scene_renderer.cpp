@@ -1,5 +1,7 @@
 #include "scene_renderer.h"
 
+#include "uniform_surface.h"
+
 #include <cstddef>
 
 #include <glm/geometric.hpp>
@@ -106,9 +108,9 @@ gpu::PatchConstants patchConstants(const runtime::DrawMesh& framing, const Frame
   return pc;
 }
 
-SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, const runtime::PatchMesh* patches,
-                             const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
-                             runtime::TessSpacing spacing, const std::vector<const AssetMorphTarget*>& morphs)
+SceneRenderer::SceneRenderer(const Device& device, const Asset& asset, const runtime::DrawMesh& mesh,
+                             const runtime::PatchMesh* patches, VkRenderPass pass, runtime::TessSpacing spacing,
+                             const std::vector<const AssetMorphTarget*>& morphs)
     : mesh_(mesh),
       surfaceVertices_(createDeviceBuffer(device, bytesOf(mesh.triangles), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
       edgeVertices_(createDeviceBuffer(device, bytesOf(mesh.edges), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
@@ -116,12 +118,35 @@ SceneRenderer::SceneRenderer(const Device& device, const runtime::DrawMesh& mesh
       device_(device.get()),
       pass_(pass),
       wire_(createGraphicsPipeline(device.get(), wireDesc(), layout_.get(), pass)) {
-  if (patches) patches_.emplace(device, *patches, displacement, pass, spacing, PatchVariant::Acc, 0, morphs);
+  if (patches) patches_.emplace(device, *patches, asset.displacement, pass, spacing, PatchVariant::Acc, 0, morphs);
   patchMesh_ = patches;
+  gpu_ = &device;
+  asset_ = &asset;
 }
 
 VkDeviceSize SceneRenderer::deviceBytes() const {
-  return patches_ ? patches_->deviceBytes() : surfaceVertices_.allocated;
+  if (!patches_) return surfaceVertices_.allocated;
+  VkDeviceSize bytes = patches_->deviceBytes();
+  for (const auto& [key, draw] : uniform_) bytes += draw.vertices.allocated + draw.indices.allocated;
+  return bytes;
+}
+
+const SceneRenderer::UniformDraw& SceneRenderer::uniformSurface(uint32_t level, bool displaced) const {
+  const uint32_t key = level * 2 + (displaced ? 1u : 0u);
+  auto found = uniform_.find(key);
+  if (found != uniform_.end()) return found->second;
+  const runtime::UniformSurface surface = runtime::tessellateUniform(*asset_, *patchMesh_, level, displaced);
+  UniformDraw draw;
+  draw.vertices = createDeviceBuffer(*gpu_, bytesOf(surface.vertices), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  draw.indexCount = static_cast<uint32_t>(surface.indices.size());
+  if (surface.vertices.size() <= 65536) {
+    const std::vector<uint16_t> narrow(surface.indices.begin(), surface.indices.end());
+    draw.indices = createDeviceBuffer(*gpu_, bytesOf(narrow), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+    draw.indexType = VK_INDEX_TYPE_UINT16;
+  } else {
+    draw.indices = createDeviceBuffer(*gpu_, bytesOf(surface.indices), VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  }
+  return uniform_.emplace(key, std::move(draw)).first->second;
 }
 
 runtime::FrameStats frameStats(const SceneRenderer& renderer, const PatchDrawStats& drawn,
@@ -132,6 +157,7 @@ runtime::FrameStats frameStats(const SceneRenderer& renderer, const PatchDrawSta
     stats.gregoryPatches = mesh->gregory.count;
   }
   stats.patchesCulled = drawn.patchesCulled;
+  stats.farFieldLevel = drawn.farFieldLevel;
   stats.drawCalls = drawn.drawCalls;
   stats.deviceBytes = renderer.deviceBytes();
   if (counts) {
@@ -162,22 +188,42 @@ PatchDrawStats SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view)
   VkRect2D scissor{{0, 0}, view.extent};
   vkCmdSetViewport(cmd, 0, 1, &viewport);
   vkCmdSetScissor(cmd, 0, 1, &scissor);
+  const auto bindSurfacePipeline = [&] {
+    vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                       sizeof(constants), &constants);
+    auto surface = surfaces_.find(constants.colorMode);
+    if (surface == surfaces_.end())
+      surface = surfaces_
+                    .emplace(constants.colorMode, createGraphicsPipeline(device_, baseSurfaceDesc(constants.colorMode),
+                                                                         layout_.get(), pass_))
+                    .first;
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, surface->second.get());
+  };
+  VkDeviceSize offset = 0;
   if (!view.base) {
     CUBIST_ASSERT(patches_.has_value(), "the ACC surface needs the patch renderer");
-    return patches_->record(cmd, patchConstants(mesh_, view), view.wireframe, view.tess.vertexBudget);
+    const gpu::PatchConstants pc = patchConstants(mesh_, view);
+    const bool displaced = (patches_->drawFlags(pc) & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
+    if (view.tess.uniformFarField && !view.tess.uniformLevel && !view.wireframe &&
+        view.morphWeights == glm::vec4(0.0f) && (!displaced || view.displacementScale == 1.0f)) {
+      if (const uint32_t level = runtime::farFieldLevel(patches_->largestEdgeLevel(pc)); level > 0) {
+        const UniformDraw& draw = uniformSurface(level, displaced);
+        bindSurfacePipeline();
+        VkBuffer vertices = draw.vertices.buffer.get();
+        vkCmdBindVertexBuffers(cmd, 0, 1, &vertices, &offset);
+        vkCmdBindIndexBuffer(cmd, draw.indices.buffer.get(), 0, draw.indexType);
+        vkCmdDrawIndexed(cmd, draw.indexCount, 1, 0, 0, 0);
+        PatchDrawStats stats;
+        stats.drawCalls = 1;
+        stats.patches = static_cast<uint32_t>(patchMesh_->records.size());
+        stats.farFieldLevel = level;
+        return stats;
+      }
+    }
+    return patches_->record(cmd, pc, view.wireframe, view.tess.vertexBudget);
   }
-  vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                     sizeof(constants), &constants);
-
-  VkDeviceSize offset = 0;
+  bindSurfacePipeline();
   VkBuffer surfaceBuffer = surfaceVertices_.buffer.get();
-  auto surface = surfaces_.find(constants.colorMode);
-  if (surface == surfaces_.end())
-    surface = surfaces_
-                  .emplace(constants.colorMode, createGraphicsPipeline(device_, baseSurfaceDesc(constants.colorMode),
-                                                                       layout_.get(), pass_))
-                  .first;
-  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, surface->second.get());
   vkCmdBindVertexBuffers(cmd, 0, 1, &surfaceBuffer, &offset);
   vkCmdDraw(cmd, static_cast<uint32_t>(mesh_.triangles.size()), 1, 0, 0);
 

@@ -33,9 +33,11 @@ class SceneRenderer {
 public:
   // `pass` must stay alive while the renderer does; pipelines are built for it. Without
   // `patches` only the base mesh can be drawn.
-  SceneRenderer(const Device& device, const runtime::DrawMesh& mesh, const runtime::PatchMesh* patches,
-                const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
-                runtime::TessSpacing spacing, const std::vector<const AssetMorphTarget*>& morphs = {});
+  // `asset` (which `patches` was built from) must outlive the renderer: the uniform surfaces
+  // are tessellated from it on first use.
+  SceneRenderer(const Device& device, const Asset& asset, const runtime::DrawMesh& mesh,
+                const runtime::PatchMesh* patches, VkRenderPass pass, runtime::TessSpacing spacing,
+                const std::vector<const AssetMorphTarget*>& morphs = {});
 
   // Records into `cmd`, inside a render pass begun on a framebuffer of `view.extent`.
   PatchDrawStats record(VkCommandBuffer cmd, const FrameView& view) const;
@@ -59,6 +61,17 @@ private:
   UniquePipeline wire_;
   const runtime::PatchMesh* patchMesh_ = nullptr;
   std::optional<PatchRenderer> patches_;
+  const Device* gpu_ = nullptr;
+  const Asset* asset_ = nullptr;
+  // Uniform surfaces by level and displacement (level * 2 + displaced), built on first use.
+  struct UniformDraw {
+    Buffer vertices;
+    Buffer indices;
+    uint32_t indexCount = 0;
+    VkIndexType indexType = VK_INDEX_TYPE_UINT32;
+  };
+  mutable std::map<uint32_t, UniformDraw> uniform_;
+  const UniformDraw& uniformSurface(uint32_t level, bool displaced) const;
 };
 
 // A frame's statistics from what record() returned and the device's counts, if any.

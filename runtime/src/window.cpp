@@ -350,7 +350,7 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
     throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
   const std::vector<MorphWeight> morphTargets = windowMorphTargets(asset, options.morph);
   const vk::MorphSelection morph = vk::selectMorphTargets(asset, morphTargets, "the asset");
-  vk::SceneRenderer renderer(device, mesh, patches ? &*patches : nullptr, asset.displacement, pass.get(),
+  vk::SceneRenderer renderer(device, asset, mesh, patches ? &*patches : nullptr, pass.get(),
                              options.tess.spacing, morph.targets);
 
   Controls controls = initialControls(options, mesh, renderer, morphTargets, morph);

@@ -125,7 +125,7 @@ TEST_P(CullingImages, AreIdenticalWithCullingOnAndOff) {
   const vk::Device& device = *gpu.device;
   const VkExtent2D extent{320, 240};
   vk::OffscreenTarget target(device, extent);
-  vk::SceneRenderer renderer(device, mesh, &patches, asset.displacement, target.pass(),
+  vk::SceneRenderer renderer(device, asset, mesh, &patches, target.pass(),
                              runtime::TessSpacing::FractionalOdd);
   const vk::PipelineStatistics counter(device);
   const float framed = runtime::framingDistance(mesh.radius, float(extent.width) / float(extent.height));
@@ -151,6 +151,7 @@ TEST_P(CullingImages, AreIdenticalWithCullingOnAndOff) {
         for (float pixels : {12.0f, 3.0f}) {
           if (pixels < 12.0f && int(azimuth) % 90 != 0) continue;  // the fine levels at fewer cameras
           vk::FrameView view{extent, azimuth, elevation, distance, false, runtime::ColorMode::Shaded, false, {}};
+          view.tess.uniformFarField = false;  // the tessellated patches are what culling skips
           view.tess.pixelsPerSegment = pixels;
           vk::PatchDrawStats on, off;
           uint64_t controlOn = 0, controlOff = 0;

@@ -5,12 +5,15 @@
 // displacement on, as in patch_test.cpp.
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <set>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
 #include "patch_checks.h"
 #include "runtime_test_support.h"
+#include "uniform_surface.h"
 
 namespace cubist::test {
 namespace {
@@ -141,6 +144,49 @@ TEST_F(SamplePatches, CullingOnTheGpuMatchesTheCpu) {
       culledSomewhere += capture.stats.patchesCulled;
     }
   EXPECT_GT(culledSomewhere, 0u);
+}
+
+// The uniform far field (uniform_surface.h) is the surface the tessellator draws at its level:
+// every vertex where the equal-spacing pipeline puts one at that level, closed (every edge in
+// two triangles), and the level chosen is the least that covers the patches' requests.
+TEST_F(SamplePatches, UniformSurfaceIsTheTessellatedSurfaceAtItsLevel) {
+  EXPECT_EQ(runtime::farFieldLevel(0.5f), 1u);
+  EXPECT_EQ(runtime::farFieldLevel(1.0f), 1u);
+  EXPECT_EQ(runtime::farFieldLevel(1.01f), 2u);
+  EXPECT_EQ(runtime::farFieldLevel(4.0f), 4u);
+  EXPECT_EQ(runtime::farFieldLevel(4.5f), 0u);
+  const float diagonal = mesh_.diagonal;
+  for (uint32_t level : runtime::kUniformFarFieldLevels) {
+    SCOPED_TRACE("level " + std::to_string(level));
+    const runtime::UniformSurface surface = runtime::tessellateUniform(asset_, mesh_, level, true);
+    std::map<std::pair<uint32_t, uint32_t>, int> edges;
+    for (std::size_t t = 0; t < surface.indices.size(); t += 3)
+      for (int k = 0; k < 3; ++k) {
+        const uint32_t a = surface.indices[t + k], b = surface.indices[t + (k + 1) % 3];
+        ++edges[{std::min(a, b), std::max(a, b)}];
+      }
+    std::size_t open = 0;
+    for (const auto& [edge, count] : edges) open += count != 2 ? 1u : 0u;
+    EXPECT_EQ(open, 0u) << "edges not shared by exactly two triangles";
+    EXPECT_EQ(surface.indices.size(), 6u * level * level * asset_.base.quads.size());
+
+    runtime::RenderOptions o = options(float(level), runtime::TessSpacing::Equal);
+    const runtime::TessCapture capture = captureOnGpu(asset_, mesh_, o);
+    std::set<std::tuple<float, float, float>> gpu;
+    for (const gpu::CapturedVertex& v : capture.vertices) gpu.insert({v.x, v.y, v.z});
+    // Every uniform vertex lies where the GPU put one (to float rounding: an edge vertex was
+    // evaluated by one of its faces, the GPU's by both at the canonical parameter).
+    std::vector<glm::vec3> gpuPoints;
+    for (const auto& [x, y, z] : gpu) gpuPoints.emplace_back(x, y, z);
+    double worst = 0.0;
+    for (const runtime::SurfaceVertex& v : surface.vertices) {
+      double nearest = INFINITY;
+      for (const glm::vec3& p : gpuPoints) nearest = std::min(nearest, double(glm::length(p - v.position)));
+      worst = std::max(worst, nearest / double(diagonal));
+    }
+    EXPECT_LT(worst, 1e-5);
+    EXPECT_EQ(surface.vertices.size(), gpu.size()) << "one welded vertex per distinct GPU point";
+  }
 }
 
 // The shading normal of the displaced surface carries the displacement's detail: its image

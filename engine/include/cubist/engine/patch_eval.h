@@ -293,21 +293,15 @@ CUBIST_FN bool cubistNormalFromPartials(CUBIST_IN(vec3) du, CUBIST_IN(vec3) dv,
   return true;
 }
 
-// The full evaluation: position (from the canonical edge curve on the boundary), unit
-// normal and partials. Where the partials are degenerate (a collapsed corner tangent), the
-// normal is taken a little towards the patch centre, and failing that from the corners'
-// diagonals, which span the patch whenever it is not flat to a line.
-CUBIST_FN void cubistEvalPatch(uint kind, uint edgeFlags, CUBIST_IN_ARRAY(vec3, cp, 20),
-                               float u, float v, CUBIST_OUT(vec3) position,
-                               CUBIST_OUT(vec3) normal, CUBIST_OUT(vec3) du,
-                               CUBIST_OUT(vec3) dv) {
+// The interior evaluation: position, unit normal and partials, without the boundary's edge
+// curve (for a caller that evaluates the edge itself, as the evaluation stage does). Where the
+// partials are degenerate (a collapsed corner tangent), the normal is taken a little towards
+// the patch centre, and failing that from the corners' diagonals, which span the patch
+// whenever it is not flat to a line.
+CUBIST_FN void cubistEvalPatchInterior(uint kind, CUBIST_IN_ARRAY(vec3, cp, 20), float u, float v,
+                                       CUBIST_OUT(vec3) position, CUBIST_OUT(vec3) normal,
+                                       CUBIST_OUT(vec3) du, CUBIST_OUT(vec3) dv) {
   cubistEvalPatchPartials(kind, cp, u, v, position, du, dv);
-  int edge = cubistBoundaryEdge(u, v);
-  if (edge >= 0) {
-    float w = (edge == 0 || edge == 2) ? u : v;
-    position = cubistEvalEdge(kind, edgeFlags, cp, edge,
-                              cubistCanonicalEdgeParameter(edgeFlags, edge, w));
-  }
   if (cubistNormalFromPartials(du, dv, normal)) return;
   vec3 nearPosition;
   vec3 nearDu;
@@ -323,6 +317,21 @@ CUBIST_FN void cubistEvalPatch(uint kind, uint edgeFlags, CUBIST_IN_ARRAY(vec3, 
   vec3 c3 = regular ? cp[12] : cp[15];
   vec3 n = cross(c2 - c0, c3 - c1);
   normal = dot(n, n) > 0.0f ? normalize(n) : vec3(0.0f, 0.0f, 1.0f);
+}
+
+// The full evaluation: cubistEvalPatchInterior, with the position from the canonical edge
+// curve on the boundary.
+CUBIST_FN void cubistEvalPatch(uint kind, uint edgeFlags, CUBIST_IN_ARRAY(vec3, cp, 20),
+                               float u, float v, CUBIST_OUT(vec3) position,
+                               CUBIST_OUT(vec3) normal, CUBIST_OUT(vec3) du,
+                               CUBIST_OUT(vec3) dv) {
+  cubistEvalPatchInterior(kind, cp, u, v, position, normal, du, dv);
+  int edge = cubistBoundaryEdge(u, v);
+  if (edge >= 0) {
+    float w = (edge == 0 || edge == 2) ? u : v;
+    position = cubistEvalEdge(kind, edgeFlags, cp, edge,
+                              cubistCanonicalEdgeParameter(edgeFlags, edge, w));
+  }
 }
 
 #ifndef CUBIST_GLSL

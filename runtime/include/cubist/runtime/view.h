@@ -38,6 +38,11 @@ struct TessOptions {
   // Give level 0 to patches outside the view or facing wholly away (by the asset's patch
   // bounds; not while morph targets are blended, whose bounds the asset does not hold).
   bool cull = true;
+  // With screen-space levels: when no patch in view asks for more than 1, 2 or 4 segments an
+  // edge, draw the surface tessellated on the CPU at that uniform level instead (built once,
+  // kept on the device; not with morph targets, a displacement scale other than 1 or the
+  // wireframe). A tessellator's cost per patch dwarfs a few triangles.
+  bool uniformFarField = true;
   // Evaluated vertices one draw call may emit (estimated from the levels); see the notes
   // in patch_mesh.h for why draws are split.
   uint32_t vertexBudget = 4096;
@@ -100,7 +105,8 @@ struct FrameStats {
   uint64_t controlPatches = 0;
   uint64_t evaluatedVertices = 0;
   uint64_t triangles = 0;
-  uint64_t deviceBytes = 0;  // of the drawn surface's buffers
+  uint64_t deviceBytes = 0;  // of the drawn surface's buffers (with the uniform surfaces built)
+  uint32_t farFieldLevel = 0;  // the uniform surface's level when it was drawn instead (0: not)
   double frameSeconds = 0.0;  // the window: the mean of the last frames; headless: 0
 
   uint32_t patchesDrawn() const { return regularPatches + gregoryPatches - patchesCulled; }

@@ -60,6 +60,8 @@ using glm::min;
 // otherwise still cost its fetches on every vertex).
 #define CUBIST_SPEC_DISPLACEMENT 0  // patch.tese: bool, displacement on
 #define CUBIST_SPEC_COLOR_MODE 2    // patch.frag: uint, the colour mode
+#define CUBIST_SPEC_GREGORY 3       // patch.tese: bool, the list's patches are Gregory patches
+#define CUBIST_SPEC_ODD_SPACING 4   // patch.tesc: bool, fractional-odd spacing (else equal)
 #define CUBIST_PATCH_COLOR_SHADED 0u
 #define CUBIST_PATCH_COLOR_PATCHES 1u
 #define CUBIST_PATCH_COLOR_IRREGULAR 2u
@@ -73,14 +75,18 @@ using glm::min;
 
 // The largest level the pipelines ask for (every Vulkan tessellator supports 64).
 #define CUBIST_MAX_TESS_LEVEL 64.0f
-// The least inner level of a patch with an outer level above 1. A quad whose inner level is
-// 1 while an outer one is not gets a "picture frame" anyway: the tessellator raises the inner
-// level to just above 1, which with fractional-odd spacing makes 3 segments, two of them
-// slivers within a fixed-point step of the boundary. Slivers that thin can round to the wrong
-// orientation on screen, so that a patch facing away shows a pixel on its silhouette (and
-// culling it changes the image). Level 3 gives the same 3 segments evenly spaced (with equal
-// spacing, used for tests and benchmarks, one segment more than the least).
-#define CUBIST_MIN_FRAMED_INNER_LEVEL 3.0f
+// The control stage's inner level from the larger of the two edges across it, where `framed`
+// says an outer level is above 1. With fractional-odd spacing every level in (1, 3] makes 3
+// segments, and below 3 two of them are slivers (within a fixed-point step of the boundary
+// when the level is just above 1, as the tessellator makes it for a quad whose inner level is
+// 1 while an outer one is not). Slivers that thin can round to the wrong orientation on
+// screen, so that a patch facing away shows a pixel on its silhouette (and culling it changes
+// the image). So a framed inner level is at least 3 there: the same 3 segments, evenly spaced.
+// With equal spacing (tests and benchmarks) the least framed level, 2, has no slivers.
+CUBIST_PI_FN float cubistInnerLevel(float acrossLevel, bool framed, bool oddSpacing) {
+  if (!framed) return acrossLevel;
+  return oddSpacing ? max(acrossLevel, 3.0f) : max(acrossLevel, 2.0f);
+}
 
 // Push constants of every patch pipeline: 128 bytes, the minimum every device offers.
 // std430, all members 16-byte aligned, so C++ and GLSL agree on the layout.
