@@ -69,6 +69,9 @@ void defineOptions(CLI::App& app, Arguments& a) {
       ->capture_default_str();
   app.add_flag("!--no-cull", a.render.tess.cull,
                "tessellate every patch, also those outside the view or facing wholly away");
+  app.add_flag("!--no-far-field", a.render.tess.uniformFarField,
+               "always tessellate, also where no patch asks for more than 4 segments an edge (by default the "
+               "surface is then drawn pre-tessellated at a uniform level 1, 2 or 4)");
   app.add_option("--displacement-scale", a.render.displacementScale,
                  "scale of the asset's displacement on the ACC surface (0: the bare ACC surface)")
       ->capture_default_str();
