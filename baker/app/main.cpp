@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cubist/baker/common/threads.h"
 #include "cubist/baker/pipeline/bake.h"
 #include "cubist/engine/error.h"
 
@@ -24,7 +25,7 @@ struct CommandLine {
   std::vector<std::string> meshes, strokes, morphWeights;
   std::string report, align = "none", displacement = "vector", polycube;
   std::string debugDir, exportGrid, exportBase, exportDense, exportTextures;
-  int tile = 0;
+  int tile = 0, threads = 0;
   bool checkInputs = false, polycubeOnly = false, noSimplify = false;
   bool noRelax = false, noCapture = false, noChartRepair = false, noThinPartColumns = false;
 };
@@ -83,6 +84,10 @@ void addOutputOptions(CLI::App& app, CommandLine& c) {
   app.add_option("--displacement", c.displacement, "offsets as 3-vectors, or heights along the ACC normal")
       ->type_name("vector|normal")
       ->check(quiet(CLI::IsMember({"vector", "normal"})));
+  app.add_option("--threads", c.threads,
+                 "at most N threads (default: every core, or OMP_NUM_THREADS); the asset is the same with any")
+      ->type_name("N")
+      ->check(quiet(CLI::Range(1, 4096)));
   app.add_option("--debug-dir", c.debugDir, "folder for debug files: M, P, strokes, segmentations, S_n")->type_name("DIR");
   app.add_option("--export-grid", c.exportGrid, "write S_n mapped onto the mesh as a quad OBJ")->type_name("FILE");
   app.add_option("--export-base", c.exportBase, "write the base mesh S_0 as a quad OBJ")->type_name("FILE");
@@ -185,6 +190,7 @@ int main(int argc, char** argv) {
   }
   try {
     resolve(c);
+    if (c.threads > 0) cubist::setBakeThreads(c.threads);
     cubist::runBake(c.settings);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "cubist-bake: error: %s\n", error.what());

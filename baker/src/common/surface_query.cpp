@@ -8,6 +8,7 @@
 #include <embree3/rtcore.h>
 #include <glm/geometric.hpp>
 
+#include "cubist/baker/common/threads.h"
 #include "cubist/engine/error.h"
 #include "cubist/engine/polycube.h"
 
@@ -100,7 +101,9 @@ void SurfaceQuery::build(BvhQuality quality, const QuadMesh* quads) {
   CUBIST_ASSERT(!mesh_.triangles.empty(), "SurfaceQuery over an empty mesh");
   for (const glm::dvec3& p : mesh_.positions)
     CUBIST_ASSERT(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z), "non-finite mesh position");
-  RTCDevice device = rtcNewDevice(nullptr);
+  // Embree's builders run on their own (TBB) threads, not OpenMP's: cap them as well.
+  const std::string config = bakeThreads() > 0 ? "threads=" + std::to_string(bakeThreads()) : std::string();
+  RTCDevice device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
   if (!device)
     throw InputError("Embree could not start (error " + std::to_string(rtcGetDeviceError(nullptr)) +
                      "); check that the machine supports SSE2 and has memory free");

@@ -1,6 +1,8 @@
 // strokes.json parsing, and pairing the traced strokes of M and P through their crossings.
 #include "cubist/baker/strokes/strokes.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <exception>
 #include <fstream>
@@ -339,10 +341,12 @@ SnappedStrokes snapStrokes(const StrokeFile& file, const TriangleMesh& mesh, con
     cubeIn.controlPoints.push_back(cp.polycube);
   }
   // The two sides are traced independently, so at once; a bad stroke is reported as it would
-  // be one side after the other (the mesh's error first).
+  // be one side after the other (the mesh's error first). Never more threads than the bake may
+  // use (--threads 1: one after the other).
   TracedStrokes onMesh, onCube;
   std::exception_ptr meshError, cubeError;
-#pragma omp parallel sections num_threads(2)
+  const int sectionThreads = std::min(2, omp_get_max_threads());
+#pragma omp parallel sections num_threads(sectionThreads)
   {
 #pragma omp section
     try {
