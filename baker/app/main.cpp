@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -13,6 +14,7 @@
 
 #include "cubist/baker/common/threads.h"
 #include "cubist/baker/pipeline/bake.h"
+#include "cubist/baker/pipeline/bake_cache.h"
 #include "cubist/engine/error.h"
 
 namespace {
@@ -26,7 +28,7 @@ struct CommandLine {
   std::string report, align = "none", displacement = "vector", polycube;
   std::string debugDir, exportGrid, exportBase, exportDense, exportTextures;
   int tile = 0, threads = 0;
-  bool checkInputs = false, polycubeOnly = false, noSimplify = false;
+  bool checkInputs = false, polycubeOnly = false, noSimplify = false, cacheKey = false;
   bool noRelax = false, noCapture = false, noChartRepair = false, noThinPartColumns = false;
 };
 
@@ -65,6 +67,8 @@ void addOutputOptions(CLI::App& app, CommandLine& c) {
   app.add_option("-o,--output", c.settings.outputPath, "the asset to write (.cubist)")->type_name("FILE");
   app.add_flag("--check-inputs", c.checkInputs, "only load and check the inputs (and write --report)");
   app.add_option("--report", c.report, "where to write report.json")->type_name("FILE");
+  app.add_flag("--cache-key", c.cacheKey,
+               "print what the bake's bytes depend on (inputs' hashes, options, version) as JSON; bake nothing");
   app.add_option("--levels", c.settings.levels, "S_n levels: each base face becomes a 2^n x 2^n grid (0-7, 5)")
       ->type_name("N")
       ->check(quiet(CLI::Range(0, cubist::kMaxLevels)));
@@ -155,7 +159,8 @@ void resolve(CommandLine& c) {
   s.extras = {pathOrNone(c.debugDir), pathOrNone(c.exportGrid), pathOrNone(c.exportBase), pathOrNone(c.exportDense),
               pathOrNone(c.exportTextures)};
   s.showProgress = ::isatty(STDERR_FILENO) != 0;
-  cubist::validateBakeSettings(s);
+  if (c.cacheKey) cubist::validateBakeInputs(s);  // writes nothing, so no output is checked
+  else cubist::validateBakeSettings(s);
 }
 
 }  // namespace
@@ -190,6 +195,10 @@ int main(int argc, char** argv) {
   }
   try {
     resolve(c);
+    if (c.cacheKey) {
+      std::printf("%s\n", cubist::bakeCacheRecord(c.settings).dump(2).c_str());
+      return 0;
+    }
     if (c.threads > 0) cubist::setBakeThreads(c.threads);
     cubist::runBake(c.settings);
   } catch (const std::exception& error) {

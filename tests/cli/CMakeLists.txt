@@ -64,3 +64,15 @@ if(TARGET cubist-mesh-reference)
     CUBIST_MESH_REFERENCE_EXE="$<TARGET_FILE:cubist-mesh-reference>")
   add_dependencies(mesh_reference_cli_test cubist-mesh-reference)
 endif()
+
+# Hermetic bakes: bytes from contents, options and version only; the cache record; only the
+# declared files read and written (under strace, where it is installed).
+find_program(CUBIST_STRACE strace)
+cubist_add_gtest(hermetic_bake_test
+  SOURCES hermetic_bake_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
+  LIBS cubist_engine nlohmann_json::nlohmann_json PkgConfig::XXHASH)
+target_compile_definitions(hermetic_bake_test PRIVATE
+  CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>"
+  CUBIST_PROJECT_VERSION="${PROJECT_VERSION}"
+  STRACE_EXE="$<$<BOOL:${CUBIST_STRACE}>:${CUBIST_STRACE}>")
+add_dependencies(hermetic_bake_test cubist-bake)

@@ -11,6 +11,7 @@
 #include "cubist/baker/export/dense_export.h"
 #include "cubist/baker/export/texture_export.h"
 #include "cubist/baker/pipeline/bake.h"
+#include "cubist/baker/pipeline/bake_cache.h"
 #include "cubist/engine/atomic_file.h"
 
 namespace cubist {
@@ -264,11 +265,15 @@ json morphReport(const MorphStage& m, bool built) {
   return r;
 }
 
-// What the asset says of how it was made: the inputs' hashes and the settings that shaped it.
-std::string assetMetadata(const BakeSettings& settings, const BakeResult& result, const json& base) {
+// What the asset says of how it was made: the Cubist version and the cache key (bake_cache.h),
+// the inputs' hashes and the settings that shaped it.
+std::string assetMetadata(const BakeSettings& settings, const BakeResult& result, const json& base,
+                          const json& cache) {
   const PolycubeMapOptions& o = result.mapOptions;
   json metadata = {
       {"generator", "cubist-bake"},
+      {"cubist_version", cache["cubist_version"]},
+      {"cache_key", cache["key"]},
       {"inputs",
        {{"mesh", result.mesh.contentHash}, {"polycube", result.polycube.keptHash}, {"strokes", result.strokes.contentHash}}},
       {"settings",
@@ -310,6 +315,7 @@ json stagesReport(const BakeResult& result) {
 
 json BakeResult::report(const BakeSettings& settings) const {
   json r = {{"format", "cubist-report"}, {"version", 1}};
+  r["cache"] = bakeCacheRecord(settings);
   r["mesh"] = mesh;
   r["polycube"] = polycubeReport(settings, *this);
   r["strokes"] = strokes;
@@ -401,7 +407,8 @@ void writeBakeOutputs(const BakeSettings& settings, const BakeResult& result) {
     return;
   }
   Asset asset = *result.asset;
-  asset.metadataJson = assetMetadata(settings, result, baseReport(result.polycube.keptSurface().mesh, *result.base));
+  asset.metadataJson = assetMetadata(settings, result, baseReport(result.polycube.keptSurface().mesh, *result.base),
+                                     bakeCacheRecord(settings));
   try {
     writeAssetAndReport(settings, asset, report);
   } catch (...) {

@@ -76,7 +76,7 @@ void checkMorphTargets(const BakeSettings& s) {
   }
 }
 
-void checkAutomatic(const BakeSettings& s) {
+void checkAutomaticInputs(const BakeSettings& s) {
   if (s.polycubePath) {
     if (s.mode == BakeMode::PolycubeOnly)
       throw InputError("--polycube-only writes the automatic polycube; leave out --polycube");
@@ -85,6 +85,10 @@ void checkAutomatic(const BakeSettings& s) {
   if (s.strokesPath)
     throw InputError("--strokes needs the --polycube its strokes were drawn on; give both, or neither for an automatic "
                      "polycube");
+}
+
+void checkAutomaticOutputs(const BakeSettings& s) {
+  if (s.polycubePath) return;
   if (s.mode == BakeMode::CheckInputs && s.outputPath.empty()) return;
   if (s.outputPath.empty()) throw InputError("an automatic polycube is written beside the asset; give -o");
   // Never over an artist's edits: a file there is most likely the last automatic one, edited.
@@ -107,15 +111,20 @@ std::filesystem::path automaticStrokesPath(const std::filesystem::path& asset) {
 
 std::string morphTargetName(const MorphInput& input) { return input.meshPath.stem().string(); }
 
-void validateBakeSettings(const BakeSettings& s) {
-  if (s.mode != BakeMode::CheckInputs && s.outputPath.empty())
-    throw InputError("-o is required (or --check-inputs); see --help");
+void validateBakeInputs(const BakeSettings& s) {
   checkRanges(s);
   checkFileExists(s.meshPath, "--mesh");
   checkFileExists(s.polycubePath, "--polycube");
   checkFileExists(s.strokesPath, "--strokes");
   checkMorphTargets(s);
-  checkAutomatic(s);
+  checkAutomaticInputs(s);
+}
+
+void validateBakeSettings(const BakeSettings& s) {
+  if (s.mode != BakeMode::CheckInputs && s.outputPath.empty())
+    throw InputError("-o is required (or --check-inputs); see --help");
+  validateBakeInputs(s);
+  checkAutomaticOutputs(s);
   checkOutputFolder(s.outputPath, "-o");
   checkOutputFolder(s.reportPath, "--report");
   const ExtraOutputs& x = s.extras;

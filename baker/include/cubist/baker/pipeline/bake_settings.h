@@ -91,6 +91,9 @@ inline constexpr int kMaxTileSize = 64;
 // Throws InputError, naming the flag or file and what to do, for any value the bake would
 // refuse later: so a bad setting fails before any work starts.
 void validateBakeSettings(const BakeSettings& settings);
+// The part of it that looks at the inputs and values only, not at the outputs: enough to
+// take a bake's cache record (bake_cache.h) without baking.
+void validateBakeInputs(const BakeSettings& settings);
 
 // Where an automatic bake writes its polycube and strokes: beside the asset, named by its stem.
 std::filesystem::path automaticPolycubePath(const std::filesystem::path& asset);
