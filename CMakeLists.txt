@@ -16,6 +16,9 @@ if(CCACHE_PROGRAM)
   set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
 
+include(GNUInstallDirs)
+# Where the GLSL sources are installed (shaders/CMakeLists.txt; CubistConfig.cmake names it).
+set(CUBIST_SHADER_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/cubist/shaders)
 include(cmake/CubistWarnings.cmake)
 
 # Every dependency comes from Debian's packages through find_package; nothing is vendored.
@@ -41,6 +44,9 @@ if(CUBIST_BUILD_RUNTIME)
   add_subdirectory(shaders)
   add_subdirectory(runtime)
 endif()
+
+# cmake --install, find_package(Cubist) and cubist_bake(), cpack -G DEB (docs/asset-build.md).
+include(cmake/CubistPackage.cmake)
 
 if(CUBIST_BUILD_TESTS)
   enable_testing()

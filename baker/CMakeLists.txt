@@ -12,6 +12,10 @@ cubist_target_warnings(cubist_baker)
 add_executable(cubist-bake app/main.cpp)
 target_link_libraries(cubist-bake PRIVATE cubist_baker CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::XXHASH)
 cubist_target_warnings(cubist-bake)
+# The installed package names it Cubist::bake; the alias gives this tree the same name.
+add_executable(Cubist::bake ALIAS cubist-bake)
+set_target_properties(cubist-bake PROPERTIES EXPORT_NAME bake)
+install(TARGETS cubist-bake EXPORT CubistTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
 
 # The reference a game would ship instead of an asset, for the benchmark: M simplified by
 # meshoptimizer, measured as the bake measures. Built only where meshoptimizer is found.

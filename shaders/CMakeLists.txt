@@ -87,3 +87,19 @@ target_include_directories(cubist_shaders PUBLIC
 # draw_interface.h uses GLM types on the C++ side.
 target_link_libraries(cubist_shaders PUBLIC glm::glm)
 cubist_target_warnings(cubist_shaders)
+
+# The GLSL sources, for an engine that draws the patches itself: every stage file once
+# (variants are the same file with defines), the interface headers, and the engine's C++/GLSL
+# headers they include, so that one include folder compiles them all:
+#   glslangValidator -V -I<prefix>/share/cubist/shaders/include <prefix>/share/cubist/shaders/patch.tese
+set(stage_sources "")
+foreach(entry IN LISTS CUBIST_SHADER_STAGES)
+  string(REGEX REPLACE "^[^=]+=([^:]+):.*$" "\\1" source "${entry}")
+  list(APPEND stage_sources ${CMAKE_CURRENT_SOURCE_DIR}/${source})
+endforeach()
+list(REMOVE_DUPLICATES stage_sources)
+install(FILES ${stage_sources} DESTINATION ${CUBIST_SHADER_INSTALL_DIR} COMPONENT dev)
+install(DIRECTORY include/ DESTINATION ${CUBIST_SHADER_INSTALL_DIR}/include COMPONENT dev)
+install(FILES ${PROJECT_SOURCE_DIR}/engine/include/cubist/engine/patch_eval.h
+              ${PROJECT_SOURCE_DIR}/engine/include/cubist/engine/displacement_sampling.h
+        DESTINATION ${CUBIST_SHADER_INSTALL_DIR}/include/cubist/engine COMPONENT dev)
