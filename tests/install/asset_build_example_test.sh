@@ -2,7 +2,8 @@
 # examples/asset-build against the staged install (install_tree made it): the first build
 # bakes both assets and asset-info reads them; a second build does nothing; touching one
 # asset's strokes re-bakes that asset alone. Then cubist_bake() without a POLYCUBE re-bakes
-# over the polycube and strokes it wrote, and bad calls fail at configure time, by name.
+# over the polycube and strokes it wrote, a morph target's mesh is an input like the others,
+# and bad calls fail at configure time, by name.
 # The inputs are copies, so that touching one leaves the checkout alone.
 # asset_build_example_test.sh STAGE EXAMPLE_DIR CONTENT_DIR WORK_DIR NINJA
 set -euo pipefail
@@ -66,17 +67,29 @@ cmake_minimum_required(VERSION 3.25)
 project(CubistAutomatic NONE)
 find_package(Cubist REQUIRED)
 cubist_bake(OUTPUT auto.cubist MESH "$work/art/meshes/bunny-small.off" OPTIONS --levels 2 --base-faces 100)
+# A morph target: a second MESH with its STROKES, named by its file's stem.
+cubist_bake(OUTPUT morph.cubist REPORT morph.json
+  MESH "$work/art/meshes/bunny-small.off" "$work/art/meshes/bunny-copy.off"
+  POLYCUBE "$work/art/bunny-small.polycube.json"
+  STROKES "$work/art/bunny-small.strokes.json" "$work/art/bunny-small.strokes.json"
+  OPTIONS --levels 2)
 cubist_assets(TARGET assets ALL)
 EOF
+cp "$work/art/meshes/bunny-small.off" "$work/art/meshes/bunny-copy.off"
 configure "$auto" "$auto/build" >/dev/null
 out=$(build "$auto/build")
-[[ $(bakes "$out") == 1 ]] || fail "the automatic bake did not run"
-for f in auto.cubist auto.polycube.json auto.strokes.json; do
-  [[ -f $auto/build/$f ]] || fail "the automatic bake did not write $f"
+[[ $(bakes "$out") == 2 ]] || fail "the automatic and the morph bake did not both run"
+for f in auto.cubist auto.polycube.json auto.strokes.json morph.cubist morph.json; do
+  [[ -f $auto/build/$f ]] || fail "the bakes did not write $f"
 done
-touch "$work/art/meshes/bunny-small.off"
+grep -q '"name": "bunny-copy"' "$auto/build/morph.json" || fail "morph.json names no morph target bunny-copy"
+touch "$work/art/meshes/bunny-small.off"   # an input of both
 out=$(build "$auto/build")
-[[ $(bakes "$out") == 1 ]] || fail "the automatic bake did not re-bake over its own polycube and strokes"
+[[ $(bakes "$out") == 2 ]] || fail "the automatic bake did not re-bake over its own polycube and strokes"
+touch "$work/art/meshes/bunny-copy.off"    # the morph target's alone
+out=$(build "$auto/build")
+{ [[ $(bakes "$out") == 1 ]] && grep -q "Baking morph.cubist" <<<"$out"; } ||
+  fail "touching the morph target's mesh should re-bake its asset alone"
 nothing_to_do "$auto/build"
 
 # Calls that would hide a file from the build fail at configure time, saying why.
