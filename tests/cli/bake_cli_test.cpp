@@ -114,7 +114,7 @@ TEST_F(BakeCli, HelpListsTheOptions) {
   const auto result = runProcess({CUBIST_BAKE_EXE, "--help"});
   EXPECT_EQ(result.exitCode, 0);
   for (const char* flag : {"--mesh", "--polycube", "--strokes", "--report", "--fill-holes",
-                           "--debug-dir", "--largest-component"})
+                           "--debug-dir", "--largest-component", "--threads", "--cache-key"})
     EXPECT_NE(result.output.find(flag), std::string::npos) << flag;
 }
 

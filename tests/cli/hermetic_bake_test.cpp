@@ -113,8 +113,8 @@ TEST_F(HermeticBake, SameBytesFromOtherPathsAndNames) {
 }
 
 // report.json's "cache": the version CMake's project() gives, each input's hash of its bytes,
-// the options and their hash; the same record as --cache-key gives before any bake, and the
-// asset's metadata holds the version and the key.
+// the options and their hash; the same record as --cache-key gives before any bake. The
+// asset's metadata holds the version.
 TEST_F(HermeticBake, ReportAndAssetRecordWhatTheBytesDependOn) {
   std::vector<std::string> args = inputs(kMesh, kPolycube, kStrokes);
   args.insert(args.end(), kQuick.begin(), kQuick.end());
@@ -136,7 +136,6 @@ TEST_F(HermeticBake, ReportAndAssetRecordWhatTheBytesDependOn) {
   EXPECT_EQ(cache["options_hash"], xxh3(cache["options"].dump()));
   const json metadata = json::parse(cubist::readAsset(dir_ / "a.cubist").metadataJson);
   EXPECT_EQ(metadata["cubist_version"], CUBIST_PROJECT_VERSION);
-  EXPECT_EQ(metadata["cache_key"], cache["key"]);
 }
 
 // The options hash follows what changes the bytes and nothing else.
@@ -201,6 +200,10 @@ TracedBake traceBake(const fs::path& dir, std::vector<std::string> args) {
                                       "symlink,symlinkat,truncate,unlink,unlinkat,mkdir,mkdirat",
                                       CUBIST_BAKE_EXE};
   command.insert(command.end(), args.begin(), args.end());
+  // One thread: strace stops every thread at each traced call, and OpenMP's threads waiting on
+  // one another under it made the bake several times slower on loaded cores. Which files are
+  // opened does not depend on the threads.
+  command.insert(command.end(), {"--threads", "1"});
   const auto result = runProcess(command);
   EXPECT_EQ(result.exitCode, 0) << result.output;
   TracedBake traced;

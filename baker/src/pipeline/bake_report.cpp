@@ -13,6 +13,7 @@
 #include "cubist/baker/pipeline/bake.h"
 #include "cubist/baker/pipeline/bake_cache.h"
 #include "cubist/engine/atomic_file.h"
+#include "cubist/engine/version.h"
 
 namespace cubist {
 
@@ -265,15 +266,15 @@ json morphReport(const MorphStage& m, bool built) {
   return r;
 }
 
-// What the asset says of how it was made: the Cubist version and the cache key (bake_cache.h),
-// the inputs' hashes and the settings that shaped it.
-std::string assetMetadata(const BakeSettings& settings, const BakeResult& result, const json& base,
-                          const json& cache) {
+// What the asset says of how it was made: the Cubist version, the hashes of the polycube and
+// strokes it was mapped with and the settings that shaped it. Not the cache key
+// (bake_cache.h): that is of the bake's inputs, and a re-bake from the automatic polycube and
+// strokes a bake wrote has other inputs but must give the same bytes.
+std::string assetMetadata(const BakeSettings& settings, const BakeResult& result, const json& base) {
   const PolycubeMapOptions& o = result.mapOptions;
   json metadata = {
       {"generator", "cubist-bake"},
-      {"cubist_version", cache["cubist_version"]},
-      {"cache_key", cache["key"]},
+      {"cubist_version", kCubistVersion},
       {"inputs",
        {{"mesh", result.mesh.contentHash}, {"polycube", result.polycube.keptHash}, {"strokes", result.strokes.contentHash}}},
       {"settings",
@@ -407,8 +408,7 @@ void writeBakeOutputs(const BakeSettings& settings, const BakeResult& result) {
     return;
   }
   Asset asset = *result.asset;
-  asset.metadataJson = assetMetadata(settings, result, baseReport(result.polycube.keptSurface().mesh, *result.base),
-                                     bakeCacheRecord(settings));
+  asset.metadataJson = assetMetadata(settings, result, baseReport(result.polycube.keptSurface().mesh, *result.base));
   try {
     writeAssetAndReport(settings, asset, report);
   } catch (...) {
