@@ -327,8 +327,9 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
   out << "| frame height | px per unit | Cubist fps | mesh fps | LOD fps | Cubist / mesh | Cubist / LOD | "
          "Cubist triangles | mesh triangles | LOD triangles | LOD level: ratio, error px | "
       << kCubistDrawColumn
-      << " | memory KiB: Cubist / mesh / LOD level | Cubist vs mesh | LOD vs mesh | mesh rows covered |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n" << std::flush;
+      << " | memory KiB: Cubist / mesh / LOD level | Cubist vs mesh | LOD vs mesh | within the LOD's difference | "
+         "Cubist at level 32 vs mesh | mesh rows covered |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n" << std::flush;
 
   // The frame cleared and nothing drawn: the background as the target stores it.
   const RgbaImage empty = snapshot(device, target, VK_NULL_HANDLE, [](VkCommandBuffer) {}).image;
@@ -387,6 +388,14 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
     }
     const ImageDifference cubistDiff = compareFrames(shots[0].image, shots[1].image, background);
     const ImageDifference lodDiff = compareFrames(shots[2].image, shots[1].image, background);
+    // The asset's own floor: its surface tessellated far finer than any screen needs (untimed).
+    vk::FrameView finest = view;
+    finest.tess.uniformLevel = 32.0f;
+    finest.tess.uniformFarField = false;
+    const ImageDifference finestDiff = compareFrames(
+        snapshot(device, target, VK_NULL_HANDLE, [&](VkCommandBuffer cmd) { cubist.record(cmd, finest); }).image,
+        shots[1].image, background);
+    const bool withinBound = cubistDiff.meanAbsolute <= lodDiff.meanAbsolute && cubistDiff.overThresholdShare <= lodDiff.overThresholdShare;
 
     // Warm-up rounds, then rounds of one frame of each in turn, so that the variants share
     // whatever else the machine is doing (as --bench does).
@@ -408,7 +417,8 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
         << ratioText(level.ratio) << ", "
         << fixed(level.hausdorff * ppu, 2) << " | " << cubistDrawCell(cubistStats) << " | "
         << kib(cubist.deviceBytes()) << " / " << kib(whole.bytes()) << " / " << kib(chain[chosen].bytes()) << " | "
-        << differenceCell(cubistDiff) << " | " << differenceCell(lodDiff) << " | "
+        << differenceCell(cubistDiff) << " | " << differenceCell(lodDiff) << " | " << (withinBound ? "yes" : "no")
+        << " | " << differenceCell(finestDiff) << " | "
         << fixed(100.0 * coveredHeightShare(shots[1].image, background), 0) << "% |\n"
         << std::flush;
   }
