@@ -217,7 +217,7 @@ TEST(ViewerCli, BenchScenePrintsARowPerDistance) {
   const std::filesystem::path reference =
       writeSceneReference("cli-bench-scene-reference", asset, "xxh3:00000000000000aa");
   ProcessResult run = runViewer({path.string(), "--bench-scene", "--reference", reference.string(), "--validate",
-                                 "--bench-frames", "1", "--tess-pixels", "2", "--width", "640", "--height", "360"});
+                                 "--bench-frames", "1", "--pixels-per-edge", "2", "--width", "640", "--height", "360"});
   ASSERT_EQ(run.exitCode, 0) << run.err;
   EXPECT_EQ(run.err, "");
   std::istringstream lines(run.out);
