@@ -24,6 +24,8 @@ struct Arguments {
   bool validate = false;
   std::optional<uint32_t> width, height;
   std::optional<uint64_t> frames;
+  std::string screenshot;
+  bool noOverlay = false;
   std::string color = "shaded";
   std::string spacing = "fractional-odd";
   std::optional<float> tess;
@@ -126,8 +128,11 @@ void defineOptions(CLI::App& app, Arguments& a) {
   app.add_flag("--list-devices", a.listDevices, "print the Vulkan devices and exit");
   app.add_flag("--validate", a.validate,
                "enable Vulkan validation (also CUBIST_VALIDATION=1); any message fails the run");
-  // For tests: run the windowed path for a fixed number of presented frames.
+  app.add_flag("--no-overlay", a.noOverlay, "open the window with the statistics overlay hidden (S shows it)");
+  // For tests: run the windowed path for a fixed number of presented frames, and write the
+  // last one as presented (overlay included) to a PNG.
   app.add_option("--frames", a.frames)->group("")->check(CLI::PositiveNumber);
+  app.add_option("--screenshot", a.screenshot)->group("");
 }
 
 int run(Arguments& a, cubist::runtime::ValidationLog& log) {
@@ -142,6 +147,10 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
   if (a.headless && a.output.empty()) throw cubist::InputError("--headless needs -o out.png");
   if (!a.headless && !a.output.empty()) throw cubist::InputError("-o is for --headless rendering");
   if (a.stats && !a.headless) throw cubist::InputError("--stats is for --headless rendering (the window shows them)");
+  if (!a.screenshot.empty() && a.headless)
+    throw cubist::InputError("--screenshot is for the window; --headless writes its image with -o");
+  if (!a.screenshot.empty() && !a.frames)
+    throw cubist::InputError("--screenshot writes the last of --frames N frames; give --frames");
   using cubist::runtime::ColorMode;
   a.render.color = a.color == "patches"     ? ColorMode::Patches
                    : a.color == "irregular" ? ColorMode::Irregular
@@ -217,7 +226,11 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
     std::cout << a.output << '\n';
     if (a.stats) stats.writeJson(std::cout);
   } else {
-    cubist::runtime::runWindow(asset, a.render, a.gpu, a.frames);
+    cubist::runtime::WindowOptions window;
+    window.statistics = !a.noOverlay;
+    window.frameLimit = a.frames;
+    if (!a.screenshot.empty()) window.screenshot = a.screenshot;
+    cubist::runtime::runWindow(asset, a.render, a.gpu, window);
   }
   return 0;
 }
@@ -229,9 +242,11 @@ int main(int argc, char** argv) {
   Arguments arguments;
   defineOptions(app, arguments);
   app.footer("Window keys: left drag orbit, wheel zoom, W wireframe, C next colouring, B base mesh / ACC,\n"
-             "D displacement on/off, + / - tessellation finer / coarser, 1-4 pick a morph target,\n"
-             "[ / ] its weight down / up by 0.1 (every target of the asset is offered; --morph sets the start),\n"
-             "Esc quit. The title shows the mode, the morph weights and the frame time.");
+             "D displacement on/off, K culling on/off, + / - tessellation finer / coarser, 1-4 pick a morph\n"
+             "target, [ / ] its weight down / up by 0.1 (every target of the asset is offered; --morph sets the\n"
+             "start), S statistics overlay on/off, Esc quit. The title shows the mode, the morph weights and the\n"
+             "frame time; the overlay the frame time and rate, the patches drawn and culled, the device's\n"
+             "evaluated vertices and triangles, draw calls, device memory, the tessellation and culling.");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

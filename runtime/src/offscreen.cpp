@@ -135,7 +135,7 @@ RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, cons
       counter.end(c);
     }, true);
   });
-  if (stats) *stats = vk::frameStats(renderer, drawn, counter.results());
+  if (stats) *stats = vk::frameStats(renderer, drawn, counter.results(), options.base);
   return target.pixels();
 }
 

@@ -13,33 +13,35 @@ constexpr VkQueryPipelineStatisticFlags kCounted =
 
 }  // namespace
 
-PipelineStatistics::PipelineStatistics(const Device& device) : device_(device.get()) {
+PipelineStatistics::PipelineStatistics(const Device& device, uint32_t queries) : device_(device.get()) {
   if (!device.features().pipelineStatisticsQuery) return;
   VkQueryPoolCreateInfo info{};
   info.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
   info.queryType = VK_QUERY_TYPE_PIPELINE_STATISTICS;
-  info.queryCount = 1;
+  info.queryCount = queries;
   info.pipelineStatistics = kCounted;
   VkQueryPool pool = VK_NULL_HANDLE;
   CUBIST_VK(vkCreateQueryPool, device_, &info, nullptr, &pool);
   pool_ = UniqueQueryPool(device_, pool);
 }
 
-void PipelineStatistics::reset(VkCommandBuffer cmd) const {
-  if (pool_) vkCmdResetQueryPool(cmd, pool_.get(), 0, 1);
+void PipelineStatistics::reset(VkCommandBuffer cmd, uint32_t index) const {
+  if (pool_) vkCmdResetQueryPool(cmd, pool_.get(), index, 1);
 }
-void PipelineStatistics::begin(VkCommandBuffer cmd) const {
-  if (pool_) vkCmdBeginQuery(cmd, pool_.get(), 0, 0);
+void PipelineStatistics::begin(VkCommandBuffer cmd, uint32_t index) const {
+  if (pool_) vkCmdBeginQuery(cmd, pool_.get(), index, 0);
 }
-void PipelineStatistics::end(VkCommandBuffer cmd) const {
-  if (pool_) vkCmdEndQuery(cmd, pool_.get(), 0);
+void PipelineStatistics::end(VkCommandBuffer cmd, uint32_t index) const {
+  if (pool_) vkCmdEndQuery(cmd, pool_.get(), index);
 }
 
-std::optional<DrawnCounts> PipelineStatistics::results() const {
+std::optional<DrawnCounts> PipelineStatistics::results(uint32_t index) const {
   if (!pool_) return std::nullopt;
   uint64_t values[4] = {};
-  const VkResult result = vkGetQueryPoolResults(device_, pool_.get(), 0, 1, sizeof(values), values, sizeof(uint64_t),
-                                                VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
+  // WAIT costs nothing here: callers ask only after the fence of the submission that ended
+  // the query, so the results are already there.
+  const VkResult result = vkGetQueryPoolResults(device_, pool_.get(), index, 1, sizeof(values), values,
+                                                sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
   if (result != VK_SUCCESS) return std::nullopt;
   // Bit order: input assembly primitives (1 << 1), clipping invocations (1 << 5), control
   // patches (1 << 8), evaluation invocations (1 << 9).

@@ -19,15 +19,17 @@ struct DrawnCounts {
 
 class PipelineStatistics {
 public:
-  // Unavailable (every call a no-op, results() empty) without the device feature.
-  explicit PipelineStatistics(const Device& device);
+  // Unavailable (every call a no-op, results() empty) without the device feature. `queries`:
+  // one per frame that may be in flight at once (the window), so that a frame's counts are
+  // read after its own fence while the next frame already counts into another query.
+  explicit PipelineStatistics(const Device& device, uint32_t queries = 1);
   bool available() const { return static_cast<bool>(pool_); }
-  // Outside a render pass: resets the query. Inside: begin before the draws, end after.
-  void reset(VkCommandBuffer cmd) const;
-  void begin(VkCommandBuffer cmd) const;
-  void end(VkCommandBuffer cmd) const;
-  // After the frame's fence.
-  std::optional<DrawnCounts> results() const;
+  // Outside a render pass: resets query `index`. Inside: begin before the draws, end after.
+  void reset(VkCommandBuffer cmd, uint32_t index = 0) const;
+  void begin(VkCommandBuffer cmd, uint32_t index = 0) const;
+  void end(VkCommandBuffer cmd, uint32_t index = 0) const;
+  // After the fence of the submission that ended query `index`.
+  std::optional<DrawnCounts> results(uint32_t index = 0) const;
 
 private:
   VkDevice device_ = VK_NULL_HANDLE;

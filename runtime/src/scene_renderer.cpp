@@ -125,7 +125,7 @@ SceneRenderer::SceneRenderer(const Device& device, const Asset& asset, const run
 }
 
 VkDeviceSize SceneRenderer::deviceBytes() const {
-  if (!patches_) return surfaceVertices_.allocated;
+  if (!patches_) return baseDeviceBytes();
   VkDeviceSize bytes = patches_->deviceBytes();
   for (const auto& [key, draw] : uniform_) bytes += draw.vertices.allocated + draw.indices.allocated;
   return bytes;
@@ -150,16 +150,17 @@ const SceneRenderer::UniformDraw& SceneRenderer::uniformSurface(uint32_t level, 
 }
 
 runtime::FrameStats frameStats(const SceneRenderer& renderer, const PatchDrawStats& drawn,
-                               const std::optional<DrawnCounts>& counts) {
+                               const std::optional<DrawnCounts>& counts, bool base) {
   runtime::FrameStats stats;
-  if (const runtime::PatchMesh* mesh = renderer.patchMesh()) {
+  const runtime::PatchMesh* mesh = renderer.patchMesh();
+  if (mesh && !base) {
     stats.regularPatches = mesh->regular.count;
     stats.gregoryPatches = mesh->gregory.count;
   }
   stats.patchesCulled = drawn.patchesCulled;
   stats.farFieldLevel = drawn.farFieldLevel;
   stats.drawCalls = drawn.drawCalls;
-  stats.deviceBytes = renderer.deviceBytes();
+  stats.deviceBytes = base ? renderer.baseDeviceBytes() : renderer.deviceBytes();
   if (counts) {
     stats.deviceCounts = true;
     stats.controlPatches = counts->controlPatches;
@@ -226,14 +227,17 @@ PatchDrawStats SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view)
   VkBuffer surfaceBuffer = surfaceVertices_.buffer.get();
   vkCmdBindVertexBuffers(cmd, 0, 1, &surfaceBuffer, &offset);
   vkCmdDraw(cmd, static_cast<uint32_t>(mesh_.triangles.size()), 1, 0, 0);
+  PatchDrawStats stats;  // no patches: only the draw calls count
+  stats.drawCalls = 1;
 
   if (view.wireframe) {
     VkBuffer edgeBuffer = edgeVertices_.buffer.get();
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, wire_.get());
     vkCmdBindVertexBuffers(cmd, 0, 1, &edgeBuffer, &offset);
     vkCmdDraw(cmd, static_cast<uint32_t>(mesh_.edges.size()), 1, 0, 0);
+    ++stats.drawCalls;
   }
-  return PatchDrawStats{};
+  return stats;
 }
 
 }  // namespace cubist::vk

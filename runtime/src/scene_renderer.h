@@ -47,6 +47,8 @@ public:
   bool hasDisplacement() const { return patches_ && patches_->hasDisplacement(); }
   // Of the ACC surface's buffers, or with no patches of the base mesh's.
   VkDeviceSize deviceBytes() const;
+  // Of the base mesh's vertex buffers (its triangles and edges), what a --base frame draws from.
+  VkDeviceSize baseDeviceBytes() const { return surfaceVertices_.allocated + edgeVertices_.allocated; }
   const runtime::PatchMesh* patchMesh() const { return patchMesh_; }
 
 private:
@@ -74,9 +76,10 @@ private:
   const UniformDraw& uniformSurface(uint32_t level, bool displaced) const;
 };
 
-// A frame's statistics from what record() returned and the device's counts, if any.
+// A frame's statistics from what record() returned and the device's counts, if any. `base`:
+// the frame drew the base mesh (the window's B key), so no patches and the base mesh's bytes.
 runtime::FrameStats frameStats(const SceneRenderer& renderer, const PatchDrawStats& drawn,
-                               const std::optional<DrawnCounts>& counts);
+                               const std::optional<DrawnCounts>& counts, bool base = false);
 
 // The camera, light, tessellation and colour of a frame as the patch pipelines take them
 // (the list fields are left for PatchRenderer::record).

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "cubist/engine/error.h"
+
 #include "pipeline.h"
 
 namespace cubist::vk {
@@ -49,9 +51,12 @@ VkCompositeAlphaFlagBitsKHR chooseCompositeAlpha(VkCompositeAlphaFlagsKHR suppor
 }  // namespace
 
 Swapchain::Swapchain(const Device& device, VkSurfaceKHR surface, VkSurfaceFormatKHR format,
-                     VkFormat depthFormat, VkRenderPass pass, VkExtent2D framebufferSize, VkSwapchainKHR old) {
+                     VkFormat depthFormat, VkRenderPass pass, VkExtent2D framebufferSize, VkSwapchainKHR old,
+                     bool transferSource) {
   VkSurfaceCapabilitiesKHR caps;
   CUBIST_VK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR, device.physical(), surface, &caps);
+  if (transferSource && !(caps.supportedUsageFlags & VK_IMAGE_USAGE_TRANSFER_SRC_BIT))
+    throw InputError("this window system's swapchain images cannot be copied from (no TRANSFER_SRC usage)");
   extent_ = caps.currentExtent;
   if (extent_.width == UINT32_MAX) {  // the window system lets us choose
     extent_.width = std::clamp(framebufferSize.width, caps.minImageExtent.width, caps.maxImageExtent.width);
@@ -70,6 +75,7 @@ Swapchain::Swapchain(const Device& device, VkSurfaceKHR surface, VkSurfaceFormat
   info.imageExtent = extent_;
   info.imageArrayLayers = 1;
   info.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+  if (transferSource) info.imageUsage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   info.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
   info.preTransform = caps.currentTransform;
   info.compositeAlpha = chooseCompositeAlpha(caps.supportedCompositeAlpha);
@@ -82,12 +88,12 @@ Swapchain::Swapchain(const Device& device, VkSurfaceKHR surface, VkSurfaceFormat
 
   uint32_t count = 0;
   CUBIST_VK(vkGetSwapchainImagesKHR, device.get(), handle, &count, nullptr);
-  std::vector<VkImage> images(count);
-  CUBIST_VK(vkGetSwapchainImagesKHR, device.get(), handle, &count, images.data());
+  images_.resize(count);
+  CUBIST_VK(vkGetSwapchainImagesKHR, device.get(), handle, &count, images_.data());
 
   depth_ = createAttachment(device, depthFormat, extent_, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
                             VK_IMAGE_ASPECT_DEPTH_BIT);
-  for (VkImage image : images) {
+  for (VkImage image : images_) {
     views_.push_back(createImageView(device.get(), image, format.format, VK_IMAGE_ASPECT_COLOR_BIT));
     framebuffers_.push_back(createFramebuffer(device.get(), pass, views_.back().get(), depth_.view.get(), extent_));
     renderDone_.push_back(createSemaphore(device.get()));

@@ -12,12 +12,15 @@ VkSurfaceFormatKHR chooseSurfaceFormat(VkPhysicalDevice physical, VkSurfaceKHR s
 class Swapchain {
 public:
   // `framebufferSize` is used only where the surface leaves the extent to the application.
-  // `old` (may be null) is retired by this one.
+  // `old` (may be null) is retired by this one. `transferSource`: the images can also be copied
+  // from (to read a presented frame back), InputError where the surface does not allow it;
+  // off by default, as the usage can cost a GPU its colour compression.
   Swapchain(const Device& device, VkSurfaceKHR surface, VkSurfaceFormatKHR format, VkFormat depthFormat,
-            VkRenderPass pass, VkExtent2D framebufferSize, VkSwapchainKHR old);
+            VkRenderPass pass, VkExtent2D framebufferSize, VkSwapchainKHR old, bool transferSource = false);
 
   VkSwapchainKHR get() const { return swapchain_.get(); }
   VkExtent2D extent() const { return extent_; }
+  VkImage image(uint32_t index) const { return images_[index]; }  // owned by the swapchain
   VkFramebuffer framebuffer(uint32_t image) const { return framebuffers_[image].get(); }
   // Signalled by the frame's submission, waited on by its presentation: one per image, so
   // a semaphore is never re-signalled while a present may still wait on it.
@@ -26,6 +29,7 @@ public:
 private:
   UniqueSwapchain swapchain_;
   VkExtent2D extent_{};
+  std::vector<VkImage> images_;
   std::vector<UniqueImageView> views_;
   Image depth_;
   std::vector<UniqueFramebuffer> framebuffers_;

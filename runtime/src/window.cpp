@@ -2,7 +2,9 @@
 //   left drag: orbit   wheel: zoom   W: wireframe   +/-: tessellation finer/coarser
 //   C: next colouring   B: base mesh / ACC surface   D: displacement on/off   Esc: quit
 //   1-4: pick a morph target   [ / ]: its weight down / up by 0.1
-// The title shows the mode, the tessellation, the morph weights and the frame time.
+//   K: culling on/off   S: statistics overlay on/off
+// The title shows the mode, the tessellation, the morph weights and the frame time; the
+// overlay (stats_overlay.h) what the last finished frame drew.
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
 
@@ -11,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <optional>
 
@@ -18,7 +21,9 @@
 #include "patch_mesh.h"
 #include "cubist/engine/error.h"
 #include "cubist/runtime/view.h"
+#include "pipeline_statistics.h"
 #include "scene_renderer.h"
+#include "stats_overlay.h"
 #include "swapchain.h"
 #include "window_controls.h"
 
@@ -59,6 +64,8 @@ std::optional<ControlKey> controlKeyOf(int key) {
     case GLFW_KEY_4: return ControlKey::MorphTarget4;
     case GLFW_KEY_LEFT_BRACKET: return ControlKey::MorphLess;
     case GLFW_KEY_RIGHT_BRACKET: return ControlKey::MorphMore;
+    case GLFW_KEY_K: return ControlKey::Culling;
+    case GLFW_KEY_S: return ControlKey::Statistics;
     default: return std::nullopt;
   }
 }
@@ -106,10 +113,22 @@ VkExtent2D framebufferSize(GLFWwindow* window) {
   return {static_cast<uint32_t>(width), static_cast<uint32_t>(height)};
 }
 
+// Frames recorded before the first of them must have finished: each has its own command
+// buffer, semaphore, fence and statistics query.
+constexpr uint32_t kFramesInFlight = 2;
+
+// What a submitted frame drew, as recorded: kept until its fence lets the device's counts be
+// read, so that the overlay shows one finished frame's numbers with the settings it had.
+struct SubmittedFrame {
+  vk::PatchDrawStats drawn;
+  Controls controls;
+};
+
 struct FrameSync {
   VkCommandBuffer cmd = VK_NULL_HANDLE;  // freed with the device's pool
   vk::UniqueSemaphore imageReady;
   vk::UniqueFence done;
+  std::optional<SubmittedFrame> submitted;  // until its statistics were read
 };
 
 FrameSync createFrameSync(const vk::Device& device) {
@@ -125,13 +144,104 @@ FrameSync createFrameSync(const vk::Device& device) {
   return frame;
 }
 
-void recordFrame(VkCommandBuffer cmd, VkRenderPass pass, const vk::Swapchain& swapchain, uint32_t image,
-                 const vk::SceneRenderer& renderer, const vk::FrameView& view) {
+// --screenshot: the last frame's swapchain image copied into host memory, in the commands
+// that draw it (a presented image may not be touched again until it is acquired anew).
+class SwapchainCapture {
+public:
+  SwapchainCapture(const vk::Device& device, VkExtent2D extent, VkFormat format)
+      : device_(&device), extent_(extent), bgra_(isBgra(format)),
+        readback_(vk::createBuffer(device, VkDeviceSize{extent.width} * extent.height * 4,
+                                   VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                   VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)) {}
+
+  // The 8-bit four-channel formats whose bytes a PNG can take as they are (or with red and
+  // blue swapped).
+  static bool supports(VkFormat format) {
+    switch (format) {
+      case VK_FORMAT_B8G8R8A8_SRGB: case VK_FORMAT_B8G8R8A8_UNORM:
+      case VK_FORMAT_R8G8B8A8_SRGB: case VK_FORMAT_R8G8B8A8_UNORM: return true;
+      default: return false;
+    }
+  }
+
+  // After the render pass, which leaves `image` in PRESENT_SRC and its colour writes ordered
+  // before the transfer stage (createRenderPass's outgoing dependency): to TRANSFER_SRC, copy,
+  // back to PRESENT_SRC for the presentation, which waits on the submission's semaphore.
+  void record(VkCommandBuffer cmd, VkImage image) const {
+    VkImageMemoryBarrier toCopy{};
+    toCopy.sType = VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER;
+    toCopy.srcAccessMask = 0;
+    toCopy.dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+    toCopy.oldLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+    toCopy.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    toCopy.srcQueueFamilyIndex = toCopy.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    toCopy.image = image;
+    toCopy.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
+                         nullptr, 1, &toCopy);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {extent_.width, extent_.height, 1};
+    vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.buffer.get(), 1, &region);
+    VkImageMemoryBarrier toPresent = toCopy;
+    toPresent.srcAccessMask = 0;  // the copy only read the image
+    toPresent.dstAccessMask = 0;
+    toPresent.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    toPresent.newLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+    VkBufferMemoryBarrier toHost{};
+    toHost.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER;
+    toHost.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    toHost.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    toHost.srcQueueFamilyIndex = toHost.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    toHost.buffer = readback_.buffer.get();
+    toHost.size = VK_WHOLE_SIZE;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                         VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 0, nullptr, 1, &toHost,
+                         1, &toPresent);
+  }
+
+  // After the frame's fence: RGBA8 rows top to bottom, as a PNG stores them.
+  RgbaImage pixels() const {
+    RgbaImage result{extent_.width, extent_.height, std::vector<uint8_t>(readback_.size)};
+    void* mapped = nullptr;
+    CUBIST_VK(vkMapMemory, device_->get(), readback_.memory.get(), 0, readback_.size, 0, &mapped);
+    std::memcpy(result.pixels.data(), mapped, result.pixels.size());
+    vkUnmapMemory(device_->get(), readback_.memory.get());
+    for (std::size_t i = 0; i < result.pixels.size(); i += 4) {
+      if (bgra_) std::swap(result.pixels[i], result.pixels[i + 2]);
+      result.pixels[i + 3] = 255;  // presented opaque (chooseCompositeAlpha prefers OPAQUE)
+    }
+    return result;
+  }
+
+private:
+  static bool isBgra(VkFormat format) {
+    return format == VK_FORMAT_B8G8R8A8_SRGB || format == VK_FORMAT_B8G8R8A8_UNORM;
+  }
+  const vk::Device* device_;
+  VkExtent2D extent_;
+  bool bgra_;
+  vk::Buffer readback_;
+};
+
+// What one frame's commands hold beside the scene.
+struct FrameExtras {
+  const vk::PipelineStatistics& counter;
+  uint32_t query = 0;  // the frame's own query in `counter`
+  vk::StatsOverlay* overlay = nullptr;  // null: overlay hidden
+  const std::vector<std::string>* overlayLines = nullptr;
+  const SwapchainCapture* capture = nullptr;  // the last frame of a --screenshot run
+};
+
+vk::PatchDrawStats recordFrame(VkCommandBuffer cmd, VkRenderPass pass, const vk::Swapchain& swapchain,
+                               uint32_t image, const vk::SceneRenderer& renderer, const vk::FrameView& view,
+                               const FrameExtras& extras) {
   CUBIST_VK(vkResetCommandBuffer, cmd, 0);
   VkCommandBufferBeginInfo begin{};
   begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
   begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   CUBIST_VK(vkBeginCommandBuffer, cmd, &begin);
+  extras.counter.reset(cmd, extras.query);  // outside the render pass, as resets must be
   VkClearValue clears[2];
   clears[0].color = vk::kBackground;
   clears[1].depthStencil = {1.0f, 0};
@@ -143,9 +253,15 @@ void recordFrame(VkCommandBuffer cmd, VkRenderPass pass, const vk::Swapchain& sw
   passBegin.clearValueCount = 2;
   passBegin.pClearValues = clears;
   vkCmdBeginRenderPass(cmd, &passBegin, VK_SUBPASS_CONTENTS_INLINE);
-  renderer.record(cmd, view);
+  // The query counts the scene alone: the overlay's own triangles come after it.
+  extras.counter.begin(cmd, extras.query);
+  const vk::PatchDrawStats drawn = renderer.record(cmd, view);
+  extras.counter.end(cmd, extras.query);
+  if (extras.overlay) extras.overlay->record(cmd, *extras.overlayLines);
   vkCmdEndRenderPass(cmd);
+  if (extras.capture) extras.capture->record(cmd, swapchain.image(image));
   CUBIST_VK(vkEndCommandBuffer, cmd);
+  return drawn;
 }
 
 // Submits the recorded frame and presents `image`; true when the swapchain no longer
@@ -209,6 +325,7 @@ Controls initialControls(const RenderOptions& options, const DrawMesh& mesh, con
   controls.base = options.base;
   controls.canTessellate = renderer.hasPatches();
   controls.tess = options.tess;
+  controls.canCull = renderer.patchMesh() && renderer.patchMesh()->hasBounds;
   controls.hasDisplacement = renderer.hasDisplacement();
   controls.displacement = options.displacement;
   controls.displacementScale = options.displacementScale;
@@ -225,12 +342,13 @@ struct Presentation {
   VkFormat depthFormat = VK_FORMAT_UNDEFINED;
   VkRenderPass pass = VK_NULL_HANDLE;
   GLFWwindow* window = nullptr;
+  bool copyable = false;  // --screenshot: the images can be copied from
   std::unique_ptr<vk::Swapchain> swapchain;
 
   void create() {
     VkSwapchainKHR old = swapchain ? swapchain->get() : VK_NULL_HANDLE;
     swapchain = std::make_unique<vk::Swapchain>(device, surface, format, depthFormat, pass,
-                                                framebufferSize(window), old);
+                                                framebufferSize(window), old, copyable);
   }
   void rebuild(Controls& controls) {
     CUBIST_VK(vkDeviceWaitIdle, device.get());
@@ -271,24 +389,33 @@ vk::FrameView frameView(const Controls& controls, VkExtent2D extent) {
           controls.displacement, controls.displacementScale, controls.morphWeights};
 }
 
-// Frame time: between consecutive frames (FIFO paces them), smoothed; title twice a second.
+// Frame time: between consecutive frames (FIFO paces them), the mean of the last 30 (half a
+// second at 60 Hz: steady enough to read, recent enough to follow a key press); the title
+// twice a second.
 class FrameTimer {
 public:
   void tick(GLFWwindow* window, const Controls& controls) {
     Clock::time_point now = Clock::now();
-    double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+    intervals_[next_] = std::chrono::duration<double>(now - last_).count();
+    next_ = (next_ + 1) % intervals_.size();
+    count_ = std::min(count_ + 1, intervals_.size());
     last_ = now;
-    averageMs_ = averageMs_ == 0.0 ? ms : 0.9 * averageMs_ + 0.1 * ms;
     if (now - titled_ > std::chrono::milliseconds(500)) {
-      glfwSetWindowTitle(window, windowTitle(controls, averageMs_).c_str());
+      glfwSetWindowTitle(window, windowTitle(controls, meanSeconds() * 1e3).c_str());
       titled_ = now;
     }
+  }
+  double meanSeconds() const {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < count_; ++i) sum += intervals_[i];
+    return count_ ? sum / static_cast<double>(count_) : 0.0;
   }
 
 private:
   using Clock = std::chrono::steady_clock;
   Clock::time_point last_ = Clock::now(), titled_ = last_;
-  double averageMs_ = 0.0;
+  std::array<double, 30> intervals_{};
+  std::size_t next_ = 0, count_ = 0;
 };
 
 // Everything one window frame uses, set up before the loop.
@@ -300,38 +427,76 @@ struct WindowLoop {
   const RenderOptions& options;
   Controls& controls;
   Presentation& presentation;
+  vk::StatsOverlay& overlay;
 };
 
-// Draws and presents one frame until the window closes or `frameLimit` frames were presented.
-void runFrames(const WindowLoop& loop, std::optional<uint64_t> frameLimit) {
-  std::array<FrameSync, 2> frames{createFrameSync(loop.device), createFrameSync(loop.device)};  // frames in flight
+// The overlay's numbers: the last finished frame's, with the settings it was drawn with.
+struct ShownStats {
+  std::optional<FrameStats> stats;
+  Controls controls;
+};
+
+// Draws and presents one frame until the window closes or `window.frameLimit` frames were
+// presented; the last of them into `window.screenshot` where asked.
+void runFrames(const WindowLoop& loop, const WindowOptions& window) {
+  static_assert(kFramesInFlight == 2, "one createFrameSync per frame in flight below");
+  std::array<FrameSync, kFramesInFlight> frames{createFrameSync(loop.device), createFrameSync(loop.device)};
+  const vk::PipelineStatistics counter(loop.device, kFramesInFlight);
+  std::optional<SwapchainCapture> capture;
   uint64_t presented = 0;
   FrameTimer timer;
-  for (std::size_t frameIndex = 0; !glfwWindowShouldClose(loop.window); frameIndex = (frameIndex + 1) % 2) {
+  ShownStats shown{std::nullopt, loop.controls};
+  for (uint32_t frameIndex = 0; !glfwWindowShouldClose(loop.window); frameIndex = (frameIndex + 1) % kFramesInFlight) {
     if (!pollInput(loop.window)) continue;
     if (loop.controls.resized) loop.presentation.rebuild(loop.controls);
 
     FrameSync& frame = frames[frameIndex];
     const vk::Swapchain& swapchain = *loop.presentation.swapchain;
     std::optional<uint32_t> image = acquireImage(loop.device, frame, swapchain);
+    // acquireImage waited for this slot's fence (whether or not it got an image), so the
+    // frame it last carried has finished and its query holds that frame's counts.
+    if (frame.submitted) {
+      shown.stats = vk::frameStats(loop.renderer, frame.submitted->drawn, counter.results(frameIndex),
+                                   frame.submitted->controls.base);
+      shown.controls = std::move(frame.submitted->controls);
+      frame.submitted.reset();
+    }
     if (!image) {
       loop.presentation.rebuild(loop.controls);
       continue;
     }
-    recordFrame(frame.cmd, loop.pass, swapchain, *image, loop.renderer,
-                frameView(loop.controls, swapchain.extent()));
+    const bool last = window.frameLimit && presented + 1 >= *window.frameLimit;
+    if (last && window.screenshot) capture.emplace(loop.device, swapchain.extent(), loop.presentation.format.format);
+    std::vector<std::string> lines;
+    if (loop.controls.statistics) {
+      if (shown.stats) shown.stats->frameSeconds = timer.meanSeconds();
+      lines = statisticsLines(shown.controls, shown.stats ? &*shown.stats : nullptr);
+    }
+    const FrameExtras extras{counter, frameIndex, loop.controls.statistics ? &loop.overlay : nullptr, &lines,
+                             capture ? &*capture : nullptr};
+    const vk::PatchDrawStats drawn = recordFrame(frame.cmd, loop.pass, swapchain, *image, loop.renderer,
+                                                 frameView(loop.controls, swapchain.extent()), extras);
     timer.tick(loop.window, loop.controls);
 
     if (submitAndPresent(loop.device, frame, swapchain, *image)) loop.controls.resized = true;
-    if (frameLimit && ++presented >= *frameLimit) break;
+    frame.submitted = SubmittedFrame{drawn, loop.controls};
+    ++presented;
+    if (last) break;
   }
   CUBIST_VK(vkDeviceWaitIdle, loop.device.get());
+  if (window.screenshot) {
+    if (!capture)
+      throw InputError("the window closed before its last frame (--frames); no screenshot was taken");
+    writePng(*window.screenshot, capture->pixels());
+  }
 }
 
 }  // namespace
 
 void runWindow(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu,
-               std::optional<uint64_t> frameLimit) {
+               const WindowOptions& windowOptions) {
+  if (windowOptions.screenshot && !windowOptions.frameLimit)
+    throw InputError("a screenshot is taken of the last of a fixed number of frames: give --frames N");
   DrawMesh mesh = buildDrawMesh(asset);
   std::optional<PatchMesh> patches;
   if (!options.base) patches = buildPatchMesh(asset);
@@ -343,6 +508,9 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
   std::vector<vk::PhysicalDeviceInfo> devices = vk::listPhysicalDevices(instance.get(), surface.get());
   vk::Device device(vk::choosePhysicalDevice(devices, gpu.device), {VK_KHR_SWAPCHAIN_EXTENSION_NAME});
   VkSurfaceFormatKHR format = vk::chooseSurfaceFormat(device.physical(), surface.get());
+  if (windowOptions.screenshot && !SwapchainCapture::supports(format.format))
+    throw InputError("the window's swapchain format (" + std::to_string(format.format) +
+                     ") is not one a screenshot can be taken of (8-bit RGBA or BGRA)");
   VkFormat depthFormat = vk::chooseDepthFormat(device.physical());
   vk::UniqueRenderPass pass =
       vk::createRenderPass(device.get(), format.format, depthFormat, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
@@ -354,12 +522,16 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
                              options.tess.spacing, morph.targets);
 
   Controls controls = initialControls(options, mesh, renderer, morphTargets, morph);
+  controls.statistics = windowOptions.statistics;
   glfwSetWindowUserPointer(window.get(), &controls);
   installCallbacks(window.get());
 
-  Presentation presentation{device, surface.get(), format, depthFormat, pass.get(), window.get(), nullptr};
+  Presentation presentation{device, surface.get(), format, depthFormat, pass.get(), window.get(),
+                            windowOptions.screenshot.has_value(), nullptr};
   presentation.create();
-  runFrames({window.get(), device, pass.get(), renderer, options, controls, presentation}, frameLimit);
+  // Built even while hidden, so that the S key shows it at once.
+  vk::StatsOverlay overlay(instance, device, window.get(), pass.get(), kFramesInFlight);
+  runFrames({window.get(), device, pass.get(), renderer, options, controls, presentation, overlay}, windowOptions);
 }
 
 }  // namespace cubist::runtime

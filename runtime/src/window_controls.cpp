@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include "cubist/shaders/patch_interface.h"
@@ -17,6 +18,37 @@ const char* colorName(ColorMode mode) {
     case ColorMode::Normals: return "normals";
   }
   return "";
+}
+
+// 1234567 -> "1,234,567": the counts run to millions and are read at a glance.
+std::string grouped(uint64_t value) {
+  const std::string digits = std::to_string(value);
+  std::string text;
+  for (std::size_t i = 0; i < digits.size(); ++i) {
+    if (i > 0 && (digits.size() - i) % 3 == 0) text.push_back(',');
+    text.push_back(digits[i]);
+  }
+  return text;
+}
+
+std::string tessellationLine(const TessOptions& tess) {
+  const char* spacing = tess.spacing == TessSpacing::Equal ? "equal" : "fractional-odd";
+  char text[120];
+  if (tess.uniformLevel)
+    std::snprintf(text, sizeof(text), "tessellation: level %.0f (%s)",
+                  static_cast<double>(*tess.uniformLevel), spacing);
+  else
+    std::snprintf(text, sizeof(text), "tessellation: %.1f px/edge (%s)",
+                  static_cast<double>(tess.pixelsPerSegment), spacing);
+  return text;
+}
+
+// Says when the flag is on but the renderer does not cull (see PatchRenderer::record).
+std::string cullingLine(const Controls& c) {
+  if (!c.tess.cull) return "culling: off";
+  if (!c.canCull) return "culling: on (asset has no bounds)";
+  if (c.morphWeights != glm::vec4(0.0f)) return "culling: on (paused: morph blend)";
+  return "culling: on";
 }
 
 }  // namespace
@@ -40,6 +72,8 @@ void applyKey(Controls& c, ControlKey key) {
         c.tess.pixelsPerSegment = std::clamp(c.tess.pixelsPerSegment * (finer ? 0.8f : 1.25f), 1.0f, 400.0f);
       break;
     }
+    case ControlKey::Culling: c.tess.cull = !c.tess.cull; break;
+    case ControlKey::Statistics: c.statistics = !c.statistics; break;
     case ControlKey::MorphTarget1:
     case ControlKey::MorphTarget2:
     case ControlKey::MorphTarget3:
@@ -79,6 +113,45 @@ std::string windowTitle(const Controls& c, double milliseconds) {
   }
   std::snprintf(text, sizeof(text), " - %.1f ms", milliseconds);
   return title + text;
+}
+
+std::vector<std::string> statisticsLines(const Controls& c, const FrameStats* stats) {
+  std::vector<std::string> lines;
+  if (!stats) {
+    lines.push_back("statistics: waiting for the first frame");
+    return lines;
+  }
+  char text[120];
+  if (stats->frameSeconds > 0.0) {
+    std::snprintf(text, sizeof(text), "frame: %.2f ms, %.1f fps", stats->frameSeconds * 1e3, 1.0 / stats->frameSeconds);
+    lines.push_back(text);
+  }
+  if (c.base) {
+    lines.push_back("base mesh (no patches drawn)");
+  } else {
+    lines.push_back("patches: " + grouped(stats->regularPatches + stats->gregoryPatches) + " (" +
+                    grouped(stats->regularPatches) + " Regular, " + grouped(stats->gregoryPatches) + " Gregory)");
+    lines.push_back("  drawn " + grouped(stats->patchesDrawn()) + ", culled " + grouped(stats->patchesCulled));
+  }
+  if (stats->deviceCounts) {
+    if (!c.base) lines.push_back("evaluated vertices: " + grouped(stats->evaluatedVertices));
+    // The query counts every primitive that reaches clipping: with the wireframe on, also its
+    // pass's lines (base mesh) or triangles drawn a second time as lines (ACC).
+    if (c.wireframe)
+      lines.push_back("primitives: " + grouped(stats->triangles) + " (wireframe too)");
+    else
+      lines.push_back("triangles: " + grouped(stats->triangles));
+  } else {
+    lines.push_back("device counts: none (no queries)");
+  }
+  lines.push_back("draw calls: " + grouped(stats->drawCalls));
+  std::snprintf(text, sizeof(text), "device memory: %.2f MiB", static_cast<double>(stats->deviceBytes) / (1024.0 * 1024.0));
+  lines.push_back(text);
+  if (!c.base) {
+    lines.push_back(tessellationLine(c.tess));
+    lines.push_back(cullingLine(c));
+  }
+  return lines;
 }
 
 std::vector<MorphWeight> windowMorphTargets(const Asset& asset, const std::vector<MorphWeight>& given) {

@@ -23,7 +23,11 @@ struct Controls {
   bool displacement = true;
   bool hasDisplacement = false;
   float displacementScale = 1.0f;
-  TessOptions tess;
+  TessOptions tess;  // tess.cull: the K key
+  // The asset's patches have the bounds culling tests (older bakes have none).
+  bool canCull = false;
+  // The statistics overlay (the S key).
+  bool statistics = true;
   // Morph targets the window can blend (every target of the asset, up to four): the keys
   // 1-4 pick one, [ and ] lower and raise its weight.
   std::vector<std::string> morphNames;
@@ -37,7 +41,8 @@ struct Controls {
 
 enum class ControlKey {
   Wireframe, NextColor, BaseMesh, Displacement, Finer, Coarser,
-  MorphTarget1, MorphTarget2, MorphTarget3, MorphTarget4, MorphLess, MorphMore
+  MorphTarget1, MorphTarget2, MorphTarget3, MorphTarget4, MorphLess, MorphMore,
+  Culling, Statistics
 };
 
 inline constexpr float kMorphWeightStep = 0.1f;
@@ -47,6 +52,11 @@ void applyKey(Controls& controls, ControlKey key);
 // "cubist-view - ACC level 8, shaded, displaced - 12.3 ms", with the morph weights when the
 // asset has targets (the picked one marked).
 std::string windowTitle(const Controls& controls, double milliseconds);
+
+// The statistics overlay's lines: frame time and rate, the patches (Regular / Gregory, drawn,
+// culled), the device's counts, draw calls, device memory, the tessellation and culling.
+// `stats` is the last frame whose counts were read back (none before the first one).
+std::vector<std::string> statisticsLines(const Controls& controls, const FrameStats* stats);
 
 // --morph's targets first (with their weights), then the asset's other targets at weight 0,
 // so that the window can blend every target; at most CUBIST_MAX_MORPH_TARGETS.

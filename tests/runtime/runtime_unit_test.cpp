@@ -294,6 +294,68 @@ TEST(WindowControls, ToggleKeysRespectWhatTheAssetHas) {
   applyKey(none, ControlKey::MorphMore);  // no targets: no weight changes
   EXPECT_EQ(none.morphWeights, glm::vec4(0.0f));
   EXPECT_EQ(windowTitle(none, 1.0).find('='), std::string::npos);
+  ASSERT_TRUE(none.tess.cull && none.statistics);  // both on at the start
+  applyKey(none, ControlKey::Culling);
+  applyKey(none, ControlKey::Statistics);
+  EXPECT_FALSE(none.tess.cull);
+  EXPECT_FALSE(none.statistics);
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += line + "\n";
+  return text;
+}
+
+// The overlay's text: every number FrameStats holds, with the tessellation and culling, and
+// honest about culling that is asked for but not done.
+TEST(WindowControls, StatisticsLinesShowTheFrameAndTheSettings) {
+  Controls c;
+  c.canCull = true;
+  c.tess.uniformLevel = 8.0f;
+  c.tess.spacing = TessSpacing::Equal;
+  FrameStats stats;
+  stats.regularPatches = 13;
+  stats.gregoryPatches = 1187;
+  stats.patchesCulled = 400;
+  stats.drawCalls = 7;
+  stats.deviceCounts = true;
+  stats.evaluatedVertices = 1234567;
+  stats.triangles = 2048000;
+  stats.deviceBytes = 3u << 20;
+  stats.frameSeconds = 0.020;
+  std::string text = joined(statisticsLines(c, &stats));
+  for (const char* expected : {"frame: 20.00 ms, 50.0 fps", "patches: 1,200 (13 Regular, 1,187 Gregory)",
+                               "drawn 800, culled 400", "evaluated vertices: 1,234,567", "triangles: 2,048,000",
+                               "draw calls: 7", "device memory: 3.00 MiB", "tessellation: level 8 (equal)",
+                               "culling: on\n"})
+    EXPECT_NE(text.find(expected), std::string::npos) << expected << " in\n" << text;
+
+  c.tess.uniformLevel.reset();
+  c.tess.pixelsPerSegment = 12.0f;
+  c.tess.spacing = TessSpacing::FractionalOdd;
+  c.morphWeights = {0.5f, 0.0f, 0.0f, 0.0f};
+  stats.deviceCounts = false;
+  text = joined(statisticsLines(c, &stats));
+  EXPECT_NE(text.find("tessellation: 12.0 px/edge (fractional-odd)"), std::string::npos) << text;
+  EXPECT_NE(text.find("culling: on (paused: morph blend)"), std::string::npos) << text;
+  EXPECT_NE(text.find("device counts: none"), std::string::npos) << text;
+  EXPECT_EQ(text.find("triangles:"), std::string::npos) << text;
+  c.canCull = false;
+  EXPECT_NE(joined(statisticsLines(c, &stats)).find("culling: on (asset has no bounds)"), std::string::npos);
+  c.tess.cull = false;
+  EXPECT_NE(joined(statisticsLines(c, &stats)).find("culling: off"), std::string::npos);
+
+  stats.deviceCounts = true;
+  c.wireframe = true;  // the query then counts the wireframe pass too
+  EXPECT_NE(joined(statisticsLines(c, &stats)).find("primitives: 2,048,000 (wireframe too)"), std::string::npos);
+
+  c.base = true;  // the base mesh: no patch lines, no tessellation
+  text = joined(statisticsLines(c, &stats));
+  EXPECT_NE(text.find("base mesh"), std::string::npos) << text;
+  EXPECT_EQ(text.find("patches:"), std::string::npos) << text;
+  EXPECT_EQ(text.find("tessellation"), std::string::npos) << text;
+  EXPECT_EQ(statisticsLines(c, nullptr).size(), 1u);  // before the first frame's counts
 }
 
 }  // namespace

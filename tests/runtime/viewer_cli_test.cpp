@@ -70,6 +70,10 @@ TEST(ViewerCli, UsageErrorsAreOneLine) {
   expectOneLineError(runViewer({asset.string(), "--headless", "-o", "x.png", "--color", "rainbow"}), "rainbow");
   expectOneLineError(runViewer({asset.string(), "--headless", "--validate", "-o", "x.png", "--device", "no-such-gpu"}),
                      "no-such-gpu");
+  // The window's screenshot is of the last of a fixed number of frames, and only of a window.
+  expectOneLineError(runViewer({asset.string(), "--screenshot", "x.png"}), "--frames");
+  expectOneLineError(runViewer({asset.string(), "--headless", "-o", "x.png", "--frames", "2", "--screenshot", "y.png"}),
+                     "--screenshot");
 }
 
 TEST(ViewerCli, MorphOptionsAreChecked) {

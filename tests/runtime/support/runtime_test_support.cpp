@@ -7,6 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <OpenImageIO/imageio.h>
+
 #include "cubist/engine/polycube.h"
 
 namespace cubist::test {
@@ -49,6 +51,30 @@ std::filesystem::path writeTestAsset(const std::string& fileName, const Asset& a
   std::filesystem::path path = runtimeOutputDir() / fileName;
   writeAsset(path, asset);
   return path;
+}
+
+PngPixels readPng(const std::filesystem::path& path) {
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path.string());
+  if (!in) throw std::runtime_error("cannot open " + path.string() + ": " + OIIO::geterror());
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.nchannels != 3 && spec.nchannels != 4)
+    throw std::runtime_error(path.string() + ": expected RGB or RGBA, got " + std::to_string(spec.nchannels) +
+                             " channels");
+  PngPixels image;
+  image.width = spec.width;
+  image.height = spec.height;
+  std::vector<unsigned char> raw(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, raw.data()))
+    throw std::runtime_error("cannot read " + path.string() + ": " + in->geterror());
+  image.rgba.resize(static_cast<std::size_t>(spec.width) * spec.height * 4, 255);
+  for (std::size_t i = 0; i < static_cast<std::size_t>(spec.width) * spec.height; ++i)
+    for (int c = 0; c < spec.nchannels; ++c) image.rgba[i * 4 + c] = raw[i * spec.nchannels + c];
+  return image;
+}
+
+bool xvfbRunAvailable() {
+  const std::string xvfbRun = CUBIST_XVFB_RUN;
+  return !xvfbRun.empty() && xvfbRun.find("NOTFOUND") == std::string::npos && access(xvfbRun.c_str(), X_OK) == 0;
 }
 
 std::vector<std::string> ProcessResult::errLines() const {

@@ -32,6 +32,20 @@ struct ProcessResult {
   std::vector<std::string> errLines() const;
 };
 
+// RGBA8 pixels, rows top to bottom.
+struct PngPixels {
+  int width = 0;
+  int height = 0;
+  std::vector<unsigned char> rgba;
+  const unsigned char* at(int x, int y) const { return &rgba[(static_cast<std::size_t>(y) * width + x) * 4]; }
+};
+
+// Reads a PNG that cubist-view wrote (RGB or RGBA, 8 bits); throws when it cannot.
+PngPixels readPng(const std::filesystem::path& path);
+
+// xvfb-run as CMake found it exists (the windowed tests skip without it).
+bool xvfbRunAvailable();
+
 // Runs cubist-view with `args`, XDG_RUNTIME_DIR set to a private temporary folder and
 // CUBIST_VALIDATION unset (tests pass --validate themselves). With `underXvfb`, the
 // command runs under `xvfb-run -a` so the windowed path has a display.

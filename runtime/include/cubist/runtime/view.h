@@ -100,14 +100,15 @@ struct FrameStats {
   uint32_t drawCalls = 0;
   // From the device's pipeline statistics (deviceCounts false where it has none): patches
   // into the control stage, vertices the evaluation stage ran, triangles that reached
-  // clipping (the base mesh's triangles with --base).
+  // clipping (the base mesh's triangles with --base; with --wireframe also the wireframe
+  // pass's primitives).
   bool deviceCounts = false;
   uint64_t controlPatches = 0;
   uint64_t evaluatedVertices = 0;
   uint64_t triangles = 0;
   uint64_t deviceBytes = 0;  // of the drawn surface's buffers (with the uniform surfaces built)
   uint32_t farFieldLevel = 0;  // the uniform surface's level when it was drawn instead (0: not)
-  double frameSeconds = 0.0;  // the window: the mean of the last frames; headless: 0
+  double frameSeconds = 0.0;  // the window: the mean of the last 30 frames; headless: 0
 
   uint32_t patchesDrawn() const { return regularPatches + gregoryPatches - patchesCulled; }
   // One JSON object on one line.
@@ -121,9 +122,18 @@ RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, cons
 // Throws InputError naming `path` if it cannot be written.
 void writePng(const std::filesystem::path& path, const RgbaImage& image);
 
-// Opens a window and draws until it is closed (or after `frameLimit` presented frames).
-void runWindow(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu,
-               std::optional<uint64_t> frameLimit);
+struct WindowOptions {
+  // The statistics overlay (FrameStats, the tessellation and culling) at the start; S toggles it.
+  bool statistics = true;
+  // For tests: close after this many presented frames.
+  std::optional<uint64_t> frameLimit;
+  // For tests, with frameLimit: the last presented frame, as the swapchain image holds it
+  // (overlay included), into this PNG.
+  std::optional<std::filesystem::path> screenshot;
+};
+
+// Opens a window and draws until it is closed (or after `window.frameLimit` presented frames).
+void runWindow(const Asset& asset, const RenderOptions& options, const GpuOptions& gpu, const WindowOptions& window);
 
 // One line per Vulkan physical device: index, name, type, API version; '*' marks the one
 // that the default selection picks.
