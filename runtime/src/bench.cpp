@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "camera.h"
@@ -12,6 +13,7 @@
 #include "offscreen.h"
 #include "patch_mesh.h"
 #include "patch_renderer.h"
+#include "pipeline_statistics.h"
 #include "scene_renderer.h"
 
 namespace cubist::runtime {
@@ -73,6 +75,22 @@ double timeFrame(const vk::Device& device, const vk::OffscreenTarget& target, co
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// One more frame of `draw`, untimed, with the pipeline statistics query around it: the
+// triangles that reached clipping, as the device counts them (none without such queries).
+std::optional<uint64_t> countTriangles(const vk::Device& device, const vk::OffscreenTarget& target,
+                                       const vk::PipelineStatistics& counter, const FrameFn& draw) {
+  device.submitAndWait([&](VkCommandBuffer cmd) {
+    counter.reset(cmd);
+    target.record(cmd, [&](VkCommandBuffer c) {
+      counter.begin(c);
+      draw(c);
+      counter.end(c);
+    }, false);
+  });
+  const std::optional<vk::DrawnCounts> counts = counter.results();
+  return counts ? std::optional<uint64_t>(counts->triangles) : std::nullopt;
+}
+
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
@@ -130,10 +148,13 @@ void printHeader(std::ostream& out, const BenchOptions& options, const PatchMesh
       << ", bilinear without, mesh = the same triangles pre-tessellated on the CPU"
       << (displaced ? " (displaced, the same normals)" : "") << "; median of " << options.timedFrames
       << " rounds of one fence-timed frame per variant, after " << options.warmupFrames
-      << " warm-up rounds; ACC / mesh is the median of the per-round frame-rate ratios\n\n";
+      << " warm-up rounds; ACC / mesh is the median of the per-round frame-rate ratios; culling off, so every "
+         "patch is drawn; device triangles from a pipeline statistics query in one more, untimed frame per "
+         "variant\n\n";
   out << "| level | triangles | ACC fps | ACC Mtri/s | ACC draws | bilinear fps | bilinear Mtri/s | mesh fps | mesh "
-         "Mtri/s | ACC / mesh | ACC without displacement fps | memory MiB: ACC / bilinear / mesh |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "Mtri/s | ACC / mesh | ACC without displacement fps | memory MiB: ACC / bilinear / mesh | ACC patches "
+         "drawn / culled | device triangles: ACC / bilinear / mesh |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 }
 
 // Device memory of each variant: ACC, bilinear, and the pre-tessellated mesh.
@@ -143,15 +164,29 @@ struct VariantBytes {
   VkDeviceSize mesh = 0;
 };
 
+// What the untimed counting frames saw: the ACC variant's patches (as the CPU plans the draws)
+// and each variant's triangles from the device's query.
+struct VariantCounts {
+  vk::PatchDrawStats acc;
+  std::optional<uint64_t> accTriangles, bilinearTriangles, meshTriangles;
+};
+
+std::string countText(const std::optional<uint64_t>& count) { return count ? std::to_string(*count) : "-"; }
+
 // One row of the table; `t` holds the variants in the order ACC, bilinear, bare ACC, mesh.
-std::string tableRow(uint32_t level, double triangles, const Timings& t, bool displaced, const VariantBytes& bytes) {
-  char row[512];
+std::string tableRow(uint32_t level, double triangles, const Timings& t, bool displaced, const VariantBytes& bytes,
+                     const VariantCounts& counts) {
+  char row[640];
   std::snprintf(row, sizeof(row),
-                "| %u | %.0f | %.2f | %.2f | %u | %.2f | %.2f | %.2f | %.2f | %.2f | %s | %s / %s / %s |\n", level,
-                triangles, t.fps[0], triangles * t.fps[0] * 1e-6, t.drawCalls[0], t.fps[1],
+                "| %u | %.0f | %.2f | %.2f | %u | %.2f | %.2f | %.2f | %.2f | %.2f | %s | %s / %s / %s | %u / %u | "
+                "%s / %s / %s |\n",
+                level, triangles, t.fps[0], triangles * t.fps[0] * 1e-6, t.drawCalls[0], t.fps[1],
                 triangles * t.fps[1] * 1e-6, t.fps[3], triangles * t.fps[3] * 1e-6, t.accOverMesh,
                 displaced ? std::to_string(t.fps[2]).substr(0, std::to_string(t.fps[2]).find('.') + 3).c_str() : "-",
-                mib(bytes.acc).c_str(), mib(bytes.bilinear).c_str(), mib(bytes.mesh).c_str());
+                mib(bytes.acc).c_str(), mib(bytes.bilinear).c_str(), mib(bytes.mesh).c_str(),
+                counts.acc.patches - counts.acc.patchesCulled, counts.acc.patchesCulled,
+                countText(counts.accTriangles).c_str(), countText(counts.bilinearTriangles).c_str(),
+                countText(counts.meshTriangles).c_str());
   return row;
 }
 
@@ -204,6 +239,7 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
   vkGetPhysicalDeviceProperties(device.physical(), &props);
 
   const bool displaced = acc.hasDisplacement();
+  const vk::PipelineStatistics counter(device);
   printHeader(out, options, patches, extent, props.deviceName, displaced);
   for (uint32_t level : options.levels) {
     view.tess.uniformLevel = static_cast<float>(level);
@@ -236,8 +272,16 @@ void runBenchmark(const Asset& asset, const BenchOptions& options, const GpuOpti
           return recordPlainMesh(cmd, meshDraw);
         }};
     const Timings t = timeInterleaved(device, target, options, variants, 0, 3);
+    VariantCounts counts;
+    counts.accTriangles = countTriangles(device, target, counter, [&](VkCommandBuffer cmd) {
+      setViewport(cmd, extent);
+      counts.acc = acc.record(cmd, constants, false, view.tess.vertexBudget);
+      return counts.acc.drawCalls;
+    });
+    counts.bilinearTriangles = countTriangles(device, target, counter, variants[1]);
+    counts.meshTriangles = countTriangles(device, target, counter, variants[3]);
     out << tableRow(level, triangles, t, displaced,
-                    {acc.deviceBytes(), bilinear.deviceBytes(), vertices.allocated + indices.allocated})
+                    {acc.deviceBytes(), bilinear.deviceBytes(), vertices.allocated + indices.allocated}, counts)
         << std::flush;
   }
 }

@@ -126,7 +126,8 @@ TEST(ViewerCli, EveryColourModeRenders) {
 }
 
 // --bench prints its Markdown table: a header, a separator and one row per level, with the
-// three variants' frame rates.
+// three variants' frame rates, the patches drawn and culled (culling off: none) and the
+// triangles the device counted, the same for every variant.
 TEST(ViewerCli, BenchPrintsAMarkdownTable) {
   const std::filesystem::path asset = writeTestAsset("cli-bench.cubist", lShapeAsset());
   ProcessResult run = runViewer({asset.string(), "--bench", "--validate", "--bench-levels", "2,5", "--bench-frames",
@@ -141,8 +142,15 @@ TEST(ViewerCli, BenchPrintsAMarkdownTable) {
   EXPECT_NE(rows[0].find("ACC fps"), std::string::npos);
   EXPECT_NE(rows[0].find("bilinear fps"), std::string::npos);
   EXPECT_NE(rows[0].find("mesh fps"), std::string::npos);
+  EXPECT_NE(rows[0].find("ACC patches drawn / culled"), std::string::npos);
+  EXPECT_NE(rows[0].find("device triangles: ACC / bilinear / mesh"), std::string::npos);
   EXPECT_EQ(rows[2].rfind("| 2 | 704 |", 0), 0u) << rows[2];  // 88 faces x 2 x 2^2 triangles
   EXPECT_EQ(rows[3].rfind("| 5 | 4400 |", 0), 0u) << rows[3];
+  // lavapipe has pipeline statistics queries. At level 2 the patches' inner level is raised to
+  // CUBIST_MIN_FRAMED_INNER_LEVEL (3), so they draw 14 triangles a face, not the 2 N^2 = 8 of
+  // the pre-tessellated mesh; from level 3 on the two agree.
+  EXPECT_NE(rows[2].find("| 88 / 0 | 1232 / 1232 / 704 |"), std::string::npos) << rows[2];
+  EXPECT_NE(rows[3].find("| 88 / 0 | 4400 / 4400 / 4400 |"), std::string::npos) << rows[3];
 }
 
 // A reference for --bench-scene as cubist-mesh-reference --write-levels lays it out, made
