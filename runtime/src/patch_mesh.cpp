@@ -69,6 +69,31 @@ PatchMesh buildPatchMesh(const Asset& asset) {
   appendList(mesh.acc, asset.base, asset.patchBounds, AccPatchKind::Regular, mesh.regular, mesh.points, mesh.records);
   appendList(mesh.acc, asset.base, asset.patchBounds, AccPatchKind::Gregory, mesh.gregory, mesh.points, mesh.records);
   mesh.hasBounds = !asset.patchBounds.empty();
+  namespace pe = patch_eval;
+  mesh.geometry.resize(mesh.records.size());
+  for (std::size_t r = 0; r < mesh.records.size(); ++r) {
+    const AccPatch& patch = mesh.acc.patches[mesh.records[r].face];
+    const float* p = mesh.acc.controlPoints.data() + patch.firstFloat;
+    pe::vec3 cp[kAccGregoryPointCount];
+    for (uint32_t i = 0; i < kAccGregoryPointCount; ++i)
+      cp[i] = i < patch.pointCount ? pe::vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]) : pe::vec3(0.0f);
+    PatchMesh::RecordGeometry& g = mesh.geometry[r];
+    g.lo = g.hi = cp[0];
+    for (uint32_t i = 1; i < patch.pointCount; ++i) {
+      g.lo = glm::min(g.lo, cp[i]);
+      g.hi = glm::max(g.hi, cp[i]);
+    }
+    for (int edge = 0; edge < 4; ++edge) {
+      pe::vec3 p0, p1, p2, p3;
+      pe::cubistEdgeControlPoints(static_cast<pe::uint>(patch.kind), edge, cp, p0, p1, p2, p3);
+      const bool reversed = pe::cubistEdgeReversed(patch.edgeFlags, edge);
+      const std::size_t at = 4 * std::size_t(edge);
+      g.edges[at] = reversed ? p3 : p0;
+      g.edges[at + 1] = reversed ? p2 : p1;
+      g.edges[at + 2] = reversed ? p1 : p2;
+      g.edges[at + 3] = reversed ? p0 : p3;
+    }
+  }
 
   for (uint32_t valence : mesh.acc.valences) {
     if (valence == 0) continue;
@@ -115,37 +140,18 @@ uint32_t estimatedVertices(const std::array<float, 4>& levels, TessSpacing spaci
 }
 
 std::array<float, 4> edgeLevels(const PatchMesh& mesh, uint32_t recordIndex, const gpu::PatchConstants& constants) {
-  namespace pe = patch_eval;
-  const gpu::PatchRecord& record = mesh.records[recordIndex];
-  const AccPatch& patch = mesh.acc.patches[record.face];
-  pe::vec3 cp[kAccGregoryPointCount];
-  const float* p = mesh.acc.controlPoints.data() + patch.firstFloat;
-  for (uint32_t i = 0; i < kAccGregoryPointCount; ++i)
-    cp[i] = i < patch.pointCount ? pe::vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]) : pe::vec3(0.0f);
+  const PatchMesh::RecordGeometry& g = mesh.geometry[recordIndex];
   std::array<float, 4> levels{};
-  for (int edge = 0; edge < 4; ++edge) {
-    pe::vec3 p0, p1, p2, p3;
-    pe::cubistEdgeControlPoints(static_cast<pe::uint>(patch.kind), edge, cp, p0, p1, p2, p3);
-    levels[static_cast<std::size_t>(edge)] =
-        pe::cubistEdgeReversed(patch.edgeFlags, edge)
-            ? gpu::cubistEdgeLevel(constants.viewProjection, p3, p2, p1, p0, constants.tess)
-            : gpu::cubistEdgeLevel(constants.viewProjection, p0, p1, p2, p3, constants.tess);
-  }
+  for (std::size_t edge = 0; edge < 4; ++edge)
+    levels[edge] = gpu::cubistEdgeLevel(constants.viewProjection, g.edges[4 * edge], g.edges[4 * edge + 1],
+                                        g.edges[4 * edge + 2], g.edges[4 * edge + 3], constants.tess);
   return levels;
 }
 
 bool patchCulled(const PatchMesh& mesh, uint32_t recordIndex, const gpu::PatchConstants& constants) {
   if ((constants.list.w & CUBIST_PATCH_FLAG_CULL) == 0u) return false;
-  const gpu::PatchRecord& record = mesh.records[recordIndex];
-  const AccPatch& patch = mesh.acc.patches[record.face];
-  const float* p = mesh.acc.controlPoints.data() + patch.firstFloat;
-  glm::vec3 lo(p[0], p[1], p[2]), hi = lo;
-  for (uint32_t i = 1; i < patch.pointCount; ++i) {
-    const glm::vec3 q(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
-    lo = glm::min(lo, q);
-    hi = glm::max(hi, q);
-  }
-  return gpu::cubistPatchCulled(constants, record, lo, hi);
+  const PatchMesh::RecordGeometry& g = mesh.geometry[recordIndex];
+  return gpu::cubistPatchCulled(constants, mesh.records[recordIndex], g.lo, g.hi);
 }
 
 std::vector<DrawRange> planDraws(std::span<const uint32_t> vertexCounts, uint32_t budget,

@@ -51,6 +51,14 @@ struct PatchMesh {
   float radius = 1.0f;
   float diagonal = 1.0f;  // of the base vertices' bounding box
   bool hasBounds = false;  // the asset has patch bounds (culling possible)
+  // Per record, what the CPU's copy of the control stage reads every frame, gathered once:
+  // the control points' box and each edge's four control points in canonical order.
+  struct RecordGeometry {
+    glm::vec3 lo{0.0f};
+    glm::vec3 hi{0.0f};
+    std::array<glm::vec3, 16> edges{};  // edge k: [4k, 4k + 4)
+  };
+  std::vector<RecordGeometry> geometry;
 };
 
 // Throws InputError (naming the face or vertex) when the base mesh is not a closed manifold

@@ -131,7 +131,10 @@ std::vector<std::string> statisticsLines(const Controls& c, const FrameStats* st
   } else {
     lines.push_back("patches: " + grouped(stats->regularPatches + stats->gregoryPatches) + " (" +
                     grouped(stats->regularPatches) + " Regular, " + grouped(stats->gregoryPatches) + " Gregory)");
-    lines.push_back("  drawn " + grouped(stats->patchesDrawn()) + ", culled " + grouped(stats->patchesCulled));
+    if (stats->farFieldLevel > 0)
+      lines.push_back("  far field: the uniform surface at level " + std::to_string(stats->farFieldLevel));
+    else
+      lines.push_back("  drawn " + grouped(stats->patchesDrawn()) + ", culled " + grouped(stats->patchesCulled));
   }
   if (stats->deviceCounts) {
     if (!c.base) lines.push_back("evaluated vertices: " + grouped(stats->evaluatedVertices));
