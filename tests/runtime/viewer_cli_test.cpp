@@ -146,10 +146,9 @@ TEST(ViewerCli, BenchPrintsAMarkdownTable) {
   EXPECT_NE(rows[0].find("device triangles: ACC / bilinear / mesh"), std::string::npos);
   EXPECT_EQ(rows[2].rfind("| 2 | 704 |", 0), 0u) << rows[2];  // 88 faces x 2 x 2^2 triangles
   EXPECT_EQ(rows[3].rfind("| 5 | 4400 |", 0), 0u) << rows[3];
-  // lavapipe has pipeline statistics queries. At level 2 the patches' inner level is raised to
-  // CUBIST_MIN_FRAMED_INNER_LEVEL (3), so they draw 14 triangles a face, not the 2 N^2 = 8 of
-  // the pre-tessellated mesh; from level 3 on the two agree.
-  EXPECT_NE(rows[2].find("| 88 / 0 | 1232 / 1232 / 704 |"), std::string::npos) << rows[2];
+  // lavapipe has pipeline statistics queries; with equal spacing every variant draws the same
+  // 2 N^2 triangles a face (cubistInnerLevel raises a framed inner level only to 2 there).
+  EXPECT_NE(rows[2].find("| 88 / 0 | 704 / 704 / 704 |"), std::string::npos) << rows[2];
   EXPECT_NE(rows[3].find("| 88 / 0 | 4400 / 4400 / 4400 |"), std::string::npos) << rows[3];
 }
 
