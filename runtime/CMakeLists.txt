@@ -38,6 +38,7 @@ add_library(cubist_runtime STATIC
   src/displacement_textures.cpp
   src/draw_mesh.cpp
   src/frame_stats.cpp
+  src/frame_timing.cpp
   src/image_difference.cpp
   src/offscreen.cpp
   src/patch_mesh.cpp

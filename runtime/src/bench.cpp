@@ -10,6 +10,7 @@
 #include "cubist/engine/asset.h"
 #include "cubist/engine/displacement_sampling.h"
 #include "draw_mesh.h"
+#include "frame_timing.h"
 #include "offscreen.h"
 #include "patch_mesh.h"
 #include "patch_renderer.h"
@@ -68,34 +69,20 @@ using FrameFn = std::function<uint32_t(VkCommandBuffer)>;
 // One frame: submitted alone and waited for on its fence; seconds of wall time.
 double timeFrame(const vk::Device& device, const vk::OffscreenTarget& target, const FrameFn& draw,
                  uint32_t& drawCalls) {
-  auto start = std::chrono::steady_clock::now();
-  device.submitAndWait([&](VkCommandBuffer cmd) {
-    target.record(cmd, [&](VkCommandBuffer c) { drawCalls = draw(c); }, false);
-  });
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return vk::timeFrame(device, target, [&](VkCommandBuffer c) { drawCalls = draw(c); });
 }
 
 // One more frame of `draw`, untimed, with the pipeline statistics query around it: the
 // triangles that reached clipping, as the device counts them (none without such queries).
 std::optional<uint64_t> countTriangles(const vk::Device& device, const vk::OffscreenTarget& target,
                                        const vk::PipelineStatistics& counter, const FrameFn& draw) {
-  device.submitAndWait([&](VkCommandBuffer cmd) {
-    counter.reset(cmd);
-    target.record(cmd, [&](VkCommandBuffer c) {
-      counter.begin(c);
-      draw(c);
-      counter.end(c);
-    }, false);
-  });
-  const std::optional<vk::DrawnCounts> counts = counter.results();
+  const std::optional<vk::DrawnCounts> counts =
+      vk::countedFrame(device, target, &counter, [&](VkCommandBuffer c) { draw(c); }, false);
   return counts ? std::optional<uint64_t>(counts->triangles) : std::nullopt;
 }
 
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
+using vk::median;
+using vk::setViewport;
 
 struct Timings {
   std::vector<double> fps;       // median per variant
@@ -121,13 +108,6 @@ Timings timeInterleaved(const vk::Device& device, const vk::OffscreenTarget& tar
   for (const std::vector<double>& s : seconds) result.fps.push_back(1.0 / median(s));
   result.accOverMesh = median(ratios);
   return result;
-}
-
-void setViewport(VkCommandBuffer cmd, VkExtent2D extent) {
-  VkViewport viewport{0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height), 0.0f, 1.0f};
-  VkRect2D scissor{{0, 0}, extent};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
 }
 
 std::string mib(VkDeviceSize bytes) {

@@ -2,7 +2,7 @@
 // memory, and hand back the pixels.
 #include "offscreen.h"
 
-#include "pipeline_statistics.h"
+#include "frame_timing.h"
 
 #include <cstring>
 
@@ -127,15 +127,9 @@ RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, cons
   const vk::FrameView view = frameView(options, mesh, morph.weights);
   const vk::PipelineStatistics counter(device);
   vk::PatchDrawStats drawn;
-  device.submitAndWait([&](VkCommandBuffer cmd) {
-    counter.reset(cmd);
-    target.record(cmd, [&](VkCommandBuffer c) {
-      counter.begin(c);
-      drawn = renderer.record(c, view);
-      counter.end(c);
-    }, true);
-  });
-  if (stats) *stats = vk::frameStats(renderer, drawn, counter.results(), options.base);
+  const std::optional<vk::DrawnCounts> counts =
+      vk::countedFrame(device, target, &counter, [&](VkCommandBuffer c) { drawn = renderer.record(c, view); }, true);
+  if (stats) *stats = vk::frameStats(renderer, drawn, counts, options.base);
   return target.pixels();
 }
 

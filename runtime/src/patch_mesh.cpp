@@ -180,15 +180,16 @@ ListPlan planListDraws(const PatchMesh& mesh, const PatchList& list, const gpu::
                        TessSpacing spacing, uint32_t budget) {
   ListPlan plan;
   std::vector<uint32_t> counts(list.count), unculled(list.count);
+  const float uniform = constants.tess.x;
+  const std::array<float, 4> uniformLevels{uniform, uniform, uniform, uniform};
   for (uint32_t i = 0; i < list.count; ++i) {
     const uint32_t record = list.firstRecord + i;
-    unculled[i] = constants.tess.x > 0.0f ? estimatedVertices({constants.tess.x, constants.tess.x, constants.tess.x,
-                                                               constants.tess.x},
-                                                              spacing)
-                                          : estimatedVertices(edgeLevels(mesh, record, constants), spacing);
+    const std::array<float, 4> levels = uniform > 0.0f ? uniformLevels : edgeLevels(mesh, record, constants);
+    unculled[i] = estimatedVertices(levels, spacing);
     const bool culled = patchCulled(mesh, record, constants);
     counts[i] = culled ? 0u : unculled[i];
     plan.culled += culled ? 1u : 0u;
+    if (!culled) plan.largestLevel = std::max({plan.largestLevel, levels[0], levels[1], levels[2], levels[3]});
   }
   plan.ranges = planDraws(counts, budget, unculled);
   return plan;

@@ -100,6 +100,7 @@ std::vector<DrawRange> planDraws(std::span<const uint32_t> vertexCounts, uint32_
 struct ListPlan {
   std::vector<DrawRange> ranges;
   uint32_t culled = 0;  // patches the CPU expects the control stage to cull
+  float largestLevel = 0.0f;  // the largest edge level of the patches not culled
 };
 
 // planDraws for one list under the given constants (uniform or screen-space levels, culling

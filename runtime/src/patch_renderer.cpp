@@ -188,23 +188,32 @@ VkPipeline PatchRenderer::pipeline(int list, bool line, uint32_t colorMode, bool
       .first->second.get();
 }
 
-PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
-                                     uint32_t vertexBudget) const {
-  PatchDrawStats stats;
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 0, nullptr);
+PatchRenderer::FramePlan PatchRenderer::plan(const gpu::PatchConstants& constants, uint32_t vertexBudget) const {
+  FramePlan plan;
+  plan.constants = constants;
+  plan.constants.list.w = drawFlags(constants);
   const runtime::PatchList* lists[2] = {&mesh_->regular, &mesh_->gregory};
-  const uint32_t flags = drawFlags(constants);
-  const bool displaced = (flags & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
-  gpu::PatchConstants planned = constants;
-  planned.list.w = flags;
-  std::vector<runtime::DrawRange> ranges[2];
   for (int list = 0; list < 2; ++list)
     if (lists[list]->count > 0) {
-      runtime::ListPlan plan = runtime::planListDraws(*mesh_, *lists[list], planned, spacing_, vertexBudget);
-      ranges[list] = std::move(plan.ranges);
-      stats.patches += lists[list]->count;
-      stats.patchesCulled += plan.culled;
+      runtime::ListPlan planned = runtime::planListDraws(*mesh_, *lists[list], plan.constants, spacing_, vertexBudget);
+      plan.ranges[list] = std::move(planned.ranges);
+      plan.patches += lists[list]->count;
+      plan.culled += planned.culled;
+      plan.largestLevel = std::max(plan.largestLevel, planned.largestLevel);
     }
+  return plan;
+}
+
+PatchDrawStats PatchRenderer::record(VkCommandBuffer cmd, const FramePlan& plan, bool wireframe) const {
+  PatchDrawStats stats;
+  stats.patches = plan.patches;
+  stats.patchesCulled = plan.culled;
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_, 0, nullptr);
+  const runtime::PatchList* lists[2] = {&mesh_->regular, &mesh_->gregory};
+  const gpu::PatchConstants& constants = plan.constants;
+  const uint32_t flags = constants.list.w;
+  const bool displaced = (flags & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
+  const std::vector<runtime::DrawRange>* ranges = plan.ranges;
   const int passes = wireframe && lineMode_ ? 2 : 1;
   for (int line = 0; line < passes; ++line) {
     for (int list = 0; list < 2; ++list) {
@@ -235,17 +244,6 @@ uint32_t PatchRenderer::drawFlags(const gpu::PatchConstants& constants) const {
   if (variant_ == PatchVariant::Bilinear || constants.morphWeights != glm::vec4(0.0f) || !mesh_->hasBounds)
     flags &= ~CUBIST_PATCH_FLAG_CULL;
   return flags;
-}
-
-float PatchRenderer::largestEdgeLevel(const gpu::PatchConstants& constants) const {
-  gpu::PatchConstants planned = constants;
-  planned.list.w = drawFlags(constants);
-  float largest = 0.0f;
-  for (uint32_t r = 0; r < mesh_->records.size(); ++r) {
-    if (runtime::patchCulled(*mesh_, r, planned)) continue;
-    for (float level : runtime::edgeLevels(*mesh_, r, planned)) largest = std::max(largest, level);
-  }
-  return largest;
 }
 
 void PatchRenderer::resetCapture() const {

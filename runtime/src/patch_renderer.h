@@ -37,16 +37,27 @@ public:
                 runtime::TessSpacing spacing, PatchVariant variant, uint32_t captureCapacity = 0,
                 const std::vector<const AssetMorphTarget*>& morphs = {});
 
-  // Records the draws inside a render pass whose viewport and scissor are set. `constants`
-  // carries the camera, tessellation and colour; the list fields are filled in here, and the
-  // displacement flag is dropped where there is none to draw (no data, bilinear variant).
-  PatchDrawStats record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
-                        uint32_t vertexBudget) const;
+  // A frame's draws, planned on the CPU from `constants` (the camera, tessellation and
+  // colour): the flags they draw with (the displacement flag dropped where there is none to
+  // draw, culling where there are no bounds for what is drawn), each list's draw ranges, the
+  // patches the control stage will cull and the largest edge level of the rest.
+  struct FramePlan {
+    gpu::PatchConstants constants{};
+    std::vector<runtime::DrawRange> ranges[2];  // Regular, Gregory
+    uint32_t patches = 0;
+    uint32_t culled = 0;
+    float largestLevel = 0.0f;
+  };
+  FramePlan plan(const gpu::PatchConstants& constants, uint32_t vertexBudget) const;
 
-  // The largest edge level any patch that is not culled asks for under `constants` (as the
-  // control stage computes it), and the flags record() would draw with.
-  float largestEdgeLevel(const gpu::PatchConstants& constants) const;
-  uint32_t drawFlags(const gpu::PatchConstants& constants) const;
+  // Records the planned draws inside a render pass whose viewport and scissor are set; the
+  // list fields of the constants are filled in here.
+  PatchDrawStats record(VkCommandBuffer cmd, const FramePlan& plan, bool wireframe) const;
+  PatchDrawStats record(VkCommandBuffer cmd, const gpu::PatchConstants& constants, bool wireframe,
+                        uint32_t vertexBudget) const {
+    return record(cmd, plan(constants, vertexBudget), wireframe);
+  }
+
 
   // Capture: zeroes the counter (call before submitting), and reads what the last frame
   // wrote (after its fence). `written` is how many vertices the shader tried to append.
@@ -79,6 +90,7 @@ private:
   // Built on first use, one per list (Regular, Gregory), pass (fill, line), colour mode and
   // displacement on/off (specialization constants; see patch_interface.h).
   VkPipeline pipeline(int list, bool line, uint32_t colorMode, bool displaced) const;
+  uint32_t drawFlags(const gpu::PatchConstants& constants) const;
   mutable std::map<uint32_t, UniquePipeline> pipelines_;
 };
 

@@ -20,6 +20,7 @@
 #include "cubist/engine/error.h"
 #include "cubist/shaders/embedded.h"
 #include "draw_mesh.h"
+#include "frame_timing.h"
 #include "image_difference.h"
 #include "offscreen.h"
 #include "patch_mesh.h"
@@ -86,28 +87,10 @@ vk::PipelineDesc meshDesc() {
   return desc;
 }
 
-void setViewport(VkCommandBuffer cmd, VkExtent2D extent) {
-  VkViewport viewport{0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height), 0.0f, 1.0f};
-  VkRect2D scissor{{0, 0}, extent};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
-}
-
-using DrawFn = std::function<void(VkCommandBuffer)>;
-
-// One frame: submitted alone and waited for on its fence; seconds of wall time (as
-// bench.cpp's timeFrame).
-double timeFrame(const vk::Device& device, const vk::OffscreenTarget& target, const DrawFn& draw) {
-  const auto start = std::chrono::steady_clock::now();
-  device.submitAndWait([&](VkCommandBuffer cmd) { target.record(cmd, draw, false); });
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
+using vk::DrawFn;
+using vk::median;
+using vk::setViewport;
+using vk::timeFrame;
 
 // A frame drawn once, untimed: its pixels, and the primitives that reached the clipper
 // (VK_QUERY_PIPELINE_STATISTIC_CLIPPING_INVOCATIONS_BIT: every triangle the pipeline emitted,
@@ -117,29 +100,10 @@ struct Snapshot {
   std::optional<uint64_t> triangles;
 };
 
-Snapshot snapshot(const vk::Device& device, const vk::OffscreenTarget& target, VkQueryPool statistics,
+Snapshot snapshot(const vk::Device& device, const vk::OffscreenTarget& target, const vk::PipelineStatistics* counter,
                   const DrawFn& draw) {
-  // The reset must be outside a render pass; its own submission keeps record() unchanged.
-  if (statistics != VK_NULL_HANDLE)
-    device.submitAndWait([&](VkCommandBuffer cmd) { vkCmdResetQueryPool(cmd, statistics, 0, 1); });
-  device.submitAndWait([&](VkCommandBuffer cmd) {
-    target.record(
-        cmd,
-        [&](VkCommandBuffer c) {
-          if (statistics != VK_NULL_HANDLE) vkCmdBeginQuery(c, statistics, 0, 0);
-          draw(c);
-          if (statistics != VK_NULL_HANDLE) vkCmdEndQuery(c, statistics, 0);
-        },
-        true);
-  });
-  Snapshot s{target.pixels(), std::nullopt};
-  if (statistics != VK_NULL_HANDLE) {
-    uint64_t count = 0;
-    CUBIST_VK(vkGetQueryPoolResults, device.get(), statistics, 0, 1, sizeof(count), &count, sizeof(count),
-              VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
-    s.triangles = count;
-  }
-  return s;
+  const std::optional<vk::DrawnCounts> counts = vk::countedFrame(device, target, counter, draw, true);
+  return Snapshot{target.pixels(), counts ? std::optional<uint64_t>(counts->triangles) : std::nullopt};
 }
 
 // The bake puts the displaced surface in the input mesh's own coordinates (the displacement
@@ -289,17 +253,7 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
     chainBytes += chain.back().bytes();
   }
 
-  vk::UniqueQueryPool statistics;
-  if (device.features().pipelineStatisticsQuery) {
-    VkQueryPoolCreateInfo info{};
-    info.sType = VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO;
-    info.queryType = VK_QUERY_TYPE_PIPELINE_STATISTICS;
-    info.queryCount = 1;
-    info.pipelineStatistics = VK_QUERY_PIPELINE_STATISTIC_CLIPPING_INVOCATIONS_BIT;
-    VkQueryPool pool = VK_NULL_HANDLE;
-    CUBIST_VK(vkCreateQueryPool, device.get(), &info, nullptr, &pool);
-    statistics = vk::UniqueQueryPool(device.get(), pool);
-  }
+  const vk::PipelineStatistics statistics(device);
 
   VkPhysicalDeviceProperties props;
   vkGetPhysicalDeviceProperties(device.physical(), &props);
@@ -332,7 +286,7 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
   out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n" << std::flush;
 
   // The frame cleared and nothing drawn: the background as the target stores it.
-  const RgbaImage empty = snapshot(device, target, VK_NULL_HANDLE, [](VkCommandBuffer) {}).image;
+  const RgbaImage empty = snapshot(device, target, nullptr, [](VkCommandBuffer) {}).image;
   const std::array<uint8_t, 3> background = {empty.pixels[0], empty.pixels[1], empty.pixels[2]};
 
   for (const double share : options.heightShares) {
@@ -374,7 +328,7 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
         drawMesh(whole), drawMesh(chain[chosen])};
 
     std::vector<Snapshot> shots;
-    for (const DrawFn& draw : variants) shots.push_back(snapshot(device, target, statistics.get(), draw));
+    for (const DrawFn& draw : variants) shots.push_back(snapshot(device, target, &statistics, draw));
     if (options.imagesDir) {
       std::filesystem::create_directories(*options.imagesDir);
       const std::string names[] = {"cubist", "mesh", "lod"};
@@ -393,7 +347,7 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
     finest.tess.uniformLevel = 32.0f;
     finest.tess.uniformFarField = false;
     const ImageDifference finestDiff = compareFrames(
-        snapshot(device, target, VK_NULL_HANDLE, [&](VkCommandBuffer cmd) { cubist.record(cmd, finest); }).image,
+        snapshot(device, target, nullptr, [&](VkCommandBuffer cmd) { cubist.record(cmd, finest); }).image,
         shots[1].image, background);
     const bool withinBound = cubistDiff.meanAbsolute <= lodDiff.meanAbsolute && cubistDiff.overThresholdShare <= lodDiff.overThresholdShare;
 

@@ -203,11 +203,11 @@ PatchDrawStats SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view)
   VkDeviceSize offset = 0;
   if (!view.base) {
     CUBIST_ASSERT(patches_.has_value(), "the ACC surface needs the patch renderer");
-    const gpu::PatchConstants pc = patchConstants(mesh_, view);
-    const bool displaced = (patches_->drawFlags(pc) & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
+    const PatchRenderer::FramePlan plan = patches_->plan(patchConstants(mesh_, view), view.tess.vertexBudget);
+    const bool displaced = (plan.constants.list.w & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
     if (view.tess.uniformFarField && !view.tess.uniformLevel && !view.wireframe &&
         view.morphWeights == glm::vec4(0.0f) && (!displaced || view.displacementScale == 1.0f)) {
-      if (const uint32_t level = runtime::farFieldLevel(patches_->largestEdgeLevel(pc)); level > 0) {
+      if (const uint32_t level = runtime::farFieldLevel(plan.largestLevel); level > 0) {
         const UniformDraw& draw = uniformSurface(level, displaced);
         bindSurfacePipeline();
         VkBuffer vertices = draw.vertices.buffer.get();
@@ -221,7 +221,7 @@ PatchDrawStats SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view)
         return stats;
       }
     }
-    return patches_->record(cmd, pc, view.wireframe, view.tess.vertexBudget);
+    return patches_->record(cmd, plan, view.wireframe);
   }
   bindSurfacePipeline();
   VkBuffer surfaceBuffer = surfaceVertices_.buffer.get();

@@ -12,9 +12,11 @@
 #include "cubist/engine/asset.h"
 #include "cubist/shaders/patch_interface.h"
 #include "draw_mesh.h"
+#include "frame_timing.h"
 #include "offscreen.h"
 #include "patch_mesh.h"
 #include "pipeline_statistics.h"
+#include "runtime_test_support.h"
 #include "scene_renderer.h"
 
 namespace cubist::test {
@@ -99,14 +101,7 @@ TEST(CullingGeometry, PatchesFacingAwayHaveEveryNormalAwayFromTheEye) {
 // One device for many frames: the images of an asset with culling on and off.
 class CullingImages : public ::testing::TestWithParam<const char*> {
 protected:
-  static void SetUpTestSuite() {
-    static const std::string dir = [] {
-      std::string d = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
-      return mkdtemp(d.data()) ? d : std::string();
-    }();
-    ASSERT_FALSE(dir.empty()) << "cannot make a runtime folder";
-    setenv("XDG_RUNTIME_DIR", dir.c_str(), 1);
-  }
+  static void SetUpTestSuite() { useTemporaryRuntimeDir(); }
 };
 
 TEST_P(CullingImages, AreIdenticalWithCullingOnAndOff) {
@@ -131,15 +126,9 @@ TEST_P(CullingImages, AreIdenticalWithCullingOnAndOff) {
   const float framed = runtime::framingDistance(mesh.radius, float(extent.width) / float(extent.height));
 
   const auto render = [&](const vk::FrameView& view, vk::PatchDrawStats& stats, uint64_t& controlPatches) {
-    device.submitAndWait([&](VkCommandBuffer cmd) {
-      counter.reset(cmd);
-      target.record(cmd, [&](VkCommandBuffer c) {
-        counter.begin(c);
-        stats = renderer.record(c, view);
-        counter.end(c);
-      }, true);
-    });
-    controlPatches = counter.results() ? counter.results()->controlPatches : 0;
+    const std::optional<vk::DrawnCounts> counts =
+        vk::countedFrame(device, target, &counter, [&](VkCommandBuffer c) { stats = renderer.record(c, view); }, true);
+    controlPatches = counts ? counts->controlPatches : 0;
     return target.pixels();
   };
 

@@ -22,15 +22,7 @@ const std::filesystem::path kSample = std::filesystem::path(CUBIST_BINARY_DIR) /
 
 class SamplePatches : public ::testing::Test {
 protected:
-  static void SetUpTestSuite() {
-    // Once per process, for every suite derived from this one.
-    static const std::string dir = [] {
-      std::string d = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
-      return mkdtemp(d.data()) ? d : std::string();
-    }();
-    ASSERT_FALSE(dir.empty()) << "cannot make a runtime folder";
-    setenv("XDG_RUNTIME_DIR", dir.c_str(), 1);
-  }
+  static void SetUpTestSuite() { useTemporaryRuntimeDir(); }
   void SetUp() override {
     ASSERT_TRUE(std::filesystem::exists(kSample)) << kSample << " is missing: the CubistSampleAsset fixture makes it";
     asset_ = readAsset(kSample);

@@ -28,11 +28,7 @@ constexpr double kGpuCpuTolerance = 1e-5;
 
 class PatchPipelines : public ::testing::Test {
 protected:
-  static void SetUpTestSuite() {
-    static std::string dir = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
-    ASSERT_NE(mkdtemp(dir.data()), nullptr);
-    setenv("XDG_RUNTIME_DIR", dir.c_str(), 1);
-  }
+  static void SetUpTestSuite() { useTemporaryRuntimeDir(); }
   static runtime::RenderOptions options(std::optional<float> level, runtime::TessSpacing spacing) {
     runtime::RenderOptions o;
     o.width = o.height = 256;

@@ -73,11 +73,7 @@ TEST(Camera, FramingKeepsTheBoundingSphereInView) {
 
 class Offscreen : public ::testing::Test {
 protected:
-  static void SetUpTestSuite() {
-    static std::string dir = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
-    ASSERT_NE(mkdtemp(dir.data()), nullptr);
-    setenv("XDG_RUNTIME_DIR", dir.c_str(), 1);
-  }
+  static void SetUpTestSuite() { useTemporaryRuntimeDir(); }
   runtime::RgbaImage render(const runtime::RenderOptions& options) {
     runtime::ValidationLog log;
     runtime::GpuOptions gpu;

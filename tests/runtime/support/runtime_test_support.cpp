@@ -41,6 +41,15 @@ Asset lShapeAsset() {
   return assetFromPolycube(json, "l-shape.polycube.json");
 }
 
+void useTemporaryRuntimeDir() {
+  static const std::string dir = [] {
+    std::string d = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
+    if (!mkdtemp(d.data())) throw std::runtime_error("mkdtemp failed for " + d);
+    return d;
+  }();
+  setenv("XDG_RUNTIME_DIR", dir.c_str(), 1);
+}
+
 std::filesystem::path runtimeOutputDir() {
   std::filesystem::path dir = std::filesystem::path(CUBIST_TEST_OUTPUT_DIR) / "runtime";
   std::filesystem::create_directories(dir);

@@ -18,6 +18,10 @@ Asset lShapeAsset();
 // mesh has extraordinary vertices of valence 3, 5 and 6 beside regular ones.
 Asset tripodAsset();
 
+// Points XDG_RUNTIME_DIR of this process at a private folder made once (headless Vulkan wants
+// a writable one); throws std::runtime_error when it cannot be made.
+void useTemporaryRuntimeDir();
+
 // CUBIST_TEST_OUTPUT_DIR/runtime, created on first use.
 std::filesystem::path runtimeOutputDir();
 
