@@ -46,6 +46,8 @@ void addInputOptions(CLI::App& app, CommandLine& c) {
       ->type_name("NAME=FILE");
   app.add_flag("--fill-holes", c.settings.fillHoles, "close the mesh's open boundaries instead of refusing them");
   app.add_flag("--largest-component", c.settings.largestComponent, "keep only the mesh's largest connected component");
+  app.add_flag("--repair", c.settings.repair,
+               "fix duplicate and degenerate faces, non-manifold edges and vertices, tiny components");
   app.add_option("--snap-tolerance", c.settings.snapToleranceFraction,
                  "how far a stroke point may lie from its surface, of the diagonal (0.02)")
       ->type_name("F")

@@ -162,6 +162,7 @@ void writeLevels(const std::filesystem::path& dir, const cubist::MeshStage& stag
       {"mesh_content_hash", stage.contentHash},
       {"fill_holes", settings.fillHoles},
       {"largest_component", settings.largestComponent},
+      {"repair", settings.repair},
       {"diagonal", diagonal},
       {"hausdorff_note", "hausdorff: the level's two-sided distance to input.ply in the mesh's units; "
                          "hausdorff_relative: the same of the input's bounding-box diagonal"},
@@ -197,6 +198,7 @@ int main(int argc, char** argv) {
   app.add_option("--mesh", meshPath, "input mesh (.obj .ply .off .stl)")->required()->type_name("FILE");
   app.add_flag("--fill-holes", settings.fillHoles, "close the mesh's open boundaries instead of refusing them");
   app.add_flag("--largest-component", settings.largestComponent, "keep only the mesh's largest connected component");
+  app.add_flag("--repair", settings.repair, "fix duplicate and degenerate faces, non-manifold edges and vertices");
   app.add_option("--max-hausdorff", maxHausdorff, "also report the smallest level within this distance (of the diagonal)")
       ->type_name("H")
       ->check(CLI::Validator(

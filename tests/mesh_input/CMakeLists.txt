@@ -1,1 +1,2 @@
-cubist_add_gtest(mesh_input_test SOURCES mesh_input_test.cpp LIBS cubist_baker)
+cubist_add_gtest(mesh_input_test SOURCES mesh_input_test.cpp ply_strips_test.cpp LIBS cubist_baker)
+cubist_add_gtest(mesh_repair_test SOURCES mesh_repair_test.cpp LIBS cubist_baker)

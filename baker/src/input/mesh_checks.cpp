@@ -190,7 +190,7 @@ std::vector<EdgeUse> sortedEdgeUses(const std::vector<Triangle>& triangles) {
 }
 
 void checkManifold(const MessageContext& where, const std::vector<Triangle>& triangles,
-                   const std::vector<EdgeUse>& edges) {
+                   const std::vector<EdgeUse>& edges, const std::function<std::string()>& remedy) {
   auto inputOf = [&](uint32_t v) { return where.inputIndex ? (*where.inputIndex)[v] : v; };
   // Edges first: more than two faces on an edge.
   std::size_t badEdges = 0, worstUses = 0;
@@ -220,7 +220,7 @@ void checkManifold(const MessageContext& where, const std::vector<Triangle>& tri
     where.fail("is not edge-manifold: " + std::to_string(badEdges) +
                " edge(s) have more than two faces; the first joins " + where.vertex(first) + " and vertex " +
                std::to_string(inputOf(firstOther)) + " (" + std::to_string(worstUses) +
-               " faces); repair the non-manifold edges and export again");
+               " faces); " + remedy());
 
   std::vector<uint32_t> fanOf(where.positions->size(), kNone);
   std::size_t badVertices = 0;
@@ -239,7 +239,7 @@ void checkManifold(const MessageContext& where, const std::vector<Triangle>& tri
   if (badVertices > 0)
     where.fail("is not vertex-manifold: " + std::to_string(badVertices) +
                " vertex(es) join separate fans of faces (surfaces touching at a point); the first is " +
-               where.vertex(firstVertex) + "; split or repair those vertices and export again");
+               where.vertex(firstVertex) + "; " + remedy());
 }
 
 std::vector<uint32_t> orientConsistently(const MessageContext& where, std::vector<Triangle>& triangles,

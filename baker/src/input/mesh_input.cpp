@@ -4,7 +4,8 @@
 // OpenMesh's own mesh importer builds a halfedge mesh while reading and silently drops
 // every face it cannot add (non-manifold "complex edge"/"complex vertex"), which would
 // hide exactly the defects the checks must report. So the readers feed SoupImporter,
-// which only collects coordinates and index lists.
+// which only collects coordinates and index lists. PLY files with triangle strips, which
+// OpenMesh does not read, go through ply_strips.cpp instead.
 #include "cubist/baker/input/mesh_input.h"
 
 #include <algorithm>
@@ -21,6 +22,7 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include "cubist/baker/input/hole_filling.h"
+#include "cubist/baker/input/ply_strips.h"
 #include "cubist/engine/error.h"
 #include "cubist/baker/input/mesh_checks.h"
 
@@ -197,6 +199,7 @@ PolygonSoup readSoup(const std::filesystem::path& path, std::vector<float>* grey
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (extension != ".obj" && extension != ".ply" && extension != ".off" && extension != ".stl")
     cannotRead(path, "unknown extension '" + path.extension().string() + "'; use .obj, .ply, .off or .stl");
+  if (extension == ".ply" && plyHasTriangleStrips(path)) return readPlyWithStrips(path, greys);
   PolygonSoup soup;
   SoupImporter importer(soup, greys);
   OpenMesh::IO::Options options;
@@ -242,23 +245,42 @@ LoadedMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& op
   mc::checkFinite(where, soup.positions);
   triangles = mc::triangulatePolygons(soup, report.polygonsTriangulated);
   positions = std::move(soup.positions);
+  report.repaired = options.repair;
+  if (options.repair) repairDegenerateAndDuplicateFaces(positions, triangles, options.repairOptions, report.repair);
   report.degenerateFacesDropped = mc::dropDegenerateTriangles(positions, triangles);
   if (triangles.empty())
     where.fail("has only degenerate faces (repeated corners or zero area); give a surface mesh");
+  if (options.repair) repairNonManifold(positions, triangles, inputIndex, options.repairOptions, report.repair);
   report.unreferencedVerticesDropped = mc::dropUnreferencedVertices(positions, triangles, inputIndex);
 
   std::vector<mc::EdgeUse> edges = mc::sortedEdgeUses(triangles);
-  mc::checkManifold(where, triangles, edges);
+  // Refused without --repair: the message says what the repair would change, found by
+  // running it on a copy (only on this failing path).
+  const auto suggestRepair = [&] {
+    std::vector<glm::dvec3> p = positions;
+    std::vector<mc::Triangle> t = triangles;
+    std::vector<uint32_t> index = inputIndex;
+    MeshRepairReport would;
+    repairDegenerateAndDuplicateFaces(p, t, options.repairOptions, would);
+    repairNonManifold(p, t, index, options.repairOptions, would);
+    return "use --repair to fix it (here: " + describeRepair(would) +
+           "), or repair the mesh in a modelling tool and export it again";
+  };
+  mc::checkManifold(where, triangles, edges, suggestRepair);
   std::size_t componentCount = 0;
   const std::vector<uint32_t> component = mc::orientConsistently(where, triangles, edges, componentCount);
   if (componentCount > 1) {
     if (!options.largestComponent) {
       std::vector<std::size_t> size(componentCount, 0);
       for (uint32_t c : component) ++size[c];
+      const std::size_t largest = *std::max_element(size.begin(), size.end());
+      const bool othersTiny = std::all_of(size.begin(), size.end(), [&](std::size_t n) {
+        return n == largest || static_cast<double>(n) < options.repairOptions.tinyComponentFraction * double(largest);
+      });
       where.fail("has " + std::to_string(componentCount) + " connected components (the largest has " +
-                 std::to_string(*std::max_element(size.begin(), size.end())) + " of " +
-                 std::to_string(triangles.size()) +
-                 " triangles); use --largest-component to keep only the largest, or merge them");
+                 std::to_string(largest) + " of " + std::to_string(triangles.size()) + " triangles); use " +
+                 (othersTiny && !options.repair ? "--repair to drop the tiny ones, " : "") +
+                 "--largest-component to keep only the largest, or merge them");
     }
     mc::keepLargestComponent(positions, triangles, inputIndex, component, componentCount);
     report.componentsDropped = componentCount - 1;
@@ -284,7 +306,7 @@ LoadedMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& op
     // The patch must leave a closed manifold; anything else is a bug in the filler.
     inputIndex.resize(positions.size(), 0);
     edges = mc::sortedEdgeUses(triangles);
-    mc::checkManifold(where, triangles, edges);
+    mc::checkManifold(where, triangles, edges, [] { return std::string("(a bug in the hole filling)"); });
     CUBIST_ASSERT(findBoundaryLoops(triangles).empty(), "hole filling left a boundary");
   }
 

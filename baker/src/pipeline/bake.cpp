@@ -245,6 +245,9 @@ BakeResult bakeOnce(const BakeSettings& settings, WarningSink& warnings) {
     StageScope scope(&timer, "load mesh");
     result.mesh = loadMeshStage(settings, settings.meshPath);
   }
+  if (const MeshRepairReport& repair = result.mesh.loaded.report.repair; repair.changes() > 0)
+    warnings.warn(settings.meshPath.filename().string() + ": --repair changed the mesh: " + describeRepair(repair) +
+                  " (report.json: mesh.repair)");
   {
     StageScope scope(&timer, settings.polycubePath ? "load polycube" : "automatic polycube");
     result.polycube = polycubeStage(settings, result.mesh, warnings);

@@ -53,6 +53,7 @@ json bakeOptions(const BakeSettings& s) {
       {"mode", modeName(s.mode)},
       {"fill_holes", s.fillHoles},
       {"largest_component", s.largestComponent},
+      {"repair", s.repair},
       {"snap_tolerance", s.snapToleranceFraction},
       {"levels", s.levels},
       {"tile_size", s.tileSize ? json(*s.tileSize) : json(nullptr)},

@@ -67,7 +67,9 @@ void checkGenus(const BakeSettings& settings, const PolycubeSurface& surface, co
 
 MeshStage loadMeshStage(const BakeSettings& settings, const std::filesystem::path& path) {
   return {path, contentHash(path),
-          loadMesh(path, {.fillHoles = settings.fillHoles, .largestComponent = settings.largestComponent})};
+          loadMesh(path, {.fillHoles = settings.fillHoles,
+                          .largestComponent = settings.largestComponent,
+                          .repair = settings.repair})};
 }
 
 StrokeStage loadStrokeStage(const BakeSettings& settings, const StrokeSource& source, const TriangleMesh& mesh,

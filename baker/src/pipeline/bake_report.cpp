@@ -34,6 +34,7 @@ void to_json(json& j, const MeshStage& s) {
        {"components_dropped", m.componentsDropped},
        {"holes_filled", m.holesFilled},
        {"hole_triangles_added", m.holeTrianglesAdded}};
+  if (m.repaired) j["repair"] = m.repair;  // absent without --repair
 }
 
 void to_json(json& j, const StrokeStage& s) {
@@ -280,6 +281,7 @@ std::string assetMetadata(const BakeSettings& settings, const BakeResult& result
       {"settings",
        {{"fill_holes", settings.fillHoles},
         {"largest_component", settings.largestComponent},
+        {"repair", settings.repair},
         {"snap_tolerance", settings.snapToleranceFraction},
         {"levels", settings.levels},
         {"smoothing_iterations", o.smoothing.maxIterations},

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -59,8 +60,9 @@ struct EdgeUse {
 std::vector<EdgeUse> sortedEdgeUses(const std::vector<Triangle>& triangles);
 
 // Throws on an edge with more than two faces, or a vertex whose faces form several fans.
+// The message ends with `remedy()` (what to do), asked for only when it fails.
 void checkManifold(const MessageContext& where, const std::vector<Triangle>& triangles,
-                   const std::vector<EdgeUse>& edges);
+                   const std::vector<EdgeUse>& edges, const std::function<std::string()>& remedy);
 
 // Flips faces so that neighbours agree (each component keeps the orientation most of its
 // faces had) and returns the component of every face; componentCount receives the count.

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "cubist/baker/input/mesh_repair.h"
 #include "cubist/engine/mesh.h"
 
 namespace cubist {
@@ -18,6 +19,9 @@ namespace cubist {
 struct MeshLoadOptions {
   bool fillHoles = false;         // close open boundaries (Liepa 2003) instead of refusing them
   bool largestComponent = false;  // keep the component with most faces instead of refusing
+  bool repair = false;            // fix degenerate and duplicate faces, non-manifold edges and
+                                  // vertices, tiny components (mesh_repair.h) instead of refusing
+  MeshRepairOptions repairOptions{};
 };
 
 // What the loader found and changed, in the order of the checks.
@@ -25,6 +29,8 @@ struct MeshLoadReport {
   std::size_t inputVertices = 0, inputFaces = 0;
   std::size_t polygonsTriangulated = 0, degenerateFacesDropped = 0, unreferencedVerticesDropped = 0;
   std::size_t componentsDropped = 0, holesFilled = 0, holeTrianglesAdded = 0;
+  bool repaired = false;      // MeshLoadOptions::repair was set
+  MeshRepairReport repair;    // what it changed
   int genus = 0;
 };
 

@@ -73,6 +73,7 @@ struct BakeSettings {
   std::optional<std::filesystem::path> reportPath;
   bool fillHoles = false;
   bool largestComponent = false;
+  bool repair = false;  // --repair: fix duplicate and degenerate faces, non-manifold edges and vertices, tiny pieces
   double snapToleranceFraction = 0.02;  // of the mesh's bounding-box diagonal
   int levels = 5;                       // S_n: 2^levels grid quads along each base quad's side
   std::optional<int> tileSize;          // every face's tile resolution; none: chosen per face
