@@ -114,7 +114,7 @@ TEST_F(BakeCli, HelpListsTheOptions) {
   const auto result = runProcess({CUBIST_BAKE_EXE, "--help"});
   EXPECT_EQ(result.exitCode, 0);
   for (const char* flag : {"--mesh", "--polycube", "--strokes", "--report", "--fill-holes",
-                           "--debug-dir", "--largest-component", "--threads", "--cache-key"})
+                           "--debug-dir", "--largest-component", "--repair", "--threads", "--cache-key"})
     EXPECT_NE(result.output.find(flag), std::string::npos) << flag;
 }
 
@@ -219,6 +219,28 @@ TEST_F(BakeCli, PolygonsDegenerateAndUnreferencedAreRepairedAndCounted) {
   EXPECT_EQ(r["mesh"]["degenerate_faces_dropped"], 1);
   EXPECT_EQ(r["mesh"]["unreferenced_vertices_dropped"], 1);
   EXPECT_EQ(r["mesh"]["triangles"], 12);
+}
+
+TEST_F(BakeCli, RepairRemovesAFinAndSaysWhatItChanged) {
+  // A closed tetrahedron with a fin: a fifth triangle on its edge 1-2.
+  const std::string mesh = "OFF\n5 5 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 1 1\n"
+                           "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n3 1 2 4\n";
+  const fs::path path = write("fin.off", mesh);
+  expectRefused(check(path, write("p.json", kOneCube)),
+                {"fin.off", "not edge-manifold", "use --repair", "1 non-manifold edge split"});
+  const auto result = check(path, write("p.json", kOneCube), {"--repair"});
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_NE(result.output.find("cubist-bake: warning: fin.off: --repair changed the mesh: 1 non-manifold edge split, 1 "
+                               "unpaired face on such an edge removed"),
+            std::string::npos)
+      << result.output;
+  const nlohmann::json r = readReport();
+  EXPECT_EQ(r["mesh"]["triangles"], 4);
+  EXPECT_EQ(r["mesh"]["repair"]["non_manifold_edges"], 1);
+  EXPECT_EQ(r["mesh"]["repair"]["unpaired_faces_removed"], 1);
+  EXPECT_EQ(r["mesh"]["repair"]["duplicate_faces_removed"], 0);
+  EXPECT_EQ(r["cache"]["options"]["repair"], true);
+  EXPECT_EQ(r["warnings"].size(), 1u);
 }
 
 // --- polycube input ----------------------------------------------------------------------
