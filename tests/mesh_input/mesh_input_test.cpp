@@ -211,6 +211,7 @@ TEST(MeshInput, StanfordBunnyHolesAreFilled) {
   EXPECT_EQ(report.inputFaces, 69451u);
   EXPECT_EQ(report.unreferencedVerticesDropped, 1113u);
   EXPECT_EQ(report.holesFilled, 5u);
+  EXPECT_EQ(report.holesInflated, 0u);  // faired patches off the scan stay as they are
   EXPECT_EQ(report.genus, 0);
   const TriangleMesh& mesh = original.mesh;
   expectClosedOriented(mesh);
@@ -494,6 +495,59 @@ TEST(MeshInput, OpenMeshNeedsFillHoles) {
   expectClosedOriented(loaded.mesh);
   // The lid is flat: fairing with the side walls fixed must not bulge it much.
   for (std::size_t v = 8; v < loaded.mesh.positions.size(); ++v) EXPECT_NEAR(loaded.mesh.positions[v].z, 1.0, 0.35);
+  EXPECT_EQ(loaded.report.holesInflated, 0u);
+}
+
+// A flat sheet (a unit square of 16 x 16 cells in z = 0): its fair patch would be the sheet's
+// own other side, a closed surface of no volume. It is inflated instead: a dome whose height
+// is sqrt(u), -Laplacian(u) = 4 on the square, u = 0 on its sides; at the centre of a unit
+// square u = 0.2947, a height of 0.543.
+TEST(HoleFilling, AFlatSheetIsInflatedIntoADome) {
+  constexpr int n = 16;
+  std::string obj;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) obj += "v " + std::to_string(double(i) / n) + " " + std::to_string(double(j) / n) + " 0\n";
+  auto at = [&](int i, int j) { return std::to_string(1 + j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      obj += "f " + at(i, j) + " " + at(i + 1, j) + " " + at(i + 1, j + 1) + "\nf " + at(i, j) + " " + at(i + 1, j + 1) +
+             " " + at(i, j + 1) + "\n";
+  const LoadedMesh loaded = loadMesh(writeText("sheet.obj", obj), {.fillHoles = true});
+  EXPECT_EQ(loaded.report.holesFilled, 1u);
+  EXPECT_EQ(loaded.report.holesInflated, 1u);
+  EXPECT_EQ(loaded.report.genus, 0);
+  expectClosedOriented(loaded.mesh);
+  const std::size_t sheet = (n + 1) * (n + 1);
+  double lowest = 0.0, highest = 0.0;
+  for (std::size_t v = 0; v < loaded.mesh.positions.size(); ++v) {
+    const double z = loaded.mesh.positions[v].z;
+    if (v < sheet) {
+      EXPECT_EQ(z, 0.0) << "sheet vertex " << v << " moved";
+    }
+    lowest = std::min(lowest, z);
+    highest = std::max(highest, z);
+  }
+  // All of the dome on one side, about as high as the analytic centre.
+  EXPECT_TRUE(lowest == 0.0 || highest == 0.0) << lowest << " " << highest;
+  EXPECT_NEAR(std::max(-lowest, highest), 0.543, 0.03);
+  // Closed and outward: the volume is the dome's, between a flat disc's and the box's.
+  EXPECT_GT(signedVolume(loaded.mesh), 0.25);
+  EXPECT_LT(signedVolume(loaded.mesh), 0.543);
+
+  // With inflation off, the fair patch lies in the sheet: a closed surface of no volume.
+  TriangleMesh flat;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) flat.positions.push_back({double(i) / n, double(j) / n, 0.0});
+  for (uint32_t j = 0; j < n; ++j)
+    for (uint32_t i = 0; i < n; ++i) {
+      const uint32_t a = j * (n + 1) + i;
+      flat.triangles.push_back({a, a + 1, a + n + 2});
+      flat.triangles.push_back({a, a + n + 2, a + n + 1});
+    }
+  const cubist::HoleFillingResult kept = cubist::fillHoles(flat, {.inflation = 0.0});
+  EXPECT_EQ(kept.holesFilled, 1u);
+  EXPECT_EQ(kept.holesInflated, 0u);
+  for (const glm::dvec3& p : flat.positions) EXPECT_NEAR(p.z, 0.0, 1e-9);
 }
 
 // ---- hole filling on a known surface -----------------------------------------------

@@ -5,7 +5,9 @@
 //     local edge length sigma (interpolated from the hole boundary), then swap edges to
 //     the Delaunay criterion, until nothing splits; so the patch gets the mesh's density;
 //  3. fair: move the new vertices so that the bi-Laplacian vanishes there, which blends
-//     the patch smoothly (C1) into the fixed ring around the hole.
+//     the patch smoothly (C1) into the fixed ring around the hole;
+//  4. inflate a patch that fairing laid onto the mesh (a flat sheet's hole): lift it along its
+//     normal by sqrt(u), -Laplacian(u) = 4 with u = 0 on the hole (a hemisphere over a disc).
 #include "cubist/baker/input/hole_filling.h"
 
 #include <algorithm>
@@ -17,12 +19,14 @@
 #include <unordered_set>
 
 #include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 #include <glm/geometric.hpp>
 
 #include "cubist/engine/error.h"
 #include "cubist/baker/input/mesh_checks.h"
 #include "cubist/baker/common/dirichlet_system.h"
 #include "cubist/baker/common/edge_key.h"
+#include "cubist/baker/common/surface_query.h"
 
 namespace cubist {
 
@@ -302,6 +306,82 @@ void fairNewVertices(TriangleMesh& mesh, std::size_t firstNewVertex) {
     mesh.positions[firstNewVertex + static_cast<std::size_t>(i)] = {x(i, 0), x(i, 1), x(i, 2)};
 }
 
+// One hole's patch: its triangles and the vertices refinement added for it (both contiguous).
+struct PatchSpan {
+  std::size_t firstTriangle, endTriangle, firstVertex, endVertex;
+  const BoundaryLoop* loop;
+};
+
+double boxDiagonal(const std::vector<glm::dvec3>& positions, const std::vector<uint32_t>& vertices) {
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+  for (uint32_t v : vertices) {
+    lo = glm::min(lo, positions[v]);
+    hi = glm::max(hi, positions[v]);
+  }
+  return glm::length(hi - lo);
+}
+
+// Whether at least half of the patch's new vertices lie within tolerance of the mesh as it
+// was before filling (`original`).
+bool liesOnMesh(const TriangleMesh& mesh, const SurfaceQuery& original, const PatchSpan& span,
+                const HoleFillingOptions& options) {
+  if (span.endVertex == span.firstVertex) return false;
+  const double reach = options.onMeshTolerance * boxDiagonal(mesh.positions, span.loop->vertices);
+  std::size_t near = 0;
+  for (std::size_t v = span.firstVertex; v < span.endVertex; ++v)
+    near += original.closestPoint(mesh.positions[v], reach).has_value() ? 1 : 0;
+  return 2 * near >= span.endVertex - span.firstVertex;
+}
+
+// Stage 4: u from -Laplacian(u) = 4 (cotangent weights, clamped at zero, and barycentric
+// areas) with u = 0 on the hole; each new vertex moves by inflation * sqrt(u) along the
+// patch's mean normal (the patch is wound like the mesh, so that is outwards of the closed
+// surface). Returns false (and moves nothing) where the solve fails.
+bool inflatePatch(TriangleMesh& mesh, const PatchSpan& span, double inflation) {
+  const Eigen::Index n = static_cast<Eigen::Index>(span.endVertex - span.firstVertex);
+  auto unknown = [&](uint32_t v) -> Eigen::Index {
+    return v >= span.firstVertex && v < span.endVertex ? static_cast<Eigen::Index>(v - span.firstVertex) : -1;
+  };
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  glm::dvec3 normal(0.0);
+  for (std::size_t t = span.firstTriangle; t < span.endTriangle; ++t) {
+    const Triangle& tri = mesh.triangles[t];
+    const glm::dvec3 p[3] = {mesh.positions[tri[0]], mesh.positions[tri[1]], mesh.positions[tri[2]]};
+    const glm::dvec3 doubleArea = glm::cross(p[1] - p[0], p[2] - p[0]);
+    normal += doubleArea;
+    const double area = 0.5 * glm::length(doubleArea);
+    if (!(area > 0.0)) continue;
+    for (int c = 0; c < 3; ++c) {
+      if (const Eigen::Index i = unknown(tri[c]); i >= 0) rhs(i) += 4.0 * area / 3.0;
+      // The edge opposite corner c, weighted by half the cotangent of the angle at c.
+      const int a = (c + 1) % 3, b = (c + 2) % 3;
+      const glm::dvec3 u = p[a] - p[c], w = p[b] - p[c];
+      const double weight = std::max(0.0, 0.5 * glm::dot(u, w) / glm::length(glm::cross(u, w)));
+      const Eigen::Index ia = unknown(tri[a]), ib = unknown(tri[b]);
+      if (ia >= 0) entries.emplace_back(ia, ia, weight);
+      if (ib >= 0) entries.emplace_back(ib, ib, weight);
+      if (ia >= 0 && ib >= 0) {
+        entries.emplace_back(ia, ib, -weight);
+        entries.emplace_back(ib, ia, -weight);
+      }
+    }
+  }
+  const double length = glm::length(normal);
+  if (!(length > 0.0)) return false;
+  normal /= length;
+  for (Eigen::Index i = 0; i < n; ++i) entries.emplace_back(i, i, 1e-12);  // a vertex with no weights stays put
+  Eigen::SparseMatrix<double> matrix(n, n);
+  matrix.setFromTriplets(entries.begin(), entries.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(matrix);
+  if (solver.info() != Eigen::Success) return false;
+  const Eigen::VectorXd u = solver.solve(rhs);
+  if (solver.info() != Eigen::Success || !u.allFinite()) return false;
+  for (Eigen::Index i = 0; i < n; ++i)
+    mesh.positions[span.firstVertex + static_cast<std::size_t>(i)] += inflation * std::sqrt(std::max(u(i), 0.0)) * normal;
+  return true;
+}
+
 }  // namespace
 
 std::vector<std::vector<uint32_t>> findBoundaryLoops(const std::vector<std::array<uint32_t, 3>>& triangles) {
@@ -337,7 +417,9 @@ HoleFillingResult fillHoles(TriangleMesh& mesh, const HoleFillingOptions& option
   for (std::size_t v = 0; v < sigma.size(); ++v)
     if (uses[v] > 0.0) sigma[v] /= uses[v];
 
+  std::vector<PatchSpan> spans;
   for (const BoundaryLoop& loop : loops) {
+    const std::size_t firstTriangle = mesh.triangles.size(), firstVertex = mesh.positions.size();
     // The dynamic programme needs n^2 memory and n^3 time; past this a scan is missing a
     // whole side, which no automatic patch restores faithfully.
     constexpr std::size_t maxHoleEdges = 2000;
@@ -356,9 +438,18 @@ HoleFillingResult fillHoles(TriangleMesh& mesh, const HoleFillingOptions& option
     for (const Triangle& t : patch)
       for (int c = 0; c < 3; ++c) meshEdges.insert(undirectedEdgeKey(t[c], t[(c + 1) % 3]));
     mesh.triangles.insert(mesh.triangles.end(), patch.begin(), patch.end());
+    spans.push_back({firstTriangle, mesh.triangles.size(), firstVertex, mesh.positions.size(), &loop});
     ++result.holesFilled;
   }
   if (options.fair) fairNewVertices(mesh, firstNewVertex);
+  if (options.inflation > 0.0 && mesh.positions.size() > firstNewVertex) {
+    const SurfaceQuery original(
+        TriangleMesh{mesh.positions, {mesh.triangles.begin(), mesh.triangles.begin() + static_cast<std::ptrdiff_t>(firstNewTriangle)}},
+        BvhQuality::quick);
+    for (const PatchSpan& span : spans)
+      if (liesOnMesh(mesh, original, span, options) && inflatePatch(mesh, span, options.inflation))
+        ++result.holesInflated;
+  }
   result.trianglesAdded = mesh.triangles.size() - firstNewTriangle;
   result.verticesAdded = mesh.positions.size() - firstNewVertex;
   return result;

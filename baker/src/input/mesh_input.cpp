@@ -303,6 +303,7 @@ LoadedMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& op
     }
     report.holesFilled = filled.holesFilled;
     report.holeTrianglesAdded = filled.trianglesAdded;
+    report.holesInflated = filled.holesInflated;
     // The patch must leave a closed manifold; anything else is a bug in the filler.
     inputIndex.resize(positions.size(), 0);
     edges = mc::sortedEdgeUses(triangles);

@@ -33,7 +33,8 @@ void to_json(json& j, const MeshStage& s) {
        {"unreferenced_vertices_dropped", m.unreferencedVerticesDropped},
        {"components_dropped", m.componentsDropped},
        {"holes_filled", m.holesFilled},
-       {"hole_triangles_added", m.holeTrianglesAdded}};
+       {"hole_triangles_added", m.holeTrianglesAdded},
+       {"holes_inflated", m.holesInflated}};
   if (m.repaired) j["repair"] = m.repair;  // absent without --repair
 }
 

@@ -28,7 +28,7 @@ struct MeshLoadOptions {
 struct MeshLoadReport {
   std::size_t inputVertices = 0, inputFaces = 0;
   std::size_t polygonsTriangulated = 0, degenerateFacesDropped = 0, unreferencedVerticesDropped = 0;
-  std::size_t componentsDropped = 0, holesFilled = 0, holeTrianglesAdded = 0;
+  std::size_t componentsDropped = 0, holesFilled = 0, holeTrianglesAdded = 0, holesInflated = 0;
   bool repaired = false;      // MeshLoadOptions::repair was set
   MeshRepairReport repair;    // what it changed
   int genus = 0;
