@@ -257,6 +257,8 @@ LoadedMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& op
   // Refused without --repair: the message says what the repair would change, found by
   // running it on a copy (only on this failing path).
   const auto suggestRepair = [&] {
+    if (options.repair)  // the repair ran and this is what it could not resolve
+      return std::string("--repair could not resolve it; repair the mesh in a modelling tool and export it again");
     std::vector<glm::dvec3> p = positions;
     std::vector<mc::Triangle> t = triangles;
     std::vector<uint32_t> index = inputIndex;
