@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <numbers>
 #include <nlohmann/json.hpp>
 
 #include "cubist/baker/input/mesh_input.h"
@@ -138,6 +139,35 @@ TEST_F(AutomaticBake, TorusIsFlipFreeAndRebakesBitIdentical) {
   const std::string first = bytesOf(dir_ / "first.cubist"), second = bytesOf(dir_ / "second.cubist");
   EXPECT_GT(first.size(), 1000u);
   EXPECT_TRUE(first == second) << "the re-bake from the written polycube and strokes differs";
+}
+
+// A flat open sheet (an ellipse of semi-axes 2 and 1 in z = 0, as 2D test shapes are): its
+// hole's fair patch would be the sheet's own other side, a surface of no volume (14,263 flips
+// before); inflated into a dome it bakes flip-free.
+TEST_F(AutomaticBake, AFlatSheetWithFillHolesIsInflatedAndFlipFree) {
+  constexpr int rings = 12, around = 48;
+  cubist::TriangleMesh sheet;
+  sheet.positions.push_back({0.0, 0.0, 0.0});
+  for (int i = 1; i <= rings; ++i)
+    for (int j = 0; j < around; ++j) {
+      const double t = 2.0 * std::numbers::pi * j / around, r = double(i) / rings;
+      sheet.positions.push_back({2.0 * r * std::cos(t), r * std::sin(t), 0.0});
+    }
+  auto at = [&](int i, int j) { return static_cast<uint32_t>(i == 0 ? 0 : 1 + (i - 1) * around + (j % around)); };
+  for (int j = 0; j < around; ++j) sheet.triangles.push_back({0, at(1, j), at(1, j + 1)});
+  for (int i = 1; i < rings; ++i)
+    for (int j = 0; j < around; ++j) {
+      sheet.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      sheet.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+    }
+  cubist::test::writeOff((dir_ / "sheet.off").string(), sheet);
+  const auto r = bake(dir_ / "sheet.off", {"--fill-holes"});
+  EXPECT_EQ(r["mesh"]["holes_filled"], 1);
+  EXPECT_EQ(r["mesh"]["holes_inflated"], 1);
+  expectAutomaticAndFlipFree(r, 0);
+  EXPECT_LT(r["polycube_map"]["angle_distortion"].get<double>(), 1.10);  // measured 1.047
+  EXPECT_LT(r["polycube_map"]["area_distortion"].get<double>(), 1.10);   // measured 1.038
+  EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.01);         // measured 0.0053
 }
 
 TEST_F(AutomaticBake, ThreeHolesIsFlipFree) {
