@@ -39,6 +39,7 @@ add_library(cubist_runtime STATIC
   src/draw_mesh.cpp
   src/frame_stats.cpp
   src/frame_timing.cpp
+  src/heat_legend.cpp
   src/image_difference.cpp
   src/offscreen.cpp
   src/patch_mesh.cpp

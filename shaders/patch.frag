@@ -1,12 +1,13 @@
 #version 450
 // ACC patch pipelines, fragment stage: shaded, or coloured by polycube square, by the face's
-// number of extraordinary corners (the paper's Fig. 12a), or by the normal. The shading
+// number of extraordinary corners (the paper's Fig. 12a), by the normal, or by a heat map. The shading
 // normal is the evaluation stage's, interpolated: the displaced surface's own normal with
 // displacement on, else the ACC normal.
 #extension GL_GOOGLE_include_directive : require
 #define CUBIST_GLSL 1
 #include "cubist/shaders/patch_interface.h"
 #include "cubist/shaders/shading.glsl"
+#include "cubist/shaders/heat_scale.h"
 
 layout(push_constant) uniform Push { PatchConstants pc; };
 layout(constant_id = CUBIST_SPEC_COLOR_MODE) const uint kColorMode = CUBIST_PATCH_COLOR_SHADED;
@@ -14,6 +15,7 @@ layout(constant_id = CUBIST_SPEC_COLOR_MODE) const uint kColorMode = CUBIST_PATC
 layout(location = 0) in vec3 inNormal;
 layout(location = 1) flat in uvec4 inRecord;  // face, kind and edge flags, square, irregular corners
 layout(location = 2) in vec2 inUv;
+layout(location = 3) in float inHeat;
 
 layout(location = 0) out vec4 outColor;
 
@@ -27,6 +29,14 @@ void main() {
   vec3 albedo = vec3(0.80, 0.78, 0.74);
   if (mode == CUBIST_PATCH_COLOR_PATCHES) albedo = patchColor(inRecord.z);
   if (mode == CUBIST_PATCH_COLOR_IRREGULAR) albedo = irregularColor(inRecord.w);
+  if (mode >= CUBIST_PATCH_COLOR_ANGLE && mode <= CUBIST_PATCH_COLOR_DISTANCE) {
+    // The scale's colour (sRGB, so decoded for the sRGB attachment), lit only softly so the
+    // colour stays readable against the legend.
+    vec3 c = cubistHeatValueColor(mode - CUBIST_PATCH_COLOR_ANGLE, inHeat);
+    vec3 lin = mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), c));
+    outColor = vec4(lin * (0.55 + 0.45 * max(dot(n, pc.headlight.xyz), 0.0)), 1.0);
+    return;
+  }
   // Linear colour: the sRGB attachment encodes it on store.
   outColor = vec4(shade(albedo, n, pc.headlight.xyz), 1.0);
 }

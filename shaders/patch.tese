@@ -55,6 +55,7 @@ layout(std430, set = 0, binding = CUBIST_BINDING_TEXELS) readonly buffer Texels 
 layout(location = 0) out vec3 outNormal;
 layout(location = 1) flat out uvec4 outRecord;
 layout(location = 2) out vec2 outUv;
+layout(location = 3) out float outHeat;  // the heat colourings' value (0 otherwise)
 
 #ifdef CUBIST_CAPTURE
 layout(std430, set = 0, binding = CUBIST_BINDING_CAPTURE) buffer Capture {
@@ -270,6 +271,23 @@ void main() {
     vec3 gv;
     cubistBlendTapsGradient(g.t00, g.t10, g.t01, g.t11, cell, gu, gv);
     shadingNormal = cubistDisplacedNormal(mode, du, dv, normal, pc.headlight.w * gu, pc.headlight.w * gv);
+  }
+#endif
+
+  outHeat = 0.0;
+#ifndef CUBIST_BILINEAR
+  // A heat colouring: the measure's texels at the displacement's taps (displacement on or off).
+  uint colorMode = pc.list.w & 255u;
+  if (colorMode >= CUBIST_PATCH_COLOR_ANGLE && colorMode <= CUBIST_PATCH_COLOR_DISTANCE) {
+    uint set = CUBIST_TEXEL_SET_HEAT + (colorMode - CUBIST_PATCH_COLOR_ANGLE);
+    if (texels[set] != CUBIST_NO_SET) {
+      uint face = inRecord.x;
+      CubistTile tile = cubistUnpackTile(tileWords[face]);
+      float density = edge >= 0 ? gl_TessLevelOuter[(edge + 1) % 4] : max(gl_TessLevelInner[0], gl_TessLevelInner[1]);
+      CubistTaps taps = edge >= 0 ? cubistDisplacementEdgeTaps(tile, edge, s, density) : cubistCellTaps(tile, u, v, density);
+      CubistTexels t = edge >= 0 ? cubistFetchEdgeTaps(set, 1u, face, tile, taps) : cubistFetchTaps(set, 1u, face, tile, taps);
+      outHeat = cubistBlend(t, taps).x;
+    }
   }
 #endif
 

@@ -323,6 +323,31 @@ void decodePatchBounds(const Payload& payload, Asset& asset) {
   }
 }
 
+// ---- HEAT: heat maps. u32 count (kHeatMeasures); per measure, in HeatMeasure order, a u64
+// byte length and a 1-channel tile set encoded as in DMAP. ----
+bool hasHeatMaps(const Asset& asset) { return asset.heatMaps.has_value(); }
+void encodeHeatMaps(const Asset& asset, std::vector<uint8_t>& out) {
+  appendU32(out, static_cast<uint32_t>(kHeatMeasures));
+  for (const AssetTileSet& set : asset.heatMaps->sets) appendSizedSet(&set, out);
+}
+void decodeHeatMaps(const Payload& payload, Asset& asset) {
+  const std::size_t total = payload.count(1, "byte");
+  if (total < 4) payload.fail("is truncated", "no room for the measure count");
+  const uint32_t count = loadU32(payload.at(0, 4));
+  if (count != kHeatMeasures)
+    payload.fail("has the wrong measure count", std::to_string(count) + ", expected " + std::to_string(kHeatMeasures));
+  asset.heatMaps.emplace();
+  std::size_t offset = 4;
+  for (std::size_t m = 0; m < kHeatMeasures; ++m) {
+    const std::string name = std::string("the ") + heatMeasureName(HeatMeasure(m)) + " heat map";
+    std::optional<AssetTileSet> set = decodeSizedSet(payload, offset, name);
+    if (!set) payload.fail("has an empty tile set", name + " has none");
+    asset.heatMaps->sets[m] = std::move(*set);
+  }
+  if (offset != total)
+    payload.fail("has trailing bytes", std::to_string(total - offset) + " after the last heat map");
+}
+
 struct ChunkSchema {
   ChunkTag tag;
   const char* contents;  // for messages
@@ -352,7 +377,14 @@ constexpr ChunkSchema kSchema[] = {
     {chunkTag("MWGT"), "per-texel morph weights", false, encodeMorphWeights, decodeMorphWeights,
      hasMorphWeights, nullptr},
     {chunkTag("PBND"), "patch bounds", false, encodePatchBounds, decodePatchBounds, hasPatchBounds, nullptr},
+    {chunkTag("HEAT"), "heat maps", false, encodeHeatMaps, decodeHeatMaps, hasHeatMaps, nullptr},
 };
+
+std::string formatFloat(float v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", static_cast<double>(v));
+  return text;
+}
 
 std::string formatVec3(const glm::vec3& p) {
   char text[96];
@@ -392,10 +424,15 @@ std::optional<Problem> metadataProblem(const std::string& text) {
   return std::nullopt;
 }
 
+// The values a set's texels must decode to, where it has a range.
+struct ValueRange {
+  float low, high;
+};
+
 // Every run of `set` over the tiles: header, finite biases on the set's grid, a width and a
-// range that decode exactly; fills set.offsets. `range01`: every decoded value in [0, 1].
+// range that decode exactly; fills set.offsets. With `range`: every decoded value within it.
 std::optional<Problem> tileSetProblem(AssetTileSet& set, const std::vector<uint32_t>& tiles, const std::string& name,
-                                      uint32_t channels, bool range01) {
+                                      uint32_t channels, std::optional<ValueRange> range) {
   namespace ds = displacement_sampling;
   if (set.channels != channels)
     return Problem{name + " has the wrong channel count",
@@ -424,9 +461,9 @@ std::optional<Problem> tileSetProblem(AssetTileSet& set, const std::vector<uint3
       const double k = double(bias) / step;
       if (!std::isfinite(bias) || k != std::floor(k) || std::fabs(k) + std::ldexp(1.0, int(bits)) >= 8388608.0)
         return Problem{where + " has a bias off its quantisation grid", "channel " + std::to_string(c)};
-      if (range01) {
+      if (range) {
         const double most = double(bias) + step * (std::ldexp(1.0, int(bits)) - 1.0);
-        if (bias < 0.0f || (most > 1.0 && tile.size > 0)) {
+        if (bias < range->low || (most > double(range->high) && tile.size > 0)) {
           // The grid may reach past 1; the stored values may not: decode them.
           for (uint32_t m = 0; m < tile.levels; ++m) {
             const uint32_t r = tile.size >> m;
@@ -436,8 +473,9 @@ std::optional<Problem> tileSetProblem(AssetTileSet& set, const std::vector<uint3
                 ds::cubistTexelAddress(tile.size, channels, bits, m, i, j, c, word, shift);
                 const uint32_t q = (set.words[at + 1 + channels + word] >> shift) & ((1u << bits) - 1u);
                 const float v = ds::cubistDecodeTexel(bias, exponent, q);
-                if (!(v >= 0.0f && v <= 1.0f))
-                  return Problem{where + " holds a value outside [0, 1]",
+                if (!(v >= range->low && v <= range->high))
+                  return Problem{where + " holds a value outside [" + formatFloat(range->low) + ", " +
+                                     formatFloat(range->high) + "]",
                                  "level " + std::to_string(m) + ", texel " + std::to_string(i) + ", " +
                                      std::to_string(j) + " = " + std::to_string(v)};
               }
@@ -493,7 +531,7 @@ std::optional<Problem> displacementProblem(Asset& asset) {
     }
   }
   return tileSetProblem(d.displacement, d.tiles, "displacement",
-                        d.mode == DisplacementMode::Vector ? 3u : 1u, false);
+                        d.mode == DisplacementMode::Vector ? 3u : 1u, std::nullopt);
 }
 
 std::optional<Problem> morphTargetProblem(Asset& asset) {
@@ -518,11 +556,12 @@ std::optional<Problem> morphTargetProblem(Asset& asset) {
         return Problem{"morph target name '" + target.name + "' appears twice",
                        "targets " + std::to_string(u) + " and " + std::to_string(t)};
     if (std::optional<Problem> p =
-            tileSetProblem(target.displacement, tiles, "morph target '" + target.name + "'", 3u, false))
+            tileSetProblem(target.displacement, tiles, "morph target '" + target.name + "'", 3u, std::nullopt))
       return p;
     if (target.weights) {
       if (std::optional<Problem> p =
-              tileSetProblem(*target.weights, tiles, "morph target '" + target.name + "' weights", 1u, true))
+              tileSetProblem(*target.weights, tiles, "morph target '" + target.name + "' weights", 1u,
+                             ValueRange{0.0f, 1.0f}))
         return p;
     }
   }
@@ -552,6 +591,18 @@ std::optional<Problem> patchBoundsProblem(const Asset& asset) {
                        "axis " + formatVec3(glm::vec3(cone)) + ", sine " + std::to_string(cone.w)};
     }
   }
+  return std::nullopt;
+}
+
+// Heat maps: on the displacement's tiles, one channel each, every value in its measure's range.
+std::optional<Problem> heatMapProblem(Asset& asset) {
+  if (!asset.displacement)
+    return Problem{"heat maps need displacement", "they lie on its tiles, and the asset has none"};
+  for (std::size_t m = 0; m < kHeatMeasures; ++m)
+    if (std::optional<Problem> p = tileSetProblem(asset.heatMaps->sets[m], asset.displacement->tiles,
+                                                  std::string(heatMeasureName(HeatMeasure(m))) + " heat map", 1u,
+                                                  ValueRange{kHeatRangeLow[m], kHeatRangeHigh[m]}))
+      return p;
   return std::nullopt;
 }
 
@@ -585,6 +636,9 @@ std::optional<Problem> findInconsistency(Asset& asset) {
   }
   if (!asset.patchBounds.empty()) {
     if (std::optional<Problem> problem = patchBoundsProblem(asset)) return problem;
+  }
+  if (asset.heatMaps) {
+    if (std::optional<Problem> problem = heatMapProblem(asset)) return problem;
   }
   return metadataProblem(asset.metadataJson);
 }
@@ -620,6 +674,15 @@ std::vector<uint8_t> readWholeFile(const std::filesystem::path& path) {
 }
 
 }  // namespace
+
+const char* heatMeasureName(HeatMeasure measure) {
+  switch (measure) {
+    case HeatMeasure::Angle: return "angle";
+    case HeatMeasure::Area: return "area";
+    case HeatMeasure::Distance: return "distance";
+  }
+  return "unknown";
+}
 
 std::vector<uint8_t> encodeAsset(const Asset& asset) {
   Asset checked = asset;  // the checks derive the tile sets' offsets

@@ -25,7 +25,8 @@ Buffer storageBuffer(const Device& device, const std::vector<uint32_t>& words) {
 
 }  // namespace
 
-std::vector<uint32_t> texelWords(const AssetDisplacement& displacement, const std::vector<const AssetMorphTarget*>& morphs) {
+std::vector<uint32_t> texelWords(const AssetDisplacement& displacement, const std::vector<const AssetMorphTarget*>& morphs,
+                                 const AssetHeatMaps* heat) {
   std::vector<uint32_t> words(CUBIST_TEXEL_SETS, CUBIST_NO_SET);
   words[CUBIST_TEXEL_SET_DISPLACEMENT] = static_cast<uint32_t>(words.size());
   appendSet(words, displacement.displacement);
@@ -37,6 +38,11 @@ std::vector<uint32_t> texelWords(const AssetDisplacement& displacement, const st
       appendSet(words, *morphs[t]->weights);
     }
   }
+  if (heat)
+    for (std::size_t m = 0; m < kHeatMeasures; ++m) {
+      words[CUBIST_TEXEL_SET_HEAT + m] = static_cast<uint32_t>(words.size());
+      appendSet(words, heat->sets[m]);
+    }
   return words;
 }
 
@@ -68,7 +74,8 @@ MorphSelection selectMorphTargets(const Asset& asset, const std::vector<runtime:
 }
 
 DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement,
-                                        const std::vector<const AssetMorphTarget*>& morphs) {
+                                        const std::vector<const AssetMorphTarget*>& morphs,
+                                        const AssetHeatMaps* heat) {
   CUBIST_ASSERT(morphs.size() <= CUBIST_MAX_MORPH_TARGETS, "at most four morph targets are drawn");
   DisplacementTextures result;
   if (!displacement) {
@@ -79,7 +86,8 @@ DisplacementTextures uploadDisplacement(const Device& device, const std::optiona
   result.present = true;
   result.mode = displacement->mode;
   result.tiles = storageBuffer(device, displacement->tiles);
-  result.texels = storageBuffer(device, texelWords(*displacement, morphs));
+  result.texels = storageBuffer(device, texelWords(*displacement, morphs, heat));
+  result.hasHeatMaps = heat != nullptr;
   result.morphTargets = static_cast<uint32_t>(morphs.size());
   result.hasMorphWeights = std::any_of(morphs.begin(), morphs.end(),
                                        [](const AssetMorphTarget* t) { return t->weights.has_value(); });

@@ -22,6 +22,7 @@ struct DisplacementTextures {
   Buffer texels;  // the set-start header, then the sets
   uint32_t morphTargets = 0;
   bool hasMorphWeights = false;  // a drawn target has per-texel weights
+  bool hasHeatMaps = false;      // the heat maps' sets are uploaded
   bool present = false;          // the asset has displacement
   DisplacementMode mode = DisplacementMode::Vector;
 
@@ -30,12 +31,15 @@ struct DisplacementTextures {
 
 // The texel buffer's words (patch_interface.h, CUBIST_BINDING_TEXELS): the set-start header,
 // then the displacement's set and the morph targets' and their weights'.
-std::vector<uint32_t> texelWords(const AssetDisplacement& displacement, const std::vector<const AssetMorphTarget*>& morphs);
+// With `heat`, its three sets last (CUBIST_TEXEL_SET_HEAT + measure).
+std::vector<uint32_t> texelWords(const AssetDisplacement& displacement, const std::vector<const AssetMorphTarget*>& morphs,
+                                 const AssetHeatMaps* heat = nullptr);
 
 // `morphs`: up to CUBIST_MAX_MORPH_TARGETS targets on the displacement's tiles (asset.h
 // checks that), in the order of the weights.
 DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement,
-                                        const std::vector<const AssetMorphTarget*>& morphs = {});
+                                        const std::vector<const AssetMorphTarget*>& morphs = {},
+                                        const AssetHeatMaps* heat = nullptr);
 
 // The morph targets and weights that --morph NAME=W asks for, resolved against the asset.
 struct MorphSelection {

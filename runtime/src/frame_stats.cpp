@@ -11,7 +11,12 @@ void FrameStats::writeJson(std::ostream& out) const {
   if (deviceCounts)
     out << ", \"control_patches\": " << controlPatches << ", \"evaluated_vertices\": " << evaluatedVertices
         << ", \"triangles\": " << triangles;
-  out << ", \"device_bytes\": " << deviceBytes << ", \"frame_seconds\": " << frameSeconds << "}\n";
+  out << ", \"device_bytes\": " << deviceBytes << ", \"frame_seconds\": " << frameSeconds;
+  if (legend) {
+    out << ", \"legend\": ";
+    legend->writeJson(out);
+  }
+  out << "}\n";
 }
 
 }  // namespace cubist::runtime

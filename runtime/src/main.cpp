@@ -59,8 +59,9 @@ void defineOptions(CLI::App& app, Arguments& a) {
                "overlay the edges of the tessellated triangles (with --base: of the base quads)");
   app.add_option("--color", a.color,
                  "shaded, patches (one colour per polycube square), irregular (per base face by its number "
-                 "of extraordinary corners) or normals")
-      ->check(CLI::IsMember({"shaded", "patches", "irregular", "normals"}))
+                 "of extraordinary corners), normals, or the bake's heat maps: angle (angle distortion), area "
+                 "(area distortion), distance (to the input mesh), on fixed scales with a legend")
+      ->check(CLI::IsMember({"shaded", "patches", "irregular", "normals", "angle", "area", "distance"}))
       ->capture_default_str();
   app.add_flag("--base", a.render.base, "draw the flat base quads instead of the tessellated ACC surface");
   app.add_option("--tess", a.tess, "uniform tessellation level 1..64 (default: from each edge's length on screen)")
@@ -155,7 +156,12 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
   a.render.color = a.color == "patches"     ? ColorMode::Patches
                    : a.color == "irregular" ? ColorMode::Irregular
                    : a.color == "normals"   ? ColorMode::Normals
+                   : a.color == "angle"     ? ColorMode::Angle
+                   : a.color == "area"      ? ColorMode::Area
+                   : a.color == "distance"  ? ColorMode::Distance
                                             : ColorMode::Shaded;
+  if (cubist::runtime::isHeatColor(a.render.color) && a.render.base)
+    throw cubist::InputError("--color " + a.color + " colours the ACC surface by its texels; drop --base");
   a.render.tess.spacing =
       a.spacing == "equal" ? cubist::runtime::TessSpacing::Equal : cubist::runtime::TessSpacing::FractionalOdd;
   a.render.tess.uniformLevel = a.tess;
@@ -241,8 +247,8 @@ int main(int argc, char** argv) {
   CLI::App app("cubist-view: draw a .cubist asset (window, or --headless into a PNG)", "cubist-view");
   Arguments arguments;
   defineOptions(app, arguments);
-  app.footer("Window keys: left drag orbit, wheel zoom, W wireframe, C next colouring, B base mesh / ACC,\n"
-             "D displacement on/off, K culling on/off, + / - tessellation finer / coarser, 1-4 pick a morph\n"
+  app.footer("Window keys: left drag orbit, wheel zoom, W wireframe, C next colouring, H next heat map,\n"
+             "B base mesh / ACC, D displacement on/off, K culling on/off, + / - tessellation finer / coarser, 1-4 pick a morph\n"
              "target, [ / ] its weight down / up by 0.1 (every target of the asset is offered; --morph sets the\n"
              "start), S statistics overlay on/off, Esc quit. The title shows the mode, the morph weights and the\n"
              "frame time; the overlay the frame time and rate, the patches drawn and culled, the device's\n"

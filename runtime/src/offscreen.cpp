@@ -3,6 +3,7 @@
 #include "offscreen.h"
 
 #include "frame_timing.h"
+#include "heat_legend.h"
 
 #include <cstring>
 
@@ -119,18 +120,25 @@ RgbaImage renderOffscreen(const Asset& asset, const RenderOptions& options, cons
   std::optional<PatchMesh> patches;
   if (!options.base) patches = buildPatchMesh(asset);
   const vk::MorphSelection morph = vk::selectMorphTargets(asset, options.morph, "the asset");
+  std::optional<HeatLegend> legend;
+  if (isHeatColor(options.color)) legend = heatLegend(asset, options.color);
   vk::HeadlessGpu headless = vk::createHeadlessGpu(gpu);
   const vk::Device& device = *headless.device;
   vk::OffscreenTarget target(device, {options.width, options.height});
   vk::SceneRenderer renderer(device, asset, mesh, patches ? &*patches : nullptr, target.pass(),
-                             options.tess.spacing, morph.targets);
+                             options.tess.spacing, morph.targets, legend.has_value());
   const vk::FrameView view = frameView(options, mesh, morph.weights);
   const vk::PipelineStatistics counter(device);
   vk::PatchDrawStats drawn;
   const std::optional<vk::DrawnCounts> counts =
       vk::countedFrame(device, target, &counter, [&](VkCommandBuffer c) { drawn = renderer.record(c, view); }, true);
   if (stats) *stats = vk::frameStats(renderer, drawn, counts, options.base);
-  return target.pixels();
+  RgbaImage image = target.pixels();
+  if (legend) {
+    drawHeatLegend(image, *legend, options.color);
+    if (stats) stats->legend = legend;
+  }
+  return image;
 }
 
 TessCapture captureTessellation(const Asset& asset, const PatchMesh& patches, const RenderOptions& options,

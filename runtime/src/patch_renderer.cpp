@@ -118,7 +118,7 @@ void writePatchDescriptors(VkDevice device, VkDescriptorSet set,
 PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mesh,
                              const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
                              runtime::TessSpacing spacing, PatchVariant variant, uint32_t captureCapacity,
-                             const std::vector<const AssetMorphTarget*>& morphs)
+                             const std::vector<const AssetMorphTarget*>& morphs, const AssetHeatMaps* heat)
     : device_(&device),
       mesh_(&mesh),
       spacing_(spacing),
@@ -127,7 +127,8 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
       records_(createDeviceBuffer(device, bytesOf(mesh.records), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)),
       captureCapacity_(captureCapacity),
       textures_(uploadDisplacement(device, variant == PatchVariant::Bilinear ? std::nullopt : displacement,
-                                   variant == PatchVariant::Bilinear ? std::vector<const AssetMorphTarget*>{} : morphs)) {
+                                   variant == PatchVariant::Bilinear ? std::vector<const AssetMorphTarget*>{} : morphs,
+                                   variant == PatchVariant::Bilinear ? nullptr : heat)) {
   const VkPhysicalDeviceFeatures& features = device.features();
   if (!features.tessellationShader)
     throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");

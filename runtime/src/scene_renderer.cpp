@@ -78,6 +78,9 @@ uint32_t baseColorMode(runtime::ColorMode mode) {
     case runtime::ColorMode::Patches: return CUBIST_COLOR_PATCHES;
     case runtime::ColorMode::Irregular: return CUBIST_COLOR_IRREGULAR;
     case runtime::ColorMode::Normals: return CUBIST_COLOR_NORMALS;
+    case runtime::ColorMode::Angle:
+    case runtime::ColorMode::Area:
+    case runtime::ColorMode::Distance: return CUBIST_COLOR_SHADED;  // the base mesh has no texels
   }
   return CUBIST_COLOR_SHADED;
 }
@@ -88,6 +91,9 @@ uint32_t patchColorMode(runtime::ColorMode mode) {
     case runtime::ColorMode::Patches: return CUBIST_PATCH_COLOR_PATCHES;
     case runtime::ColorMode::Irregular: return CUBIST_PATCH_COLOR_IRREGULAR;
     case runtime::ColorMode::Normals: return CUBIST_PATCH_COLOR_NORMALS;
+    case runtime::ColorMode::Angle: return CUBIST_PATCH_COLOR_ANGLE;
+    case runtime::ColorMode::Area: return CUBIST_PATCH_COLOR_AREA;
+    case runtime::ColorMode::Distance: return CUBIST_PATCH_COLOR_DISTANCE;
   }
   return CUBIST_PATCH_COLOR_SHADED;
 }
@@ -110,7 +116,7 @@ gpu::PatchConstants patchConstants(const runtime::DrawMesh& framing, const Frame
 
 SceneRenderer::SceneRenderer(const Device& device, const Asset& asset, const runtime::DrawMesh& mesh,
                              const runtime::PatchMesh* patches, VkRenderPass pass, runtime::TessSpacing spacing,
-                             const std::vector<const AssetMorphTarget*>& morphs)
+                             const std::vector<const AssetMorphTarget*>& morphs, bool heatMaps)
     : mesh_(mesh),
       surfaceVertices_(createDeviceBuffer(device, bytesOf(mesh.triangles), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
       edgeVertices_(createDeviceBuffer(device, bytesOf(mesh.edges), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
@@ -118,7 +124,9 @@ SceneRenderer::SceneRenderer(const Device& device, const Asset& asset, const run
       device_(device.get()),
       pass_(pass),
       wire_(createGraphicsPipeline(device.get(), wireDesc(), layout_.get(), pass)) {
-  if (patches) patches_.emplace(device, *patches, asset.displacement, pass, spacing, PatchVariant::Acc, 0, morphs);
+  if (patches)
+    patches_.emplace(device, *patches, asset.displacement, pass, spacing, PatchVariant::Acc, 0, morphs,
+                     heatMaps && asset.heatMaps ? &*asset.heatMaps : nullptr);
   patchMesh_ = patches;
   gpu_ = &device;
   asset_ = &asset;
@@ -205,7 +213,8 @@ PatchDrawStats SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view)
     CUBIST_ASSERT(patches_.has_value(), "the ACC surface needs the patch renderer");
     const PatchRenderer::FramePlan plan = patches_->plan(patchConstants(mesh_, view), view.tess.vertexBudget);
     const bool displaced = (plan.constants.list.w & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
-    if (view.tess.uniformFarField && !view.tess.uniformLevel && !view.wireframe &&
+    // The far field's vertices carry no heat values: a heat colouring always tessellates.
+    if (view.tess.uniformFarField && !view.tess.uniformLevel && !view.wireframe && !runtime::isHeatColor(view.color) &&
         view.morphWeights == glm::vec4(0.0f) && (!displaced || view.displacementScale == 1.0f)) {
       if (const uint32_t level = runtime::farFieldLevel(plan.largestLevel); level > 0) {
         const UniformDraw& draw = uniformSurface(level, displaced);

@@ -34,10 +34,11 @@ public:
   // `pass` must stay alive while the renderer does; pipelines are built for it. Without
   // `patches` only the base mesh can be drawn.
   // `asset` (which `patches` was built from) must outlive the renderer: the uniform surfaces
-  // are tessellated from it on first use.
+  // are tessellated from it on first use. `heatMaps`: upload the asset's heat maps (if it has
+  // them) for the heat colourings.
   SceneRenderer(const Device& device, const Asset& asset, const runtime::DrawMesh& mesh,
                 const runtime::PatchMesh* patches, VkRenderPass pass, runtime::TessSpacing spacing,
-                const std::vector<const AssetMorphTarget*>& morphs = {});
+                const std::vector<const AssetMorphTarget*>& morphs = {}, bool heatMaps = false);
 
   // Records into `cmd`, inside a render pass begun on a framebuffer of `view.extent`.
   PatchDrawStats record(VkCommandBuffer cmd, const FrameView& view) const;

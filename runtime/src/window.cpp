@@ -54,6 +54,7 @@ std::optional<ControlKey> controlKeyOf(int key) {
   switch (key) {
     case GLFW_KEY_W: return ControlKey::Wireframe;
     case GLFW_KEY_C: return ControlKey::NextColor;
+    case GLFW_KEY_H: return ControlKey::NextHeatMap;
     case GLFW_KEY_B: return ControlKey::BaseMesh;
     case GLFW_KEY_D: return ControlKey::Displacement;
     case GLFW_KEY_EQUAL: case GLFW_KEY_KP_ADD: return ControlKey::Finer;
@@ -518,11 +519,17 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
     throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");
   const std::vector<MorphWeight> morphTargets = windowMorphTargets(asset, options.morph);
   const vk::MorphSelection morph = vk::selectMorphTargets(asset, morphTargets, "the asset");
+  if (isHeatColor(options.color)) heatLegend(asset, options.color);  // says when the asset has none
   vk::SceneRenderer renderer(device, asset, mesh, patches ? &*patches : nullptr, pass.get(),
-                             options.tess.spacing, morph.targets);
+                             options.tess.spacing, morph.targets, true);
 
   Controls controls = initialControls(options, mesh, renderer, morphTargets, morph);
   controls.statistics = windowOptions.statistics;
+  if (asset.heatMaps && controls.canTessellate) {
+    controls.hasHeatMaps = true;
+    for (ColorMode m : {ColorMode::Angle, ColorMode::Area, ColorMode::Distance})
+      controls.legends.push_back(heatLegend(asset, m));
+  }
   glfwSetWindowUserPointer(window.get(), &controls);
   installCallbacks(window.get());
 

@@ -16,6 +16,9 @@ const char* colorName(ColorMode mode) {
     case ColorMode::Patches: return "patches";
     case ColorMode::Irregular: return "irregular";
     case ColorMode::Normals: return "normals";
+    case ColorMode::Angle: return "angle distortion";
+    case ColorMode::Area: return "area distortion";
+    case ColorMode::Distance: return "distance to the input";
   }
   return "";
 }
@@ -53,10 +56,26 @@ std::string cullingLine(const Controls& c) {
 
 }  // namespace
 
+std::vector<std::string> legendLines(const HeatLegend& legend) {
+  std::string scale = legend.quantity + ", " + legend.scale + ":";
+  for (const HeatLegend::Tick& t : legend.ticks) scale += " " + t.label;
+  char text[160];
+  std::snprintf(text, sizeof(text), "  this asset: %.4g to %.4g", legend.assetLowest, legend.assetLargest);
+  return {"heat map: " + scale, text};
+}
+
 void applyKey(Controls& c, ControlKey key) {
   switch (key) {
     case ControlKey::Wireframe: c.wireframe = !c.wireframe; break;
-    case ControlKey::NextColor: c.color = static_cast<ColorMode>((static_cast<int>(c.color) + 1) % 4); break;
+    case ControlKey::NextColor:
+      c.color = static_cast<ColorMode>((static_cast<int>(c.color) + 1) % (c.hasHeatMaps ? kColorModes : 4));
+      break;
+    case ControlKey::NextHeatMap:
+      if (!c.hasHeatMaps) break;
+      c.color = c.color == ColorMode::Angle  ? ColorMode::Area
+                : c.color == ColorMode::Area ? ColorMode::Distance
+                                             : ColorMode::Angle;
+      break;
     case ControlKey::BaseMesh:
       if (c.canTessellate) c.base = !c.base;
       break;
@@ -153,6 +172,9 @@ std::vector<std::string> statisticsLines(const Controls& c, const FrameStats* st
   if (!c.base) {
     lines.push_back(tessellationLine(c.tess));
     lines.push_back(cullingLine(c));
+    for (std::size_t m = 0; m < c.legends.size(); ++m)
+      if (static_cast<int>(c.color) == static_cast<int>(ColorMode::Angle) + static_cast<int>(m))
+        for (std::string& line : legendLines(c.legends[m])) lines.push_back(std::move(line));
   }
   return lines;
 }

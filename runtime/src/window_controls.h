@@ -28,6 +28,10 @@ struct Controls {
   bool canCull = false;
   // The statistics overlay (the S key).
   bool statistics = true;
+  // The asset has heat maps: C also offers them, H steps through them; their legends (angle,
+  // area, distance) for the overlay.
+  bool hasHeatMaps = false;
+  std::vector<HeatLegend> legends;
   // Morph targets the window can blend (every target of the asset, up to four): the keys
   // 1-4 pick one, [ and ] lower and raise its weight.
   std::vector<std::string> morphNames;
@@ -42,12 +46,15 @@ struct Controls {
 enum class ControlKey {
   Wireframe, NextColor, BaseMesh, Displacement, Finer, Coarser,
   MorphTarget1, MorphTarget2, MorphTarget3, MorphTarget4, MorphLess, MorphMore,
-  Culling, Statistics
+  Culling, Statistics, NextHeatMap
 };
 
 inline constexpr float kMorphWeightStep = 0.1f;
 
 void applyKey(Controls& controls, ControlKey key);
+
+// The overlay's lines for a heat colouring: the scale's ticks, and the asset's range.
+std::vector<std::string> legendLines(const HeatLegend& legend);
 
 // "cubist-view - ACC level 8, shaded, displaced - 12.3 ms", with the morph weights when the
 // asset has targets (the picked one marked).

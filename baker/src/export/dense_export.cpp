@@ -121,6 +121,8 @@ DenseSurface reconstructDenseSurface(const Asset& asset, const AccPatches& patch
         const auto at = [&](uint32_t a, uint32_t b) { return id[f * perFace + (j + b) * (r + 1) + i + a]; };
         dense.mesh.quads.push_back({at(0, 0), at(1, 0), at(1, 1), at(0, 1)});
       }
+  dense.resolution = r;
+  dense.texelVertex = id;
   // An edge used by one quad only is open: every edge as (smaller, larger) vertex, sorted, and
   // the runs of one counted (a tree over millions of edge uses is far slower).
   std::vector<uint64_t> edges;

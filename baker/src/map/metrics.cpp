@@ -139,6 +139,37 @@ std::vector<uint32_t> flippedGridTriangles(const TriangleMesh& mesh, const GridS
   return flipped;
 }
 
+std::vector<GridQuadDistortion> gridQuadDistortion(const TriangleMesh& mesh, const GridSurface& grid,
+                                                   const MapSamples& map, float foldedAngle) {
+  const double scale = gridAreaScale(grid, map);
+  const FaceNormals normals(mesh);
+  const auto& quads = grid.domain.quads;
+  std::vector<GridQuadDistortion> out(quads.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t q = 0; q < quads.size(); ++q) {
+    const auto& c = quads[q];
+    const std::array<std::array<uint32_t, 3>, 4> triangles = {
+        {{c[0], c[1], c[2]}, {c[0], c[2], c[3]}, {c[0], c[1], c[3]}, {c[1], c[2], c[3]}}};
+    double angle = 0.0, logArea = 0.0;
+    int measured = 0;
+    GridQuadDistortion& d = out[q];
+    for (const auto& t : triangles) {
+      const TriangleMeasure m = measureTriangle(normals, grid, map, t[0], t[1], t[2]);
+      if (isFlipped(m, scale)) {
+        ++d.folded;
+        angle += double(foldedAngle);
+        continue;
+      }
+      angle += std::min(m.angle, double(foldedAngle));
+      logArea += std::log2(m.sigmaProduct / (scale * scale));
+      ++measured;
+    }
+    d.angle = float(angle / 4.0);
+    d.logArea = measured > 0 ? float(logArea / measured) : 0.0f;
+  }
+  return out;
+}
+
 MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map) {
   const double scale = gridAreaScale(grid, map);
   const FaceNormals normals(mesh);

@@ -208,6 +208,8 @@ void baseAndDisplacementStages(const BakeSettings& settings, BakeResult& result,
   options.keepDenseSurface = settings.extras.exportDense.has_value();
   result.displacement = runDisplacementStage(*result.asset, result.strokes.snapped().mesh, map.grid, map.map, options,
                                              &timer);
+  describeWorstPlaces(result.displacement->heat, surface, result.strokes.snapped(),
+                      boundingBox(result.strokes.snapped().mesh.positions).diagonal());
   {
     StageScope scope(&timer, "patch bounds");
     result.asset->patchBounds = computePatchBounds(*result.asset, assetPatches(result.asset->base));

@@ -1,5 +1,6 @@
 // report.json and the asset's metadata from a bake's typed results, and the writing of all a
 // bake makes (bake.h).
+#include <array>
 #include <cstdio>
 #include <map>
 #include <system_error>
@@ -59,6 +60,29 @@ void to_json(json& j, const StrokeStage& s) {
        {"strokes_after_crossing_splits", s.snapped().meshStrokes.size()},
        {"crossings", s.snapped().crossingCount},
        {"control_points", s.snapped().controlPoints.size()}};
+}
+
+void to_json(json& j, const WorstPlace& p) {
+  j = {{"value", p.value},
+       {"position", {p.position.x, p.position.y, p.position.z}},
+       {"base_face", p.face},
+       {"uv", {p.uv.x, p.uv.y}},
+       {"polycube_square", p.square},
+       {"polycube_cell", {p.cell.x, p.cell.y, p.cell.z}},
+       {"square_normal", std::array<const char*, 6>{"+x", "-x", "+y", "-y", "+z", "-z"}[std::size_t(p.axis)]},
+       {"nearest_stroke", p.nearestStroke ? json(*p.nearestStroke) : json(nullptr)},
+       {"stroke_distance", p.nearestStroke ? json(p.strokeDistance) : json(nullptr)}};
+  if (p.measure == HeatMeasure::Area) j["area_ratio"] = p.areaRatio;
+  if (p.measure == HeatMeasure::Distance) j["direction"] = p.meshToSurface ? "mesh_to_surface" : "surface_to_mesh";
+}
+
+void to_json(json& j, const HeatMeasureSummary& s) {
+  j = {{"largest", s.largest}, {"mean", s.mean}, {"worst_places", s.worst}};
+}
+
+void to_json(json& j, const HeatMapResult& h) {
+  j = json::object();
+  for (std::size_t m = 0; m < kHeatMeasures; ++m) j[heatMeasureName(HeatMeasure(m))] = h.summary[m];
 }
 
 // The numbers the zero-input issue sets, of a map's metrics.
@@ -338,6 +362,7 @@ json BakeResult::report(const BakeSettings& settings) const {
     }
     r["base_mesh"] = baseReport(polycube.keptSurface().mesh, *base);
     r["displacement"] = displacementReport(settings, *displacement, map->metrics);
+    r["heat_maps"] = displacement->heat;
   }
   r["stages"] = stagesReport(*this);
   r["total_seconds"] = totalSeconds;

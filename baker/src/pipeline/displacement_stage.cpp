@@ -99,6 +99,12 @@ DisplacementStageResult runDisplacementStage(Asset& asset, const TriangleMesh& m
   report.accLimitSamples = accLimit.samples;
   end();
 
+  begin("heat maps");
+  report.heat = measureHeatMaps(base, mesh, meshQuery, grid, map, {dense.mesh, dense.texelVertex, dense.resolution},
+                                options.heat);
+  asset.heatMaps = encodeHeatMaps(base, report.heat, sizes, options.heat);
+  end();
+
   if (options.keepDenseSurface) report.denseSurface = dense.mesh;
   return report;
 }

@@ -89,6 +89,27 @@ struct AssetPatchBounds {
   glm::vec4 displacedCone{0.0f, 0.0f, 1.0f, 2.0f};  // of the displaced surface's (scale 1)
 };
 
+// Per-texel heat maps of how good the bake is (chunk HEAT, optional; docs/asset-format.md and
+// docs/design/heat-maps.md): one 1-channel set per measure on the displacement's tiles (the
+// same sizes and edge resolutions), so the runtime samples them with the displacement's taps.
+// Each texel holds the worst value over the part of the surface its footprint covers.
+enum class HeatMeasure : uint32_t {
+  Angle = 0,     // the map's angle distortion (sigma1 / sigma2 + sigma2 / sigma1) / 2, >= 1
+  Area = 1,      // log2 of the map's area ratio sigma1 sigma2 (total areas made equal)
+  Distance = 2,  // the reconstructed surface's distance to the input mesh, of its bbox diagonal
+};
+inline constexpr std::size_t kHeatMeasures = 3;
+// Where the map folds a grid triangle over, its angle distortion counts as this (the largest
+// stored value); stored values lie in these ranges, and the reader refuses others.
+inline constexpr float kHeatFoldedAngle = 16.0f;
+inline constexpr float kHeatRangeLow[kHeatMeasures] = {1.0f, -16.0f, 0.0f};
+inline constexpr float kHeatRangeHigh[kHeatMeasures] = {kHeatFoldedAngle, 16.0f, 1.0f};
+const char* heatMeasureName(HeatMeasure measure);  // "angle", "area", "distance"
+struct AssetHeatMaps {
+  std::array<AssetTileSet, kHeatMeasures> sets;  // indexed by HeatMeasure
+  const AssetTileSet& set(HeatMeasure measure) const { return sets[static_cast<std::size_t>(measure)]; }
+};
+
 struct Asset {
   AssetBaseMesh base;
   // JSON text: inputs' content hashes, bake settings, metrics. Always a JSON object.
@@ -100,6 +121,8 @@ struct Asset {
   std::vector<AssetMorphTarget> morphTargets;
   // Per base quad, in the quads' order (chunk PBND); empty when the asset has none.
   std::vector<AssetPatchBounds> patchBounds;
+  // Heat maps (chunk HEAT; needs displacement); none in assets baked before them.
+  std::optional<AssetHeatMaps> heatMaps;
 };
 
 // Throws InputError naming `path` on any I/O failure. Atomic: either the whole file appears

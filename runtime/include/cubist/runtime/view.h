@@ -17,7 +17,34 @@ namespace cubist::runtime {
 
 // Patches: one colour per polycube square. Irregular: per base face by its number of
 // extraordinary corners (valence != 4), as the paper's Fig. 12a. Normals: the unit normal.
-enum class ColorMode { Shaded, Patches, Irregular, Normals };
+// Angle, Area, Distance: the asset's heat maps (chunk HEAT) on fixed colour scales
+// (shaders/include/cubist/shaders/heat_scale.h, docs/design/heat-maps.md).
+enum class ColorMode { Shaded, Patches, Irregular, Normals, Angle, Area, Distance };
+inline constexpr int kColorModes = 7;
+inline bool isHeatColor(ColorMode mode) {
+  return mode == ColorMode::Angle || mode == ColorMode::Area || mode == ColorMode::Distance;
+}
+
+// The legend of a heat colouring: the fixed scale's ends and ticks, in the quantity the labels
+// show (angle distortion; area ratio; distance as a share of the input's bounding-box
+// diagonal), and the range of the asset's stored level-0 texels in the same quantity.
+struct HeatLegend {
+  std::string measure;   // "angle", "area", "distance"
+  std::string scale;     // "viridis" or "RdBu" (diverging)
+  std::string quantity;
+  double low = 0.0, high = 0.0;
+  struct Tick {
+    double value;
+    std::string label;
+  };
+  std::vector<Tick> ticks;
+  double assetLowest = 0.0, assetLargest = 0.0;
+
+  // One JSON object on one line (no newline).
+  void writeJson(std::ostream& out) const;
+};
+// Throws InputError when the asset has no heat maps (baked before them): bake it again.
+HeatLegend heatLegend(const Asset& asset, ColorMode mode);
 
 // One morph target to blend (--morph NAME=W): the target's name in the asset and its weight.
 struct MorphWeight {
@@ -109,6 +136,7 @@ struct FrameStats {
   uint64_t deviceBytes = 0;  // of the drawn surface's buffers (with the uniform surfaces built)
   uint32_t farFieldLevel = 0;  // the uniform surface's level when it was drawn instead (0: not)
   double frameSeconds = 0.0;  // the window: the mean of the last 30 frames; headless: 0
+  std::optional<HeatLegend> legend;  // with a heat colouring
 
   uint32_t patchesDrawn() const { return regularPatches + gregoryPatches - patchesCulled; }
   // One JSON object on one line.

@@ -42,13 +42,15 @@ using glm::min;
 // Storage buffer of uint: the asset's tile sets (displacement_sampling.h, "Storage") as the
 // device holds them. Words 0..CUBIST_TEXEL_SETS-1 give where each set starts (the
 // displacement, then the drawn morph targets, then their weights; CUBIST_NO_SET for none); a
-// set is one word per face, the absolute index of the face's run, then the runs.
+// set is one word per face, the absolute index of the face's run, then the runs. The heat
+// maps (angle, area, distance: HeatMeasure order) come last, where the view draws them.
 #define CUBIST_BINDING_TEXELS 4
 #define CUBIST_MAX_MORPH_TARGETS 4  // blended at once (PatchConstants::morphWeights)
-#define CUBIST_TEXEL_SETS 9u        // 1 + 2 * CUBIST_MAX_MORPH_TARGETS
+#define CUBIST_TEXEL_SETS 12u       // 1 + 2 * CUBIST_MAX_MORPH_TARGETS + 3
 #define CUBIST_TEXEL_SET_DISPLACEMENT 0u
 #define CUBIST_TEXEL_SET_MORPH 1u          // + t
 #define CUBIST_TEXEL_SET_MORPH_WEIGHTS 5u  // + t
+#define CUBIST_TEXEL_SET_HEAT 9u           // + measure
 #define CUBIST_NO_SET 0xffffffffu
 
 // PatchConstants::list.w bits 0..7: the colour mode; bit 8: displacement on; bit 9: the
@@ -66,6 +68,11 @@ using glm::min;
 #define CUBIST_PATCH_COLOR_PATCHES 1u
 #define CUBIST_PATCH_COLOR_IRREGULAR 2u
 #define CUBIST_PATCH_COLOR_NORMALS 3u
+// The heat maps (heat_scale.h): the evaluation stage samples the measure's set with the
+// displacement's taps and hands the value to the fragment stage, which colours it.
+#define CUBIST_PATCH_COLOR_ANGLE 4u
+#define CUBIST_PATCH_COLOR_AREA 5u
+#define CUBIST_PATCH_COLOR_DISTANCE 6u
 #define CUBIST_PATCH_FLAG_DISPLACEMENT 256u
 #define CUBIST_PATCH_FLAG_NORMAL_MODE 512u
 #define CUBIST_PATCH_FLAG_MORPH_WEIGHTS 1024u

@@ -17,6 +17,9 @@ struct DenseSurface {
   QuadMesh mesh;  // r x r quads per base face, in face order; vertices welded
   // Edges used by one quad only after welding: zero exactly when the surface is watertight.
   std::size_t openEdges = 0;
+  uint32_t resolution = 0;  // r
+  // Per face, its (r + 1)^2 points (row j, point i) as mesh vertices: a FaceTiles layout.
+  std::vector<uint32_t> texelVertex;
 };
 
 // Evaluates every face at u = i / r, v = j / r, i, j = 0..r (r = `resolution`, a power of two;

@@ -33,6 +33,18 @@ struct MapMetrics {
   double meshToGrid = 0.0, gridToMesh = 0.0;
   std::size_t unfoldedFlipped = 0, unfoldedMeasured = 0;  // unfoldedFlips(), set by the pipeline
 };
+// Per grid quad, the same measures over both of its diagonal splits (a bilinear quad prefers
+// neither): (q0, q1, q2), (q0, q2, q3) and (q0, q1, q3), (q1, q2, q3), the mean of the four
+// triangles' values (they have equal areas on P). A folded triangle's angle distortion counts
+// as `foldedAngle`, and it has no area ratio: the area is the mean over the others (0 if none).
+struct GridQuadDistortion {
+  float angle = 1.0f;    // mean (s1/s2 + s2/s1) / 2
+  float logArea = 0.0f;  // mean log2 of s1 s2, after the scale that makes the total areas equal
+  uint8_t folded = 0;    // of the four triangles
+};
+std::vector<GridQuadDistortion> gridQuadDistortion(const TriangleMesh& mesh, const GridSurface& grid,
+                                                   const MapSamples& map, float foldedAngle);
+
 MapMetrics distortionMetrics(const TriangleMesh& mesh, const GridSurface& grid, const MapSamples& map);
 void measureHausdorff(const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
                       const GridSurface& grid, const MapSamples& map, MapMetrics& metrics);

@@ -8,6 +8,7 @@
 
 #include "cubist/baker/common/stage_timer.h"
 #include "cubist/baker/displacement/displacement.h"
+#include "cubist/baker/displacement/heat_maps.h"
 #include "cubist/baker/map/grid_surface.h"
 #include "cubist/engine/asset.h"
 #include "cubist/engine/mesh.h"
@@ -25,6 +26,7 @@ struct DisplacementStageOptions {
   bool coarsenTiles = true;       // else every face keeps bake.tileSize
   bool keepDenseSurface = false;  // for --export-dense, written after the bake
   bool keepFineTiles = false;     // for --export-textures: the full-precision level-0 tiles
+  HeatMapOptions heat;            // the asset's heat maps and the report's worst places
 };
 
 struct DisplacementStageResult {
@@ -45,9 +47,10 @@ struct DisplacementStageResult {
   std::size_t denseMeshBytes = 0;     // float positions + uint32 triangle indices
   std::optional<QuadMesh> denseSurface;  // with DisplacementStageOptions::keepDenseSurface
   std::optional<FaceTiles> fineTiles;    // with DisplacementStageOptions::keepFineTiles
+  HeatMapResult heat;                    // also in the asset (chunk HEAT)
 };
 
-// Fills asset.displacement from asset.base (the ACC patches are built from its float
+// Fills asset.displacement and asset.heatMaps from asset.base (the ACC patches are built from its float
 // positions, as the runtime builds them), and measures the surface it reconstructs.
 DisplacementStageResult runDisplacementStage(Asset& asset, const TriangleMesh& mesh,
                                              const GridSurface& grid, const MapSamples& map,
