@@ -77,6 +77,9 @@ void addOutputOptions(CLI::App& app, CommandLine& c) {
   app.add_option("--max-error", c.settings.maxError,
                  "error a face's displacement tile may add, of the diagonal; sets tile sizes and precision (0.002)")
       ->type_name("E");
+  app.add_flag("!--no-heat-maps", c.settings.heatMaps,
+               "leave the heat maps (cubist-view --color angle|area|distance) out of the asset; report.json still "
+               "lists the worst places");
   app.add_option("--tile", c.tile, "one tile resolution for every face, 4 to 64 (default: chosen per face)")
       ->type_name("N")
       ->check(quiet(CLI::Range(cubist::kMinTileSize, cubist::kMaxTileSize)) & CLI::Validator(

@@ -206,6 +206,7 @@ void baseAndDisplacementStages(const BakeSettings& settings, BakeResult& result,
   options.bake.mode =
       settings.displacement == DisplacementKind::AlongNormal ? DisplacementMode::Normal : DisplacementMode::Vector;
   options.keepDenseSurface = settings.extras.exportDense.has_value();
+  options.writeHeatMaps = settings.heatMaps;
   result.displacement = runDisplacementStage(*result.asset, result.strokes.snapped().mesh, map.grid, map.map, options,
                                              &timer);
   describeWorstPlaces(result.displacement->heat, surface, result.strokes.snapped(),

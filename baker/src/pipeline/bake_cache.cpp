@@ -59,6 +59,7 @@ json bakeOptions(const BakeSettings& s) {
       {"tile_size", s.tileSize ? json(*s.tileSize) : json(nullptr)},
       {"max_error", s.maxError},
       {"displacement", s.displacement == DisplacementKind::AlongNormal ? "normal" : "vector"},
+      {"heat_maps", s.heatMaps},
       {"ablations", {{"relax", s.ablations.relax}, {"capture", s.ablations.capture}, {"chart_repair", s.ablations.chartRepair}}},
       {"polycube", s.polycubePath ? "file" : "automatic"}};
   // The automatic polycube's settings matter only where the bake makes one.

@@ -102,7 +102,7 @@ DisplacementStageResult runDisplacementStage(Asset& asset, const TriangleMesh& m
   begin("heat maps");
   report.heat = measureHeatMaps(base, mesh, meshQuery, grid, map, {dense.mesh, dense.texelVertex, dense.resolution},
                                 options.heat);
-  asset.heatMaps = encodeHeatMaps(base, report.heat, sizes, options.heat);
+  if (options.writeHeatMaps) asset.heatMaps = encodeHeatMaps(base, report.heat, sizes, options.heat);
   end();
 
   if (options.keepDenseSurface) report.denseSurface = dense.mesh;

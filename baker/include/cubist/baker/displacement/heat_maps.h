@@ -29,9 +29,9 @@ struct HeatMapOptions {
   double placeSeparation = 0.05; // of M's diagonal: a candidate this near a listed place is that place
   // The stored values' grids (powers of two): the angle distortion, log2 of the area ratio,
   // the distance as a share of M's diagonal.
-  double angleStep = 1.0 / 256.0;
-  double areaStep = 1.0 / 128.0;
-  double distanceStep = 1.0 / 65536.0;
+  double angleStep = 1.0 / 64.0;
+  double areaStep = 1.0 / 32.0;
+  double distanceStep = 1.0 / 16384.0;
 };
 
 // One of the worst places of a measure: where it is on M and on the base mesh, and what of the

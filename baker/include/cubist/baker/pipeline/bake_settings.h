@@ -79,6 +79,9 @@ struct BakeSettings {
   std::optional<int> tileSize;          // every face's tile resolution; none: chosen per face
   double maxError = 0.002;              // the error a face's tile may add, of the diagonal
   DisplacementKind displacement = DisplacementKind::Vector;
+  // The heat maps in the asset (chunk HEAT, about as many bytes as the displacement); the
+  // report lists the worst places either way.
+  bool heatMaps = true;
   AutomaticPolycubeSettings automatic;
   MapAblations ablations;
   ExtraOutputs extras;

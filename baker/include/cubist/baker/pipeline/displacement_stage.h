@@ -27,6 +27,7 @@ struct DisplacementStageOptions {
   bool keepDenseSurface = false;  // for --export-dense, written after the bake
   bool keepFineTiles = false;     // for --export-textures: the full-precision level-0 tiles
   HeatMapOptions heat;            // the asset's heat maps and the report's worst places
+  bool writeHeatMaps = true;      // asset.heatMaps (else only the report's summary)
 };
 
 struct DisplacementStageResult {
