@@ -49,7 +49,8 @@ add_test(NAME bake_3holes_asset
     --mesh ${PROJECT_SOURCE_DIR}/content/meshes/3holes.off
     --polycube ${PROJECT_SOURCE_DIR}/content/3holes.polycube.json
     --strokes ${PROJECT_SOURCE_DIR}/content/3holes.strokes.json
-    -o ${PROJECT_BINARY_DIR}/test-output/3holes.cubist)
+    -o ${PROJECT_BINARY_DIR}/test-output/3holes.cubist
+    --report ${PROJECT_BINARY_DIR}/test-output/3holes.report.json)
 set_tests_properties(bake_3holes_asset PROPERTIES FIXTURES_SETUP CubistSampleAsset)
 
 # Zero-input bakes: an automatic polycube and control points, written beside the asset.

@@ -6,6 +6,11 @@
 // error above 0.5/255.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
 #include "golden.h"
 
 namespace cubist::test {
@@ -68,6 +73,76 @@ TEST(GenusBaseGolden, ThreeHolesPatches) {
   checkGolden({"3holes-base-patches", asset, {"--base", "--color", "patches", "--wireframe", "--azimuth", "20",
                                               "--elevation", "35"}, {}});
 }
+
+// Heat maps of two content bakes (the fixture's bunny-small and 3holes), each with its legend:
+// the fixed scale's ends and tick labels, and the asset's own range, which must be what the
+// bake's report.json says of the same measure (to the stored grid). bunny-small's known bad
+// region is its ears: the angle distortion is worst where they leave the head.
+struct HeatCase {
+  const char* golden;
+  const char* asset;  // in test-output, with NAME.report.json beside it
+  const char* color;
+  std::vector<std::string> camera;
+  const char* scale;
+  double low, high;
+  std::vector<std::string> labels;
+  double step;  // the stored values' grid, in the legend's quantity (area: of log2)
+};
+
+class HeatGolden : public ::testing::TestWithParam<HeatCase> {};
+
+TEST_P(HeatGolden, RendersWithItsLegend) {
+  const HeatCase& c = GetParam();
+  const std::filesystem::path dir = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output";
+  const std::filesystem::path asset = dir / (std::string(c.asset) + ".cubist");
+  const std::filesystem::path reportPath = dir / (std::string(c.asset) + ".report.json");
+  ASSERT_TRUE(std::filesystem::exists(asset)) << asset << " is missing: the CubistSampleAsset fixture makes it";
+  ASSERT_TRUE(std::filesystem::exists(reportPath)) << reportPath << " is missing: the CubistSampleAsset fixture makes it";
+  std::string stats;
+  std::vector<std::string> args = {"--color", c.color};
+  args.insert(args.end(), c.camera.begin(), c.camera.end());
+  checkGolden({c.golden, asset, args, {}, &stats});
+  const nlohmann::json frame = nlohmann::json::parse(stats);
+  ASSERT_TRUE(frame.contains("legend")) << stats;
+  const nlohmann::json& legend = frame["legend"];
+  EXPECT_EQ(legend["measure"], c.color);
+  EXPECT_EQ(legend["scale"], c.scale);
+  EXPECT_DOUBLE_EQ(legend["low"].get<double>(), c.low);
+  EXPECT_DOUBLE_EQ(legend["high"].get<double>(), c.high);
+  std::vector<std::string> labels;
+  for (const nlohmann::json& tick : legend["ticks"]) labels.push_back(tick["label"]);
+  EXPECT_EQ(labels, c.labels);
+
+  std::ifstream in(reportPath);
+  const nlohmann::json report = nlohmann::json::parse(in);
+  const double reported = report["heat_maps"][c.color]["largest"].get<double>();
+  const double lowest = legend["asset_lowest"].get<double>(), largest = legend["asset_largest"].get<double>();
+  if (std::string(c.color) == "area") {
+    // The report gives the paper's (r + 1/r) / 2 of the worst ratio r; the legend the ratios.
+    const double r = std::max(largest, 1.0 / lowest);
+    EXPECT_NEAR(0.5 * (r + 1.0 / r), reported, reported * (std::exp2(c.step) - 1.0)) << stats;
+    EXPECT_LT(lowest, 1.0);
+    EXPECT_GT(largest, 1.0);
+  } else {
+    EXPECT_NEAR(largest, reported, c.step) << stats;
+    EXPECT_GE(lowest, c.low - c.step);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Content, HeatGolden,
+    ::testing::Values(
+        HeatCase{"sample-heat-angle", "sample", "angle", {"--azimuth", "-60"}, "viridis", 1.0, 1.5,
+                 {"1.0", "1.1", "1.2", "1.3", "1.4", "1.5"}, 1.0 / 64.0},
+        HeatCase{"sample-heat-distance", "sample", "distance", {"--azimuth", "150", "--elevation", "10"}, "viridis", 0.0,
+                 0.005, {"0%", "0.1%", "0.2%", "0.3%", "0.4%", "0.5%"}, 1.0 / 16384.0},
+        HeatCase{"3holes-heat-area", "3holes", "area", {"--azimuth", "20", "--elevation", "35"}, "RdBu", 0.5, 2.0,
+                 {"0.5x", "0.71x", "1x", "1.41x", "2x"}, 1.0 / 32.0}),
+    [](const ::testing::TestParamInfo<HeatCase>& param) {
+      std::string name = param.param.golden;
+      std::erase(name, '-');
+      return name;
+    });
 
 }  // namespace
 }  // namespace cubist::test

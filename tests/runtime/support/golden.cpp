@@ -13,10 +13,17 @@ void checkGolden(const GoldenCase& c) {
   std::filesystem::remove(rendered);
   std::vector<std::string> args = {c.asset.string(), "--headless", "--validate", "-o", rendered.string()};
   args.insert(args.end(), c.viewArgs.begin(), c.viewArgs.end());
+  if (c.stats) args.push_back("--stats");
   ProcessResult run = runViewer(args);
   ASSERT_EQ(run.exitCode, 0) << run.err;
   EXPECT_EQ(run.err, "") << "cubist-view must be silent with validation on";
-  EXPECT_EQ(run.out, rendered.string() + "\n");
+  const std::string first = rendered.string() + "\n";
+  if (c.stats) {
+    ASSERT_EQ(run.out.rfind(first, 0), 0u) << run.out;
+    *c.stats = run.out.substr(first.size());
+  } else {
+    EXPECT_EQ(run.out, first);
+  }
   ASSERT_TRUE(std::filesystem::exists(rendered));
 
   const std::filesystem::path golden = std::filesystem::path(CUBIST_SOURCE_DIR) / "tests/golden" / (c.name + ".png");

@@ -15,6 +15,8 @@ struct GoldenCase {
   std::filesystem::path asset;
   std::vector<std::string> viewArgs;  // besides --headless -o --validate
   ImageTolerance tolerance;
+  // When given: the run also prints --stats, and its JSON line is stored here.
+  std::string* stats = nullptr;
 };
 
 // Adds gtest failures for a failed run, validation messages, or a mismatch.
