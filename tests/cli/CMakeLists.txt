@@ -77,3 +77,9 @@ target_compile_definitions(hermetic_bake_test PRIVATE
   CUBIST_PROJECT_VERSION="${PROJECT_VERSION}"
   STRACE_EXE="$<$<BOOL:${CUBIST_STRACE}>:${CUBIST_STRACE}>")
 add_dependencies(hermetic_bake_test cubist-bake)
+
+# report.json's worst places against a distance measured independently (the sample bake).
+cubist_add_gtest(heat_report_test
+  SOURCES heat_report_test.cpp
+  LIBS cubist_engine nlohmann_json::nlohmann_json
+  PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED CubistSampleAsset)
