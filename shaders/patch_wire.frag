@@ -4,6 +4,7 @@
 layout(location = 0) in vec3 inNormal;        // unused: declared so that the evaluation
 layout(location = 1) flat in uvec4 inRecord;  // stage's outputs all have a consumer
 layout(location = 2) in vec2 inUv;
+layout(location = 3) in float inHeat;
 
 layout(location = 0) out vec4 outColor;
 

@@ -89,6 +89,8 @@ struct HeatCase {
   double step;  // the stored values' grid, in the legend's quantity (area: of log2)
 };
 
+void PrintTo(const HeatCase& c, std::ostream* out) { *out << c.golden; }
+
 class HeatGolden : public ::testing::TestWithParam<HeatCase> {};
 
 TEST_P(HeatGolden, RendersWithItsLegend) {

@@ -297,6 +297,34 @@ TEST(WindowControls, ToggleKeysRespectWhatTheAssetHas) {
   EXPECT_FALSE(none.statistics);
 }
 
+TEST(WindowControls, HeatMapKeysNeedHeatMapsAndShowTheLegend) {
+  Controls c;  // an asset without heat maps: C cycles the four colourings, H does nothing
+  for (int i = 0; i < 4; ++i) applyKey(c, ControlKey::NextColor);
+  EXPECT_EQ(c.color, ColorMode::Shaded);
+  applyKey(c, ControlKey::NextHeatMap);
+  EXPECT_EQ(c.color, ColorMode::Shaded);
+  c.hasHeatMaps = true;
+  c.legends = {{"angle", "viridis", "angle distortion", 1.0, 1.5, {{1.0, "1.0"}, {1.5, "1.5"}}, 1.0, 5.9},
+               {"area", "RdBu", "area ratio", 0.5, 2.0, {{0.5, "0.5x"}, {2.0, "2x"}}, 0.15, 14.3},
+               {"distance", "viridis", "distance", 0.0, 0.005, {{0.0, "0%"}, {0.005, "0.5%"}}, 0.0, 0.00265}};
+  applyKey(c, ControlKey::NextHeatMap);
+  EXPECT_EQ(c.color, ColorMode::Angle);
+  applyKey(c, ControlKey::NextHeatMap);
+  EXPECT_EQ(c.color, ColorMode::Area);
+  applyKey(c, ControlKey::NextColor);
+  EXPECT_EQ(c.color, ColorMode::Distance);
+  applyKey(c, ControlKey::NextColor);
+  EXPECT_EQ(c.color, ColorMode::Shaded);  // all seven, then round again
+  c.color = ColorMode::Area;
+  EXPECT_NE(windowTitle(c, 1.0).find("area distortion"), std::string::npos) << windowTitle(c, 1.0);
+  FrameStats stats;
+  std::string lines;
+  for (const std::string& line : statisticsLines(c, &stats)) lines += line + "\n";
+  EXPECT_NE(lines.find("heat map: area ratio, RdBu: 0.5x 2x"), std::string::npos) << lines;
+  EXPECT_NE(lines.find("this asset: 0.15 to 14.3"), std::string::npos) << lines;
+  EXPECT_EQ(lines.find("angle distortion"), std::string::npos) << "only the drawn map's legend";
+}
+
 std::string joined(const std::vector<std::string>& lines) {
   std::string text;
   for (const std::string& line : lines) text += line + "\n";

@@ -125,6 +125,23 @@ TEST(ViewerCli, EveryColourModeRenders) {
   }
 }
 
+// The heat colourings need the bake's heat maps: an asset without them (lShapeAsset has no
+// displacement, like any asset baked before them) gets one line saying to bake it again, and
+// they colour the ACC surface only.
+TEST(ViewerCli, HeatColouringsNeedHeatMaps) {
+  const std::filesystem::path asset = writeTestAsset("cli-heat.cubist", lShapeAsset());
+  const std::filesystem::path png = runtimeOutputDir() / "cli-heat.png";
+  std::filesystem::remove(png);
+  for (const char* color : {"angle", "area", "distance"}) {
+    SCOPED_TRACE(color);
+    expectOneLineError(runViewer({asset.string(), "--headless", "--validate", "-o", png.string(), "--color", color}),
+                       "no heat maps");
+    expectOneLineError(runViewer({asset.string(), "--headless", "-o", png.string(), "--color", color, "--base"}),
+                       "drop --base");
+  }
+  EXPECT_FALSE(std::filesystem::exists(png));
+}
+
 // --bench prints its Markdown table: a header, a separator and one row per level, with the
 // three variants' frame rates, the patches drawn and culled (culling off: none) and the
 // triangles the device counted, the same for every variant.
