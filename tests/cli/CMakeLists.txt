@@ -80,6 +80,8 @@ add_dependencies(hermetic_bake_test cubist-bake)
 
 # report.json's worst places against a distance measured independently (the sample bake).
 cubist_add_gtest(heat_report_test
-  SOURCES heat_report_test.cpp
+  SOURCES heat_report_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
   LIBS cubist_engine nlohmann_json::nlohmann_json
   PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED CubistSampleAsset)
+target_compile_definitions(heat_report_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
+add_dependencies(heat_report_test cubist-bake)

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "cubist/engine/asset.h"
 #include "cubist/engine/displacement_sampling.h"
 #include "cubist/engine/mesh.h"
+#include "run_process.h"
 
 namespace {
 
@@ -205,6 +207,36 @@ TEST(HeatReport, TheWorstDistanceIsWhereAnIndependentMeasureFindsIt) {
     EXPECT_LE(places[k]["value"].get<double>(), places[k - 1]["value"].get<double>());
     for (std::size_t l = 0; l < k; ++l) EXPECT_GE(glm::distance(positionOf(places[k]), positionOf(places[l])), 0.05 * diagonal);
   }
+}
+
+// --no-heat-maps leaves the chunk out and nothing else: the report's heat maps are the same,
+// and the other chunks' bytes too (the asset with them is the one without plus HEAT).
+TEST(HeatReport, NoHeatMapsLeavesOnlyTheChunkOut) {
+  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "heat-report";
+  fs::create_directories(dir);
+  const fs::path content(CUBIST_CONTENT_DIR);
+  nlohmann::json reports[2];
+  std::optional<cubist::Asset> assets[2];
+  for (int with = 0; with < 2; ++with) {
+    const std::string name = with ? "with" : "without";
+    std::vector<std::string> args = {CUBIST_BAKE_EXE, "--mesh", (content / "meshes/bunny-small.off").string(),
+                                     "--polycube", (content / "bunny-small.polycube.json").string(), "--strokes",
+                                     (content / "bunny-small.strokes.json").string(), "--levels", "2", "-o",
+                                     (dir / (name + ".cubist")).string(), "--report", (dir / (name + ".json")).string()};
+    if (!with) args.push_back("--no-heat-maps");
+    const cubist::test::ProcessResult run = cubist::test::runProcess(args);
+    ASSERT_EQ(run.exitCode, 0) << run.output;
+    std::ifstream in(dir / (name + ".json"));
+    reports[with] = nlohmann::json::parse(in);
+    assets[with] = cubist::readAsset(dir / (name + ".cubist"));
+  }
+  EXPECT_FALSE(assets[0]->heatMaps.has_value());
+  ASSERT_TRUE(assets[1]->heatMaps.has_value());
+  EXPECT_EQ(reports[0]["heat_maps"], reports[1]["heat_maps"]);
+  EXPECT_EQ(reports[0]["heat_maps"]["distance"]["worst_places"].size(), 5u);
+  EXPECT_EQ(assets[0]->displacement->displacement.words, assets[1]->displacement->displacement.words);
+  assets[0]->heatMaps = assets[1]->heatMaps;
+  EXPECT_TRUE(cubist::encodeAsset(*assets[0]) == cubist::encodeAsset(*assets[1]));
 }
 
 }  // namespace

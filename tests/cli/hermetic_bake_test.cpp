@@ -159,7 +159,7 @@ TEST_F(HermeticBake, OptionsHashFollowsOnlyWhatChangesTheAsset) {
   }
   for (const std::vector<std::string>& other :
        {std::vector<std::string>{"--levels", "4"}, {"--max-error", "0.003"}, {"--tile", "16"},
-        {"--displacement", "normal"}, {"--fill-holes"}, {"--repair"}, {"--no-relax"}}) {
+        {"--displacement", "normal"}, {"--fill-holes"}, {"--repair"}, {"--no-relax"}, {"--no-heat-maps"}}) {
     const json k = with(other);
     EXPECT_NE(k["options_hash"], plain["options_hash"]) << other.front();
     EXPECT_NE(k["key"], plain["key"]) << other.front();
