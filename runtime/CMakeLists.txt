@@ -48,6 +48,7 @@ add_library(cubist_runtime STATIC
   src/pipeline_statistics.cpp
   src/png.cpp
   src/reference_mesh.cpp
+  src/report_page.cpp
   src/resources.cpp
   src/scene_bench.cpp
   src/scene_renderer.cpp
@@ -66,6 +67,13 @@ target_link_libraries(cubist_runtime
 # The shaders' C++/GLSL interface headers appear in runtime/src headers that tests include.
 target_link_libraries(cubist_runtime PUBLIC cubist_shaders)
 cubist_target_warnings(cubist_runtime)
+
+# The page of a bake: report.json and the asset drawn by the headless renderer, as HTML.
+add_executable(cubist-report src/report_main.cpp)
+target_link_libraries(cubist-report PRIVATE cubist_runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
+cubist_target_warnings(cubist-report)
+set_target_properties(cubist-report PROPERTIES EXPORT_NAME report)
+install(TARGETS cubist-report EXPORT CubistTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
 
 add_executable(cubist-view src/main.cpp)
 target_link_libraries(cubist-view PRIVATE cubist_runtime CLI11::CLI11)

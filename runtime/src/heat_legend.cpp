@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <ostream>
+#include <vector>
 
 #include "cubist/engine/displacement_sampling.h"
 #include "cubist/engine/error.h"
@@ -159,13 +160,32 @@ void drawHeatLegend(RgbaImage& image, const HeatLegend& legend, ColorMode mode) 
     for (int y = barTop; y < barTop + barHeight; ++y) setPixel(image, x, y, rgb);
   }
   const double low = gpu::cubistHeatLow(m), high = gpu::cubistHeatHigh(m);
+  // Every tick is marked; a label is drawn where it does not run into one drawn before it (the
+  // two ends first), so a small image keeps the ends and as many between as fit.
+  struct Label {
+    int left, right;
+    const std::string* text;
+  };
+  std::vector<Label> labels;
   for (const HeatLegend::Tick& tick : legend.ticks) {
     const double t = (scaleCoordinate(measure, tick.value) - low) / (high - low);
     const int x = x0 + int(std::lround(t * double(x1 - x0 - 1)));
     for (int y = barTop + barHeight; y < barTop + barHeight + 3; ++y) setPixel(image, x, y, {235, 235, 235});
     const int width = int(tick.label.size()) * kAdvance - kPixel;
     const int left = std::clamp(x - width / 2, 2, w - width - 2);
-    drawText(image, left, barTop + barHeight + 4, tick.label);
+    labels.push_back({left, left + width, &tick.label});
+  }
+  std::vector<std::size_t> order;
+  if (!labels.empty()) order = {0, labels.size() - 1};
+  for (std::size_t k = 1; k + 1 < labels.size(); ++k) order.push_back(k);
+  std::vector<const Label*> drawn;
+  for (const std::size_t k : order) {
+    const Label& l = labels[k];
+    if (std::any_of(drawn.begin(), drawn.end(),
+                    [&](const Label* d) { return l.left < d->right + kAdvance && d->left < l.right + kAdvance; }))
+      continue;
+    drawText(image, l.left, barTop + barHeight + 4, *l.text);
+    drawn.push_back(&l);
   }
 }
 

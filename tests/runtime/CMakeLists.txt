@@ -75,3 +75,17 @@ if(CUBIST_XVFB_RUN)
 else()
   message(WARNING "xvfb-run not found: the windowed cubist-view test is not built (install xvfb)")
 endif()
+
+# cubist-report's page of the sample bake: its numbers against report.json, and in headless
+# Chromium (Debian's chromium, from tools/bootstrap) its images, console and a screenshot.
+find_program(CUBIST_CHROMIUM NAMES chromium chromium-browser)
+cubist_add_gtest(runtime_report_page_test
+  SOURCES report_page_test.cpp
+  LIBS cubist_runtime_test_support nlohmann_json::nlohmann_json
+  PROPERTIES ${render_props} LABELS golden FIXTURES_REQUIRED CubistSampleAsset)
+target_compile_definitions(runtime_report_page_test PRIVATE CUBIST_REPORT_EXE="$<TARGET_FILE:cubist-report>"
+  $<$<BOOL:${CUBIST_CHROMIUM}>:CUBIST_CHROMIUM="${CUBIST_CHROMIUM}">)
+add_dependencies(runtime_report_page_test cubist-report)
+if(NOT CUBIST_CHROMIUM)
+  message(WARNING "chromium not found: the report page is not checked in a browser (tools/bootstrap installs it)")
+endif()

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdio>
 #include <numeric>
 
 #include <glm/geometric.hpp>
@@ -233,6 +234,14 @@ HeatMapResult measureHeatMaps(const QuadMesh& base, const TriangleMesh& mesh, co
       s.largest = std::max(s.largest, value);
     }
     s.mean = quads.empty() ? 0.0 : sum / double(quads.size());
+    s.histogram.edges = m == kAngle ? std::vector<double>{1.0, 1.05, 1.1, 1.15, 1.2, 1.3, 1.5, 2.0}
+                                    : std::vector<double>{0.0, 0.5, 0.71, 0.84, 0.93, 1.07, 1.19, 1.41, 2.0};
+    s.histogram.counts.assign(s.histogram.edges.size(), 0);
+    for (const GridQuadDistortion& d : quads) {
+      const double v = m == kAngle ? double(d.angle) : std::exp2(double(d.logArea));
+      const auto bin = std::upper_bound(s.histogram.edges.begin(), s.histogram.edges.end(), v);
+      ++s.histogram.counts[std::size_t(std::max<std::ptrdiff_t>(bin - s.histogram.edges.begin() - 1, 0))];
+    }
     for (const std::size_t q : pickWorst(std::move(candidates), options.worstPlaces, separation, quadCentre)) {
       WorstPlace p;
       p.measure = HeatMeasure(m);
@@ -298,6 +307,55 @@ AssetHeatMaps encodeHeatMaps(const QuadMesh& base, const HeatMapResult& heat, co
     out.sets[m] = encodeTileSet(buildTileChains(base, tiles, sizes), steps[m]).set;
   }
   return out;
+}
+
+namespace {
+
+std::string describePlace(const WorstPlace& p) {
+  char text[320];
+  std::snprintf(text, sizeof(text), "(%.4g, %.4g, %.4g), base face %u, polycube cell [%d, %d, %d]", p.position.x,
+                p.position.y, p.position.z, p.face, p.cell.x, p.cell.y, p.cell.z);
+  std::string out = text;
+  if (p.nearestStroke) {
+    std::snprintf(text, sizeof(text), ", %.3g of the diagonal from stroke '%s'", p.strokeDistance,
+                  p.nearestStroke->c_str());
+    out += text;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> heatMapAdvice(const HeatMapResult& heat, std::size_t foldedTriangles,
+                                       const HeatAdviceBar& bar) {
+  std::vector<std::string> advice;
+  char text[200];
+  if (foldedTriangles > 0) {
+    std::snprintf(text, sizeof(text), "the map folds %zu grid triangles: add strokes where the mesh's parts meet",
+                  foldedTriangles);
+    advice.emplace_back(text);
+  }
+  const HeatMeasureSummary& distance = heat.of(HeatMeasure::Distance);
+  if (distance.largest > bar.distance && !distance.worst.empty()) {
+    std::snprintf(text, sizeof(text), "distance is %.4f of the diagonal at its worst, over %.4f: ", distance.largest,
+                  bar.distance);
+    advice.push_back(text + std::string("worst at ") + describePlace(distance.worst.front()) +
+                     "; add a stroke around that part or use a finer polycube there");
+  }
+  const HeatMeasureSummary& angle = heat.of(HeatMeasure::Angle);
+  if ((angle.mean > bar.meanAngle || angle.largest > bar.stretch) && !angle.worst.empty()) {
+    std::snprintf(text, sizeof(text), "angle distortion is %.3f on average and %.3g at its worst: ", angle.mean,
+                  angle.largest);
+    advice.push_back(text + std::string("the map stretches most at ") + describePlace(angle.worst.front()) +
+                     "; pin that part with a stroke, or give it polycube cells shaped more like it");
+  }
+  const HeatMeasureSummary& area = heat.of(HeatMeasure::Area);
+  if (area.mean > bar.meanArea && !area.worst.empty()) {
+    std::snprintf(text, sizeof(text), "area distortion is %.3f on average, over %.2f: ", area.mean, bar.meanArea);
+    advice.push_back(text + std::string("the map's area changes most at ") + describePlace(area.worst.front()) +
+                     "; give that part more (or fewer) polycube squares, as its size on the mesh asks");
+  }
+  return advice;
 }
 
 void describeWorstPlaces(HeatMapResult& heat, const PolycubeSurface& surface, const SnappedStrokes& strokes,

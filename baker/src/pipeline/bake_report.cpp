@@ -78,6 +78,8 @@ void to_json(json& j, const WorstPlace& p) {
 
 void to_json(json& j, const HeatMeasureSummary& s) {
   j = {{"largest", s.largest}, {"mean", s.mean}, {"worst_places", s.worst}};
+  if (!s.histogram.edges.empty())
+    j["histogram"] = {{"edges", s.histogram.edges}, {"counts", s.histogram.counts}};
 }
 
 void to_json(json& j, const HeatMapResult& h) {
@@ -363,6 +365,7 @@ json BakeResult::report(const BakeSettings& settings) const {
     r["base_mesh"] = baseReport(polycube.keptSurface().mesh, *base);
     r["displacement"] = displacementReport(settings, *displacement, map->metrics);
     r["heat_maps"] = displacement->heat;
+    r["advice"] = heatMapAdvice(displacement->heat, map->metrics.flippedElements);
   }
   r["stages"] = stagesReport(*this);
   r["total_seconds"] = totalSeconds;

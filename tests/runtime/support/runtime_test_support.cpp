@@ -119,6 +119,14 @@ std::string readFile(const std::filesystem::path& path) {
 }  // namespace
 
 ProcessResult runViewer(const std::vector<std::string>& args, bool underXvfb) {
+  std::vector<std::string> command;
+  if (underXvfb) command = {CUBIST_XVFB_RUN, "-a", "-s", "-screen 0 640x480x24"};
+  command.push_back(CUBIST_VIEW_EXE);
+  command.insert(command.end(), args.begin(), args.end());
+  return runProgram(command);
+}
+
+ProcessResult runProgram(const std::vector<std::string>& command) {
   // A private runtime folder per run: the WSI code wants one and warns without it.
   std::string runtimeTemplate = (std::filesystem::temp_directory_path() / "cubist-xdg-XXXXXX").string();
   if (!mkdtemp(runtimeTemplate.data())) throw std::runtime_error("mkdtemp failed for " + runtimeTemplate);
@@ -126,17 +134,15 @@ ProcessResult runViewer(const std::vector<std::string>& args, bool underXvfb) {
 
   const std::filesystem::path outPath = runtimeDir / "stdout", errPath = runtimeDir / "stderr";
   std::vector<std::string> words = {"env", "-u", "CUBIST_VALIDATION", "XDG_RUNTIME_DIR=" + runtimeDir.string()};
-  if (underXvfb) words.insert(words.end(), {CUBIST_XVFB_RUN, "-a", "-s", "-screen 0 640x480x24"});
-  words.push_back(CUBIST_VIEW_EXE);
-  words.insert(words.end(), args.begin(), args.end());
-  std::string command;
+  words.insert(words.end(), command.begin(), command.end());
+  std::string line;
   for (const std::string& w : words) {
-    command.append(shellQuote(w));
-    command.push_back(' ');
+    line.append(shellQuote(w));
+    line.push_back(' ');
   }
-  command.append(">").append(shellQuote(outPath.string())).append(" 2>").append(shellQuote(errPath.string()));
+  line.append(">").append(shellQuote(outPath.string())).append(" 2>").append(shellQuote(errPath.string()));
 
-  int status = std::system(command.c_str());
+  int status = std::system(line.c_str());
   ProcessResult result;
   result.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   result.out = readFile(outPath);

@@ -54,5 +54,7 @@ bool xvfbRunAvailable();
 // CUBIST_VALIDATION unset (tests pass --validate themselves). With `underXvfb`, the
 // command runs under `xvfb-run -a` so the windowed path has a display.
 ProcessResult runViewer(const std::vector<std::string>& args, bool underXvfb = false);
+// The same for any program: `command` is the executable and its arguments.
+ProcessResult runProgram(const std::vector<std::string>& command);
 
 }  // namespace cubist::test

@@ -56,10 +56,18 @@ struct WorstPlace {
   double strokeDistance = 0.0;                // from `position` to it, a share of M's diagonal
 };
 
+// Grid quads per range of a measure (both diagonals): counts[k] of values in [edges[k],
+// edges[k + 1]), the last bin open above. Angle: by distortion; area: by the ratio r.
+struct HeatHistogram {
+  std::vector<double> edges;
+  std::vector<std::size_t> counts;
+};
+
 struct HeatMeasureSummary {
   double largest = 0.0;  // angle, distance: the largest value; area: the largest (r + 1/r) / 2
   double mean = 0.0;     // over the grid quads (angle, area: (r + 1/r) / 2) or the texels (distance)
   std::vector<WorstPlace> worst;  // worst first, at least placeSeparation apart
+  HeatHistogram histogram;        // angle and area only
 };
 
 struct HeatMapResult {
@@ -95,6 +103,17 @@ HeatMapResult measureHeatMaps(const QuadMesh& base, const TriangleMesh& mesh, co
 // displacement's (buildTileChains) and quantised on the options' grids.
 AssetHeatMaps encodeHeatMaps(const QuadMesh& base, const HeatMapResult& heat, const std::vector<uint32_t>& sizes,
                              const HeatMapOptions& options);
+
+// What to try where a number is poor, one sentence each, from the measures and the map's
+// folds, against the bar of the zero-input bakes (flip-free, mean angle distortion <= 1.15,
+// mean area distortion <= 1.25, distance <= 0.006 of the diagonal): where the distance is
+// worst and what lies nearest, where the map stretches most. Empty when all is within it.
+struct HeatAdviceBar {
+  double meanAngle = 1.15, meanArea = 1.25, distance = 0.006;
+  double stretch = 1.5;  // a place this far from conformal is named even when the mean is fine
+};
+std::vector<std::string> heatMapAdvice(const HeatMapResult& heat, std::size_t foldedTriangles,
+                                       const HeatAdviceBar& bar = {});
 
 // Fills each worst place's polycube square and cell (surface: the polycube surface whose
 // quads are the base faces) and the nearest stroke on M (the snapped strokes' points).
