@@ -13,6 +13,8 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "cubist/runtime/view.h"
+
 namespace cubist::runtime {
 
 struct IndexedMesh {
@@ -29,10 +31,21 @@ struct IndexedMesh {
 // throws InputError naming the file and what is wrong.
 IndexedMesh readBinaryPly(const std::filesystem::path& path);
 
+// An input mesh for pictures (cubist-report): ASCII OFF, or OBJ (its `v` and `f` lines;
+// polygons as fans, negative indices and v/vt/vn forms allowed), or the PLY above. Throws
+// InputError naming the file (and the line) for anything else or out of range.
+IndexedMesh readTriangleMesh(const std::filesystem::path& path);
+
 // Per-vertex normals: the sum of the unnormalised normals (twice the area) of the triangles
 // around each vertex, normalised; so large triangles weigh more and slivers do not tip a
 // vertex. A vertex of no triangle, or whose triangles cancel, gets +Y.
 std::vector<glm::vec3> vertexNormals(const IndexedMesh& mesh);
+
+// `mesh` drawn headless as --bench-scene draws the input (area-weighted vertex normals, the
+// base pass's shading), framed and lit exactly as renderOffscreen frames `asset` with
+// `options` (its camera and size), so the two pictures lie side by side (scene_bench.cpp).
+RgbaImage renderMeshOffscreen(const IndexedMesh& mesh, const Asset& asset, const RenderOptions& options,
+                              const GpuOptions& gpu);
 
 struct ReferenceLevel {
   std::filesystem::path file;  // absolute, or relative to the working folder

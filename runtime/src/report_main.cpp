@@ -19,6 +19,10 @@ int main(int argc, char** argv) {
   app.add_option("--image-size", imageSize, "each rendering's width and height in pixels")
       ->check(CLI::Range(64u, 2048u))
       ->capture_default_str();
+  std::string mesh;
+  app.add_option("--mesh", mesh,
+                 "the bake's input mesh (OFF, OBJ or cubist-mesh-reference's PLY), drawn beside the asset; default: "
+                 "report.json's mesh path where that file is the same mesh");
   app.add_option("--device", device, "Vulkan device: index or name substring (as cubist-view's)");
   try {
     app.parse(argc, argv);
@@ -41,6 +45,17 @@ int main(int argc, char** argv) {
     cubist::runtime::ReportPageOptions options;
     options.gpu.device = device;
     options.imageSize = imageSize;
+    if (!mesh.empty()) {
+      options.mesh = mesh;
+    } else if (report.contains("/mesh/path"_json_pointer) && report["mesh"]["path"].is_string()) {
+      // The report's path, where it still holds that mesh (an edited or moved file is left out).
+      const std::filesystem::path path = report["mesh"]["path"].get<std::string>();
+      std::string ext = path.extension().string();
+      if (std::filesystem::is_regular_file(path) && (ext == ".off" || ext == ".obj" || ext == ".OFF" || ext == ".OBJ")) {
+        options.mesh = path;
+        options.meshMustMatch = false;
+      }
+    }
     cubist::writeFileAtomically(output, cubist::runtime::reportPage(report, reportPath, asset, options));
     std::cout << output << '\n';
   } catch (const std::exception& e) {

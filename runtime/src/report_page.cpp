@@ -10,7 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cubist/engine/chunk_file.h"
 #include "cubist/engine/error.h"
+#include "reference_mesh.h"
 
 namespace cubist::runtime {
 namespace {
@@ -193,15 +195,39 @@ std::string reportPage(const json& report, const std::string& reportName, const 
           " irregular vertices; baked in " + number(report, "/total_seconds") + " s (Cubist " +
           text(report, "/cache/cubist_version") + ").</p>\n";
 
-  page += "<h2>The asset</h2>\n<div>";
+  std::optional<IndexedMesh> input;
+  if (options.mesh) {
+    std::ifstream in(*options.mesh, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    char hash[32];
+    std::snprintf(hash, sizeof(hash), "xxh3:%016llx",
+                  static_cast<unsigned long long>(chunkChecksum(std::span(reinterpret_cast<const uint8_t*>(bytes.data()),
+                                                                          bytes.size()))));
+    if (!in.eof() && !in) throw InputError(options.mesh->string() + ": cannot read the mesh");
+    if (hash != assetMesh && options.meshMustMatch)
+      throw InputError(options.mesh->string() + ": not the mesh the asset was baked from (content hash " + hash +
+                       ", the asset's " + assetMesh + "); give the bake's --mesh");
+    if (hash == assetMesh) input = readTriangleMesh(*options.mesh);
+  }
+  page += std::string("<h2>") + (input ? "The input and the asset" : "The asset") + "</h2>\n<div>";
   for (const float azimuth : options.azimuths) {
     char caption[64];
-    std::snprintf(caption, sizeof(caption), "shaded, azimuth %g", double(azimuth));
+    if (input) {
+      RenderOptions o = render;
+      o.azimuthDegrees = azimuth;
+      std::snprintf(caption, sizeof(caption), "input, azimuth %g", double(azimuth));
+      page += figure(pngDataUri(renderMeshOffscreen(*input, asset, o, options.gpu)), caption);
+    }
+    std::snprintf(caption, sizeof(caption), "asset, azimuth %g", double(azimuth));
     page += figure(draw(ColorMode::Shaded, azimuth, false), caption);
   }
   page += figure(draw(ColorMode::Patches, options.azimuths.front(), true), "patch layout: one colour per polycube square");
   page += figure(draw(ColorMode::Irregular, options.azimuths.front(), false),
                  "irregular vertices: faces by corners of valence other than 4");
+  if (!input)
+    page += options.mesh ? "<p>The input mesh is not drawn: " + escape(options.mesh->filename().string()) +
+                               " has changed since the bake.</p>"
+                         : std::string("<p>The input mesh is not drawn (cubist-report --mesh draws it).</p>");
   page += "</div>\n<h2>Heat maps</h2>\n<div>";
   if (asset.heatMaps) {
     page += figure(draw(ColorMode::Angle, options.azimuths.front(), false), "angle distortion (viridis, 1 to 1.5)");

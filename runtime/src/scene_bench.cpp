@@ -378,4 +378,37 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
   }
 }
 
+RgbaImage renderMeshOffscreen(const IndexedMesh& mesh, const Asset& asset, const RenderOptions& options,
+                              const GpuOptions& gpu) {
+  const DrawMesh framing = buildDrawMesh(asset);  // the asset's sphere, as renderOffscreen frames it
+  vk::HeadlessGpu headless = vk::createHeadlessGpu(gpu);
+  const vk::Device& device = *headless.device;
+  const VkExtent2D extent{options.width, options.height};
+  vk::OffscreenTarget target(device, extent);
+  vk::UniquePipelineLayout layout = vk::createBaseLayout(device.get());
+  vk::UniquePipeline pipeline = vk::createGraphicsPipeline(device.get(), meshDesc(), layout.get(), target.pass());
+  const std::vector<uint32_t> instance = {0u, 0u};
+  vk::Buffer instanceBuffer = vk::createDeviceBuffer(device, bytesOf(instance), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  const MeshDraw draw = uploadMesh(device, mesh);
+  const float aspect = float(options.width) / float(options.height);
+  vk::FrameView view;
+  view.extent = extent;
+  view.azimuthDegrees = options.azimuthDegrees;
+  view.elevationDegrees = options.elevationDegrees;
+  view.distance = options.distance.value_or(framingDistance(framing.radius, aspect));
+  const gpu::DrawConstants constants = vk::baseConstants(framing, view);
+  vk::countedFrame(device, target, nullptr, [&](VkCommandBuffer cmd) {
+    setViewport(cmd, extent);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.get());
+    vkCmdPushConstants(cmd, layout.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                       sizeof(constants), &constants);
+    const VkBuffer buffers[] = {draw.vertices.buffer.get(), instanceBuffer.buffer.get()};
+    const VkDeviceSize offsets[] = {0, 0};
+    vkCmdBindVertexBuffers(cmd, 0, 2, buffers, offsets);
+    vkCmdBindIndexBuffer(cmd, draw.indices.buffer.get(), 0, draw.indexType);
+    vkCmdDrawIndexed(cmd, draw.indexCount, 1, 0, 0, 0);
+  }, true);
+  return target.pixels();
+}
+
 }  // namespace cubist::runtime

@@ -1,5 +1,6 @@
 // cubist-report's page of the fixture's bunny-small bake (sample.cubist, sample.report.json):
-// every number on it is report.json's, and in headless Chromium it loads every image without a
+// every number on it is report.json's, the input mesh (report.json's path) is drawn beside the
+// asset, and in headless Chromium it loads every image without a
 // script or console error, and its screenshot matches tests/golden/report-page.png within the
 // stated tolerance (a pixel fails above 2/255; at most 1% of them may, for the text of the
 // bake's own time and memory, which change from run to run).
@@ -63,6 +64,7 @@ TEST_F(ReportPage, EveryNumberIsReportJsons) {
   for (const char* pointer : {"/displacement/hausdorff", "/polycube_map/angle_distortion", "/heat_maps/distance/largest",
                               "/heat_maps/angle/worst_places/0/value", "/stages/0/seconds"})
     EXPECT_NE(html.find(std::string("data-json=\"") + pointer + "\""), std::string::npos) << pointer;
+  EXPECT_NE(html.find("input, azimuth 155"), std::string::npos) << "the input beside the asset";
   for (const nlohmann::json& advice : report_["advice"])
     EXPECT_NE(html.find(advice.get<std::string>().substr(0, 40)), std::string::npos) << advice;
   // Self-contained: nothing is fetched from elsewhere.
@@ -82,7 +84,8 @@ std::vector<std::string> chromium(const std::vector<std::string>& args) {
 TEST_F(ReportPage, LoadsInHeadlessChromiumWithoutErrors) {
   const ProcessResult run = runProgram(chromium({"--dump-dom", "file://" + page_.string()}));
   ASSERT_EQ(run.exitCode, 0) << run.out << run.err;
-  EXPECT_NE((run.out + run.err).find("data-images-ok=\"8\""), std::string::npos) << "eight images decoded";
+  // The input and the asset from three sides, patches, irregular vertices, three heat maps.
+  EXPECT_NE((run.out + run.err).find("data-images-ok=\"11\""), std::string::npos) << "eleven images decoded";
   EXPECT_NE((run.out + run.err).find("data-images-broken=\"0\""), std::string::npos) << "no image failed";
   EXPECT_EQ(run.err.find(":CONSOLE"), std::string::npos) << "no console message or script error:\n" << run.err;
 }

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -145,6 +146,36 @@ TEST(ReferencePly, RefusesAnythingElseNamingTheFile) {
     for (int k = 0; k < 3; ++k) putFloat(nonFinite, v == 2 && k == 1 ? std::numeric_limits<float>::quiet_NaN() : 0.0f);
   nonFinite += good.substr(faces);
   expectRefused("nan.ply", nonFinite, "vertex 2 has a non-finite position");
+}
+
+// cubist-report's input pictures: OFF and OBJ with polygons as fans, OBJ's negative and v/vt/vn
+// indices; a missing vertex or another format is refused naming the file (and line).
+TEST(InputMesh, ReadsOffAndObjAsTriangles) {
+  const IndexedMesh off = runtime::readTriangleMesh(
+      writeFile("square.off", "OFF\n# a square and a triangle\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0 0\n"
+                              "4 0 1 2 3\n3 1 4 2\n"));
+  EXPECT_EQ(off.positions.size(), 5u);
+  EXPECT_EQ(off.indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3, 1, 4, 2}));
+  const IndexedMesh obj = runtime::readTriangleMesh(
+      writeFile("square.obj", "# square\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1 4//1\n"
+                              "f -4 -2 -1\n"));
+  EXPECT_EQ(obj.indices, (std::vector<uint32_t>{0, 1, 2, 0, 2, 3, 0, 2, 3}));
+  for (const auto& [name, text, what] :
+       {std::tuple<const char*, const char*, const char*>{"bad.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n",
+                                                          "missing vertex"},
+        {"bad.obj", "v 0 0 0\nv 1 0 0\nf 1 2\nv 0 1 0\n", "bad.obj:3: a face has fewer than three corners"},
+        {"short.off", "OFF\n3 1 0\n0 0 0\n", "ends early"},
+        {"mesh.stl", "solid x\n", "OFF, OBJ"}}) {
+    SCOPED_TRACE(name);
+    const fs::path path = writeFile(name, text);
+    try {
+      runtime::readTriangleMesh(path);
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(ReferencePly, VertexNormalsWeighTrianglesByArea) {
