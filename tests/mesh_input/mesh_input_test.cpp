@@ -528,10 +528,12 @@ TEST(HoleFilling, AFlatSheetIsInflatedIntoADome) {
     highest = std::max(highest, z);
   }
   // All of the dome on one side, about as high as the analytic centre.
+  std::printf("flat sheet: dome height %.4f, volume %.4f, %zu triangles\n", std::max(-lowest, highest),
+              signedVolume(loaded.mesh), loaded.mesh.triangles.size());
   EXPECT_TRUE(lowest == 0.0 || highest == 0.0) << lowest << " " << highest;
-  EXPECT_NEAR(std::max(-lowest, highest), 0.543, 0.03);
+  EXPECT_NEAR(std::max(-lowest, highest), 0.543, 0.015);  // measured 0.547
   // Closed and outward: the volume is the dome's, between a flat disc's and the box's.
-  EXPECT_GT(signedVolume(loaded.mesh), 0.25);
+  EXPECT_GT(signedVolume(loaded.mesh), 0.25);  // measured 0.383
   EXPECT_LT(signedVolume(loaded.mesh), 0.543);
 
   // With inflation off, the fair patch lies in the sheet: a closed surface of no volume.
