@@ -107,11 +107,13 @@ std::vector<VertexDistance> denseVertexDistances(const TriangleMesh& mesh, const
     for (std::size_t q = 0; q < dense.quads.size(); ++q) {
       const std::array<glm::dvec3, 4> samples = quadDistanceSamples(dense, q);
       for (std::size_t s = 1; s < samples.size(); ++s) {
-        const SurfacePoint p = closest(samples[s]);
-        if (p.distance <= quadBest[q].value) continue;
         uint32_t nearest = dense.quads[q][0];
         for (const uint32_t c : dense.quads[q])
           if (glm::distance(x[c], samples[s]) < glm::distance(x[nearest], samples[s])) nearest = c;
+        // A sample no farther than its corner's own distance changes nothing: no search.
+        if (closest.distanceBound(samples[s]) <= std::max(out[nearest].value, quadBest[q].value)) continue;
+        const SurfacePoint p = closest(samples[s]);
+        if (p.distance <= std::max(out[nearest].value, quadBest[q].value)) continue;
         quadBest[q] = {p.distance, p.point, nearest};
       }
     }
