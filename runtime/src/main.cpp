@@ -187,6 +187,9 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
   }
 
   cubist::Asset asset = cubist::readAsset(a.asset);
+  if (cubist::runtime::isHeatColor(a.render.color) && !asset.heatMaps)
+    throw cubist::InputError(a.asset + ": has no heat maps (baked before them, or with --no-heat-maps); bake it again "
+                                       "without --no-heat-maps to colour it by " + a.color);
   const cubist::vk::MorphSelection morphs = cubist::vk::selectMorphTargets(asset, a.render.morph, a.asset);
   if (a.memory) {
     // The buffers PatchRenderer uploads, from the same data.

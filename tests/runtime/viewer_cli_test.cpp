@@ -134,8 +134,9 @@ TEST(ViewerCli, HeatColouringsNeedHeatMaps) {
   std::filesystem::remove(png);
   for (const char* color : {"angle", "area", "distance"}) {
     SCOPED_TRACE(color);
-    expectOneLineError(runViewer({asset.string(), "--headless", "--validate", "-o", png.string(), "--color", color}),
-                       "no heat maps");
+    const ProcessResult run = runViewer({asset.string(), "--headless", "--validate", "-o", png.string(), "--color", color});
+    expectOneLineError(run, "no heat maps");
+    expectOneLineError(run, asset.string());
     expectOneLineError(runViewer({asset.string(), "--headless", "-o", png.string(), "--color", color, "--base"}),
                        "drop --base");
   }
