@@ -95,30 +95,48 @@ std::unordered_map<uint32_t, glm::dvec2> discLayout(const GridSurface& grid, con
     for (uint32_t v : grid.domain.quads[q])
       if (!uv.count(v)) inner.try_emplace(v, int(inner.size()));
   if (inner.empty()) return uv;
-  detail::DirichletSystem system(Eigen::Index(inner.size()), 2);
   // Mean-value weights of `shape`: at each quad's corner, tan(half its angle) over the length
-  // of each of the corner's two edges (positive, so the layout is one to one).
-  const auto add = [&](uint32_t i, uint32_t j, double weight) {
-    const auto row = inner.find(i);
-    if (row == inner.end()) return;
-    const auto column = inner.find(j);
-    system.couple(row->second, column == inner.end() ? -1 : column->second, weight, [&] { return uv[j]; });
-  };
+  // of each of the corner's two edges (positive, so the layout is one to one). A map's image
+  // can bring two corners together (a captured tip): lengths are floored at a millionth of the
+  // region's mean edge, and should the system still be singular, Tutte's uniform weights
+  // (always solvable for a disc) lay it out instead.
+  double meanEdge = 0.0;
   for (uint32_t q : region.quads)
-    for (int k = 0; k < 4; ++k) {
-      const auto& quad = grid.domain.quads[q];
-      const uint32_t i = quad[std::size_t(k)], a = quad[std::size_t((k + 1) % 4)], b = quad[std::size_t((k + 3) % 4)];
-      const glm::dvec3 ea = shape[a] - shape[i], eb = shape[b] - shape[i];
-      const double la = std::max(glm::length(ea), 1e-300), lb = std::max(glm::length(eb), 1e-300);
-      const double angle = std::acos(std::clamp(glm::dot(ea, eb) / (la * lb), -1.0, 1.0));
-      const double t = std::tan(0.5 * std::clamp(angle, 1e-6, M_PI - 1e-6));
-      add(i, a, t / la);
-      add(i, b, t / lb);
-    }
-  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;  // mean-value weights are not symmetric
-  solver.compute(system.matrix());
-  CUBIST_ASSERT(solver.info() == Eigen::Success, "a disc's Tutte layout is solvable");
-  const Eigen::MatrixXd x = solver.solve(system.rhs());
+    for (int k = 0; k < 4; ++k)
+      meanEdge += glm::length(shape[grid.domain.quads[q][std::size_t((k + 1) % 4)]] - shape[grid.domain.quads[q][std::size_t(k)]]);
+  const double shortest = std::max(1e-6 * meanEdge / double(4 * region.quads.size()), 1e-300);
+  const auto solve = [&](bool uniform, Eigen::SparseLU<Eigen::SparseMatrix<double>>& solver) {
+    detail::DirichletSystem system(Eigen::Index(inner.size()), 2);
+    const auto add = [&](uint32_t i, uint32_t j, double weight) {
+      const auto row = inner.find(i);
+      if (row == inner.end()) return;
+      const auto column = inner.find(j);
+      system.couple(row->second, column == inner.end() ? -1 : column->second, weight, [&] { return uv[j]; });
+    };
+    for (uint32_t q : region.quads)
+      for (int k = 0; k < 4; ++k) {
+        const auto& quad = grid.domain.quads[q];
+        const uint32_t i = quad[std::size_t(k)], a = quad[std::size_t((k + 1) % 4)], b = quad[std::size_t((k + 3) % 4)];
+        if (uniform) {
+          add(i, a, 1.0);
+          add(i, b, 1.0);
+          continue;
+        }
+        const glm::dvec3 ea = shape[a] - shape[i], eb = shape[b] - shape[i];
+        const double la = std::max(glm::length(ea), shortest), lb = std::max(glm::length(eb), shortest);
+        const double angle = std::acos(std::clamp(glm::dot(ea, eb) / (la * lb), -1.0, 1.0));
+        const double t = std::tan(0.5 * std::clamp(angle, 1e-6, M_PI - 1e-6));
+        add(i, a, t / la);
+        add(i, b, t / lb);
+      }
+    solver.compute(system.matrix());  // mean-value weights are not symmetric
+    return system.rhs();
+  };
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
+  Eigen::MatrixXd rhs = solve(false, solver);
+  if (solver.info() != Eigen::Success) rhs = solve(true, solver);
+  CUBIST_ASSERT(solver.info() == Eigen::Success, "a disc's Tutte layout with uniform weights is solvable");
+  const Eigen::MatrixXd x = solver.solve(rhs);
   for (const auto& [v, row] : inner) uv[v] = {x(row, 0), x(row, 1)};
   return uv;
 }
