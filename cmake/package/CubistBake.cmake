@@ -8,6 +8,7 @@
 #               [STROKES <strokes.json>...]          # none, or one per MESH
 #               [MORPH_WEIGHTS <NAME>=<file>...]
 #               [REPORT <report.json>]
+#               [HEAT_MAPS]                          # keep the heat maps (left out by default)
 #               [OPTIONS <cubist-bake flag>...])     # e.g. --levels 4 --max-error 0.003
 #   cubist_assets(TARGET <name> [ALL] [ASSETS <asset.cubist>...])
 #
@@ -46,7 +47,7 @@ endif()
 unset(_cubist_pools)
 
 function(cubist_bake)
-  cmake_parse_arguments(PARSE_ARGV 0 arg "" "OUTPUT;POLYCUBE;REPORT" "MESH;STROKES;MORPH_WEIGHTS;OPTIONS")
+  cmake_parse_arguments(PARSE_ARGV 0 arg "HEAT_MAPS" "OUTPUT;POLYCUBE;REPORT" "MESH;STROKES;MORPH_WEIGHTS;OPTIONS")
   set(where "cubist_bake(OUTPUT ${arg_OUTPUT})")
   if(arg_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "${where}: unknown arguments '${arg_UNPARSED_ARGUMENTS}'; it takes OUTPUT, MESH, "
@@ -129,6 +130,12 @@ function(cubist_bake)
                           "OUTPUT, REPORT) and sets the threads from CUBIST_BAKE_THREADS")
     endif()
   endforeach()
+
+  # An asset build ships what it bakes: the heat maps (about as many bytes as the displacement)
+  # are for looking at a bake, so they stay out unless asked for.
+  if(NOT arg_HEAT_MAPS AND NOT "--no-heat-maps" IN_LIST arg_OPTIONS)
+    list(APPEND arg_OPTIONS --no-heat-maps)
+  endif()
 
   set(byproducts "")
   if(arg_REPORT)

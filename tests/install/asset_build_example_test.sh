@@ -66,7 +66,9 @@ cat >"$auto/CMakeLists.txt" <<EOF
 cmake_minimum_required(VERSION 3.25)
 project(CubistAutomatic NONE)
 find_package(Cubist REQUIRED)
-cubist_bake(OUTPUT auto.cubist MESH "$work/art/meshes/bunny-small.off" OPTIONS --levels 2 --base-faces 100)
+# HEAT_MAPS keeps the heat maps that a build's assets otherwise leave out.
+cubist_bake(OUTPUT auto.cubist REPORT auto.json MESH "$work/art/meshes/bunny-small.off" HEAT_MAPS
+  OPTIONS --levels 2 --base-faces 100)
 # A morph target: a second MESH with its STROKES, named by its file's stem.
 cubist_bake(OUTPUT morph.cubist REPORT morph.json
   MESH "$work/art/meshes/bunny-small.off" "$work/art/meshes/bunny-copy.off"
@@ -79,9 +81,12 @@ cp "$work/art/meshes/bunny-small.off" "$work/art/meshes/bunny-copy.off"
 configure "$auto" "$auto/build" >/dev/null
 out=$(build "$auto/build")
 [[ $(bakes "$out") == 2 ]] || fail "the automatic and the morph bake did not both run"
-for f in auto.cubist auto.polycube.json auto.strokes.json morph.cubist morph.json; do
+for f in auto.cubist auto.json auto.polycube.json auto.strokes.json morph.cubist morph.json; do
   [[ -f $auto/build/$f ]] || fail "the bakes did not write $f"
 done
+heat_maps() { python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["cache"]["options"]["heat_maps"])' "$1"; }
+[[ $(heat_maps "$auto/build/morph.json") == False ]] || fail "a cubist_bake() asset kept its heat maps without HEAT_MAPS"
+[[ $(heat_maps "$auto/build/auto.json") == True ]] || fail "HEAT_MAPS did not keep the heat maps"
 grep -q '"name": "bunny-copy"' "$auto/build/morph.json" || fail "morph.json names no morph target bunny-copy"
 touch "$work/art/meshes/bunny-small.off"   # an input of both
 out=$(build "$auto/build")
