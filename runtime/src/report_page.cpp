@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <span>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "cubist/engine/chunk_file.h"
+#include "cubist/engine/data_uri.h"
 #include "cubist/engine/error.h"
 #include "reference_mesh.h"
 
@@ -33,22 +35,6 @@ std::string escape(const std::string& text) {
   return out;
 }
 
-std::string base64(const std::string& bytes) {
-  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t a = uint8_t(bytes[i]), b = i + 1 < bytes.size() ? uint8_t(bytes[i + 1]) : 0u,
-                   c = i + 2 < bytes.size() ? uint8_t(bytes[i + 2]) : 0u;
-    const uint32_t n = (a << 16) | (b << 8) | c;
-    out += table[(n >> 18) & 63];
-    out += table[(n >> 12) & 63];
-    out += i + 1 < bytes.size() ? table[(n >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? table[n & 63] : '=';
-  }
-  return out;
-}
-
 // The image as a PNG data URI (written through writePng into a private temporary folder).
 std::string pngDataUri(const RgbaImage& image) {
   std::string folder = (std::filesystem::temp_directory_path() / "cubist-report-XXXXXX").string();
@@ -66,7 +52,7 @@ std::string pngDataUri(const RgbaImage& image) {
     throw;
   }
   std::filesystem::remove_all(folder);
-  return "data:image/png;base64," + base64(bytes);
+  return base64DataUri("image/png", std::span(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
 }
 
 // A number of report.json at `pointer`, as the page shows it (6 significant digits), marked

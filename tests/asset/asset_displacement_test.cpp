@@ -22,6 +22,10 @@ using test::gridAsset;
 using test::refusal;
 using test::rewrite;
 using test::storeU32;
+using test::ChunkDamage;
+using test::expectEachDamageRefused;
+using test::expectRefusedWith;
+using test::withoutChunks;
 
 using test::displacedAsset;
 
@@ -76,12 +80,7 @@ TEST(AssetDisplacement, InconsistentChunksAreRefused) {
   const std::vector<uint8_t> bytes = encodeAsset(asset);
   const uint32_t tile1 = asset.displacement->tiles[1];
   const uint32_t run1 = 2 + asset.displacement->displacement.offsets[1];  // words into DMAP's payload
-  struct Case {
-    const char* tag;
-    std::function<void(std::vector<uint8_t>&)> edit;
-    const char* expected;
-  };
-  const Case cases[] = {
+  const ChunkDamage cases[] = {
       {"DHDR", [](auto& p) { storeU32(p, 0, 7); }, "mode is unknown"},
       {"DHDR", [](auto& p) { storeU32(p, 4, 3); }, "reserved field"},
       {"DHDR", [](auto& p) { storeU32(p, 0, 1); }, "wrong channel count"},
@@ -103,14 +102,7 @@ TEST(AssetDisplacement, InconsistentChunksAreRefused) {
       {"DMAP", [&](auto& p) { storeU32(p, 4, (uint32_t(p.size()) / 4 - 2) + 5), p.resize(p.size() + 20, 0); },
        "trailing words"},
   };
-  for (const Case& c : cases) {
-    const std::string message = refusal(rewrite(bytes, [&](const ChunkTag& tag, std::vector<uint8_t>& p) {
-      if (tag.str() == c.tag) c.edit(p);
-      return true;
-    }));
-    expectWellFormedMessage(message);
-    EXPECT_NE(message.find(c.expected), std::string::npos) << c.tag << ": " << message;
-  }
+  expectEachDamageRefused(bytes, cases);
 }
 
 TEST(HalfFloat, EveryHalfRoundTrips) {

@@ -18,6 +18,10 @@ using test::expectWellFormedMessage;
 using test::refusal;
 using test::rewrite;
 using test::storeU32;
+using test::ChunkDamage;
+using test::expectEachDamageRefused;
+using test::expectRefusedWith;
+using test::withoutChunks;
 
 // A 1-channel set over `tiles`, 8-bit values on the grid 2^exponent from `low` up: every
 // decoded value in [low, low + 255 * 2^exponent].
@@ -86,38 +90,21 @@ TEST(AssetHeat, DamagedOrInconsistentHeatMapsAreRefused) {
   // run: its header, its bias and its values.
   const std::size_t angleSet = 4 + 8;
   const std::size_t firstRun = angleSet + 8;
-  struct Case {
-    std::function<bool(const ChunkTag&, std::vector<uint8_t>&)> edit;
-    const char* expected;
-  };
-  const auto heat = [](std::function<void(std::vector<uint8_t>&)> f) {
-    return [f](const ChunkTag& tag, std::vector<uint8_t>& p) {
-      if (tag.str() == "HEAT") f(p);
-      return true;
-    };
-  };
-  const Case cases[] = {
-      {heat([](auto& p) { storeU32(p, 0, 2); }), "wrong measure count"},
-      {heat([](auto& p) { p.resize(2); }), "is truncated"},
-      {heat([](auto& p) { p.resize(p.size() - 3); }), "is truncated"},
-      {heat([](auto& p) { p.push_back(0); }), "trailing bytes"},
-      {heat([](auto& p) { std::fill(p.begin() + 4, p.begin() + 12, 0); }), "empty tile set"},
-      {heat([&](auto& p) { storeU32(p, angleSet, 3); }), "wrong channel count"},
+  const ChunkDamage cases[] = {
+      {"HEAT", [](auto& p) { storeU32(p, 0, 2); }, "wrong measure count"},
+      {"HEAT", [](auto& p) { p.resize(2); }, "is truncated"},
+      {"HEAT", [](auto& p) { p.resize(p.size() - 3); }, "is truncated"},
+      {"HEAT", [](auto& p) { p.push_back(0); }, "trailing bytes"},
+      {"HEAT", [](auto& p) { std::fill(p.begin() + 4, p.begin() + 12, 0); }, "empty tile set"},
+      {"HEAT", [&](auto& p) { storeU32(p, angleSet, 3); }, "wrong channel count"},
       // An angle distortion below 1, a value past 16.
-      {heat([&](auto& p) { storeU32(p, firstRun + 4, std::bit_cast<uint32_t>(0.5f)); }), "outside [1, 16]"},
-      {heat([&](auto& p) { storeU32(p, firstRun + 4, std::bit_cast<uint32_t>(15.5f)); }), "outside [1, 16]"},
-      {heat([&](auto& p) { storeU32(p, firstRun + 4, 0x7f800000u); }), "off its quantisation grid"},
-      // Without displacement the heat maps have no tiles to lie on.
-      {[](const ChunkTag& tag, std::vector<uint8_t>&) {
-         return tag.str() != "DHDR" && tag.str() != "DTIL" && tag.str() != "DMAP";
-       },
-       "heat maps need displacement"},
+      {"HEAT", [&](auto& p) { storeU32(p, firstRun + 4, std::bit_cast<uint32_t>(0.5f)); }, "outside [1, 16]"},
+      {"HEAT", [&](auto& p) { storeU32(p, firstRun + 4, std::bit_cast<uint32_t>(15.5f)); }, "outside [1, 16]"},
+      {"HEAT", [&](auto& p) { storeU32(p, firstRun + 4, 0x7f800000u); }, "off its quantisation grid"},
   };
-  for (const Case& c : cases) {
-    const std::string message = refusal(rewrite(bytes, c.edit));
-    expectWellFormedMessage(message);
-    EXPECT_NE(message.find(c.expected), std::string::npos) << c.expected << ": " << message;
-  }
+  expectEachDamageRefused(bytes, cases);
+  // Without displacement the heat maps have no tiles to lie on.
+  expectRefusedWith(withoutChunks(bytes, {"DHDR", "DTIL", "DMAP"}), "heat maps need displacement");
 }
 
 TEST(AssetHeat, HeatMapsOfAnotherLayoutAreRefused) {

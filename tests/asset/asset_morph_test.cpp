@@ -20,6 +20,10 @@ using test::patternSet;
 using test::refusal;
 using test::rewrite;
 using test::storeU32;
+using test::ChunkDamage;
+using test::expectEachDamageRefused;
+using test::expectRefusedWith;
+using test::withoutChunks;
 
 // displacedAsset with two morph targets on the displacement's tiles.
 Asset morphAsset(bool mixed = true) {
@@ -57,31 +61,20 @@ TEST(AssetMorph, DamagedOrInconsistentTargetsAreRefused) {
   // Name bytes: u32 count, then u32 10 + "bunny-bent", u32 9 + "bunny-fat"; then the sets.
   const std::size_t firstSet = 4 + 4 + 10 + 4 + 9;
   const std::size_t firstHeader = firstSet + 8;  // after the u64 length: channels, word count
-  struct Case {
-    const char* tag;
-    std::function<bool(std::vector<uint8_t>&)> edit;
-    const char* expected;
+  const ChunkDamage cases[] = {
+      {"MTGT", [](auto& p) { storeU32(p, 0, 0); }, "invalid target count"},
+      {"MTGT", [](auto& p) { storeU32(p, 0, 3); }, "chunk 'MTGT'"},
+      {"MTGT", [](auto& p) { storeU32(p, 4, 100000); }, "name that is too long"},
+      {"MTGT", [](auto& p) { p[8 + 5] = '='; }, "invalid name"},
+      {"MTGT", [](auto& p) { p.resize(p.size() - 2); }, "is truncated"},
+      {"MTGT", [](auto& p) { p.push_back(0); }, "trailing bytes"},
+      {"MTGT", [&](auto& p) { storeU32(p, firstHeader + 4, 2); }, "has the wrong size"},
+      {"MTGT", [&](auto& p) { storeU32(p, firstHeader, 1); }, "wrong channel count"},
+      {"MTGT", [&](auto& p) { storeU32(p, firstHeader + 8, 3); }, "invalid header"},
+      {"MTGT", [&](auto& p) { storeU32(p, firstHeader + 12, 0x7fc00000u); }, "off its quantisation grid"},
+      {"DHDR", [](auto& p) { storeU32(p, 0, 1); }, "wrong channel count"},
   };
-  const Case cases[] = {
-      {"MTGT", [](auto& p) { storeU32(p, 0, 0); return true; }, "invalid target count"},
-      {"MTGT", [](auto& p) { storeU32(p, 0, 3); return true; }, "chunk 'MTGT'"},
-      {"MTGT", [](auto& p) { storeU32(p, 4, 100000); return true; }, "name that is too long"},
-      {"MTGT", [](auto& p) { p[8 + 5] = '='; return true; }, "invalid name"},
-      {"MTGT", [](auto& p) { p.resize(p.size() - 2); return true; }, "is truncated"},
-      {"MTGT", [](auto& p) { p.push_back(0); return true; }, "trailing bytes"},
-      {"MTGT", [&](auto& p) { storeU32(p, firstHeader + 4, 2); return true; }, "has the wrong size"},
-      {"MTGT", [&](auto& p) { storeU32(p, firstHeader, 1); return true; }, "wrong channel count"},
-      {"MTGT", [&](auto& p) { storeU32(p, firstHeader + 8, 3); return true; }, "invalid header"},
-      {"MTGT", [&](auto& p) { storeU32(p, firstHeader + 12, 0x7fc00000u); return true; }, "off its quantisation grid"},
-      {"DHDR", [](auto& p) { storeU32(p, 0, 1); return true; }, "wrong channel count"},
-  };
-  for (const Case& c : cases) {
-    const std::string message = refusal(rewrite(bytes, [&](const ChunkTag& tag, std::vector<uint8_t>& p) {
-      return tag.str() == c.tag ? c.edit(p) : true;
-    }));
-    expectWellFormedMessage(message);
-    EXPECT_NE(message.find(c.expected), std::string::npos) << c.tag << ": " << message;
-  }
+  expectEachDamageRefused(bytes, cases);
 }
 
 TEST(AssetMorph, TargetsAreCheckedAgainstTheDisplacement) {
@@ -186,33 +179,19 @@ TEST(AssetMorphWeights, DamagedOrInconsistentWeightsAreRefused) {
   // count, then face 0's run: its header, its bias and its values.
   const std::size_t secondHeader = 4 + 8 + 8;
   const std::size_t firstRun = secondHeader + 8;
-  struct Case {
-    std::function<bool(const ChunkTag&, std::vector<uint8_t>&)> edit;
-    const char* expected;
+  const ChunkDamage cases[] = {
+      {"MWGT", [](auto& p) { storeU32(p, 0, 3); }, "wrong target count"},
+      {"MWGT", [](auto& p) { p.resize(p.size() - 2); }, "is truncated"},
+      {"MWGT", [](auto& p) { p.resize(6); }, "is truncated"},
+      {"MWGT", [](auto& p) { p.push_back(0); }, "trailing bytes"},
+      {"MWGT", [&](auto& p) { p[firstRun + 8] = 0xff; }, "outside [0, 1]"},  // 255 / 128
+      {"MWGT", [&](auto& p) { storeU32(p, firstRun + 4, std::bit_cast<uint32_t>(-0.5f)); }, "outside [0, 1]"},
+      {"MWGT", [&](auto& p) { storeU32(p, firstRun + 4, 0x7f800000u); }, "off its quantisation grid"},
+      {"MWGT", [&](auto& p) { storeU32(p, secondHeader, 3); }, "wrong channel count"},
   };
-  const auto mwgt = [](std::function<void(std::vector<uint8_t>&)> f) {
-    return [f](const ChunkTag& tag, std::vector<uint8_t>& p) {
-      if (tag.str() == "MWGT") f(p);
-      return true;
-    };
-  };
-  const Case cases[] = {
-      {mwgt([](auto& p) { storeU32(p, 0, 3); }), "wrong target count"},
-      {mwgt([](auto& p) { p.resize(p.size() - 2); }), "is truncated"},
-      {mwgt([](auto& p) { p.resize(6); }), "is truncated"},
-      {mwgt([](auto& p) { p.push_back(0); }), "trailing bytes"},
-      {mwgt([&](auto& p) { p[firstRun + 8] = 0xff; }), "outside [0, 1]"},  // 255 / 128
-      {mwgt([&](auto& p) { storeU32(p, firstRun + 4, std::bit_cast<uint32_t>(-0.5f)); }), "outside [0, 1]"},
-      {mwgt([&](auto& p) { storeU32(p, firstRun + 4, 0x7f800000u); }), "off its quantisation grid"},
-      {mwgt([&](auto& p) { storeU32(p, secondHeader, 3); }), "wrong channel count"},
-      // Without the targets, the weights belong to nothing.
-      {[](const ChunkTag& tag, std::vector<uint8_t>&) { return tag.str() != "MTGT"; }, "without it"},
-  };
-  for (const Case& c : cases) {
-    const std::string message = refusal(rewrite(bytes, c.edit));
-    expectWellFormedMessage(message);
-    EXPECT_NE(message.find(c.expected), std::string::npos) << c.expected << ": " << message;
-  }
+  expectEachDamageRefused(bytes, cases);
+  // Without the targets, the weights belong to nothing.
+  expectRefusedWith(withoutChunks(bytes, {"MTGT"}), "without it");
 }
 
 TEST(AssetMorphWeights, WeightsOfAnotherLayoutAreRefused) {

@@ -93,6 +93,33 @@ inline std::vector<uint8_t> rewrite(const std::vector<uint8_t>& bytes,
   return writer.finish(kAssetFormatVersion);
 }
 
+// One damage to the chunk tagged `tag`, and words its refusal must contain.
+struct ChunkDamage {
+  const char* tag;
+  std::function<void(std::vector<uint8_t>&)> edit;
+  const char* expected;
+};
+inline std::vector<uint8_t> withoutChunks(const std::vector<uint8_t>& bytes, const std::vector<std::string>& tags) {
+  return rewrite(bytes, [&](const ChunkTag& tag, std::vector<uint8_t>&) {
+    return std::find(tags.begin(), tags.end(), tag.str()) == tags.end();
+  });
+}
+inline void expectRefusedWith(const std::vector<uint8_t>& damaged, const std::string& expected,
+                              const std::string& what = {}) {
+  const std::string message = refusal(damaged);
+  expectWellFormedMessage(message);
+  EXPECT_NE(message.find(expected), std::string::npos) << what << " " << expected << ": " << message;
+}
+// Each damage alone makes decodeAsset refuse `bytes` with a well-formed message saying it.
+inline void expectEachDamageRefused(const std::vector<uint8_t>& bytes, std::span<const ChunkDamage> damages) {
+  for (const ChunkDamage& d : damages)
+    expectRefusedWith(rewrite(bytes, [&](const ChunkTag& tag, std::vector<uint8_t>& p) {
+                        if (tag.str() == d.tag) d.edit(p);
+                        return true;
+                      }),
+                      d.expected, d.tag);
+}
+
 // A tile set over `tiles` with `channels` values per texel: runs of every width (face f
 // stores 4, 8 or 16 bits by f % 3), a pattern scaled by `scale`, on the grid 2^-12 (the
 // reader's checks hold; the shared texels are not made equal).

@@ -21,6 +21,7 @@
 #include "cubist/baker/input/hole_filling.h"
 #include "cubist/baker/input/mesh_input.h"
 #include "cubist/engine/error.h"
+#include "mesh_checks.h"
 
 namespace fs = std::filesystem;
 using cubist::InputError;
@@ -30,6 +31,8 @@ using cubist::loadPaintedSurface;
 using cubist::MeshLoadOptions;
 using cubist::PaintedSurface;
 using cubist::TriangleMesh;
+using cubist::test::expectClosedOriented;
+using cubist::test::signedVolume;
 
 namespace {
 
@@ -62,25 +65,6 @@ std::string loadError(const fs::path& path, const MeshLoadOptions& options = {})
     return error.what();
   }
   return "";
-}
-
-// Every undirected edge has exactly two faces that run it in opposite directions.
-void expectClosedOriented(const TriangleMesh& mesh) {
-  std::map<std::pair<uint32_t, uint32_t>, int> directed;
-  for (const auto& t : mesh.triangles)
-    for (int c = 0; c < 3; ++c) ++directed[{t[c], t[(c + 1) % 3]}];
-  for (const auto& [edge, count] : directed) {
-    ASSERT_EQ(count, 1) << "directed edge " << edge.first << "->" << edge.second << " used twice";
-    ASSERT_EQ(directed.count({edge.second, edge.first}), 1u) << "edge " << edge.first << "-" << edge.second << " is open";
-  }
-  EXPECT_TRUE(cubist::findBoundaryLoops(mesh.triangles).empty());
-}
-
-double signedVolume(const TriangleMesh& mesh) {
-  double volume = 0.0;
-  for (const auto& t : mesh.triangles)
-    volume += glm::dot(mesh.positions[t[0]], glm::cross(mesh.positions[t[1]], mesh.positions[t[2]])) / 6.0;
-  return volume;
 }
 
 double area(const TriangleMesh& mesh) {

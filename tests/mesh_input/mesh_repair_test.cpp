@@ -21,6 +21,7 @@
 #include "cubist/baker/input/mesh_input.h"
 #include "cubist/baker/input/mesh_repair.h"
 #include "cubist/engine/error.h"
+#include "mesh_checks.h"
 
 namespace fs = std::filesystem;
 using cubist::LoadedMesh;
@@ -28,6 +29,8 @@ using cubist::loadMesh;
 using cubist::MeshLoadOptions;
 using cubist::MeshRepairReport;
 using cubist::TriangleMesh;
+using cubist::test::expectClosedManifold;
+using cubist::test::signedVolume;
 
 namespace {
 
@@ -97,39 +100,6 @@ void addSphere(Soup& s, glm::dvec3 c, double r, int n) {
       s.faces.push_back({ring(i, j), ring(i + 1, j + 1), ring(i, j + 1)});
     }
   }
-}
-
-double signedVolume(const TriangleMesh& mesh) {
-  double volume = 0.0;
-  for (const auto& t : mesh.triangles)
-    volume += glm::dot(mesh.positions[t[0]], glm::cross(mesh.positions[t[1]], mesh.positions[t[2]])) / 6.0;
-  return volume;
-}
-
-// Closed and edge-manifold (every directed edge once, with its twin), and vertex-manifold:
-// the link of every vertex is one cycle through all its triangles.
-void expectClosedManifold(const TriangleMesh& mesh) {
-  std::map<std::pair<uint32_t, uint32_t>, int> directed;
-  for (const auto& t : mesh.triangles)
-    for (int c = 0; c < 3; ++c) ++directed[{t[c], t[(c + 1) % 3]}];
-  for (const auto& [edge, count] : directed) {
-    ASSERT_EQ(count, 1) << "directed edge " << edge.first << "->" << edge.second << " used twice";
-    ASSERT_EQ(directed.count({edge.second, edge.first}), 1u) << "edge " << edge.first << "-" << edge.second << " is open";
-  }
-  std::vector<std::map<uint32_t, uint32_t>> link(mesh.positions.size());
-  for (const auto& t : mesh.triangles)
-    for (int c = 0; c < 3; ++c) link[t[c]][t[(c + 1) % 3]] = t[(c + 2) % 3];
-  for (uint32_t v = 0; v < link.size(); ++v) {
-    ASSERT_FALSE(link[v].empty()) << "vertex " << v << " is unused";
-    std::size_t steps = 0;
-    uint32_t x = link[v].begin()->first;
-    do {
-      x = link[v].at(x);
-      ++steps;
-    } while (x != link[v].begin()->first && steps <= link[v].size());
-    EXPECT_EQ(steps, link[v].size()) << "vertex " << v << " has several fans";
-  }
-  EXPECT_TRUE(cubist::findBoundaryLoops(mesh.triangles).empty());
 }
 
 // Every count of the report but the ones named is zero.

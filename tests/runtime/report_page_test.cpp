@@ -82,7 +82,8 @@ std::vector<std::string> chromium(const std::vector<std::string>& args) {
 }
 
 TEST_F(ReportPage, LoadsInHeadlessChromiumWithoutErrors) {
-  const ProcessResult run = runProgram(chromium({"--dump-dom", "file://" + page_.string()}));
+  // The virtual time lets the load event run before the DOM is dumped, on a loaded machine too.
+  const ProcessResult run = runProgram(chromium({"--virtual-time-budget=20000", "--dump-dom", "file://" + page_.string()}));
   ASSERT_EQ(run.exitCode, 0) << run.out << run.err;
   // The input and the asset from three sides, patches, irregular vertices, three heat maps.
   EXPECT_NE((run.out + run.err).find("data-images-ok=\"11\""), std::string::npos) << "eleven images decoded";

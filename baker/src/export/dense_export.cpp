@@ -2,6 +2,7 @@
 #include "cubist/baker/export/dense_export.h"
 #include "cubist/baker/common/edge_key.h"
 #include "cubist/baker/common/obj_writer.h"
+#include "cubist/engine/data_uri.h"
 
 #include <algorithm>
 #include <bit>
@@ -37,22 +38,6 @@ PositionKey keyOf(const glm::vec3& p) {
   return {bits(p.x), bits(p.y), bits(p.z)};
 }
 
-std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t a = bytes[i], b = i + 1 < bytes.size() ? bytes[i + 1] : 0u,
-                   c = i + 2 < bytes.size() ? bytes[i + 2] : 0u;
-    const uint32_t n = (a << 16) | (b << 8) | c;
-    out += table[(n >> 18) & 63];
-    out += table[(n >> 12) & 63];
-    out += i + 1 < bytes.size() ? table[(n >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? table[n & 63] : '=';
-  }
-  return out;
-}
-
 void writeGltf(const std::filesystem::path& path, const QuadMesh& mesh) {
   const TriangleMesh triangles = triangulate(mesh);
   std::vector<uint8_t> buffer;
@@ -78,7 +63,7 @@ void writeGltf(const std::filesystem::path& path, const QuadMesh& mesh) {
       {"nodes", json::array({{{"mesh", 0}, {"name", "dense"}}})},
       {"meshes", json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", 0}}}, {"indices", 1}, {"mode", 4}}})}}})},
       {"buffers", json::array({{{"byteLength", buffer.size()},
-                                {"uri", "data:application/octet-stream;base64," + base64(buffer)}}})},
+                                {"uri", base64DataUri("application/octet-stream", buffer)}}})},
       {"bufferViews", json::array({{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", positionBytes}, {"target", 34962}},
                                    {{"buffer", 0}, {"byteOffset", positionBytes},
                                     {"byteLength", buffer.size() - positionBytes}, {"target", 34963}}})},
