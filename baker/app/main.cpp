@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cubist/baker/common/threads.h"
+#include "cubist/baker/kitbash/kitbash.h"
 #include "cubist/baker/pipeline/bake.h"
 #include "cubist/baker/pipeline/bake_cache.h"
 #include "cubist/engine/error.h"
@@ -25,7 +26,7 @@ CLI::Validator quiet(CLI::Validator validator) { return validator.description(""
 struct CommandLine {
   cubist::BakeSettings settings;
   std::vector<std::string> meshes, strokes, morphWeights;
-  std::string report, align = "none", displacement = "vector", polycube;
+  std::string report, align = "none", displacement = "vector", polycube, kitbash;
   std::string debugDir, exportGrid, exportBase, exportDense, exportTextures;
   int tile = 0, threads = 0;
   bool checkInputs = false, polycubeOnly = false, noSimplify = false, cacheKey = false;
@@ -33,10 +34,15 @@ struct CommandLine {
 };
 
 void addInputOptions(CLI::App& app, CommandLine& c) {
-  app.add_option("--mesh", c.meshes, "input mesh (.obj .ply .off .stl); more: morph targets named by file stem")
-      ->required()
-      ->take_all()
-      ->type_name("FILE");
+  CLI::Option* mesh =
+      app.add_option("--mesh", c.meshes, "input mesh (.obj .ply .off .stl); more: morph targets named by file stem")
+          ->take_all()
+          ->type_name("FILE");
+  app.add_option("--kitbash", c.kitbash,
+                 "a kit-bashing recipe (docs/kitbash-format.md): parts of mapped models glued into NAME.obj, "
+                 "NAME.polycube.json and NAME.strokes.json beside the asset, then baked")
+      ->type_name("FILE")
+      ->excludes(mesh);
   app.add_option("--polycube", c.polycube, "polycube.json; without it one is made and written beside the asset")
       ->type_name("FILE");
   app.add_option("--strokes", c.strokes, "strokes.json drawn on --polycube; one per --mesh, or none")
@@ -126,12 +132,16 @@ std::optional<std::filesystem::path> pathOrNone(const std::string& text) {
 // The parsed flags as settings; throws InputError for what CLI11 cannot check by itself.
 void resolve(CommandLine& c) {
   cubist::BakeSettings& s = c.settings;
+  if (c.meshes.empty() && c.kitbash.empty()) throw cubist::InputError("--mesh is required (or --kitbash); see --help");
+  if (!c.kitbash.empty() && (!c.polycube.empty() || !c.strokes.empty() || !c.morphWeights.empty() || c.cacheKey))
+    throw cubist::InputError("--kitbash takes its meshes, polycubes and strokes from the recipe; leave out --polycube, "
+                             "--strokes, --morph-weights and --cache-key");
   if (c.checkInputs && !s.outputPath.empty())
     throw cubist::InputError("--check-inputs writes no asset; leave out -o");
   if (!c.strokes.empty() && c.strokes.size() != c.meshes.size())
     throw cubist::InputError(std::to_string(c.meshes.size()) + " --mesh but " + std::to_string(c.strokes.size()) +
                              " --strokes; give one --strokes per --mesh (in the same order) or none");
-  s.meshPath = c.meshes.front();
+  if (!c.meshes.empty()) s.meshPath = c.meshes.front();
   s.polycubePath = pathOrNone(c.polycube);
   if (!c.strokes.empty()) s.strokesPath = c.strokes.front();
   for (std::size_t i = 1; i < c.meshes.size(); ++i)
@@ -164,6 +174,7 @@ void resolve(CommandLine& c) {
   s.extras = {pathOrNone(c.debugDir), pathOrNone(c.exportGrid), pathOrNone(c.exportBase), pathOrNone(c.exportDense),
               pathOrNone(c.exportTextures)};
   s.showProgress = ::isatty(STDERR_FILENO) != 0;
+  if (!c.kitbash.empty()) return;  // runKitbashBake checks each part as its bake would
   if (c.cacheKey) cubist::validateBakeInputs(s);  // writes nothing, so no output is checked
   else cubist::validateBakeSettings(s);
 }
@@ -205,7 +216,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (c.threads > 0) cubist::setBakeThreads(c.threads);
-    cubist::runBake(c.settings);
+    if (!c.kitbash.empty()) cubist::runKitbashBake(c.kitbash, c.settings);
+    else cubist::runBake(c.settings);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "cubist-bake: error: %s\n", error.what());
     return 1;
