@@ -22,7 +22,7 @@ std::string recipe(const std::string& ears, const std::string& spot = "\"cells\"
      "strokes": "bunny-small.strokes.json")" + (ears.empty() ? "" : ", " + ears) + "}]}";
 }
 
-const std::string kEarCells = R"("boxes": [[[0, 6, 0], [7, 7, 5]]])";
+const std::string kEarCells = R"("boxes": [[[0, 7, 0], [7, 7, 5]]])";  // the two ears, without the bar below
 const std::string kTurn = R"("rotation": [[0, 0, -1], [0, 1, 0], [1, 0, 0]])";
 
 // The message of the InputError that `f` throws ("" when none).
@@ -59,7 +59,7 @@ TEST(KitbashRecipe, ReadsTheContentExample) {
   EXPECT_TRUE(r.parts[0].allCells);
   EXPECT_EQ(r.parts[1].name, "ears");
   EXPECT_EQ(r.parts[1].boxes.size(), 1u);
-  EXPECT_EQ(r.parts[1].placement.apply(glm::ivec3(1, 0, 0)), glm::ivec3(6, 8, 2));  // +x goes to +z
+  EXPECT_EQ(r.parts[1].placement.apply(glm::ivec3(1, 0, 0)), glm::ivec3(5, 7, 2));  // +x goes to +z
   EXPECT_EQ(r.parts[1].placement.unrotate(r.parts[1].placement.rotate(glm::ivec3(1, 2, 3))), glm::ivec3(1, 2, 3));
   EXPECT_EQ(r.parts[1].mesh, std::filesystem::path(CUBIST_CONTENT_DIR) / "meshes/bunny-small.off");
   EXPECT_EQ(r.meshLevels, 3);
@@ -92,30 +92,29 @@ TEST(KitbashRecipe, RefusesCellsNotInTheSourcePolycube) {
 }
 
 TEST(KitbashRecipe, RefusesOverlappingCells) {
-  // One cell lower than the example: the ears' bar sinks into spot's head.
-  const std::string message = assemblyRefusal(recipe(kEarCells + ", " + kTurn + R"(, "translation": [6, 7, 1])"));
+  // One cell lower than the example: the ears sink into spot's head.
+  const std::string message = assemblyRefusal(recipe(kEarCells + ", " + kTurn + R"(, "translation": [5, 6, 1])"));
   expectOneLine(message, "part 'ears' cell [", "overlaps part 'spot' cell [");
 }
 
 TEST(KitbashRecipe, RefusesPartsThatTouchOnlyAlongAnEdge) {
-  // Beside spot's head and one cell up: the ears' bar meets the head's top edge (and the corners
-  // at its ends) only.
-  const std::string message = assemblyRefusal(recipe(kEarCells + ", " + kTurn + R"(, "translation": [9, 8, 1])"));
+  // Beside spot's head and one cell up: an ear meets the head's top edge (and corners) only.
+  const std::string message = assemblyRefusal(recipe(kEarCells + ", " + kTurn + R"(, "translation": [9, 7, 1])"));
   expectOneLine(message, "part 'spot' cell [5,13,", "touches part 'ears' cell [");
   EXPECT_NE(message.find("only along a"), std::string::npos) << message;
 }
 
 TEST(KitbashRecipe, RefusesACutFaceThatNoPartCovers) {
   // Spot without the top layer of its head: the layer below's top faces are cut, and the ears
-  // cover only four of them.
+  // cover only three of them.
   const std::string message = assemblyRefusal(
-      recipe(kEarCells + ", " + kTurn + R"(, "translation": [6, 7, 1])", R"("boxes": [[[-100, -100, -100], [100, 12, 100]]])"));
+      recipe(kEarCells + ", " + kTurn + R"(, "translation": [5, 6, 1])", R"("boxes": [[[-100, -100, -100], [100, 12, 100]]])"));
   expectOneLine(message, "part 'spot' cell [", "is cut (cell [");
 }
 
 TEST(KitbashRecipe, RefusesAnUnexpectedGenus) {
   const std::string message =
-      assemblyRefusal(recipe(kEarCells + ", " + kTurn + R"(, "translation": [6, 8, 1])", "\"cells\": \"all\"", R"("genus": 1,)"));
+      assemblyRefusal(recipe(kEarCells + ", " + kTurn + R"(, "translation": [5, 7, 1])", "\"cells\": \"all\"", R"("genus": 1,)"));
   expectOneLine(message, "the placed parts' polycube", "has genus 0, not 1");
 }
 

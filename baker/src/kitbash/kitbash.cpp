@@ -68,7 +68,7 @@ struct PartCells {
   Polycube polycube;  // as given (the map is carried to it where it names an unsimplified one)
   CellSet sourceCells, kept;
   std::vector<glm::ivec3> keptOrder;  // in the polycube's order
-  int keptGenus = 0;
+  int keptGenus = 0;  // summed over the kept cells' face-connected pieces
 };
 
 // A part's map and what the assembly needs of it.
@@ -123,11 +123,20 @@ PartCells resolveCells(const KitbashRecipe& recipe, const KitbashPart& spec) {
       part.kept.insert(c);
       part.keptOrder.push_back(c);
     }
-  Polycube alone = part.polycube;
-  alone.cells = part.keptOrder;
-  alone.unsimplifiedAdd.clear();
-  alone.unsimplifiedRemove.clear();
-  part.keptGenus = buildPolycubeSurface(alone, where + "'s kept cells").genus;
+  // The kept cells may be several pieces (two ears), each a valid polycube of its own; the
+  // union's genus is expected to be the sum of theirs.
+  CellSet unvisited = part.kept;
+  for (const glm::ivec3& seed : part.keptOrder) {
+    if (!unvisited.erase(seed)) continue;
+    Polycube piece = part.polycube;
+    piece.cells = {seed};
+    piece.unsimplifiedAdd.clear();
+    piece.unsimplifiedRemove.clear();
+    for (std::size_t i = 0; i < piece.cells.size(); ++i)
+      for (uint8_t axis = 0; axis < 6; ++axis)
+        if (unvisited.erase(piece.cells[i] + axisStep(axis))) piece.cells.push_back(piece.cells[i] + axisStep(axis));
+    part.keptGenus += buildPolycubeSurface(piece, where + "'s kept cells").genus;
+  }
   return part;
 }
 
@@ -262,10 +271,12 @@ glm::dvec3 evaluate(const PartMap& map, const KitbashPlacement& m, const glm::iv
   return sum / total;
 }
 
-// The similarity that takes `from` onto `to` in the least-squares sense (Umeyama 1991), or none
-// where the points do not span a plane.
+// The similarity that takes `from` onto `to` in the least-squares sense (Umeyama 1991), its
+// rotation pulled toward `prior` (the placement's) by `priorWeight` times the seam's own weight:
+// with ||R - R0||^2 = const - 2 tr(R^T R0) the pull adds a multiple of R0 to the cross-covariance,
+// so the fit stays one SVD. None where the points do not span a plane.
 std::optional<Similarity> fitSimilarity(const std::vector<glm::dvec3>& from, const std::vector<glm::dvec3>& to,
-                                        double minSpread) {
+                                        const glm::dmat3& prior, double priorWeight, double minSpread) {
   if (from.size() < 3) return std::nullopt;
   Eigen::Vector3d mf = Eigen::Vector3d::Zero(), mt = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < from.size(); ++i) {
@@ -283,14 +294,20 @@ std::optional<Similarity> fitSimilarity(const std::vector<glm::dvec3>& from, con
     spread += a * a.transpose();
     varFrom += a.squaredNorm();
   }
+  double varTo = 0.0;
+  for (std::size_t i = 0; i < to.size(); ++i) varTo += (Eigen::Vector3d(to[i].x, to[i].y, to[i].z) - mt).squaredNorm();
+  Eigen::Matrix3d r0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r0(i, j) = prior[j][i];
+  const Eigen::Matrix3d pulled = cov + priorWeight * std::sqrt(varFrom * varTo) * r0;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> spreads(spread);
   const Eigen::Vector3d s = spreads.eigenvalues();  // ascending
   if (s(2) <= 0.0 || std::sqrt(s(1) / s(2)) < minSpread) return std::nullopt;
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(cov, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(pulled, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d sign = Eigen::Matrix3d::Identity();
   if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) sign(2, 2) = -1.0;
   const Eigen::Matrix3d r = svd.matrixU() * sign * svd.matrixV().transpose();
-  const double scale = (svd.singularValues().asDiagonal() * sign).trace() / varFrom;
+  const double scale = (r.transpose() * cov).trace() / varFrom;
   const Eigen::Vector3d t = mt - scale * r * mf;
   Similarity out;
   out.scale = scale;
@@ -617,7 +634,9 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
     }
     CUBIST_ASSERT(nextPart.has_value(), "P' is one piece, so every part meets one placed before it");
     KitbashPartResult& part = result.parts[*nextPart];
-    if (const std::optional<Similarity> fit = fitSimilarity(from, to, options.minSeamSpread)) part.aligned = *fit;
+    if (const std::optional<Similarity> fit =
+            fitSimilarity(from, to, part.placed.rotation, options.placementWeight, options.minSeamSpread))
+      part.aligned = *fit;
     else
       warnings.warn(where + parts[*nextPart].label + ": its seam (" + std::to_string(from.size()) +
                     " vertices) does not span a plane; its placement is kept without the least-squares alignment");
@@ -644,34 +663,58 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
   for (KitbashPartResult& p : result.parts)
     p.seamResidual = p.seamVertices ? std::sqrt(p.seamResidual / double(p.seamVertices)) : 0.0;
 
-  // The crease: a fading umbrella smoothing around the seam, over the grid's own edges.
-  {
-    std::vector<std::vector<uint32_t>> around(n);
-    for (const auto& q : grid.domain.quads)
-      for (int e = 0; e < 4; ++e) {
-        const uint32_t a = q[std::size_t(e)], b = q[std::size_t((e + 1) % 4)];
-        around[a].push_back(b);
-      }
-    std::vector<int> ring(n, -1);
-    std::vector<uint32_t> front;
-    for (uint32_t v = 0; v < n; ++v)
-      if (result.seamVertex[v]) {
-        ring[v] = 0;
-        front.push_back(v);
-      }
-    std::vector<uint32_t> band = front;
-    for (int k = 1; k <= options.smoothingRings; ++k) {
-      std::vector<uint32_t> next;
-      for (uint32_t v : front)
-        for (uint32_t w : around[v])
-          if (ring[w] < 0) {
-            ring[w] = k;
-            next.push_back(w);
-          }
-      band.insert(band.end(), next.begin(), next.end());
-      front = std::move(next);
+  // Rings around the seam, over the grid's own edges.
+  std::vector<std::vector<uint32_t>> around(n);
+  for (const auto& q : grid.domain.quads)
+    for (int e = 0; e < 4; ++e) around[q[std::size_t(e)]].push_back(q[std::size_t((e + 1) % 4)]);
+  const int blendRings = options.blendRings > 0 ? options.blendRings : r;
+  const int farthest = std::max(blendRings, options.smoothingRings);
+  std::vector<int> ring(n, -1);
+  std::vector<std::vector<uint32_t>> inRing(std::size_t(farthest) + 1);
+  for (uint32_t v = 0; v < n; ++v)
+    if (result.seamVertex[v]) {
+      ring[v] = 0;
+      inRing[0].push_back(v);
     }
-    std::sort(band.begin(), band.end());
+  for (int k = 1; k <= farthest; ++k)
+    for (uint32_t v : inRing[std::size_t(k - 1)])
+      for (uint32_t w : around[v])
+        if (ring[w] < 0) {
+          ring[w] = k;
+          inRing[std::size_t(k)].push_back(w);
+        }
+  for (auto& vertices : inRing) std::sort(vertices.begin(), vertices.end());
+
+  // The seam's move to the midpoints spread into each side: a harmonic displacement, the seam's
+  // own on the seam and none past blendRings, so that a part whose cut loop is smaller than the
+  // other's widens over those rings instead of in its first row of quads.
+  {
+    std::vector<uint32_t> band;
+    for (int k = 1; k <= blendRings; ++k) band.insert(band.end(), inRing[std::size_t(k)].begin(), inRing[std::size_t(k)].end());
+    std::unordered_map<uint32_t, uint32_t> slot;
+    for (uint32_t i = 0; i < band.size(); ++i) slot.emplace(band[i], i);
+    const auto seamMove = [&](uint32_t v, uint32_t p) { return result.mesh.positions[v] - alignedAt(v, p); };
+    std::vector<glm::dvec3> d(band.size(), glm::dvec3(0.0)), next(band.size());
+    for (int step = 0; step < options.blendSteps; ++step) {
+      for (std::size_t i = 0; i < band.size(); ++i) {
+        const uint32_t v = band[i], p = result.vertexPart[v];
+        glm::dvec3 sum(0.0);
+        for (uint32_t w : around[v]) {
+          if (ring[w] == 0) sum += seamMove(w, p);
+          else if (const auto it = slot.find(w); it != slot.end()) sum += d[it->second];
+        }
+        next[i] = sum / double(around[v].size());
+      }
+      std::swap(d, next);
+    }
+    for (std::size_t i = 0; i < band.size(); ++i) result.mesh.positions[band[i]] += d[i];
+  }
+
+  // The crease: a fading umbrella smoothing of the rings nearest the seam.
+  {
+    std::vector<uint32_t> band;
+    for (int k = 0; k <= options.smoothingRings; ++k)
+      band.insert(band.end(), inRing[std::size_t(k)].begin(), inRing[std::size_t(k)].end());
     std::vector<glm::dvec3> moved(band.size());
     for (int step = 0; step < options.smoothingSteps; ++step) {
       for (std::size_t i = 0; i < band.size(); ++i) {
@@ -687,7 +730,40 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
   }
   result.mesh.triangles = triangulate(QuadMesh{{}, grid.domain.quads}).triangles;
 
-  // Strokes: each part's own that lie on the squares it keeps, moved with it, and the seams.
+  // Strokes: each part's own that lie on the squares it keeps, placed on P' and carried to M'
+  // through the correspondence M' is made of (a stroke's mesh side is then where the part's
+  // map, which its strokes pinned, put its polycube side: so two strokes cross on M' where they
+  // cross on P', even beside a seam that moved); and the seams.
+  std::unordered_map<uint64_t, uint32_t> gridVertexOfKey;
+  for (uint32_t v = 0; v < n; ++v) gridVertexOfKey.emplace(packKey(fineKey(result.polycube, r, grid.domain.positions[v])), v);
+  const auto meshPointAt = [&](glm::dvec3 q) -> std::optional<glm::dvec3> {  // q: P's lattice coordinates
+    q *= double(r);
+    int onPlane = 0;  // the axis the point is nearest a grid plane along: its square's normal
+    for (int axis = 1; axis < 3; ++axis)
+      if (std::abs(q[axis] - std::round(q[axis])) < std::abs(q[onPlane] - std::round(q[onPlane]))) onPlane = axis;
+    q[onPlane] = std::round(q[onPlane]);
+    for (int axis = 0; axis < 3; ++axis)  // on a grid line to rounding: on it, not a hair to one side
+      if (std::abs(q[axis] - std::round(q[axis])) < 1e-9) q[axis] = std::round(q[axis]);
+    const glm::ivec3 lo(int(std::floor(q.x)), int(std::floor(q.y)), int(std::floor(q.z)));
+    glm::dvec3 sum(0.0);
+    double total = 0.0;
+    for (int corner = 0; corner < 8; ++corner) {
+      double w = 1.0;
+      glm::ivec3 at = lo;
+      for (int axis = 0; axis < 3; ++axis) {
+        const double t = q[axis] - double(lo[axis]);
+        const bool up = (corner >> axis) & 1;
+        w *= up ? t : 1.0 - t;
+        at[axis] += up;
+      }
+      if (w <= 0.0) continue;
+      const auto it = gridVertexOfKey.find(packKey(at));
+      if (it == gridVertexOfKey.end()) return std::nullopt;
+      sum += w * result.mesh.positions[it->second];
+      total += w;
+    }
+    return sum / total;
+  };
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const KitbashPlacement& m = parts[p].spec->placement;
     for (const StrokeSpec& stroke : maps[p].strokes.strokes) {
@@ -695,21 +771,24 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
       const bool kept = std::all_of(stroke.polycubePoints.begin(), stroke.polycubePoints.end(), [&](const glm::dvec3& x) {
         return onKeptSquare(parts[p].polycube, keptSquares[p], x);
       });
-      ++(kept ? result.parts[p].strokesKept : result.parts[p].strokesDropped);
-      if (!kept) continue;
       StrokeSpec moved;
       moved.name = parts[p].spec->name + "/" + stroke.name;
       moved.closed = stroke.closed;
-      for (const glm::dvec3& x : stroke.meshPoints) moved.meshPoints.push_back(result.parts[p].aligned(x));
-      for (const glm::dvec3& x : stroke.polycubePoints) {
-        glm::dvec3 q = toLattice(parts[p].polycube, x);
+      bool onMesh = kept;
+      for (std::size_t i = 0; i < stroke.polycubePoints.size() && onMesh; ++i) {
+        glm::dvec3 q = toLattice(parts[p].polycube, stroke.polycubePoints[i]);
         glm::dmat3 rot(0.0);
         for (int row = 0; row < 3; ++row)
           for (int col = 0; col < 3; ++col) rot[col][row] = double(m.rotation[std::size_t(row)][col]);
         q = double(m.scale) * (rot * q) + glm::dvec3(m.translation);
+        const std::optional<glm::dvec3> onM = meshPointAt(q);
+        onMesh = onM.has_value();
+        if (!onMesh) break;
         moved.polycubePoints.push_back(fromLattice(result.polycube, q));
+        moved.meshPoints.push_back(*onM);
       }
-      result.strokes.strokes.push_back(std::move(moved));
+      ++(onMesh ? result.parts[p].strokesKept : result.parts[p].strokesDropped);
+      if (onMesh) result.strokes.strokes.push_back(std::move(moved));
     }
   }
   for (const auto& [chain, closed] : seamChains(grid.domain, quadPart)) {

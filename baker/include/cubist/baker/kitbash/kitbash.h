@@ -27,6 +27,11 @@
 namespace cubist {
 
 struct KitbashOptions {
+  // The seam's move to the midpoints is spread over this many rings of M' on each side (0: one
+  // square, 2^meshLevels rings), as a harmonic displacement solved by this many Jacobi steps
+  // (enough for a band of a square's width at the default levels).
+  int blendRings = 0;
+  int blendSteps = 200;
   // The crease smoothing: vertices within this many rings of M' (of 2^meshLevels a square) of the
   // seam move, by a weight falling linearly from 1 on the seam to 0 past the last ring. Four rings
   // is half a square at the default mesh levels: far enough to take the kink out of the two
@@ -37,6 +42,10 @@ struct KitbashOptions {
   // The similarity alignment needs the seam to span a plane: below this ratio of its second to
   // its first principal spread the user's placement is kept as it is.
   double minSeamSpread = 0.05;
+  // The alignment's rotation is pulled toward the placement's by this many times the seam's own
+  // weight: the two sides of a seam are different curves (an ear's base and the head it goes on),
+  // and fitted alone their shapes can turn a part far from where the artist put it.
+  double placementWeight = 1.0;
 };
 
 // x -> scale * rotation * x + translation: a part's mesh into M's space.
