@@ -36,8 +36,8 @@ struct KitbashOptions {
   // seam move, by a weight falling linearly from 1 on the seam to 0 past the last ring. Four rings
   // is half a square at the default mesh levels: far enough to take the kink out of the two
   // surfaces' slopes, near enough to leave the parts' features alone.
-  int smoothingRings = 4;
-  int smoothingSteps = 30;       // umbrella steps, each moving a vertex by step * weight toward its neighbours' mean
+  int smoothingRings = 8;
+  int smoothingSteps = 60;       // umbrella steps, each moving a vertex by step * weight toward its neighbours' mean
   double smoothingStep = 0.5;
   // The similarity alignment needs the seam to span a plane: below this ratio of its second to
   // its first principal spread the user's placement is kept as it is.
