@@ -40,19 +40,18 @@ std::vector<std::string> filesIn(const fs::path& dir) {
   return names;
 }
 
-// The example at levels 4 (the demo bakes it at the default 5): about 40 s on two loaded cores.
+// The example as the CubistKitbashAsset fixture bakes it (levels 4; the demo bakes it at the
+// default 5): test-output/kitbash.cubist with kitbash.obj, .polycube.json and .strokes.json.
 TEST(KitbashBake, TheContentExampleBakesAndRebakesTheSame) {
-  const fs::path dir = freshDir("example");
-  const auto run = runProcess({CUBIST_BAKE_EXE, "--kitbash", (kContent / "spot-bunny-ears.kitbash.json").string(), "-o",
-                               (dir / "kit.cubist").string(), "--report", (dir / "report.json").string(), "--levels", "4"});
-  ASSERT_EQ(run.exitCode, 0) << run.output;
-  EXPECT_EQ(filesIn(dir), (std::vector<std::string>{"kit.cubist", "kit.obj", "kit.polycube.json", "kit.strokes.json",
-                                                     "report.json"}));
-  const nlohmann::json report = nlohmann::json::parse(bytes(dir / "report.json"));
+  const fs::path out = fs::path(CUBIST_TEST_OUTPUT_DIR);
+  ASSERT_TRUE(fs::exists(out / "kitbash.cubist")) << "the CubistKitbashAsset fixture makes it";
+  for (const char* written : {"kitbash.obj", "kitbash.polycube.json", "kitbash.strokes.json", "kitbash.report.json"})
+    EXPECT_TRUE(fs::exists(out / written)) << written;
+  const nlohmann::json report = nlohmann::json::parse(bytes(out / "kitbash.report.json"));
   const nlohmann::json& kit = report["kitbash"];
 
   // M' is closed, manifold, one piece (loadMesh refuses anything else) and of P's genus.
-  const cubist::LoadedMesh mesh = cubist::loadMesh(dir / "kit.obj");
+  const cubist::LoadedMesh mesh = cubist::loadMesh(out / "kitbash.obj");
   EXPECT_EQ(mesh.report.genus, 0);
   EXPECT_EQ(kit["genus"], 0);
   EXPECT_EQ(report["mesh"]["genus"], 0);
@@ -77,11 +76,13 @@ TEST(KitbashBake, TheContentExampleBakesAndRebakesTheSame) {
             kit["seam_crease_degrees"]["within_8_rings"].get<double>());
 
   // The written files are an ordinary bake input, which gives the same asset byte for byte.
-  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (dir / "kit.obj").string(), "--polycube",
-                                 (dir / "kit.polycube.json").string(), "--strokes", (dir / "kit.strokes.json").string(),
-                                 "-o", (dir / "again.cubist").string(), "--levels", "4"});
+  const fs::path dir = freshDir("rebake");
+  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (out / "kitbash.obj").string(), "--polycube",
+                                 (out / "kitbash.polycube.json").string(), "--strokes",
+                                 (out / "kitbash.strokes.json").string(), "-o", (dir / "again.cubist").string(),
+                                 "--levels", "4"});
   ASSERT_EQ(again.exitCode, 0) << again.output;
-  EXPECT_TRUE(bytes(dir / "kit.cubist") == bytes(dir / "again.cubist"));
+  EXPECT_TRUE(bytes(out / "kitbash.cubist") == bytes(dir / "again.cubist"));
 }
 
 // A recipe beside its test folder that points at the content by absolute paths.

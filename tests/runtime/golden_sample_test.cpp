@@ -55,6 +55,13 @@ TEST(MorphGolden, PaintedWeightsAtFullWeight) {
   checkGolden({"morph-painted", painted, {"--morph", "bunny-wide=1"}, {}});
 }
 
+// The kit-bashed example (the CubistKitbashAsset fixture): spot with bunny-small's ears.
+TEST(KitbashGolden, SpotWithBunnyEars) {
+  const std::filesystem::path asset = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/kitbash.cubist";
+  ASSERT_TRUE(std::filesystem::exists(asset)) << asset << " is missing: the CubistKitbashAsset fixture makes it";
+  checkGolden({"kitbash-acc-shaded", asset, {"--azimuth", "150", "--elevation", "20"}, {}});
+}
+
 // Meshes with handles (the same fixture): the generated torus and double torus and the
 // sample 3holes, each baked from control points alone.
 class GenusGolden : public ::testing::TestWithParam<const char*> {};
