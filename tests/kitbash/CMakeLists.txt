@@ -1,6 +1,7 @@
 # Kit-bashing (docs/design/kitbash.md): the recipe's checks in the library (no maps are made
 # before a recipe is refused, so these are fast), and the content example baked by cubist-bake.
 cubist_add_gtest(kitbash_recipe_test SOURCES kitbash_recipe_test.cpp LIBS cubist_baker)
+cubist_add_gtest(kitbash_assembly_test SOURCES kitbash_assembly_test.cpp LIBS cubist_baker)
 
 cubist_add_gtest(kitbash_bake_test
   SOURCES kitbash_bake_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp

@@ -596,7 +596,7 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
     result.parts[p].placed = placementSimilarity(parts[p].polycube, result.polycube, parts[p].spec->placement);
     result.parts[p].aligned = result.parts[p].placed;
     result.parts[p].keptCells = parts[p].keptOrder.size();
-    result.parts[p].squares = keptSquares[p].size();
+    result.parts[p].squares = std::size_t(std::count(squarePart.begin(), squarePart.end(), uint32_t(p)));
   }
   aligned[0] = true;
   const auto alignedAt = [&](uint32_t v, uint32_t p) {

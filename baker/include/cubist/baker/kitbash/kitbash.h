@@ -61,7 +61,8 @@ struct KitbashPartResult {
   MapMetrics map;                 // the part's own polycube map, as its own bake makes it
   Similarity placed, aligned;     // the placement's similarity, and the one after the alignment
   double seamResidual = 0.0;      // RMS distance of its seam points to the others' after the alignment
-  std::size_t keptCells = 0, squares = 0, seamVertices = 0, strokesKept = 0, strokesDropped = 0;
+  std::size_t keptCells = 0, squares = 0, seamVertices = 0, strokesKept = 0, strokesDropped = 0;  // squares: of P'
+
 };
 
 struct KitbashResult {
