@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <numeric>
 #include <limits>
 #include <optional>
 #include <set>
@@ -181,7 +180,7 @@ Placed placeCells(const KitbashRecipe& recipe, const std::vector<PartCells>& par
           if (nonZero < 2) continue;
           const auto other = placed.owner.find(c + d);
           if (other == placed.owner.end() || other->second.first == part) continue;
-          std::vector<glm::ivec3> block, stack{glm::ivec3(0)};
+          std::vector<glm::ivec3> stack{glm::ivec3(0)};
           std::vector<glm::ivec3> seen{glm::ivec3(0)};
           bool joined = false;
           while (!stack.empty() && !joined) {
@@ -766,6 +765,9 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
   };
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const KitbashPlacement& m = parts[p].spec->placement;
+    glm::dmat3 rot(0.0);
+    for (int row = 0; row < 3; ++row)
+      for (int col = 0; col < 3; ++col) rot[col][row] = double(m.rotation[std::size_t(row)][col]);
     for (const StrokeSpec& stroke : maps[p].strokes.strokes) {
       if (stroke.generated) continue;
       const bool kept = std::all_of(stroke.polycubePoints.begin(), stroke.polycubePoints.end(), [&](const glm::dvec3& x) {
@@ -776,11 +778,8 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
       moved.closed = stroke.closed;
       bool onMesh = kept;
       for (std::size_t i = 0; i < stroke.polycubePoints.size() && onMesh; ++i) {
-        glm::dvec3 q = toLattice(parts[p].polycube, stroke.polycubePoints[i]);
-        glm::dmat3 rot(0.0);
-        for (int row = 0; row < 3; ++row)
-          for (int col = 0; col < 3; ++col) rot[col][row] = double(m.rotation[std::size_t(row)][col]);
-        q = double(m.scale) * (rot * q) + glm::dvec3(m.translation);
+        const glm::dvec3 q =
+            double(m.scale) * (rot * toLattice(parts[p].polycube, stroke.polycubePoints[i])) + glm::dvec3(m.translation);
         const std::optional<glm::dvec3> onM = meshPointAt(q);
         onMesh = onM.has_value();
         if (!onMesh) break;
