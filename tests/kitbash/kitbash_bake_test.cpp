@@ -127,3 +127,19 @@ TEST(KitbashBake, KitbashTakesNoMeshOfItsOwn) {
 }
 
 }  // namespace
+
+namespace {
+
+// The kit-bash never overwrites the mesh, polycube or strokes it would write: they may hold edits.
+TEST(KitbashBake, ItsWrittenInputsAreNeverOverwritten) {
+  const fs::path dir = freshDir("existing");
+  std::ofstream(dir / "kit.strokes.json") << "edited";
+  const auto run = runProcess({CUBIST_BAKE_EXE, "--kitbash", (kContent / "spot-bunny-ears.kitbash.json").string(), "-o",
+                               (dir / "kit.cubist").string()});
+  EXPECT_EQ(run.exitCode, 1) << run.output;
+  EXPECT_NE(run.output.find("kit.strokes.json exists"), std::string::npos) << run.output;
+  EXPECT_EQ(filesIn(dir), std::vector<std::string>{"kit.strokes.json"});
+  EXPECT_EQ(bytes(dir / "kit.strokes.json"), "edited");
+}
+
+}  // namespace
