@@ -33,9 +33,9 @@ struct KitbashOptions {
   int blendRings = 0;
   int blendSteps = 200;
   // The crease smoothing: vertices within this many rings of M' (of 2^meshLevels a square) of the
-  // seam move, by a weight falling linearly from 1 on the seam to 0 past the last ring. Four rings
-  // is half a square at the default mesh levels: far enough to take the kink out of the two
-  // surfaces' slopes, near enough to leave the parts' features alone.
+  // seam move, by a weight falling linearly from 1 on the seam to 0 past the last ring. Eight rings
+  // is a square at the default mesh levels: on the content example, 4 rings and 30 steps left the
+  // seam folded (161 degrees across it), 8 rings and 60 steps 76 degrees (docs/design/kitbash.md).
   int smoothingRings = 8;
   int smoothingSteps = 60;       // umbrella steps, each moving a vertex by step * weight toward its neighbours' mean
   double smoothingStep = 0.5;
