@@ -176,6 +176,45 @@ TEST_F(AutomaticBake, ThreeHolesIsFlipFree) {
   EXPECT_LT(r["polycube_map"]["hausdorff"].get<double>(), 0.006);  // measured 0.0028
 }
 
+// Generated slabs of genus 1 to 8 (holes in a row, a 2 x 2 grid, rings of 5 to 8), their
+// corners rounded off: zero-input bakes, where the control points go to the x ends and so
+// tunnels sit side by side across the field from genus 4 on. They are flip-free, and a
+// failure never asks the user to move control points they never gave.
+class GeneratedGenus : public AutomaticBake, public ::testing::WithParamInterface<int> {};
+
+TEST_P(GeneratedGenus, ZeroInputBakeIsFlipFree) {
+  const int genus = GetParam();
+  int width = 0, height = 0;
+  const std::vector<glm::ivec2> holes = cubist::test::holesOfGenus(genus, width, height);
+  const cubist::Polycube slab =
+      cubist::parsePolycube(cubist::test::slabWithHoleCellsJson(width, height, 1, 0.5, holes), "slab");
+  cubist::test::writeOff((dir_ / "slab.off").string(), cubist::test::roundedPolycubeMesh(slab, 3, 20));
+  std::vector<std::string> args = {CUBIST_BAKE_EXE, "--mesh", (dir_ / "slab.off").string(), "--base-faces", "200",
+                                   "--levels", "4", "-o", (dir_ / "out.cubist").string(), "--report",
+                                   (dir_ / "report.json").string()};
+  const auto result = runProcess(args);
+  ASSERT_EQ(result.exitCode, 0) << result.output;
+  EXPECT_EQ(result.output.find("move the control points"), std::string::npos) << result.output;
+  std::ifstream in(dir_ / "report.json");
+  const auto r = nlohmann::json::parse(in);
+  const auto& map = r["polycube_map"];
+  std::printf("generated genus %d: %d squares, angle %.4f area %.4f flipped %d hausdorff %.5f\n", genus,
+              r["polycube"]["squares"].get<int>(), map["angle_distortion"].get<double>(),
+              map["area_distortion"].get<double>(), map["flipped_elements"].get<int>(), map["hausdorff"].get<double>());
+  EXPECT_EQ(r["mesh"]["genus"], genus);
+  EXPECT_EQ(r["polycube"]["genus"], genus);
+  EXPECT_EQ(r["strokes"]["tunnel_loops"].size(), std::size_t(genus));
+  EXPECT_EQ(map["flipped_elements"], 0);
+  // The zero-input aim (docs/design/automatic-polycube.md): a one-cell-thick slab with eight
+  // holes at 200 squares is near it on angle (measured up to 1.103), well within on area.
+  EXPECT_LT(map["angle_distortion"].get<double>(), 1.15);
+  EXPECT_LT(map["area_distortion"].get<double>(), 1.25);
+  EXPECT_LT(map["hausdorff"].get<double>(), 0.006);
+}
+
+INSTANTIATE_TEST_SUITE_P(Slabs, GeneratedGenus, ::testing::Range(1, 9),
+                         [](const ::testing::TestParamInfo<int>& shape) { return "Genus" + std::to_string(shape.param); });
+
 TEST_F(AutomaticBake, SpotIsFlipFree) {
   const auto r = bake(kMeshes / "spot.obj");
   expectAutomaticAndFlipFree(r, 0);

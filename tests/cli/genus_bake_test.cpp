@@ -96,6 +96,25 @@ TEST_F(GenusBake, WritesTheDoubleTorusAsset) {
   expectGoodMap(r, 2, 1.05, 1.03, 0.003);
 }
 
+// Tunnels side by side across the field between the given control points (at the x ends):
+// a 2 x 2 grid of holes and a ring of 8, each on its own polycube (the slab the mesh was
+// rounded from, two base quads a side as for the double torus).
+TEST_F(GenusBake, TunnelsSideBySideInAGridMatchByPlace) {
+  int size = 0;
+  const std::string slab = cubist::test::slabWithHoleCellsJson(5, 5, 1, 0.5, cubist::test::gridOfHoles(size), 2);
+  const auto mesh = cubist::test::roundedPolycubeMesh(cubist::parsePolycube(slab, "slab"), 3, 20);
+  const auto r = bake(mesh, slab, {0, 1.25, 0.25}, {2.5, 1.25, 0.25}, dir_ / "grid.cubist");
+  expectGoodMap(r, 4, 1.05, 1.03, 0.003);
+}
+
+TEST_F(GenusBake, ARingOfEightTunnelsMatchesByPlace) {
+  int size = 0;
+  const std::string slab = cubist::test::slabWithHoleCellsJson(9, 9, 1, 0.5, cubist::test::ringOfHoles(8, size), 2);
+  const auto mesh = cubist::test::roundedPolycubeMesh(cubist::parsePolycube(slab, "slab"), 3, 20);
+  const auto r = bake(mesh, slab, {0, 2.25, 0.25}, {4.5, 2.25, 0.25}, dir_ / "ring.cubist");
+  expectGoodMap(r, 8, 1.05, 1.03, 0.003);
+}
+
 TEST_F(GenusBake, WithoutControlPointsIsRefused) {
   const fs::path strokes = write("strokes.json", R"({"format": "cubist-strokes", "version": 1, "strokes": []})");
   const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kContent / "meshes" / "3holes.off").string(),

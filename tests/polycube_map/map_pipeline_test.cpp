@@ -172,7 +172,7 @@ Inputs loadThreeHoles() {
   in.surface = cubist::buildPolycubeSurface(in.polycube, "3holes.polycube.json");
   cubist::StrokeFile file = cubist::readStrokes(kContent / "3holes.strokes.json");
   const cubist::TriangleMesh polycubeTriangles = cubist::triangulate(in.surface.mesh);
-  const auto loops = cubist::addTunnelStrokes(file, in.mesh.mesh, polycubeTriangles, 3, 7, "3holes.strokes.json");
+  const auto loops = cubist::addTunnelStrokes(file, in.mesh.mesh, polycubeTriangles, 3, "3holes.strokes.json");
   EXPECT_EQ(loops.size(), 3u);
   in.strokes = cubist::snapStrokes(file, in.mesh.mesh, polycubeTriangles);
   return in;

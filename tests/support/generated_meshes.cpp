@@ -69,6 +69,51 @@ std::string slabWithHolesJson(int holes, int depth, double cellSize, const glm::
   return out.str();
 }
 
+std::string slabWithHoleCellsJson(int width, int height, int depth, double cellSize, const std::vector<glm::ivec2>& holes,
+                                  int baseSplit) {
+  std::ostringstream out;
+  out << "{\"format\": \"cubist-polycube\", \"version\": 1, \"base_split\": " << baseSplit
+      << ", \"cell_size\": " << cellSize << ", \"origin\": [0, 0, 0], \"cells\": [";
+  bool first = true;
+  for (int i = 0; i < width; ++i)
+    for (int j = 0; j < height; ++j) {
+      if (std::find(holes.begin(), holes.end(), glm::ivec2(i, j)) != holes.end()) continue;
+      for (int k = 0; k < depth; ++k) {
+        out << (first ? "" : ", ") << "[" << i << "," << j << "," << k << "]";
+        first = false;
+      }
+    }
+  out << "]}";
+  return out.str();
+}
+
+std::vector<glm::ivec2> gridOfHoles(int& size) {
+  size = 5;
+  return {{1, 1}, {3, 1}, {1, 3}, {3, 3}};
+}
+
+std::vector<glm::ivec2> ringOfHoles(int count, int& size) {
+  // Around the slab's centre, two cells apart; pairs at the same x are side by side.
+  const std::vector<glm::ivec2> six{{1, 2}, {3, 1}, {5, 2}, {5, 4}, {3, 5}, {1, 4}};
+  const std::vector<glm::ivec2> eight{{1, 3}, {3, 1}, {5, 1}, {7, 3}, {7, 5}, {5, 7}, {3, 7}, {1, 5}};
+  size = count <= 6 ? 7 : 9;
+  const std::vector<glm::ivec2>& ring = count <= 6 ? six : eight;
+  return {ring.begin(), ring.begin() + std::min<std::size_t>(std::size_t(count), ring.size())};
+}
+
+std::vector<glm::ivec2> holesOfGenus(int genus, int& width, int& height) {
+  if (genus <= 3) {
+    width = 2 * genus + 1;
+    height = 3;
+    std::vector<glm::ivec2> row;
+    for (int h = 0; h < genus; ++h) row.push_back({2 * h + 1, 1});
+    return row;
+  }
+  const std::vector<glm::ivec2> holes = genus == 4 ? gridOfHoles(width) : ringOfHoles(genus, width);
+  height = width;
+  return holes;
+}
+
 std::string controlPointsJson(const glm::dvec3& meshFirst, const glm::dvec3& polycubeFirst,
                               const glm::dvec3& meshSecond, const glm::dvec3& polycubeSecond) {
   std::ostringstream out;

@@ -35,8 +35,7 @@ AutoPolycube automaticPolycube(const BakeSettings& settings, const TriangleMesh&
       const PolycubeSurface surface = buildPolycubeSurface(built.polycube, "automatic polycube");
       const TriangleMesh triangles = triangulate(surface.mesh);
       const AutoStrokes strokes = automaticStrokes(mesh, triangles, genus, built.polycube.rotation, built.thinPartLoops);
-      const StrokeStage stage = loadStrokeStage(settings, {std::nullopt, &strokes.json}, mesh, triangles, genus,
-                                                built.polycube);
+      const StrokeStage stage = loadStrokeStage(settings, {std::nullopt, &strokes.json}, mesh, triangles, genus);
       return segmentForMap(stage.snapped(), surface, mapOptionsFor(settings, built.polycube)).inconsistency;
     } catch (const InputError& error) {
       return error.what();
@@ -265,7 +264,7 @@ BakeResult bakeOnce(const BakeSettings& settings, WarningSink& warnings) {
                                      result.polycube.mapPolycube.rotation, result.polycube.autoPolycube.thinPartLoops);
     result.automaticStrokesJson = autoStrokes.json;
     result.strokes = loadStrokeStage(settings, {settings.strokesPath, result.polycube.automatic ? &autoStrokes.json : nullptr},
-                                     result.mesh.loaded.mesh, polycubeTriangles, genus, result.polycube.mapPolycube);
+                                     result.mesh.loaded.mesh, polycubeTriangles, genus);
   }
   for (const MorphInput& input : settings.morphTargets) {
     StageScope scope(&timer, "load morph target");

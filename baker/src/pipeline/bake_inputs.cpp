@@ -17,16 +17,6 @@
 namespace cubist {
 namespace {
 
-int cubesAlongLongestAxis(const Polycube& polycube) {
-  glm::ivec3 lo = polycube.cells.front(), hi = lo;
-  for (const glm::ivec3& c : polycube.cells) {
-    lo = glm::min(lo, c);
-    hi = glm::max(hi, c);
-  }
-  const glm::ivec3 extent = hi - lo + 1;
-  return std::max({extent.x, extent.y, extent.z});
-}
-
 // The painted weights must lie on the target's surface: a target vertex farther than this
 // from them (relative to the mesh's diagonal) means another mesh was painted.
 constexpr double kMaxWeightsDistance = 0.01;
@@ -73,7 +63,7 @@ MeshStage loadMeshStage(const BakeSettings& settings, const std::filesystem::pat
 }
 
 StrokeStage loadStrokeStage(const BakeSettings& settings, const StrokeSource& source, const TriangleMesh& mesh,
-                            const TriangleMesh& polycubeTriangles, int genus, const Polycube& polycube) {
+                            const TriangleMesh& polycubeTriangles, int genus) {
   StrokeStage stage;
   stage.path = source.generated ? std::nullopt : source.path;
   stage.source = source.generated ? StrokeStage::Source::Automatic
@@ -86,8 +76,8 @@ StrokeStage loadStrokeStage(const BakeSettings& settings, const StrokeSource& so
   stage.sketched = stage.file.strokes.size();
   TunnelStrokeOptions tunnelOptions;
   tunnelOptions.snapToleranceFraction = settings.snapToleranceFraction;
-  stage.tunnels = addTunnelStrokes(stage.file, mesh, polycubeTriangles, genus, cubesAlongLongestAxis(polycube),
-                                   stage.name, tunnelOptions);
+  tunnelOptions.loops.controlPointsGiven = source.generated == nullptr;
+  stage.tunnels = addTunnelStrokes(stage.file, mesh, polycubeTriangles, genus, stage.name, tunnelOptions);
   stage.snappedStrokes = std::make_shared<const SnappedStrokes>(snapStrokes(
       stage.file, mesh, polycubeTriangles, {.snapToleranceFraction = settings.snapToleranceFraction}, stage.name));
   return stage;
@@ -107,7 +97,7 @@ MorphStage loadMorphStage(const BakeSettings& settings, const MorphInput& input,
   }
   checkGenus(settings, polycube.mapSurface, input.meshPath, morph.mesh.loaded.report.genus);
   morph.strokes = loadStrokeStage(settings, {input.strokesPath, nullptr}, mesh, polycubeTriangles,
-                                  morph.mesh.loaded.report.genus, polycube.mapPolycube);
+                                  morph.mesh.loaded.report.genus);
   morph.mapOptions = mapOptionsFor(settings, polycube.mapPolycube);
   return morph;
 }

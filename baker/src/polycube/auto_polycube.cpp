@@ -18,6 +18,7 @@
 #include "cubist/baker/polycube/glued_parts.h"
 #include "cubist/baker/polycube/voxel_simplify.h"
 #include "cubist/baker/polycube/voxels.h"
+#include "cubist/baker/strokes/tunnel_loops.h"
 
 namespace cubist {
 namespace {
@@ -523,6 +524,46 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
   return best;
 }
 
+std::array<StrokeControlPoint, 2> automaticControlPoints(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles,
+                                                         int genus, const glm::dmat3& rotation) {
+  CUBIST_ASSERT(genus > 0, "control points are for meshes with handles");
+  std::vector<glm::dvec3> local;
+  for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
+  const BoundingBox box = boundingBox(local);
+  const glm::dvec3 extent = box.max - box.min;
+  std::array<int, 3> axes{0, 1, 2};  // longest first, ties in x, y, z order
+  std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) { return extent[a] > extent[b]; });
+  const SurfaceQuery onPolycube(polycubeTriangles);
+  const auto atEnds = [&](int axis) {
+    uint32_t low = 0, high = 0;
+    for (uint32_t v = 1; v < mesh.positions.size(); ++v) {
+      if (local[v][axis] < local[low][axis]) low = v;
+      if (local[v][axis] > local[high][axis]) high = v;
+    }
+    std::array<StrokeControlPoint, 2> points;
+    for (int c = 0; c < 2; ++c) {
+      points[std::size_t(c)].mesh = mesh.positions[c == 0 ? low : high];
+      points[std::size_t(c)].polycube = onPolycube.closestPoint(points[std::size_t(c)].mesh)->point;
+    }
+    return points;
+  };
+  // The first axis whose field gives tunnel loops that match one to one by place; failing
+  // all, the longest axis's, whose error the bake then reports as its own.
+  TunnelStrokeOptions options;
+  options.loops.controlPointsGiven = false;
+  for (int axis : axes) {
+    const std::array<StrokeControlPoint, 2> points = atEnds(axis);
+    StrokeFile trial;
+    trial.controlPoints.assign(points.begin(), points.end());
+    try {
+      addTunnelStrokes(trial, mesh, polycubeTriangles, genus, "automatic strokes", options);
+      return points;
+    } catch (const InputError&) {
+    }
+  }
+  return atEnds(axes.front());
+}
+
 AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus,
                              const glm::dmat3& rotation, const std::vector<ThinPartLoop>& thinPartLoops) {
   const auto point = [](const glm::dvec3& q) {
@@ -532,23 +573,10 @@ AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polyc
   };
   std::string controls;
   if (genus > 0) {
-    std::vector<glm::dvec3> local;
-    for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
-    const BoundingBox box = boundingBox(local);
-    const glm::dvec3 extent = box.max - box.min;
-    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
-    uint32_t low = 0, high = 0;
-    for (uint32_t v = 1; v < mesh.positions.size(); ++v) {
-      if (local[v][axis] < local[low][axis]) low = v;
-      if (local[v][axis] > local[high][axis]) high = v;
-    }
-    const SurfaceQuery onPolycube(polycubeTriangles);
-    for (uint32_t v : {low, high}) {
-      const glm::dvec3 m = mesh.positions[v];
-      const glm::dvec3 p = onPolycube.closestPoint(m)->point;
-      controls += std::string(controls.empty() ? "\n    " : ",\n    ") + "{\"mesh\": " + point(m) +
-                  ", \"polycube\": " + point(p) + "}";
-    }
+    const std::array<StrokeControlPoint, 2> chosen = automaticControlPoints(mesh, polycubeTriangles, genus, rotation);
+    for (const StrokeControlPoint& c : chosen)
+      controls += std::string(controls.empty() ? "\n    " : ",\n    ") + "{\"mesh\": " + point(c.mesh) +
+                  ", \"polycube\": " + point(c.polycube) + "}";
   }
   std::string strokes;
   for (std::size_t k = 0; k < thinPartLoops.size(); ++k) {

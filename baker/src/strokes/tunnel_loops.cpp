@@ -3,7 +3,9 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <numbers>
 #include <numeric>
 
 #include <glm/geometric.hpp>
@@ -77,57 +79,69 @@ std::vector<glm::dvec3> loopStrokePoints(const LevelContour& loop, int count) {
   return out;
 }
 
-namespace {
-
-struct OrderTolerance {
-  double level, position;
-};
-
-// -1 / +1 when a comes before / after b, 0 when they tie on field value and on position.
-int compareTunnels(const LevelContour& a, const LevelContour& b, const OrderTolerance& tolerance) {
-  if (std::abs(a.level - b.level) > tolerance.level) return a.level < b.level ? -1 : 1;
-  for (int axis = 0; axis < 3; ++axis)
-    if (std::abs(a.centroid[axis] - b.centroid[axis]) > tolerance.position)
-      return a.centroid[axis] < b.centroid[axis] ? -1 : 1;
-  return 0;
+LoopAlignment LoopAlignment::between(const std::vector<glm::dvec3>& polycube, const std::vector<glm::dvec3>& mesh) {
+  const BoundingBox p = boundingBox(polycube), m = boundingBox(mesh);
+  LoopAlignment a;
+  a.polycubeMin = p.min;
+  a.meshMin = m.min;
+  for (int axis = 0; axis < 3; ++axis) {
+    const double extent = p.max[axis] - p.min[axis];
+    a.scale[axis] = extent > 0.0 ? (m.max[axis] - m.min[axis]) / extent : 1.0;
+  }
+  return a;
 }
 
-// The loops' indices in order; throws on a tie, naming the tunnels by their given index.
-std::vector<std::size_t> tunnelOrder(const std::vector<LevelContour>& loops, const OrderTolerance& tolerance,
-                                     const std::string& side) {
-  std::vector<std::size_t> order(loops.size());
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  for (std::size_t i = 0; i < loops.size(); ++i)
-    for (std::size_t j = i + 1; j < loops.size(); ++j)
-      if (compareTunnels(loops[i], loops[j], tolerance) == 0)
-        throw InputError("tunnels " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + " on the " + side +
-                         " are at the same field value and the same place, so their order is ambiguous; move "
-                         "one control point so that the field reaches one tunnel before the other");
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return compareTunnels(loops[a], loops[b], tolerance) < 0; });
-  return order;
+double loopDistance(const LevelContour& meshLoop, const LevelContour& polycubeLoop, const LoopAlignment& alignment) {
+  const double radii = std::abs(meshLoop.length - alignment.lengthScale() * polycubeLoop.length) / (2.0 * std::numbers::pi);
+  return glm::length(meshLoop.centroid - alignment.apply(polycubeLoop.centroid)) + radii;
+}
+
+namespace {
+
+std::string controlPointAdvice(bool given) {
+  return given ? "move the control points in strokes.json (for example to the two ends of the shape's longest axis)"
+               : "give two control points of your own: bake with --polycube-only, edit \"control_points\" in the "
+                 "strokes.json it writes, then bake with --polycube and --strokes";
+}
+
+// P's loops in a fixed order: by field value, exact ties by centroid.
+bool polycubeOrder(const LevelContour& a, const LevelContour& b) {
+  if (a.level != b.level) return a.level < b.level;
+  for (int axis = 0; axis < 3; ++axis)
+    if (a.centroid[axis] != b.centroid[axis]) return a.centroid[axis] < b.centroid[axis];
+  return false;
 }
 
 }  // namespace
 
-void checkTunnelOrder(const std::vector<LevelContour>& meshLoops, const std::vector<LevelContour>& polycubeLoops,
-                      int cubesAlongLongestAxis, double meshDiagonal, double polycubeDiagonal) {
+void checkTunnelMatch(const std::vector<LevelContour>& meshLoops, const std::vector<LevelContour>& polycubeLoops,
+                      const LoopAlignment& alignment, bool controlPointsGiven) {
   if (meshLoops.size() != polycubeLoops.size())
     throw InputError("the mesh shows " + std::to_string(meshLoops.size()) + " tunnels between the control points "
                      "but the polycube " + std::to_string(polycubeLoops.size()) +
                      "; give the polycube as many holes as the mesh has handles");
-  const double tie = 1.0 / double(std::max(1, cubesAlongLongestAxis));
-  const std::vector<std::size_t> onMesh = tunnelOrder(meshLoops, {tie, tie * meshDiagonal}, "mesh");
-  const std::vector<std::size_t> onPolycube = tunnelOrder(polycubeLoops, {tie, tie * polycubeDiagonal}, "polycube");
-  for (std::size_t r = 0; r < onMesh.size(); ++r)
-    if (onMesh[r] != onPolycube[r]) {
-      const std::size_t t = onPolycube[r];
-      const auto rankOnMesh = std::size_t(std::find(onMesh.begin(), onMesh.end(), t) - onMesh.begin());
-      throw InputError("tunnel " + std::to_string(t + 1) + " is tunnel " + std::to_string(r + 1) +
-                       " by field value on the polycube but tunnel " + std::to_string(rankOnMesh + 1) +
-                       " on the mesh; move the control points so that the field meets the tunnels in the "
-                       "same order on both (for example both at the ends of the shape's longest axis)");
+  const std::size_t n = meshLoops.size();
+  const auto position = [](const glm::dvec3& p) {
+    char text[96];
+    std::snprintf(text, sizeof text, "(%.3g, %.3g, %.3g)", p.x, p.y, p.z);
+    return std::string(text);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const double own = loopDistance(meshLoops[i], polycubeLoops[i], alignment);
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const bool meshNearerToOther = loopDistance(meshLoops[i], polycubeLoops[j], alignment) <= own;
+      const bool polycubeNearerToOther = loopDistance(meshLoops[j], polycubeLoops[i], alignment) <= own;
+      if (!meshNearerToOther && !polycubeNearerToOther) continue;
+      const std::size_t other = j;
+      throw InputError("tunnel " + std::to_string(i + 1) + " (the loop at " + position(meshLoops[i].centroid) +
+                       " on the mesh, " + position(polycubeLoops[i].centroid) + " on the polycube) is nearer to tunnel " +
+                       std::to_string(other + 1) + "'s loop on the " + (meshNearerToOther ? "polycube" : "mesh") +
+                       " than to its own, so the tunnels of the mesh and the polycube do not match one to one by "
+                       "place; make the polycube's holes lie where the mesh's are, or " +
+                       controlPointAdvice(controlPointsGiven));
     }
+  }
 }
 
 namespace {
@@ -138,10 +152,14 @@ LevelSetGraph graphShowingTunnels(const TriangleMesh& surface, const std::vector
     LevelSetGraph graph(surface, field, levels);
     if (graph.cycleCount() == genus) return graph;
     if (graph.cycleCount() > genus || levels * 2 > options.maxLevels)
-      throw InputError("the harmonic field between the control points shows " + std::to_string(graph.cycleCount()) +
-                       " tunnels on the " + side + " but its genus is " + std::to_string(genus) +
-                       "; move the control points so that every handle lies between them (for example to the "
-                       "two ends of the shape's longest axis)");
+      throw InputError("the harmonic field between the " +
+                       std::string(options.controlPointsGiven ? "control points" : "automatic control points") +
+                       " shows " + std::to_string(graph.cycleCount()) + " tunnels on the " + side +
+                       " but its genus is " + std::to_string(genus) + "; " +
+                       (options.controlPointsGiven
+                            ? std::string("move the control points so that every handle lies between them (for "
+                                          "example to the two ends of the shape's longest axis)")
+                            : controlPointAdvice(false) + ", with every handle between them"));
   }
 }
 
@@ -151,16 +169,22 @@ double minLength(const LevelSetGraph& graph, const std::vector<uint32_t>& chain)
   return best;
 }
 
+bool centroidBefore(const LevelContour& a, const LevelContour& b, double tolerance) {
+  for (int axis = 0; axis < 3; ++axis)
+    if (std::abs(a.centroid[axis] - b.centroid[axis]) > tolerance) return a.centroid[axis] < b.centroid[axis];
+  return false;
+}
+
 }  // namespace
 
 std::vector<TunnelLoopPair> findTunnelLoops(const TunnelLoopInput& mesh, const TunnelLoopInput& polycube, int genus,
-                                            int cubesAlongLongestAxis, const TunnelLoopOptions& options) {
+                                            const TunnelLoopOptions& options) {
   const std::vector<double> meshField = harmonicField(*mesh.surface, mesh.source, mesh.sink);
   const std::vector<double> polycubeField = harmonicField(*polycube.surface, polycube.source, polycube.sink);
   LevelSetGraph onMesh = graphShowingTunnels(*mesh.surface, meshField, genus, options, "mesh");
   LevelSetGraph onPolycube = graphShowingTunnels(*polycube.surface, polycubeField, genus, options, "polycube");
-  const double meshDiagonal = boundingBox(mesh.surface->positions).diagonal();
   const double polycubeDiagonal = boundingBox(polycube.surface->positions).diagonal();
+  const LoopAlignment alignment = LoopAlignment::between(polycube.surface->positions, mesh.surface->positions);
 
   std::vector<LevelContour> meshLoops, polycubeLoops;
   for (int t = 0; t < genus; ++t) {
@@ -170,39 +194,36 @@ std::vector<TunnelLoopPair> findTunnelLoops(const TunnelLoopInput& mesh, const T
     std::vector<std::pair<double, LevelContour>> scored;
     for (const auto& chain : chains) scored.push_back({minLength(onPolycube, chain), onPolycube.contour(chain[chain.size() / 2])});
     std::size_t best = 0;
-    const OrderTolerance centroidTie{std::numeric_limits<double>::infinity(), 1e-6 * polycubeDiagonal};
     for (std::size_t c = 1; c < chains.size(); ++c) {
       const double a = scored[c].first, b = scored[best].first;
       const bool shorter = a < b * (1.0 - 1e-3);
       const bool tied = !shorter && a <= b * (1.0 + 1e-3);
-      if (shorter || (tied && compareTunnels(scored[c].second, scored[best].second, centroidTie) < 0)) best = c;
+      if (shorter || (tied && centroidBefore(scored[c].second, scored[best].second, 1e-6 * polycubeDiagonal))) best = c;
     }
     onPolycube.cut(chains[best][chains[best].size() / 2]);
     polycubeLoops.push_back(scored[best].second);
 
-    // M: the chain nearest to P's loop in field value and position.
+    // M: the chain still on a cycle with a contour nearest to P's loop.
     const LevelContour& target = polycubeLoops.back();
     const std::vector<std::vector<uint32_t>> meshChains = onMesh.cuttableChains();
     CUBIST_ASSERT(!meshChains.empty(), "a graph with a cycle has a cuttable chain");
     std::size_t nearest = 0;
     double nearestCost = std::numeric_limits<double>::infinity();
     for (std::size_t c = 0; c < meshChains.size(); ++c)
-      for (uint32_t node : meshChains[c]) {
-        const LevelContour contour = onMesh.contour(node);
-        const double cost = std::abs(contour.level - target.level) +
-                            glm::length(contour.centroid - target.centroid) / meshDiagonal;
-        if (cost < nearestCost) {
+      for (uint32_t node : meshChains[c])
+        if (const double cost = loopDistance(onMesh.contour(node), target, alignment); cost < nearestCost) {
           nearestCost = cost;
           nearest = c;
         }
-      }
     const uint32_t cutNode = meshChains[nearest][meshChains[nearest].size() / 2];
     meshLoops.push_back(onMesh.contour(cutNode));
     onMesh.cut(cutNode);
   }
-  checkTunnelOrder(meshLoops, polycubeLoops, cubesAlongLongestAxis, meshDiagonal, polycubeDiagonal);
-  const double tie = 1.0 / double(std::max(1, cubesAlongLongestAxis));
-  const std::vector<std::size_t> order = tunnelOrder(polycubeLoops, {tie, tie * polycubeDiagonal}, "polycube");
+  checkTunnelMatch(meshLoops, polycubeLoops, alignment, options.controlPointsGiven);
+  std::vector<std::size_t> order(polycubeLoops.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return polycubeOrder(polycubeLoops[a], polycubeLoops[b]); });
   std::vector<TunnelLoopPair> pairs;
   for (std::size_t i : order) pairs.push_back({meshLoops[i], polycubeLoops[i]});
   return pairs;

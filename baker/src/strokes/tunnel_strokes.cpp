@@ -29,8 +29,7 @@ uint32_t nearestVertex(const TriangleMesh& surface, const glm::dvec3& p, double 
 
 std::vector<TunnelLoopPair> addTunnelStrokes(StrokeFile& file, const TriangleMesh& mesh,
                                              const TriangleMesh& polycubeTriangles, int genus,
-                                             int cubesAlongLongestAxis, const std::string& source,
-                                             const TunnelStrokeOptions& options) {
+                                             const std::string& source, const TunnelStrokeOptions& options) {
   if (genus <= 0) return {};
   if (file.controlPoints.size() != 2)
     throw InputError(source + ": the mesh has genus " + std::to_string(genus) +
@@ -52,7 +51,7 @@ std::vector<TunnelLoopPair> addTunnelStrokes(StrokeFile& file, const TriangleMes
     throw InputError(source + ": the two control points land on the same vertex of the " +
                      (onMesh.source == onMesh.sink ? "mesh" : "polycube") +
                      "; put them at opposite ends of the shape");
-  std::vector<TunnelLoopPair> loops = findTunnelLoops(onMesh, onPolycube, genus, cubesAlongLongestAxis, options.loops);
+  std::vector<TunnelLoopPair> loops = findTunnelLoops(onMesh, onPolycube, genus, options.loops);
   for (std::size_t t = 0; t < loops.size(); ++t) {
     StrokeSpec spec;
     spec.name = "tunnel-" + std::to_string(t + 1);

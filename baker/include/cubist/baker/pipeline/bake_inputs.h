@@ -24,7 +24,7 @@ struct StrokeSource {
   const std::string* generated = nullptr;
 };
 StrokeStage loadStrokeStage(const BakeSettings& settings, const StrokeSource& source, const TriangleMesh& mesh,
-                            const TriangleMesh& polycubeTriangles, int genus, const Polycube& polycube);
+                            const TriangleMesh& polycubeTriangles, int genus);
 
 // A morph target's mesh, strokes and painted weights, checked against the first mesh's polycube.
 MorphStage loadMorphStage(const BakeSettings& settings, const MorphInput& input, const PolycubeStage& polycube,

@@ -13,6 +13,7 @@
 // beside an empty slot, and a stroke around it (glued_parts.h). Then, by default, cells that M
 // crosses near their centre are simplified toward fewer corners (voxel_simplify.h), and
 // cubist-bake carries the map made on the voxelisation to the simplified polycube (map_carry.h).
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -88,10 +89,16 @@ glm::dmat3 principalAxes(const TriangleMesh& mesh);
 // polycube.json text that parses back to exactly `polycube`.
 std::string polycubeJson(const Polycube& polycube);
 
+// The two control points of a zero-input bake of a mesh with handles: the ends of M's
+// longest bounding-box axis (in the polycube's frame), else of the next axis, whose harmonic
+// field gives tunnel loops on M and P that match one to one by place (tunnel_loops.h), with
+// their nearest points on P; the longest axis's when none does.
+std::array<StrokeControlPoint, 2> automaticControlPoints(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles,
+                                                         int genus, const glm::dmat3& rotation = glm::dmat3(1.0));
+
 // Correspondences for a mesh with no strokes: the lattice vertices serve as samples, paired
-// along normals; for genus > 0 two control points at the ends of M's longest bounding-box axis
-// (in the polycube's frame, `rotation`) with their nearest points on P; and a closed stroke
-// around each separated thin part (with the lattice samples kept beside the strokes). Returned
+// along normals; for genus > 0 the two control points of automaticControlPoints; and a closed
+// stroke around each separated thin part (with the lattice samples kept beside the strokes). Returned
 // with its strokes.json text (which parses to it).
 struct AutoStrokes {
   StrokeFile file;

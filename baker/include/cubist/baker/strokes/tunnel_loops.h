@@ -13,15 +13,18 @@
 // Which contour: a cycle's branches are chains of contours between two saddles. On P the
 // chain with the shortest contour is cut first (ties broken by its centroid's x, then y,
 // then z), at the contour halfway along the chain, i.e. between the split and the merge
-// saddle. On M each P loop picks the chain nearest to it in field value and position, so the
-// loops are matched by construction; the order by mean field value is then checked to agree
-// on both surfaces (ties within 1/n of the range broken by centroids), and an ambiguous or
-// different order is an error.
+// saddle. On M each P loop picks, among the chains still on a cycle of M's graph, the one
+// with a contour nearest to it in position once P's bounding box is laid onto M's (centroid
+// and radius); so a loop is matched through the structure of both graphs and the loops'
+// places, never through the order of their field values, which is arbitrary for tunnels
+// side by side across the field (a 2 x 2 grid of holes, a ring of holes). The match is then
+// checked: every M loop must be nearer to its own P loop than to any other, and the other
+// way round (docs/design/tunnels.md).
 //
 // Limits: the contours are level sets, so they follow the geometry only as well as f does;
 // a loop is as long as the handle's cross-section where f crosses it (on a thick bar this is
-// the bar's girth, not the shortest loop around it). M and P must be in roughly the same
-// frame (as the lattice samples and the tie-break by centroid already assume).
+// the bar's girth, not the shortest loop around it). P may be moved and scaled against M (its
+// box is laid onto M's) but not turned, as the lattice samples already assume.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -57,7 +60,23 @@ struct TunnelLoopOptions {
   int initialLevels = 128;  // K, doubled until the graph shows every handle
   int maxLevels = 4096;
   int pointsPerLoop = 32;   // the loop is resampled to this many points by arc length
+  // Whether a user placed the control points (strokes.json) or a zero-input bake did: the
+  // errors tell a user to move their points, and never ask that of points nobody gave.
+  bool controlPointsGiven = true;
 };
+
+// P's bounding box laid onto M's, axis by axis: where P's loops are compared with M's.
+struct LoopAlignment {
+  glm::dvec3 polycubeMin{0.0}, meshMin{0.0}, scale{1.0};
+  static LoopAlignment between(const std::vector<glm::dvec3>& polycube, const std::vector<glm::dvec3>& mesh);
+  glm::dvec3 apply(const glm::dvec3& p) const { return meshMin + (p - polycubeMin) * scale; }
+  double lengthScale() const { return (scale.x + scale.y + scale.z) / 3.0; }
+};
+
+// How far apart two loops are once P is aligned to M: the distance between their centroids
+// plus the difference of their radii (length / 2 pi), so that a loop around one bar is far
+// from a loop around two bars with the same centroid.
+double loopDistance(const LevelContour& meshLoop, const LevelContour& polycubeLoop, const LoopAlignment& alignment);
 
 // The level-set graph of `field` on `mesh` with its contours; see the file comment.
 class LevelSetGraph {
@@ -101,18 +120,16 @@ struct TunnelLoopInput {
   uint32_t source = 0, sink = 0;  // control point vertices
 };
 
-// g matched loops on M and P, sorted by mean field value; throws InputError (naming the tunnel
-// and what to move) when either surface does not show g tunnels between the control points,
-// or when the order of two tunnels is ambiguous or differs between the surfaces.
-// `cubesAlongLongestAxis` is the n of the tie tolerance 1/n.
+// g matched loops on M and P, sorted by P's field value (exact ties by P's centroid); throws
+// InputError (naming the tunnel and what to do) when either surface does not show g tunnels
+// between the control points, or when the loops do not match one to one by position.
 std::vector<TunnelLoopPair> findTunnelLoops(const TunnelLoopInput& mesh, const TunnelLoopInput& polycube,
-                                            int genus, int cubesAlongLongestAxis,
-                                            const TunnelLoopOptions& options = {});
+                                            int genus, const TunnelLoopOptions& options = {});
 
-// The order check on its own: loops sorted as findTunnelLoops sorts them must pair up in the
-// given order on both surfaces. Throws InputError for different counts or an ambiguous order.
-void checkTunnelOrder(const std::vector<LevelContour>& meshLoops, const std::vector<LevelContour>& polycubeLoops,
-                      int cubesAlongLongestAxis, double meshDiagonal, double polycubeDiagonal);
+// The match check on its own: pair i must be mutually nearest (loopDistance) among all the
+// loops. Throws InputError for different counts or a loop nearer to another tunnel's.
+void checkTunnelMatch(const std::vector<LevelContour>& meshLoops, const std::vector<LevelContour>& polycubeLoops,
+                      const LoopAlignment& alignment, bool controlPointsGiven = true);
 
 // The loop resampled to `count` points by arc length, starting at the point farthest along a
 // fixed oblique direction (a corner of the polycube's loop, the matching bend of the mesh's).
@@ -130,7 +147,6 @@ struct TunnelStrokeOptions {
 };
 std::vector<TunnelLoopPair> addTunnelStrokes(StrokeFile& file, const TriangleMesh& mesh,
                                              const TriangleMesh& polycubeTriangles, int genus,
-                                             int cubesAlongLongestAxis, const std::string& source,
-                                             const TunnelStrokeOptions& options = {});
+                                             const std::string& source, const TunnelStrokeOptions& options = {});
 
 }  // namespace cubist
