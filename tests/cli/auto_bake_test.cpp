@@ -204,6 +204,8 @@ TEST_P(GeneratedGenus, ZeroInputBakeIsFlipFree) {
   EXPECT_EQ(r["mesh"]["genus"], genus);
   EXPECT_EQ(r["polycube"]["genus"], genus);
   EXPECT_EQ(r["strokes"]["tunnel_loops"].size(), std::size_t(genus));
+  EXPECT_TRUE(r["strokes"]["control_point_placement"] == "outermost" ||
+              r["strokes"]["control_point_placement"] == "end_middle");
   EXPECT_EQ(map["flipped_elements"], 0);
   // The zero-input aim (docs/design/automatic-polycube.md): a one-cell-thick slab with eight
   // holes at 200 squares is near it on angle (measured up to 1.103), well within on area.

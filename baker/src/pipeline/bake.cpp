@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 
 #include <glm/common.hpp>
 
@@ -34,7 +35,8 @@ AutoPolycube automaticPolycube(const BakeSettings& settings, const TriangleMesh&
     try {
       const PolycubeSurface surface = buildPolycubeSurface(built.polycube, "automatic polycube");
       const TriangleMesh triangles = triangulate(surface.mesh);
-      const AutoStrokes strokes = automaticStrokes(mesh, triangles, genus, built.polycube.rotation, built.thinPartLoops);
+      const AutoStrokes strokes = automaticStrokes(mesh, triangles, genus, built.polycube.rotation, built.thinPartLoops,
+                                                   settings.automatic.controlPoints);
       const StrokeStage stage = loadStrokeStage(settings, {std::nullopt, &strokes.json}, mesh, triangles, genus);
       return segmentForMap(stage.snapped(), surface, mapOptionsFor(settings, built.polycube)).inconsistency;
     } catch (const InputError& error) {
@@ -261,7 +263,8 @@ BakeResult bakeOnce(const BakeSettings& settings, WarningSink& warnings) {
     AutoStrokes autoStrokes;
     if (result.polycube.automatic)
       autoStrokes = automaticStrokes(result.mesh.loaded.mesh, polycubeTriangles, genus,
-                                     result.polycube.mapPolycube.rotation, result.polycube.autoPolycube.thinPartLoops);
+                                     result.polycube.mapPolycube.rotation, result.polycube.autoPolycube.thinPartLoops,
+                                     settings.automatic.controlPoints);
     result.automaticStrokesJson = autoStrokes.json;
     result.strokes = loadStrokeStage(settings, {settings.strokesPath, result.polycube.automatic ? &autoStrokes.json : nullptr},
                                      result.mesh.loaded.mesh, polycubeTriangles, genus);
@@ -302,9 +305,7 @@ bool betterMap(const MapMetrics& a, const MapMetrics& b) {
 // Thin parts' columns cover parts the map would leave bare, but a column can also leave the map
 // folded. Where it is folded, the bake without them is made too and the better map kept, with
 // its polycube.json and strokes.json (so that a re-bake from them is the same).
-BakeResult bake(const BakeSettings& settings, WarningSink& warnings) {
-  validateBakeSettings(settings);
-  WarningSink first(warnings.echo());
+BakeResult bakeComparingThinParts(const BakeSettings& settings, WarningSink& first, WarningSink& warnings) {
   BakeResult result = bakeOnce(settings, first);
   if (result.map && result.polycube.autoPolycube.thinPartLoops.size() > 0 && result.map->metrics.flippedElements > 0) {
     first.warn("the map with the thin parts' columns folds " + std::to_string(result.map->metrics.flippedElements) +
@@ -320,9 +321,61 @@ BakeResult bake(const BakeSettings& settings, WarningSink& warnings) {
     }
     result.thinPartColumnsCompared = compared;
   }
-  for (const std::string& message : first.messages()) warnings.record(message);
-  result.warnings = warnings.messages();
   return result;
+}
+
+// A zero-input bake of a mesh with handles whose map from the outermost control points folds,
+// or whose automatic strokes fail, is made again from the ends' middles and the better map
+// kept, with its files (auto_polycube.h: neither placement suits every shape). A failure of
+// both is reported as the first one's.
+BakeResult bake(const BakeSettings& settings, WarningSink& warnings) {
+  validateBakeSettings(settings);
+  WarningSink first(warnings.echo());
+  const bool automatic = !settings.polycubePath && settings.mode == BakeMode::Asset &&
+                         settings.automatic.controlPoints == ControlPointPlacement::Outermost;
+  std::optional<BakeResult> result;
+  std::exception_ptr firstError;
+  try {
+    result = bakeComparingThinParts(settings, first, warnings);
+  } catch (const InputError&) {
+    // Only a mesh with handles has control points to place otherwise (its load is repeated
+    // here only on this path, which is about to fail or bake again).
+    if (!automatic || loadMeshStage(settings, settings.meshPath).loaded.report.genus == 0) throw;
+    firstError = std::current_exception();
+  }
+  const bool retry = automatic && (!result || (result->mesh.loaded.report.genus > 0 && result->map &&
+                                               result->map->metrics.flippedElements > 0));
+  BakeSettings middles = settings;
+  middles.automatic.controlPoints = ControlPointPlacement::EndMiddle;
+  if (retry) {
+    WarningSink second(warnings.echo());
+    if (result)
+      first.warn("the map from control points at the ends' outermost vertices folds " +
+                 std::to_string(result->map->metrics.flippedElements) +
+                 " grid triangles; baking from the ends' middles to compare");
+    try {
+      BakeResult other = bakeComparingThinParts(middles, second, warnings);
+      other.controlPointPlacement = ControlPointPlacement::EndMiddle;
+      other.controlPointsCompared = true;
+      other.endMiddleControlPointsMap = other.map->metrics;
+      if (result) other.outermostControlPointsMap = result->map->metrics;
+      if (!result || betterMap(other.map->metrics, result->map->metrics)) {
+        result = std::move(other);
+        first = std::move(second);
+      } else {
+        result->controlPointsCompared = true;
+        result->outermostControlPointsMap = result->map->metrics;
+        result->endMiddleControlPointsMap = other.map->metrics;
+      }
+    } catch (const InputError&) {
+      if (!result) std::rethrow_exception(firstError);
+      result->controlPointsCompared = true;
+      result->outermostControlPointsMap = result->map->metrics;
+    }
+  }
+  for (const std::string& message : first.messages()) warnings.record(message);
+  result->warnings = warnings.messages();
+  return std::move(*result);
 }
 
 BakeResult runBake(const BakeSettings& settings) {

@@ -349,6 +349,15 @@ json BakeResult::report(const BakeSettings& settings) const {
   r["mesh"] = mesh;
   r["polycube"] = polycubeReport(settings, *this);
   r["strokes"] = strokes;
+  if (strokes.source == StrokeStage::Source::Automatic && !strokes.tunnels.empty()) {
+    r["strokes"]["control_point_placement"] =
+        controlPointPlacement == ControlPointPlacement::EndMiddle ? "end_middle" : "outermost";
+    if (controlPointsCompared) {
+      const auto numbers = [](const std::optional<MapMetrics>& m) { return m ? mapNumbers(*m) : json(nullptr); };
+      r["strokes"]["control_points_compared"] = {{"outermost", numbers(outermostControlPointsMap)},
+                                                 {"end_middle", numbers(endMiddleControlPointsMap)}};
+    }
+  }
   const bool built = map.has_value();
   if (!morphs.empty() && (built || mode == BakeMode::CheckInputs)) {
     r["morph_targets"] = json::array();

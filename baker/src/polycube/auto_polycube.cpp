@@ -525,7 +525,8 @@ AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery
 }
 
 std::array<StrokeControlPoint, 2> automaticControlPoints(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles,
-                                                         int genus, const glm::dmat3& rotation) {
+                                                         int genus, const glm::dmat3& rotation,
+                                                         ControlPointPlacement placement) {
   CUBIST_ASSERT(genus > 0, "control points are for meshes with handles");
   std::vector<glm::dvec3> local;
   for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
@@ -534,11 +535,23 @@ std::array<StrokeControlPoint, 2> automaticControlPoints(const TriangleMesh& mes
   std::array<int, 3> axes{0, 1, 2};  // longest first, ties in x, y, z order
   std::stable_sort(axes.begin(), axes.end(), [&](int a, int b) { return extent[a] > extent[b]; });
   const SurfaceQuery onPolycube(polycubeTriangles);
+  const glm::dvec3 centre = 0.5 * (box.min + box.max);
   const auto atEnds = [&](int axis) {
-    uint32_t low = 0, high = 0;
-    for (uint32_t v = 1; v < mesh.positions.size(); ++v) {
-      if (local[v][axis] < local[low][axis]) low = v;
-      if (local[v][axis] > local[high][axis]) high = v;
+    const double band = placement == ControlPointPlacement::EndMiddle ? 0.02 * extent[axis] : 0.0;
+    const auto offAxis = [&](uint32_t v) {
+      glm::dvec3 d = local[v] - centre;
+      d[axis] = 0.0;
+      return glm::length(d);
+    };
+    uint32_t low = kNone, high = kNone;
+    for (uint32_t v = 0; v < mesh.positions.size(); ++v) {
+      if (band == 0.0) {  // the first outermost vertex
+        if (low == kNone || local[v][axis] < local[low][axis]) low = v;
+        if (high == kNone || local[v][axis] > local[high][axis]) high = v;
+        continue;
+      }
+      if (local[v][axis] <= box.min[axis] + band && (low == kNone || offAxis(v) < offAxis(low))) low = v;
+      if (local[v][axis] >= box.max[axis] - band && (high == kNone || offAxis(v) < offAxis(high))) high = v;
     }
     std::array<StrokeControlPoint, 2> points;
     for (int c = 0; c < 2; ++c) {
@@ -565,7 +578,8 @@ std::array<StrokeControlPoint, 2> automaticControlPoints(const TriangleMesh& mes
 }
 
 AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus,
-                             const glm::dmat3& rotation, const std::vector<ThinPartLoop>& thinPartLoops) {
+                             const glm::dmat3& rotation, const std::vector<ThinPartLoop>& thinPartLoops,
+                             ControlPointPlacement placement) {
   const auto point = [](const glm::dvec3& q) {
     char text[128];
     std::snprintf(text, sizeof text, "[%.17g, %.17g, %.17g]", q.x, q.y, q.z);
@@ -573,7 +587,7 @@ AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polyc
   };
   std::string controls;
   if (genus > 0) {
-    const std::array<StrokeControlPoint, 2> chosen = automaticControlPoints(mesh, polycubeTriangles, genus, rotation);
+    const std::array<StrokeControlPoint, 2> chosen = automaticControlPoints(mesh, polycubeTriangles, genus, rotation, placement);
     for (const StrokeControlPoint& c : chosen)
       controls += std::string(controls.empty() ? "\n    " : ",\n    ") + "{\"mesh\": " + point(c.mesh) +
                   ", \"polycube\": " + point(c.polycube) + "}";

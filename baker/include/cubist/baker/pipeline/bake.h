@@ -106,6 +106,11 @@ struct BakeResult {
   std::optional<DisplacementStageResult> displacement;
   std::optional<Asset> asset;
   std::optional<ThinPartComparison> thinPartColumnsCompared;
+  // Zero-input, genus > 0: where the control points of the kept bake were placed, and the
+  // maps of both placements where both were baked (the first folded or failed: no numbers).
+  ControlPointPlacement controlPointPlacement = ControlPointPlacement::Outermost;
+  std::optional<MapMetrics> outermostControlPointsMap, endMiddleControlPointsMap;
+  bool controlPointsCompared = false;
   std::vector<StageRecord> stages;
   double totalSeconds = 0.0;
   std::vector<std::string> warnings;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "cubist/baker/polycube/auto_polycube.h"
+
 namespace cubist {
 
 // A further mesh of the same polycube, baked as a morph target (docs/design/pipeline.md,
@@ -42,6 +44,9 @@ struct AutomaticPolycubeSettings {
   bool simplify = true;  // cells near half full may change toward fewer corners (voxel_simplify.h)
   // Developer switches (--help-all): ablations, not settings a model should need.
   bool thinPartColumns = true;    // thin parts beside the body get columns of their own
+  // Where a mesh with handles gets its control points (auto_polycube.h); cubist-bake tries
+  // the other placement where the map from this one folds or its strokes do not match.
+  ControlPointPlacement controlPoints = ControlPointPlacement::Outermost;
   double simplifyTolerance = 0.25;  // AutoPolycubeOptions::simplifyTolerance
   SimplifiedMapBar simplifiedMapBar;
 };

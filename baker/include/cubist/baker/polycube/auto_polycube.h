@@ -89,12 +89,22 @@ glm::dmat3 principalAxes(const TriangleMesh& mesh);
 // polycube.json text that parses back to exactly `polycube`.
 std::string polycubeJson(const Polycube& polycube);
 
+// Which vertex is an end of an axis: the outermost one, or the one nearest to the bounding
+// box's centre line among those within 2% of the extent from the end. A squarish end's
+// outermost vertex is whichever corner the rounding made outermost, and a field from corner
+// to corner crosses a ring diagonally (a rounded square ring: 11 folds at Hausdorff 0.11 from
+// its corners, 0 at 0.0029 from its ends' middles); but a symmetric shape's middles give a
+// field with exact ties on P (a 2 x 2 grid of holes: a tunnel stroke bounds an annulus on P),
+// so cubist-bake tries the outermost first and the middles where that map folds (bake.h).
+enum class ControlPointPlacement { Outermost, EndMiddle };
+
 // The two control points of a zero-input bake of a mesh with handles: the ends of M's
 // longest bounding-box axis (in the polycube's frame), else of the next axis, whose harmonic
 // field gives tunnel loops on M and P that match one to one by place (tunnel_loops.h), with
 // their nearest points on P; the longest axis's when none does.
 std::array<StrokeControlPoint, 2> automaticControlPoints(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles,
-                                                         int genus, const glm::dmat3& rotation = glm::dmat3(1.0));
+                                                         int genus, const glm::dmat3& rotation = glm::dmat3(1.0),
+                                                         ControlPointPlacement placement = ControlPointPlacement::Outermost);
 
 // Correspondences for a mesh with no strokes: the lattice vertices serve as samples, paired
 // along normals; for genus > 0 the two control points of automaticControlPoints; and a closed
@@ -106,6 +116,7 @@ struct AutoStrokes {
 };
 AutoStrokes automaticStrokes(const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus,
                              const glm::dmat3& rotation = glm::dmat3(1.0),
-                             const std::vector<ThinPartLoop>& thinPartLoops = {});
+                             const std::vector<ThinPartLoop>& thinPartLoops = {},
+                             ControlPointPlacement placement = ControlPointPlacement::Outermost);
 
 }  // namespace cubist
