@@ -214,6 +214,26 @@ TEST_P(GeneratedGenus, ZeroInputBakeIsFlipFree) {
   EXPECT_LT(map["hausdorff"].get<double>(), 0.006);
 }
 
+// The ring of 8 re-baked from the polycube.json and strokes.json its zero-input bake wrote:
+// control points given now, on a voxelised polycube a cell or so off the mesh, with tunnels
+// side by side (refused before: "tunnel 5 is tunnel 3 by field value on the polycube but
+// tunnel 4 on the mesh; move the control points ..."); the same asset byte for byte.
+TEST_F(AutomaticBake, ARingOfEightHolesRebakesFromItsWrittenFilesBitIdentical) {
+  int size = 0;
+  const cubist::Polycube slab = cubist::parsePolycube(
+      cubist::test::slabWithHoleCellsJson(9, 9, 1, 0.5, cubist::test::ringOfHoles(8, size)), "slab");
+  cubist::test::writeOff((dir_ / "ring.off").string(), cubist::test::roundedPolycubeMesh(slab, 3, 20));
+  const auto r = bake(dir_ / "ring.off");
+  EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
+  fs::rename(dir_ / "out.cubist", dir_ / "first.cubist");
+  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (dir_ / "ring.off").string(), "--polycube",
+                                 (dir_ / "out.polycube.json").string(), "--strokes", (dir_ / "out.strokes.json").string(),
+                                 "--levels", "4", "-o", (dir_ / "second.cubist").string()});
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  EXPECT_TRUE(bytesOf(dir_ / "first.cubist") == bytesOf(dir_ / "second.cubist"))
+      << "the re-bake from the written polycube and strokes differs";
+}
+
 INSTANTIATE_TEST_SUITE_P(Slabs, GeneratedGenus, ::testing::Range(1, 9),
                          [](const ::testing::TestParamInfo<int>& shape) { return "Genus" + std::to_string(shape.param); });
 

@@ -104,6 +104,7 @@ TEST_F(GenusBake, TunnelsSideBySideInAGridMatchByPlace) {
   const std::string slab = cubist::test::slabWithHoleCellsJson(5, 5, 1, 0.5, cubist::test::gridOfHoles(size), 2);
   const auto mesh = cubist::test::roundedPolycubeMesh(cubist::parsePolycube(slab, "slab"), 3, 20);
   const auto r = bake(mesh, slab, {0, 1.25, 0.25}, {2.5, 1.25, 0.25}, dir_ / "grid.cubist");
+  // Measured: angle 1.0007, area 1.0003, Hausdorff 0.0021.
   expectGoodMap(r, 4, 1.05, 1.03, 0.003);
 }
 
@@ -112,6 +113,7 @@ TEST_F(GenusBake, ARingOfEightTunnelsMatchesByPlace) {
   const std::string slab = cubist::test::slabWithHoleCellsJson(9, 9, 1, 0.5, cubist::test::ringOfHoles(8, size), 2);
   const auto mesh = cubist::test::roundedPolycubeMesh(cubist::parsePolycube(slab, "slab"), 3, 20);
   const auto r = bake(mesh, slab, {0, 2.25, 0.25}, {4.5, 2.25, 0.25}, dir_ / "ring.cubist");
+  // Measured: angle 1.0005, area 1.0003, Hausdorff 0.0012.
   expectGoodMap(r, 8, 1.05, 1.03, 0.003);
 }
 
