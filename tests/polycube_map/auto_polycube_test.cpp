@@ -33,6 +33,33 @@ TEST(AutoPolycube, VoxelisedTorusHasTheTorusVolume) {
   EXPECT_EQ(filled[(std::size_t(10) * 60 + 30) * 60 + 50], 1);  // x = 1.025 on the core circle
 }
 
+// The control points of a rounded square ring (a 3 x 3 slab with one hole, 1.5 wide along x
+// and y): at the ends of x or y, on the first outermost vertex, which the rounding leaves near
+// a corner, or on the end's middle, beside the box's centre line; both on M and beside it on P.
+TEST(AutoPolycube, ControlPointsAtTheOutermostVerticesOrTheEndsMiddles) {
+  const Polycube slab = parsePolycube(test::slabWithHoleCellsJson(3, 3, 1, 0.5, {{1, 1}}), "slab");
+  const TriangleMesh ring = test::roundedPolycubeMesh(slab, 3, 20);
+  const TriangleMesh p = triangulate(buildPolycubeSurface(slab, "slab").mesh);
+  const auto outermost = automaticControlPoints(ring, p, 1);
+  const auto middles = automaticControlPoints(ring, p, 1, glm::dmat3(1.0), ControlPointPlacement::EndMiddle);
+  const BoundingBox box = boundingBox(ring.positions);
+  const glm::dvec3 centre = 0.5 * (box.min + box.max);
+  for (const bool atMiddles : {false, true}) {
+    const auto& points = atMiddles ? middles : outermost;
+    const glm::dvec3 apart = glm::abs(points[1].mesh - points[0].mesh);
+    const int axis = apart.x >= apart.y ? 0 : 1;
+    EXPECT_NEAR(points[0].mesh[axis], box.min[axis], 0.02 * 1.5);
+    EXPECT_NEAR(points[1].mesh[axis], box.max[axis], 0.02 * 1.5);
+    for (const StrokeControlPoint& c : points) {
+      EXPECT_LT(glm::length(c.polycube - c.mesh), 0.1);
+      glm::dvec3 off = c.mesh - centre;
+      off[axis] = 0.0;
+      if (atMiddles) EXPECT_LT(glm::length(off), 0.02);
+      else EXPECT_GT(glm::length(off), 0.3);  // measured 0.64: near the ring's corners
+    }
+  }
+}
+
 TEST(AutoPolycube, ValidPolycubesOfTheMeshsGenusNearTheTarget) {
   const TriangleMesh torus = test::torusMesh(1.0, 0.35, 96, 32);
   const LoadedMesh holes = loadMesh(std::filesystem::path(CUBIST_CONTENT_DIR) / "meshes" / "3holes.off");
