@@ -335,13 +335,15 @@ BakeResult bake(const BakeSettings& settings, WarningSink& warnings) {
                          settings.automatic.controlPoints == ControlPointPlacement::Outermost;
   std::optional<BakeResult> result;
   std::exception_ptr firstError;
+  std::string firstMessage;
   try {
     result = bakeComparingThinParts(settings, first, warnings);
-  } catch (const InputError&) {
+  } catch (const InputError& error) {
     // Only a mesh with handles has control points to place otherwise (its load is repeated
     // here only on this path, which is about to fail or bake again).
     if (!automatic || loadMeshStage(settings, settings.meshPath).loaded.report.genus == 0) throw;
     firstError = std::current_exception();
+    firstMessage = error.what();
   }
   const bool retry = automatic && (!result || (result->mesh.loaded.report.genus > 0 && result->map &&
                                                result->map->metrics.flippedElements > 0));
@@ -353,6 +355,9 @@ BakeResult bake(const BakeSettings& settings, WarningSink& warnings) {
       first.warn("the map from control points at the ends' outermost vertices folds " +
                  std::to_string(result->map->metrics.flippedElements) +
                  " grid triangles; baking from the ends' middles to compare");
+    if (!result)
+      second.warn("the bake from control points at the ends' outermost vertices failed (" + firstMessage +
+                  "); baked from the ends' middles instead");
     try {
       BakeResult other = bakeComparingThinParts(middles, second, warnings);
       other.controlPointPlacement = ControlPointPlacement::EndMiddle;
