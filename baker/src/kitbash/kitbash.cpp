@@ -223,7 +223,7 @@ PartMap partMap(const BakeSettings& settings, const PartCells& part) {
   const int genus = mesh.loaded.report.genus;
   checkGenus(s, mapSurface, s.meshPath, genus);
   const TriangleMesh triangles = triangulate(mapSurface.mesh);
-  const StrokeStage strokes = loadStrokeStage(s, {s.strokesPath, nullptr}, mesh.loaded.mesh, triangles, genus, mapPolycube);
+  const StrokeStage strokes = loadStrokeStage(s, {s.strokesPath, nullptr}, mesh.loaded.mesh, triangles, genus);
   const PolycubeMapOptions options = mapOptionsFor(s, mapPolycube);
   PolycubeMapResult map = buildPolycubeMap(strokes.snapped(), mapPolycube, mapSurface, options, strokes.name);
   if (carried) {
