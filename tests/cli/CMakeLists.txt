@@ -85,3 +85,11 @@ cubist_add_gtest(heat_report_test
   PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED CubistSampleAsset)
 target_compile_definitions(heat_report_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
 add_dependencies(heat_report_test cubist-bake)
+
+# A hand-made polycube without strokes, fitted onto its mesh, against the zero-input bake.
+cubist_add_gtest(user_polycube_bake_test
+  SOURCES user_polycube_bake_test.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/run_process.cpp
+  LIBS nlohmann_json::nlohmann_json
+  PROPERTIES TIMEOUT 300)
+target_compile_definitions(user_polycube_bake_test PRIVATE CUBIST_BAKE_EXE="$<TARGET_FILE:cubist-bake>")
+add_dependencies(user_polycube_bake_test cubist-bake)

@@ -5,3 +5,4 @@ cubist_add_gtest(auto_polycube_test SOURCES auto_polycube_test.cpp ../support/ge
 cubist_add_gtest(voxel_simplify_test SOURCES voxel_simplify_test.cpp LIBS cubist_baker)
 cubist_add_gtest(map_carry_test SOURCES map_carry_test.cpp ../support/generated_meshes.cpp LIBS cubist_baker)
 cubist_add_gtest(heat_maps_test SOURCES heat_maps_test.cpp LIBS cubist_baker)
+cubist_add_gtest(polycube_fit_test SOURCES polycube_fit_test.cpp ../support/generated_meshes.cpp LIBS cubist_baker)

@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 #include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
 
 #include "cubist/baker/common/surface_query.h"
 #include "cubist/baker/displacement/patch_bounds.h"
@@ -158,6 +161,17 @@ void keepPolycubeJson(PolycubeStage& polycube, bool decided) {
 
 void mapStage(const BakeSettings& settings, BakeResult& result, StageTimer& timer, WarningSink& warnings) {
   result.mapOptions = mapOptionsFor(settings, result.polycube.mapPolycube);
+  if (result.polycubeFit) {
+    const PolycubeFit& fit = *result.polycubeFit;
+    const Polycube& p = result.polycube.mapPolycube;
+    // The points of P on a lattice kFittedSamplesPerCellEdge times finer than the cells'.
+    for (std::size_t v = 0; v < fit.refined.positions.size(); ++v) {
+      const glm::dvec3 cell =
+          glm::transpose(p.rotation) * (fit.refined.positions[v] - p.origin) * (double(kFittedSamplesPerCellEdge) / p.cellSize);
+      if (glm::length(cell - glm::round(cell)) < 1e-6)
+        result.mapOptions.fittedSamples.push_back({fit.refined.positions[v], fit.fitted.positions[v]});
+    }
+  }
   const PolycubeMapResult made = buildPolycubeMap(result.strokes.snapped(), result.polycube.mapPolycube,
                                                   result.polycube.mapSurface, result.mapOptions, result.strokes.name,
                                                   &timer);
@@ -268,6 +282,22 @@ BakeResult bakeOnce(const BakeSettings& settings, WarningSink& warnings) {
     result.automaticStrokesJson = autoStrokes.json;
     result.strokes = loadStrokeStage(settings, {settings.strokesPath, result.polycube.automatic ? &autoStrokes.json : nullptr},
                                      result.mesh.loaded.mesh, polycubeTriangles, genus);
+  }
+  // A hand-made polycube with no strokes of the user's: its lattice vertices are the only
+  // correspondences, and paired with M where P itself lies they bunch where the cubes are near M.
+  // A strokes.json the fitted bake wrote holds no strokes either, so a bake from it fits again.
+  if (!result.polycube.automatic && result.strokes.sketched == 0 && result.strokes.file.controlPoints.empty() &&
+      settings.mode == BakeMode::Asset) {
+    StageScope scope(&timer, "polycube fit");
+    result.polycubeFit = fitPolycubeToMesh(polycubeTriangles, result.mesh.loaded.mesh);
+    if (!settings.strokesPath) {
+      const std::filesystem::path written = automaticStrokesPath(settings.outputPath);
+      if (std::filesystem::exists(written))
+        warnings.warn(written.string() + " exists and is kept; the strokes derived from the polycube's fit are not "
+                      "written (bake with --strokes " + written.string() + " to use it)");
+      else
+        result.derivedStrokesJson = automaticStrokes(result.mesh.loaded.mesh, polycubeTriangles, genus).json;
+    }
   }
   for (const MorphInput& input : settings.morphTargets) {
     StageScope scope(&timer, "load morph target");

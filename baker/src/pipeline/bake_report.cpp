@@ -98,7 +98,7 @@ namespace {
 json mapOptionsReport(const PolycubeMapOptions& options) {
   return {{"levels", options.levels},
           {"lattice_samples", options.latticeSamples},
-          {"lattice_pairing", options.latticeAlongNormals ? "normal" : "closest"},
+          {"lattice_pairing", !options.fittedSamples.empty() ? "fitted" : (options.latticeAlongNormals ? "normal" : "closest")},
           {"relaxed", options.relax},
           {"stretch_iterations", options.discs.stretchIterations},
           {"relax_conformal", options.relax ? json(options.relaxation.conformalBlend) : json(nullptr)},
@@ -367,6 +367,10 @@ json BakeResult::report(const BakeSettings& settings) const {
   if (mode == BakeMode::CheckInputs) r["stages_not_built"] = {"(inputs were only checked)"};
   if (built) {
     r["polycube_map"] = mapReport(mapOptions, *map);
+    if (polycubeFit)
+      r["polycube_map"]["polycube_fit"] = {{"scale", polycubeFit->scale},
+                                           {"mean_distance_rigid", polycubeFit->meanDistanceRigid},
+                                           {"mean_distance", polycubeFit->meanDistance}};
     if (polycube.kept) {
       r["polycube_map"]["carried_vertices"] = map->carriedVertices;
       r["polycube_map"]["filled_vertices"] = map->filledVertices;
@@ -383,7 +387,10 @@ json BakeResult::report(const BakeSettings& settings) const {
 }
 
 std::vector<std::pair<std::filesystem::path, std::string>> BakeResult::generatedFiles(const BakeSettings& settings) const {
-  if (!polycube.automatic) return {};
+  if (!polycube.automatic) {
+    if (derivedStrokesJson.empty()) return {};
+    return {{automaticStrokesPath(settings.outputPath), derivedStrokesJson}};
+  }
   return {{automaticPolycubePath(settings.outputPath), polycube.keptJson},
           {automaticStrokesPath(settings.outputPath), automaticStrokesJson}};
 }

@@ -75,6 +75,17 @@ std::vector<PointSample> latticeVertexSamples(const PolycubeSurface& surface, co
   return samples;
 }
 
+std::vector<PointSample> fittedPointSamples(const std::vector<FittedSample>& fitted, const TriangleMesh& refinedPolycube,
+                                            const TriangleMesh& mesh) {
+  const SurfaceQuery onPolycube(refinedPolycube), onMesh(mesh);
+  std::vector<PointSample> samples;
+  for (std::size_t i = 0; i < fitted.size(); ++i)
+    samples.push_back({nearestCorner(mesh, *onMesh.closestPoint(fitted[i].mesh)),
+                       nearestCorner(refinedPolycube, *onPolycube.closestPoint(fitted[i].polycube)),
+                       "fitted polycube point " + std::to_string(i)});
+  return samples;
+}
+
 namespace {
 
 // Tunnel loops cut the handles but say nothing about the rest of the surface.
@@ -121,7 +132,9 @@ void finishMap(const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
 Segmentation segmentForMap(const SnappedStrokes& snapped, const PolycubeSurface& surface,
                            const PolycubeMapOptions& options) {
   const std::vector<PointSample> points =
-      options.latticeSamples || onlyGeneratedStrokes(snapped)
+      !options.fittedSamples.empty()
+          ? fittedPointSamples(options.fittedSamples, snapped.polycube, snapped.mesh)
+      : options.latticeSamples || onlyGeneratedStrokes(snapped)
           ? latticeVertexSamples(surface, snapped.polycube, snapped.mesh, options.latticeAlongNormals)
           : std::vector<PointSample>{};
   return segment(snapped.mesh, snapped.polycube, strokePaths(snapped), points, options.segmentation);

@@ -19,6 +19,7 @@
 #include "cubist/baker/pipeline/warnings.h"
 #include "cubist/baker/base/base_fit.h"
 #include "cubist/baker/polycube/auto_polycube.h"
+#include "cubist/baker/polycube/polycube_fit.h"
 #include "cubist/baker/strokes/tunnel_loops.h"
 #include "cubist/engine/asset.h"
 #include "cubist/engine/polycube.h"
@@ -98,6 +99,11 @@ struct BakeResult {
   PolycubeStage polycube;
   StrokeStage strokes;
   std::string automaticStrokesJson;  // automatic only: the strokes.json written
+  // A hand-made polycube baked without strokes: P fitted onto M, whose lattice vertices' places
+  // give the default correspondences (polycube_fit.h).
+  std::optional<PolycubeFit> polycubeFit;
+  // Written beside the asset where a fitted bake had no strokes file and none is there.
+  std::string derivedStrokesJson;
   std::vector<MorphStage> morphs;
   // The stages below are made for BakeMode::Asset only.
   PolycubeMapOptions mapOptions;

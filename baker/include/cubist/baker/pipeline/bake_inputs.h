@@ -41,4 +41,9 @@ PolycubeMapOptions mapOptionsFor(const BakeSettings& settings, const Polycube& m
 // Stretch-minimising reweightings of the patch maps' discs on a hand-made polycube.
 inline constexpr int kHandMadeStretchIterations = 4;
 
+// A hand-made polycube baked without strokes: samples per cell edge where its fit onto M
+// puts them (polycube_fit.h). 1: the lattice vertices alone. 2 on bunny-small's 40-cell test
+// polycube: 84 folds and Hausdorff 0.0164 against none and 0.0026.
+inline constexpr int kFittedSamplesPerCellEdge = 1;
+
 }  // namespace cubist

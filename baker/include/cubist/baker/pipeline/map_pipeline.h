@@ -22,6 +22,11 @@
 
 namespace cubist {
 
+// A point of P and the point of M it is paired with.
+struct FittedSample {
+  glm::dvec3 polycube{0.0}, mesh{0.0};
+};
+
 struct PolycubeMapOptions {
   int levels = 5;  // S_n: each base quad becomes a 2^n x 2^n grid
   SegmentationOptions segmentation;
@@ -62,6 +67,9 @@ struct PolycubeMapOptions {
   // polycubes, far from M's shape, the closest point is better (a square ring on a round
   // torus: angle 1.15 against 1.28). Set from strokes.json's "lattice_pairing".
   bool latticeAlongNormals = false;
+  // For a hand-made polycube baked without strokes: points of P paired with where P's fit onto
+  // M puts them (polycube_fit.h), the samples in place of the lattice vertices. Empty: none.
+  std::vector<FittedSample> fittedSamples;
 };
 
 struct PolycubeMapResult {
@@ -117,5 +125,9 @@ Segmentation segmentForMap(const SnappedStrokes& snapped, const PolycubeSurface&
 // (PolycubeMapOptions::latticeAlongNormals).
 std::vector<PointSample> latticeVertexSamples(const PolycubeSurface& surface, const TriangleMesh& refinedPolycube,
                                               const TriangleMesh& mesh, bool alongNormals = false);
+
+// Each fitted sample's points snapped to the nearest vertices of the refined P and of M.
+std::vector<PointSample> fittedPointSamples(const std::vector<FittedSample>& fitted, const TriangleMesh& refinedPolycube,
+                                            const TriangleMesh& mesh);
 
 }  // namespace cubist
