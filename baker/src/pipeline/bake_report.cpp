@@ -140,10 +140,12 @@ json mapReport(const PolycubeMapOptions& options, const PolycubeMapResult& map) 
   r.update(mapRepairReport(map));
   const MapMetrics& m = map.metrics;
   r.update(json{
-      {"correspondences", map.defaultCorrespondences
+      {"correspondences", !map.defaultCorrespondences ? "strokes"
+                          : options.fittedSamples.empty()
                               ? "default: no strokes were given, so the polycube's lattice vertices were "
                                 "paired with their nearest mesh vertices"
-                              : "strokes"},
+                              : "default: no strokes were given, so the polycube was fitted onto the mesh and its "
+                                "lattice vertices paired with the mesh vertices nearest to where the fit put them"},
       {"samples", map.samples},
       {"stroke_segments", map.segmentation.strokeSegments},
       {"paths_kept", map.segmentation.pathsKept},
