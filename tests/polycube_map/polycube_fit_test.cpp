@@ -1,6 +1,8 @@
 // A polycube fitted onto a mesh moved, scaled and turned away from it (polycube_fit.h).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 
@@ -30,13 +32,15 @@ TEST(PolycubeFit, RecoversTheScaleTurnAndPlaceOfTheMeshAndSlidesOntoIt) {
   for (glm::dvec3& p : mesh.positions) p = 1.5 * (turn * p) + offset;
 
   const PolycubeFit fit = fitPolycubeToMesh(triangles, mesh);
+  std::printf("scale %.4f, mean distance %.5f after the similarity, %.5f after the fit\n", fit.scale,
+              fit.meanDistanceRigid, fit.meanDistance);
   for (int c = 0; c < 3; ++c)
     for (int r = 0; r < 3; ++r) EXPECT_NEAR(fit.rotation[c][r], turn[c][r], 0.05) << c << "," << r;
   EXPECT_NEAR(fit.scale, 1.5, 0.1);
   // Where the polycube's first corner lands against where the mesh's copy of it went.
   EXPECT_LT(glm::length(fit.translation - offset), 0.05);
   // The non-rigid part brings P's surface closer to M than the similarity can (the mesh's
-  // corners are rounded): measured 0.0098 after the similarity, 0.0017 after the fit.
+  // corners are rounded): measured 0.00383 after the similarity, 0.00167 after the fit.
   EXPECT_LT(fit.meanDistance, 0.5 * fit.meanDistanceRigid);
   EXPECT_LT(fit.meanDistance, 0.01 * 1.5 * 0.2 * 3);
   // P's own vertices come first in the fitted surface, in their order.
