@@ -287,7 +287,7 @@ BakeResult bakeOnce(const BakeSettings& settings, WarningSink& warnings) {
   // correspondences, and paired with M where P itself lies they bunch where the cubes are near M.
   // A strokes.json the fitted bake wrote holds no strokes either, so a bake from it fits again.
   if (!result.polycube.automatic && result.strokes.sketched == 0 && result.strokes.file.controlPoints.empty() &&
-      settings.mode == BakeMode::Asset) {
+      settings.mode == BakeMode::Asset && settings.ablations.polycubeFit) {
     StageScope scope(&timer, "polycube fit");
     result.polycubeFit = fitPolycubeToMesh(polycubeTriangles, result.mesh.loaded.mesh);
     if (!settings.strokesPath) {
@@ -374,6 +374,23 @@ BakeResult bake(const BakeSettings& settings, WarningSink& warnings) {
     if (!automatic || loadMeshStage(settings, settings.meshPath).loaded.report.genus == 0) throw;
     firstError = std::current_exception();
     firstMessage = error.what();
+  }
+  // The fit can pull two parts of P onto one part of M (bunny-small's 103-cell polycube: 64
+  // folds), so a fitted map that folds is compared with the one from P as it lies.
+  if (result && result->polycubeFit && result->map && result->map->metrics.flippedElements > 0) {
+    first.warn("the map from the polycube's fit onto the mesh folds " +
+               std::to_string(result->map->metrics.flippedElements) +
+               " grid triangles; baking from the polycube as it lies to compare");
+    BakeSettings unfitted = settings;
+    unfitted.ablations.polycubeFit = false;
+    WarningSink second(warnings.echo());
+    BakeResult other = bakeOnce(unfitted, second);
+    const BakeResult::FitComparison compared{result->map->metrics, other.map->metrics};
+    if (betterMap(other.map->metrics, result->map->metrics)) {
+      result = std::move(other);
+      first = std::move(second);
+    }
+    result->polycubeFitCompared = compared;
   }
   const bool retry = automatic && (!result || (result->mesh.loaded.report.genus > 0 && result->map &&
                                                result->map->metrics.flippedElements > 0));

@@ -369,6 +369,10 @@ json BakeResult::report(const BakeSettings& settings) const {
   if (mode == BakeMode::CheckInputs) r["stages_not_built"] = {"(inputs were only checked)"};
   if (built) {
     r["polycube_map"] = mapReport(mapOptions, *map);
+    if (polycubeFitCompared)
+      r["polycube_map"]["polycube_fit_compared"] = {{"fitted", mapNumbers(polycubeFitCompared->fitted)},
+                                                    {"unfitted", mapNumbers(polycubeFitCompared->unfitted)},
+                                                    {"kept", polycubeFit ? "fitted" : "unfitted"}};
     if (polycubeFit)
       r["polycube_map"]["polycube_fit"] = {{"scale", polycubeFit->scale},
                                            {"mean_distance_rigid", polycubeFit->meanDistanceRigid},

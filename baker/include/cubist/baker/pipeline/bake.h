@@ -112,6 +112,11 @@ struct BakeResult {
   std::optional<DisplacementStageResult> displacement;
   std::optional<Asset> asset;
   std::optional<ThinPartComparison> thinPartColumnsCompared;
+  // A fitted map that folded, and the map from the polycube as it lies, baked to compare.
+  struct FitComparison {
+    MapMetrics fitted, unfitted;
+  };
+  std::optional<FitComparison> polycubeFitCompared;
   // Zero-input, genus > 0: where the control points of the kept bake were placed, and the
   // maps of both placements where both were baked (the first folded or failed: no numbers).
   ControlPointPlacement controlPointPlacement = ControlPointPlacement::Outermost;

@@ -56,6 +56,8 @@ struct MapAblations {
   bool relax = true;
   bool capture = true;
   bool chartRepair = true;
+  // A hand-made polycube without strokes fitted onto M for its samples (polycube_fit.h).
+  bool polycubeFit = true;
 };
 
 // Files written beside the asset for a person to look at; they never change the asset.
