@@ -1,6 +1,7 @@
 // A polycube made by hand for a content mesh, baked without strokes: the polycube is fitted
 // onto the mesh (polycube_fit.h) and its lattice vertices paired with M where the fit puts
-// them, so the map comes near the zero-input bake's (issue 29, item 4).
+// them, so the map comes near the zero-input bake's (issue 29, item 4): within 10% on spot, and
+// on bunny-small within 10% but for the Hausdorff distance.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -90,6 +91,28 @@ TEST(UserPolycubeBake, CoarseHandMadeBunnyWithoutStrokesIsNearTheZeroInputBake) 
   const nlohmann::json r = nlohmann::json::parse(report);
   EXPECT_EQ(r["polycube_map"]["angle_distortion"], u["angle_distortion"]);
   EXPECT_EQ(r["polycube_map"]["hausdorff"], u["hausdorff"]);
+}
+
+// spot's zero-input bake against a 47-cell polycube (cell 0.25): spot's content polycube (618
+// cells at 0.1) coarsened by hand, a cell kept where half of it was filled, and the two cells
+// the bake asked for filled to mend edge contacts. Measured 2026-12-24: zero-input angle 1.0580,
+// area 1.0585, Hausdorff 0.00398; the coarse polycube fitted 1.0581, 1.0616, 0.00271.
+TEST(UserPolycubeBake, CoarseHandMadeSpotWithoutStrokesIsWithinTenPercentOfTheZeroInputBake) {
+  const fs::path mesh = kContent / "meshes" / "spot.obj";
+  const nlohmann::json automatic = bake(freshDir("spot-automatic"), {"--mesh", mesh.string()});
+  ASSERT_FALSE(automatic.is_null());
+  const nlohmann::json user = bake(freshDir("spot-coarse"), {"--mesh", mesh.string(), "--polycube",
+                                                            (kPolycubes / "spot-coarse.polycube.json").string()});
+  ASSERT_FALSE(user.is_null());
+  const auto& a = automatic["polycube_map"];
+  const auto& u = user["polycube_map"];
+  print("zero-input", a);
+  print("hand-made polycube, no strokes", u);
+  EXPECT_EQ(u["lattice_pairing"], "fitted");
+  EXPECT_EQ(u["flipped_elements"], 0);
+  EXPECT_LE(u["angle_distortion"].get<double>(), 1.1 * a["angle_distortion"].get<double>());
+  EXPECT_LE(u["area_distortion"].get<double>(), 1.1 * a["area_distortion"].get<double>());
+  EXPECT_LE(u["hausdorff"].get<double>(), 1.1 * a["hausdorff"].get<double>());
 }
 
 }  // namespace
