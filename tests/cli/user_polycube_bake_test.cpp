@@ -96,7 +96,9 @@ TEST(UserPolycubeBake, CoarseHandMadeBunnyWithoutStrokesIsNearTheZeroInputBake) 
 // spot's zero-input bake against a 47-cell polycube (cell 0.25): spot's content polycube (618
 // cells at 0.1) coarsened by hand, a cell kept where half of it was filled, and the two cells
 // the bake asked for filled to mend edge contacts. Measured 2026-12-24: zero-input angle 1.0580,
-// area 1.0585, Hausdorff 0.00398; the coarse polycube fitted 1.0581, 1.0616, 0.00271.
+// area 1.0585, Hausdorff 0.00398; the coarse polycube fitted 1.0581, 1.0616, 0.00271 (unfitted
+// 1.0541, 1.0685, 0.0029: this polycube follows spot closely, bunny-small's test is the one the
+// fit changes).
 TEST(UserPolycubeBake, CoarseHandMadeSpotWithoutStrokesIsWithinTenPercentOfTheZeroInputBake) {
   const fs::path mesh = kContent / "meshes" / "spot.obj";
   const nlohmann::json automatic = bake(freshDir("spot-automatic"), {"--mesh", mesh.string()});
