@@ -286,7 +286,10 @@ BakeResult bakeOnce(const BakeSettings& settings, WarningSink& warnings) {
   // A hand-made polycube with no strokes of the user's: its lattice vertices are the only
   // correspondences, and paired with M where P itself lies they bunch where the cubes are near M.
   // A strokes.json the fitted bake wrote holds no strokes either, so a bake from it fits again.
-  if (!result.polycube.automatic && result.strokes.sketched == 0 && result.strokes.file.controlPoints.empty() &&
+  // A polycube a zero-input bake wrote ("automatic") lies on M already, and its re-bake must
+  // give that bake's asset.
+  if (!result.polycube.automatic && !result.polycube.mapPolycube.automatic && result.strokes.sketched == 0 &&
+      result.strokes.file.controlPoints.empty() &&
       settings.mode == BakeMode::Asset && settings.ablations.polycubeFit) {
     StageScope scope(&timer, "polycube fit");
     result.polycubeFit = fitPolycubeToMesh(polycubeTriangles, result.mesh.loaded.mesh);
