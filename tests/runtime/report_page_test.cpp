@@ -82,9 +82,15 @@ std::vector<std::string> chromium(const std::vector<std::string>& args) {
 }
 
 TEST_F(ReportPage, LoadsInHeadlessChromiumWithoutErrors) {
-  // The virtual time lets the load event run before the DOM is dumped, on a loaded machine too.
-  const ProcessResult run = runProgram(chromium({"--virtual-time-budget=20000", "--dump-dom", "file://" + page_.string()}));
-  ASSERT_EQ(run.exitCode, 0) << run.out << run.err;
+  // Headless Chromium sometimes dumps the DOM before the page's load handler has run (seen on
+  // CI: neither attribute in the dump). Such a dump says nothing of the page, so it is taken
+  // again; a dump with the attributes is judged as it is.
+  ProcessResult run;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    run = runProgram(chromium({"--virtual-time-budget=20000", "--dump-dom", "file://" + page_.string()}));
+    ASSERT_EQ(run.exitCode, 0) << run.out << run.err;
+    if ((run.out + run.err).find("data-images-ok=") != std::string::npos) break;
+  }
   // The input and the asset from three sides, patches, irregular vertices, three heat maps.
   EXPECT_NE((run.out + run.err).find("data-images-ok=\"11\""), std::string::npos) << "eleven images decoded";
   EXPECT_NE((run.out + run.err).find("data-images-broken=\"0\""), std::string::npos) << "no image failed";
