@@ -241,6 +241,31 @@ PartMap partMap(const BakeSettings& settings, const PartCells& part) {
   return out;
 }
 
+// The trilinear blend of `positions` at the lattice points around `lo + t` (t in [0, 1) per
+// axis), the points found through `vertexOfKey`; a corner of weight 0 is not looked up, so a point
+// on a grid line or plane needs only the vertices it lies between. None where one is missing.
+std::optional<glm::dvec3> trilinearAt(const std::unordered_map<uint64_t, uint32_t>& vertexOfKey,
+                                      const std::vector<glm::dvec3>& positions, const glm::ivec3& lo,
+                                      const glm::dvec3& t) {
+  glm::dvec3 sum(0.0);
+  double total = 0.0;
+  for (int corner = 0; corner < 8; ++corner) {
+    double w = 1.0;
+    glm::ivec3 at = lo;
+    for (int axis = 0; axis < 3; ++axis) {
+      const bool up = (corner >> axis) & 1;
+      w *= up ? t[axis] : 1.0 - t[axis];
+      at[axis] += up;
+    }
+    if (w <= 0.0) continue;
+    const auto it = vertexOfKey.find(packKey(at));
+    if (it == vertexOfKey.end()) return std::nullopt;
+    sum += w * positions[it->second];
+    total += w;
+  }
+  return sum / total;
+}
+
 // phi of a part at a lattice point of P' refined `resolution` times (`q` in those units): the
 // point's preimage on the part's polycube, exact on its grid where the scales divide, bilinear
 // between its grid vertices where they do not.
@@ -249,25 +274,10 @@ glm::dvec3 evaluate(const PartMap& map, const KitbashPlacement& m, const glm::iv
   const int d = m.scale * resolution;
   const glm::ivec3 lo = floorDiv(n, d);
   const glm::ivec3 rest = n - lo * d;
-  glm::dvec3 sum(0.0);
-  double total = 0.0;
-  for (int corner = 0; corner < 8; ++corner) {
-    double w = 1.0;
-    glm::ivec3 at = lo;
-    for (int axis = 0; axis < 3; ++axis) {
-      const bool up = (corner >> axis) & 1;
-      if (rest[axis] == 0 && up) w = 0.0;
-      const double t = double(rest[axis]) / double(d);
-      w *= up ? t : 1.0 - t;
-      at[axis] += up;
-    }
-    if (w == 0.0) continue;
-    const auto it = map.vertexOfKey.find(packKey(at));
-    CUBIST_ASSERT(it != map.vertexOfKey.end(), "a kept square's lattice point is on the part's grid");
-    sum += w * map.position[it->second];
-    total += w;
-  }
-  return sum / total;
+  const glm::dvec3 t(double(rest.x) / double(d), double(rest.y) / double(d), double(rest.z) / double(d));
+  const std::optional<glm::dvec3> at = trilinearAt(map.vertexOfKey, map.position, lo, t);
+  CUBIST_ASSERT(at.has_value(), "a kept square's lattice point is on the part's grid");
+  return *at;
 }
 
 // The similarity that takes `from` onto `to` in the least-squares sense (Umeyama 1991), its
@@ -517,102 +527,101 @@ SeamCrease seamCrease(const TriangleMesh& mesh, const std::vector<uint8_t>& seam
   return out;
 }
 
-KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& settings, const KitbashOptions& options,
-                              WarningSink& warnings) {
-  const std::string where = recipe.path.string() + ": ";
-  std::vector<PartCells> parts;
-  for (const KitbashPart& spec : recipe.parts) parts.push_back(resolveCells(recipe, spec));
-  const Placed placed = placeCells(recipe, parts);
+namespace {
 
-  KitbashResult result;
-  const Polycube& frame = parts.front().polycube;
-  result.polycube.cellSize = frame.cellSize;
-  result.polycube.origin = frame.origin;
-  result.polycube.rotation = frame.rotation;
-  result.polycube.cells = placed.cells;
-  result.surface = buildPolycubeSurface(result.polycube, where + "the placed parts' polycube");
-  int expectedGenus = 0;
-  for (const PartCells& p : parts) expectedGenus += p.keptGenus;
-  if (recipe.genus) expectedGenus = *recipe.genus;
-  if (result.surface.genus != expectedGenus)
-    throw InputError(where + "the placed parts' polycube has genus " + std::to_string(result.surface.genus) + ", not " +
-                     std::to_string(expectedGenus) +
-                     (recipe.genus ? " as 'genus' says" : " (the sum of the kept cells' genera)") +
-                     "; move the parts, or give the genus the joints make in 'genus'");
+// Which part each square of P' comes from, and the squares (source cell, face) each part keeps.
+struct SquareOwners {
+  std::vector<uint32_t> squarePart;
+  std::vector<std::set<std::pair<uint64_t, int>>> keptSquares;
+};
 
-  // Every square of P' must be a square of its part's own polycube: a face cut between a kept
-  // cell and one left out has no mesh behind it.
-  std::vector<uint32_t> squarePart(result.surface.squareCell.size());
-  std::vector<std::set<std::pair<uint64_t, int>>> keptSquares(parts.size());
-  for (std::size_t sq = 0; sq < squarePart.size(); ++sq) {
-    const auto& [p, source] = placed.owner.at(result.surface.squareCell[sq]);
-    squarePart[sq] = p;
+// Every square of P' must be a square of its part's own polycube: a face cut between a kept cell
+// and one left out has no mesh behind it.
+SquareOwners ownSquares(const std::string& where, const std::vector<PartCells>& parts, const Placed& placed,
+                        const PolycubeSurface& surface) {
+  SquareOwners out;
+  out.squarePart.resize(surface.squareCell.size());
+  out.keptSquares.resize(parts.size());
+  for (std::size_t sq = 0; sq < out.squarePart.size(); ++sq) {
+    const auto& [p, source] = placed.owner.at(surface.squareCell[sq]);
+    out.squarePart[sq] = p;
     const KitbashPlacement& m = parts[p].spec->placement;
-    const glm::ivec3 away = m.unrotate(axisStep(result.surface.squareAxis[sq]));
+    const glm::ivec3 away = m.unrotate(axisStep(surface.squareAxis[sq]));
     if (parts[p].sourceCells.count(source + away))
       throw InputError(where + parts[p].label + " cell " + cellName(source) + ": its face toward " + cellName(away) +
                        " is cut (cell " + cellName(source + away) + " is not kept) and no part covers it at " +
-                       cellName(result.surface.squareCell[sq]) +
+                       cellName(surface.squareCell[sq]) +
                        " in the new polycube; keep that cell too, or place a part against the face");
     int axis = 0;
     while (away[axis] == 0) ++axis;
-    keptSquares[p].insert({packKey(source), 2 * axis + (away[axis] < 0)});
+    out.keptSquares[p].insert({packKey(source), 2 * axis + (away[axis] < 0)});
   }
   for (std::size_t p = 0; p < parts.size(); ++p)
-    if (keptSquares[p].empty())
+    if (out.keptSquares[p].empty())
       throw InputError(where + parts[p].label + " has no square on the new polycube's surface (other parts enclose all "
                        "its cells); remove the part or move it");
+  return out;
+}
 
-  // The parts' maps: the expensive step, after every check of the recipe.
-  std::vector<PartMap> maps;
-  for (const PartCells& p : parts) maps.push_back(partMap(settings, p));
+// P' refined, each vertex with the parts whose squares meet it (sorted) and its point through each
+// of their maps, in the part's own space (raw[v][i] for partsOfVertex[v][i]).
+struct PartSamples {
+  GridSurface grid;
+  std::vector<uint32_t> quadPart;
+  std::vector<std::vector<uint32_t>> partsOfVertex;
+  std::vector<std::vector<glm::dvec3>> raw;
+};
 
-  const GridSurface grid = refinePolycubeSurface(result.polycube, result.surface, recipe.meshLevels);
-  const int r = grid.resolution;
-  const std::size_t n = grid.domain.positions.size();
-  std::vector<uint32_t> quadPart(grid.domain.quads.size());
-  std::vector<std::vector<uint32_t>> partsOfVertex(n);
-  for (uint32_t q = 0; q < quadPart.size(); ++q) {
-    quadPart[q] = squarePart[result.surface.quadSquare[grid.quadBaseFace[q]]];
-    for (uint32_t v : grid.domain.quads[q])
-      if (std::find(partsOfVertex[v].begin(), partsOfVertex[v].end(), quadPart[q]) == partsOfVertex[v].end())
-        partsOfVertex[v].push_back(quadPart[q]);
+PartSamples sampleParts(const KitbashResult& result, const std::vector<PartCells>& parts,
+                        const std::vector<PartMap>& maps, const std::vector<uint32_t>& squarePart, int meshLevels) {
+  PartSamples s;
+  s.grid = refinePolycubeSurface(result.polycube, result.surface, meshLevels);
+  const int r = s.grid.resolution;
+  const std::size_t n = s.grid.domain.positions.size();
+  s.quadPart.resize(s.grid.domain.quads.size());
+  s.partsOfVertex.resize(n);
+  for (uint32_t q = 0; q < s.quadPart.size(); ++q) {
+    s.quadPart[q] = squarePart[result.surface.quadSquare[s.grid.quadBaseFace[q]]];
+    for (uint32_t v : s.grid.domain.quads[q])
+      if (std::find(s.partsOfVertex[v].begin(), s.partsOfVertex[v].end(), s.quadPart[q]) == s.partsOfVertex[v].end())
+        s.partsOfVertex[v].push_back(s.quadPart[q]);
   }
-  for (auto& ps : partsOfVertex) std::sort(ps.begin(), ps.end());
-  // Each vertex through each of its parts' maps, in the part's own space.
-  std::vector<std::vector<glm::dvec3>> raw(n);
+  for (auto& ps : s.partsOfVertex) std::sort(ps.begin(), ps.end());
+  s.raw.resize(n);
   for (uint32_t v = 0; v < n; ++v) {
-    const glm::ivec3 key = fineKey(result.polycube, r, grid.domain.positions[v]);
-    for (uint32_t p : partsOfVertex[v]) raw[v].push_back(evaluate(maps[p], parts[p].spec->placement, key, r));
+    const glm::ivec3 key = fineKey(result.polycube, r, s.grid.domain.positions[v]);
+    for (uint32_t p : s.partsOfVertex[v]) s.raw[v].push_back(evaluate(maps[p], parts[p].spec->placement, key, r));
   }
+  return s;
+}
 
-  // Alignment, part by part from the first, each to the parts already placed that it meets.
-  result.parts.resize(parts.size());
+// Vertex v through part p's map, after p's alignment.
+glm::dvec3 alignedAt(const PartSamples& s, const std::vector<KitbashPartResult>& parts, uint32_t v, uint32_t p) {
+  const auto& ps = s.partsOfVertex[v];
+  const std::size_t i = std::size_t(std::find(ps.begin(), ps.end(), p) - ps.begin());
+  return parts[p].aligned(s.raw[v][i]);
+}
+
+// The mean of v's aligned points through the parts other than p (only those aligned already,
+// where `aligned` is given), and how many there were.
+std::pair<glm::dvec3, int> othersMean(const PartSamples& s, const std::vector<KitbashPartResult>& parts, uint32_t v,
+                                      uint32_t p, const std::vector<bool>* aligned) {
+  glm::dvec3 sum(0.0);
+  int count = 0;
+  for (uint32_t q : s.partsOfVertex[v])
+    if (q != p && (!aligned || (*aligned)[q])) {
+      sum += alignedAt(s, parts, v, q);
+      ++count;
+    }
+  return {sum / double(std::max(count, 1)), count};
+}
+
+// Alignment, part by part from the first, each to the parts already placed that it meets.
+void alignParts(const std::string& where, const std::vector<PartCells>& parts, const PartSamples& s,
+                const KitbashOptions& options, WarningSink& warnings, std::vector<KitbashPartResult>& results) {
   std::vector<bool> aligned(parts.size(), false);
-  for (std::size_t p = 0; p < parts.size(); ++p) {
-    result.parts[p].name = parts[p].spec->name;
-    result.parts[p].map = maps[p].metrics;
-    result.parts[p].placed = placementSimilarity(parts[p].polycube, result.polycube, parts[p].spec->placement);
-    result.parts[p].aligned = result.parts[p].placed;
-    result.parts[p].keptCells = parts[p].keptOrder.size();
-    result.parts[p].squares = std::size_t(std::count(squarePart.begin(), squarePart.end(), uint32_t(p)));
-  }
   aligned[0] = true;
-  const auto alignedAt = [&](uint32_t v, uint32_t p) {
-    const auto& ps = partsOfVertex[v];
-    const std::size_t i = std::size_t(std::find(ps.begin(), ps.end(), p) - ps.begin());
-    return result.parts[p].aligned(raw[v][i]);
-  };
-  const auto othersMean = [&](uint32_t v, uint32_t p, bool alignedOnly) {
-    glm::dvec3 sum(0.0);
-    int count = 0;
-    for (uint32_t q : partsOfVertex[v])
-      if (q != p && (!alignedOnly || aligned[q])) {
-        sum += alignedAt(v, q);
-        ++count;
-      }
-    return std::make_pair(sum / double(std::max(count, 1)), count);
-  };
+  const uint32_t n = uint32_t(s.partsOfVertex.size());
   for (std::size_t done = 1; done < parts.size(); ++done) {
     std::optional<uint32_t> nextPart;
     std::vector<glm::dvec3> from, to;
@@ -621,18 +630,18 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
       from.clear();
       to.clear();
       for (uint32_t v = 0; v < n; ++v) {
-        const auto& ps = partsOfVertex[v];
+        const auto& ps = s.partsOfVertex[v];
         const auto at = std::find(ps.begin(), ps.end(), p);
         if (at == ps.end()) continue;
-        const auto [target, count] = othersMean(v, p, true);
+        const auto [target, count] = othersMean(s, results, v, p, &aligned);
         if (count == 0) continue;
-        from.push_back(raw[v][std::size_t(at - ps.begin())]);
+        from.push_back(s.raw[v][std::size_t(at - ps.begin())]);
         to.push_back(target);
       }
       if (!from.empty()) nextPart = p;
     }
     CUBIST_ASSERT(nextPart.has_value(), "P' is one piece, so every part meets one placed before it");
-    KitbashPartResult& part = result.parts[*nextPart];
+    KitbashPartResult& part = results[*nextPart];
     if (const std::optional<Similarity> fit =
             fitSimilarity(from, to, part.placed.rotation, options.placementWeight, options.minSeamSpread))
       part.aligned = *fit;
@@ -641,128 +650,136 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
                     " vertices) does not span a plane; its placement is kept without the least-squares alignment");
     aligned[*nextPart] = true;
   }
+}
 
-  // M': each vertex on its part's surface; on a seam, the midpoint of its parts'.
+// M': each vertex on its part's surface; on a seam, the midpoint of its parts'.
+void placeMidpoints(const PartSamples& s, KitbashResult& result) {
+  const std::size_t n = s.partsOfVertex.size();
   result.mesh.positions.resize(n);
   result.vertexPart.resize(n);
   result.seamVertex.assign(n, 0);
   for (uint32_t v = 0; v < n; ++v) {
+    const auto& ps = s.partsOfVertex[v];
     glm::dvec3 sum(0.0);
-    for (uint32_t p : partsOfVertex[v]) sum += alignedAt(v, p);
-    result.mesh.positions[v] = sum / double(partsOfVertex[v].size());
-    result.vertexPart[v] = partsOfVertex[v].front();
-    result.seamVertex[v] = partsOfVertex[v].size() > 1;
-    if (partsOfVertex[v].size() > 1)
-      for (uint32_t p : partsOfVertex[v]) {
+    for (uint32_t p : ps) sum += alignedAt(s, result.parts, v, p);
+    result.mesh.positions[v] = sum / double(ps.size());
+    result.vertexPart[v] = ps.front();
+    result.seamVertex[v] = ps.size() > 1;
+    if (ps.size() > 1)
+      for (uint32_t p : ps) {
         ++result.parts[p].seamVertices;
-        const glm::dvec3 d = alignedAt(v, p) - othersMean(v, p, false).first;
+        const glm::dvec3 d = alignedAt(s, result.parts, v, p) - othersMean(s, result.parts, v, p, nullptr).first;
         result.parts[p].seamResidual += glm::dot(d, d);
       }
   }
   for (KitbashPartResult& p : result.parts)
     p.seamResidual = p.seamVertices ? std::sqrt(p.seamResidual / double(p.seamVertices)) : 0.0;
+}
 
-  // Rings around the seam, over the grid's own edges.
-  std::vector<std::vector<uint32_t>> around(n);
+// Rings around the seam over the grid's own edges: ring[v] (-1 past `farthest`) and each ring's
+// vertices, sorted.
+struct SeamRings {
+  std::vector<std::vector<uint32_t>> around;
+  std::vector<int> ring;
+  std::vector<std::vector<uint32_t>> inRing;
+};
+
+SeamRings seamRings(const GridSurface& grid, const std::vector<uint8_t>& seamVertex, int farthest) {
+  const std::size_t n = grid.domain.positions.size();
+  SeamRings out;
+  out.around.resize(n);
   for (const auto& q : grid.domain.quads)
-    for (int e = 0; e < 4; ++e) around[q[std::size_t(e)]].push_back(q[std::size_t((e + 1) % 4)]);
-  const int blendRings = options.blendRings > 0 ? options.blendRings : r;
-  const int farthest = std::max(blendRings, options.smoothingRings);
-  std::vector<int> ring(n, -1);
-  std::vector<std::vector<uint32_t>> inRing(std::size_t(farthest) + 1);
+    for (int e = 0; e < 4; ++e) out.around[q[std::size_t(e)]].push_back(q[std::size_t((e + 1) % 4)]);
+  out.ring.assign(n, -1);
+  out.inRing.resize(std::size_t(farthest) + 1);
   for (uint32_t v = 0; v < n; ++v)
-    if (result.seamVertex[v]) {
-      ring[v] = 0;
-      inRing[0].push_back(v);
+    if (seamVertex[v]) {
+      out.ring[v] = 0;
+      out.inRing[0].push_back(v);
     }
   for (int k = 1; k <= farthest; ++k)
-    for (uint32_t v : inRing[std::size_t(k - 1)])
-      for (uint32_t w : around[v])
-        if (ring[w] < 0) {
-          ring[w] = k;
-          inRing[std::size_t(k)].push_back(w);
+    for (uint32_t v : out.inRing[std::size_t(k - 1)])
+      for (uint32_t w : out.around[v])
+        if (out.ring[w] < 0) {
+          out.ring[w] = k;
+          out.inRing[std::size_t(k)].push_back(w);
         }
-  for (auto& vertices : inRing) std::sort(vertices.begin(), vertices.end());
+  for (auto& vertices : out.inRing) std::sort(vertices.begin(), vertices.end());
+  return out;
+}
 
-  // The seam's move to the midpoints spread into each side: a harmonic displacement, the seam's
-  // own on the seam and none past blendRings, so that a part whose cut loop is smaller than the
-  // other's widens over those rings instead of in its first row of quads.
-  {
-    std::vector<uint32_t> band;
-    for (int k = 1; k <= blendRings; ++k) band.insert(band.end(), inRing[std::size_t(k)].begin(), inRing[std::size_t(k)].end());
-    std::unordered_map<uint32_t, uint32_t> slot;
-    for (uint32_t i = 0; i < band.size(); ++i) slot.emplace(band[i], i);
-    const auto seamMove = [&](uint32_t v, uint32_t p) { return result.mesh.positions[v] - alignedAt(v, p); };
-    std::vector<glm::dvec3> d(band.size(), glm::dvec3(0.0)), next(band.size());
-    for (int step = 0; step < options.blendSteps; ++step) {
-      for (std::size_t i = 0; i < band.size(); ++i) {
-        const uint32_t v = band[i], p = result.vertexPart[v];
-        glm::dvec3 sum(0.0);
-        for (uint32_t w : around[v]) {
-          if (ring[w] == 0) sum += seamMove(w, p);
-          else if (const auto it = slot.find(w); it != slot.end()) sum += d[it->second];
-        }
-        next[i] = sum / double(around[v].size());
+std::vector<uint32_t> ringsUpTo(const SeamRings& rings, int first, int last) {
+  std::vector<uint32_t> band;
+  for (int k = first; k <= last; ++k)
+    band.insert(band.end(), rings.inRing[std::size_t(k)].begin(), rings.inRing[std::size_t(k)].end());
+  return band;
+}
+
+// The seam's move to the midpoints spread into each side: a harmonic displacement, the seam's own
+// on the seam and none past blendRings, so that a part whose cut loop is smaller than the other's
+// widens over those rings instead of in its first row of quads.
+void spreadSeamMove(const PartSamples& s, const SeamRings& rings, int blendRings, int steps, KitbashResult& result) {
+  const std::vector<uint32_t> band = ringsUpTo(rings, 1, blendRings);
+  std::unordered_map<uint32_t, uint32_t> slot;
+  for (uint32_t i = 0; i < band.size(); ++i) slot.emplace(band[i], i);
+  const auto seamMove = [&](uint32_t v, uint32_t p) { return result.mesh.positions[v] - alignedAt(s, result.parts, v, p); };
+  std::vector<glm::dvec3> d(band.size(), glm::dvec3(0.0)), next(band.size());
+  for (int step = 0; step < steps; ++step) {
+    for (std::size_t i = 0; i < band.size(); ++i) {
+      const uint32_t v = band[i], p = result.vertexPart[v];
+      glm::dvec3 sum(0.0);
+      for (uint32_t w : rings.around[v]) {
+        if (rings.ring[w] == 0) sum += seamMove(w, p);
+        else if (const auto it = slot.find(w); it != slot.end()) sum += d[it->second];
       }
-      std::swap(d, next);
+      next[i] = sum / double(rings.around[v].size());
     }
-    for (std::size_t i = 0; i < band.size(); ++i) result.mesh.positions[band[i]] += d[i];
+    std::swap(d, next);
   }
+  for (std::size_t i = 0; i < band.size(); ++i) result.mesh.positions[band[i]] += d[i];
+}
 
-  // The crease: a fading umbrella smoothing of the rings nearest the seam.
-  {
-    std::vector<uint32_t> band;
-    for (int k = 0; k <= options.smoothingRings; ++k)
-      band.insert(band.end(), inRing[std::size_t(k)].begin(), inRing[std::size_t(k)].end());
-    std::vector<glm::dvec3> moved(band.size());
-    for (int step = 0; step < options.smoothingSteps; ++step) {
-      for (std::size_t i = 0; i < band.size(); ++i) {
-        const uint32_t v = band[i];
-        glm::dvec3 mean(0.0);
-        for (uint32_t w : around[v]) mean += result.mesh.positions[w];
-        mean /= double(around[v].size());
-        const double weight = 1.0 - double(ring[v]) / double(options.smoothingRings + 1);
-        moved[i] = result.mesh.positions[v] + options.smoothingStep * weight * (mean - result.mesh.positions[v]);
-      }
-      for (std::size_t i = 0; i < band.size(); ++i) result.mesh.positions[band[i]] = moved[i];
+// The crease: a fading umbrella smoothing of the rings nearest the seam.
+void smoothCrease(const SeamRings& rings, const KitbashOptions& options, std::vector<glm::dvec3>& positions) {
+  const std::vector<uint32_t> band = ringsUpTo(rings, 0, options.smoothingRings);
+  std::vector<glm::dvec3> moved(band.size());
+  for (int step = 0; step < options.smoothingSteps; ++step) {
+    for (std::size_t i = 0; i < band.size(); ++i) {
+      const uint32_t v = band[i];
+      glm::dvec3 mean(0.0);
+      for (uint32_t w : rings.around[v]) mean += positions[w];
+      mean /= double(rings.around[v].size());
+      const double weight = 1.0 - double(rings.ring[v]) / double(options.smoothingRings + 1);
+      moved[i] = positions[v] + options.smoothingStep * weight * (mean - positions[v]);
     }
+    for (std::size_t i = 0; i < band.size(); ++i) positions[band[i]] = moved[i];
   }
-  result.mesh.triangles = triangulate(QuadMesh{{}, grid.domain.quads}).triangles;
+}
 
-  // Strokes: each part's own that lie on the squares it keeps, placed on P' and carried to M'
-  // through the correspondence M' is made of (a stroke's mesh side is then where the part's
-  // map, which its strokes pinned, put its polycube side: so two strokes cross on M' where they
-  // cross on P', even beside a seam that moved); and the seams.
+// M' at a point of P' given in P's lattice coordinates times the grid's resolution: the point
+// put on the plane of its square and blended from the grid vertices around it. None off M'.
+std::optional<glm::dvec3> meshPointAt(const std::unordered_map<uint64_t, uint32_t>& gridVertexOfKey,
+                                      const std::vector<glm::dvec3>& positions, glm::dvec3 q) {
+  int onPlane = 0;  // the axis the point is nearest a grid plane along: its square's normal
+  for (int axis = 1; axis < 3; ++axis)
+    if (std::abs(q[axis] - std::round(q[axis])) < std::abs(q[onPlane] - std::round(q[onPlane]))) onPlane = axis;
+  q[onPlane] = std::round(q[onPlane]);
+  for (int axis = 0; axis < 3; ++axis)  // on a grid line to rounding: on it, not a hair to one side
+    if (std::abs(q[axis] - std::round(q[axis])) < 1e-9) q[axis] = std::round(q[axis]);
+  const glm::ivec3 lo(int(std::floor(q.x)), int(std::floor(q.y)), int(std::floor(q.z)));
+  return trilinearAt(gridVertexOfKey, positions, lo, q - glm::dvec3(lo));
+}
+
+// Strokes: each part's own that lie on the squares it keeps, placed on P' and carried to M'
+// through the correspondence M' is made of (a stroke's mesh side is then where the part's map,
+// which its strokes pinned, put its polycube side: so two strokes cross on M' where they cross on
+// P', even beside a seam that moved).
+void carryPartStrokes(const std::vector<PartCells>& parts, const std::vector<PartMap>& maps,
+                      const SquareOwners& owners, const GridSurface& grid, KitbashResult& result) {
+  const int r = grid.resolution;
   std::unordered_map<uint64_t, uint32_t> gridVertexOfKey;
-  for (uint32_t v = 0; v < n; ++v) gridVertexOfKey.emplace(packKey(fineKey(result.polycube, r, grid.domain.positions[v])), v);
-  const auto meshPointAt = [&](glm::dvec3 q) -> std::optional<glm::dvec3> {  // q: P's lattice coordinates
-    q *= double(r);
-    int onPlane = 0;  // the axis the point is nearest a grid plane along: its square's normal
-    for (int axis = 1; axis < 3; ++axis)
-      if (std::abs(q[axis] - std::round(q[axis])) < std::abs(q[onPlane] - std::round(q[onPlane]))) onPlane = axis;
-    q[onPlane] = std::round(q[onPlane]);
-    for (int axis = 0; axis < 3; ++axis)  // on a grid line to rounding: on it, not a hair to one side
-      if (std::abs(q[axis] - std::round(q[axis])) < 1e-9) q[axis] = std::round(q[axis]);
-    const glm::ivec3 lo(int(std::floor(q.x)), int(std::floor(q.y)), int(std::floor(q.z)));
-    glm::dvec3 sum(0.0);
-    double total = 0.0;
-    for (int corner = 0; corner < 8; ++corner) {
-      double w = 1.0;
-      glm::ivec3 at = lo;
-      for (int axis = 0; axis < 3; ++axis) {
-        const double t = q[axis] - double(lo[axis]);
-        const bool up = (corner >> axis) & 1;
-        w *= up ? t : 1.0 - t;
-        at[axis] += up;
-      }
-      if (w <= 0.0) continue;
-      const auto it = gridVertexOfKey.find(packKey(at));
-      if (it == gridVertexOfKey.end()) return std::nullopt;
-      sum += w * result.mesh.positions[it->second];
-      total += w;
-    }
-    return sum / total;
-  };
+  for (uint32_t v = 0; v < grid.domain.positions.size(); ++v)
+    gridVertexOfKey.emplace(packKey(fineKey(result.polycube, r, grid.domain.positions[v])), v);
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const KitbashPlacement& m = parts[p].spec->placement;
     glm::dmat3 rot(0.0);
@@ -771,7 +788,7 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
     for (const StrokeSpec& stroke : maps[p].strokes.strokes) {
       if (stroke.generated) continue;
       const bool kept = std::all_of(stroke.polycubePoints.begin(), stroke.polycubePoints.end(), [&](const glm::dvec3& x) {
-        return onKeptSquare(parts[p].polycube, keptSquares[p], x);
+        return onKeptSquare(parts[p].polycube, owners.keptSquares[p], x);
       });
       StrokeSpec moved;
       moved.name = parts[p].spec->name + "/" + stroke.name;
@@ -780,7 +797,7 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
       for (std::size_t i = 0; i < stroke.polycubePoints.size() && onMesh; ++i) {
         const glm::dvec3 q =
             double(m.scale) * (rot * toLattice(parts[p].polycube, stroke.polycubePoints[i])) + glm::dvec3(m.translation);
-        const std::optional<glm::dvec3> onM = meshPointAt(q);
+        const std::optional<glm::dvec3> onM = meshPointAt(gridVertexOfKey, result.mesh.positions, q * double(r));
         onMesh = onM.has_value();
         if (!onMesh) break;
         moved.polycubePoints.push_back(fromLattice(result.polycube, q));
@@ -790,6 +807,10 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
       if (onMesh) result.strokes.strokes.push_back(std::move(moved));
     }
   }
+}
+
+// A stroke along each seam, and the control points a genus > 0 result needs.
+void addSeamStrokes(const GridSurface& grid, const std::vector<uint32_t>& quadPart, KitbashResult& result) {
   for (const auto& [chain, closed] : seamChains(grid.domain, quadPart)) {
     StrokeSpec stroke;
     stroke.name = "seam " + std::to_string(++result.seamStrokes);
@@ -805,6 +826,66 @@ KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& s
                                                    result.polycube.rotation);
     result.strokes.controlPoints = automatic.file.controlPoints;
   }
+}
+
+// P' from the placed cells, refused where its genus is not what the recipe expects.
+void buildPlacedPolycube(const KitbashRecipe& recipe, const std::vector<PartCells>& parts, const Placed& placed,
+                         KitbashResult& result) {
+  const std::string where = recipe.path.string() + ": ";
+  const Polycube& frame = parts.front().polycube;
+  result.polycube.cellSize = frame.cellSize;
+  result.polycube.origin = frame.origin;
+  result.polycube.rotation = frame.rotation;
+  result.polycube.cells = placed.cells;
+  result.surface = buildPolycubeSurface(result.polycube, where + "the placed parts' polycube");
+  int expectedGenus = 0;
+  for (const PartCells& p : parts) expectedGenus += p.keptGenus;
+  if (recipe.genus) expectedGenus = *recipe.genus;
+  if (result.surface.genus != expectedGenus)
+    throw InputError(where + "the placed parts' polycube has genus " + std::to_string(result.surface.genus) + ", not " +
+                     std::to_string(expectedGenus) +
+                     (recipe.genus ? " as 'genus' says" : " (the sum of the kept cells' genera)") +
+                     "; move the parts, or give the genus the joints make in 'genus'");
+}
+
+}  // namespace
+
+KitbashResult assembleKitbash(const KitbashRecipe& recipe, const BakeSettings& settings, const KitbashOptions& options,
+                              WarningSink& warnings) {
+  const std::string where = recipe.path.string() + ": ";
+  std::vector<PartCells> parts;
+  for (const KitbashPart& spec : recipe.parts) parts.push_back(resolveCells(recipe, spec));
+  const Placed placed = placeCells(recipe, parts);
+  KitbashResult result;
+  buildPlacedPolycube(recipe, parts, placed, result);
+  const SquareOwners owners = ownSquares(where, parts, placed, result.surface);
+
+  // The parts' maps: the expensive step, after every check of the recipe.
+  std::vector<PartMap> maps;
+  for (const PartCells& p : parts) maps.push_back(partMap(settings, p));
+  const PartSamples samples = sampleParts(result, parts, maps, owners.squarePart, recipe.meshLevels);
+
+  result.parts.resize(parts.size());
+  for (std::size_t p = 0; p < parts.size(); ++p) {
+    KitbashPartResult& part = result.parts[p];
+    part.name = parts[p].spec->name;
+    part.map = maps[p].metrics;
+    part.placed = placementSimilarity(parts[p].polycube, result.polycube, parts[p].spec->placement);
+    part.aligned = part.placed;
+    part.keptCells = parts[p].keptOrder.size();
+    part.squares = std::size_t(std::count(owners.squarePart.begin(), owners.squarePart.end(), uint32_t(p)));
+  }
+  alignParts(where, parts, samples, options, warnings, result.parts);
+  placeMidpoints(samples, result);
+
+  const int blendRings = options.blendRings > 0 ? options.blendRings : samples.grid.resolution;
+  const SeamRings rings = seamRings(samples.grid, result.seamVertex, std::max(blendRings, options.smoothingRings));
+  spreadSeamMove(samples, rings, blendRings, options.blendSteps, result);
+  smoothCrease(rings, options, result.mesh.positions);
+  result.mesh.triangles = triangulate(QuadMesh{{}, samples.grid.domain.quads}).triangles;
+
+  carryPartStrokes(parts, maps, owners, samples.grid, result);
+  addSeamStrokes(samples.grid, samples.quadPart, result);
   result.polycubeJson = polycubeJson(result.polycube);
   result.strokesJson = strokesText(result.strokes);
   result.strokes = parseStrokes(result.strokesJson, "kit-bashed strokes");
