@@ -86,37 +86,20 @@ HeatLegend heatLegend(const Asset& asset, ColorMode mode) {
   HeatLegend legend;
   legend.measure = heatMeasureName(measure);
   const double low = gpu::cubistHeatLow(m), high = gpu::cubistHeatHigh(m);
-  switch (measure) {
-    case HeatMeasure::Angle:
-      legend.scale = "viridis";
-      legend.quantity = "angle distortion (s1/s2 + s2/s1) / 2";
-      legend.low = low;
-      legend.high = high;
-      for (int k = 0; k <= 5; ++k) {
-        const double v = low + (high - low) * k / 5.0;
-        legend.ticks.push_back({v, label(1, v, "")});
-      }
-      break;
-    case HeatMeasure::Area:
-      legend.scale = "RdBu";
-      legend.quantity = "area ratio (below 1 shrunk, above 1 stretched)";
-      legend.low = std::exp2(low);
-      legend.high = std::exp2(high);
-      for (int k = 0; k <= 4; ++k) {
-        const double v = std::exp2(low + (high - low) * k / 4.0);
-        legend.ticks.push_back({v, label(k == 0 ? 1 : k % 2 == 0 ? 0 : 2, v, "x")});  // 0.5x 0.71x 1x 1.41x 2x
-      }
-      break;
-    case HeatMeasure::Distance:
-      legend.scale = "viridis";
-      legend.quantity = "distance to the input mesh, of its bounding-box diagonal";
-      legend.low = low;
-      legend.high = high;
-      for (int k = 0; k <= 5; ++k) {
-        const double v = low + (high - low) * k / 5.0;
-        legend.ticks.push_back({v, k == 0 ? std::string("0%") : label(1, 100.0 * v, "%")});
-      }
-      break;
+  // Area's scale is of log2 ratios: its ticks are even in the log, labelled 0.5x 0.71x 1x 1.41x 2x.
+  const bool area = measure == HeatMeasure::Area;
+  legend.scale = area ? "RdBu" : "viridis";
+  legend.quantity = measure == HeatMeasure::Angle ? "angle distortion (s1/s2 + s2/s1) / 2"
+                    : area ? "area ratio (below 1 shrunk, above 1 stretched)"
+                           : "distance to the input mesh, of its bounding-box diagonal";
+  legend.low = area ? std::exp2(low) : low;
+  legend.high = area ? std::exp2(high) : high;
+  const int intervals = area ? 4 : 5;
+  for (int k = 0; k <= intervals; ++k) {
+    const double t = low + (high - low) * k / double(intervals);
+    if (area) legend.ticks.push_back({std::exp2(t), label(k == 0 ? 1 : k % 2 == 0 ? 0 : 2, std::exp2(t), "x")});
+    else if (measure == HeatMeasure::Angle) legend.ticks.push_back({t, label(1, t, "")});
+    else legend.ticks.push_back({t, k == 0 ? std::string("0%") : label(1, 100.0 * t, "%")});
   }
   // The asset's range over every face's level-0 texels.
   const AssetTileSet& set = asset.heatMaps->set(measure);

@@ -43,7 +43,8 @@ struct Arguments {
   cubist::runtime::GpuOptions gpu;
 };
 
-void defineOptions(CLI::App& app, Arguments& a) {
+// What is drawn and from where.
+void defineViewOptions(CLI::App& app, Arguments& a) {
   app.add_option("asset", a.asset, "the .cubist asset to draw");
   app.add_flag("--headless", a.headless, "render one image offscreen instead of opening a window");
   app.add_option("-o,--output", a.output, "PNG to write (with --headless)");
@@ -92,6 +93,10 @@ void defineOptions(CLI::App& app, Arguments& a) {
   app.add_option("--spacing", a.spacing, "tessellation spacing: fractional-odd or equal")
       ->check(CLI::IsMember({"fractional-odd", "equal"}))
       ->capture_default_str();
+}
+
+// The measurements: frame rates, the scene benchmark, the device bytes.
+void defineBenchOptions(CLI::App& app, Arguments& a) {
   app.add_flag("--bench", a.bench,
                "print a Markdown table of frame rates at tessellation levels 4, 8, 16, 32 (ACC, bilinear "
                "patches, pre-tessellated mesh; default 1280x720) and exit");
@@ -125,6 +130,9 @@ void defineOptions(CLI::App& app, Arguments& a) {
   app.add_flag("--memory", a.memory,
                "print the bytes the ACC surface puts on the device (control points, patch records, tiles, texels) "
                "as JSON, then exit; needs no GPU");
+}
+
+void defineDeviceOptions(CLI::App& app, Arguments& a) {
   app.add_option("--device", a.gpu.device, "Vulkan device: index or name substring (see --list-devices)");
   app.add_flag("--list-devices", a.listDevices, "print the Vulkan devices and exit");
   app.add_flag("--validate", a.validate,
@@ -136,14 +144,35 @@ void defineOptions(CLI::App& app, Arguments& a) {
   app.add_option("--screenshot", a.screenshot)->group("");
 }
 
-int run(Arguments& a, cubist::runtime::ValidationLog& log) {
-  const char* env = std::getenv("CUBIST_VALIDATION");
-  a.gpu.validation = a.validate || (env && std::string(env) == "1");
-  a.gpu.log = &log;
-  if (a.listDevices) {
-    cubist::runtime::listDevices(std::cout, a.gpu);
-    return 0;
+void defineOptions(CLI::App& app, Arguments& a) {
+  defineViewOptions(app, a);
+  defineBenchOptions(app, a);
+  defineDeviceOptions(app, a);
+}
+
+// NAME=W pairs of --morph.
+void parseMorphWeights(Arguments& a) {
+  for (const std::string& entry : a.morph) {
+    const std::size_t equals = entry.rfind('=');
+    std::size_t used = 0;
+    float weight = 0.0f;
+    bool parsed = false;
+    if (equals != std::string::npos && equals > 0 && equals + 1 < entry.size()) {
+      try {
+        weight = std::stof(entry.substr(equals + 1), &used);
+        parsed = used == entry.size() - equals - 1 && std::isfinite(weight);
+      } catch (const std::exception&) {
+        parsed = false;
+      }
+    }
+    if (!parsed)
+      throw cubist::InputError("--morph " + entry + ": expected NAME=WEIGHT with a finite number, e.g. --morph smile=0.5");
+    a.render.morph.push_back({entry.substr(0, equals), weight});
   }
+}
+
+// The flags into RenderOptions, every combination that cannot run refused before the asset is read.
+void resolveArguments(Arguments& a) {
   if (a.asset.empty()) throw cubist::InputError("no asset given; usage: cubist-view ASSET [--headless -o out.png]");
   if (a.headless && a.output.empty()) throw cubist::InputError("--headless needs -o out.png");
   if (!a.headless && !a.output.empty()) throw cubist::InputError("-o is for --headless rendering");
@@ -167,67 +196,72 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
   a.render.tess.uniformLevel = a.tess;
   a.render.width = a.width.value_or(a.headless ? 512 : 1024);
   a.render.height = a.height.value_or(a.headless ? 512 : 768);
+  parseMorphWeights(a);
+}
 
-  for (const std::string& entry : a.morph) {
-    const std::size_t equals = entry.rfind('=');
-    std::size_t used = 0;
-    float weight = 0.0f;
-    bool parsed = false;
-    if (equals != std::string::npos && equals > 0 && equals + 1 < entry.size()) {
-      try {
-        weight = std::stof(entry.substr(equals + 1), &used);
-        parsed = used == entry.size() - equals - 1 && std::isfinite(weight);
-      } catch (const std::exception&) {
-        parsed = false;
-      }
-    }
-    if (!parsed)
-      throw cubist::InputError("--morph " + entry + ": expected NAME=WEIGHT with a finite number, e.g. --morph smile=0.5");
-    a.render.morph.push_back({entry.substr(0, equals), weight});
+// --memory: the buffers PatchRenderer uploads, from the same data.
+void printMemory(const cubist::Asset& asset, const cubist::vk::MorphSelection& morphs) {
+  const cubist::runtime::PatchMesh mesh = cubist::runtime::buildPatchMesh(asset);
+  const std::size_t points = mesh.points.size() * sizeof(mesh.points[0]);
+  const std::size_t records = mesh.records.size() * sizeof(mesh.records[0]);
+  const std::size_t tiles = asset.displacement ? 4 * asset.displacement->tiles.size() : 0;
+  const std::size_t texels =
+      asset.displacement ? 4 * cubist::vk::texelWords(*asset.displacement, morphs.targets).size() : 0;
+  std::cout << "{\"control_points\": " << points << ", \"patch_records\": " << records << ", \"tiles\": " << tiles
+            << ", \"texels\": " << texels << ", \"total\": " << points + records + tiles + texels << "}\n";
+}
+
+void runSceneBench(const cubist::Asset& asset, const Arguments& a) {
+  if (a.bench || a.headless || !a.output.empty())
+    throw cubist::InputError("--bench-scene renders offscreen on its own; drop --bench, --headless and -o");
+  if (a.reference.empty())
+    throw cubist::InputError("--bench-scene needs --reference DIR (from cubist-mesh-reference --write-levels DIR)");
+  if (!a.morph.empty()) throw cubist::InputError("--bench-scene draws the asset without morph targets; drop --morph");
+  cubist::runtime::SceneBenchOptions scene;
+  scene.reference = a.reference;
+  scene.width = a.width.value_or(scene.width);
+  scene.height = a.height.value_or(scene.height);
+  scene.lodTauPixels = a.lodTau;
+  scene.timedFrames = a.benchFrames;
+  if (!a.benchImages.empty()) scene.imagesDir = a.benchImages;
+  cubist::runtime::runSceneBenchmark(asset, a.asset, a.render, scene, a.gpu, std::cout);
+}
+
+void runBench(const cubist::Asset& asset, const Arguments& a) {
+  if (a.headless || !a.output.empty()) throw cubist::InputError("--bench renders offscreen; drop --headless and -o");
+  cubist::runtime::BenchOptions bench;
+  bench.width = a.width.value_or(bench.width);
+  bench.height = a.height.value_or(bench.height);
+  bench.azimuthDegrees = a.render.azimuthDegrees;
+  bench.elevationDegrees = a.render.elevationDegrees;
+  bench.vertexBudget = a.render.tess.vertexBudget;
+  bench.levels = a.benchLevels;
+  bench.timedFrames = a.benchFrames;
+  cubist::runtime::runBenchmark(asset, bench, a.gpu, std::cout);
+}
+
+int run(Arguments& a, cubist::runtime::ValidationLog& log) {
+  const char* env = std::getenv("CUBIST_VALIDATION");
+  a.gpu.validation = a.validate || (env && std::string(env) == "1");
+  a.gpu.log = &log;
+  if (a.listDevices) {
+    cubist::runtime::listDevices(std::cout, a.gpu);
+    return 0;
   }
-
+  resolveArguments(a);
   cubist::Asset asset = cubist::readAsset(a.asset);
   if (cubist::runtime::isHeatColor(a.render.color) && !asset.heatMaps)
     throw cubist::InputError(a.asset + ": has no heat maps (baked before them, or with --no-heat-maps); bake it again "
                                        "without --no-heat-maps to colour it by " + a.color);
   const cubist::vk::MorphSelection morphs = cubist::vk::selectMorphTargets(asset, a.render.morph, a.asset);
   if (a.memory) {
-    // The buffers PatchRenderer uploads, from the same data.
-    const cubist::runtime::PatchMesh mesh = cubist::runtime::buildPatchMesh(asset);
-    const std::size_t points = mesh.points.size() * sizeof(mesh.points[0]);
-    const std::size_t records = mesh.records.size() * sizeof(mesh.records[0]);
-    const std::size_t tiles = asset.displacement ? 4 * asset.displacement->tiles.size() : 0;
-    const std::size_t texels =
-        asset.displacement ? 4 * cubist::vk::texelWords(*asset.displacement, morphs.targets).size() : 0;
-    std::cout << "{\"control_points\": " << points << ", \"patch_records\": " << records << ", \"tiles\": " << tiles
-              << ", \"texels\": " << texels << ", \"total\": " << points + records + tiles + texels << "}\n";
+    printMemory(asset, morphs);
     return 0;
   }
   if (a.benchScene) {
-    if (a.bench || a.headless || !a.output.empty())
-      throw cubist::InputError("--bench-scene renders offscreen on its own; drop --bench, --headless and -o");
-    if (a.reference.empty())
-      throw cubist::InputError("--bench-scene needs --reference DIR (from cubist-mesh-reference --write-levels DIR)");
-    if (!a.morph.empty()) throw cubist::InputError("--bench-scene draws the asset without morph targets; drop --morph");
-    cubist::runtime::SceneBenchOptions scene;
-    scene.reference = a.reference;
-    scene.width = a.width.value_or(scene.width);
-    scene.height = a.height.value_or(scene.height);
-    scene.lodTauPixels = a.lodTau;
-    scene.timedFrames = a.benchFrames;
-    if (!a.benchImages.empty()) scene.imagesDir = a.benchImages;
-    cubist::runtime::runSceneBenchmark(asset, a.asset, a.render, scene, a.gpu, std::cout);
+    runSceneBench(asset, a);
   } else if (a.bench) {
-    if (a.headless || !a.output.empty()) throw cubist::InputError("--bench renders offscreen; drop --headless and -o");
-    cubist::runtime::BenchOptions bench;
-    bench.width = a.width.value_or(bench.width);
-    bench.height = a.height.value_or(bench.height);
-    bench.azimuthDegrees = a.render.azimuthDegrees;
-    bench.elevationDegrees = a.render.elevationDegrees;
-    bench.vertexBudget = a.render.tess.vertexBudget;
-    bench.levels = a.benchLevels;
-    bench.timedFrames = a.benchFrames;
-    cubist::runtime::runBenchmark(asset, bench, a.gpu, std::cout);
+    runBench(asset, a);
   } else if (a.headless) {
     cubist::runtime::FrameStats stats;
     cubist::runtime::RgbaImage image = cubist::runtime::renderOffscreen(asset, a.render, a.gpu, &stats);

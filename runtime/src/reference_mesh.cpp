@@ -223,6 +223,87 @@ std::size_t chooseLevel(const std::vector<ReferenceLevel>& levels, double pixels
 }  // namespace cubist::runtime
 
 namespace cubist::runtime {
+namespace {
+
+// A file's faces before they are checked and fanned into triangles.
+struct FaceSoup {
+  IndexedMesh mesh;
+  std::vector<std::vector<long>> faces;
+  std::vector<std::size_t> faceLine;  // OBJ: the line of each face (OFF: 0, not tracked)
+};
+
+[[noreturn]] void meshFileError(const std::filesystem::path& path, std::size_t line, const std::string& what) {
+  throw InputError(path.string() + (line ? ":" + std::to_string(line) : std::string()) + ": " + what +
+                   "; re-export the mesh");
+}
+
+FaceSoup readOffFaces(std::istream& in, const std::filesystem::path& path) {
+  FaceSoup soup;
+  std::vector<std::string> tokens;
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream words(line);
+    for (std::string w; words >> w;) tokens.push_back(w);
+  }
+  std::size_t at = 0;
+  const auto next = [&]() -> const std::string& {
+    if (at >= tokens.size()) meshFileError(path, 0, "the file ends early");
+    return tokens[at++];
+  };
+  if (next() != "OFF") meshFileError(path, 0, "not an OFF file");
+  try {
+    const std::size_t vertices = std::stoul(next());
+    const std::size_t faceCount = std::stoul(next());
+    (void)std::stoul(next());  // the edge count, unused
+    for (std::size_t v = 0; v < vertices; ++v) {
+      glm::vec3 p;
+      for (int c = 0; c < 3; ++c) p[c] = std::stof(next());
+      soup.mesh.positions.push_back(p);
+    }
+    for (std::size_t f = 0; f < faceCount; ++f) {
+      const std::size_t n = std::stoul(next());
+      std::vector<long> face;
+      for (std::size_t k = 0; k < n; ++k) face.push_back(std::stol(next()));
+      soup.faces.push_back(face);
+      soup.faceLine.push_back(0);
+    }
+  } catch (const std::logic_error&) {
+    meshFileError(path, 0, "a count, coordinate or index is not a number");
+  }
+  return soup;
+}
+
+FaceSoup readObjFaces(std::istream& in, const std::filesystem::path& path) {
+  FaceSoup soup;
+  std::size_t number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    std::istringstream words(line);
+    std::string kind;
+    words >> kind;
+    if (kind == "v") {
+      glm::vec3 p;
+      if (!(words >> p.x >> p.y >> p.z)) meshFileError(path, number, "a vertex needs three coordinates");
+      soup.mesh.positions.push_back(p);
+    } else if (kind == "f") {
+      std::vector<long> face;
+      for (std::string w; words >> w;) {
+        try {
+          const long i = std::stol(w.substr(0, w.find('/')));
+          face.push_back(i < 0 ? long(soup.mesh.positions.size()) + i : i - 1);
+        } catch (const std::logic_error&) {
+          meshFileError(path, number, "a face index is not a number");
+        }
+      }
+      soup.faces.push_back(face);
+      soup.faceLine.push_back(number);
+    }
+  }
+  return soup;
+}
+
+}  // namespace
 
 IndexedMesh readTriangleMesh(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
@@ -233,92 +314,21 @@ IndexedMesh readTriangleMesh(const std::filesystem::path& path) {
                                      "not '" + path.extension().string() + "'; convert the mesh or leave it out");
   std::ifstream in(path);
   if (!in) throw InputError(path.string() + ": cannot open the mesh");
-  IndexedMesh mesh;
-  std::vector<std::vector<long>> faces;
-  std::vector<std::size_t> faceLine;  // OBJ: the line of each face (OFF: 0, not tracked)
-  std::string line;
-  std::size_t number = 0;  // the line a message names; 0: none
-  const auto fail = [&](const std::string& what) {
-    throw InputError(path.string() + (number ? ":" + std::to_string(number) : std::string()) + ": " + what +
-                     "; re-export the mesh");
-  };
-  if (ext == ".off") {
-    std::size_t vertices = 0, faceCount = 0, edges = 0;
-    std::string magic;
-    std::vector<std::string> tokens;
-    while (std::getline(in, line)) {
-      ++number;
-      const std::size_t hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-      std::istringstream words(line);
-      for (std::string w; words >> w;) tokens.push_back(w);
-    }
-    number = 0;
-    std::size_t at = 0;
-    const auto next = [&]() -> const std::string& {
-      if (at >= tokens.size()) fail("the file ends early");
-      return tokens[at++];
-    };
-    if (next() != "OFF") fail("not an OFF file");
-    try {
-      vertices = std::stoul(next());
-      faceCount = std::stoul(next());
-      edges = std::stoul(next());
-      (void)edges;
-      for (std::size_t v = 0; v < vertices; ++v) {
-        glm::vec3 p;
-        for (int c = 0; c < 3; ++c) p[c] = std::stof(next());
-        mesh.positions.push_back(p);
-      }
-      for (std::size_t f = 0; f < faceCount; ++f) {
-        const std::size_t n = std::stoul(next());
-        std::vector<long> face;
-        for (std::size_t k = 0; k < n; ++k) face.push_back(std::stol(next()));
-        faces.push_back(face);
-        faceLine.push_back(0);
-      }
-    } catch (const std::logic_error&) {
-      fail("a count, coordinate or index is not a number");
-    }
-  } else {
-    while (std::getline(in, line)) {
-      ++number;
-      std::istringstream words(line);
-      std::string kind;
-      words >> kind;
-      if (kind == "v") {
-        glm::vec3 p;
-        if (!(words >> p.x >> p.y >> p.z)) fail("a vertex needs three coordinates");
-        mesh.positions.push_back(p);
-      } else if (kind == "f") {
-        std::vector<long> face;
-        for (std::string w; words >> w;) {
-          try {
-            const long i = std::stol(w.substr(0, w.find('/')));
-            face.push_back(i < 0 ? long(mesh.positions.size()) + i : i - 1);
-          } catch (const std::logic_error&) {
-            fail("a face index is not a number");
-          }
-        }
-        faces.push_back(face);
-        faceLine.push_back(number);
-      }
-    }
-  }
-  for (std::size_t f = 0; f < faces.size(); ++f) {
-    const std::vector<long>& face = faces[f];
-    number = faceLine[f];
-    if (face.size() < 3) fail("a face has fewer than three corners");
+  FaceSoup soup = ext == ".off" ? readOffFaces(in, path) : readObjFaces(in, path);
+  IndexedMesh& mesh = soup.mesh;
+  for (std::size_t f = 0; f < soup.faces.size(); ++f) {
+    const std::vector<long>& face = soup.faces[f];
+    if (face.size() < 3) meshFileError(path, soup.faceLine[f], "a face has fewer than three corners");
     for (const long i : face)
-      if (i < 0 || std::size_t(i) >= mesh.positions.size()) fail("a face refers to a missing vertex");
+      if (i < 0 || std::size_t(i) >= mesh.positions.size())
+        meshFileError(path, soup.faceLine[f], "a face refers to a missing vertex");
     for (std::size_t k = 1; k + 1 < face.size(); ++k)
       mesh.indices.insert(mesh.indices.end(), {uint32_t(face[0]), uint32_t(face[k]), uint32_t(face[k + 1])});
   }
-  number = 0;
-  if (mesh.indices.empty()) fail("the mesh has no faces");
+  if (mesh.indices.empty()) meshFileError(path, 0, "the mesh has no faces");
   for (const glm::vec3& p : mesh.positions)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) fail("a vertex is not finite");
-  return mesh;
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) meshFileError(path, 0, "a vertex is not finite");
+  return std::move(soup.mesh);
 }
 
 }  // namespace cubist::runtime

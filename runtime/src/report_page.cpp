@@ -136,10 +136,9 @@ std::string worstPlaces(const json& report, const char* measure, const char* tit
          "<th>polycube cell</th><th>nearest stroke (distance)</th></tr>" + rows + "</table>\n";
 }
 
-}  // namespace
-
-std::string reportPage(const json& report, const std::string& reportName, const Asset& asset,
-                       const ReportPageOptions& options) {
+// The report's own checks: a cubist-bake report of a bake that built this asset. The asset's
+// input mesh content hash.
+std::string checkReport(const json& report, const std::string& reportName, const Asset& asset) {
   if (!report.is_object() || report.value("format", "") != "cubist-report")
     throw InputError(reportName + ": not a cubist-bake report.json (no \"format\": \"cubist-report\")");
   if (!report.contains("heat_maps") || !report.contains("polycube_map"))
@@ -151,7 +150,48 @@ std::string reportPage(const json& report, const std::string& reportName, const 
     throw InputError(reportName + ": the report is of another mesh than the asset's (content hash " +
                      report.value("/mesh/content_hash"_json_pointer, std::string("none")) + ", the asset's " + assetMesh +
                      "); give the report.json its bake wrote");
+  return assetMesh;
+}
 
+// The input mesh to draw beside the asset: --mesh where it is the file the asset was baked from.
+std::optional<IndexedMesh> inputMesh(const ReportPageOptions& options, const std::string& assetMesh) {
+  if (!options.mesh) return std::nullopt;
+  std::ifstream in(*options.mesh, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  char hash[32];
+  std::snprintf(hash, sizeof(hash), "xxh3:%016llx",
+                static_cast<unsigned long long>(
+                    chunkChecksum(std::span(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()))));
+  if (!in.eof() && !in) throw InputError(options.mesh->string() + ": cannot read the mesh");
+  if (hash != assetMesh && options.meshMustMatch)
+    throw InputError(options.mesh->string() + ": not the mesh the asset was baked from (content hash " + hash +
+                     ", the asset's " + assetMesh + "); give the bake's --mesh");
+  if (hash == assetMesh) return readTriangleMesh(*options.mesh);
+  return std::nullopt;
+}
+
+std::string pageHead(const json& report, const std::string& meshPath, uint32_t imageSize) {
+  const std::string stem = std::filesystem::path(meshPath).stem().string();
+  return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Cubist bake: " + escape(stem) +
+         "</title>\n<style>\n"
+         "body{font-family:sans-serif;margin:16px;background:#fafafa;color:#222;width:1240px}"
+         "figure{display:inline-block;margin:4px;text-align:center}img{display:block;width:" +
+         std::to_string(imageSize) +
+         "px;height:auto}"
+         "table{border-collapse:collapse;margin:6px 0}td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px}"
+         ".hist{display:inline-block;vertical-align:top;margin-right:24px}svg text{font-size:10px}"
+         ".advice li{margin:4px 0}.missing{color:#999}\n</style></head>\n<body>\n"
+         "<h1>Cubist bake: " + escape(stem) + "</h1>\n<p>" + escape(std::filesystem::path(meshPath).filename().string()) +
+         ": " + number(report, "/mesh/triangles") + " triangles, genus " + number(report, "/mesh/genus") + "; " +
+         number(report, "/base_mesh/faces") + " base faces, " + number(report, "/base_mesh/irregular_vertices") +
+         " irregular vertices; baked in " + number(report, "/total_seconds") + " s (Cubist " +
+         text(report, "/cache/cubist_version") + ").</p>\n";
+}
+
+// The asset (and the input) from each azimuth, the patch layout, the irregular vertices and the
+// heat maps.
+std::string figuresSection(const Asset& asset, const std::optional<IndexedMesh>& input,
+                           const ReportPageOptions& options) {
   RenderOptions render;
   render.width = render.height = options.imageSize;
   render.elevationDegrees = options.elevation;
@@ -162,40 +202,7 @@ std::string reportPage(const json& report, const std::string& reportName, const 
     o.base = base;
     return pngDataUri(renderOffscreen(asset, o, options.gpu));
   };
-
-  const std::string meshPath = report.value("/mesh/path"_json_pointer, std::string());
-  const std::string stem = std::filesystem::path(meshPath).stem().string();
-  std::string page;
-  page += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Cubist bake: " + escape(stem) +
-          "</title>\n<style>\n"
-          "body{font-family:sans-serif;margin:16px;background:#fafafa;color:#222;width:1240px}"
-          "figure{display:inline-block;margin:4px;text-align:center}img{display:block;width:" +
-          std::to_string(options.imageSize) +
-          "px;height:auto}"
-          "table{border-collapse:collapse;margin:6px 0}td,th{border:1px solid #ccc;padding:2px 6px;font-size:13px}"
-          ".hist{display:inline-block;vertical-align:top;margin-right:24px}svg text{font-size:10px}"
-          ".advice li{margin:4px 0}.missing{color:#999}\n</style></head>\n<body>\n";
-  page += "<h1>Cubist bake: " + escape(stem) + "</h1>\n<p>" + escape(std::filesystem::path(meshPath).filename().string()) + ": " +
-          number(report, "/mesh/triangles") + " triangles, genus " + number(report, "/mesh/genus") + "; " +
-          number(report, "/base_mesh/faces") + " base faces, " + number(report, "/base_mesh/irregular_vertices") +
-          " irregular vertices; baked in " + number(report, "/total_seconds") + " s (Cubist " +
-          text(report, "/cache/cubist_version") + ").</p>\n";
-
-  std::optional<IndexedMesh> input;
-  if (options.mesh) {
-    std::ifstream in(*options.mesh, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    char hash[32];
-    std::snprintf(hash, sizeof(hash), "xxh3:%016llx",
-                  static_cast<unsigned long long>(chunkChecksum(std::span(reinterpret_cast<const uint8_t*>(bytes.data()),
-                                                                          bytes.size()))));
-    if (!in.eof() && !in) throw InputError(options.mesh->string() + ": cannot read the mesh");
-    if (hash != assetMesh && options.meshMustMatch)
-      throw InputError(options.mesh->string() + ": not the mesh the asset was baked from (content hash " + hash +
-                       ", the asset's " + assetMesh + "); give the bake's --mesh");
-    if (hash == assetMesh) input = readTriangleMesh(*options.mesh);
-  }
-  page += std::string("<h2>") + (input ? "The input and the asset" : "The asset") + "</h2>\n<div>";
+  std::string page = std::string("<h2>") + (input ? "The input and the asset" : "The asset") + "</h2>\n<div>";
   for (const float azimuth : options.azimuths) {
     char caption[64];
     if (input) {
@@ -207,26 +214,28 @@ std::string reportPage(const json& report, const std::string& reportName, const 
     std::snprintf(caption, sizeof(caption), "asset, azimuth %g", double(azimuth));
     page += figure(draw(ColorMode::Shaded, azimuth, false), caption);
   }
-  page += figure(draw(ColorMode::Patches, options.azimuths.front(), true), "patch layout: one colour per polycube square");
-  page += figure(draw(ColorMode::Irregular, options.azimuths.front(), false),
-                 "irregular vertices: faces by corners of valence other than 4");
+  const float front = options.azimuths.front();
+  page += figure(draw(ColorMode::Patches, front, true), "patch layout: one colour per polycube square");
+  page += figure(draw(ColorMode::Irregular, front, false), "irregular vertices: faces by corners of valence other than 4");
   if (!input)
     page += options.mesh ? "<p>The input mesh is not drawn: " + escape(options.mesh->filename().string()) +
                                " has changed since the bake.</p>"
                          : std::string("<p>The input mesh is not drawn (cubist-report --mesh draws it).</p>");
   page += "</div>\n<h2>Heat maps</h2>\n<div>";
   if (asset.heatMaps) {
-    page += figure(draw(ColorMode::Angle, options.azimuths.front(), false), "angle distortion (viridis, 1 to 1.5)");
-    page += figure(draw(ColorMode::Area, options.azimuths.front(), false), "area ratio (RdBu, 0.5x to 2x)");
-    page += figure(draw(ColorMode::Distance, options.azimuths.front(), false),
-                   "distance to the input (viridis, 0 to 0.5% of the diagonal)");
+    page += figure(draw(ColorMode::Angle, front, false), "angle distortion (viridis, 1 to 1.5)");
+    page += figure(draw(ColorMode::Area, front, false), "area ratio (RdBu, 0.5x to 2x)");
+    page += figure(draw(ColorMode::Distance, front, false), "distance to the input (viridis, 0 to 0.5% of the diagonal)");
   } else {
     page += "<p>The asset has no heat maps (baked with --no-heat-maps).</p>";
   }
-  page += "</div>\n";
+  return page + "</div>\n";
+}
 
-  page += "<h2>Quality</h2>\n<table><tr><th></th><th>angle distortion</th><th>area distortion</th>"
-          "<th>flipped</th><th>map distance</th><th>surface distance</th></tr>\n";
+// The map's numbers beside the paper's row for the same model, and the histograms.
+std::string qualitySection(const json& report, const std::string& stem) {
+  std::string page = "<h2>Quality</h2>\n<table><tr><th></th><th>angle distortion</th><th>area distortion</th>"
+                     "<th>flipped</th><th>map distance</th><th>surface distance</th></tr>\n";
   page += "<tr><td>this bake</td><td>" + number(report, "/polycube_map/angle_distortion") + "</td><td>" +
           number(report, "/polycube_map/area_distortion") + "</td><td>" +
           number(report, "/polycube_map/flipped_elements") + "</td><td>" + number(report, "/polycube_map/hausdorff") +
@@ -246,16 +255,18 @@ std::string reportPage(const json& report, const std::string& reportName, const 
           number(report, "/heat_maps/distance/mean") + " from the input on average and " +
           number(report, "/heat_maps/distance/largest") +
           " at worst; distances are of the mesh's bounding-box diagonal.</p>\n";
-  page += histogram(report, "/heat_maps/angle/histogram", "Angle distortion per grid quad", "angle distortion") +
-          histogram(report, "/heat_maps/area/histogram", "Area ratio per grid quad", "area ratio");
+  return page + histogram(report, "/heat_maps/angle/histogram", "Angle distortion per grid quad", "angle distortion") +
+         histogram(report, "/heat_maps/area/histogram", "Area ratio per grid quad", "area ratio");
+}
 
-  page += "<h2>What to try</h2>\n<ul class=\"advice\">";
+// Advice, worst places, stages and warnings, and the script a browser check reads.
+std::string adviceAndStagesSection(const json& report) {
+  std::string page = "<h2>What to try</h2>\n<ul class=\"advice\">";
   const json advice = report.value("advice", json::array());
   if (advice.empty()) page += "<li>Every number is within the bar of the zero-input bakes; nothing to try.</li>";
   for (const json& line : advice) page += "<li>" + escape(line.get<std::string>()) + "</li>";
   page += "</ul>\n<h2>Worst places</h2>\n" + worstPlaces(report, "distance", "Distance to the input") +
           worstPlaces(report, "angle", "Angle distortion") + worstPlaces(report, "area", "Area distortion");
-
   page += "<h2>Stages</h2>\n<table><tr><th>stage</th><th>seconds</th><th>peak MiB</th></tr>";
   const json stages = report.value("stages", json::array());
   for (std::size_t k = 0; k < stages.size(); ++k) {
@@ -272,8 +283,20 @@ std::string reportPage(const json& report, const std::string& reportName, const 
   page += "<script>window.addEventListener('load',function(){var ok=0,bad=0;"
           "for(var i of document.images){if(i.complete&&i.naturalWidth>0)ok++;else bad++;}"
           "document.body.setAttribute('data-images-ok',ok);document.body.setAttribute('data-images-broken',bad);});"
-          "</script>\n</body></html>\n";
+          "</script>\n";
   return page;
+}
+
+}  // namespace
+
+std::string reportPage(const json& report, const std::string& reportName, const Asset& asset,
+                       const ReportPageOptions& options) {
+  const std::string assetMesh = checkReport(report, reportName, asset);
+  const std::string meshPath = report.value("/mesh/path"_json_pointer, std::string());
+  const std::optional<IndexedMesh> input = inputMesh(options, assetMesh);
+  return pageHead(report, meshPath, options.imageSize) + figuresSection(asset, input, options) +
+         qualitySection(report, std::filesystem::path(meshPath).stem().string()) + adviceAndStagesSection(report) +
+         "</body></html>\n";
 }
 
 }  // namespace cubist::runtime

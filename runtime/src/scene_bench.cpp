@@ -4,6 +4,7 @@
 // query, device memory, and each frame's difference from the whole mesh's (see view.h,
 // runSceneBenchmark).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
@@ -47,9 +48,9 @@ struct MeshDraw {
   VkDeviceSize bytes() const { return vertices.allocated + indices.allocated; }
 };
 
-template <typename T>
-std::span<const std::byte> bytesOf(const std::vector<T>& v) {
-  return std::as_bytes(std::span<const T>(v));
+template <typename Range>
+std::span<const std::byte> bytesOf(const Range& v) {
+  return std::as_bytes(std::span(v));
 }
 
 MeshDraw uploadMesh(const vk::Device& device, const IndexedMesh& mesh) {
@@ -183,100 +184,162 @@ std::string fixed(double v, int digits) {
   return text;
 }
 
-}  // namespace
+// What the benchmark reads, every refusal checked before Vulkan starts.
+struct SceneInputs {
+  ReferenceLevels reference;
+  std::string recorded;  // the asset's input mesh hash
+  IndexedMesh input;
+  std::vector<IndexedMesh> levels;
+  PatchMesh patches;
+  double mismatch = 0.0;
+  DrawMesh framing;  // the input mesh's bounding-box centre and its bounding sphere about it
+};
 
-void runSceneBenchmark(const Asset& asset, const std::string& assetName, const RenderOptions& render,
-                       const SceneBenchOptions& options, const GpuOptions& gpu, std::ostream& out) {
+SceneInputs readSceneInputs(const Asset& asset, const std::string& assetName, const RenderOptions& render,
+                            const SceneBenchOptions& options) {
   if (render.tess.uniformLevel)
     throw InputError("--bench-scene measures the view's adaptive levels; drop --tess");
-  // Everything that can be refused is checked before Vulkan starts.
-  const ReferenceLevels reference = readReferenceLevels(options.reference);
-  const std::string recorded = assetMeshHash(asset);
-  if (recorded.empty())
+  SceneInputs in;
+  in.reference = readReferenceLevels(options.reference);
+  const ReferenceLevels& reference = in.reference;
+  in.recorded = assetMeshHash(asset);
+  if (in.recorded.empty())
     throw InputError(assetName + " records no input mesh hash (META inputs.mesh); --bench-scene needs an asset "
                                  "from cubist-bake to match it with " + reference.json.string());
-  if (recorded != reference.meshContentHash)
+  if (in.recorded != reference.meshContentHash)
     throw InputError(reference.json.string() + " was written from a mesh of content hash " +
-                     reference.meshContentHash + ", but " + assetName + " was baked from " + recorded +
+                     reference.meshContentHash + ", but " + assetName + " was baked from " + in.recorded +
                      "; write the levels from the asset's own input mesh");
-  const IndexedMesh input = readBinaryPly(reference.input);
-  std::vector<IndexedMesh> levels;
+  in.input = readBinaryPly(reference.input);
   for (const ReferenceLevel& level : reference.levels) {
-    levels.push_back(readBinaryPly(level.file));
-    if (levels.back().indices.size() != 3 * level.triangles)
-      throw InputError(level.file.string() + " has " + std::to_string(levels.back().indices.size() / 3) +
+    in.levels.push_back(readBinaryPly(level.file));
+    if (in.levels.back().indices.size() != 3 * level.triangles)
+      throw InputError(level.file.string() + " has " + std::to_string(in.levels.back().indices.size() / 3) +
                        " triangles where " + reference.json.string() + " says " + std::to_string(level.triangles));
   }
-  const PatchMesh patches = buildPatchMesh(asset);
-  const double mismatch = boxMismatch(asset, patches, input);
-  if (mismatch > kBoxTolerance)
+  in.patches = buildPatchMesh(asset);
+  in.mismatch = boxMismatch(asset, in.patches, in.input);
+  if (in.mismatch > kBoxTolerance)
     throw InputError(assetName + "'s displaced surface and " + reference.input.string() +
-                     " are not in the same coordinates: their bounding boxes differ by " + fixed(100.0 * mismatch, 1) +
-                     "% of the diagonal");
+                     " are not in the same coordinates: their bounding boxes differ by " +
+                     fixed(100.0 * in.mismatch, 1) + "% of the diagonal");
+  glm::vec3 lo(INFINITY), hi(-INFINITY);
+  for (const glm::vec3& p : in.input.positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  in.framing.center = 0.5f * (lo + hi);
+  for (const glm::vec3& p : in.input.positions)
+    in.framing.radius = std::max(in.framing.radius, glm::length(p - in.framing.center));
+  return in;
+}
 
-  // The camera of every variant: the orbit camera of the view around the input mesh's
-  // bounding-box centre, the bounding sphere about it spanning each share of the height.
-  DrawMesh framing;
-  {
-    glm::vec3 lo(INFINITY), hi(-INFINITY);
-    for (const glm::vec3& p : input.positions) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
+// The three variants on one device: the view's own renderer (culling, the uniform far field),
+// framed as the meshes are (its DrawMesh's sphere sets the orbit target and the depth range), the
+// input mesh drawn whole, and the meshoptimizer chain.
+class SceneBench {
+public:
+  SceneBench(const Asset& asset, const SceneInputs& in, const RenderOptions& render, const SceneBenchOptions& options,
+             const GpuOptions& gpu)
+      : in_(in), render_(render), options_(options), headless_(vk::createHeadlessGpu(gpu)),
+        device_(withTessellation(*headless_.device)), extent_{options.width, options.height}, target_(device_, extent_),
+        cubist_(device_, asset, cubistFraming(asset, in.framing), &in.patches, target_.pass(), render.tess.spacing),
+        meshLayout_(vk::createBaseLayout(device_.get())),
+        meshPipeline_(vk::createGraphicsPipeline(device_.get(), meshDesc(), meshLayout_.get(), target_.pass())),
+        instanceBuffer_(vk::createDeviceBuffer(device_, bytesOf(kInstance), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT)),
+        whole_(uploadMesh(device_, in.input)), statistics_(device_) {
+    for (const IndexedMesh& level : in.levels) {
+      chain_.push_back(uploadMesh(device_, level));
+      chainBytes_ += chain_.back().bytes();
     }
-    framing.center = 0.5f * (lo + hi);
-    for (const glm::vec3& p : input.positions)
-      framing.radius = std::max(framing.radius, glm::length(p - framing.center));
+    // The frame cleared and nothing drawn: the background as the target stores it.
+    const RgbaImage empty = snapshot(device_, target_, nullptr, [](VkCommandBuffer) {}).image;
+    background_ = {empty.pixels[0], empty.pixels[1], empty.pixels[2]};
   }
 
-  vk::HeadlessGpu headless = vk::createHeadlessGpu(gpu);
-  const vk::Device& device = *headless.device;
-  const VkExtent2D extent{options.width, options.height};
-  vk::OffscreenTarget target(device, extent);
-  if (!device.features().tessellationShader)
-    throw InputError("the Vulkan device has no tessellation shaders; --bench-scene draws the ACC surface with them");
-  // The view's own renderer (culling, the uniform far field), framed as the meshes are: its
-  // DrawMesh's sphere sets the orbit target and the depth range.
-  DrawMesh cubistFraming = buildDrawMesh(asset);
-  cubistFraming.center = framing.center;
-  cubistFraming.radius = framing.radius;
-  vk::SceneRenderer cubist(device, asset, cubistFraming, &patches, target.pass(), render.tess.spacing);
-  vk::UniquePipelineLayout meshLayout = vk::createBaseLayout(device.get());
-  vk::UniquePipeline meshPipeline =
-      vk::createGraphicsPipeline(device.get(), meshDesc(), meshLayout.get(), target.pass());
-  const std::vector<uint32_t> instance = {0u, 0u};  // patch 0, no irregular corners: unused when shaded
-  vk::Buffer instanceBuffer = vk::createDeviceBuffer(device, bytesOf(instance), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-  const MeshDraw whole = uploadMesh(device, input);
-  std::vector<MeshDraw> chain;
-  VkDeviceSize chainBytes = 0;
-  for (const IndexedMesh& level : levels) {
-    chain.push_back(uploadMesh(device, level));
-    chainBytes += chain.back().bytes();
+  void writeHeader(const std::string& assetName, std::ostream& out) const;
+  void writeRow(double share, std::ostream& out);
+
+private:
+  static constexpr std::array<uint32_t, 2> kInstance = {0u, 0u};  // patch 0, no irregular corners: unused when shaded
+
+  static const vk::Device& withTessellation(const vk::Device& device) {
+    if (!device.features().tessellationShader)
+      throw InputError("the Vulkan device has no tessellation shaders; --bench-scene draws the ACC surface with them");
+    return device;
   }
 
-  const vk::PipelineStatistics statistics(device);
+  static DrawMesh cubistFraming(const Asset& asset, const DrawMesh& framing) {
+    DrawMesh out = buildDrawMesh(asset);
+    out.center = framing.center;
+    out.radius = framing.radius;
+    return out;
+  }
 
+  DrawFn drawMesh(const MeshDraw& mesh, const gpu::DrawConstants& constants) const {
+    return [this, mesh = &mesh, constants](VkCommandBuffer cmd) {
+      setViewport(cmd, extent_);
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, meshPipeline_.get());
+      vkCmdPushConstants(cmd, meshLayout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                         sizeof(constants), &constants);
+      const VkBuffer buffers[] = {mesh->vertices.buffer.get(), instanceBuffer_.buffer.get()};
+      const VkDeviceSize offsets[] = {0, 0};
+      vkCmdBindVertexBuffers(cmd, 0, 2, buffers, offsets);
+      vkCmdBindIndexBuffer(cmd, mesh->indices.buffer.get(), 0, mesh->indexType);
+      vkCmdDrawIndexed(cmd, mesh->indexCount, 1, 0, 0, 0);
+    };
+  }
+
+  void writeImages(double share, const std::vector<Snapshot>& shots) const {
+    if (!options_.imagesDir) return;
+    std::filesystem::create_directories(*options_.imagesDir);
+    const std::string names[] = {"cubist", "mesh", "lod"};
+    for (std::size_t v = 0; v < shots.size(); ++v)
+      writePng(*options_.imagesDir / (names[v] + "-" + fixed(100.0 * share, 0) + ".png"), shots[v].image);
+  }
+
+  const SceneInputs& in_;
+  const RenderOptions& render_;
+  const SceneBenchOptions& options_;
+  vk::HeadlessGpu headless_;
+  const vk::Device& device_;
+  VkExtent2D extent_;
+  vk::OffscreenTarget target_;
+  vk::SceneRenderer cubist_;
+  vk::UniquePipelineLayout meshLayout_;
+  vk::UniquePipeline meshPipeline_;
+  vk::Buffer instanceBuffer_;
+  MeshDraw whole_;
+  std::vector<MeshDraw> chain_;
+  VkDeviceSize chainBytes_ = 0;
+  const vk::PipelineStatistics statistics_;
+  std::array<uint8_t, 3> background_{};
+};
+
+void SceneBench::writeHeader(const std::string& assetName, std::ostream& out) const {
   VkPhysicalDeviceProperties props;
-  vkGetPhysicalDeviceProperties(device.physical(), &props);
-  const uint32_t faces = static_cast<uint32_t>(patches.acc.patches.size());
-  out << "cubist-view --bench-scene: " << assetName << " (" << faces << " faces: " << patches.regular.count
-      << " Regular, " << patches.gregory.count << " Gregory) against " << reference.input.string() << " ("
+  vkGetPhysicalDeviceProperties(device_.physical(), &props);
+  const ReferenceLevels& reference = in_.reference;
+  const uint32_t faces = static_cast<uint32_t>(in_.patches.acc.patches.size());
+  out << "cubist-view --bench-scene: " << assetName << " (" << faces << " faces: " << in_.patches.regular.count
+      << " Regular, " << in_.patches.gregory.count << " Gregory) against " << reference.input.string() << " ("
       << reference.inputTriangles << " triangles) and its " << reference.levels.size() << " meshoptimizer levels; "
-      << extent.width << "x" << extent.height << ", " << props.deviceName << ".\n\n"
-      << "Cubist: the view's draw, adaptive levels at " << render.tess.pixelsPerSegment << " pixels per segment, "
-      << (render.tess.spacing == TessSpacing::FractionalOdd ? "fractional-odd" : "equal") << " spacing, displacement "
-      << (render.displacement && cubist.hasDisplacement() ? "on" : "off") << ". Mesh: the input drawn whole "
+      << extent_.width << "x" << extent_.height << ", " << props.deviceName << ".\n\n"
+      << "Cubist: the view's draw, adaptive levels at " << render_.tess.pixelsPerSegment << " pixels per segment, "
+      << (render_.tess.spacing == TessSpacing::FractionalOdd ? "fractional-odd" : "equal") << " spacing, displacement "
+      << (render_.displacement && cubist_.hasDisplacement() ? "on" : "off") << ". Mesh: the input drawn whole "
       << "(indexed, area-weighted vertex normals, the base pass's shading). LOD: the level with the fewest triangles "
       << "whose Hausdorff distance to the input, times the pixels per unit at the model's centre, is at most "
-      << options.lodTauPixels << " px. Camera: azimuth " << render.azimuthDegrees << ", elevation "
-      << render.elevationDegrees << ", around the input's bounding-box centre; its bounding sphere (radius "
-      << framing.radius << ") spans the frame height share. Coordinates: the displaced surface's bounding box "
-      << "is within " << fixed(100.0 * mismatch, 2) << "% of the diagonal of the input's (same input mesh hash "
-      << recorded << "). fps: median of " << options.timedFrames << " interleaved rounds of one fence-timed frame "
-      << "per variant after " << options.warmupFrames << " warm-up rounds; ratios: median of per-round ratios. "
+      << options_.lodTauPixels << " px. Camera: azimuth " << render_.azimuthDegrees << ", elevation "
+      << render_.elevationDegrees << ", around the input's bounding-box centre; its bounding sphere (radius "
+      << in_.framing.radius << ") spans the frame height share. Coordinates: the displaced surface's bounding box "
+      << "is within " << fixed(100.0 * in_.mismatch, 2) << "% of the diagonal of the input's (same input mesh hash "
+      << in_.recorded << "). fps: median of " << options_.timedFrames << " interleaved rounds of one fence-timed frame "
+      << "per variant after " << options_.warmupFrames << " warm-up rounds; ratios: median of per-round ratios. "
       << "Triangles: clipping invocations (pipeline statistics). Difference from the mesh's frame: mean absolute "
       << "RGB difference (1/255) / share of pixels with a channel off by more than 8/255, of the pixels covered in "
-      << "either frame. Device memory: Cubist " << kib(cubist.deviceBytes()) << " KiB, mesh " << kib(whole.bytes())
-      << " KiB, the whole LOD chain (" << chain.size() << " levels, the finest the input itself) " << kib(chainBytes)
+      << "either frame. Device memory: Cubist " << kib(cubist_.deviceBytes()) << " KiB, mesh " << kib(whole_.bytes())
+      << " KiB, the whole LOD chain (" << chain_.size() << " levels, the finest the input itself) " << kib(chainBytes_)
       << " KiB.\n\n";
   out << "| frame height | px per unit | Cubist fps | mesh fps | LOD fps | Cubist / mesh | Cubist / LOD | "
          "Cubist triangles | mesh triangles | LOD triangles | LOD level: ratio, error px | "
@@ -284,98 +347,80 @@ void runSceneBenchmark(const Asset& asset, const std::string& assetName, const R
       << " | memory KiB: Cubist / mesh / LOD level | Cubist vs mesh | LOD vs mesh | within the LOD's difference | "
          "Cubist at level 32 vs mesh | mesh rows covered |\n";
   out << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n" << std::flush;
+}
 
-  // The frame cleared and nothing drawn: the background as the target stores it.
-  const RgbaImage empty = snapshot(device, target, nullptr, [](VkCommandBuffer) {}).image;
-  const std::array<uint8_t, 3> background = {empty.pixels[0], empty.pixels[1], empty.pixels[2]};
+void SceneBench::writeRow(double share, std::ostream& out) {
+  const vk::FrameView view{extent_,
+                           render_.azimuthDegrees,
+                           render_.elevationDegrees,
+                           distanceForHeightShare(in_.framing.radius, share),
+                           false,
+                           ColorMode::Shaded,
+                           false,
+                           render_.tess,
+                           render_.displacement,
+                           render_.displacementScale,
+                           glm::vec4(0.0f)};
+  const gpu::PatchConstants patchConstants = vk::patchConstants(in_.framing, view);
+  const gpu::DrawConstants meshConstants = vk::baseConstants(in_.framing, view);
+  const double ppu = pixelsPerUnit(patchConstants.viewProjection, in_.framing.center, extent_.height);
+  const std::size_t chosen = chooseLevel(in_.reference.levels, ppu, options_.lodTauPixels);
 
-  for (const double share : options.heightShares) {
-    const vk::FrameView view{extent,
-                             render.azimuthDegrees,
-                             render.elevationDegrees,
-                             distanceForHeightShare(framing.radius, share),
-                             false,
-                             ColorMode::Shaded,
-                             false,
-                             render.tess,
-                             render.displacement,
-                             render.displacementScale,
-                             glm::vec4(0.0f)};
-    const gpu::PatchConstants patchConstants = vk::patchConstants(framing, view);
-    const gpu::DrawConstants meshConstants = vk::baseConstants(framing, view);
-    const double ppu = pixelsPerUnit(patchConstants.viewProjection, framing.center, extent.height);
-    const std::size_t chosen = chooseLevel(reference.levels, ppu, options.lodTauPixels);
+  vk::PatchDrawStats cubistStats;
+  const std::vector<DrawFn> variants = {
+      [&](VkCommandBuffer cmd) {
+        setViewport(cmd, extent_);
+        cubistStats = cubist_.record(cmd, view);
+      },
+      drawMesh(whole_, meshConstants), drawMesh(chain_[chosen], meshConstants)};
+  std::vector<Snapshot> shots;
+  for (const DrawFn& draw : variants) shots.push_back(snapshot(device_, target_, &statistics_, draw));
+  writeImages(share, shots);
+  const ImageDifference cubistDiff = compareFrames(shots[0].image, shots[1].image, background_);
+  const ImageDifference lodDiff = compareFrames(shots[2].image, shots[1].image, background_);
+  // The asset's own floor: its surface tessellated far finer than any screen needs (untimed).
+  vk::FrameView finest = view;
+  finest.tess.uniformLevel = 32.0f;
+  finest.tess.uniformFarField = false;
+  const ImageDifference finestDiff = compareFrames(
+      snapshot(device_, target_, nullptr, [&](VkCommandBuffer cmd) { cubist_.record(cmd, finest); }).image,
+      shots[1].image, background_);
+  const bool withinBound =
+      cubistDiff.meanAbsolute <= lodDiff.meanAbsolute && cubistDiff.overThresholdShare <= lodDiff.overThresholdShare;
 
-    vk::PatchDrawStats cubistStats;
-    const auto drawMesh = [&](const MeshDraw& mesh) {
-      return [&, mesh = &mesh](VkCommandBuffer cmd) {
-        setViewport(cmd, extent);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, meshPipeline.get());
-        vkCmdPushConstants(cmd, meshLayout.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                           sizeof(meshConstants), &meshConstants);
-        const VkBuffer buffers[] = {mesh->vertices.buffer.get(), instanceBuffer.buffer.get()};
-        const VkDeviceSize offsets[] = {0, 0};
-        vkCmdBindVertexBuffers(cmd, 0, 2, buffers, offsets);
-        vkCmdBindIndexBuffer(cmd, mesh->indices.buffer.get(), 0, mesh->indexType);
-        vkCmdDrawIndexed(cmd, mesh->indexCount, 1, 0, 0, 0);
-      };
-    };
-    const std::vector<DrawFn> variants = {
-        [&](VkCommandBuffer cmd) {
-          setViewport(cmd, extent);
-          cubistStats = cubist.record(cmd, view);
-        },
-        drawMesh(whole), drawMesh(chain[chosen])};
-
-    std::vector<Snapshot> shots;
-    for (const DrawFn& draw : variants) shots.push_back(snapshot(device, target, &statistics, draw));
-    if (options.imagesDir) {
-      std::filesystem::create_directories(*options.imagesDir);
-      const std::string names[] = {"cubist", "mesh", "lod"};
-      for (std::size_t v = 0; v < shots.size(); ++v) {
-        std::string name = names[v];
-        name += "-";
-        name += fixed(100.0 * share, 0);
-        name += ".png";
-        writePng(*options.imagesDir / name, shots[v].image);
-      }
-    }
-    const ImageDifference cubistDiff = compareFrames(shots[0].image, shots[1].image, background);
-    const ImageDifference lodDiff = compareFrames(shots[2].image, shots[1].image, background);
-    // The asset's own floor: its surface tessellated far finer than any screen needs (untimed).
-    vk::FrameView finest = view;
-    finest.tess.uniformLevel = 32.0f;
-    finest.tess.uniformFarField = false;
-    const ImageDifference finestDiff = compareFrames(
-        snapshot(device, target, nullptr, [&](VkCommandBuffer cmd) { cubist.record(cmd, finest); }).image,
-        shots[1].image, background);
-    const bool withinBound = cubistDiff.meanAbsolute <= lodDiff.meanAbsolute && cubistDiff.overThresholdShare <= lodDiff.overThresholdShare;
-
-    // Warm-up rounds, then rounds of one frame of each in turn, so that the variants share
-    // whatever else the machine is doing (as --bench does).
-    for (uint32_t frame = 0; frame < options.warmupFrames; ++frame)
-      for (const DrawFn& draw : variants) timeFrame(device, target, draw);
-    std::vector<std::vector<double>> seconds(variants.size());
-    std::vector<double> overMesh, overLod;
-    for (uint32_t round = 0; round < options.timedFrames; ++round) {
-      for (std::size_t v = 0; v < variants.size(); ++v) seconds[v].push_back(timeFrame(device, target, variants[v]));
-      overMesh.push_back(seconds[1].back() / seconds[0].back());
-      overLod.push_back(seconds[2].back() / seconds[0].back());
-    }
-
-    const ReferenceLevel& level = reference.levels[chosen];
-    out << "| " << fixed(100.0 * share, 0) << "% | " << fixed(ppu, 1) << " | " << fixed(1.0 / median(seconds[0]), 1)
-        << " | " << fixed(1.0 / median(seconds[1]), 1) << " | " << fixed(1.0 / median(seconds[2]), 1) << " | "
-        << fixed(median(overMesh), 2) << " | " << fixed(median(overLod), 2) << " | " << count(shots[0].triangles)
-        << " | " << count(shots[1].triangles) << " | " << count(shots[2].triangles) << " | "
-        << ratioText(level.ratio) << ", "
-        << fixed(level.hausdorff * ppu, 2) << " | " << cubistDrawCell(cubistStats) << " | "
-        << kib(cubist.deviceBytes()) << " / " << kib(whole.bytes()) << " / " << kib(chain[chosen].bytes()) << " | "
-        << differenceCell(cubistDiff) << " | " << differenceCell(lodDiff) << " | " << (withinBound ? "yes" : "no")
-        << " | " << differenceCell(finestDiff) << " | "
-        << fixed(100.0 * coveredHeightShare(shots[1].image, background), 0) << "% |\n"
-        << std::flush;
+  // Warm-up rounds, then rounds of one frame of each in turn, so that the variants share
+  // whatever else the machine is doing (as --bench does).
+  for (uint32_t frame = 0; frame < options_.warmupFrames; ++frame)
+    for (const DrawFn& draw : variants) timeFrame(device_, target_, draw);
+  std::vector<std::vector<double>> seconds(variants.size());
+  std::vector<double> overMesh, overLod;
+  for (uint32_t round = 0; round < options_.timedFrames; ++round) {
+    for (std::size_t v = 0; v < variants.size(); ++v) seconds[v].push_back(timeFrame(device_, target_, variants[v]));
+    overMesh.push_back(seconds[1].back() / seconds[0].back());
+    overLod.push_back(seconds[2].back() / seconds[0].back());
   }
+
+  const ReferenceLevel& level = in_.reference.levels[chosen];
+  out << "| " << fixed(100.0 * share, 0) << "% | " << fixed(ppu, 1) << " | " << fixed(1.0 / median(seconds[0]), 1)
+      << " | " << fixed(1.0 / median(seconds[1]), 1) << " | " << fixed(1.0 / median(seconds[2]), 1) << " | "
+      << fixed(median(overMesh), 2) << " | " << fixed(median(overLod), 2) << " | " << count(shots[0].triangles)
+      << " | " << count(shots[1].triangles) << " | " << count(shots[2].triangles) << " | " << ratioText(level.ratio)
+      << ", " << fixed(level.hausdorff * ppu, 2) << " | " << cubistDrawCell(cubistStats) << " | "
+      << kib(cubist_.deviceBytes()) << " / " << kib(whole_.bytes()) << " / " << kib(chain_[chosen].bytes()) << " | "
+      << differenceCell(cubistDiff) << " | " << differenceCell(lodDiff) << " | " << (withinBound ? "yes" : "no")
+      << " | " << differenceCell(finestDiff) << " | "
+      << fixed(100.0 * coveredHeightShare(shots[1].image, background_), 0) << "% |\n"
+      << std::flush;
+}
+
+}  // namespace
+
+void runSceneBenchmark(const Asset& asset, const std::string& assetName, const RenderOptions& render,
+                       const SceneBenchOptions& options, const GpuOptions& gpu, std::ostream& out) {
+  const SceneInputs in = readSceneInputs(asset, assetName, render, options);
+  SceneBench bench(asset, in, render, options, gpu);
+  bench.writeHeader(assetName, out);
+  for (const double share : options.heightShares) bench.writeRow(share, out);
 }
 
 RgbaImage renderMeshOffscreen(const IndexedMesh& mesh, const Asset& asset, const RenderOptions& options,

@@ -178,21 +178,10 @@ void shareWorst(const QuadMesh& base, FaceTiles& tiles, bool signedMagnitude) {
   }
 }
 
-}  // namespace
-
-HeatMapResult measureHeatMaps(const QuadMesh& base, const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
-                              const GridSurface& grid, const MapSamples& map, const HeatDenseSurface& dense,
-                              const HeatMapOptions& options) {
+// Per texel the worst grid quad touching its footprint, for angle and area.
+void distortionTexels(const QuadMesh& base, uint32_t r, uint32_t g, const std::vector<GridQuadDistortion>& quads,
+                      HeatMapResult& heat) {
   const std::size_t faces = base.quads.size();
-  const uint32_t r = dense.resolution;
-  const uint32_t g = uint32_t(grid.resolution);
-  CUBIST_ASSERT(grid.domain.quads.size() == faces * g * g, "the grid's base faces are the base mesh's quads");
-  CUBIST_ASSERT(dense.texelVertex.size() == faces * (r + 1) * (r + 1), "the dense surface has every face's texels");
-  const double diagonal = boundingBox(mesh.positions).diagonal();
-  HeatMapResult heat;
-
-  // ---- Distortion: per grid quad over both splits, per texel the worst quad touching its footprint ----
-  const std::vector<GridQuadDistortion> quads = gridQuadDistortion(mesh, grid, map, kHeatFoldedAngle);
   heat.texels[kAngle] = emptyTiles(faces, r, 1.0f);
   heat.texels[kArea] = emptyTiles(faces, r, 0.0f);
   const double ratio = double(g) / double(r);  // grid quads per texel
@@ -218,49 +207,57 @@ HeatMapResult measureHeatMaps(const QuadMesh& base, const TriangleMesh& mesh, co
       }
   shareWorst(base, heat.texels[kAngle], false);
   shareWorst(base, heat.texels[kArea], true);
+}
 
+// Largest, mean, histogram and worst places of one distortion measure (angle or area).
+HeatMeasureSummary summariseDistortion(std::size_t m, const std::vector<GridQuadDistortion>& quads, uint32_t g,
+                                       const GridSurface& grid, const MapSamples& map, const SurfaceQuery& meshQuery,
+                                       const HeatMapOptions& options, double separation) {
   const auto quadCentre = [&](std::size_t q) {
     glm::dvec3 c(0.0);
     for (const uint32_t v : grid.domain.quads[q]) c += map.position[v];
     return 0.25 * c;
   };
-  const double separation = options.placeSeparation * diagonal;
-  for (const std::size_t m : {kAngle, kArea}) {
-    HeatMeasureSummary& s = heat.summary[m];
-    std::vector<Candidate> candidates(quads.size());
-    double sum = 0.0;
-    for (std::size_t q = 0; q < quads.size(); ++q) {
-      const double value = m == kAngle ? double(quads[q].angle) : areaMeasure(quads[q].logArea);
-      candidates[q] = {value, q};
-      sum += value;
-      s.largest = std::max(s.largest, value);
-    }
-    s.mean = quads.empty() ? 0.0 : sum / double(quads.size());
-    s.histogram.edges = m == kAngle ? std::vector<double>{1.0, 1.05, 1.1, 1.15, 1.2, 1.3, 1.5, 2.0}
-                                    : std::vector<double>{0.0, 0.5, 0.71, 0.84, 0.93, 1.07, 1.19, 1.41, 2.0};
-    s.histogram.counts.assign(s.histogram.edges.size(), 0);
-    for (const GridQuadDistortion& d : quads) {
-      const double v = m == kAngle ? double(d.angle) : std::exp2(double(d.logArea));
-      const auto bin = std::upper_bound(s.histogram.edges.begin(), s.histogram.edges.end(), v);
-      ++s.histogram.counts[std::size_t(std::max<std::ptrdiff_t>(bin - s.histogram.edges.begin() - 1, 0))];
-    }
-    for (const std::size_t q : pickWorst(std::move(candidates), options.worstPlaces, separation, quadCentre)) {
-      WorstPlace p;
-      p.measure = HeatMeasure(m);
-      p.value = m == kAngle ? double(quads[q].angle) : areaMeasure(quads[q].logArea);
-      p.areaRatio = m == kArea ? std::exp2(double(quads[q].logArea)) : 1.0;
-      const std::optional<SurfacePoint> onMesh = meshQuery.closestPoint(quadCentre(q));
-      p.position = onMesh ? onMesh->point : quadCentre(q);
-      p.face = uint32_t(q / (std::size_t(g) * g));
-      const std::size_t inFace = q % (std::size_t(g) * g);
-      p.uv = {(double(inFace % g) + 0.5) / g, (double(inFace / g) + 0.5) / g};
-      s.worst.push_back(p);
-    }
+  HeatMeasureSummary s;
+  std::vector<Candidate> candidates(quads.size());
+  double sum = 0.0;
+  for (std::size_t q = 0; q < quads.size(); ++q) {
+    const double value = m == kAngle ? double(quads[q].angle) : areaMeasure(quads[q].logArea);
+    candidates[q] = {value, q};
+    sum += value;
+    s.largest = std::max(s.largest, value);
   }
+  s.mean = quads.empty() ? 0.0 : sum / double(quads.size());
+  s.histogram.edges = m == kAngle ? std::vector<double>{1.0, 1.05, 1.1, 1.15, 1.2, 1.3, 1.5, 2.0}
+                                  : std::vector<double>{0.0, 0.5, 0.71, 0.84, 0.93, 1.07, 1.19, 1.41, 2.0};
+  s.histogram.counts.assign(s.histogram.edges.size(), 0);
+  for (const GridQuadDistortion& d : quads) {
+    const double v = m == kAngle ? double(d.angle) : std::exp2(double(d.logArea));
+    const auto bin = std::upper_bound(s.histogram.edges.begin(), s.histogram.edges.end(), v);
+    ++s.histogram.counts[std::size_t(std::max<std::ptrdiff_t>(bin - s.histogram.edges.begin() - 1, 0))];
+  }
+  for (const std::size_t q : pickWorst(std::move(candidates), options.worstPlaces, separation, quadCentre)) {
+    WorstPlace p;
+    p.measure = HeatMeasure(m);
+    p.value = m == kAngle ? double(quads[q].angle) : areaMeasure(quads[q].logArea);
+    p.areaRatio = m == kArea ? std::exp2(double(quads[q].logArea)) : 1.0;
+    const std::optional<SurfacePoint> onMesh = meshQuery.closestPoint(quadCentre(q));
+    p.position = onMesh ? onMesh->point : quadCentre(q);
+    p.face = uint32_t(q / (std::size_t(g) * g));
+    const std::size_t inFace = q % (std::size_t(g) * g);
+    p.uv = {(double(inFace % g) + 0.5) / g, (double(inFace / g) + 0.5) / g};
+    s.worst.push_back(p);
+  }
+  return s;
+}
 
-  // ---- Distance: per dense vertex, both directions ----
+// Per dense vertex, both directions: the texels, and the summary with its worst places.
+void distanceHeat(const QuadMesh& base, const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
+                  const HeatDenseSurface& dense, const HeatMapOptions& options, double diagonal, double separation,
+                  HeatMapResult& heat) {
+  const uint32_t r = dense.resolution;
   const std::vector<VertexDistance> vertex = denseVertexDistances(mesh, meshQuery, dense.mesh, diagonal);
-  heat.texels[kDistance] = emptyTiles(faces, r, 0.0f);
+  heat.texels[kDistance] = emptyTiles(base.quads.size(), r, 0.0f);
   std::vector<std::size_t> firstTexel(vertex.size(), std::numeric_limits<std::size_t>::max());
   for (std::size_t k = 0; k < dense.texelVertex.size(); ++k) {
     const uint32_t v = dense.texelVertex[k];
@@ -291,6 +288,26 @@ HeatMapResult measureHeatMaps(const QuadMesh& base, const TriangleMesh& mesh, co
     p.uv = {double(k % perFace % (r + 1)) / r, double(k % perFace / (r + 1)) / r};
     s.worst.push_back(p);
   }
+}
+
+}  // namespace
+
+HeatMapResult measureHeatMaps(const QuadMesh& base, const TriangleMesh& mesh, const SurfaceQuery& meshQuery,
+                              const GridSurface& grid, const MapSamples& map, const HeatDenseSurface& dense,
+                              const HeatMapOptions& options) {
+  const std::size_t faces = base.quads.size();
+  const uint32_t r = dense.resolution;
+  const uint32_t g = uint32_t(grid.resolution);
+  CUBIST_ASSERT(grid.domain.quads.size() == faces * g * g, "the grid's base faces are the base mesh's quads");
+  CUBIST_ASSERT(dense.texelVertex.size() == faces * (r + 1) * (r + 1), "the dense surface has every face's texels");
+  const double diagonal = boundingBox(mesh.positions).diagonal();
+  const double separation = options.placeSeparation * diagonal;
+  HeatMapResult heat;
+  const std::vector<GridQuadDistortion> quads = gridQuadDistortion(mesh, grid, map, kHeatFoldedAngle);
+  distortionTexels(base, r, g, quads, heat);
+  for (const std::size_t m : {kAngle, kArea})
+    heat.summary[m] = summariseDistortion(m, quads, g, grid, map, meshQuery, options, separation);
+  distanceHeat(base, mesh, meshQuery, dense, options, diagonal, separation, heat);
   return heat;
 }
 

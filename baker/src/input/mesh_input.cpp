@@ -224,6 +224,83 @@ PolygonSoup readSoup(const std::filesystem::path& path, std::vector<float>* grey
   return soup;
 }
 
+// Refused without --repair: the message says what the repair would change, found by running it
+// on a copy (only on this failing path).
+void checkManifoldOrSuggestRepair(const mesh_checks::MessageContext& where, const MeshLoadOptions& options,
+                                  const std::vector<glm::dvec3>& positions,
+                                  const std::vector<mesh_checks::Triangle>& triangles,
+                                  const std::vector<uint32_t>& inputIndex,
+                                  const std::vector<mesh_checks::EdgeUse>& edges) {
+  const auto suggestRepair = [&] {
+    if (options.repair)  // the repair ran and this is what it could not resolve
+      return std::string("--repair could not resolve it; repair the mesh in a modelling tool and export it again");
+    std::vector<glm::dvec3> p = positions;
+    std::vector<mesh_checks::Triangle> t = triangles;
+    std::vector<uint32_t> index = inputIndex;
+    MeshRepairReport would;
+    repairDegenerateAndDuplicateFaces(p, t, options.repairOptions, would);
+    repairNonManifold(p, t, index, options.repairOptions, would);
+    return "use --repair to fix it (here: " + describeRepair(would) +
+           "), or repair the mesh in a modelling tool and export it again";
+  };
+  mesh_checks::checkManifold(where, triangles, edges, suggestRepair);
+}
+
+// Several components: refused, or all but the largest dropped with --largest-component.
+void keepOneComponent(const mesh_checks::MessageContext& where, const MeshLoadOptions& options,
+                      const std::vector<mesh_checks::EdgeUse>& edges, std::vector<uint32_t>& inputIndex,
+                      LoadedMesh& result) {
+  namespace mc = mesh_checks;
+  std::vector<glm::dvec3>& positions = result.mesh.positions;
+  std::vector<mc::Triangle>& triangles = result.mesh.triangles;
+  std::size_t componentCount = 0;
+  const std::vector<uint32_t> component = mc::orientConsistently(where, triangles, edges, componentCount);
+  if (componentCount <= 1) return;
+  if (!options.largestComponent) {
+    std::vector<std::size_t> size(componentCount, 0);
+    for (uint32_t c : component) ++size[c];
+    const std::size_t largest = *std::max_element(size.begin(), size.end());
+    const bool othersTiny = std::all_of(size.begin(), size.end(), [&](std::size_t n) {
+      return n == largest || static_cast<double>(n) < options.repairOptions.tinyComponentFraction * double(largest);
+    });
+    where.fail("has " + std::to_string(componentCount) + " connected components (the largest has " +
+               std::to_string(largest) + " of " + std::to_string(triangles.size()) + " triangles); use " +
+               (othersTiny && !options.repair ? "--repair to drop the tiny ones, " : "") +
+               "--largest-component to keep only the largest, or merge them");
+  }
+  mc::keepLargestComponent(positions, triangles, inputIndex, component, componentCount);
+  result.report.componentsDropped = componentCount - 1;
+}
+
+// Boundary loops: refused, or filled with --fill-holes.
+void closeHoles(const mesh_checks::MessageContext& where, const MeshLoadOptions& options,
+                std::vector<uint32_t>& inputIndex, LoadedMesh& result) {
+  namespace mc = mesh_checks;
+  std::vector<mc::Triangle>& triangles = result.mesh.triangles;
+  const std::vector<std::vector<uint32_t>> loops = findBoundaryLoops(triangles);
+  if (loops.empty()) return;
+  std::size_t boundaryEdges = 0;
+  for (const auto& loop : loops) boundaryEdges += loop.size();
+  if (!options.fillHoles)
+    where.fail("is not closed: " + std::to_string(loops.size()) + " boundary loop(s) with " +
+               std::to_string(boundaryEdges) + " edges in all (the first passes " + where.vertex(loops.front().front()) +
+               "); use --fill-holes to close them, or close them in a modelling tool");
+  HoleFillingResult filled;
+  try {
+    filled = fillHoles(result.mesh);
+  } catch (const InputError& error) {
+    where.fail(error.what());
+  }
+  result.report.holesFilled = filled.holesFilled;
+  result.report.holeTrianglesAdded = filled.trianglesAdded;
+  result.report.holesInflated = filled.holesInflated;
+  // The patch must leave a closed manifold; anything else is a bug in the filler.
+  inputIndex.resize(result.mesh.positions.size(), 0);
+  const std::vector<mc::EdgeUse> edges = mc::sortedEdgeUses(triangles);
+  mc::checkManifold(where, triangles, edges, [] { return std::string("(a bug in the hole filling)"); });
+  CUBIST_ASSERT(findBoundaryLoops(triangles).empty(), "hole filling left a boundary");
+}
+
 }  // namespace
 
 LoadedMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& options) {
@@ -253,65 +330,10 @@ LoadedMesh loadMesh(const std::filesystem::path& path, const MeshLoadOptions& op
   if (options.repair) repairNonManifold(positions, triangles, inputIndex, options.repairOptions, report.repair);
   report.unreferencedVerticesDropped = mc::dropUnreferencedVertices(positions, triangles, inputIndex);
 
-  std::vector<mc::EdgeUse> edges = mc::sortedEdgeUses(triangles);
-  // Refused without --repair: the message says what the repair would change, found by
-  // running it on a copy (only on this failing path).
-  const auto suggestRepair = [&] {
-    if (options.repair)  // the repair ran and this is what it could not resolve
-      return std::string("--repair could not resolve it; repair the mesh in a modelling tool and export it again");
-    std::vector<glm::dvec3> p = positions;
-    std::vector<mc::Triangle> t = triangles;
-    std::vector<uint32_t> index = inputIndex;
-    MeshRepairReport would;
-    repairDegenerateAndDuplicateFaces(p, t, options.repairOptions, would);
-    repairNonManifold(p, t, index, options.repairOptions, would);
-    return "use --repair to fix it (here: " + describeRepair(would) +
-           "), or repair the mesh in a modelling tool and export it again";
-  };
-  mc::checkManifold(where, triangles, edges, suggestRepair);
-  std::size_t componentCount = 0;
-  const std::vector<uint32_t> component = mc::orientConsistently(where, triangles, edges, componentCount);
-  if (componentCount > 1) {
-    if (!options.largestComponent) {
-      std::vector<std::size_t> size(componentCount, 0);
-      for (uint32_t c : component) ++size[c];
-      const std::size_t largest = *std::max_element(size.begin(), size.end());
-      const bool othersTiny = std::all_of(size.begin(), size.end(), [&](std::size_t n) {
-        return n == largest || static_cast<double>(n) < options.repairOptions.tinyComponentFraction * double(largest);
-      });
-      where.fail("has " + std::to_string(componentCount) + " connected components (the largest has " +
-                 std::to_string(largest) + " of " + std::to_string(triangles.size()) + " triangles); use " +
-                 (othersTiny && !options.repair ? "--repair to drop the tiny ones, " : "") +
-                 "--largest-component to keep only the largest, or merge them");
-    }
-    mc::keepLargestComponent(positions, triangles, inputIndex, component, componentCount);
-    report.componentsDropped = componentCount - 1;
-  }
-
-  const std::vector<std::vector<uint32_t>> loops = findBoundaryLoops(triangles);
-  if (!loops.empty()) {
-    std::size_t boundaryEdges = 0;
-    for (const auto& loop : loops) boundaryEdges += loop.size();
-    if (!options.fillHoles)
-      where.fail("is not closed: " + std::to_string(loops.size()) + " boundary loop(s) with " +
-                 std::to_string(boundaryEdges) + " edges in all (the first passes " +
-                 where.vertex(loops.front().front()) +
-                 "); use --fill-holes to close them, or close them in a modelling tool");
-    HoleFillingResult filled;
-    try {
-      filled = fillHoles(result.mesh);
-    } catch (const InputError& error) {
-      where.fail(error.what());
-    }
-    report.holesFilled = filled.holesFilled;
-    report.holeTrianglesAdded = filled.trianglesAdded;
-    report.holesInflated = filled.holesInflated;
-    // The patch must leave a closed manifold; anything else is a bug in the filler.
-    inputIndex.resize(positions.size(), 0);
-    edges = mc::sortedEdgeUses(triangles);
-    mc::checkManifold(where, triangles, edges, [] { return std::string("(a bug in the hole filling)"); });
-    CUBIST_ASSERT(findBoundaryLoops(triangles).empty(), "hole filling left a boundary");
-  }
+  const std::vector<mc::EdgeUse> edges = mc::sortedEdgeUses(triangles);
+  checkManifoldOrSuggestRepair(where, options, positions, triangles, inputIndex, edges);
+  keepOneComponent(where, options, edges, inputIndex, result);
+  closeHoles(where, options, inputIndex, result);
 
   // Closed and consistently oriented: a negative volume means the faces point inwards.
   if (mc::signedVolume(positions, triangles) < 0.0)

@@ -286,13 +286,21 @@ void repairDegenerateAndDuplicateFaces(const std::vector<glm::dvec3>& positions,
   triangles.resize(out);
 }
 
-void repairNonManifold(std::vector<glm::dvec3>& positions, std::vector<Triangle>& triangles,
-                       std::vector<uint32_t>& inputIndex, const MeshRepairOptions& options,
-                       MeshRepairReport& report) {
-  // 3. Non-manifold edges: pair their triangles; remove the unpaired ones and pair again
-  // (a removed fin changes the rings of its other edges) until every triangle has a partner.
+namespace {
+
+// The edge uses after the pairing, and the face pairs on non-manifold edges (as their indices).
+struct PairedEdges {
   std::vector<EdgeUse> edges;
-  std::vector<std::pair<uint32_t, uint32_t>> pairs;  // face pairs on non-manifold edges, as EdgeUse indices
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;
+};
+
+// 3. Non-manifold edges: pair their triangles; remove the unpaired ones and pair again (a removed
+// fin changes the rings of its other edges) until every triangle has a partner.
+PairedEdges pairNonManifoldEdges(const std::vector<glm::dvec3>& positions, std::vector<Triangle>& triangles,
+                                 MeshRepairReport& report) {
+  PairedEdges paired;
+  std::vector<EdgeUse>& edges = paired.edges;
+  std::vector<std::pair<uint32_t, uint32_t>>& pairs = paired.pairs;
   for (int round = 0;; ++round) {
     edges = sortedEdgeUses(triangles);
     pairs.clear();
@@ -323,9 +331,14 @@ void repairNonManifold(std::vector<glm::dvec3>& positions, std::vector<Triangle>
     }
     triangles.resize(out);
   }
+  return paired;
+}
 
-  // 4. Fans: corners of one vertex joined across every two-triangle edge and every pair;
-  // each group beyond the first gets its own copy of the vertex.
+// 4. Fans: corners of one vertex joined across every two-triangle edge and every pair; each group
+// beyond the first gets its own copy of the vertex.
+void splitFans(const PairedEdges& paired, std::vector<glm::dvec3>& positions, std::vector<Triangle>& triangles,
+               std::vector<uint32_t>& inputIndex, MeshRepairReport& report) {
+  const std::vector<EdgeUse>& edges = paired.edges;
   UnionFind fans(triangles.size() * 3);
   auto join = [&](const EdgeUse& e, const EdgeUse& o) {
     const uint32_t a = static_cast<uint32_t>(e.key >> 32), b = static_cast<uint32_t>(e.key);
@@ -335,7 +348,7 @@ void repairNonManifold(std::vector<glm::dvec3>& positions, std::vector<Triangle>
   forEachEdge(edges, [&](std::size_t i, std::size_t j) {
     if (j - i == 2) join(edges[i], edges[i + 1]);
   });
-  for (const auto& [x, y] : pairs) join(edges[x], edges[y]);
+  for (const auto& [x, y] : paired.pairs) join(edges[x], edges[y]);
   std::vector<uint32_t> fanOwner(positions.size(), kNone);  // the fan (corner root) that keeps vertex v
   std::vector<uint32_t> copyOf(triangles.size() * 3, kNone);  // root corner -> its vertex copy
   std::vector<uint8_t> split(positions.size(), 0);
@@ -354,10 +367,13 @@ void repairNonManifold(std::vector<glm::dvec3>& positions, std::vector<Triangle>
     }
     v = copyOf[root];
   }
+}
 
-  // 5. Tiny components, by faces joined across edges (each has at most two now).
+// 5. Tiny components, by faces joined across edges (each has at most two now).
+void removeTinyComponents(const MeshRepairOptions& options, std::vector<Triangle>& triangles,
+                          MeshRepairReport& report) {
   if (options.tinyComponentFraction <= 0.0 || triangles.empty()) return;
-  edges = sortedEdgeUses(triangles);
+  const std::vector<EdgeUse> edges = sortedEdgeUses(triangles);
   UnionFind pieces(triangles.size());
   forEachEdge(edges, [&](std::size_t i, std::size_t j) {
     CUBIST_ASSERT(j - i <= 2, "an edge kept more than two triangles after the repair");
@@ -378,6 +394,16 @@ void repairNonManifold(std::vector<glm::dvec3>& positions, std::vector<Triangle>
     ++report.tinyComponentTrianglesRemoved;
   }
   triangles.resize(out);
+}
+
+}  // namespace
+
+void repairNonManifold(std::vector<glm::dvec3>& positions, std::vector<Triangle>& triangles,
+                       std::vector<uint32_t>& inputIndex, const MeshRepairOptions& options,
+                       MeshRepairReport& report) {
+  const PairedEdges paired = pairNonManifoldEdges(positions, triangles, report);
+  splitFans(paired, positions, triangles, inputIndex, report);
+  removeTinyComponents(options, triangles, report);
 }
 
 }  // namespace cubist

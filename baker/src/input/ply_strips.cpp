@@ -191,6 +191,103 @@ int propertyIndex(const Element& element, const char* name) {
   return -1;
 }
 
+// The properties of an element the reader uses: a vertex's coordinates and colour, a face's or a
+// strip's index list.
+struct Columns {
+  bool isVertex = false, isFace = false, isStrips = false;
+  int x = -1, y = -1, z = -1, red = -1, green = -1, blue = -1, indices = -1;
+};
+
+Columns columnsOf(const Element& element, bool verticesRead, const std::filesystem::path& path) {
+  Columns c;
+  c.isVertex = element.name == "vertex";
+  c.isFace = element.name == "face";
+  c.isStrips = element.name == "tristrips";
+  if (c.isVertex) {
+    c.x = propertyIndex(element, "x"), c.y = propertyIndex(element, "y"), c.z = propertyIndex(element, "z");
+    if (c.x < 0 || c.y < 0 || c.z < 0) damaged(path, "the vertex element has no x, y and z");
+    c.red = propertyIndex(element, "red"), c.green = propertyIndex(element, "green"),
+    c.blue = propertyIndex(element, "blue");
+  } else if (c.isFace || c.isStrips) {
+    c.indices = propertyIndex(element, "vertex_indices");
+    if (c.indices < 0) c.indices = propertyIndex(element, "vertex_index");
+    if (c.indices < 0 || !element.properties[static_cast<std::size_t>(c.indices)].list)
+      damaged(path, "the " + element.name + " element has no vertex_indices list");
+    if (!verticesRead) damaged(path, "the " + element.name + " element comes before the vertices");
+  }
+  return c;
+}
+
+// One item of an element: its index list into `list`; a vertex's coordinates into `position` and
+// its colour's grey into `grey` (left as it is where the vertex has no full colour).
+void readItem(ValueReader& values, const Element& element, const Columns& c, const std::filesystem::path& path,
+              std::vector<long long>& list, glm::dvec3* position, float* grey) {
+  double rgb[3] = {0.0, 0.0, 0.0};
+  int rgbSeen = 0;
+  for (std::size_t p = 0; p < element.properties.size(); ++p) {
+    const Property& property = element.properties[p];
+    const int pi = static_cast<int>(p);
+    if (property.list) {
+      const std::size_t n = values.readCount(property.countType);
+      if (pi != c.indices) {
+        for (std::size_t k = 0; k < n; ++k) values.read(property.type);
+        continue;
+      }
+      list.resize(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        const double value = values.read(property.type);
+        if (value != std::floor(value)) damaged(path, "a vertex index is not a whole number");
+        list[k] = static_cast<long long>(value);
+      }
+      continue;
+    }
+    const double value = values.read(property.type);
+    if (!c.isVertex) continue;
+    if (pi == c.x) position->x = value;
+    else if (pi == c.y) position->y = value;
+    else if (pi == c.z) position->z = value;
+    else if (pi == c.red || pi == c.green || pi == c.blue) {
+      const bool integer = property.type != Scalar::Float32 && property.type != Scalar::Float64;
+      rgb[pi == c.red ? 0 : (pi == c.green ? 1 : 2)] = integer ? value / 255.0 : value;
+      ++rgbSeen;
+    }
+  }
+  if (c.isVertex && grey && rgbSeen == 3) *grey = static_cast<float>(std::clamp((rgb[0] + rgb[1] + rgb[2]) / 3.0, 0.0, 1.0));
+}
+
+// Every index must name a vertex; the vertex element comes first in every file we read.
+void checkIndex(long long index, std::size_t vertexCount, const std::string& owner, const std::filesystem::path& path) {
+  if (index < 0 || static_cast<std::size_t>(index) >= vertexCount)
+    throw InputError("mesh '" + path.string() + "': " + owner + " uses vertex index " + std::to_string(index) +
+                     " but the file has " + std::to_string(vertexCount) + " vertices (numbered from 0); export it again");
+}
+
+void addFace(PolygonSoup& soup, std::initializer_list<uint32_t> corners) {
+  for (uint32_t v : corners) soup.indices.push_back(v);
+  soup.faceStart.push_back(static_cast<uint32_t>(soup.indices.size()));
+}
+
+// Runs between -1 markers are strips; triangle i of a run alternates its winding.
+void appendStrips(const std::vector<long long>& list, std::size_t item, std::size_t vertexCount,
+                  const PlyStripOptions& options, const std::filesystem::path& path, PolygonSoup& soup) {
+  std::size_t start = 0;
+  for (std::size_t k = 0; k <= list.size(); ++k) {
+    if (k < list.size() && list[k] != -1) {
+      checkIndex(list[k], vertexCount, "triangle strip " + std::to_string(item) + " (entry " + std::to_string(k) + ")",
+                 path);
+      continue;
+    }
+    for (std::size_t i = start; i + 2 < k; ++i) {
+      const uint32_t a = static_cast<uint32_t>(list[i]), b = static_cast<uint32_t>(list[i + 1]),
+                     c = static_cast<uint32_t>(list[i + 2]);
+      if (options.skipJoiningTriangles && (a == b || b == c || a == c)) continue;
+      if ((i - start) % 2 == 0) addFace(soup, {a, b, c});
+      else addFace(soup, {b, a, c});
+    }
+    start = k + 1;
+  }
+}
+
 }  // namespace
 
 bool plyHasTriangleStrips(const std::filesystem::path& path) {
@@ -212,93 +309,23 @@ PolygonSoup readPlyWithStrips(const std::filesystem::path& path, std::vector<flo
   std::size_t vertexCount = 0;
   bool verticesRead = false;
   std::vector<long long> list;
-
-  // Every index must name a vertex; the vertex element comes first in every file we read.
-  auto checkIndex = [&](long long index, const std::string& owner) {
-    if (index < 0 || static_cast<std::size_t>(index) >= vertexCount)
-      throw InputError("mesh '" + path.string() + "': " + owner + " uses vertex index " + std::to_string(index) +
-                       " but the file has " + std::to_string(vertexCount) +
-                       " vertices (numbered from 0); export it again");
-  };
-  auto addFace = [&](std::initializer_list<uint32_t> corners) {
-    for (uint32_t v : corners) soup.indices.push_back(v);
-    soup.faceStart.push_back(static_cast<uint32_t>(soup.indices.size()));
-  };
-
   for (const Element& element : header.elements) {
-    const bool isVertex = element.name == "vertex", isFace = element.name == "face",
-               isStrips = element.name == "tristrips";
-    int x = -1, y = -1, z = -1, red = -1, green = -1, blue = -1, indices = -1;
-    if (isVertex) {
-      x = propertyIndex(element, "x"), y = propertyIndex(element, "y"), z = propertyIndex(element, "z");
-      if (x < 0 || y < 0 || z < 0) damaged(path, "the vertex element has no x, y and z");
-      red = propertyIndex(element, "red"), green = propertyIndex(element, "green"), blue = propertyIndex(element, "blue");
+    const Columns columns = columnsOf(element, verticesRead, path);
+    if (columns.isVertex) {
       vertexCount = element.count;
       verticesRead = true;
       soup.positions.resize(vertexCount);
       if (greys) greys->assign(vertexCount, std::numeric_limits<float>::quiet_NaN());
-    } else if (isFace || isStrips) {
-      indices = propertyIndex(element, "vertex_indices");
-      if (indices < 0) indices = propertyIndex(element, "vertex_index");
-      if (indices < 0 || !element.properties[static_cast<std::size_t>(indices)].list)
-        damaged(path, "the " + element.name + " element has no vertex_indices list");
-      if (!verticesRead) damaged(path, "the " + element.name + " element comes before the vertices");
     }
     for (std::size_t item = 0; item < element.count; ++item) {
-      double rgb[3] = {0.0, 0.0, 0.0};
-      int rgbSeen = 0;
-      for (std::size_t p = 0; p < element.properties.size(); ++p) {
-        const Property& property = element.properties[p];
-        const int pi = static_cast<int>(p);
-        if (property.list) {
-          const std::size_t n = values.readCount(property.countType);
-          if (pi != indices) {
-            for (std::size_t k = 0; k < n; ++k) values.read(property.type);
-            continue;
-          }
-          list.resize(n);
-          for (std::size_t k = 0; k < n; ++k) {
-            const double value = values.read(property.type);
-            if (value != std::floor(value)) damaged(path, "a vertex index is not a whole number");
-            list[k] = static_cast<long long>(value);
-          }
-          continue;
-        }
-        const double value = values.read(property.type);
-        if (!isVertex) continue;
-        glm::dvec3& position = soup.positions[item];
-        if (pi == x) position.x = value;
-        else if (pi == y) position.y = value;
-        else if (pi == z) position.z = value;
-        else if (pi == red || pi == green || pi == blue) {
-          const bool integer = property.type != Scalar::Float32 && property.type != Scalar::Float64;
-          rgb[pi == red ? 0 : (pi == green ? 1 : 2)] = integer ? value / 255.0 : value;
-          ++rgbSeen;
-        }
-      }
-      if (isVertex && greys && rgbSeen == 3)
-        (*greys)[item] = static_cast<float>(std::clamp((rgb[0] + rgb[1] + rgb[2]) / 3.0, 0.0, 1.0));
-      if (isFace) {
-        for (long long index : list) checkIndex(index, "face " + std::to_string(item));
+      readItem(values, element, columns, path, list, columns.isVertex ? &soup.positions[item] : nullptr,
+               columns.isVertex && greys ? &(*greys)[item] : nullptr);
+      if (columns.isFace) {
+        for (long long index : list) checkIndex(index, vertexCount, "face " + std::to_string(item), path);
         for (long long index : list) soup.indices.push_back(static_cast<uint32_t>(index));
         soup.faceStart.push_back(static_cast<uint32_t>(soup.indices.size()));
-      } else if (isStrips) {
-        // Runs between -1 markers are strips; triangle i of a run alternates its winding.
-        std::size_t start = 0;
-        for (std::size_t k = 0; k <= list.size(); ++k) {
-          if (k < list.size() && list[k] != -1) {
-            checkIndex(list[k], "triangle strip " + std::to_string(item) + " (entry " + std::to_string(k) + ")");
-            continue;
-          }
-          for (std::size_t i = start; i + 2 < k; ++i) {
-            const uint32_t a = static_cast<uint32_t>(list[i]), b = static_cast<uint32_t>(list[i + 1]),
-                           c = static_cast<uint32_t>(list[i + 2]);
-            if (options.skipJoiningTriangles && (a == b || b == c || a == c)) continue;
-            if ((i - start) % 2 == 0) addFace({a, b, c});
-            else addFace({b, a, c});
-          }
-          start = k + 1;
-        }
+      } else if (columns.isStrips) {
+        appendStrips(list, item, vertexCount, options, path, soup);
       }
     }
   }

@@ -69,7 +69,8 @@ void umeyama(const std::vector<glm::dvec3>& from, const std::vector<glm::dvec3>&
   Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
   if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0) s(2, 2) = -1.0;
   const Eigen::Matrix3d r = svd.matrixU() * s * svd.matrixV().transpose();
-  scale = (svd.singularValues().asDiagonal() * s).trace() / variance;
+  const Eigen::Vector3d sigma = svd.singularValues();
+  scale = (sigma(0) * s(0, 0) + sigma(1) * s(1, 1) + sigma(2) * s(2, 2)) / variance;
   for (int c = 0; c < 3; ++c)
     for (int row = 0; row < 3; ++row) rotation[c][row] = r(row, c);
   translation = mt - scale * (rotation * mf);
@@ -100,16 +101,10 @@ double meanDistanceBothWays(const std::vector<glm::dvec3>& positions, const Tria
   return 0.5 * (sum / double(positions.size()) + back / double(mesh.positions.size()));
 }
 
-}  // namespace
-
-PolycubeFit fitPolycubeToMesh(const TriangleMesh& polycubeTriangles, const TriangleMesh& mesh,
-                              const PolycubeFitOptions& options) {
-  PolycubeFit fit;
-  const TriangleMesh refined = refineTriangles(polycubeTriangles, options.refinement);
-  const SurfaceQuery onMesh(mesh);
+// The similarity: the best of the axis rotations from the moments, then closest points both ways.
+void fitSimilarity(const TriangleMesh& refined, const TriangleMesh& mesh, const SurfaceQuery& onMesh,
+                   const PolycubeFitOptions& options, PolycubeFit& fit) {
   const AreaMoments p = areaMoments(refined), m = areaMoments(mesh);
-
-  // The similarity: the best of the axis rotations from the moments, then closest points.
   const double scale0 = std::sqrt(m.area / p.area);
   double bestDistance = 0.0;
   for (const glm::dmat3& r : axisRotations()) {
@@ -140,14 +135,10 @@ PolycubeFit fitPolycubeToMesh(const TriangleMesh& polycubeTriangles, const Trian
     }
     umeyama(from, to, fit.scale, fit.rotation, fit.translation);
   }
-  fit.refined = refined;
-  fit.fitted = refined;
-  fit.fitted.positions = transformed(refined.positions, fit.scale, fit.rotation, fit.translation);
-  fit.meanDistanceRigid = meanDistanceBothWays(fit.fitted.positions, refined, onMesh, mesh);
+}
 
-  // The non-rigid fit: per step, closest points both ways against the uniform Laplacian of the
-  // displacement from where the surface is, so that P's surface slides onto M as a whole
-  // rather than each vertex jumping to its nearest point.
+// L^T L for the uniform Laplacian L of the refined surface: the smoothness of a displacement.
+Eigen::SparseMatrix<double> bendingMatrix(const TriangleMesh& refined) {
   const std::size_t n = refined.positions.size();
   std::vector<std::vector<uint32_t>> neighbours(n);
   for (const auto& t : refined.triangles)
@@ -166,45 +157,67 @@ PolycubeFit fitPolycubeToMesh(const TriangleMesh& polycubeTriangles, const Trian
   const int size = static_cast<int>(n);
   Eigen::SparseMatrix<double> laplacian(size, size);
   laplacian.setFromTriplets(laplacianTriplets.begin(), laplacianTriplets.end());
-  const Eigen::SparseMatrix<double> bending = laplacian.transpose() * laplacian;
-  // M's vertices weigh as much in all as P's.
+  return laplacian.transpose() * laplacian;
+}
+
+// One non-rigid iteration: closest points both ways against the bending of the displacement from
+// where the surface is, so that P's surface slides onto M as a whole rather than each vertex
+// jumping to its nearest point. M's vertices weigh as much in all as P's.
+void nonRigidIteration(const TriangleMesh& refined, const TriangleMesh& mesh, const SurfaceQuery& onMesh,
+                       const Eigen::SparseMatrix<double>& bending, double stiffness, std::vector<glm::dvec3>& x) {
+  const std::size_t n = refined.positions.size();
+  const int size = static_cast<int>(n);
   const double backWeight = double(n) / double(mesh.positions.size());
+  const SurfaceQuery onPolycube(TriangleMesh{x, refined.triangles}, BvhQuality::quick);
+  std::vector<Eigen::Triplet<double>> triplets;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(size, 3);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::dvec3 c = onMesh.closestPoint(x[i])->point;
+    triplets.emplace_back(int(i), int(i), 1.0);
+    for (int d = 0; d < 3; ++d) rhs(int(i), d) += c[d];
+  }
+  for (const glm::dvec3& q : mesh.positions) {
+    const SurfacePoint c = *onPolycube.closestPoint(q);
+    const auto& t = refined.triangles[c.triangle];
+    for (int a = 0; a < 3; ++a) {
+      for (int b = 0; b < 3; ++b)
+        triplets.emplace_back(int(t[std::size_t(a)]), int(t[std::size_t(b)]), backWeight * c.barycentric[a] * c.barycentric[b]);
+      for (int d = 0; d < 3; ++d) rhs(int(t[std::size_t(a)]), d) += backWeight * c.barycentric[a] * q[d];
+    }
+  }
+  Eigen::SparseMatrix<double> data(size, size);
+  data.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::MatrixXd current(size, 3);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d) current(int(i), d) = x[i][d];
+  const Eigen::SparseMatrix<double> system = data + stiffness * bending;
+  rhs += stiffness * (bending * current);
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(system);
+  CUBIST_ASSERT(solver.info() == Eigen::Success, "the fit's system is positive definite");
+  const Eigen::MatrixXd solved = solver.solve(rhs);
+  for (std::size_t i = 0; i < n; ++i) x[i] = {solved(int(i), 0), solved(int(i), 1), solved(int(i), 2)};
+}
+
+}  // namespace
+
+PolycubeFit fitPolycubeToMesh(const TriangleMesh& polycubeTriangles, const TriangleMesh& mesh,
+                              const PolycubeFitOptions& options) {
+  PolycubeFit fit;
+  const TriangleMesh refined = refineTriangles(polycubeTriangles, options.refinement);
+  const SurfaceQuery onMesh(mesh);
+  fitSimilarity(refined, mesh, onMesh, options, fit);
+  fit.refined = refined;
+  fit.fitted = refined;
+  fit.fitted.positions = transformed(refined.positions, fit.scale, fit.rotation, fit.translation);
+  fit.meanDistanceRigid = meanDistanceBothWays(fit.fitted.positions, refined, onMesh, mesh);
+
+  const Eigen::SparseMatrix<double> bending = bendingMatrix(refined);
   const int steps = std::max(1, options.nonRigidSteps);
   for (int step = 0; step < steps; ++step) {
     const double fraction = steps == 1 ? 1.0 : double(step) / double(steps - 1);
     const double stiffness = options.stiffnessFirst * std::pow(options.stiffnessLast / options.stiffnessFirst, fraction);
-    for (int iteration = 0; iteration < options.iterationsPerStep; ++iteration) {
-      std::vector<glm::dvec3>& x = fit.fitted.positions;
-      const SurfaceQuery onPolycube(TriangleMesh{x, refined.triangles}, BvhQuality::quick);
-      std::vector<Eigen::Triplet<double>> triplets;
-      Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(size, 3);
-      for (std::size_t i = 0; i < n; ++i) {
-        const glm::dvec3 c = onMesh.closestPoint(x[i])->point;
-        triplets.emplace_back(int(i), int(i), 1.0);
-        for (int d = 0; d < 3; ++d) rhs(int(i), d) += c[d];
-      }
-      for (const glm::dvec3& q : mesh.positions) {
-        const SurfacePoint c = *onPolycube.closestPoint(q);
-        const auto& t = refined.triangles[c.triangle];
-        for (int a = 0; a < 3; ++a) {
-          for (int b = 0; b < 3; ++b)
-            triplets.emplace_back(int(t[std::size_t(a)]), int(t[std::size_t(b)]),
-                                  backWeight * c.barycentric[a] * c.barycentric[b]);
-          for (int d = 0; d < 3; ++d) rhs(int(t[std::size_t(a)]), d) += backWeight * c.barycentric[a] * q[d];
-        }
-      }
-      Eigen::SparseMatrix<double> data(size, size);
-      data.setFromTriplets(triplets.begin(), triplets.end());
-      Eigen::MatrixXd current(size, 3);
-      for (std::size_t i = 0; i < n; ++i)
-        for (int d = 0; d < 3; ++d) current(int(i), d) = x[i][d];
-      const Eigen::SparseMatrix<double> system = data + stiffness * bending;
-      rhs += stiffness * (bending * current);
-      const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(system);
-      CUBIST_ASSERT(solver.info() == Eigen::Success, "the fit's system is positive definite");
-      const Eigen::MatrixXd solved = solver.solve(rhs);
-      for (std::size_t i = 0; i < n; ++i) x[i] = {solved(int(i), 0), solved(int(i), 1), solved(int(i), 2)};
-    }
+    for (int iteration = 0; iteration < options.iterationsPerStep; ++iteration)
+      nonRigidIteration(refined, mesh, onMesh, bending, stiffness, fit.fitted.positions);
   }
   fit.meanDistance = meanDistanceBothWays(fit.fitted.positions, refined, onMesh, mesh);
   return fit;
