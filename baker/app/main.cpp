@@ -75,17 +75,12 @@ void addOutputOptions(CLI::App& app, CommandLine& c) {
   app.add_option("-o,--output", c.settings.outputPath, "the asset to write (.cubist)")->type_name("FILE");
   app.add_flag("--check-inputs", c.checkInputs, "only load and check the inputs (and write --report)");
   app.add_option("--report", c.report, "where to write report.json")->type_name("FILE");
-  app.add_flag("--cache-key", c.cacheKey,
-               "print what the bake's bytes depend on (inputs' hashes, options, version) as JSON; bake nothing");
   app.add_option("--levels", c.settings.levels, "S_n levels: each base face becomes a 2^n x 2^n grid (0-7, 5)")
       ->type_name("N")
       ->check(quiet(CLI::Range(0, cubist::kMaxLevels)));
   app.add_option("--max-error", c.settings.maxError,
                  "error a face's displacement tile may add, of the diagonal; sets tile sizes and precision (0.002)")
       ->type_name("E");
-  app.add_flag("!--no-heat-maps", c.settings.heatMaps,
-               "leave the heat maps (cubist-view --color angle|area|distance) out of the asset; report.json still "
-               "lists the worst places");
   app.add_option("--tile", c.tile, "one tile resolution for every face, 4 to 64 (default: chosen per face)")
       ->type_name("N")
       ->check(quiet(CLI::Range(cubist::kMinTileSize, cubist::kMaxTileSize)) & CLI::Validator(
@@ -99,15 +94,34 @@ void addOutputOptions(CLI::App& app, CommandLine& c) {
   app.add_option("--displacement", c.displacement, "offsets as 3-vectors, or heights along the ACC normal")
       ->type_name("vector|normal")
       ->check(quiet(CLI::IsMember({"vector", "normal"})));
+  app.add_option("--export-base", c.exportBase, "write the base mesh S_0 as a quad OBJ")->type_name("FILE");
+  app.add_option("--export-dense", c.exportDense, "write the reconstructed dense surface (.obj, .gltf)")->type_name("FILE");
+}
+
+// What an asset build and a look inside a bake need (docs/asset-build.md); listed by --help-all.
+void addBuildOptions(CLI::App& app, CommandLine& c, bool shown) {
+  const std::string group = shown ? "Build and diagnostics" : "";
+  app.add_flag("--cache-key", c.cacheKey,
+               "print what the bake's bytes depend on (inputs' hashes, options, version) as JSON; bake nothing")
+      ->group(group);
   app.add_option("--threads", c.threads,
                  "at most N threads (default: every core, or OMP_NUM_THREADS); the asset is the same with any")
       ->type_name("N")
-      ->check(quiet(CLI::Range(1, 4096)));
-  app.add_option("--debug-dir", c.debugDir, "folder for debug files: M, P, strokes, segmentations, S_n")->type_name("DIR");
-  app.add_option("--export-grid", c.exportGrid, "write S_n mapped onto the mesh as a quad OBJ")->type_name("FILE");
-  app.add_option("--export-base", c.exportBase, "write the base mesh S_0 as a quad OBJ")->type_name("FILE");
-  app.add_option("--export-dense", c.exportDense, "write the reconstructed dense surface (.obj, .gltf)")->type_name("FILE");
-  app.add_option("--export-textures", c.exportTextures, "write the displacement and normal arrays as EXR")->type_name("DIR");
+      ->check(quiet(CLI::Range(1, 4096)))
+      ->group(group);
+  app.add_flag("!--no-heat-maps", c.settings.heatMaps,
+               "leave the heat maps (cubist-view --color angle|area|distance) out of the asset; report.json still "
+               "lists the worst places")
+      ->group(group);
+  app.add_option("--debug-dir", c.debugDir, "folder for debug files: M, P, strokes, segmentations, S_n")
+      ->type_name("DIR")
+      ->group(group);
+  app.add_option("--export-grid", c.exportGrid, "write S_n mapped onto the mesh as a quad OBJ")
+      ->type_name("FILE")
+      ->group(group);
+  app.add_option("--export-textures", c.exportTextures, "write the displacement and normal arrays as EXR")
+      ->type_name("DIR")
+      ->group(group);
 }
 
 // Ablations a developer needs to measure a step; listed by --help-all only.
@@ -194,9 +208,10 @@ int main(int argc, char** argv) {
   addInputOptions(app, c);
   addAutomaticOptions(app, c);
   addOutputOptions(app, c);
+  addBuildOptions(app, c, helpAll);
   addDeveloperOptions(app, c, helpAll);
   bool helpAllFlag = false;
-  app.add_flag("--help-all", helpAllFlag, "this help with the developer options too");
+  app.add_flag("--help-all", helpAllFlag, "this help with the build, diagnostic and developer options too");
   app.get_formatter()->column_width(34);
   if (helpAll) {
     std::printf("%s", app.help().c_str());

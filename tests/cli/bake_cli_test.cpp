@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <array>
-#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -113,9 +113,22 @@ TEST_F(BakeCli, BakesTheSampleAndWritesAReport) {
 TEST_F(BakeCli, HelpListsTheOptions) {
   const auto result = runProcess({CUBIST_BAKE_EXE, "--help"});
   EXPECT_EQ(result.exitCode, 0);
-  for (const char* flag : {"--mesh", "--polycube", "--strokes", "--report", "--fill-holes",
-                           "--debug-dir", "--largest-component", "--repair", "--threads", "--cache-key"})
+  for (const char* flag : {"--mesh", "--polycube", "--strokes", "--report", "--fill-holes", "--largest-component",
+                           "--repair", "--base-faces", "--levels", "--export-dense", "--help-all"})
     EXPECT_NE(result.output.find(flag), std::string::npos) << flag;
+  // One line an option, and few enough to read: the build, diagnostic and developer ones wait for --help-all.
+  std::size_t options = 0;
+  std::istringstream lines(result.output);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("  -", 0) == 0) ++options;
+  EXPECT_LE(options, 24u) << result.output;
+  for (const char* flag : {"--debug-dir", "--threads", "--cache-key", "--no-relax"})
+    EXPECT_EQ(result.output.find(flag), std::string::npos) << flag << " is for --help-all";
+  const auto all = runProcess({CUBIST_BAKE_EXE, "--help-all"});
+  EXPECT_EQ(all.exitCode, 0);
+  for (const char* flag : {"--debug-dir", "--threads", "--cache-key", "--no-heat-maps", "--export-grid",
+                           "--export-textures", "--no-relax", "--simplify-tolerance"})
+    EXPECT_NE(all.output.find(flag), std::string::npos) << flag;
 }
 
 TEST_F(BakeCli, DebugDirGetsViewableFiles) {
