@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <functional>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -333,6 +334,26 @@ bool betterMap(const MapMetrics& a, const MapMetrics& b) {
   return a.hausdorff < b.hausdorff;
 }
 
+// The two maps of a comparison: the first bake's, and the alternative's.
+struct ComparedMaps {
+  MapMetrics first, alternative;
+};
+
+// A bake's alternative (the same inputs with one setting changed, made by `bakeAlternative`
+// into warnings of its own) kept in place of `result`, with its warnings, where its map is
+// better. Every comparison of the bake goes through here, so that each keeps by one rule.
+ComparedMaps keepBetterOf(BakeResult& result, WarningSink& resultWarnings, const WarningSink& warnings,
+                          const std::function<BakeResult(WarningSink&)>& bakeAlternative) {
+  WarningSink second(warnings.echo());
+  BakeResult other = bakeAlternative(second);
+  const ComparedMaps compared{result.map->metrics, other.map->metrics};
+  if (betterMap(other.map->metrics, result.map->metrics)) {
+    result = std::move(other);
+    resultWarnings = std::move(second);
+  }
+  return compared;
+}
+
 }  // namespace
 
 // Thin parts' columns cover parts the map would leave bare, but a column can also leave the map
@@ -345,14 +366,9 @@ BakeResult bakeComparingThinParts(const BakeSettings& settings, WarningSink& fir
                " grid triangles; baking without them to compare");
     BakeSettings without = settings;
     without.automatic.thinPartColumns = false;
-    WarningSink second(warnings.echo());
-    BakeResult other = bakeOnce(without, second);
-    const ThinPartComparison compared{result.map->metrics, other.map->metrics};
-    if (betterMap(other.map->metrics, result.map->metrics)) {
-      result = std::move(other);
-      first = std::move(second);
-    }
-    result.thinPartColumnsCompared = compared;
+    const ComparedMaps compared =
+        keepBetterOf(result, first, warnings, [&](WarningSink& sink) { return bakeOnce(without, sink); });
+    result.thinPartColumnsCompared = ThinPartComparison{compared.first, compared.alternative};
   }
   return result;
 }
@@ -386,47 +402,45 @@ BakeResult bake(const BakeSettings& settings, WarningSink& warnings) {
                " grid triangles; baking from the polycube as it lies to compare");
     BakeSettings unfitted = settings;
     unfitted.ablations.polycubeFit = false;
-    WarningSink second(warnings.echo());
-    BakeResult other = bakeOnce(unfitted, second);
-    const BakeResult::FitComparison compared{result->map->metrics, other.map->metrics};
-    if (betterMap(other.map->metrics, result->map->metrics)) {
-      result = std::move(other);
-      first = std::move(second);
-    }
-    result->polycubeFitCompared = compared;
+    const ComparedMaps compared =
+        keepBetterOf(*result, first, warnings, [&](WarningSink& sink) { return bakeOnce(unfitted, sink); });
+    result->polycubeFitCompared = BakeResult::FitComparison{compared.first, compared.alternative};
   }
   const bool retry = automatic && (!result || (result->mesh.loaded.report.genus > 0 && result->map &&
                                                result->map->metrics.flippedElements > 0));
   BakeSettings middles = settings;
   middles.automatic.controlPoints = ControlPointPlacement::EndMiddle;
-  if (retry) {
-    WarningSink second(warnings.echo());
-    if (result)
-      first.warn("the map from control points at the ends' outermost vertices folds " +
-                 std::to_string(result->map->metrics.flippedElements) +
-                 " grid triangles; baking from the ends' middles to compare");
-    if (!result)
-      second.warn("the bake from control points at the ends' outermost vertices failed (" + firstMessage +
-                  "); baked from the ends' middles instead");
+  const auto bakeFromMiddles = [&](WarningSink& sink) {
+    BakeResult other = bakeComparingThinParts(middles, sink, warnings);
+    other.controlPointPlacement = ControlPointPlacement::EndMiddle;
+    return other;
+  };
+  if (retry && result) {
+    first.warn("the map from control points at the ends' outermost vertices folds " +
+               std::to_string(result->map->metrics.flippedElements) +
+               " grid triangles; baking from the ends' middles to compare");
+    result->controlPointsCompared = true;
+    result->outermostControlPointsMap = result->map->metrics;
     try {
-      BakeResult other = bakeComparingThinParts(middles, second, warnings);
-      other.controlPointPlacement = ControlPointPlacement::EndMiddle;
-      other.controlPointsCompared = true;
-      other.endMiddleControlPointsMap = other.map->metrics;
-      if (result) other.outermostControlPointsMap = result->map->metrics;
-      if (!result || betterMap(other.map->metrics, result->map->metrics)) {
-        result = std::move(other);
-        first = std::move(second);
-      } else {
-        result->controlPointsCompared = true;
-        result->outermostControlPointsMap = result->map->metrics;
-        result->endMiddleControlPointsMap = other.map->metrics;
-      }
-    } catch (const InputError&) {
-      if (!result) std::rethrow_exception(firstError);
+      const ComparedMaps compared = keepBetterOf(*result, first, warnings, bakeFromMiddles);
       result->controlPointsCompared = true;
-      result->outermostControlPointsMap = result->map->metrics;
+      result->outermostControlPointsMap = compared.first;
+      result->endMiddleControlPointsMap = compared.alternative;
+    } catch (const InputError&) {
+      // The middles' bake failed: the first bake stands, compared with nothing.
     }
+  } else if (retry) {
+    WarningSink second(warnings.echo());
+    second.warn("the bake from control points at the ends' outermost vertices failed (" + firstMessage +
+                "); baked from the ends' middles instead");
+    try {
+      result = bakeFromMiddles(second);
+    } catch (const InputError&) {
+      std::rethrow_exception(firstError);
+    }
+    result->controlPointsCompared = true;
+    result->endMiddleControlPointsMap = result->map->metrics;
+    first = std::move(second);
   }
   for (const std::string& message : first.messages()) warnings.record(message);
   result->warnings = warnings.messages();
