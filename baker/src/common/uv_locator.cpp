@@ -50,6 +50,7 @@ int UvLocator::clampCell(double coordinate, double low) const {
 glm::dvec3 UvLocator::barycentricOf(uint32_t t, const glm::dvec2& p) const {
   const glm::dvec2 a = uv_[triangles_[t][0]], b = uv_[triangles_[t][1]], c = uv_[triangles_[t][2]];
   const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+  if (std::abs(area) < 1e-300) return glm::dvec3(-1.0);  // a degenerate triangle contains nothing
   const double wb = ((p.x - a.x) * (c.y - a.y) - (p.y - a.y) * (c.x - a.x)) / area;
   const double wc = ((b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x)) / area;
   return {1.0 - wb - wc, wb, wc};

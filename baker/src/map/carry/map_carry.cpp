@@ -15,6 +15,7 @@
 #include "cubist/baker/common/dirichlet_system.h"
 #include "cubist/baker/common/edge_key.h"
 #include "cubist/baker/common/union_find.h"
+#include "cubist/baker/common/uv_locator.h"
 
 namespace cubist {
 namespace {
@@ -141,69 +142,33 @@ std::unordered_map<uint32_t, glm::dvec2> discLayout(const GridSurface& grid, con
   return uv;
 }
 
-// Points of the unit disc -> a triangle of a laid-out region and barycentric weights there.
-class DiscLocator {
-public:
-  DiscLocator(const GridSurface& grid, const Region& region, const std::unordered_map<uint32_t, glm::dvec2>& uv)
-      : uv_(uv) {
-    for (uint32_t q : region.quads) {
-      const auto& quad = grid.domain.quads[q];
-      triangles_.push_back({quad[0], quad[1], quad[2]});
-      triangles_.push_back({quad[0], quad[2], quad[3]});
-    }
-    bins_ = std::max(1, int(std::sqrt(double(triangles_.size()))));
-    cells_.resize(std::size_t(bins_ * bins_));
-    for (uint32_t t = 0; t < triangles_.size(); ++t) {
-      glm::dvec2 lo(1e9), hi(-1e9);
-      for (uint32_t v : triangles_[t]) {
-        lo = glm::min(lo, uv_.at(v));
-        hi = glm::max(hi, uv_.at(v));
-      }
-      const glm::ivec2 a = bin(lo), b = bin(hi);
-      for (int y = a.y; y <= b.y; ++y)
-        for (int x = a.x; x <= b.x; ++x) cells_[std::size_t(y * bins_ + x)].push_back(t);
-    }
-  }
-  // The triangle's corners and weights; outside every triangle (rounding at the rim), the
-  // nearest of the bin's, its weights clamped.
-  std::pair<std::array<uint32_t, 3>, glm::dvec3> locate(const glm::dvec2& p) const {
-    const glm::ivec2 c = bin(p);
-    double bestScore = -1e300;
-    std::pair<std::array<uint32_t, 3>, glm::dvec3> best{triangles_.front(), glm::dvec3(1.0, 0.0, 0.0)};
-    for (int y = std::max(0, c.y - 1); y <= std::min(bins_ - 1, c.y + 1); ++y)
-      for (int x = std::max(0, c.x - 1); x <= std::min(bins_ - 1, c.x + 1); ++x)
-        for (uint32_t t : cells_[std::size_t(y * bins_ + x)]) {
-          const glm::dvec3 w = weights(triangles_[t], p);
-          const double score = std::min({w.x, w.y, w.z});
-          if (score > bestScore) {
-            bestScore = score;
-            best = {triangles_[t], w};
-          }
-          if (score >= 0.0) return best;
-        }
-    glm::dvec3 w = glm::max(best.second, glm::dvec3(0.0));
-    best.second = w / (w.x + w.y + w.z);
-    return best;
-  }
-
-private:
-  glm::ivec2 bin(const glm::dvec2& p) const {
-    const glm::dvec2 t = (p + 1.0) * 0.5 * double(bins_);
-    return glm::clamp(glm::ivec2(glm::floor(t)), glm::ivec2(0), glm::ivec2(bins_ - 1));
-  }
-  glm::dvec3 weights(const std::array<uint32_t, 3>& t, const glm::dvec2& p) const {
-    const glm::dvec2 a = uv_.at(t[0]), b = uv_.at(t[1]), c = uv_.at(t[2]);
-    const double area = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-    if (std::abs(area) < 1e-300) return glm::dvec3(-1.0);
-    const double wb = ((p.x - a.x) * (c.y - a.y) - (c.x - a.x) * (p.y - a.y)) / area;
-    const double wc = ((b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y)) / area;
-    return {1.0 - wb - wc, wb, wc};
-  }
-  const std::unordered_map<uint32_t, glm::dvec2>& uv_;
-  std::vector<std::array<uint32_t, 3>> triangles_;
-  int bins_ = 1;
-  std::vector<std::vector<uint32_t>> cells_;
+// A laid-out region as a planar triangulation numbered on its own, for the UV locator.
+struct DiscTriangulation {
+  std::vector<glm::dvec2> uv;                      // per local vertex
+  std::vector<uint32_t> vertex;                    // local vertex -> grid vertex
+  std::vector<std::array<uint32_t, 3>> triangles;  // by local vertices, two per quad
 };
+
+DiscTriangulation discTriangulation(const GridSurface& grid, const Region& region,
+                                    const std::unordered_map<uint32_t, glm::dvec2>& uv) {
+  DiscTriangulation disc;
+  std::unordered_map<uint32_t, uint32_t> local;
+  const auto localOf = [&](uint32_t v) {
+    const auto [at, added] = local.emplace(v, uint32_t(disc.vertex.size()));
+    if (added) {
+      disc.vertex.push_back(v);
+      disc.uv.push_back(uv.at(v));
+    }
+    return at->second;
+  };
+  for (uint32_t q : region.quads) {
+    const auto& quad = grid.domain.quads[q];
+    const uint32_t a = localOf(quad[0]), b = localOf(quad[1]), c = localOf(quad[2]), d = localOf(quad[3]);
+    disc.triangles.push_back({a, b, c});
+    disc.triangles.push_back({a, c, d});
+  }
+  return disc;
+}
 
 // The vertices marked `unknown` filled from their neighbours by the uniform Laplacian (the grid
 // is uniform on P) in 3D, then projected onto M. Each of their regions borders carried
@@ -282,13 +247,16 @@ void carryThroughDisc(const SurfaceQuery& meshQuery, const CarrySide& from, cons
   const std::vector<uint8_t>& onlyTo = carried.filledVertex;
   const std::unordered_map<uint32_t, glm::dvec2> toUv = discLayout(toGrid, toRegion, toGrid.domain.positions),
                                                  fromUv = discLayout(from.grid, fromRegion, from.map.position);
-  const DiscLocator locator(from.grid, fromRegion, fromUv);
+  const DiscTriangulation disc = discTriangulation(from.grid, fromRegion, fromUv);
+  const detail::UvLocator locator(disc.uv, disc.triangles);
   for (const auto& [v, uv] : toUv) {
     if (!onlyTo[v]) continue;  // on the loop, or shared inside the region: carried as it is
-    const auto [corners, weights] = locator.locate(uv);
+    const detail::UvLocator::Location at = locator.locate(uv);
+    const std::array<uint32_t, 3>& t = disc.triangles[at.triangle];
+    const glm::dvec3& w = at.barycentric;
     projectOnto(meshQuery, carried.map, v,
-                weights.x * from.map.position[corners[0]] + weights.y * from.map.position[corners[1]] +
-                    weights.z * from.map.position[corners[2]]);
+                w.x * from.map.position[disc.vertex[t[0]]] + w.y * from.map.position[disc.vertex[t[1]]] +
+                    w.z * from.map.position[disc.vertex[t[2]]]);
     harmonic[v] = 0;
   }
   // A held tip interpolated would be cut off by a chord: the nearest target vertex takes it.

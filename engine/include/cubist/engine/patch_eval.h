@@ -102,16 +102,12 @@ CUBIST_FN vec3 cubistEvalEdgeCurve(CUBIST_IN(vec3) p0, CUBIST_IN(vec3) p1, CUBIS
   return point;
 }
 
-// Bicubic Bezier patch b (layout above): position and partial derivatives.
-CUBIST_FN void cubistEvalBezier(CUBIST_IN_ARRAY(vec3, b, 16), float u, float v,
-                                CUBIST_OUT(vec3) position, CUBIST_OUT(vec3) du,
-                                CUBIST_OUT(vec3) dv) {
-  float bu[4];
-  float bu1[4];
-  float bv[4];
-  float bv1[4];
-  cubistBernstein3(u, bu, bu1);
-  cubistBernstein3(v, bv, bv1);
+// Bicubic Bezier patch b (layout above) from the cubic Bernstein basis at u (bu, derivative
+// bu1) and at v (bv, bv1): position and partial derivatives.
+CUBIST_FN void cubistEvalBezierBasis(CUBIST_IN_ARRAY(vec3, b, 16), CUBIST_IN_ARRAY(float, bu, 4),
+                                     CUBIST_IN_ARRAY(float, bu1, 4), CUBIST_IN_ARRAY(float, bv, 4),
+                                     CUBIST_IN_ARRAY(float, bv1, 4), CUBIST_OUT(vec3) position,
+                                     CUBIST_OUT(vec3) du, CUBIST_OUT(vec3) dv) {
   position = vec3(0.0f);
   du = vec3(0.0f);
   dv = vec3(0.0f);
@@ -126,6 +122,19 @@ CUBIST_FN void cubistEvalBezier(CUBIST_IN_ARRAY(vec3, b, 16), float u, float v,
     du += bv[j] * rowDu;
     dv += bv1[j] * row;
   }
+}
+
+// Bicubic Bezier patch b (layout above): position and partial derivatives.
+CUBIST_FN void cubistEvalBezier(CUBIST_IN_ARRAY(vec3, b, 16), float u, float v,
+                                CUBIST_OUT(vec3) position, CUBIST_OUT(vec3) du,
+                                CUBIST_OUT(vec3) dv) {
+  float bu[4];
+  float bu1[4];
+  float bv[4];
+  float bv1[4];
+  cubistBernstein3(u, bu, bu1);
+  cubistBernstein3(v, bv, bv1);
+  cubistEvalBezierBasis(b, bu, bu1, bv, bv1, position, du, dv);
 }
 
 // Gregory's rational blend of two interior points, (a fa + c fc) / (a + c), and its partial
@@ -181,14 +190,13 @@ CUBIST_FN void cubistEvalGregory(CUBIST_IN_ARRAY(vec3, g, 20), float u, float v,
   cubistGregoryBlend(v, U, g[8], g[9], b[6], dA1, dC1);
   cubistGregoryBlend(U, V, g[13], g[14], b[10], dA2, dC2);
   cubistGregoryBlend(V, u, g[18], g[19], b[9], dA3, dC3);
-  cubistEvalBezier(b, u, v, position, du, dv);
-
   float bu[4];
   float bu1[4];
   float bv[4];
   float bv1[4];
   cubistBernstein3(u, bu, bu1);
   cubistBernstein3(v, bv, bv1);
+  cubistEvalBezierBasis(b, bu, bu1, bv, bv1, position, du, dv);
   // Chain rule: corner 0 blends with (a, c) = (u, v), corner 1 (v, 1-u), corner 2
   // (1-u, 1-v), corner 3 (1-v, u).
   du += (bu[1] * bv[1]) * dA0 - (bu[2] * bv[1]) * dC1 - (bu[2] * bv[2]) * dA2 +
