@@ -13,38 +13,21 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 
-#include "run_process.h"
+#include "bake_process.h"
 
 namespace fs = std::filesystem;
+using cubist::test::bakeReport;
 using cubist::test::runProcess;
 
 namespace {
 
 const fs::path kContent = fs::path(CUBIST_CONTENT_DIR);
 
-// A fresh folder for one test's bakes.
-fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "content" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-// cubist-bake with `args`, writing its asset and report.json into `dir`; the report, or null
-// (and a test failure) when the bake fails.
-nlohmann::json bake(const fs::path& dir, std::vector<std::string> args) {
-  args.insert(args.begin(), CUBIST_BAKE_EXE);
-  args.insert(args.end(), {"-o", (dir / "out.cubist").string(), "--report", (dir / "report.json").string()});
-  const auto result = runProcess(args);
-  EXPECT_EQ(result.exitCode, 0) << result.output;
-  if (result.exitCode != 0) return nullptr;
-  std::ifstream in(dir / "report.json");
-  return nlohmann::json::parse(in);
-}
+fs::path freshDir(const std::string& name) { return cubist::test::freshTestDir("content", name); }
 
 TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersRow) {
   const nlohmann::json r =
-      bake(freshDir("armadillo"), {"--mesh", (kContent / "meshes" / "armadillo.obj").string(), "--polycube",
+      bakeReport(freshDir("armadillo"), {"--mesh", (kContent / "meshes" / "armadillo.obj").string(), "--polycube",
                                    (kContent / "armadillo.polycube.json").string(), "--strokes",
                                    (kContent / "armadillo.strokes.json").string(), "--levels", "5"});
   ASSERT_FALSE(r.is_null());
@@ -72,7 +55,7 @@ TEST(ContentBake, ArmadilloIsFlipFreeAndWithinThePapersRow) {
 // is over the row's since the per-file relaxation settings went (1.008 with the barrier at
 // conformal blend 0.92): docs/benchmarks.md, "Before and after the settings move".
 TEST(ContentBake, StanfordBunnyIsFlipFreeWithinThePapersAreaAndDistance) {
-  const nlohmann::json r = bake(freshDir("stanford-bunny"),
+  const nlohmann::json r = bakeReport(freshDir("stanford-bunny"),
                                 {"--mesh", (kContent / "meshes" / "stanford-bunny.obj").string(), "--fill-holes",
                                  "--polycube", (kContent / "stanford-bunny.polycube.json").string(), "--strokes",
                                  (kContent / "stanford-bunny.strokes.json").string(), "--levels", "5"});
@@ -103,7 +86,7 @@ TEST(ContentBake, OldSettingsInStrokesJsonAreIgnoredWithAWarning) {
   strokes["relax"] = false;
   std::ofstream(dir / "old.strokes.json") << strokes.dump(1);
   const auto bakeWith = [&](const fs::path& strokesFile) {
-    return bake(dir, {"--mesh", (kContent / "meshes" / "bunny-small.off").string(), "--polycube",
+    return bakeReport(dir, {"--mesh", (kContent / "meshes" / "bunny-small.off").string(), "--polycube",
                       (kContent / "bunny-small.polycube.json").string(), "--strokes", strokesFile.string(),
                       "--levels", "3"});
   };
@@ -128,13 +111,13 @@ TEST(ContentBake, DebugAndExportFilesNeverChangeTheAsset) {
   const std::vector<std::string> inputs = {"--mesh", (kContent / "meshes" / "bunny-small.off").string(), "--polycube",
                                            (kContent / "bunny-small.polycube.json").string(), "--strokes",
                                            (kContent / "bunny-small.strokes.json").string(), "--levels", "3"};
-  ASSERT_FALSE(bake(dir, inputs).is_null());
+  ASSERT_FALSE(bakeReport(dir, inputs).is_null());
   fs::rename(dir / "out.cubist", dir / "plain.cubist");
   std::vector<std::string> extras = inputs;
   extras.insert(extras.end(), {"--debug-dir", (dir / "debug").string(), "--export-grid", (dir / "sn.obj").string(),
                                "--export-base", (dir / "s0.obj").string(), "--export-dense", (dir / "dense.gltf").string(),
                                "--export-textures", (dir / "textures").string()});
-  ASSERT_FALSE(bake(dir, extras).is_null());
+  ASSERT_FALSE(bakeReport(dir, extras).is_null());
   const auto bytes = [](const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
     return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());

@@ -12,9 +12,10 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 
-#include "run_process.h"
+#include "bake_process.h"
 
 namespace fs = std::filesystem;
+using cubist::test::bakeReport;
 using cubist::test::runProcess;
 
 namespace {
@@ -22,27 +23,24 @@ namespace {
 const fs::path kContent = fs::path(CUBIST_CONTENT_DIR);
 const fs::path kPolycubes = fs::path(CUBIST_SOURCE_DIR) / "tests" / "cli" / "polycubes";
 
-fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "user-polycube" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-nlohmann::json bake(const fs::path& dir, std::vector<std::string> args) {
-  args.insert(args.begin(), CUBIST_BAKE_EXE);
-  args.insert(args.end(), {"-o", (dir / "out.cubist").string(), "--report", (dir / "report.json").string()});
-  const auto result = runProcess(args);
-  EXPECT_EQ(result.exitCode, 0) << result.output;
-  if (result.exitCode != 0) return nullptr;
-  std::ifstream in(dir / "report.json");
-  return nlohmann::json::parse(in);
-}
+fs::path freshDir(const std::string& name) { return cubist::test::freshTestDir("user-polycube", name); }
 
 void print(const char* what, const nlohmann::json& map) {
   std::printf("%s: angle %.4f area %.4f hausdorff %.5f flips %d\n", what, map["angle_distortion"].get<double>(),
               map["area_distortion"].get<double>(), map["hausdorff"].get<double>(),
               map["flipped_elements"].get<int>());
+}
+
+// The fitted map `u` of a hand-made polycube against the zero-input map `a`: no folds, angle and
+// area within 10%, the Hausdorff distance within `hausdorffFactor` times.
+void expectNearTheZeroInputMap(const nlohmann::json& u, const nlohmann::json& a, double hausdorffFactor) {
+  print("zero-input", a);
+  print("hand-made polycube, no strokes", u);
+  EXPECT_EQ(u["lattice_pairing"], "fitted");
+  EXPECT_EQ(u["flipped_elements"], 0);
+  EXPECT_LE(u["angle_distortion"].get<double>(), 1.1 * a["angle_distortion"].get<double>());
+  EXPECT_LE(u["area_distortion"].get<double>(), 1.1 * a["area_distortion"].get<double>());
+  EXPECT_LE(u["hausdorff"].get<double>(), hausdorffFactor * a["hausdorff"].get<double>());
 }
 
 // bunny-small's zero-input bake against a 40-cell polycube built for it by hand (body, head and
@@ -52,23 +50,16 @@ void print(const char* what, const nlohmann::json& map) {
 // Hausdorff distance is 1.26 times the zero-input one, not yet within the 10%.
 TEST(UserPolycubeBake, CoarseHandMadeBunnyWithoutStrokesIsNearTheZeroInputBake) {
   const fs::path mesh = kContent / "meshes" / "bunny-small.off";
-  const nlohmann::json automatic = bake(freshDir("bunny-small-automatic"), {"--mesh", mesh.string()});
+  const nlohmann::json automatic = bakeReport(freshDir("bunny-small-automatic"), {"--mesh", mesh.string()});
   ASSERT_FALSE(automatic.is_null());
   const fs::path dir = freshDir("bunny-small-coarse");
   const std::vector<std::string> args = {"--mesh", mesh.string(), "--polycube",
                                          (kPolycubes / "bunny-small-coarse.polycube.json").string()};
-  const nlohmann::json user = bake(dir, args);
+  const nlohmann::json user = bakeReport(dir, args);
   ASSERT_FALSE(user.is_null());
-  const auto& a = automatic["polycube_map"];
   const auto& u = user["polycube_map"];
-  print("zero-input", a);
-  print("hand-made polycube, no strokes", u);
-  EXPECT_EQ(u["lattice_pairing"], "fitted");
+  expectNearTheZeroInputMap(u, automatic["polycube_map"], 1.35);
   EXPECT_LT(u["polycube_fit"]["mean_distance"].get<double>(), 0.1 * u["polycube_fit"]["mean_distance_rigid"].get<double>());
-  EXPECT_EQ(u["flipped_elements"], 0);
-  EXPECT_LE(u["angle_distortion"].get<double>(), 1.1 * a["angle_distortion"].get<double>());
-  EXPECT_LE(u["area_distortion"].get<double>(), 1.1 * a["area_distortion"].get<double>());
-  EXPECT_LE(u["hausdorff"].get<double>(), 1.35 * a["hausdorff"].get<double>());
 
   // The derived strokes.json is written beside the asset, and a second bake keeps it as it is
   // (with a warning), and, fitting again, makes the same map.
@@ -101,20 +92,12 @@ TEST(UserPolycubeBake, CoarseHandMadeBunnyWithoutStrokesIsNearTheZeroInputBake) 
 // fit changes).
 TEST(UserPolycubeBake, CoarseHandMadeSpotWithoutStrokesIsWithinTenPercentOfTheZeroInputBake) {
   const fs::path mesh = kContent / "meshes" / "spot.obj";
-  const nlohmann::json automatic = bake(freshDir("spot-automatic"), {"--mesh", mesh.string()});
+  const nlohmann::json automatic = bakeReport(freshDir("spot-automatic"), {"--mesh", mesh.string()});
   ASSERT_FALSE(automatic.is_null());
-  const nlohmann::json user = bake(freshDir("spot-coarse"), {"--mesh", mesh.string(), "--polycube",
+  const nlohmann::json user = bakeReport(freshDir("spot-coarse"), {"--mesh", mesh.string(), "--polycube",
                                                             (kPolycubes / "spot-coarse.polycube.json").string()});
   ASSERT_FALSE(user.is_null());
-  const auto& a = automatic["polycube_map"];
-  const auto& u = user["polycube_map"];
-  print("zero-input", a);
-  print("hand-made polycube, no strokes", u);
-  EXPECT_EQ(u["lattice_pairing"], "fitted");
-  EXPECT_EQ(u["flipped_elements"], 0);
-  EXPECT_LE(u["angle_distortion"].get<double>(), 1.1 * a["angle_distortion"].get<double>());
-  EXPECT_LE(u["area_distortion"].get<double>(), 1.1 * a["area_distortion"].get<double>());
-  EXPECT_LE(u["hausdorff"].get<double>(), 1.1 * a["hausdorff"].get<double>());
+  expectNearTheZeroInputMap(user["polycube_map"], automatic["polycube_map"], 1.1);
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cubist/baker/input/mesh_input.h"
-#include "run_process.h"
+#include "bake_process.h"
 
 namespace fs = std::filesystem;
 using cubist::test::runProcess;
@@ -21,17 +21,8 @@ namespace {
 
 const fs::path kContent = fs::path(CUBIST_CONTENT_DIR);
 
-fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::path(CUBIST_TEST_OUTPUT_DIR) / "kitbash" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+fs::path freshDir(const std::string& name) { return cubist::test::freshTestDir("kitbash", name); }
+std::string bytes(const fs::path& path) { return cubist::test::fileBytes(path); }
 
 std::vector<std::string> filesIn(const fs::path& dir) {
   std::vector<std::string> names;
