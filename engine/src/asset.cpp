@@ -348,6 +348,80 @@ void decodeHeatMaps(const Payload& payload, Asset& asset) {
     payload.fail("has trailing bytes", std::to_string(total - offset) + " after the last heat map");
 }
 
+// ---- PCUB: where the base faces lie on P. u32 vertex count, u32 square count, then 3 x f32
+// per base vertex (its point on P), then 3 x i32 per square (its filled cell). ----
+bool hasPolycube(const Asset& asset) { return asset.polycube.has_value(); }
+void encodePolycube(const Asset& asset, std::vector<uint8_t>& out) {
+  const AssetPolycube& p = *asset.polycube;
+  appendU32(out, static_cast<uint32_t>(p.positions.size()));
+  appendU32(out, static_cast<uint32_t>(p.squareCell.size()));
+  for (const glm::vec3& x : p.positions)
+    for (int k = 0; k < 3; ++k) appendF32(out, x[k]);
+  for (const glm::ivec3& c : p.squareCell)
+    for (int k = 0; k < 3; ++k) appendU32(out, static_cast<uint32_t>(c[k]));
+}
+void decodePolycube(const Payload& payload, Asset& asset) {
+  const std::size_t words = payload.count(4, "uint32 word");
+  if (words < 2) payload.fail("is truncated", "no room for the vertex and square counts");
+  const uint64_t vertices = loadU32(payload.at(0, 4)), squares = loadU32(payload.at(4, 4));
+  if (2 + 3 * vertices + 3 * squares != words)
+    payload.fail("has the wrong size", std::to_string(words - 2) + " words for " + std::to_string(vertices) +
+                                           " vertices and " + std::to_string(squares) + " squares");
+  AssetPolycube& p = asset.polycube.emplace();
+  p.positions.resize(std::size_t(vertices));
+  p.squareCell.resize(std::size_t(squares));
+  for (std::size_t v = 0; v < p.positions.size(); ++v) {
+    const uint8_t* x = payload.at(8 + 12 * v, 12);
+    p.positions[v] = {loadF32(x), loadF32(x + 4), loadF32(x + 8)};
+  }
+  const std::size_t cells = 8 + 12 * p.positions.size();
+  for (std::size_t q = 0; q < p.squareCell.size(); ++q) {
+    const uint8_t* c = payload.at(cells + 12 * q, 12);
+    p.squareCell[q] = {int32_t(loadU32(c)), int32_t(loadU32(c + 4)), int32_t(loadU32(c + 8))};
+  }
+}
+
+// ---- PANT: per-texel paint. u32 resolution R, u32 face count, per face u32 1 (stored) or 0
+// (none), then (R + 1)^2 RGBA8 words per stored face in face order. ----
+bool hasPaint(const Asset& asset) { return asset.paint.has_value(); }
+void encodePaint(const Asset& asset, std::vector<uint8_t>& out) {
+  const AssetPaint& p = *asset.paint;
+  appendU32(out, p.resolution);
+  appendU32(out, static_cast<uint32_t>(p.faceOffset.size()));
+  for (const uint32_t offset : p.faceOffset) appendU32(out, offset == paint_sampling::kCubistNoPaint ? 0u : 1u);
+  for (const uint32_t offset : p.faceOffset) {
+    if (offset == paint_sampling::kCubistNoPaint) continue;
+    for (uint32_t t = 0; t < p.texelsPerFace(); ++t) appendU32(out, p.texels[offset + t]);
+  }
+}
+void decodePaint(const Payload& payload, Asset& asset) {
+  namespace ps = paint_sampling;
+  const std::size_t words = payload.count(4, "uint32 word");
+  if (words < 2) payload.fail("is truncated", "no room for the resolution and face count");
+  AssetPaint& p = asset.paint.emplace();
+  p.resolution = loadU32(payload.at(0, 4));
+  const uint32_t faces = loadU32(payload.at(4, 4));
+  if (p.resolution < ps::kCubistPaintMinResolution || p.resolution > ps::kCubistPaintMaxResolution ||
+      !std::has_single_bit(p.resolution))
+    payload.fail("has an invalid resolution", std::to_string(p.resolution) + ", expected a power of two in " +
+                                                  std::to_string(ps::kCubistPaintMinResolution) + ".." +
+                                                  std::to_string(ps::kCubistPaintMaxResolution));
+  if (faces > words - 2) payload.fail("is truncated", "no room for the flags of " + std::to_string(faces) + " faces");
+  p.faceOffset.assign(faces, ps::kCubistNoPaint);
+  uint64_t stored = 0;
+  for (uint32_t f = 0; f < faces; ++f) {
+    const uint32_t flag = loadU32(payload.at(8 + 4 * std::size_t(f), 4));
+    if (flag > 1) payload.fail("has an invalid face flag", "face " + std::to_string(f) + ": " + std::to_string(flag) + ", expected 0 or 1");
+    if (flag == 1) p.faceOffset[f] = static_cast<uint32_t>(p.texelsPerFace() * stored++);
+  }
+  if (stored * p.texelsPerFace() != words - 2 - faces)
+    payload.fail("has the wrong size", std::to_string(words - 2 - faces) + " texel words for " +
+                                           std::to_string(stored) + " painted faces of " +
+                                           std::to_string(p.texelsPerFace()) + " texels");
+  p.texels.resize(std::size_t(words - 2 - faces));
+  for (std::size_t t = 0; t < p.texels.size(); ++t) p.texels[t] = loadU32(payload.at(4 * (2 + faces + t), 4));
+}
+
 struct ChunkSchema {
   ChunkTag tag;
   const char* contents;  // for messages
@@ -378,6 +452,8 @@ constexpr ChunkSchema kSchema[] = {
      hasMorphWeights, nullptr},
     {chunkTag("PBND"), "patch bounds", false, encodePatchBounds, decodePatchBounds, hasPatchBounds, nullptr},
     {chunkTag("HEAT"), "heat maps", false, encodeHeatMaps, decodeHeatMaps, hasHeatMaps, nullptr},
+    {chunkTag("PCUB"), "base faces on the polycube", false, encodePolycube, decodePolycube, hasPolycube, nullptr},
+    {chunkTag("PANT"), "paint", false, encodePaint, decodePaint, hasPaint, nullptr},
 };
 
 std::string formatFloat(float v) {
@@ -606,6 +682,44 @@ std::optional<Problem> heatMapProblem(Asset& asset) {
   return std::nullopt;
 }
 
+// P's points: one per base vertex, finite; a cell for every square the quads name.
+std::optional<Problem> polycubeProblem(const Asset& asset) {
+  const AssetPolycube& p = *asset.polycube;
+  if (p.positions.size() != asset.base.positions.size())
+    return Problem{"polycube points do not match the base vertices", std::to_string(p.positions.size()) + " points for " +
+                                                                         std::to_string(asset.base.positions.size()) + " vertices"};
+  for (std::size_t v = 0; v < p.positions.size(); ++v)
+    if (!std::isfinite(p.positions[v].x) || !std::isfinite(p.positions[v].y) || !std::isfinite(p.positions[v].z))
+      return Problem{"polycube point " + std::to_string(v) + " is not finite", formatVec3(p.positions[v])};
+  for (std::size_t q = 0; q < asset.base.quadSquare.size(); ++q)
+    if (asset.base.quadSquare[q] >= p.squareCell.size())
+      return Problem{"base quad " + std::to_string(q) + " names a square the polycube chunk lacks",
+                     "square " + std::to_string(asset.base.quadSquare[q]) + ", the chunk has " +
+                         std::to_string(p.squareCell.size()) + " cells"};
+  return std::nullopt;
+}
+
+// Paint: one flag per quad, and every texel that lies on an edge or a vertex holds the word of
+// every other face's texel at the same point (paint_sampling.h, "Shared texels").
+std::optional<Problem> paintProblem(const Asset& asset) {
+  const AssetPaint& p = *asset.paint;
+  if (p.faceOffset.size() != asset.base.quads.size())
+    return Problem{"paint does not match the quads", std::to_string(p.faceOffset.size()) + " faces for " +
+                                                         std::to_string(asset.base.quads.size()) + " quads"};
+  const std::vector<uint32_t> owners = paintTexelOwners(asset.base, p.resolution);
+  const uint32_t perFace = p.texelsPerFace(), row = p.resolution + 1;
+  for (std::size_t t = 0; t < owners.size(); ++t) {
+    if (owners[t] == t) continue;
+    const auto word = [&](std::size_t g) { return paintWord(p, uint32_t(g / perFace), uint32_t(g % perFace % row), uint32_t(g % perFace / row)); };
+    if (word(t) != word(owners[t]))
+      return Problem{"paint differs across a shared edge or vertex",
+                     "face " + std::to_string(t / perFace) + " texel " + std::to_string(t % perFace % row) + ", " +
+                         std::to_string(t % perFace / row) + " holds " + hex(word(t)) + ", face " +
+                         std::to_string(owners[t] / perFace) + " holds " + hex(word(owners[t])) + " at the same point"};
+  }
+  return std::nullopt;
+}
+
 std::optional<Problem> findInconsistency(Asset& asset) {
   const AssetBaseMesh& base = asset.base;
   for (std::size_t i = 0; i < base.positions.size(); ++i) {
@@ -639,6 +753,12 @@ std::optional<Problem> findInconsistency(Asset& asset) {
   }
   if (asset.heatMaps) {
     if (std::optional<Problem> problem = heatMapProblem(asset)) return problem;
+  }
+  if (asset.polycube) {
+    if (std::optional<Problem> problem = polycubeProblem(asset)) return problem;
+  }
+  if (asset.paint) {
+    if (std::optional<Problem> problem = paintProblem(asset)) return problem;
   }
   return metadataProblem(asset.metadataJson);
 }

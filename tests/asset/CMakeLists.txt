@@ -1,7 +1,7 @@
 # The .cubist asset container: round trips, layout, and refusal of every kind of damage.
 cubist_add_gtest(asset_test
   SOURCES asset_roundtrip_test.cpp asset_mutation_test.cpp chunk_file_test.cpp
-          asset_displacement_test.cpp asset_morph_test.cpp asset_heat_test.cpp data_uri_test.cpp
+          asset_displacement_test.cpp asset_morph_test.cpp asset_heat_test.cpp asset_paint_test.cpp data_uri_test.cpp
   LIBS cubist_engine)
 
 # libFuzzer on decodeAsset. The reader's sources are compiled into the fuzzer itself (not

@@ -14,6 +14,7 @@
 #include <glm/vec4.hpp>
 
 #include "cubist/engine/displacement_sampling.h"
+#include "cubist/engine/paint_sampling.h"
 
 namespace cubist {
 
@@ -110,6 +111,26 @@ struct AssetHeatMaps {
   const AssetTileSet& set(HeatMeasure measure) const { return sets[static_cast<std::size_t>(measure)]; }
 };
 
+// Where each base face lies on the polycube P (chunk PCUB, optional; written by every bake since
+// painting needs it). S_0 is P's surface with every square split base_split x base_split, its
+// vertices moved onto M, so P's point of (face, u, v) is the bilinear blend of the face's four
+// corners here (P's squares are flat and split evenly).
+struct AssetPolycube {
+  std::vector<glm::vec3> positions;    // per base vertex: its point on P
+  std::vector<glm::ivec3> squareCell;  // per polycube square (the values of BQSQ): its filled cell
+};
+
+// Per-texel paint (chunk PANT, optional; paint_sampling.h documents the layout): one
+// resolution for every face, RGBA8 words, nothing stored for a face nobody painted.
+struct AssetPaint {
+  uint32_t resolution = 0;  // R: a face's paint has (R + 1)^2 texels
+  // Per base face: where its (R + 1)^2 words start in `texels`, or kCubistNoPaint.
+  std::vector<uint32_t> faceOffset;
+  std::vector<uint32_t> texels;
+
+  uint32_t texelsPerFace() const { return (resolution + 1) * (resolution + 1); }
+};
+
 struct Asset {
   AssetBaseMesh base;
   // JSON text: inputs' content hashes, bake settings, metrics. Always a JSON object.
@@ -123,6 +144,11 @@ struct Asset {
   std::vector<AssetPatchBounds> patchBounds;
   // Heat maps (chunk HEAT; needs displacement); none in assets baked before them.
   std::optional<AssetHeatMaps> heatMaps;
+  // P's point of every base vertex and the cell of every square (chunk PCUB); none in assets
+  // baked before it.
+  std::optional<AssetPolycube> polycube;
+  // Painted colour (chunk PANT); none until something is painted.
+  std::optional<AssetPaint> paint;
 };
 
 // Throws InputError naming `path` on any I/O failure. Atomic: either the whole file appears
