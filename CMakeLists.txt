@@ -38,6 +38,9 @@ find_package(meshoptimizer CONFIG QUIET)
 
 add_subdirectory(engine)
 add_subdirectory(baker)
+# The painting library (engine only) and cubist-paint; the editor's Paint mode links it.
+find_package(Threads REQUIRED)
+add_subdirectory(editor/paint)
 if(CUBIST_BUILD_RUNTIME)
   find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
   find_package(glfw3 3.3 REQUIRED)
