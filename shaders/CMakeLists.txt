@@ -102,4 +102,5 @@ install(FILES ${stage_sources} DESTINATION ${CUBIST_SHADER_INSTALL_DIR} COMPONEN
 install(DIRECTORY include/ DESTINATION ${CUBIST_SHADER_INSTALL_DIR}/include COMPONENT dev)
 install(FILES ${PROJECT_SOURCE_DIR}/engine/include/cubist/engine/patch_eval.h
               ${PROJECT_SOURCE_DIR}/engine/include/cubist/engine/displacement_sampling.h
+              ${PROJECT_SOURCE_DIR}/engine/include/cubist/engine/paint_sampling.h
         DESTINATION ${CUBIST_SHADER_INSTALL_DIR}/include/cubist/engine COMPONENT dev)

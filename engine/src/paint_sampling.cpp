@@ -70,7 +70,7 @@ glm::vec4 samplePaint(const AssetPaint& paint, uint32_t face, float u, float v) 
   namespace ps = paint_sampling;
   const ps::CubistPaintAxis x = ps::cubistPaintAxis(u, paint.resolution);
   const ps::CubistPaintAxis y = ps::cubistPaintAxis(v, paint.resolution);
-  const auto texel = [&](uint32_t i, uint32_t j) { return ps::cubistUnpackPaint(paintWord(paint, face, i, j)); };
+  const auto texel = [&](uint32_t i, uint32_t j) { return ps::cubistPremultipliedPaint(paintWord(paint, face, i, j)); };
   return ps::cubistBlendPaint(texel(x.k, y.k), texel(x.k + 1, y.k), texel(x.k, y.k + 1), texel(x.k + 1, y.k + 1), x.f,
                               y.f);
 }

@@ -23,13 +23,26 @@ Buffer storageBuffer(const Device& device, const std::vector<uint32_t>& words) {
   return createDeviceBuffer(device, std::as_bytes(std::span<const uint32_t>(words)), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
 }
 
+// The paint as the fragment stage reads it at `start`: R, one absolute index per face, the words.
+void appendPaint(std::vector<uint32_t>& words, const AssetPaint& paint) {
+  words.push_back(paint.resolution);
+  const auto runs = static_cast<uint32_t>(words.size() + paint.faceOffset.size());
+  for (const uint32_t offset : paint.faceOffset) words.push_back(offset == CUBIST_NO_SET ? CUBIST_NO_SET : runs + offset);
+  words.insert(words.end(), paint.texels.begin(), paint.texels.end());
+}
+
 }  // namespace
 
-std::vector<uint32_t> texelWords(const AssetDisplacement& displacement, const std::vector<const AssetMorphTarget*>& morphs,
-                                 const AssetHeatMaps* heat) {
+std::vector<uint32_t> texelWords(const AssetDisplacement* displacement, const std::vector<const AssetMorphTarget*>& morphs,
+                                 const AssetHeatMaps* heat, const AssetPaint* paint) {
   std::vector<uint32_t> words(CUBIST_TEXEL_SETS, CUBIST_NO_SET);
+  if (paint) {
+    words[CUBIST_TEXEL_SET_PAINT] = static_cast<uint32_t>(words.size());
+    appendPaint(words, *paint);
+  }
+  if (!displacement) return words;
   words[CUBIST_TEXEL_SET_DISPLACEMENT] = static_cast<uint32_t>(words.size());
-  appendSet(words, displacement.displacement);
+  appendSet(words, displacement->displacement);
   for (std::size_t t = 0; t < morphs.size(); ++t) {
     words[CUBIST_TEXEL_SET_MORPH + t] = static_cast<uint32_t>(words.size());
     appendSet(words, morphs[t]->displacement);
@@ -75,18 +88,20 @@ MorphSelection selectMorphTargets(const Asset& asset, const std::vector<runtime:
 
 DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement,
                                         const std::vector<const AssetMorphTarget*>& morphs,
-                                        const AssetHeatMaps* heat) {
+                                        const AssetHeatMaps* heat, const AssetPaint* paint) {
   CUBIST_ASSERT(morphs.size() <= CUBIST_MAX_MORPH_TARGETS, "at most four morph targets are drawn");
   DisplacementTextures result;
   if (!displacement) {
     result.tiles = storageBuffer(device, {0u});
-    result.texels = storageBuffer(device, std::vector<uint32_t>(CUBIST_TEXEL_SETS, CUBIST_NO_SET));
+    result.texels = storageBuffer(device, texelWords(nullptr, {}, nullptr, paint));
+    result.hasPaint = paint != nullptr;
     return result;
   }
   result.present = true;
   result.mode = displacement->mode;
   result.tiles = storageBuffer(device, displacement->tiles);
-  result.texels = storageBuffer(device, texelWords(*displacement, morphs, heat));
+  result.texels = storageBuffer(device, texelWords(&*displacement, morphs, heat, paint));
+  result.hasPaint = paint != nullptr;
   result.hasHeatMaps = heat != nullptr;
   result.morphTargets = static_cast<uint32_t>(morphs.size());
   result.hasMorphWeights = std::any_of(morphs.begin(), morphs.end(),

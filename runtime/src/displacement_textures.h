@@ -23,6 +23,7 @@ struct DisplacementTextures {
   uint32_t morphTargets = 0;
   bool hasMorphWeights = false;  // a drawn target has per-texel weights
   bool hasHeatMaps = false;      // the heat maps' sets are uploaded
+  bool hasPaint = false;         // the paint's set is uploaded
   bool present = false;          // the asset has displacement
   DisplacementMode mode = DisplacementMode::Vector;
 
@@ -32,14 +33,15 @@ struct DisplacementTextures {
 // The texel buffer's words (patch_interface.h, CUBIST_BINDING_TEXELS): the set-start header,
 // then the displacement's set and the morph targets' and their weights'.
 // With `heat`, its three sets last (CUBIST_TEXEL_SET_HEAT + measure).
-std::vector<uint32_t> texelWords(const AssetDisplacement& displacement, const std::vector<const AssetMorphTarget*>& morphs,
-                                 const AssetHeatMaps* heat = nullptr);
+// With `paint`, its set (CUBIST_TEXEL_SET_PAINT). Without displacement only the paint's set.
+std::vector<uint32_t> texelWords(const AssetDisplacement* displacement, const std::vector<const AssetMorphTarget*>& morphs,
+                                 const AssetHeatMaps* heat = nullptr, const AssetPaint* paint = nullptr);
 
 // `morphs`: up to CUBIST_MAX_MORPH_TARGETS targets on the displacement's tiles (asset.h
 // checks that), in the order of the weights.
 DisplacementTextures uploadDisplacement(const Device& device, const std::optional<AssetDisplacement>& displacement,
                                         const std::vector<const AssetMorphTarget*>& morphs = {},
-                                        const AssetHeatMaps* heat = nullptr);
+                                        const AssetHeatMaps* heat = nullptr, const AssetPaint* paint = nullptr);
 
 // The morph targets and weights that --morph NAME=W asks for, resolved against the asset.
 struct MorphSelection {

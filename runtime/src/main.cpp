@@ -61,8 +61,9 @@ void defineViewOptions(CLI::App& app, Arguments& a) {
   app.add_option("--color", a.color,
                  "shaded, patches (one colour per polycube square), irregular (per base face by its number "
                  "of extraordinary corners), normals, or the bake's heat maps: angle (angle distortion), area "
-                 "(area distortion), distance (to the input mesh), on fixed scales with a legend")
-      ->check(CLI::IsMember({"shaded", "patches", "irregular", "normals", "angle", "area", "distance"}))
+                 "(area distortion), distance (to the input mesh), on fixed scales with a legend; or paint (the "
+                 "asset's painted colour, cubist-paint)")
+      ->check(CLI::IsMember({"shaded", "patches", "irregular", "normals", "angle", "area", "distance", "paint"}))
       ->capture_default_str();
   app.add_flag("--base", a.render.base, "draw the flat base quads instead of the tessellated ACC surface");
   app.add_option("--tess", a.tess, "uniform tessellation level 1..64 (default: from each edge's length on screen)")
@@ -188,8 +189,9 @@ void resolveArguments(Arguments& a) {
                    : a.color == "angle"     ? ColorMode::Angle
                    : a.color == "area"      ? ColorMode::Area
                    : a.color == "distance"  ? ColorMode::Distance
+                   : a.color == "paint"     ? ColorMode::Paint
                                             : ColorMode::Shaded;
-  if (cubist::runtime::isHeatColor(a.render.color) && a.render.base)
+  if (cubist::runtime::isTexelColor(a.render.color) && a.render.base)
     throw cubist::InputError("--color " + a.color + " colours the ACC surface by its texels; drop --base");
   a.render.tess.spacing =
       a.spacing == "equal" ? cubist::runtime::TessSpacing::Equal : cubist::runtime::TessSpacing::FractionalOdd;
@@ -206,7 +208,9 @@ void printMemory(const cubist::Asset& asset, const cubist::vk::MorphSelection& m
   const std::size_t records = mesh.records.size() * sizeof(mesh.records[0]);
   const std::size_t tiles = asset.displacement ? 4 * asset.displacement->tiles.size() : 0;
   const std::size_t texels =
-      asset.displacement ? 4 * cubist::vk::texelWords(*asset.displacement, morphs.targets).size() : 0;
+      asset.displacement ? 4 * cubist::vk::texelWords(&*asset.displacement, morphs.targets, nullptr,
+                                                        asset.paint ? &*asset.paint : nullptr).size()
+                         : 0;
   std::cout << "{\"control_points\": " << points << ", \"patch_records\": " << records << ", \"tiles\": " << tiles
             << ", \"texels\": " << texels << ", \"total\": " << points + records + tiles + texels << "}\n";
 }
@@ -253,6 +257,8 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
   if (cubist::runtime::isHeatColor(a.render.color) && !asset.heatMaps)
     throw cubist::InputError(a.asset + ": has no heat maps (baked before them, or with --no-heat-maps); bake it again "
                                        "without --no-heat-maps to colour it by " + a.color);
+  if (a.render.color == cubist::runtime::ColorMode::Paint && !asset.paint)
+    throw cubist::InputError(a.asset + ": has no paint; paint it with cubist-paint (or the editor) to colour it by paint");
   const cubist::vk::MorphSelection morphs = cubist::vk::selectMorphTargets(asset, a.render.morph, a.asset);
   if (a.memory) {
     printMemory(asset, morphs);

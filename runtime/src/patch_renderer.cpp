@@ -44,8 +44,9 @@ std::vector<VkDescriptorSetLayoutBinding> patchBindings(bool capture) {
   };
   const VkShaderStageFlags tileStages = VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
   bindings.push_back({CUBIST_BINDING_TILES, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, tileStages, nullptr});
+  // The fragment stage reads the paint from it, per pixel.
   bindings.push_back({CUBIST_BINDING_TEXELS, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
-                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
+                      VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr});
   if (capture)
     bindings.push_back({CUBIST_BINDING_CAPTURE, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1,
                         VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, nullptr});
@@ -118,7 +119,8 @@ void writePatchDescriptors(VkDevice device, VkDescriptorSet set,
 PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mesh,
                              const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
                              runtime::TessSpacing spacing, PatchVariant variant, uint32_t captureCapacity,
-                             const std::vector<const AssetMorphTarget*>& morphs, const AssetHeatMaps* heat)
+                             const std::vector<const AssetMorphTarget*>& morphs, const AssetHeatMaps* heat,
+                             const AssetPaint* paint)
     : device_(&device),
       mesh_(&mesh),
       spacing_(spacing),
@@ -128,7 +130,7 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
       captureCapacity_(captureCapacity),
       textures_(uploadDisplacement(device, variant == PatchVariant::Bilinear ? std::nullopt : displacement,
                                    variant == PatchVariant::Bilinear ? std::vector<const AssetMorphTarget*>{} : morphs,
-                                   variant == PatchVariant::Bilinear ? nullptr : heat)) {
+                                   variant == PatchVariant::Bilinear ? nullptr : heat, paint)) {
   const VkPhysicalDeviceFeatures& features = device.features();
   if (!features.tessellationShader)
     throw InputError("the Vulkan device has no tessellation shaders; draw the flat base mesh with --base");

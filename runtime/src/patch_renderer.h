@@ -35,7 +35,8 @@ public:
   PatchRenderer(const Device& device, const runtime::PatchMesh& mesh,
                 const std::optional<AssetDisplacement>& displacement, VkRenderPass pass,
                 runtime::TessSpacing spacing, PatchVariant variant, uint32_t captureCapacity = 0,
-                const std::vector<const AssetMorphTarget*>& morphs = {}, const AssetHeatMaps* heat = nullptr);
+                const std::vector<const AssetMorphTarget*>& morphs = {}, const AssetHeatMaps* heat = nullptr,
+                const AssetPaint* paint = nullptr);
 
   // A frame's draws, planned on the CPU from `constants` (the camera, tessellation and
   // colour): the flags they draw with (the displacement flag dropped where there is none to

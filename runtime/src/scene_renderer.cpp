@@ -80,7 +80,8 @@ uint32_t baseColorMode(runtime::ColorMode mode) {
     case runtime::ColorMode::Normals: return CUBIST_COLOR_NORMALS;
     case runtime::ColorMode::Angle:
     case runtime::ColorMode::Area:
-    case runtime::ColorMode::Distance: return CUBIST_COLOR_SHADED;  // the base mesh has no texels
+    case runtime::ColorMode::Distance:
+    case runtime::ColorMode::Paint: return CUBIST_COLOR_SHADED;  // the base mesh has no texels
   }
   return CUBIST_COLOR_SHADED;
 }
@@ -94,6 +95,7 @@ uint32_t patchColorMode(runtime::ColorMode mode) {
     case runtime::ColorMode::Angle: return CUBIST_PATCH_COLOR_ANGLE;
     case runtime::ColorMode::Area: return CUBIST_PATCH_COLOR_AREA;
     case runtime::ColorMode::Distance: return CUBIST_PATCH_COLOR_DISTANCE;
+    case runtime::ColorMode::Paint: return CUBIST_PATCH_COLOR_PAINT;
   }
   return CUBIST_PATCH_COLOR_SHADED;
 }
@@ -126,7 +128,7 @@ SceneRenderer::SceneRenderer(const Device& device, const Asset& asset, const run
       wire_(createGraphicsPipeline(device.get(), wireDesc(), layout_.get(), pass)) {
   if (patches)
     patches_.emplace(device, *patches, asset.displacement, pass, spacing, PatchVariant::Acc, 0, morphs,
-                     heatMaps && asset.heatMaps ? &*asset.heatMaps : nullptr);
+                     heatMaps && asset.heatMaps ? &*asset.heatMaps : nullptr, asset.paint ? &*asset.paint : nullptr);
   patchMesh_ = patches;
   gpu_ = &device;
   asset_ = &asset;
@@ -213,8 +215,9 @@ PatchDrawStats SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view)
     CUBIST_ASSERT(patches_.has_value(), "the ACC surface needs the patch renderer");
     const PatchRenderer::FramePlan plan = patches_->plan(patchConstants(mesh_, view), view.tess.vertexBudget);
     const bool displaced = (plan.constants.list.w & CUBIST_PATCH_FLAG_DISPLACEMENT) != 0;
-    // The far field's vertices carry no heat values: a heat colouring always tessellates.
-    if (view.tess.uniformFarField && !view.tess.uniformLevel && !view.wireframe && !runtime::isHeatColor(view.color) &&
+    // The far field's vertices carry no heat values or face coordinates: a texel colouring
+    // always tessellates.
+    if (view.tess.uniformFarField && !view.tess.uniformLevel && !view.wireframe && !runtime::isTexelColor(view.color) &&
         view.morphWeights == glm::vec4(0.0f) && (!displaced || view.displacementScale == 1.0f)) {
       if (const uint32_t level = runtime::farFieldLevel(plan.largestLevel); level > 0) {
         const UniformDraw& draw = uniformSurface(level, displaced);

@@ -525,6 +525,9 @@ void runWindow(const Asset& asset, const RenderOptions& options, const GpuOption
 
   Controls controls = initialControls(options, mesh, renderer, morphTargets, morph);
   controls.statistics = windowOptions.statistics;
+  controls.hasPaint = asset.paint.has_value() && controls.canTessellate;
+  if (options.color == ColorMode::Paint && !asset.paint)
+    throw InputError("the asset has no paint; paint it with cubist-paint (or the editor) to colour it by paint");
   if (asset.heatMaps && controls.canTessellate) {
     controls.hasHeatMaps = true;
     for (ColorMode m : {ColorMode::Angle, ColorMode::Area, ColorMode::Distance})

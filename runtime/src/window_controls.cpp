@@ -19,6 +19,7 @@ const char* colorName(ColorMode mode) {
     case ColorMode::Angle: return "angle distortion";
     case ColorMode::Area: return "area distortion";
     case ColorMode::Distance: return "distance to the input";
+    case ColorMode::Paint: return "paint";
   }
   return "";
 }
@@ -68,7 +69,10 @@ void applyKey(Controls& c, ControlKey key) {
   switch (key) {
     case ControlKey::Wireframe: c.wireframe = !c.wireframe; break;
     case ControlKey::NextColor:
-      c.color = static_cast<ColorMode>((static_cast<int>(c.color) + 1) % (c.hasHeatMaps ? kColorModes : 4));
+      // The next colouring the asset has: heat maps and paint only where it holds them.
+      do {
+        c.color = static_cast<ColorMode>((static_cast<int>(c.color) + 1) % kColorModes);
+      } while ((isHeatColor(c.color) && !c.hasHeatMaps) || (c.color == ColorMode::Paint && !c.hasPaint));
       break;
     case ControlKey::NextHeatMap:
       if (!c.hasHeatMaps) break;

@@ -32,6 +32,8 @@ struct Controls {
   // area, distance) for the overlay.
   bool hasHeatMaps = false;
   std::vector<HeatLegend> legends;
+  // The asset has paint (chunk PANT): C also offers it.
+  bool hasPaint = false;
   // Morph targets the window can blend (every target of the asset, up to four): the keys
   // 1-4 pick one, [ and ] lower and raise its weight.
   std::vector<std::string> morphNames;

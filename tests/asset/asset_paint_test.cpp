@@ -66,7 +66,7 @@ TEST(AssetPaint, RoundTrip) {
   const uint32_t f = kGrid + 1;
   EXPECT_EQ(paintWord(*decoded.paint, f, 2, 5), patternWord(kRes + 2, kRes + 5));
   const glm::vec4 c = samplePaint(*decoded.paint, f, 2.0f / kRes, 5.0f / kRes);
-  EXPECT_EQ(c, paint_sampling::cubistUnpackPaint(patternWord(kRes + 2, kRes + 5)));
+  EXPECT_EQ(c, paint_sampling::cubistPremultipliedPaint(patternWord(kRes + 2, kRes + 5)));
 }
 
 TEST(AssetPaint, AnAssetWithoutPaintStillLoads) {

@@ -65,9 +65,15 @@ CUBIST_PS_FN CubistPaintAxis cubistPaintAxis(float t, uint r) {
   return a;
 }
 
-// The bilinear blend of four unpacked texels t00 (i, j), t10 (i + 1, j), t01 (i, j + 1), t11.
-// Blended straight: a colour under alpha 0 weighs as much as any, so an unpainted neighbour
-// (0) darkens the rim of a stroke the way a texture painter's export does.
+// A word premultiplied: (rgb * a, a). Blending premultiplied keeps an unpainted neighbour (0)
+// from darkening a stroke's rim: the colour is (rgb / a) of the blend, the coverage its a.
+CUBIST_PS_FN vec4 cubistPremultipliedPaint(uint word) {
+  vec4 c = cubistUnpackPaint(word);
+  return vec4(c.x * c.w, c.y * c.w, c.z * c.w, c.w);
+}
+
+// The bilinear blend of four texels t00 (i, j), t10 (i + 1, j), t01 (i, j + 1), t11 (i + 1,
+// j + 1), premultiplied (cubistPremultipliedPaint).
 CUBIST_PS_FN vec4 cubistBlendPaint(CUBIST_PS_IN(vec4) t00, CUBIST_PS_IN(vec4) t10, CUBIST_PS_IN(vec4) t01,
                                    CUBIST_PS_IN(vec4) t11, float fx, float fy) {
   vec4 row0 = (1.0f - fx) * t00 + fx * t10;
@@ -99,7 +105,8 @@ std::vector<uint32_t> paintTexelOwners(const AssetBaseMesh& base, uint32_t resol
 // The word of texel (i, j) of `face`; 0 where the face holds no paint.
 uint32_t paintWord(const AssetPaint& paint, uint32_t face, uint32_t i, uint32_t j);
 
-// The bilinear colour of `face` at (u, v): four values in [0, 1], sRGB colour, straight alpha.
+// The bilinear paint of `face` at (u, v), premultiplied as the viewer blends it: (rgb * a, a),
+// sRGB colour.
 glm::vec4 samplePaint(const AssetPaint& paint, uint32_t face, float u, float v);
 
 }  // namespace cubist

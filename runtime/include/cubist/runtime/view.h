@@ -19,11 +19,14 @@ namespace cubist::runtime {
 // extraordinary corners (valence != 4), as the paper's Fig. 12a. Normals: the unit normal.
 // Angle, Area, Distance: the asset's heat maps (chunk HEAT) on fixed colour scales
 // (shaders/include/cubist/shaders/heat_scale.h, docs/design/heat-maps.md).
-enum class ColorMode { Shaded, Patches, Irregular, Normals, Angle, Area, Distance };
-inline constexpr int kColorModes = 7;
+// Paint: the asset's painted colour (chunk PANT) over the shaded surface.
+enum class ColorMode { Shaded, Patches, Irregular, Normals, Angle, Area, Distance, Paint };
+inline constexpr int kColorModes = 8;
 inline bool isHeatColor(ColorMode mode) {
   return mode == ColorMode::Angle || mode == ColorMode::Area || mode == ColorMode::Distance;
 }
+// Colourings read from the asset's texels, which only the tessellated ACC surface carries.
+inline bool isTexelColor(ColorMode mode) { return isHeatColor(mode) || mode == ColorMode::Paint; }
 
 // The legend of a heat colouring: the fixed scale's ends and ticks, in the quantity the labels
 // show (angle distortion; area ratio; distance as a share of the input's bounding-box

@@ -43,14 +43,17 @@ using glm::min;
 // device holds them. Words 0..CUBIST_TEXEL_SETS-1 give where each set starts (the
 // displacement, then the drawn morph targets, then their weights; CUBIST_NO_SET for none); a
 // set is one word per face, the absolute index of the face's run, then the runs. The heat
-// maps (angle, area, distance: HeatMeasure order) come last, where the view draws them.
+// maps (angle, area, distance: HeatMeasure order) follow where the view draws them, and the
+// paint last: its resolution R, per face the absolute index of its (R + 1)^2 RGBA8 words (or
+// CUBIST_NO_SET), then the words (paint_sampling.h).
 #define CUBIST_BINDING_TEXELS 4
 #define CUBIST_MAX_MORPH_TARGETS 4  // blended at once (PatchConstants::morphWeights)
-#define CUBIST_TEXEL_SETS 12u       // 1 + 2 * CUBIST_MAX_MORPH_TARGETS + 3
+#define CUBIST_TEXEL_SETS 13u       // 1 + 2 * CUBIST_MAX_MORPH_TARGETS + 3 + 1
 #define CUBIST_TEXEL_SET_DISPLACEMENT 0u
 #define CUBIST_TEXEL_SET_MORPH 1u          // + t
 #define CUBIST_TEXEL_SET_MORPH_WEIGHTS 5u  // + t
 #define CUBIST_TEXEL_SET_HEAT 9u           // + measure
+#define CUBIST_TEXEL_SET_PAINT 12u
 #define CUBIST_NO_SET 0xffffffffu
 
 // PatchConstants::list.w bits 0..7: the colour mode; bit 8: displacement on; bit 9: the
@@ -73,6 +76,8 @@ using glm::min;
 #define CUBIST_PATCH_COLOR_ANGLE 4u
 #define CUBIST_PATCH_COLOR_AREA 5u
 #define CUBIST_PATCH_COLOR_DISTANCE 6u
+// The asset's paint (fragment stage, per pixel from the paint texels) over the shaded albedo.
+#define CUBIST_PATCH_COLOR_PAINT 7u
 #define CUBIST_PATCH_FLAG_DISPLACEMENT 256u
 #define CUBIST_PATCH_FLAG_NORMAL_MODE 512u
 #define CUBIST_PATCH_FLAG_MORPH_WEIGHTS 1024u
