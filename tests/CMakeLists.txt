@@ -22,7 +22,7 @@ endfunction()
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
 
 # One folder per module; each owns its CMakeLists.txt.
-foreach(module layering asset mesh_input inputs polycube_map kitbash base_fit cli runtime acc displacement install)
+foreach(module layering asset mesh_input inputs polycube_map kitbash base_fit cli paint runtime acc displacement install)
   if(module STREQUAL "runtime" AND NOT CUBIST_BUILD_RUNTIME)
     continue()
   endif()

@@ -24,6 +24,12 @@ struct CommandLine {
 
 int run(const CommandLine& c) {
   using namespace cubist;
+  // Outputs are checked before anything is painted or written, so a bad name leaves nothing.
+  if (!c.atlas.empty() && c.atlas.extension() != ".png" && c.atlas.extension() != ".exr")
+    throw InputError(c.atlas.string() + ": the atlas is written as .png or .exr");
+  if (!c.mesh.empty() && c.mesh.extension() != ".obj" && c.mesh.extension() != ".gltf")
+    throw InputError(c.mesh.string() + ": the painted mesh is written as .obj or .gltf");
+  if (!c.mesh.empty() && c.atlas.empty()) throw InputError("--mesh needs --atlas, the image its material names");
   Asset asset = readAsset(c.asset);
   if (!c.polycube.empty()) paint::attachPolycube(asset, c.polycube, c.asset.string());
   if (!c.script.empty()) {
@@ -37,12 +43,6 @@ int run(const CommandLine& c) {
   }
   if ((!c.atlas.empty() || !c.mesh.empty()) && !asset.paint)
     throw InputError(c.asset.string() + ": has no paint to export; give a --script to paint it first");
-  if (!c.mesh.empty() && c.atlas.empty()) throw InputError("--mesh needs --atlas, the image its material names");
-  // Outputs are checked before any is written, so a bad name leaves nothing behind.
-  if (!c.atlas.empty() && c.atlas.extension() != ".png" && c.atlas.extension() != ".exr")
-    throw InputError(c.atlas.string() + ": the atlas is written as .png or .exr");
-  if (!c.mesh.empty() && c.mesh.extension() != ".obj" && c.mesh.extension() != ".gltf")
-    throw InputError(c.mesh.string() + ": the painted mesh is written as .obj or .gltf");
   if (!c.output.empty()) writeAsset(c.output, asset);
   if (!c.atlas.empty()) {
     const paint::PaintAtlas atlas = paint::makePaintAtlas(*asset.paint, uint32_t(asset.base.quads.size()));

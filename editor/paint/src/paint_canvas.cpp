@@ -35,6 +35,9 @@ uint32_t quantise(float value) { return uint32_t(std::lround(std::clamp(value, 0
 uint32_t over(uint32_t old, const glm::vec3& colour, float s) {
   const glm::vec4 o = ps::cubistUnpackPaint(old);
   const float alpha = s + o.a * (1.0f - s);
+  // Too faint to store: an unpainted texel stays 0, colour included (exporters and readers
+  // that premultiply would otherwise see colour under alpha 0).
+  if (quantise(alpha) == 0) return old;
   const glm::vec3 c = alpha > 0.0f ? (colour * s + glm::vec3(o) * o.a * (1.0f - s)) / alpha : glm::vec3(0.0f);
   return quantise(c.r) | (quantise(c.g) << 8) | (quantise(c.b) << 16) | (quantise(alpha) << 24);
 }
@@ -133,7 +136,8 @@ StampResult PaintCanvas::drag(const PaintSurface& surface, const glm::vec3& from
   const int stamps = std::max(1, int(std::ceil(glm::length(to - from) / step)));
   StampResult total;
   for (int k = 1; k <= stamps; ++k) {
-    const StampResult r = stamp(surface, from + (to - from) * (float(k) / float(stamps)), brush, hidden);
+    const glm::vec3 chord = from + (to - from) * (float(k) / float(stamps));
+    const StampResult r = stamp(surface, k == stamps ? to : surface.nearestTexelPoint(chord, hidden), brush, hidden);
     total.texels += r.texels;
     total.faces += r.faces;
   }

@@ -164,12 +164,14 @@ void writePaintAtlas(const std::filesystem::path& path, const PaintAtlas& atlas)
   const bool exr = ext == ".exr";
   OIIO::ImageSpec spec(int(atlas.width), int(atlas.height), 4, exr ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:ColorSpace", exr ? "Linear" : "sRGB");
-  spec.attribute("oiio:UnassociatedAlpha", 1);
+  if (!exr) spec.attribute("oiio:UnassociatedAlpha", 1);
   bool ok = out->open(temporary.string(), spec);
   if (ok && exr) {
     std::vector<float> pixels(atlas.rgba.size());
-    for (std::size_t k = 0; k < pixels.size(); ++k)
-      pixels[k] = k % 4 == 3 ? float(atlas.rgba[k]) / 255.0f : srgbToLinear(float(atlas.rgba[k]) / 255.0f);
+    for (std::size_t k = 0; k < pixels.size(); ++k) {
+      const float alpha = float(atlas.rgba[k - k % 4 + 3]) / 255.0f;
+      pixels[k] = k % 4 == 3 ? alpha : srgbToLinear(float(atlas.rgba[k]) / 255.0f) * alpha;
+    }
     ok = out->write_image(OIIO::TypeDesc::FLOAT, pixels.data());
   } else if (ok) {
     ok = out->write_image(OIIO::TypeDesc::UINT8, atlas.rgba.data());

@@ -155,4 +155,25 @@ std::optional<SurfaceHit> PaintSurface::intersect(const Ray& ray, const std::vec
   return best;
 }
 
+glm::vec3 PaintSurface::nearestTexelPoint(const glm::vec3& p, const std::vector<bool>& hidden) const {
+  std::vector<std::pair<float, uint32_t>> faces;
+  for (uint32_t f = 0; f < faceCount(); ++f) {
+    if (!hidden.empty() && hidden[f]) continue;
+    faces.emplace_back(glm::length(glm::max(glm::max(boxLow_[f] - p, p - boxHigh_[f]), glm::vec3(0.0f))), f);
+  }
+  std::sort(faces.begin(), faces.end());
+  float best = std::numeric_limits<float>::infinity();
+  glm::vec3 nearest = p;
+  for (const auto& [distance, f] : faces) {
+    if (distance > best) break;
+    for (uint32_t j = 0; j <= resolution_; ++j)
+      for (uint32_t i = 0; i <= resolution_; ++i)
+        if (const float d = glm::length(texelPoint(f, i, j) - p); d < best) {
+          best = d;
+          nearest = texelPoint(f, i, j);
+        }
+  }
+  return nearest;
+}
+
 }  // namespace cubist::paint

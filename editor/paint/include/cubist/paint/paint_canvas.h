@@ -56,7 +56,8 @@ public:
   StampResult stamp(const PaintSurface& surface, const glm::vec3& centre, const BrushSettings& brush,
                     const std::vector<bool>& hidden = {});
   // Stamps from `from` to `to` every brush.spacing radii (`to` included, `from` not: a drag's
-  // first stamp is a stamp()).
+  // first stamp is a stamp()), each at the surface's texel point nearest the chord's, so a
+  // drag between two distant hits follows the surface instead of cutting through it.
   StampResult drag(const PaintSurface& surface, const glm::vec3& from, const glm::vec3& to, const BrushSettings& brush,
                    const std::vector<bool>& hidden = {});
 

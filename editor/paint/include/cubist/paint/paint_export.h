@@ -30,8 +30,8 @@ struct PaintAtlas {
 
 PaintAtlas makePaintAtlas(const AssetPaint& paint, uint32_t faces);
 
-// PNG: 8-bit RGBA as stored. EXR: half-float RGBA with the colour decoded to linear (EXR's
-// convention), alpha as is. Throws InputError for another extension or a file it cannot write.
+// PNG: 8-bit RGBA as stored (straight alpha, sRGB). EXR: half-float RGBA as EXR's convention
+// has it, linear colour premultiplied by alpha. Throws InputError for another extension or a file it cannot write.
 void writePaintAtlas(const std::filesystem::path& path, const PaintAtlas& atlas);
 
 enum class ExportMesh {

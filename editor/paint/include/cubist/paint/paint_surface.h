@@ -66,6 +66,9 @@ public:
   // The nearest hit of `ray` (t > 0) with the texel grid's triangles (two per texel cell) of the
   // faces that are not hidden (`hidden` empty: none are).
   std::optional<SurfaceHit> intersect(const Ray& ray, const std::vector<bool>& hidden = {}) const;
+  // The texel point nearest to `p` over the faces that are not hidden (a drag's stamps follow
+  // the surface through it rather than the chord between two hits).
+  glm::vec3 nearestTexelPoint(const glm::vec3& p, const std::vector<bool>& hidden = {}) const;
 
 private:
   const Asset& asset_;
