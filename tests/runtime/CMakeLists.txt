@@ -65,7 +65,7 @@ cubist_add_gtest(runtime_golden_generated_test
 cubist_add_gtest(runtime_golden_sample_test
   SOURCES golden_sample_test.cpp
   LIBS cubist_runtime_test_support nlohmann_json::nlohmann_json
-  PROPERTIES ${render_props} LABELS golden FIXTURES_REQUIRED "CubistSampleAsset;CubistKitbashAsset")
+  PROPERTIES ${render_props} LABELS golden FIXTURES_REQUIRED "CubistSampleAsset;CubistKitbashAsset;CubistPaintedAsset")
 
 if(CUBIST_XVFB_RUN)
   cubist_add_gtest(runtime_window_test

@@ -55,6 +55,16 @@ TEST(MorphGolden, PaintedWeightsAtFullWeight) {
   checkGolden({"morph-painted", painted, {"--morph", "bunny-wide=1"}, {}});
 }
 
+// The painted sample (the CubistPaintedAsset fixture, tests/paint/sample-strokes.json): a stroke
+// over P, one on M and one on their morph, drawn by --color paint from the side they were
+// painted on, close enough that a seam at a base-face edge (a texel two faces disagree on)
+// would show along the strokes.
+TEST(PaintGolden, StrokesAcrossBaseFaceEdges) {
+  const std::filesystem::path painted = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/sample-painted.cubist";
+  ASSERT_TRUE(std::filesystem::exists(painted)) << painted << " is missing: the CubistPaintedAsset fixture makes it";
+  checkGolden({"sample-paint", painted, {"--color", "paint", "--azimuth", "0", "--elevation", "10"}, {}});
+}
+
 // The kit-bashed example (the CubistKitbashAsset fixture): spot with bunny-small's ears.
 TEST(KitbashGolden, SpotWithBunnyEars) {
   const std::filesystem::path asset = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/kitbash.cubist";
