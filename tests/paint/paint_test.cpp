@@ -17,6 +17,7 @@
 #include "cubist/paint/paint_script.h"
 #include "cubist/paint/paint_surface.h"
 #include "cubist/paint/polycube_link.h"
+#include "cubist/paint/weight_painting.h"
 
 namespace cubist::paint {
 namespace {
@@ -229,6 +230,58 @@ TEST_F(SamplePaint, ScriptsNameTheStrokeThatIsWrong) {
             std::string::npos);
   EXPECT_EQ(message(head + R"("strokes": [{"surface": "morph", "morph_weight": 0.5, "points": [{"face": 1}, {"face": 2}]}]})"),
             "accepted");
+}
+
+// The morph sample (the same fixture): bunny-small with its stretched copy as a target. Weight 0
+// painted over a region: the texels there hold 0, those far away keep 1, and the morphed
+// surface stays watertight (shared weight texels bit for bit).
+TEST(MorphWeightPaint, TheBrushMasksTheTargetWithoutOpeningCracks) {
+  const std::filesystem::path path = std::filesystem::path(CUBIST_BINARY_DIR) / "test-output/morph.cubist";
+  ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing: the CubistSampleAsset fixture makes it";
+  Asset asset = readAsset(path);
+  ASSERT_EQ(asset.morphTargets.size(), 1u);
+  const uint32_t face = 60;
+  const PaintSurface m(asset, {SurfaceKind::Model, 0.0f}, 8);
+  BrushSettings brush;
+  brush.radius = 0.08f;
+  brush.hardness = 1.0f;
+  const glm::vec3 centre = m.position(face, 0.5f, 0.5f);
+  const StampResult r = stampMorphWeights(asset, 0, m, centre, brush, 0.0f);
+  EXPECT_GT(r.faces, 1u);
+  const Asset back = decodeAsset(encodeAsset(asset), "weights.cubist");  // values in [0, 1], runs well formed
+  const AssetTileSet& weights = *back.morphTargets[0].weights;
+  const auto tile = back.displacement->tile(face);
+  EXPECT_EQ(tileValue(weights, tile, face, 0, tile.size / 2, tile.size / 2, 0), 0.0f);
+  std::size_t far = 0;
+  for (uint32_t f = 0; f < back.base.quads.size(); ++f) {
+    if (glm::length(m.position(f, 0.5f, 0.5f) - centre) < 2.0f * brush.radius * m.diagonal()) continue;
+    EXPECT_EQ(tileValue(weights, back.displacement->tile(f), f, 0, 1, 1, 0), 1.0f) << "face " << f;
+    ++far;
+  }
+  EXPECT_GT(far, 10u);
+  // Every shared edge point of the morphed surface, from both faces, bit for bit.
+  const AccPatches patches = [&] {
+    QuadMesh q;
+    for (const glm::vec3& p : back.base.positions) q.positions.emplace_back(p);
+    q.quads = back.base.quads;
+    return buildAccPatches(q);
+  }();
+  MorphBlend blend;
+  blend.count = 1;
+  blend.weights = glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
+  const uint32_t res = 8, per = (res + 1) * (res + 1);
+  const std::vector<uint32_t> owners = paintTexelOwners(back.base, res);
+  const auto at = [&](uint32_t t) {
+    const uint32_t f = t / per, i = t % per % (res + 1), j = t % per / (res + 1);
+    return displacedPosition(back, patches, f, float(i) / res, float(j) / res, float(res), blend);
+  };
+  std::size_t shared = 0;
+  for (uint32_t t = 0; t < owners.size(); ++t) {
+    if (owners[t] == t) continue;
+    ASSERT_EQ(at(t), at(owners[t])) << "texel " << t;
+    ++shared;
+  }
+  EXPECT_GT(shared, 1000u);
 }
 
 }  // namespace

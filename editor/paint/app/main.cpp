@@ -2,6 +2,7 @@
 // with a UV'd mesh (docs/painting.md). Errors are one line and exit 1, with no output written.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -36,7 +37,10 @@ int run(const CommandLine& c) {
     const paint::PaintScript script = paint::readPaintScript(c.script);
     paint::PaintCanvas canvas(asset, script.resolution);
     const paint::ScriptResult result = paint::runPaintScript(script, asset, canvas, c.script.string());
-    asset.paint = canvas.toAssetPaint();
+    AssetPaint painted = canvas.toAssetPaint();
+    const bool any = std::any_of(painted.faceOffset.begin(), painted.faceOffset.end(),
+                                 [](uint32_t offset) { return offset != paint_sampling::kCubistNoPaint; });
+    if (any || asset.paint) asset.paint = std::move(painted);  // weight strokes alone add no paint chunk
     std::printf("painted %u stamps, %u texel changes, resolution %u\n", result.stamps, result.texels, canvas.resolution());
     for (const paint::SurfaceHit& hit : result.rayHits)
       std::printf("ray hit: face %u u %.6f v %.6f\n", hit.face, double(hit.u), double(hit.v));

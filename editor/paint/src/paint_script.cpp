@@ -1,8 +1,12 @@
 // The paint script's reader and runner (paint_script.h, docs/paint-script-format.md).
 #include "cubist/paint/paint_script.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
+
+#include <glm/geometric.hpp>
 #include <memory>
 #include <sstream>
 #include <tuple>
@@ -11,6 +15,7 @@
 
 #include "cubist/engine/error.h"
 #include "cubist/engine/versioned_json.h"
+#include "cubist/paint/weight_painting.h"
 
 namespace cubist::paint {
 namespace {
@@ -113,7 +118,13 @@ PaintScript parsePaintScript(std::string_view text, const std::string& source) {
     const json& stroke = (*strokes)[s];
     const std::string where = "stroke " + std::to_string(s);
     if (!stroke.is_object()) r.fail(where, "must be an object");
-    ScriptStroke out{parseSurface(r, stroke, where), parseBrush(r, stroke, where), {}};
+    ScriptStroke out{parseSurface(r, stroke, where), parseBrush(r, stroke, where), {}, 0.0f, {}};
+    if (const auto w = stroke.find("weights_of"); w != stroke.end()) {
+      if (!w->is_string()) r.fail(where, "field 'weights_of' must name a morph target");
+      out.weightsOf = w->get<std::string>();
+      out.weight = r.number(stroke, "weight", 0.0f, where);
+      if (!(out.weight >= 0.0f && out.weight <= 1.0f)) r.fail(where, "field 'weight' must lie in [0, 1]");
+    }
     const auto points = stroke.find("points");
     if (points == stroke.end() || !points->is_array() || points->empty())
       r.fail(where, "field 'points' must be a non-empty array");
@@ -132,7 +143,7 @@ PaintScript readPaintScript(const std::filesystem::path& path) {
   return parsePaintScript(text.str(), path.string());
 }
 
-ScriptResult runPaintScript(const PaintScript& script, const Asset& asset, PaintCanvas& canvas, const std::string& source) {
+ScriptResult runPaintScript(const PaintScript& script, Asset& asset, PaintCanvas& canvas, const std::string& source) {
   const std::vector<bool> hidden = hiddenFaces(asset, script.hiddenCells);
   // One evaluated surface per choice the script uses.
   std::map<std::tuple<uint32_t, float>, std::unique_ptr<PaintSurface>> surfaces;
@@ -142,6 +153,15 @@ ScriptResult runPaintScript(const PaintScript& script, const Asset& asset, Paint
     const float w = stroke.surface.kind == SurfaceKind::Morph ? stroke.surface.morphWeight : 0.0f;
     std::unique_ptr<PaintSurface>& surface = surfaces[{uint32_t(stroke.surface.kind), w}];
     if (!surface) surface = std::make_unique<PaintSurface>(asset, stroke.surface, canvas.resolution());
+    uint32_t target = 0;
+    if (!stroke.weightsOf.empty()) {
+      const auto found = std::find_if(asset.morphTargets.begin(), asset.morphTargets.end(),
+                                      [&](const AssetMorphTarget& t) { return t.name == stroke.weightsOf; });
+      if (found == asset.morphTargets.end())
+        throw InputError(source + ": stroke " + std::to_string(s) + ": the asset has no morph target '" +
+                         stroke.weightsOf + "'; name one it was baked with");
+      target = uint32_t(found - asset.morphTargets.begin());
+    }
     glm::vec3 previous(0.0f);
     for (std::size_t k = 0; k < stroke.points.size(); ++k) {
       const ScriptPoint& p = stroke.points[k];
@@ -158,9 +178,20 @@ ScriptResult runPaintScript(const PaintScript& script, const Asset& asset, Paint
         result.rayHits.push_back(*hit);
         centre = hit->point;
       }
-      const StampResult r = k == 0 ? canvas.stamp(*surface, centre, stroke.brush, hidden)
-                                   : canvas.drag(*surface, previous, centre, stroke.brush, hidden);
-      result.texels += r.texels;
+      if (stroke.weightsOf.empty()) {
+        const StampResult r = k == 0 ? canvas.stamp(*surface, centre, stroke.brush, hidden)
+                                     : canvas.drag(*surface, previous, centre, stroke.brush, hidden);
+        result.texels += r.texels;
+      } else {
+        const float step = stroke.brush.spacing * stroke.brush.radius * surface->diagonal();
+        const int stamps = k == 0 ? 1 : std::max(1, int(std::ceil(glm::length(centre - previous) / step)));
+        for (int n = 1; n <= stamps; ++n) {
+          const glm::vec3 chord = previous + (centre - previous) * (float(n) / float(stamps));
+          // Along the same path a colour drag takes (PaintCanvas::drag).
+          const glm::vec3 at = k == 0 || n == stamps ? centre : surface->nearestTexelPoint(chord, hidden);
+          result.texels += stampMorphWeights(asset, target, *surface, at, stroke.brush, stroke.weight, hidden).texels;
+        }
+      }
       result.stamps += 1;
       previous = centre;
     }

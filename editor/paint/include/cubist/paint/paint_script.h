@@ -27,6 +27,10 @@ struct ScriptPoint {
 struct ScriptStroke {
   SurfaceChoice surface;
   BrushSettings brush;
+  // "weights_of": the stroke paints this morph target's per-texel weights towards `weight`
+  // (weight_painting.h) instead of colour.
+  std::string weightsOf;
+  float weight = 0.0f;
   std::vector<ScriptPoint> points;  // the first is stamped, each next one dragged to
 };
 
@@ -46,8 +50,9 @@ struct ScriptResult {
   std::vector<SurfaceHit> rayHits;  // per Ray point, in script order
 };
 
-// Paints the script's strokes into `canvas`. Throws InputError (naming `source` and the stroke
-// and point) when a face is out of range or a ray misses the surface.
-ScriptResult runPaintScript(const PaintScript& script, const Asset& asset, PaintCanvas& canvas, const std::string& source);
+// Paints the script's colour strokes into `canvas` and its weight strokes into `asset`'s morph
+// targets. Throws InputError (naming `source` and the stroke and point) when a face is out of
+// range, a ray misses the surface or a stroke names a target the asset lacks.
+ScriptResult runPaintScript(const PaintScript& script, Asset& asset, PaintCanvas& canvas, const std::string& source);
 
 }  // namespace cubist::paint
