@@ -40,6 +40,10 @@ int run(const CommandLine& c) {
     AssetPaint painted = canvas.toAssetPaint();
     const bool any = std::any_of(painted.faceOffset.begin(), painted.faceOffset.end(),
                                  [](uint32_t offset) { return offset != paint_sampling::kCubistNoPaint; });
+    const auto stored = std::count_if(painted.faceOffset.begin(), painted.faceOffset.end(),
+                                      [](uint32_t offset) { return offset != paint_sampling::kCubistNoPaint; });
+    std::printf("paint: %ld of %zu faces stored, %zu bytes\n", long(stored), painted.faceOffset.size(),
+                4 * (painted.texels.size() + painted.faceOffset.size() + 2));
     if (any || asset.paint) asset.paint = std::move(painted);  // weight strokes alone add no paint chunk
     std::printf("painted %u stamps, %u texel changes, resolution %u\n", result.stamps, result.texels, canvas.resolution());
     for (const paint::SurfaceHit& hit : result.rayHits)
