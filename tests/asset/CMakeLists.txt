@@ -9,7 +9,7 @@ cubist_add_gtest(asset_test
 if(CUBIST_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   set(engine_src ${PROJECT_SOURCE_DIR}/engine/src)
   add_executable(fuzz_asset_reader fuzz_asset_reader.cpp
-    ${engine_src}/asset.cpp ${engine_src}/chunk_file.cpp ${engine_src}/error.cpp)
+    ${engine_src}/asset.cpp ${engine_src}/chunk_file.cpp ${engine_src}/error.cpp ${engine_src}/paint_sampling.cpp)
   target_include_directories(fuzz_asset_reader PRIVATE ${PROJECT_SOURCE_DIR}/engine/include)
   target_link_libraries(fuzz_asset_reader
     PRIVATE glm::glm nlohmann_json::nlohmann_json PkgConfig::XXHASH)

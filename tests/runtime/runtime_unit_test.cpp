@@ -325,6 +325,21 @@ TEST(WindowControls, HeatMapKeysNeedHeatMapsAndShowTheLegend) {
   EXPECT_EQ(lines.find("angle distortion"), std::string::npos) << "only the drawn map's legend";
 }
 
+TEST(WindowControls, PaintIsOfferedWhereTheAssetHasIt) {
+  Controls c;  // no heat maps, paint: C goes from normals to paint, then round again
+  c.hasPaint = true;
+  c.color = ColorMode::Normals;
+  applyKey(c, ControlKey::NextColor);
+  EXPECT_EQ(c.color, ColorMode::Paint);
+  EXPECT_NE(windowTitle(c, 1.0).find("paint"), std::string::npos) << windowTitle(c, 1.0);
+  applyKey(c, ControlKey::NextColor);
+  EXPECT_EQ(c.color, ColorMode::Shaded);
+  c.hasHeatMaps = true;  // with heat maps too: after the distance map
+  c.color = ColorMode::Distance;
+  applyKey(c, ControlKey::NextColor);
+  EXPECT_EQ(c.color, ColorMode::Paint);
+}
+
 std::string joined(const std::vector<std::string>& lines) {
   std::string text;
   for (const std::string& line : lines) text += line + "\n";

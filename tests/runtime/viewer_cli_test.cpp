@@ -143,6 +143,18 @@ TEST(ViewerCli, HeatColouringsNeedHeatMaps) {
   EXPECT_FALSE(std::filesystem::exists(png));
 }
 
+// The paint colouring needs paint (cubist-paint writes it) and the ACC surface.
+TEST(ViewerCli, PaintColouringNeedsPaint) {
+  const std::filesystem::path asset = writeTestAsset("cli-paint.cubist", lShapeAsset());
+  const std::filesystem::path png = runtimeOutputDir() / "cli-paint.png";
+  std::filesystem::remove(png);
+  const ProcessResult run = runViewer({asset.string(), "--headless", "--validate", "-o", png.string(), "--color", "paint"});
+  expectOneLineError(run, "has no paint");
+  expectOneLineError(runViewer({asset.string(), "--headless", "-o", png.string(), "--color", "paint", "--base"}),
+                     "drop --base");
+  EXPECT_FALSE(std::filesystem::exists(png));
+}
+
 // --bench prints its Markdown table: a header, a separator and one row per level, with the
 // three variants' frame rates, the patches drawn and culled (culling off: none) and the
 // triangles the device counted, the same for every variant.
