@@ -75,6 +75,7 @@ PaintCanvas::PaintCanvas(const Asset& asset, uint32_t resolution)
     if (owners_[t] != t) ++aliasStart_[owners_[t] + 1];
   for (std::size_t t = 0; t < owners_.size(); ++t) aliasStart_[t + 1] += aliasStart_[t];
   aliases_.resize(aliasStart_.back());
+  weighedBy_.assign(owners_.size(), 0u);
   std::vector<uint32_t> fill(aliasStart_.begin(), aliasStart_.end() - 1);
   for (uint32_t t = 0; t < owners_.size(); ++t)
     if (owners_[t] != t) aliases_[fill[owners_[t]]++] = t;
@@ -104,17 +105,20 @@ StampResult PaintCanvas::stamp(const PaintSurface& surface, const glm::vec3& cen
   const float radius = brush.radius * surface.diagonal();
   const uint32_t per = (resolution_ + 1) * (resolution_ + 1), row = resolution_ + 1;
   StampResult result;
-  std::vector<uint32_t> done;  // owner texels already weighed by this stamp
+  if (++stamps_ == 0) {  // wrapped: forget every mark
+    std::fill(weighedBy_.begin(), weighedBy_.end(), 0u);
+    stamps_ = 1;
+  }
   for (uint32_t f = 0; f < faces_.size(); ++f) {
     if ((!hidden.empty() && hidden[f]) || boxDistance(centre, surface.boxLow(f), surface.boxHigh(f)) >= radius) continue;
     bool touched = false;
     for (uint32_t t = 0; t < per; ++t) {
       const uint32_t owner = owners_[f * per + t];
-      if (owner != f * per + t && std::find(done.begin(), done.end(), owner) != done.end()) continue;
+      if (weighedBy_[owner] == stamps_) continue;
       const uint32_t of = owner / per, oi = owner % per % row, oj = owner % per / row;
       const float d = glm::length(surface.texelPoint(of, oi, oj) - centre);
       if (d >= radius) continue;
-      if (owner != f * per + t || aliasStart_[owner + 1] > aliasStart_[owner]) done.push_back(owner);
+      weighedBy_[owner] = stamps_;
       const uint32_t old = word(of, oi, oj);
       const uint32_t value = over(old, brush.color, brush.opacity * falloff(d / radius, brush.hardness));
       if (value == old) continue;

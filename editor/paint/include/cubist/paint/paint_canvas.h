@@ -75,6 +75,9 @@ private:
   std::vector<uint32_t> owners_;       // paintTexelOwners
   std::vector<uint32_t> aliasStart_;   // per owner texel: its other texels in aliases_
   std::vector<uint32_t> aliases_;
+  // Per owner texel: the stamp that last weighed it, so a shared texel is weighed once a stamp.
+  std::vector<uint32_t> weighedBy_;
+  uint32_t stamps_ = 0;
 };
 
 }  // namespace cubist::paint
