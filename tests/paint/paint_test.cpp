@@ -8,6 +8,8 @@
 #include <filesystem>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
 
 #include "cubist/engine/asset.h"
 #include "cubist/engine/error.h"
@@ -136,6 +138,37 @@ TEST_F(SamplePaint, SharedTexelsAreOnePointOnEverySurface) {
   const PaintSurface m(asset_, {SurfaceKind::Model, 0.0f}, res), p(asset_, {SurfaceKind::Polycube, 0.0f}, res),
       w(asset_, {SurfaceKind::Morph, 0.25f}, res);
   EXPECT_LT(glm::length(w.texelPoint(7, 3, 4) - (0.75f * m.texelPoint(7, 3, 4) + 0.25f * p.texelPoint(7, 3, 4))), 1e-6f);
+}
+
+// The sample's strokes (tests/paint/sample-strokes.json, as cubist-paint paints them): along
+// every shared edge, between its texels, the bilinear paint of the two faces is the same.
+TEST_F(SamplePaint, ThePaintedSampleHasNoSeamAtBaseFaceEdges) {
+  const PaintScript script = readPaintScript(std::filesystem::path(CUBIST_SOURCE_DIR) / "tests/paint/sample-strokes.json");
+  PaintCanvas canvas(asset_, script.resolution);
+  runPaintScript(script, asset_, canvas, "sample-strokes.json");
+  const AssetPaint paint = canvas.toAssetPaint();
+  const uint32_t r = paint.resolution, row = r + 1, per = row * row;
+  const std::vector<uint32_t> owners = paintTexelOwners(asset_.base, r);
+  const auto uvOf = [&](uint32_t t) { return glm::vec2(float(t % per % row) / r, float(t % per / row) / r); };
+  std::size_t compared = 0, coloured = 0;
+  for (uint32_t f = 0; f < asset_.base.quads.size(); ++f)
+    for (uint32_t k = 0; k < r; ++k) {
+      // Consecutive texels along edge 0 (v = 0) and edge 1 (u = 1) of face f.
+      for (const auto& [a, b] : {std::pair(f * per + k, f * per + k + 1), std::pair(f * per + k * row + r, f * per + (k + 1) * row + r)}) {
+        const uint32_t oa = owners[a], ob = owners[b];
+        const uint32_t g = oa / per;
+        if (g == f || ob / per != g) continue;  // owned here, or the two owners lie in different faces (a corner)
+        for (const float s : {0.25f, 0.5f, 0.8f}) {
+          const glm::vec2 here = glm::mix(uvOf(a), uvOf(b), s), there = glm::mix(uvOf(oa), uvOf(ob), s);
+          const glm::vec4 p = samplePaint(paint, f, here.x, here.y), q = samplePaint(paint, g, there.x, there.y);
+          EXPECT_LT(glm::length(p - q), 1e-6f) << "faces " << f << " and " << g;
+          ++compared;
+          coloured += p.a > 0.0f;
+        }
+      }
+    }
+  EXPECT_GT(compared, 1000u);
+  EXPECT_GT(coloured, 50u);  // the strokes cross many edges
 }
 
 TEST_F(SamplePaint, HiddenCellsAreNeitherHitNorPainted) {
