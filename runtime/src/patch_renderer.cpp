@@ -123,6 +123,9 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
                              const AssetPaint* paint)
     : device_(&device),
       mesh_(&mesh),
+      displacement_(&displacement),
+      morphs_(morphs),
+      heat_(heat),
       spacing_(spacing),
       variant_(variant),
       points_(createDeviceBuffer(device, bytesOf(mesh.points), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT)),
@@ -157,6 +160,26 @@ PatchRenderer::PatchRenderer(const Device& device, const runtime::PatchMesh& mes
 
   pass_ = pass;
   lineMode_ = !capture && features.fillModeNonSolid;
+}
+
+void PatchRenderer::setPaint(const AssetPaint* paint) {
+  const bool bilinear = variant_ == PatchVariant::Bilinear;
+  textures_ = uploadDisplacement(*device_, bilinear ? std::nullopt : *displacement_,
+                                 bilinear ? std::vector<const AssetMorphTarget*>{} : morphs_, bilinear ? nullptr : heat_,
+                                 paint);
+  // The tile words and the texels are new buffers; the other bindings stay.
+  const VkDescriptorBufferInfo tiles{textures_.tiles.buffer.get(), 0, VK_WHOLE_SIZE};
+  const VkDescriptorBufferInfo texels{textures_.texels.buffer.get(), 0, VK_WHOLE_SIZE};
+  VkWriteDescriptorSet writes[2]{};
+  for (int k = 0; k < 2; ++k) {
+    writes[k].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    writes[k].dstSet = set_;
+    writes[k].dstBinding = k == 0 ? CUBIST_BINDING_TILES : CUBIST_BINDING_TEXELS;
+    writes[k].descriptorCount = 1;
+    writes[k].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[k].pBufferInfo = k == 0 ? &tiles : &texels;
+  }
+  vkUpdateDescriptorSets(device_->get(), 2, writes, 0, nullptr);
 }
 
 VkPipeline PatchRenderer::pipeline(int list, bool line, uint32_t colorMode, bool displaced) const {

@@ -72,9 +72,18 @@ public:
   VkDeviceSize deviceBytes() const;
   bool hasDisplacement() const { return textures_.present; }
 
+  // Replaces the paint the fragment stage reads (the editor's Paint mode after a stroke): the
+  // texel buffer is uploaded again and the descriptor set rewritten. No command buffer that
+  // uses this renderer may be pending (wait for the frame's fence first).
+  void setPaint(const AssetPaint* paint);
+
 private:
   const Device* device_;
   const runtime::PatchMesh* mesh_;
+  // What the texel buffer was made from (the asset outlives the renderer), for setPaint.
+  const std::optional<AssetDisplacement>* displacement_ = nullptr;
+  std::vector<const AssetMorphTarget*> morphs_;
+  const AssetHeatMaps* heat_ = nullptr;
   runtime::TessSpacing spacing_;
   PatchVariant variant_;
   Buffer points_;

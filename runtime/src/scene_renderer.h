@@ -51,6 +51,10 @@ public:
   // Of the base mesh's vertex buffers (its triangles and edges), what a --base frame draws from.
   VkDeviceSize baseDeviceBytes() const { return surfaceVertices_.allocated + edgeVertices_.allocated; }
   const runtime::PatchMesh* patchMesh() const { return patchMesh_; }
+  // The paint --color paint draws, replaced (PatchRenderer::setPaint; no frame in flight).
+  void setPaint(const AssetPaint* paint) {
+    if (patches_) patches_->setPaint(paint);
+  }
 
 private:
   runtime::DrawMesh mesh_;

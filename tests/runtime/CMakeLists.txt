@@ -89,3 +89,10 @@ add_dependencies(runtime_report_page_test cubist-report)
 if(NOT CUBIST_CHROMIUM)
   message(WARNING "chromium not found: the report page is not checked in a browser (tools/bootstrap installs it)")
 endif()
+
+# The viewer's paint in-process: given after the renderer was built, as at its start.
+cubist_add_gtest(runtime_paint_view_test
+  SOURCES paint_view_test.cpp
+  LIBS cubist_runtime cubist_runtime_test_support
+  PROPERTIES ${render_props} FIXTURES_REQUIRED "CubistSampleAsset;CubistPaintedAsset")
+target_include_directories(runtime_paint_view_test PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
