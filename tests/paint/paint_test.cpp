@@ -274,7 +274,7 @@ TEST(MorphWeightPaint, TheBrushMasksTheTargetWithoutOpeningCracks) {
   Asset asset = readAsset(path);
   ASSERT_EQ(asset.morphTargets.size(), 1u);
   const uint32_t face = 60;
-  const PaintSurface m(asset, {SurfaceKind::Model, 0.0f}, 8);
+  const PaintSurface m(asset, {SurfaceKind::Model, 0.0f}, kWeightSurfaceResolution);
   BrushSettings brush;
   brush.radius = 0.08f;
   brush.hardness = 1.0f;

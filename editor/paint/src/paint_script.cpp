@@ -146,13 +146,16 @@ PaintScript readPaintScript(const std::filesystem::path& path) {
 ScriptResult runPaintScript(const PaintScript& script, Asset& asset, PaintCanvas& canvas, const std::string& source) {
   const std::vector<bool> hidden = hiddenFaces(asset, script.hiddenCells);
   // One evaluated surface per choice the script uses.
-  std::map<std::tuple<uint32_t, float>, std::unique_ptr<PaintSurface>> surfaces;
+  std::map<std::tuple<uint32_t, float, uint32_t>, std::unique_ptr<PaintSurface>> surfaces;
   ScriptResult result;
   for (std::size_t s = 0; s < script.strokes.size(); ++s) {
     const ScriptStroke& stroke = script.strokes[s];
     const float w = stroke.surface.kind == SurfaceKind::Morph ? stroke.surface.morphWeight : 0.0f;
-    std::unique_ptr<PaintSurface>& surface = surfaces[{uint32_t(stroke.surface.kind), w}];
-    if (!surface) surface = std::make_unique<PaintSurface>(asset, stroke.surface, canvas.resolution());
+    // Weight strokes need every tile texel among the surface's texels (weight_painting.h).
+    const uint32_t resolution =
+        stroke.weightsOf.empty() ? canvas.resolution() : std::max(canvas.resolution(), kWeightSurfaceResolution);
+    std::unique_ptr<PaintSurface>& surface = surfaces[{uint32_t(stroke.surface.kind), w, resolution}];
+    if (!surface) surface = std::make_unique<PaintSurface>(asset, stroke.surface, resolution);
     uint32_t target = 0;
     if (!stroke.weightsOf.empty()) {
       const auto found = std::find_if(asset.morphTargets.begin(), asset.morphTargets.end(),

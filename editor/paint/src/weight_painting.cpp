@@ -70,6 +70,8 @@ StampResult stampMorphWeights(Asset& asset, uint32_t target, const PaintSurface&
   CUBIST_ASSERT(asset.displacement && asset.displacement->mode == DisplacementMode::Vector,
                 "the reader refuses morph targets without vector displacement");
   const AssetDisplacement& d = *asset.displacement;
+  const uint32_t res = surface.resolution();
+  CUBIST_ASSERT(res % kWeightSurfaceResolution == 0, "weights are painted on a surface every tile size divides");
   AssetMorphTarget& morph = asset.morphTargets[target];
   if (!morph.weights) morph.weights = onesSet(d);
   const AssetTileSet& old = *morph.weights;
@@ -93,7 +95,7 @@ StampResult stampMorphWeights(Asset& asset, uint32_t target, const PaintSurface&
         for (uint32_t j = 0; j <= r; ++j)
           for (uint32_t i = 0; i <= r; ++i, ++k) {
             if (faceHidden && i != 0 && j != 0 && i != r && j != r) continue;
-            const float dist = glm::length(surface.position(f, float(i) / float(r), float(j) / float(r)) - centre);
+            const float dist = glm::length(surface.texelPoint(f, i * (res / r), j * (res / r)) - centre);
             if (dist >= radius) continue;
             const float s = brush.opacity * falloff(dist / radius, brush.hardness);
             const float v = std::round((values[k] + (weight - values[k]) * s) * kWeightSteps) / kWeightSteps;

@@ -19,8 +19,12 @@ namespace cubist::paint {
 // blend). Texels on a face's border are painted whether its cell is hidden or not: they are
 // shared bit for bit with the neighbouring faces, and a shared texel painted on one side only
 // would open a crack in the morph. Throws InputError for a target out of range or an asset
-// without vector displacement. The undo snapshot is a copy of the target's weights (a
-// 1-channel set, the size of one displacement channel).
+// without vector displacement. `surface` is evaluated at a resolution that every tile size
+// divides (kWeightSurfaceResolution or a multiple), so every tile texel is one of its texel
+// points: the same point from every face that shares it, and inside the face's box, so that no
+// face holding a painted shared texel is passed over. The undo snapshot is a copy of the
+// target's weights (a 1-channel set, the size of one displacement channel).
+inline constexpr uint32_t kWeightSurfaceResolution = displacement_sampling::kCubistTileMaxResolution;
 StampResult stampMorphWeights(Asset& asset, uint32_t target, const PaintSurface& surface, const glm::vec3& centre,
                               const BrushSettings& brush, float weight, const std::vector<bool>& hidden = {});
 
