@@ -46,6 +46,9 @@ if(CUBIST_BUILD_RUNTIME)
   find_package(glfw3 3.3 REQUIRED)
   add_subdirectory(shaders)
   add_subdirectory(runtime)
+  # cubist-edit sits above the baker and the runtime (editor/CMakeLists.txt).
+  find_package(Threads REQUIRED)
+  add_subdirectory(editor)
 endif()
 
 # cmake --install, find_package(Cubist) and cubist_bake(), cpack -G DEB (docs/asset-build.md).

@@ -12,7 +12,8 @@
 pkg_check_modules(IMGUI REQUIRED imgui)
 find_library(CUBIST_IMGUI_ARCHIVE NAMES libimgui.a imgui HINTS ${IMGUI_LIBRARY_DIRS} REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-add_library(cubist_imgui STATIC IMPORTED)
+# GLOBAL: the editor (editor/) lays out its interface with it too.
+add_library(cubist_imgui STATIC IMPORTED GLOBAL)
 set_target_properties(cubist_imgui PROPERTIES
   IMPORTED_LOCATION ${CUBIST_IMGUI_ARCHIVE}
   INTERFACE_INCLUDE_DIRECTORIES "${IMGUI_INCLUDE_DIRS}"
@@ -32,6 +33,7 @@ if(NOT CUBIST_IMGUI_HAS_BACKENDS)
 endif()
 
 add_library(cubist_runtime STATIC
+  src/app_window.cpp
   src/bench.cpp
   src/camera.cpp
   src/context.cpp

@@ -134,6 +134,12 @@ SceneRenderer::SceneRenderer(const Device& device, const Asset& asset, const run
   asset_ = &asset;
 }
 
+void SceneRenderer::replaceBaseMesh(const runtime::DrawMesh& mesh) {
+  mesh_ = mesh;
+  surfaceVertices_ = createDeviceBuffer(*gpu_, bytesOf(mesh.triangles), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  edgeVertices_ = createDeviceBuffer(*gpu_, bytesOf(mesh.edges), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+}
+
 VkDeviceSize SceneRenderer::deviceBytes() const {
   if (!patches_) return baseDeviceBytes();
   VkDeviceSize bytes = patches_->deviceBytes();
@@ -194,9 +200,9 @@ gpu::DrawConstants baseConstants(const runtime::DrawMesh& framing, const FrameVi
 PatchDrawStats SceneRenderer::record(VkCommandBuffer cmd, const FrameView& view) const {
   const gpu::DrawConstants constants = baseConstants(mesh_, view);
 
-  VkViewport viewport{0.0f, 0.0f, static_cast<float>(view.extent.width),
-                      static_cast<float>(view.extent.height), 0.0f, 1.0f};
-  VkRect2D scissor{{0, 0}, view.extent};
+  VkViewport viewport{static_cast<float>(view.origin.x), static_cast<float>(view.origin.y),
+                      static_cast<float>(view.extent.width), static_cast<float>(view.extent.height), 0.0f, 1.0f};
+  VkRect2D scissor{view.origin, view.extent};
   vkCmdSetViewport(cmd, 0, 1, &viewport);
   vkCmdSetScissor(cmd, 0, 1, &scissor);
   const auto bindSurfacePipeline = [&] {

@@ -27,6 +27,7 @@ struct FrameView {
   bool displacement = true;
   float displacementScale = 1.0f;
   glm::vec4 morphWeights{0.0f};  // of the morph targets the renderer was built with
+  VkOffset2D origin{0, 0};  // of the viewport in the framebuffer (the editor's side-by-side panes)
 };
 
 class SceneRenderer {
@@ -44,6 +45,9 @@ public:
   PatchDrawStats record(VkCommandBuffer cmd, const FrameView& view) const;
 
   const runtime::DrawMesh& mesh() const { return mesh_; }
+  // The base mesh drawn from now on (the editor recolours its surfaces after each
+  // segmentation). The device must no longer read the old buffers: wait for it first.
+  void replaceBaseMesh(const runtime::DrawMesh& mesh);
   bool hasPatches() const { return patches_.has_value(); }
   bool hasDisplacement() const { return patches_ && patches_->hasDisplacement(); }
   // Of the ACC surface's buffers, or with no patches of the base mesh's.

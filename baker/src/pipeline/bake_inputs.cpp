@@ -83,6 +83,22 @@ StrokeStage loadStrokeStage(const BakeSettings& settings, const StrokeSource& so
   return stage;
 }
 
+StrokeStage loadSketchedStrokeStage(const BakeSettings& settings, StrokeFile file, const std::string& name,
+                                    const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus) {
+  StrokeStage stage;
+  stage.source = StrokeStage::Source::File;
+  stage.name = name;
+  stage.file = std::move(file);
+  stage.sketched = stage.file.strokes.size();
+  TunnelStrokeOptions tunnelOptions;
+  tunnelOptions.snapToleranceFraction = settings.snapToleranceFraction;
+  tunnelOptions.loops.controlPointsGiven = true;
+  stage.tunnels = addTunnelStrokes(stage.file, mesh, polycubeTriangles, genus, stage.name, tunnelOptions);
+  stage.snappedStrokes = std::make_shared<const SnappedStrokes>(snapStrokes(
+      stage.file, mesh, polycubeTriangles, {.snapToleranceFraction = settings.snapToleranceFraction}, stage.name));
+  return stage;
+}
+
 MorphStage loadMorphStage(const BakeSettings& settings, const MorphInput& input, const PolycubeStage& polycube,
                           const TriangleMesh& polycubeTriangles) {
   MorphStage morph;

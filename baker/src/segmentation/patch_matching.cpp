@@ -80,4 +80,33 @@ std::string matchPatches(Segmentation& result, const std::vector<CutEdge>& edges
   return {};
 }
 
+std::vector<uint32_t> matchingPolycubePatches(const Segmentation& result) {
+  std::vector<uint32_t> match(result.meshPatches.size(), kNone);
+  if (result.inconsistency.empty()) {
+    for (uint32_t p = 0; p < match.size(); ++p) match[p] = p;
+    return match;
+  }
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> polycubePatchOf;
+  for (uint32_t p = 0; p < result.polycubePatches.size(); ++p) {
+    const Patch& patch = result.polycubePatches[p];
+    if (!patch.isDisc()) continue;
+    for (std::size_t j = 0; j < patch.anchorSamples.size(); ++j)
+      polycubePatchOf[{patch.anchorSamples[j], patch.boundaryCutEdges[j]}] = p;
+  }
+  std::vector<int> claims(result.polycubePatches.size(), 0);
+  for (uint32_t m = 0; m < result.meshPatches.size(); ++m) {
+    const Patch& patch = result.meshPatches[m];
+    if (!patch.isDisc() || patch.anchorSamples.empty()) continue;
+    const auto it = polycubePatchOf.find({patch.anchorSamples[0], patch.boundaryCutEdges[0]});
+    if (it == polycubePatchOf.end() || !detail::sameCycle(signature(patch), signature(result.polycubePatches[it->second])))
+      continue;
+    match[m] = it->second;
+    ++claims[it->second];
+  }
+  // A patch of P that two of M's claim is split differently on the two surfaces: neither matches.
+  for (uint32_t& p : match)
+    if (p != kNone && claims[p] > 1) p = kNone;
+  return match;
+}
+
 }  // namespace cubist

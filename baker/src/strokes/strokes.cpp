@@ -398,4 +398,30 @@ SnappedStrokes snapStrokes(const StrokeFile& file, const TriangleMesh& mesh, con
   return out;
 }
 
+namespace {
+
+Json pointsJson(const std::vector<glm::dvec3>& points) {
+  Json list = Json::array();
+  for (const glm::dvec3& p : points) list.push_back({p.x, p.y, p.z});
+  return list;
+}
+
+}  // namespace
+
+std::string strokesJson(const StrokeFile& file) {
+  Json root;
+  root["format"] = "cubist-strokes";
+  root["version"] = kStrokesFormatVersion;
+  root["control_points"] = Json::array();
+  for (const StrokeControlPoint& c : file.controlPoints)
+    root["control_points"].push_back({{"mesh", pointsJson({c.mesh})[0]}, {"polycube", pointsJson({c.polycube})[0]}});
+  root["strokes"] = Json::array();
+  for (const StrokeSpec& stroke : file.strokes) {
+    if (stroke.generated) continue;
+    root["strokes"].push_back({{"name", stroke.name}, {"closed", stroke.closed},
+                               {"mesh", pointsJson(stroke.meshPoints)}, {"polycube", pointsJson(stroke.polycubePoints)}});
+  }
+  return root.dump(1) + "\n";
+}
+
 }  // namespace cubist

@@ -12,6 +12,8 @@ uint pcgHash(uint v) {
 
 // A saturated but not garish linear colour for an integer id.
 vec3 patchColor(uint id) {
+  // The editor's patches that the segmentation has not yet matched (paper Fig. 5): grey.
+  if (id == 0xffffffffu) return vec3(0.42, 0.42, 0.42);
   uint h = pcgHash(id);
   float hue = float(h & 0xffffu) / 65536.0;
   float value = 0.55 + 0.45 * float((h >> 16u) & 0xffu) / 255.0;

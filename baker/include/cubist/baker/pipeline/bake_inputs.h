@@ -26,6 +26,12 @@ struct StrokeSource {
 StrokeStage loadStrokeStage(const BakeSettings& settings, const StrokeSource& source, const TriangleMesh& mesh,
                             const TriangleMesh& polycubeTriangles, int genus);
 
+// Strokes already parsed (the editor's sketch), loaded as a file named `name` would be: the
+// tunnel loops appended and everything snapped onto M and P, so that the editor and the bake
+// cannot disagree on them.
+StrokeStage loadSketchedStrokeStage(const BakeSettings& settings, StrokeFile file, const std::string& name,
+                                    const TriangleMesh& mesh, const TriangleMesh& polycubeTriangles, int genus);
+
 // A morph target's mesh, strokes and painted weights, checked against the first mesh's polycube.
 MorphStage loadMorphStage(const BakeSettings& settings, const MorphInput& input, const PolycubeStage& polycube,
                           const TriangleMesh& polycubeTriangles);

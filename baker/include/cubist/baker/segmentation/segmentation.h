@@ -71,6 +71,12 @@ struct Segmentation {
 // no stroke (the polycube's lattice vertices paired with their nearest mesh points). They
 // fill in the regions far from strokes; one is dropped when it lies in a different stroke
 // region on M than on P, or within half the sample spacing of a stroke or another sample.
+// For each of M's patches, P's patch it pairs with by the test segment() applies (both discs,
+// bounded by the same cycle of samples and cut edges), or UINT32_MAX: where the segmentations
+// differ, the patches that already match (the editor colours those, the rest grey, as the
+// paper's Fig. 5). With no inconsistency every patch pairs with its own index.
+std::vector<uint32_t> matchingPolycubePatches(const Segmentation& segmentation);
+
 struct PointSample {
   uint32_t meshVertex, polycubeVertex;
   std::string name;

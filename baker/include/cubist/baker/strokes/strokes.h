@@ -53,6 +53,9 @@ struct StrokeFile {
 // with points on one side only, too few points, or a control_points count other than 0 or 2.
 StrokeFile readStrokes(const std::filesystem::path& path);
 StrokeFile parseStrokes(std::string_view json, const std::string& sourceName);
+// The file as readStrokes reads it back (strokes and control points; never the ignored
+// settings, and never generated strokes, which the bake makes again).
+std::string strokesJson(const StrokeFile& file);
 
 struct StrokeOptions {
   double snapToleranceFraction = 0.02;  // of each surface's bounding-box diagonal

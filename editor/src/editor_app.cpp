@@ -1,0 +1,582 @@
+// cubist-edit's frame loop: input (the window's or a replay's), the tools on M and P, the live
+// segmentation and the bake in the background, and the panel.
+#include "cubist/editor/editor_app.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include <glm/geometric.hpp>
+#include <imgui.h>
+
+#include "cubist/baker/common/surface_query.h"
+#include "cubist/editor/live_segmentation.h"
+#include "cubist/editor/replay.h"
+#include "cubist/editor/view_layout.h"
+#include "cubist/engine/atomic_file.h"
+#include "cubist/engine/error.h"
+#include "cubist/runtime/app_window.h"
+
+namespace cubist::editor {
+namespace {
+
+static_assert(kUnmatched == runtime::kGreyPatch, "the editor's unmatched patches draw grey");
+
+// A new stroke point every time the pointer has moved this far (pixels) while drawing.
+constexpr double kSketchSpacingPixels = 4.0;
+// A press within this many pixels of a stroke picks it (Move mode).
+constexpr double kPickPixels = 12.0;
+constexpr double kOrbitDegreesPerPixel = 0.3;
+
+runtime::PaneSurface paneSurface(const TriangleMesh& mesh, const std::vector<uint32_t>& colours, const Framing& framing) {
+  runtime::PaneSurface surface;
+  surface.positions.reserve(mesh.positions.size());
+  for (const glm::dvec3& p : mesh.positions) surface.positions.emplace_back(p);
+  surface.triangles = mesh.triangles;
+  surface.trianglePatch = colours;
+  surface.center = framing.center;
+  surface.radius = framing.radius;
+  return surface;
+}
+
+// The asset's base quads (S_0), coloured by the polycube square each came from.
+runtime::PaneSurface assetSurface(const Asset& asset, const Framing& framing) {
+  runtime::PaneSurface surface;
+  surface.positions = asset.base.positions;
+  for (std::size_t q = 0; q < asset.base.quads.size(); ++q) {
+    const auto& quad = asset.base.quads[q];
+    const uint32_t square = q < asset.base.quadSquare.size() ? asset.base.quadSquare[q] : 0;
+    surface.triangles.push_back({quad[0], quad[1], quad[2]});
+    surface.triangles.push_back({quad[0], quad[2], quad[3]});
+    surface.trianglePatch.insert(surface.trianglePatch.end(), {square, square});
+  }
+  surface.center = framing.center;
+  surface.radius = framing.radius;
+  return surface;
+}
+
+// The Bake action in the background: the sketch written as strokes.json, then the real bake.
+struct BakeJob {
+  struct Outcome {
+    bool ok = false;
+    std::string error;
+    std::filesystem::path asset, report, strokes;
+    MapMetrics metrics;
+    std::size_t baseFaces = 0;
+    double seconds = 0.0;
+    std::optional<Asset> built;
+  };
+  std::thread thread;
+  std::atomic<bool> running{false};
+  std::mutex mutex;
+  std::optional<Outcome> finished;
+  std::chrono::steady_clock::time_point started;
+
+  ~BakeJob() {
+    if (thread.joinable()) thread.join();
+  }
+
+  void start(BakeSettings settings, const StrokeFile& strokes, const std::filesystem::path& dir) {
+    if (running) return;
+    if (thread.joinable()) thread.join();
+    running = true;
+    started = std::chrono::steady_clock::now();
+    thread = std::thread([this, settings = std::move(settings), strokes, dir]() mutable {
+      Outcome outcome;
+      try {
+        std::filesystem::create_directories(dir);
+        outcome.strokes = dir / "edited.strokes.json";
+        writeFileAtomically(outcome.strokes, strokesJson(strokes));
+        settings.mode = BakeMode::Asset;
+        settings.strokesPath = outcome.strokes;
+        settings.outputPath = outcome.asset = dir / "edited.cubist";
+        settings.reportPath = outcome.report = dir / "edited.report.json";
+        settings.showProgress = false;
+        validateBakeSettings(settings);
+        WarningSink warnings(stderr);
+        BakeResult result = bake(settings, warnings);
+        writeBakeOutputs(settings, result);
+        outcome.ok = true;
+        if (result.map) outcome.metrics = result.map->metrics;
+        if (result.asset) {
+          outcome.baseFaces = result.asset->base.quads.size();
+          outcome.built = std::move(result.asset);
+        }
+        outcome.seconds = result.totalSeconds;
+      } catch (const std::exception& error) {
+        outcome.error = error.what();
+      }
+      std::lock_guard lock(mutex);
+      finished = std::move(outcome);
+      running = false;
+    });
+  }
+
+  std::optional<Outcome> take() {
+    std::lock_guard lock(mutex);
+    std::optional<Outcome> out = std::move(finished);
+    finished.reset();
+    return out;
+  }
+};
+
+// A drag in progress: the points of a stroke being drawn, a stroke being moved, or an orbit.
+struct Drag {
+  enum class Kind { Sketch, Move, Orbit } kind = Kind::Sketch;
+  std::size_t pane = 0;
+  std::vector<glm::dvec3> points;      // Sketch
+  double lastX = 0.0, lastY = 0.0;     // Sketch: the last point's pixel; Orbit: the last pixel
+  std::size_t stroke = 0;              // Move
+  glm::dvec3 grabbed{0.0}, offset{0.0};  // Move: where the stroke was grabbed, how far it moved
+};
+
+struct FrameTimes {
+  std::vector<double> seconds;
+  std::vector<bool> busy;  // the segmentation or the bake was running
+  void print(std::ostream& out, bool everyFrame) const {
+    double longest = 0.0, longestBusy = 0.0, sum = 0.0;
+    std::size_t busyFrames = 0;
+    for (std::size_t i = 0; i < seconds.size(); ++i) {
+      if (everyFrame) out << "frame " << i << ": " << seconds[i] * 1e3 << " ms" << (busy[i] ? " (working)" : "") << "\n";
+      longest = std::max(longest, seconds[i]);
+      sum += seconds[i];
+      if (busy[i]) {
+        longestBusy = std::max(longestBusy, seconds[i]);
+        ++busyFrames;
+      }
+    }
+    out << "frames: " << seconds.size() << ", mean " << (seconds.empty() ? 0.0 : sum / double(seconds.size())) * 1e3
+        << " ms, longest " << longest * 1e3 << " ms; while segmenting or baking: " << busyFrames
+        << " frames, longest " << longestBusy * 1e3 << " ms\n";
+  }
+};
+
+class Editor {
+public:
+  explicit Editor(const EditorOptions& options)
+      : options_(options),
+        inputs_(loadEditorInputs(options.settings, options.strokesPath)),
+        queries_{SurfaceQuery(inputs_.mesh.loaded.mesh), SurfaceQuery(inputs_.polycubeTriangles)},
+        framings_{framingOf(inputs_.mesh.loaded.mesh), framingOf(inputs_.polycubeTriangles)},
+        history_(Sketch::fromStrokeFile(inputs_.initialStrokes)),
+        worker_(inputs_) {}
+
+  int run();
+
+private:
+  void resetCameras(ViewPreset preset, std::optional<std::size_t> only = {});
+  void handleKeys(const runtime::AppInput& input, std::optional<std::size_t> hovered);
+  void handleMouse(const runtime::AppInput& input, bool interfaceHasMouse);
+  void beginDrag(const runtime::AppInput& input, std::size_t pane, bool orbit);
+  void continueDrag(const runtime::AppInput& input);
+  void endDrag();
+  void pickStroke(std::size_t pane, double x, double y);
+  void updateSegmentation(runtime::AppWindow& window);
+  void updateBake(runtime::AppWindow& window);
+  void save();
+  void startBake();
+  void drawPanel();
+  void drawOverlays(const runtime::AppInput& input);
+  void drawPolyline(ImDrawList* list, std::size_t pane, const std::vector<glm::dvec3>& points, bool closed, ImU32 colour,
+                    float thickness) const;
+  std::filesystem::path savePath() const;
+  std::optional<std::size_t> paneAt(double x, double y) const;
+
+  const EditorOptions& options_;
+  EditorInputs inputs_;
+  std::array<SurfaceQuery, 2> queries_;
+  std::array<Framing, 2> framings_;
+  std::array<PaneRect, 2> panes_{};
+  std::array<runtime::PaneCamera, 2> cameras_{};
+  bool linked_ = true, wireframe_ = false, showAsset_ = false, closedNext_ = false;
+  EditorMode mode_ = EditorMode::Sketch;
+  std::size_t controlPoint_ = 0;
+  SketchHistory history_;
+  SegmentationWorker worker_;
+  uint64_t requested_ = UINT64_MAX;
+  std::optional<SegmentationView> shown_;
+  std::optional<std::size_t> selected_;
+  std::optional<Drag> drag_;
+  std::array<bool, 3> buttonsBefore_{false, false, false};
+  BakeJob bake_;
+  std::optional<BakeJob::Outcome> baked_;
+  std::string status_;
+  bool quit_ = false;
+};
+
+std::optional<std::size_t> Editor::paneAt(double x, double y) const {
+  for (std::size_t p = 0; p < 2; ++p)
+    if (panes_[p].contains(x, y)) return p;
+  return std::nullopt;
+}
+
+void Editor::resetCameras(ViewPreset preset, std::optional<std::size_t> only) {
+  for (std::size_t p = 0; p < 2; ++p)
+    if (!only || *only == p || linked_) cameras_[p] = presetCamera(preset, framings_[p], panes_[p].aspect());
+}
+
+std::filesystem::path Editor::savePath() const {
+  if (options_.savePath) return *options_.savePath;
+  if (options_.strokesPath) return *options_.strokesPath;
+  return options_.outputDir / "edited.strokes.json";
+}
+
+void Editor::save() {
+  const StrokeFile file = history_.sketch().strokeFile();
+  const std::size_t waiting = history_.sketch().strokes.size() - file.strokes.size();
+  writeFileAtomically(savePath(), strokesJson(file));
+  status_ = "saved " + std::to_string(file.strokes.size()) + " strokes to " + savePath().string();
+  if (waiting > 0) status_ += " (" + std::to_string(waiting) + " without a counterpart left out)";
+  std::cout << "cubist-edit: " << status_ << "\n";
+}
+
+void Editor::startBake() {
+  if (bake_.running) return;
+  bake_.start(options_.settings, history_.sketch().strokeFile(), options_.outputDir);
+  status_ = "baking...";
+}
+
+void Editor::handleKeys(const runtime::AppInput& input, std::optional<std::size_t> hovered) {
+  for (const std::string& key : input.keysPressed) {
+    if (input.ctrl && key == "Z" && !input.shift) history_.undo();
+    else if (input.ctrl && (key == "Y" || (key == "Z" && input.shift))) history_.redo();
+    else if (input.ctrl && key == "S") save();
+    else if (input.ctrl) continue;
+    else if (key.size() == 1 && presetForKey(key[0])) resetCameras(*presetForKey(key[0]), hovered);
+    else if (key == "L") linked_ = !linked_;
+    else if (key == "O") closedNext_ = !closedNext_;
+    else if (key == "W") wireframe_ = !wireframe_;
+    else if (key == "A") showAsset_ = !showAsset_ && baked_ && baked_->built;
+    else if (key == "S") mode_ = EditorMode::Sketch;
+    else if (key == "M") mode_ = EditorMode::Move;
+    else if (key == "P") mode_ = EditorMode::ControlPoints;
+    else if (key == "B") startBake();
+    else if (key == "Tab" && !history_.sketch().strokes.empty())
+      selected_ = selected_ ? (*selected_ + 1) % history_.sketch().strokes.size() : 0;
+    else if ((key == "Delete" || key == "Backspace") && selected_) {
+      history_.deleteStroke(*selected_);
+      selected_.reset();
+    } else if (key == "Escape" && !options_.replay) quit_ = true;
+  }
+}
+
+void Editor::pickStroke(std::size_t pane, double x, double y) {
+  double best = kPickPixels;
+  std::optional<std::size_t> picked;
+  const Sketch& sketch = history_.sketch();
+  for (std::size_t s = 0; s < sketch.strokes.size(); ++s)
+    for (const glm::dvec3& p : sketch.strokes[s].points[pane]) {
+      const std::optional<glm::dvec3> w = projectToWindow(p, cameras_[pane], panes_[pane], framings_[pane]);
+      if (!w) continue;
+      const double d = std::hypot(w->x - x, w->y - y);
+      if (d < best) {
+        best = d;
+        picked = s;
+      }
+    }
+  selected_ = picked;
+}
+
+void Editor::beginDrag(const runtime::AppInput& input, std::size_t pane, bool orbit) {
+  Drag drag;
+  drag.pane = pane;
+  drag.lastX = input.mouseX;
+  drag.lastY = input.mouseY;
+  if (orbit) {
+    drag.kind = Drag::Kind::Orbit;
+    drag_ = drag;
+    return;
+  }
+  const std::optional<RayHit> hit =
+      pickSurface(queries_[pane], input.mouseX, input.mouseY, cameras_[pane], panes_[pane], framings_[pane]);
+  const Side side = pane == 0 ? Side::Mesh : Side::Polycube;
+  if (mode_ == EditorMode::Sketch && hit) {
+    drag.kind = Drag::Kind::Sketch;
+    drag.points.push_back(hit->point);
+    drag_ = drag;
+  } else if (mode_ == EditorMode::ControlPoints && hit) {
+    history_.setControlPoint(controlPoint_, side, hit->point);
+    if (pane == 1) controlPoint_ = 1 - controlPoint_;
+  } else if (mode_ == EditorMode::Move) {
+    pickStroke(pane, input.mouseX, input.mouseY);
+    if (selected_ && hit && !history_.sketch().strokes[*selected_].points[pane].empty()) {
+      drag.kind = Drag::Kind::Move;
+      drag.stroke = *selected_;
+      drag.grabbed = hit->point;
+      drag_ = drag;
+    }
+  }
+}
+
+void Editor::continueDrag(const runtime::AppInput& input) {
+  Drag& drag = *drag_;
+  if (drag.kind == Drag::Kind::Orbit) {
+    const float dx = float(input.mouseX - drag.lastX), dy = float(input.mouseY - drag.lastY);
+    for (std::size_t p = 0; p < 2; ++p)
+      if (linked_ || p == drag.pane) {
+        cameras_[p].azimuthDegrees -= dx * float(kOrbitDegreesPerPixel);
+        cameras_[p].elevationDegrees =
+            std::clamp(cameras_[p].elevationDegrees + dy * float(kOrbitDegreesPerPixel), -89.0f, 89.0f);
+      }
+    drag.lastX = input.mouseX;
+    drag.lastY = input.mouseY;
+    return;
+  }
+  if (std::hypot(input.mouseX - drag.lastX, input.mouseY - drag.lastY) < kSketchSpacingPixels) return;
+  const std::optional<RayHit> hit = pickSurface(queries_[drag.pane], input.mouseX, input.mouseY, cameras_[drag.pane],
+                                                panes_[drag.pane], framings_[drag.pane]);
+  if (!hit) return;  // off the surface: the stroke resumes where the pointer comes back onto it
+  drag.lastX = input.mouseX;
+  drag.lastY = input.mouseY;
+  if (drag.kind == Drag::Kind::Sketch) drag.points.push_back(hit->point);
+  if (drag.kind == Drag::Kind::Move) drag.offset = hit->point - drag.grabbed;
+}
+
+void Editor::endDrag() {
+  const Drag drag = *drag_;
+  drag_.reset();
+  const Side side = drag.pane == 0 ? Side::Mesh : Side::Polycube;
+  if (drag.kind == Drag::Kind::Sketch) {
+    if (const std::optional<std::size_t> stroke = history_.addPoints(side, drag.points, closedNext_)) {
+      selected_ = stroke;
+      closedNext_ = false;
+    }
+  } else if (drag.kind == Drag::Kind::Move && glm::length(drag.offset) > 0.0) {
+    // Moved rigidly, then each point back onto the surface (the closest point).
+    std::vector<glm::dvec3> moved;
+    for (const glm::dvec3& p : history_.sketch().strokes[drag.stroke].points[drag.pane])
+      if (const std::optional<SurfacePoint> on = queries_[drag.pane].closestPoint(p + drag.offset)) moved.push_back(on->point);
+    history_.setStrokePoints(drag.stroke, side, std::move(moved));
+  }
+}
+
+void Editor::handleMouse(const runtime::AppInput& input, bool interfaceHasMouse) {
+  const std::optional<std::size_t> pane = paneAt(input.mouseX, input.mouseY);
+  const bool leftPressed = input.buttons[0] && !buttonsBefore_[0];
+  const bool rightPressed = input.buttons[1] && !buttonsBefore_[1];
+  if (drag_) {
+    const bool held = drag_->kind == Drag::Kind::Orbit ? input.buttons[1] : input.buttons[0];
+    if (held)
+      continueDrag(input);
+    else
+      endDrag();
+  } else if (!interfaceHasMouse && pane && (leftPressed || rightPressed)) {
+    beginDrag(input, *pane, rightPressed);
+  }
+  if (!interfaceHasMouse && pane && input.wheel != 0.0)
+    for (std::size_t p = 0; p < 2; ++p)
+      if (linked_ || p == *pane) cameras_[p].distance *= float(std::pow(0.9, input.wheel));
+  buttonsBefore_ = input.buttons;
+}
+
+void Editor::updateSegmentation(runtime::AppWindow& window) {
+  if (requested_ != history_.revision()) {
+    requested_ = history_.revision();
+    worker_.request(history_.sketch(), requested_);
+  }
+  std::optional<SegmentationView> view = worker_.take();
+  if (!view) return;
+  window.setSurface(0, paneSurface(view->mesh, view->meshColor, framings_[0]));
+  window.setSurface(1, paneSurface(view->polycube, view->polycubeColor, framings_[1]));
+  shown_ = std::move(view);
+}
+
+void Editor::updateBake(runtime::AppWindow& window) {
+  std::optional<BakeJob::Outcome> outcome = bake_.take();
+  if (!outcome) return;
+  baked_ = std::move(outcome);
+  if (baked_->ok) {
+    status_ = "baked " + baked_->asset.string();
+    std::cout << "cubist-edit: baked " << baked_->asset.string() << ": " << baked_->baseFaces << " base faces, angle "
+              << baked_->metrics.angleDistortion << ", area " << baked_->metrics.areaDistortion << ", Hausdorff "
+              << baked_->metrics.hausdorff << ", flipped " << baked_->metrics.flippedElements << "\n";
+    if (baked_->built) window.setSurface(2, assetSurface(*baked_->built, framings_[1]));
+  } else {
+    status_ = "bake failed: " + baked_->error;
+    std::cout << "cubist-edit: the bake failed: " << baked_->error << "\n";
+  }
+}
+
+void Editor::drawPanel() {
+  ImGui::SetNextWindowPos(ImVec2(0, 0), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(float(kPanelWidth), ImGui::GetIO().DisplaySize.y), ImGuiCond_Always);
+  ImGui::Begin("cubist-edit", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  int mode = int(mode_);
+  ImGui::TextUnformatted("Mode (S, M, P)");
+  ImGui::RadioButton("Sketch", &mode, int(EditorMode::Sketch));
+  ImGui::SameLine();
+  ImGui::RadioButton("Move", &mode, int(EditorMode::Move));
+  ImGui::SameLine();
+  ImGui::RadioButton("Points", &mode, int(EditorMode::ControlPoints));
+  // The painting tools' place (docs/design/editor.md); they are not built yet.
+  ImGui::BeginDisabled();
+  ImGui::RadioButton("Paint", &mode, int(EditorMode::Paint));
+  ImGui::EndDisabled();
+  mode_ = EditorMode(mode);
+  ImGui::Checkbox("next stroke closed (O)", &closedNext_);
+  ImGui::Checkbox("cameras linked (L)", &linked_);
+  if (mode_ == EditorMode::ControlPoints) {
+    int k = int(controlPoint_);
+    ImGui::RadioButton("point 1", &k, 0);
+    ImGui::SameLine();
+    ImGui::RadioButton("point 2", &k, 1);
+    controlPoint_ = std::size_t(k);
+  }
+  ImGui::Separator();
+  if (ImGui::Button("Undo") && history_.canUndo()) history_.undo();
+  ImGui::SameLine();
+  if (ImGui::Button("Redo") && history_.canRedo()) history_.redo();
+  ImGui::SameLine();
+  if (ImGui::Button("Save")) save();
+  ImGui::SameLine();
+  if (ImGui::Button(bake_.running ? "Baking..." : "Bake")) startBake();
+  ImGui::Separator();
+  const Sketch& sketch = history_.sketch();
+  for (std::size_t s = 0; s < sketch.strokes.size(); ++s) {
+    const SketchStroke& stroke = sketch.strokes[s];
+    std::string label = stroke.name + (stroke.closed ? " (closed)" : "");
+    if (!stroke.paired()) label += stroke.points[0].empty() ? " - draw it on M" : " - draw it on P";
+    if (ImGui::Selectable((label + "##" + std::to_string(s)).c_str(), selected_ == s)) selected_ = s;
+  }
+  if (selected_ && *selected_ < sketch.strokes.size() && ImGui::Button("Delete stroke")) {
+    history_.deleteStroke(*selected_);
+    selected_.reset();
+  }
+  ImGui::Separator();
+  if (worker_.busy()) ImGui::TextUnformatted("segmenting...");
+  if (shown_) {
+    ImGui::Text("patches: %zu matched of %zu on M, %zu on P", shown_->matchedPatches, shown_->meshPatches,
+                shown_->polycubePatches);
+    ImGui::TextUnformatted(shown_->consistent ? "segmentation: valid" : "segmentation: not yet valid");
+    if (!shown_->message.empty()) ImGui::TextWrapped("%s", shown_->message.c_str());
+  }
+  if (bake_.running)
+    ImGui::Text("baking: %.0f s", std::chrono::duration<double>(std::chrono::steady_clock::now() - bake_.started).count());
+  if (baked_ && baked_->ok)
+    ImGui::Text("bake: %zu faces, angle %.3f, area %.3f,\nHausdorff %.5f, %zu flipped (A: show)", baked_->baseFaces,
+                baked_->metrics.angleDistortion, baked_->metrics.areaDistortion, baked_->metrics.hausdorff,
+                baked_->metrics.flippedElements);
+  if (!status_.empty()) ImGui::TextWrapped("%s", status_.c_str());
+  ImGui::End();
+}
+
+void Editor::drawPolyline(ImDrawList* list, std::size_t pane, const std::vector<glm::dvec3>& points, bool closed,
+                          ImU32 colour, float thickness) const {
+  std::vector<ImVec2> screen;
+  for (const glm::dvec3& p : points)
+    if (const std::optional<glm::dvec3> w = projectToWindow(p, cameras_[pane], panes_[pane], framings_[pane]))
+      screen.emplace_back(float(w->x), float(w->y));
+  if (screen.size() >= 2) list->AddPolyline(screen.data(), int(screen.size()), colour, closed, thickness);
+}
+
+void Editor::drawOverlays(const runtime::AppInput& input) {
+  ImDrawList* list = ImGui::GetBackgroundDrawList();
+  const Sketch& sketch = history_.sketch();
+  const auto named = [&](std::size_t s) {
+    return shown_ && std::find(shown_->strokesNamed.begin(), shown_->strokesNamed.end(), s) != shown_->strokesNamed.end();
+  };
+  for (std::size_t pane = 0; pane < 2; ++pane) {
+    if (pane == 1 && showAsset_) continue;
+    const PaneRect& r = panes_[pane];
+    list->PushClipRect(ImVec2(float(r.x), float(r.y)), ImVec2(float(r.x + r.width), float(r.y + r.height)));
+    for (std::size_t s = 0; s < sketch.strokes.size(); ++s) {
+      const SketchStroke& stroke = sketch.strokes[s];
+      ImU32 colour = selected_ == s ? IM_COL32(255, 230, 40, 255) : IM_COL32(250, 250, 250, 255);
+      if (!stroke.paired()) colour = IM_COL32(255, 150, 40, 255);
+      if (named(s)) colour = IM_COL32(255, 60, 60, 255);
+      std::vector<glm::dvec3> points = stroke.points[pane];
+      if (drag_ && drag_->kind == Drag::Kind::Move && drag_->stroke == s && drag_->pane == pane)
+        for (glm::dvec3& p : points) p += drag_->offset;
+      drawPolyline(list, pane, points, stroke.closed, colour, 2.5f);
+    }
+    if (drag_ && drag_->kind == Drag::Kind::Sketch && drag_->pane == pane)
+      drawPolyline(list, pane, drag_->points, closedNext_, IM_COL32(120, 220, 255, 255), 2.5f);
+    for (std::size_t k = 0; k < 2; ++k)
+      if (const auto& point = sketch.controlPoints[k][pane])
+        if (const auto w = projectToWindow(*point, cameras_[pane], panes_[pane], framings_[pane])) {
+          list->AddCircleFilled(ImVec2(float(w->x), float(w->y)), 6.0f, IM_COL32(255, 40, 200, 255));
+          list->AddText(ImVec2(float(w->x) + 8, float(w->y) - 8), IM_COL32(255, 255, 255, 255), k == 0 ? "1" : "2");
+        }
+    // The baker's message beside the first stroke it names, on both surfaces.
+    if (shown_ && !shown_->strokesNamed.empty() && shown_->strokesNamed.front() < sketch.strokes.size()) {
+      const std::vector<glm::dvec3>& at = sketch.strokes[shown_->strokesNamed.front()].points[pane];
+      if (!at.empty())
+        if (const auto w = projectToWindow(at.front(), cameras_[pane], panes_[pane], framings_[pane])) {
+          const ImVec2 place(float(w->x) + 10, float(w->y) + 10);
+          const float wrap = float(r.x + r.width) - place.x - 10;
+          const ImVec2 size = ImGui::CalcTextSize(shown_->message.c_str(), nullptr, false, wrap);
+          list->AddRectFilled(place, ImVec2(place.x + size.x + 6, place.y + size.y + 4), IM_COL32(40, 0, 0, 210));
+          list->AddText(nullptr, 0.0f, ImVec2(place.x + 3, place.y + 2), IM_COL32(255, 210, 210, 255),
+                        shown_->message.c_str(), nullptr, wrap);
+        }
+    }
+    list->PopClipRect();
+  }
+  (void)input;
+}
+
+int Editor::run() {
+  std::optional<ReplayPlayer> player;
+  runtime::AppWindowOptions windowOptions;
+  windowOptions.title = "cubist-edit";
+  windowOptions.width = uint32_t(options_.width);
+  windowOptions.height = uint32_t(options_.height);
+  windowOptions.gpu = options_.gpu;
+  if (options_.replay) {
+    Replay replay = readReplay(*options_.replay);
+    windowOptions.width = uint32_t(replay.width);
+    windowOptions.height = uint32_t(replay.height);
+    windowOptions.screenshots = true;
+    player.emplace(std::move(replay));
+  }
+  runtime::AppWindow window(windowOptions);
+  panes_ = paneRects(window.width(), window.height());
+  resetCameras(ViewPreset::ThreeQuarter);
+  window.setSurface(0, paneSurface(inputs_.mesh.loaded.mesh, {}, framings_[0]));
+  window.setSurface(1, paneSurface(inputs_.polycubeTriangles, {}, framings_[1]));
+  FrameTimes times;
+  auto last = std::chrono::steady_clock::now();
+  while (!quit_ && !window.shouldClose() && !(player && player->finished())) {
+    std::optional<std::string> screenshot;
+    const bool segmenting = worker_.busy() || requested_ != history_.revision();
+    const runtime::AppInput input = player ? player->next(segmenting, bake_.running, screenshot) : window.pollInput();
+    if (player) window.pollInput();  // keeps the window responsive; its own input is ignored
+    const auto now = std::chrono::steady_clock::now();
+    const double dt = std::chrono::duration<double>(now - last).count();
+    last = now;
+    const bool interfaceHasMouse = window.beginFrame(input, dt);
+    panes_ = paneRects(window.width(), window.height());
+    handleKeys(input, paneAt(input.mouseX, input.mouseY));
+    handleMouse(input, interfaceHasMouse && !drag_);
+    updateSegmentation(window);
+    updateBake(window);
+    drawPanel();
+    drawOverlays(input);
+    std::vector<runtime::Pane> panes;
+    for (std::size_t p = 0; p < 2; ++p) {
+      const std::size_t surface = p == 1 && showAsset_ ? 2 : p;
+      panes.push_back({surface, panes_[p].x, panes_[p].y, panes_[p].width, panes_[p].height, cameras_[p], true, wireframe_});
+    }
+    window.endFrame(panes, screenshot ? std::optional(options_.outputDir / *screenshot) : std::nullopt);
+    times.seconds.push_back(dt);
+    times.busy.push_back(segmenting || bake_.running);
+  }
+  if (bake_.thread.joinable()) bake_.thread.join();
+  if (player) times.print(std::cout, options_.printFrameTimes);
+  return 0;
+}
+
+}  // namespace
+
+int runEditor(const EditorOptions& options) {
+  Editor editor(options);
+  return editor.run();
+}
+
+}  // namespace cubist::editor

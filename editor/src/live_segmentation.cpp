@@ -1,0 +1,161 @@
+#include "cubist/editor/live_segmentation.h"
+
+#include <chrono>
+
+#include "cubist/baker/pipeline/bake_inputs.h"
+#include "cubist/engine/error.h"
+
+namespace cubist::editor {
+
+EditorInputs loadEditorInputs(const BakeSettings& settings, const std::optional<std::filesystem::path>& strokesPath) {
+  EditorInputs inputs;
+  inputs.settings = settings;
+  BakeSettings check = settings;
+  check.mode = BakeMode::CheckInputs;
+  check.strokesPath.reset();
+  check.showProgress = false;
+  WarningSink warnings;
+  BakeResult loaded = bake(check, warnings);
+  inputs.mesh = std::move(loaded.mesh);
+  inputs.polycube = std::move(loaded.polycube);
+  inputs.polycubeTriangles = triangulate(inputs.polycube.mapSurface.mesh);
+  inputs.genus = inputs.mesh.loaded.report.genus;
+  inputs.mapOptions = mapOptionsFor(settings, inputs.polycube.mapPolycube);
+  if (strokesPath)
+    inputs.initialStrokes = readStrokes(*strokesPath);
+  else if (!loaded.automaticStrokesJson.empty())
+    inputs.initialStrokes = parseStrokes(loaded.automaticStrokesJson, "automatic strokes");
+  return inputs;
+}
+
+namespace {
+
+// The sketch strokes a baker message is about: it quotes stroke names ('left-ear').
+std::vector<std::size_t> strokesNamedIn(const std::string& message, const Sketch& sketch) {
+  std::vector<std::size_t> named;
+  for (std::size_t i = 0; i < sketch.strokes.size(); ++i)
+    if (!sketch.strokes[i].name.empty() && message.find("'" + sketch.strokes[i].name + "'") != std::string::npos)
+      named.push_back(i);
+  return named;
+}
+
+void colourPatches(SegmentationView& view, const Segmentation& segmentation) {
+  const std::vector<uint32_t> match = matchingPolycubePatches(segmentation);
+  std::vector<uint32_t> colourOfPolycubePatch(segmentation.polycubePatches.size(), kUnmatched);
+  for (uint32_t m = 0; m < match.size(); ++m)
+    if (match[m] != kUnmatched) {
+      colourOfPolycubePatch[match[m]] = m;
+      ++view.matchedPatches;
+    }
+  view.meshColor.resize(segmentation.meshTrianglePatch.size(), kUnmatched);
+  for (std::size_t t = 0; t < view.meshColor.size(); ++t) {
+    const uint32_t p = segmentation.meshTrianglePatch[t];
+    if (p < match.size() && match[p] != kUnmatched) view.meshColor[t] = p;
+  }
+  view.polycubeColor.resize(segmentation.polycubeTrianglePatch.size(), kUnmatched);
+  for (std::size_t t = 0; t < view.polycubeColor.size(); ++t) {
+    const uint32_t p = segmentation.polycubeTrianglePatch[t];
+    if (p < colourOfPolycubePatch.size()) view.polycubeColor[t] = colourOfPolycubePatch[p];
+  }
+  view.meshPatches = segmentation.meshPatches.size();
+  view.polycubePatches = segmentation.polycubePatches.size();
+}
+
+}  // namespace
+
+std::optional<SegmentationView> segmentSketch(const EditorInputs& inputs, const Sketch& sketch, uint64_t revision,
+                                              const std::function<bool()>& superseded) {
+  const auto start = std::chrono::steady_clock::now();
+  SegmentationView view;
+  view.revision = revision;
+  const auto finish = [&]() -> std::optional<SegmentationView> {
+    view.strokesNamed = strokesNamedIn(view.message, sketch);
+    view.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return view;
+  };
+  const auto allGrey = [&] {
+    view.mesh = inputs.mesh.loaded.mesh;
+    view.polycube = inputs.polycubeTriangles;
+    view.meshColor.assign(view.mesh.triangles.size(), kUnmatched);
+    view.polycubeColor.assign(view.polycube.triangles.size(), kUnmatched);
+  };
+  std::optional<StrokeStage> strokes;
+  try {
+    strokes = loadSketchedStrokeStage(inputs.settings, sketch.strokeFile(), "strokes.json", inputs.mesh.loaded.mesh,
+                                      inputs.polycubeTriangles, inputs.genus);
+  } catch (const InputError& error) {
+    view.message = error.what();
+    allGrey();
+    return finish();
+  }
+  if (superseded && superseded()) return std::nullopt;
+  try {
+    const Segmentation segmentation = segmentForMap(strokes->snapped(), inputs.polycube.mapSurface, inputs.mapOptions);
+    if (superseded && superseded()) return std::nullopt;
+    view.mesh = strokes->snapped().mesh;
+    view.polycube = strokes->snapped().polycube;
+    colourPatches(view, segmentation);
+    view.consistent = segmentation.inconsistency.empty();
+    if (!view.consistent) view.message = "strokes.json: " + segmentation.inconsistency;
+  } catch (const InputError& error) {
+    view.message = error.what();
+    allGrey();
+  }
+  return finish();
+}
+
+SegmentationWorker::SegmentationWorker(const EditorInputs& inputs) : inputs_(inputs), thread_([this] { run(); }) {}
+
+SegmentationWorker::~SegmentationWorker() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  newest_ = UINT64_MAX;  // abandons the running one at its next stage
+  wake_.notify_all();
+  thread_.join();
+}
+
+void SegmentationWorker::request(const Sketch& sketch, uint64_t revision) {
+  {
+    std::lock_guard lock(mutex_);
+    pending_.emplace(sketch, revision);
+    newest_ = revision;
+  }
+  wake_.notify_all();
+}
+
+std::optional<SegmentationView> SegmentationWorker::take() {
+  std::lock_guard lock(mutex_);
+  std::optional<SegmentationView> result = std::move(done_);
+  done_.reset();
+  if (result && result->revision != newest_) return std::nullopt;
+  return result;
+}
+
+bool SegmentationWorker::busy() const {
+  std::lock_guard lock(mutex_);
+  return running_ || pending_.has_value();
+}
+
+void SegmentationWorker::run() {
+  for (;;) {
+    std::pair<Sketch, uint64_t> job;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [&] { return stop_ || pending_.has_value(); });
+      if (stop_) return;
+      job = std::move(*pending_);
+      pending_.reset();
+      running_ = true;
+    }
+    const uint64_t revision = job.second;
+    std::optional<SegmentationView> view =
+        segmentSketch(inputs_, job.first, revision, [&] { return newest_.load() != revision; });
+    std::lock_guard lock(mutex_);
+    running_ = false;
+    if (view && view->revision == newest_) done_ = std::move(view);
+  }
+}
+
+}  // namespace cubist::editor
