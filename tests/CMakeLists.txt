@@ -22,8 +22,8 @@ endfunction()
 file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/test-output)
 
 # One folder per module; each owns its CMakeLists.txt.
-foreach(module layering asset mesh_input inputs polycube_map kitbash base_fit cli paint runtime acc displacement install)
-  if(module STREQUAL "runtime" AND NOT CUBIST_BUILD_RUNTIME)
+foreach(module layering asset mesh_input inputs polycube_map kitbash base_fit cli paint runtime editor acc displacement install)
+  if((module STREQUAL "runtime" OR module STREQUAL "editor") AND NOT CUBIST_BUILD_RUNTIME)
     continue()
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

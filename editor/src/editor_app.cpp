@@ -131,6 +131,7 @@ struct Drag {
   enum class Kind { Sketch, Move, Orbit } kind = Kind::Sketch;
   std::size_t pane = 0;
   std::vector<glm::dvec3> points;      // Sketch
+  bool append = false;                 // Sketch with Shift: continues the selected stroke on this side
   double lastX = 0.0, lastY = 0.0;     // Sketch: the last point's pixel; Orbit: the last pixel
   std::size_t stroke = 0;              // Move
   glm::dvec3 grabbed{0.0}, offset{0.0};  // Move: where the stroke was grabbed, how far it moved
@@ -229,10 +230,10 @@ std::filesystem::path Editor::savePath() const {
 
 void Editor::save() {
   const StrokeFile file = history_.sketch().strokeFile();
-  const std::size_t waiting = history_.sketch().strokes.size() - file.strokes.size();
+  const std::size_t waiting = history_.sketch().strokes.size() - file.strokes.size();  // incomplete
   writeFileAtomically(savePath(), strokesJson(file));
   status_ = "saved " + std::to_string(file.strokes.size()) + " strokes to " + savePath().string();
-  if (waiting > 0) status_ += " (" + std::to_string(waiting) + " without a counterpart left out)";
+  if (waiting > 0) status_ += " (" + std::to_string(waiting) + " incomplete left out)";
   std::cout << "cubist-edit: " << status_ << "\n";
 }
 
@@ -298,6 +299,7 @@ void Editor::beginDrag(const runtime::AppInput& input, std::size_t pane, bool or
   const Side side = pane == 0 ? Side::Mesh : Side::Polycube;
   if (mode_ == EditorMode::Sketch && hit) {
     drag.kind = Drag::Kind::Sketch;
+    drag.append = input.shift && selected_ && !history_.sketch().strokes[*selected_].points[pane].empty();
     drag.points.push_back(hit->point);
     drag_ = drag;
   } else if (mode_ == EditorMode::ControlPoints && hit) {
@@ -342,7 +344,13 @@ void Editor::endDrag() {
   const Drag drag = *drag_;
   drag_.reset();
   const Side side = drag.pane == 0 ? Side::Mesh : Side::Polycube;
-  if (drag.kind == Drag::Kind::Sketch) {
+  if (drag.kind == Drag::Kind::Sketch && drag.append) {
+    // A stroke no single view shows whole (a loop around an ear) is drawn in pieces, the
+    // camera turned between them; the baker joins consecutive points by shortest paths.
+    std::vector<glm::dvec3> points = history_.sketch().strokes[*selected_].points[drag.pane];
+    points.insert(points.end(), drag.points.begin(), drag.points.end());
+    history_.setStrokePoints(*selected_, side, std::move(points));
+  } else if (drag.kind == Drag::Kind::Sketch) {
     if (const std::optional<std::size_t> stroke = history_.addPoints(side, drag.points, closedNext_)) {
       selected_ = stroke;
       closedNext_ = false;
@@ -442,6 +450,7 @@ void Editor::drawPanel() {
     const SketchStroke& stroke = sketch.strokes[s];
     std::string label = stroke.name + (stroke.closed ? " (closed)" : "");
     if (!stroke.paired()) label += stroke.points[0].empty() ? " - draw it on M" : " - draw it on P";
+    else if (!stroke.complete()) label += " - too few points (Shift-drag adds)";
     if (ImGui::Selectable((label + "##" + std::to_string(s)).c_str(), selected_ == s)) selected_ = s;
   }
   if (selected_ && *selected_ < sketch.strokes.size() && ImGui::Button("Delete stroke")) {
@@ -488,7 +497,7 @@ void Editor::drawOverlays(const runtime::AppInput& input) {
     for (std::size_t s = 0; s < sketch.strokes.size(); ++s) {
       const SketchStroke& stroke = sketch.strokes[s];
       ImU32 colour = selected_ == s ? IM_COL32(255, 230, 40, 255) : IM_COL32(250, 250, 250, 255);
-      if (!stroke.paired()) colour = IM_COL32(255, 150, 40, 255);
+      if (!stroke.complete()) colour = IM_COL32(255, 150, 40, 255);
       if (named(s)) colour = IM_COL32(255, 60, 60, 255);
       std::vector<glm::dvec3> points = stroke.points[pane];
       if (drag_ && drag_->kind == Drag::Kind::Move && drag_->stroke == s && drag_->pane == pane)
@@ -535,6 +544,7 @@ int Editor::run() {
     windowOptions.screenshots = true;
     player.emplace(std::move(replay));
   }
+  std::filesystem::create_directories(options_.outputDir);
   runtime::AppWindow window(windowOptions);
   panes_ = paneRects(window.width(), window.height());
   resetCameras(ViewPreset::ThreeQuarter);

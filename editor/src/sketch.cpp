@@ -15,7 +15,7 @@ StrokeFile Sketch::strokeFile(std::vector<std::size_t>* strokeOfFileStroke) cons
   StrokeFile file;
   for (std::size_t i = 0; i < strokes.size(); ++i) {
     const SketchStroke& s = strokes[i];
-    if (!s.paired()) continue;
+    if (!s.complete()) continue;
     StrokeSpec spec;
     spec.name = s.name;
     spec.closed = s.closed;
@@ -69,8 +69,7 @@ std::optional<std::size_t> SketchHistory::addPoints(Side side, std::vector<glm::
   std::optional<std::size_t> waiting;
   for (std::size_t i = 0; i < next.strokes.size() && !waiting; ++i)
     if (next.strokes[i].points[s].empty()) waiting = i;
-  const bool closing = waiting ? next.strokes[*waiting].closed : closed;
-  if (points.size() < (closing ? 3u : 2u)) return std::nullopt;
+  if (points.empty()) return std::nullopt;
   std::size_t index = 0;
   if (waiting) {
     index = *waiting;

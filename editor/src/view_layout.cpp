@@ -26,6 +26,9 @@ std::optional<ViewPreset> presetForKey(char key) {
     case '4': return ViewPreset::Right;
     case '5': return ViewPreset::Top;
     case '6': return ViewPreset::Bottom;
+    case '7': return ViewPreset::BackRight;
+    case '8': return ViewPreset::BackLeft;
+    case '9': return ViewPreset::FrontLeft;
     default: return std::nullopt;
   }
 }
@@ -58,6 +61,9 @@ runtime::PaneCamera presetCamera(ViewPreset preset, const Framing& framing, floa
     case ViewPreset::Right: camera.azimuthDegrees = 90.0f; break;
     case ViewPreset::Top: camera.elevationDegrees = 89.0f; break;
     case ViewPreset::Bottom: camera.elevationDegrees = -89.0f; break;
+    case ViewPreset::BackRight: camera.azimuthDegrees = 125.0f; camera.elevationDegrees = 25.0f; break;
+    case ViewPreset::BackLeft: camera.azimuthDegrees = -145.0f; camera.elevationDegrees = 25.0f; break;
+    case ViewPreset::FrontLeft: camera.azimuthDegrees = -55.0f; camera.elevationDegrees = 25.0f; break;
   }
   return camera;
 }

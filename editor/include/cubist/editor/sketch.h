@@ -25,6 +25,12 @@ struct SketchStroke {
   bool closed = false;
   std::array<std::vector<glm::dvec3>, 2> points;  // by sideIndex
   bool paired() const { return !points[0].empty() && !points[1].empty(); }
+  // Paired, with enough points on each side for the baker (2, or 3 when closed): a stroke drawn
+  // in pieces is incomplete until its last piece.
+  bool complete() const {
+    const std::size_t needed = closed ? 3 : 2;
+    return points[0].size() >= needed && points[1].size() >= needed;
+  }
 };
 
 struct Sketch {
@@ -33,7 +39,7 @@ struct Sketch {
   std::array<std::array<std::optional<glm::dvec3>, 2>, 2> controlPoints;
 
   bool controlPointsComplete() const;
-  // What the baker reads: the paired strokes (in order) and the control points when all four
+  // What the baker reads: the complete strokes (in order) and the control points when all four
   // are placed. `strokeOfFileStroke`, when given, receives each file stroke's index here.
   StrokeFile strokeFile(std::vector<std::size_t>* strokeOfFileStroke = nullptr) const;
   static Sketch fromStrokeFile(const StrokeFile& file);
@@ -55,7 +61,7 @@ public:
 
   // Points drawn on `side`. They complete the first stroke still missing that side (it keeps
   // its name and `closed`), or start a new stroke named "stroke N" that waits for its
-  // counterpart. Returns the stroke's index. Fewer than 2 points (3 closed) change nothing: nullopt.
+  // counterpart. Returns the stroke's index; no points change nothing (nullopt).
   std::optional<std::size_t> addPoints(Side side, std::vector<glm::dvec3> points, bool closed);
   void deleteStroke(std::size_t index);
   // Replaces one side's points of a stroke (a move, already snapped to the surface).

@@ -24,8 +24,9 @@ struct PaneRect {
 // by sideIndex: 0 the mesh, 1 the polycube
 std::array<PaneRect, 2> paneRects(int windowWidth, int windowHeight);
 
-// Keys 1-6: front (looking down -Z), back, left, right, top, bottom; 0: the default three-quarter view.
-enum class ViewPreset { ThreeQuarter, Front, Back, Left, Right, Top, Bottom };
+// Keys 1-6: front (looking down -Z), back, left, right, top, bottom; 0: the default three-quarter
+// view from the front right, 7-9 the same from the back right, back left and front left.
+enum class ViewPreset { ThreeQuarter, Front, Back, Left, Right, Top, Bottom, BackRight, BackLeft, FrontLeft };
 std::optional<ViewPreset> presetForKey(char key);
 
 // A sphere (centre, radius) bounding a surface: what its pane frames and bounds depth by.
