@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <array>
 #include <map>
-#include <set>
 
 #include <glm/geometric.hpp>
 #include <imgui.h>
@@ -92,7 +91,9 @@ DrawMesh drawMeshOf(const PaneSurface& surface) {
   DrawMesh mesh;
   mesh.center = surface.center;
   mesh.radius = surface.radius;
-  std::set<std::pair<uint32_t, uint32_t>> edges;
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  edges.reserve(3 * surface.triangles.size());
+  mesh.triangles.reserve(3 * surface.triangles.size());
   for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
     const std::array<uint32_t, 3>& tri = surface.triangles[t];
     const glm::vec3 a = surface.positions[tri[0]], b = surface.positions[tri[1]], c = surface.positions[tri[2]];
@@ -101,9 +102,12 @@ DrawMesh drawMeshOf(const PaneSurface& surface) {
     const uint32_t patch = surface.trianglePatch.empty() ? kGreyPatch : surface.trianglePatch[t];
     for (int k = 0; k < 3; ++k) {
       mesh.triangles.push_back({surface.positions[tri[k]], n, patch, 0u});
-      edges.insert(std::minmax(tri[k], tri[(k + 1) % 3]));
+      edges.push_back(std::minmax(tri[k], tri[(k + 1) % 3]));
     }
   }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  mesh.edges.reserve(2 * edges.size());
   for (const auto& [u, v] : edges) {
     mesh.edges.push_back(surface.positions[u]);
     mesh.edges.push_back(surface.positions[v]);
