@@ -460,8 +460,9 @@ void Editor::drawPanel() {
   ImGui::Separator();
   if (worker_.busy()) ImGui::TextUnformatted("segmenting...");
   if (shown_) {
-    ImGui::Text("patches: %zu matched of %zu on M, %zu on P", shown_->matchedPatches, shown_->meshPatches,
+    ImGui::Text("patches: %zu of %zu matched (P: %zu)", shown_->matchedPatches, shown_->meshPatches,
                 shown_->polycubePatches);
+    if (!shown_->tunnels.empty()) ImGui::Text("tunnel loops: %zu", shown_->tunnels.size());
     ImGui::TextUnformatted(shown_->consistent ? "segmentation: valid" : "segmentation: not yet valid");
     if (!shown_->message.empty()) ImGui::TextWrapped("%s", shown_->message.c_str());
   }
@@ -504,6 +505,8 @@ void Editor::drawOverlays(const runtime::AppInput& input) {
         for (glm::dvec3& p : points) p += drag_->offset;
       drawPolyline(list, pane, points, stroke.closed, colour, 2.5f);
     }
+    if (shown_)
+      for (const auto& loop : shown_->tunnels) drawPolyline(list, pane, loop[pane], true, IM_COL32(60, 230, 230, 255), 2.0f);
     if (drag_ && drag_->kind == Drag::Kind::Sketch && drag_->pane == pane)
       drawPolyline(list, pane, drag_->points, closedNext_, IM_COL32(120, 220, 255, 255), 2.5f);
     for (std::size_t k = 0; k < 2; ++k)

@@ -10,21 +10,31 @@ namespace cubist::editor {
 EditorInputs loadEditorInputs(const BakeSettings& settings, const std::optional<std::filesystem::path>& strokesPath) {
   EditorInputs inputs;
   inputs.settings = settings;
-  BakeSettings check = settings;
-  check.mode = BakeMode::CheckInputs;
-  check.strokesPath.reset();
-  check.showProgress = false;
   WarningSink warnings;
-  BakeResult loaded = bake(check, warnings);
-  inputs.mesh = std::move(loaded.mesh);
-  inputs.polycube = std::move(loaded.polycube);
+  std::string automaticStrokesJson;
+  if (!settings.polycubePath) {
+    // The automatic polycube and its strokes exactly as a zero-input bake's --check-inputs.
+    BakeSettings check = settings;
+    check.mode = BakeMode::CheckInputs;
+    check.strokesPath.reset();
+    check.showProgress = false;
+    BakeResult loaded = bake(check, warnings);
+    inputs.mesh = std::move(loaded.mesh);
+    inputs.polycube = std::move(loaded.polycube);
+    automaticStrokesJson = std::move(loaded.automaticStrokesJson);
+  } else {
+    // Not through bake(): its stroke stage refuses a genus > 0 mesh without control points,
+    // which is where a sketch starts.
+    inputs.mesh = loadMeshStage(settings, settings.meshPath);
+    inputs.polycube = loadPolycubeStage(settings, inputs.mesh, warnings);
+  }
   inputs.polycubeTriangles = triangulate(inputs.polycube.mapSurface.mesh);
   inputs.genus = inputs.mesh.loaded.report.genus;
   inputs.mapOptions = mapOptionsFor(settings, inputs.polycube.mapPolycube);
   if (strokesPath)
     inputs.initialStrokes = readStrokes(*strokesPath);
-  else if (!loaded.automaticStrokesJson.empty())
-    inputs.initialStrokes = parseStrokes(loaded.automaticStrokesJson, "automatic strokes");
+  else if (!automaticStrokesJson.empty())
+    inputs.initialStrokes = parseStrokes(automaticStrokesJson, "automatic strokes");
   return inputs;
 }
 
@@ -88,6 +98,8 @@ std::optional<SegmentationView> segmentSketch(const EditorInputs& inputs, const 
     allGrey();
     return finish();
   }
+  for (const StrokeSpec& stroke : strokes->file.strokes)
+    if (stroke.generated) view.tunnels.push_back({stroke.meshPoints, stroke.polycubePoints});
   if (superseded && superseded()) return std::nullopt;
   try {
     const Segmentation segmentation = segmentForMap(strokes->snapped(), inputs.polycube.mapSurface, inputs.mapOptions);

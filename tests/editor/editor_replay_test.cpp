@@ -96,7 +96,7 @@ public:
   // take it), each the first surface point under its pixel and at least 5 pixels from the one
   // before (the editor adds a point every 4): what one drag can draw there.
   std::size_t visibleRun(std::size_t side, ViewPreset preset, const std::vector<glm::dvec3>& points,
-                         std::size_t first) const {
+                         std::size_t first, double tolerance = 1e-3) const {
     const runtime::PaneCamera camera = editor::presetCamera(preset, framings_[side], panes_[side].aspect());
     std::optional<glm::dvec3> before;
     std::size_t n = 0;
@@ -104,7 +104,7 @@ public:
       const std::optional<glm::dvec3> w = editor::projectToWindow(points[i], camera, panes_[side], framings_[side]);
       const std::optional<RayHit> hit =
           w ? editor::pickSurface(queries_[side], w->x, w->y, camera, panes_[side], framings_[side]) : std::nullopt;
-      if (!hit || glm::length(hit->point - points[i]) > 1e-3 * double(framings_[side].radius) ||
+      if (!hit || glm::length(hit->point - points[i]) > tolerance * double(framings_[side].radius) ||
           (before && std::hypot(w->x - before->x, w->y - before->y) < 5.0))
         break;
       before = w;
@@ -147,6 +147,29 @@ public:
       first += run;
     }
     return drags;
+  }
+
+  // The point's pixel in the preset that shows it (pressing that preset's key first); the point
+  // may lie a little off the surface (2% of the radius).
+  std::optional<glm::dvec3> showPoint(std::size_t side, const glm::dvec3& point) {
+    for (int p = 0; p <= 9; ++p) {
+      const auto preset = ViewPreset(p);
+      if (visibleRun(side, preset, {point}, 0, 0.02) == 0) continue;
+      frame(panes_[side].x + panes_[side].width / 2.0, panes_[side].y + 5.0, false, {std::string(1, char('0' + p))});
+      const runtime::PaneCamera camera = editor::presetCamera(preset, framings_[side], panes_[side].aspect());
+      return editor::projectToWindow(point, camera, panes_[side], framings_[side]);
+    }
+    return std::nullopt;
+  }
+  void click(const glm::dvec3& pixel) {
+    frame(pixel.x, pixel.y, false);
+    frame(pixel.x, pixel.y, true);
+    frame(pixel.x, pixel.y, false);
+  }
+  void dragBy(const glm::dvec3& pixel, double dx, double dy, int steps) {
+    frame(pixel.x, pixel.y, false);
+    for (int i = 0; i <= steps; ++i) frame(pixel.x + dx * i / steps, pixel.y + dy * i / steps, true);
+    frame(pixel.x + dx, pixel.y + dy, false);
   }
 
   fs::path write(const fs::path& path) const {
@@ -275,6 +298,16 @@ TEST(EditorReplay, UndoRedoSaveAndReload) {
   session.drawStroke(0, back.meshPoints, back.closed);
   session.drawStroke(1, back.polycubePoints, false);
   session.keys({"S"}, true);  // saves 1 stroke
+  // Move mode: M's side of the stroke dragged 20 pixels by its second point, towards the pane's
+  // middle (so the pointer stays on the bunny), then saved.
+  session.keys({"M"});
+  const std::optional<glm::dvec3> grab = session.showPoint(0, back.meshPoints[1]);
+  ASSERT_TRUE(grab);
+  const editor::PaneRect pane = editor::paneRects(kWidth, kHeight)[0];
+  const glm::dvec2 towards = glm::normalize(glm::dvec2(pane.x + pane.width / 2.0, pane.y + pane.height / 2.0) -
+                                            glm::dvec2(grab->x, grab->y));
+  session.dragBy(*grab, 20.0 * towards.x, 20.0 * towards.y, 5);
+  session.keys({"S"}, true);
   session.waitAndShoot(editor::ReplayWait::Idle, std::nullopt);
   const fs::path afterDraw = dir / "after-draw.strokes.json";
   const std::vector<std::string> common = {"--mesh", kMesh.string(), "--polycube", kPolycube.string(), "--levels",
@@ -285,7 +318,21 @@ TEST(EditorReplay, UndoRedoSaveAndReload) {
     return all;
   };
   ASSERT_EQ(runEditor(args({"--save", afterDraw.string(), "--replay", session.write(dir / "draw.json").string()})).exitCode, 0);
-  ASSERT_EQ(readStrokes(afterDraw).strokes.size(), 1u);
+  const StrokeFile moved = readStrokes(afterDraw);
+  ASSERT_EQ(moved.strokes.size(), 1u);
+  ASSERT_EQ(moved.strokes[0].meshPoints.size(), back.meshPoints.size());
+  const SurfaceQuery mesh(inputs.mesh.loaded.mesh);
+  const double radius = double(editor::framingOf(inputs.mesh.loaded.mesh).radius);
+  for (std::size_t i = 0; i < back.meshPoints.size(); ++i) {
+    const double shift = glm::length(moved.strokes[0].meshPoints[i] - back.meshPoints[i]);
+    // 20 pixels, seen from the side the preset looks from, moved the points by about 0.2 of
+    // the radius along the surface's curve.
+    EXPECT_GT(shift, 0.05 * radius) << i;
+    EXPECT_LT(shift, 0.4 * radius) << i;
+    EXPECT_LT(mesh.closestPoint(moved.strokes[0].meshPoints[i])->distance, 1e-9 * radius) << i;  // back on M
+  }
+  for (std::size_t i = 0; i < back.polycubePoints.size(); ++i)  // P's side stays
+    EXPECT_LT(glm::length(moved.strokes[0].polycubePoints[i] - back.polycubePoints[i]), 1e-3 * radius);
 
   // Reopened: undo has nothing to undo (the opened sketch is where history starts); Delete on
   // the stroke, then Ctrl+Z brings it back, Ctrl+Y removes it again, Ctrl+Z once more.
@@ -314,6 +361,51 @@ TEST(EditorReplay, UndoRedoSaveAndReload) {
   std::ifstream a(afterDraw), b(reopened);
   const std::string first((std::istreambuf_iterator<char>(a)), {}), second((std::istreambuf_iterator<char>(b)), {});
   EXPECT_EQ(first, second);
+}
+
+// Genus 3: the two control points placed by clicks in Points mode on M and on P (the content
+// file's, which has no strokes), saved; the tunnel loops follow (the panel counts them).
+TEST(EditorReplay, PlacesTheControlPointsOfAGenus3Mesh) {
+  if (!canReplay()) GTEST_SKIP() << "xvfb-run is not installed: no display for the editor's window";
+  const fs::path dir = freshDir("holes");
+  BakeSettings holes;
+  holes.meshPath = kContent / "meshes" / "3holes.off";
+  holes.polycubePath = kContent / "3holes.polycube.json";
+  holes.levels = kLevels;
+  const editor::EditorInputs inputs = editor::loadEditorInputs(holes, std::nullopt);
+  const StrokeFile content = readStrokes(kContent / "3holes.strokes.json");
+  ASSERT_EQ(content.controlPoints.size(), 2u);
+  Session session(inputs);
+  session.keys({"P"});
+  for (const StrokeControlPoint& point : content.controlPoints)
+    for (std::size_t side = 0; side < 2; ++side) {  // on P the slot then moves to the other point
+      const std::optional<glm::dvec3> pixel = session.showPoint(side, side == 0 ? point.mesh : point.polycube);
+      ASSERT_TRUE(pixel) << "no preset shows a control point";
+      session.click(*pixel);
+    }
+  session.waitAndShoot(editor::ReplayWait::Segmentation, "control-points.png");
+  session.keys({"S"}, true);
+  const fs::path saved = dir / "holes.strokes.json";
+  const ProcessResult run = runEditor({"--mesh", holes.meshPath.string(), "--polycube", holes.polycubePath->string(),
+                                       "--levels", std::to_string(kLevels), "--save", saved.string(), "-o", dir.string(),
+                                       "--replay", session.write(dir / "holes.replay.json").string()});
+  ASSERT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  const StrokeFile placed = readStrokes(saved);
+  ASSERT_EQ(placed.controlPoints.size(), 2u);
+  // The file's points lie a little off the surfaces; the clicks' are on them.
+  const double radius = double(editor::framingOf(inputs.mesh.loaded.mesh).radius);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_LT(glm::length(placed.controlPoints[k].mesh - content.controlPoints[k].mesh), 0.02 * radius) << k;
+    EXPECT_LT(glm::length(placed.controlPoints[k].polycube - content.controlPoints[k].polycube), 0.02 * radius) << k;
+  }
+  // And the live segmentation of what was saved finds the three tunnels and is valid.
+  const std::optional<editor::SegmentationView> view =
+      editor::segmentSketch(inputs, editor::Sketch::fromStrokeFile(placed), 1);
+  ASSERT_TRUE(view);
+  EXPECT_EQ(view->tunnels.size(), 3u);
+  EXPECT_TRUE(view->consistent) << view->message;
+  expectGolden(dir / "control-points.png", "editor-control-points");
 }
 
 }  // namespace

@@ -66,46 +66,6 @@ void warnOfIgnoredSettings(const StrokeStage& strokes, WarningSink& warnings) {
     warnings.warn(strokes.name + ": \"" + field + "\" ignored; settings are no longer read from strokes.json");
 }
 
-// The polycube the map is made on (the voxelisation as it is, or the unsimplified one a
-// polycube.json names) and the simplifications it may be carried to (map_carry.h).
-PolycubeStage polycubeStage(const BakeSettings& settings, const MeshStage& mesh, WarningSink& warnings) {
-  PolycubeStage stage;
-  stage.automatic = !settings.polycubePath;
-  const int genus = mesh.loaded.report.genus;
-  if (stage.automatic) {
-    stage.path = automaticPolycubePath(settings.outputPath);
-    stage.autoPolycube = automaticPolycube(settings, mesh.loaded.mesh, genus, warnings);
-    stage.mapPolycube = stage.autoPolycube.polycube;
-    stage.mapSurface = buildPolycubeSurface(stage.mapPolycube, "automatic polycube");
-    stage.simplifications = stage.autoPolycube.simplifications;
-  } else {
-    stage.path = *settings.polycubePath;
-    const Polycube given = readPolycube(stage.path);
-    const std::string name = stage.path.filename().string();
-    const bool carried = hasUnsimplified(given);
-    stage.mapPolycube = carried ? unsimplifiedPolycube(given) : given;
-    try {
-      stage.mapSurface = buildPolycubeSurface(stage.mapPolycube, carried ? name + "'s unsimplified polycube" : name);
-    } catch (const InputError& error) {
-      if (!carried) throw;
-      throw InputError(std::string(error.what()) +
-                       " (or remove \"unsimplified\" from the polycube.json to map its own cells directly)");
-    }
-    if (carried)
-      stage.simplifications.push_back(
-          {0.0, given, {}, 0, given.unsimplifiedAdd.size() + given.unsimplifiedRemove.size(), 0});
-  }
-  const std::string name = stage.automatic ? "automatic polycube" : stage.path.filename().string();
-  for (const SimplifiedPolycube& simplified : stage.simplifications)
-    stage.simplifiedSurfaces.push_back(buildPolycubeSurface(simplified.polycube, name));
-  if (!stage.automatic) {
-    checkGenus(settings, stage.mapSurface, settings.meshPath, genus);
-    if (!stage.simplifiedSurfaces.empty()) checkGenus(settings, stage.simplifiedSurfaces.front(), settings.meshPath, genus);
-  }
-  return stage;
-}
-
-// What of the bar a carried map misses; empty if none.
 std::string missesOfTheBar(const MapMetrics& m, const SimplifiedMapBar& bar) {
   std::string misses;
   char text[96];
@@ -269,7 +229,7 @@ BakeResult bakeOnce(const BakeSettings& settings, WarningSink& warnings) {
                   " (report.json: mesh.repair)");
   {
     StageScope scope(&timer, settings.polycubePath ? "load polycube" : "automatic polycube");
-    result.polycube = polycubeStage(settings, result.mesh, warnings);
+    result.polycube = loadPolycubeStage(settings, result.mesh, warnings);
   }
   const TriangleMesh polycubeTriangles = triangulate(result.polycube.mapSurface.mesh);
   const int genus = result.mesh.loaded.report.genus;
@@ -356,6 +316,46 @@ ComparedMaps keepBetterOf(BakeResult& result, WarningSink& resultWarnings, const
 
 }  // namespace
 
+// The polycube the map is made on (the voxelisation as it is, or the unsimplified one a
+// polycube.json names) and the simplifications it may be carried to (map_carry.h).
+PolycubeStage loadPolycubeStage(const BakeSettings& settings, const MeshStage& mesh, WarningSink& warnings) {
+  PolycubeStage stage;
+  stage.automatic = !settings.polycubePath;
+  const int genus = mesh.loaded.report.genus;
+  if (stage.automatic) {
+    stage.path = automaticPolycubePath(settings.outputPath);
+    stage.autoPolycube = automaticPolycube(settings, mesh.loaded.mesh, genus, warnings);
+    stage.mapPolycube = stage.autoPolycube.polycube;
+    stage.mapSurface = buildPolycubeSurface(stage.mapPolycube, "automatic polycube");
+    stage.simplifications = stage.autoPolycube.simplifications;
+  } else {
+    stage.path = *settings.polycubePath;
+    const Polycube given = readPolycube(stage.path);
+    const std::string name = stage.path.filename().string();
+    const bool carried = hasUnsimplified(given);
+    stage.mapPolycube = carried ? unsimplifiedPolycube(given) : given;
+    try {
+      stage.mapSurface = buildPolycubeSurface(stage.mapPolycube, carried ? name + "'s unsimplified polycube" : name);
+    } catch (const InputError& error) {
+      if (!carried) throw;
+      throw InputError(std::string(error.what()) +
+                       " (or remove \"unsimplified\" from the polycube.json to map its own cells directly)");
+    }
+    if (carried)
+      stage.simplifications.push_back(
+          {0.0, given, {}, 0, given.unsimplifiedAdd.size() + given.unsimplifiedRemove.size(), 0});
+  }
+  const std::string name = stage.automatic ? "automatic polycube" : stage.path.filename().string();
+  for (const SimplifiedPolycube& simplified : stage.simplifications)
+    stage.simplifiedSurfaces.push_back(buildPolycubeSurface(simplified.polycube, name));
+  if (!stage.automatic) {
+    checkGenus(settings, stage.mapSurface, settings.meshPath, genus);
+    if (!stage.simplifiedSurfaces.empty()) checkGenus(settings, stage.simplifiedSurfaces.front(), settings.meshPath, genus);
+  }
+  return stage;
+}
+
+// What of the bar a carried map misses; empty if none.
 // Thin parts' columns cover parts the map would leave bare, but a column can also leave the map
 // folded. Where it is folded, the bake without them is made too and the better map kept, with
 // its polycube.json and strokes.json (so that a re-bake from them is the same).

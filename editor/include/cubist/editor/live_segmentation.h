@@ -2,6 +2,7 @@
 // The editor's inputs (M, P, and the settings the bake would use), loaded by the baker itself,
 // and the segmentation of a sketch by the baker's own stroke snapping and segmentation, run off
 // the UI thread: the editor shows what the bake would make of the strokes, never its own guess.
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <functional>
@@ -48,6 +49,8 @@ struct SegmentationView {
   // inconsistency, as the bake would print it.
   std::string message;
   std::vector<std::size_t> strokesNamed;  // sketch strokes the message names, by index
+  // The tunnel loops the baker added for genus > 0 (between the control points): points on M and on P.
+  std::vector<std::array<std::vector<glm::dvec3>, 2>> tunnels;
   double seconds = 0.0;
 };
 

@@ -131,6 +131,10 @@ struct BakeResult {
   std::vector<std::pair<std::filesystem::path, std::string>> generatedFiles(const BakeSettings& settings) const;
 };
 
+// The polycube stage alone, as bake() runs it after loading the mesh: the automatic polycube
+// where settings.polycubePath is empty, else the file's (checked against the mesh's genus).
+PolycubeStage loadPolycubeStage(const BakeSettings& settings, const MeshStage& mesh, WarningSink& warnings);
+
 // Runs every stage the settings ask for, in memory: nothing is written. Throws InputError for
 // bad input (validateBakeSettings first, so bad settings fail before any work).
 BakeResult bake(const BakeSettings& settings, WarningSink& warnings);
