@@ -476,13 +476,29 @@ void Editor::drawPanel() {
   ImGui::End();
 }
 
+// Only the runs of points the pane's camera sees (the first surface point under their pixel),
+// so a stroke behind the body does not show through it.
 void Editor::drawPolyline(ImDrawList* list, std::size_t pane, const std::vector<glm::dvec3>& points, bool closed,
                           ImU32 colour, float thickness) const {
-  std::vector<ImVec2> screen;
-  for (const glm::dvec3& p : points)
-    if (const std::optional<glm::dvec3> w = projectToWindow(p, cameras_[pane], panes_[pane], framings_[pane]))
-      screen.emplace_back(float(w->x), float(w->y));
-  if (screen.size() >= 2) list->AddPolyline(screen.data(), int(screen.size()), colour, closed, thickness);
+  const double near = 0.01 * double(framings_[pane].radius);
+  std::vector<ImVec2> run;
+  std::vector<std::vector<ImVec2>> runs;
+  bool allVisible = true;
+  for (const glm::dvec3& p : points) {
+    const std::optional<glm::dvec3> w = projectToWindow(p, cameras_[pane], panes_[pane], framings_[pane]);
+    const std::optional<RayHit> hit =
+        w ? pickSurface(queries_[pane], w->x, w->y, cameras_[pane], panes_[pane], framings_[pane]) : std::nullopt;
+    if (w && (!hit || glm::length(hit->point - p) < near)) {
+      run.emplace_back(float(w->x), float(w->y));
+      continue;
+    }
+    allVisible = false;
+    if (!run.empty()) runs.push_back(std::move(run));
+    run.clear();
+  }
+  if (!run.empty()) runs.push_back(std::move(run));
+  for (const std::vector<ImVec2>& r : runs)
+    if (r.size() >= 2) list->AddPolyline(r.data(), int(r.size()), colour, closed && allVisible, thickness);
 }
 
 void Editor::drawOverlays(const runtime::AppInput& input) {
@@ -500,8 +516,19 @@ void Editor::drawOverlays(const runtime::AppInput& input) {
       ImU32 colour = selected_ == s ? IM_COL32(255, 230, 40, 255) : IM_COL32(250, 250, 250, 255);
       if (!stroke.complete()) colour = IM_COL32(255, 150, 40, 255);
       if (named(s)) colour = IM_COL32(255, 60, 60, 255);
+      const bool moving = drag_ && drag_->kind == Drag::Kind::Move && drag_->stroke == s && drag_->pane == pane;
+      // The baker's paths once the segmentation of this very sketch is shown (and the strokes
+      // snapped); otherwise the points joined by straight lines.
+      bool drawn = false;
+      if (!moving && shown_ && shown_->revision == history_.revision())
+        for (const SegmentationView::StrokePiece& piece : shown_->strokePieces)
+          if (piece.stroke == s) {
+            drawPolyline(list, pane, piece.points[pane], piece.closed, colour, 2.5f);
+            drawn = true;
+          }
+      if (drawn) continue;
       std::vector<glm::dvec3> points = stroke.points[pane];
-      if (drag_ && drag_->kind == Drag::Kind::Move && drag_->stroke == s && drag_->pane == pane)
+      if (moving)
         for (glm::dvec3& p : points) p += drag_->offset;
       drawPolyline(list, pane, points, stroke.closed, colour, 2.5f);
     }

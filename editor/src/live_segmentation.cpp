@@ -90,9 +90,10 @@ std::optional<SegmentationView> segmentSketch(const EditorInputs& inputs, const 
     view.polycubeColor.assign(view.polycube.triangles.size(), kUnmatched);
   };
   std::optional<StrokeStage> strokes;
+  std::vector<std::size_t> strokeOfFileStroke;
   try {
-    strokes = loadSketchedStrokeStage(inputs.settings, sketch.strokeFile(), "strokes.json", inputs.mesh.loaded.mesh,
-                                      inputs.polycubeTriangles, inputs.genus);
+    strokes = loadSketchedStrokeStage(inputs.settings, sketch.strokeFile(&strokeOfFileStroke), "strokes.json",
+                                      inputs.mesh.loaded.mesh, inputs.polycubeTriangles, inputs.genus);
   } catch (const InputError& error) {
     view.message = error.what();
     allGrey();
@@ -100,6 +101,11 @@ std::optional<SegmentationView> segmentSketch(const EditorInputs& inputs, const 
   }
   for (const StrokeSpec& stroke : strokes->file.strokes)
     if (stroke.generated) view.tunnels.push_back({stroke.meshPoints, stroke.polycubePoints});
+  const SnappedStrokes& snapped = strokes->snapped();
+  for (std::size_t j = 0; j < snapped.meshStrokes.size(); ++j)
+    if (snapped.meshStrokes[j].sourceStroke < strokeOfFileStroke.size())
+      view.strokePieces.push_back({strokeOfFileStroke[snapped.meshStrokes[j].sourceStroke], snapped.meshStrokes[j].closed,
+                                   {snapped.meshStrokes[j].points, snapped.polycubeStrokes[j].points}});
   if (superseded && superseded()) return std::nullopt;
   try {
     const Segmentation segmentation = segmentForMap(strokes->snapped(), inputs.polycube.mapSurface, inputs.mapOptions);

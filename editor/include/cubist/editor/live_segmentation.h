@@ -49,6 +49,14 @@ struct SegmentationView {
   // inconsistency, as the bake would print it.
   std::string message;
   std::vector<std::size_t> strokesNamed;  // sketch strokes the message names, by index
+  // The strokes as the baker drew them (its shortest paths between the snapped points), in
+  // pieces where crossings split them: which sketch stroke, and the path on M and on P.
+  struct StrokePiece {
+    std::size_t stroke = 0;
+    bool closed = false;
+    std::array<std::vector<glm::dvec3>, 2> points;
+  };
+  std::vector<StrokePiece> strokePieces;
   // The tunnel loops the baker added for genus > 0 (between the control points): points on M and on P.
   std::vector<std::array<std::vector<glm::dvec3>, 2>> tunnels;
   double seconds = 0.0;
