@@ -35,14 +35,7 @@ constexpr double kPickPixels = 12.0;
 constexpr double kOrbitDegreesPerPixel = 0.3;
 
 runtime::PaneSurface paneSurface(const TriangleMesh& mesh, const std::vector<uint32_t>& colours, const Framing& framing) {
-  runtime::PaneSurface surface;
-  surface.positions.reserve(mesh.positions.size());
-  for (const glm::dvec3& p : mesh.positions) surface.positions.emplace_back(p);
-  surface.triangles = mesh.triangles;
-  surface.trianglePatch = colours;
-  surface.center = framing.center;
-  surface.radius = framing.radius;
-  return surface;
+  return editor::paneSurface(mesh, colours, framing.center, framing.radius);
 }
 
 // The asset's base quads (S_0), coloured by the polycube square each came from.
@@ -166,7 +159,7 @@ public:
         queries_{SurfaceQuery(inputs_.mesh.loaded.mesh), SurfaceQuery(inputs_.polycubeTriangles)},
         framings_{framingOf(inputs_.mesh.loaded.mesh), framingOf(inputs_.polycubeTriangles)},
         history_(Sketch::fromStrokeFile(inputs_.initialStrokes)),
-        worker_(inputs_) {}
+        worker_(inputs_, {framings_[0].center, framings_[0].radius}, {framings_[1].center, framings_[1].radius}) {}
 
   int run();
 
@@ -390,8 +383,8 @@ void Editor::updateSegmentation(runtime::AppWindow& window) {
   }
   std::optional<SegmentationView> view = worker_.take();
   if (!view) return;
-  window.setSurface(0, paneSurface(view->mesh, view->meshColor, framings_[0]));
-  window.setSurface(1, paneSurface(view->polycube, view->polycubeColor, framings_[1]));
+  window.setSurface(0, *view->meshSurface);
+  window.setSurface(1, *view->polycubeSurface);
   shown_ = std::move(view);
 }
 

@@ -81,7 +81,7 @@ std::optional<SegmentationView> segmentSketch(const EditorInputs& inputs, const 
   const auto finish = [&]() -> std::optional<SegmentationView> {
     view.strokesNamed = strokesNamedIn(view.message, sketch);
     view.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return view;
+    return std::move(view);
   };
   const auto allGrey = [&] {
     view.mesh = inputs.mesh.loaded.mesh;
@@ -122,7 +122,21 @@ std::optional<SegmentationView> segmentSketch(const EditorInputs& inputs, const 
   return finish();
 }
 
-SegmentationWorker::SegmentationWorker(const EditorInputs& inputs) : inputs_(inputs), thread_([this] { run(); }) {}
+runtime::PaneSurface paneSurface(const TriangleMesh& mesh, const std::vector<uint32_t>& colours, const glm::vec3& center,
+                                 float radius) {
+  runtime::PaneSurface surface;
+  surface.positions.reserve(mesh.positions.size());
+  for (const glm::dvec3& p : mesh.positions) surface.positions.emplace_back(p);
+  surface.triangles = mesh.triangles;
+  surface.trianglePatch = colours;
+  surface.center = center;
+  surface.radius = radius;
+  return surface;
+}
+
+SegmentationWorker::SegmentationWorker(const EditorInputs& inputs, std::pair<glm::vec3, float> meshFraming,
+                                       std::pair<glm::vec3, float> polycubeFraming)
+    : inputs_(inputs), meshFraming_(meshFraming), polycubeFraming_(polycubeFraming), thread_([this] { run(); }) {}
 
 SegmentationWorker::~SegmentationWorker() {
   {
@@ -170,6 +184,11 @@ void SegmentationWorker::run() {
     const uint64_t revision = job.second;
     std::optional<SegmentationView> view =
         segmentSketch(inputs_, job.first, revision, [&] { return newest_.load() != revision; });
+    if (view && newest_.load() == revision) {
+      view->meshSurface.emplace(paneSurface(view->mesh, view->meshColor, meshFraming_.first, meshFraming_.second));
+      view->polycubeSurface.emplace(
+          paneSurface(view->polycube, view->polycubeColor, polycubeFraming_.first, polycubeFraming_.second));
+    }
     std::lock_guard lock(mutex_);
     running_ = false;
     if (view && view->revision == newest_) done_ = std::move(view);

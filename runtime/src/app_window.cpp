@@ -115,6 +115,21 @@ DrawMesh drawMeshOf(const PaneSurface& surface) {
   return mesh;
 }
 
+}  // namespace
+
+struct PreparedSurface::Mesh {
+  DrawMesh draw;
+};
+
+PreparedSurface::PreparedSurface(const PaneSurface& surface) : mesh_(std::make_unique<Mesh>(Mesh{drawMeshOf(surface)})) {
+  CUBIST_ASSERT(!surface.triangles.empty(), "a pane surface needs triangles");
+}
+PreparedSurface::~PreparedSurface() = default;
+PreparedSurface::PreparedSurface(PreparedSurface&&) noexcept = default;
+PreparedSurface& PreparedSurface::operator=(PreparedSurface&&) noexcept = default;
+
+namespace {
+
 constexpr uint32_t kFramesInFlight = 2;
 
 struct FrameSlot {
@@ -262,10 +277,13 @@ AppWindow::AppWindow(const AppWindowOptions& options) : state_(std::make_unique<
 AppWindow::~AppWindow() = default;
 
 void AppWindow::setSurface(std::size_t index, const PaneSurface& surface) {
+  setSurface(index, PreparedSurface(surface));
+}
+
+void AppWindow::setSurface(std::size_t index, const PreparedSurface& surface) {
   State& s = *state_;
-  CUBIST_ASSERT(!surface.triangles.empty(), "a pane surface needs triangles");
   CUBIST_VK(vkDeviceWaitIdle, s.device->get());
-  const DrawMesh mesh = drawMeshOf(surface);
+  const DrawMesh& mesh = surface.mesh().draw;
   if (s.renderers.size() <= index) s.renderers.resize(index + 1);
   if (s.renderers[index])
     s.renderers[index]->replaceBaseMesh(mesh);

@@ -244,7 +244,8 @@ TEST_F(BunnyInputs, AStrokeThatCannotSnapIsNamedAndEverythingIsGrey) {
 
 // Requests faster than the segmentation: only the newest revision's result is ever taken.
 TEST_F(BunnyInputs, TheWorkerShowsOnlyTheNewestRequest) {
-  SegmentationWorker worker(*inputs_);
+  const Framing m = framingOf(inputs_->mesh.loaded.mesh), p = framingOf(inputs_->polycubeTriangles);
+  SegmentationWorker worker(*inputs_, {m.center, m.radius}, {p.center, p.radius});
   const Sketch all = Sketch::fromStrokeFile(inputs_->initialStrokes);
   Sketch fewer = all;
   fewer.strokes.pop_back();
@@ -260,6 +261,7 @@ TEST_F(BunnyInputs, TheWorkerShowsOnlyTheNewestRequest) {
   ASSERT_TRUE(taken);
   EXPECT_EQ(taken->revision, 2u);
   EXPECT_TRUE(taken->consistent);
+  EXPECT_TRUE(taken->meshSurface && taken->polycubeSurface);  // ready for the panes
 }
 
 }  // namespace

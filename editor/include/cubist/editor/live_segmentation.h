@@ -16,6 +16,7 @@
 
 #include "cubist/baker/pipeline/bake.h"
 #include "cubist/editor/sketch.h"
+#include "cubist/runtime/app_window.h"
 
 namespace cubist::editor {
 
@@ -60,7 +61,14 @@ struct SegmentationView {
   // The tunnel loops the baker added for genus > 0 (between the control points): points on M and on P.
   std::vector<std::array<std::vector<glm::dvec3>, 2>> tunnels;
   double seconds = 0.0;
+  // `mesh` and `polycube` in their colours as the panes draw them, made beside the segmentation
+  // so that the window's thread only uploads them (made by the worker; segmentSketch leaves them).
+  std::optional<runtime::PreparedSurface> meshSurface, polycubeSurface;
 };
+
+// A surface in its patch colours, as a pane draws it; `framing` bounds its depth.
+runtime::PaneSurface paneSurface(const TriangleMesh& mesh, const std::vector<uint32_t>& colours, const glm::vec3& center,
+                                 float radius);
 
 // Snaps the sketch's paired strokes and segments M and P as the bake's map stage would.
 // `superseded`, polled between the stages, abandons the work (nullopt) once it returns true.
@@ -72,7 +80,9 @@ std::optional<SegmentationView> segmentSketch(const EditorInputs& inputs, const 
 // arrives (its result is never shown).
 class SegmentationWorker {
 public:
-  explicit SegmentationWorker(const EditorInputs& inputs);
+  // The framings (centre, radius) are the panes' for M and P, for the surfaces it prepares.
+  SegmentationWorker(const EditorInputs& inputs, std::pair<glm::vec3, float> meshFraming,
+                     std::pair<glm::vec3, float> polycubeFraming);
   ~SegmentationWorker();
   SegmentationWorker(const SegmentationWorker&) = delete;
   SegmentationWorker& operator=(const SegmentationWorker&) = delete;
@@ -86,6 +96,7 @@ public:
 private:
   void run();
   const EditorInputs& inputs_;
+  std::pair<glm::vec3, float> meshFraming_, polycubeFraming_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::optional<std::pair<Sketch, uint64_t>> pending_;

@@ -46,6 +46,22 @@ struct PaneSurface {
   float radius = 1.0f;
 };
 
+// A surface turned into what the panes draw (flat-shaded vertices, its edges): the CPU half of
+// AppWindow::setSurface, made on any thread (the editor makes it on its segmentation thread),
+// so that the window's thread only uploads it.
+class PreparedSurface {
+public:
+  explicit PreparedSurface(const PaneSurface& surface);
+  ~PreparedSurface();
+  PreparedSurface(PreparedSurface&&) noexcept;
+  PreparedSurface& operator=(PreparedSurface&&) noexcept;
+  struct Mesh;
+  const Mesh& mesh() const { return *mesh_; }
+
+private:
+  std::unique_ptr<Mesh> mesh_;
+};
+
 // A rectangle of the window (pixels, origin top left) showing one surface.
 struct Pane {
   std::size_t surface = 0;  // index given to setSurface
@@ -85,6 +101,7 @@ public:
 
   // Sets or replaces surface `index` (waits for the device to finish the frames in flight).
   void setSurface(std::size_t index, const PaneSurface& surface);
+  void setSurface(std::size_t index, const PreparedSurface& surface);
 
   // The window's events since the last call, as this frame's input.
   AppInput pollInput();
