@@ -161,7 +161,7 @@ public:
         history_(Sketch::fromStrokeFile(inputs_.initialStrokes)),
         worker_(inputs_, {framings_[0].center, framings_[0].radius}, {framings_[1].center, framings_[1].radius}) {}
 
-  int run();
+  int run(std::optional<Replay> replay);
 
 private:
   void resetCameras(ViewPreset preset, std::optional<std::size_t> only = {});
@@ -553,19 +553,18 @@ void Editor::drawOverlays(const runtime::AppInput& input) {
   (void)input;
 }
 
-int Editor::run() {
+int Editor::run(std::optional<Replay> replay) {
   std::optional<ReplayPlayer> player;
   runtime::AppWindowOptions windowOptions;
   windowOptions.title = "cubist-edit";
   windowOptions.width = uint32_t(options_.width);
   windowOptions.height = uint32_t(options_.height);
   windowOptions.gpu = options_.gpu;
-  if (options_.replay) {
-    Replay replay = readReplay(*options_.replay);
-    windowOptions.width = uint32_t(replay.width);
-    windowOptions.height = uint32_t(replay.height);
+  if (replay) {
+    windowOptions.width = uint32_t(replay->width);
+    windowOptions.height = uint32_t(replay->height);
     windowOptions.screenshots = true;
-    player.emplace(std::move(replay));
+    player.emplace(std::move(*replay));
   }
   std::filesystem::create_directories(options_.outputDir);
   runtime::AppWindow window(windowOptions);
@@ -608,8 +607,11 @@ int Editor::run() {
 }  // namespace
 
 int runEditor(const EditorOptions& options) {
+  // A bad replay fails before the inputs load and before any window or file is made.
+  std::optional<Replay> replay;
+  if (options.replay) replay = readReplay(*options.replay);
   Editor editor(options);
-  return editor.run();
+  return editor.run(std::move(replay));
 }
 
 }  // namespace cubist::editor

@@ -363,6 +363,21 @@ TEST(EditorReplay, UndoRedoSaveAndReload) {
   EXPECT_EQ(first, second);
 }
 
+// A bad replay stops the editor before it opens a window or writes anything: exit 1 and the
+// parser's message (no display needed).
+TEST(EditorCli, ABadReplayFailsWithItsMessageAndWritesNothing) {
+  const fs::path dir = freshDir("bad");
+  const fs::path replay = dir / "bad.replay.json";
+  std::ofstream(replay) << R"({"format": "cubist-editor-replay", "version": 1, "frames": [{"mouse": [1]}]})";
+  const fs::path out = dir / "out";
+  const ProcessResult run = runProgram({CUBIST_EDIT_EXE, "--mesh", kMesh.string(), "--polycube", kPolycube.string(),
+                                        "--replay", replay.string(), "-o", out.string()});
+  EXPECT_EQ(run.exitCode, 1);
+  EXPECT_EQ(run.err, "cubist-edit: error: " + replay.string() +
+                         ": frame 0 field 'mouse' must be [x, y] in window pixels, got [1]\n");
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // Genus 3: the two control points placed by clicks in Points mode on M and on P (the content
 // file's, which has no strokes), saved; the tunnel loops follow (the panel counts them).
 TEST(EditorReplay, PlacesTheControlPointsOfAGenus3Mesh) {

@@ -14,8 +14,9 @@ endfunction()
 
 cubist_forbid_link(cubist_engine cubist_baker cubist_runtime Vulkan::Vulkan embree glfw OpenImageIO::OpenImageIO)
 cubist_forbid_link(cubist_baker cubist_runtime Vulkan::Vulkan glfw)
-cubist_forbid_link(cubist_runtime cubist_baker embree OpenMeshCore)
+cubist_forbid_link(cubist_runtime cubist_baker embree OpenMeshCore cubist_editor)
+cubist_forbid_link(cubist_baker cubist_editor)
 # The painting library sits on the engine alone (the editor links it beside the runtime).
-cubist_forbid_link(cubist_paint cubist_baker cubist_runtime Vulkan::Vulkan embree glfw OpenMeshCore)
+cubist_forbid_link(cubist_paint cubist_baker cubist_runtime cubist_editor Vulkan::Vulkan embree glfw OpenMeshCore)
 
 add_test(NAME layering_includes COMMAND ${PROJECT_SOURCE_DIR}/tools/check-layers)
