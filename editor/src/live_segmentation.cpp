@@ -40,11 +40,13 @@ EditorInputs loadEditorInputs(const BakeSettings& settings, const std::optional<
 
 namespace {
 
-// The sketch strokes a baker message is about: it quotes stroke names ('left-ear').
+// The sketch strokes a baker message is about: it quotes stroke names ('left-ear', 'back/1').
 std::vector<std::size_t> strokesNamedIn(const std::string& message, const Sketch& sketch) {
   std::vector<std::size_t> named;
   for (std::size_t i = 0; i < sketch.strokes.size(); ++i)
-    if (!sketch.strokes[i].name.empty() && message.find("'" + sketch.strokes[i].name + "'") != std::string::npos)
+    if (const std::string& name = sketch.strokes[i].name;  // a piece of a split stroke: 'back/1'
+        !name.empty() && (message.find("'" + name + "'") != std::string::npos ||
+                          message.find("'" + name + "/") != std::string::npos))
       named.push_back(i);
   return named;
 }

@@ -264,5 +264,26 @@ TEST_F(BunnyInputs, TheWorkerShowsOnlyTheNewestRequest) {
   EXPECT_TRUE(taken->meshSurface && taken->polycubeSurface);  // ready for the panes
 }
 
+// The back stroke drawn backwards on P: the segmentations differ, the matched patches keep their
+// colours (the same set on M and on P) and the rest are grey; the message names the strokes
+// around the region, pieces of a split stroke ('back/1') included.
+TEST_F(BunnyInputs, AReversedStrokeGreysOnlyThePatchesThatDoNotMatch) {
+  Sketch sketch = Sketch::fromStrokeFile(inputs_->initialStrokes);
+  std::reverse(sketch.strokes[2].points[1].begin(), sketch.strokes[2].points[1].end());
+  const std::optional<SegmentationView> view = segmentSketch(*inputs_, sketch, 1);
+  ASSERT_TRUE(view);
+  EXPECT_FALSE(view->consistent);
+  std::cout << view->matchedPatches << " of " << view->meshPatches << " matched: " << view->message << "\n";
+  EXPECT_GT(view->matchedPatches, 0u);
+  EXPECT_LT(view->matchedPatches, view->meshPatches);
+  std::set<uint32_t> onMesh(view->meshColor.begin(), view->meshColor.end());
+  std::set<uint32_t> onPolycube(view->polycubeColor.begin(), view->polycubeColor.end());
+  EXPECT_TRUE(onMesh.count(kUnmatched) && onPolycube.count(kUnmatched));
+  EXPECT_EQ(onMesh, onPolycube);
+  EXPECT_EQ(onMesh.size(), view->matchedPatches + 1);
+  EXPECT_TRUE(std::find(view->strokesNamed.begin(), view->strokesNamed.end(), 2u) != view->strokesNamed.end())
+      << view->message;
+}
+
 }  // namespace
 }  // namespace cubist::editor
