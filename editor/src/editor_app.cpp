@@ -176,7 +176,7 @@ private:
   void save();
   void startBake();
   void drawPanel();
-  void drawOverlays(const runtime::AppInput& input);
+  void drawOverlays();
   void drawPolyline(ImDrawList* list, std::size_t pane, const std::vector<glm::dvec3>& points, bool closed, ImU32 colour,
                     float thickness) const;
   std::filesystem::path savePath() const;
@@ -494,7 +494,7 @@ void Editor::drawPolyline(ImDrawList* list, std::size_t pane, const std::vector<
     if (r.size() >= 2) list->AddPolyline(r.data(), int(r.size()), colour, closed && allVisible, thickness);
 }
 
-void Editor::drawOverlays(const runtime::AppInput& input) {
+void Editor::drawOverlays() {
   ImDrawList* list = ImGui::GetBackgroundDrawList();
   const Sketch& sketch = history_.sketch();
   const auto named = [&](std::size_t s) {
@@ -550,7 +550,6 @@ void Editor::drawOverlays(const runtime::AppInput& input) {
     }
     list->PopClipRect();
   }
-  (void)input;
 }
 
 int Editor::run(std::optional<Replay> replay) {
@@ -589,7 +588,7 @@ int Editor::run(std::optional<Replay> replay) {
     updateSegmentation(window);
     updateBake(window);
     drawPanel();
-    drawOverlays(input);
+    drawOverlays();
     std::vector<runtime::Pane> panes;
     for (std::size_t p = 0; p < 2; ++p) {
       const std::size_t surface = p == 1 && showAsset_ ? 2 : p;

@@ -221,6 +221,14 @@ TEST(EditorReplay, DrawsTheBunnyStrokesAndBakesWhatTheContentFileBakes) {
   for (std::size_t s = 0; s < content.strokes.size(); ++s) {
     session.drawStroke(0, content.strokes[s].meshPoints, content.strokes[s].closed);
     if (s == 3) {
+      // The last stroke first drawn backwards on P: the regions it bounds no longer match and
+      // go grey, the others keep their colours (the paper's Fig. 5); undone.
+      std::vector<glm::dvec3> reversed(content.strokes[s].polycubePoints.rbegin(), content.strokes[s].polycubePoints.rend());
+      const int drags = session.drawStroke(1, reversed, false);
+      session.waitAndShoot(editor::ReplayWait::Segmentation, "segmentation-partial.png");
+      for (int d = 0; d < drags; ++d) session.keys({"Z"}, /*ctrl=*/true);
+    }
+    if (s == 3) {
       // The last stroke first given the wrong counterpart (the one before's): it runs along that
       // stroke on P, the baker refuses it, everything greys and its message shows beside the
       // stroke; undone, and drawn again right.
@@ -256,6 +264,7 @@ TEST(EditorReplay, DrawsTheBunnyStrokesAndBakesWhatTheContentFileBakes) {
   }
   for (int k = 0; k <= 4; ++k)
     expectGolden(dir / ("segmentation-" + std::to_string(k) + ".png"), "editor-segmentation-" + std::to_string(k));
+  expectGolden(dir / "segmentation-partial.png", "editor-segmentation-partial");
   expectGolden(dir / "segmentation-wrong.png", "editor-segmentation-wrong");
   expectGolden(dir / "baked-asset.png", "editor-baked-asset");
 
