@@ -46,8 +46,7 @@ if(CUBIST_BUILD_RUNTIME)
   find_package(glfw3 3.3 REQUIRED)
   add_subdirectory(shaders)
   add_subdirectory(runtime)
-  # cubist-edit sits above the baker and the runtime (editor/CMakeLists.txt).
-  find_package(Threads REQUIRED)
+  # cubist-edit sits above the baker, the runtime and the painting library (editor/CMakeLists.txt).
   add_subdirectory(editor)
 endif()
 
