@@ -111,8 +111,8 @@ struct AssetHeatMaps {
   const AssetTileSet& set(HeatMeasure measure) const { return sets[static_cast<std::size_t>(measure)]; }
 };
 
-// Where each base face lies on the polycube P (chunk PCUB, optional; written by every bake since
-// painting needs it). S_0 is P's surface with every square split base_split x base_split, its
+// Where each base face lies on the polycube P (chunk PCUB, optional; the bake leaves it out, and
+// cubist-paint --polycube adds it, as painting onto P needs it). S_0 is P's surface with every square split base_split x base_split, its
 // vertices moved onto M, so P's point of (face, u, v) is the bilinear blend of the face's four
 // corners here (P's squares are flat and split evenly).
 struct AssetPolycube {
@@ -144,8 +144,8 @@ struct Asset {
   std::vector<AssetPatchBounds> patchBounds;
   // Heat maps (chunk HEAT; needs displacement); none in assets baked before them.
   std::optional<AssetHeatMaps> heatMaps;
-  // P's point of every base vertex and the cell of every square (chunk PCUB); none in assets
-  // baked before it.
+  // P's point of every base vertex and the cell of every square (chunk PCUB); none unless a
+  // painting tool added it.
   std::optional<AssetPolycube> polycube;
   // Painted colour (chunk PANT); none until something is painted.
   std::optional<AssetPaint> paint;
