@@ -355,22 +355,8 @@ void AppWindow::endFrame(const std::vector<Pane>& panes, const std::optional<std
 
   std::optional<vk::SwapchainCapture> capture;
   if (screenshot) capture.emplace(*s.device, s.swapchain->extent(), s.format.format);
-  CUBIST_VK(vkResetCommandBuffer, frame.cmd, 0);
-  VkCommandBufferBeginInfo begin{};
-  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  CUBIST_VK(vkBeginCommandBuffer, frame.cmd, &begin);
-  VkClearValue clears[2];
-  clears[0].color = vk::kBackground;
-  clears[1].depthStencil = {1.0f, 0};
-  VkRenderPassBeginInfo passBegin{};
-  passBegin.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
-  passBegin.renderPass = s.pass.get();
-  passBegin.framebuffer = s.swapchain->framebuffer(image);
-  passBegin.renderArea = {{0, 0}, s.swapchain->extent()};
-  passBegin.clearValueCount = 2;
-  passBegin.pClearValues = clears;
-  vkCmdBeginRenderPass(frame.cmd, &passBegin, VK_SUBPASS_CONTENTS_INLINE);
+  vk::beginOneTimeCommands(frame.cmd);
+  vk::beginSwapchainPass(frame.cmd, s.pass.get(), *s.swapchain, image, vk::kBackground);
   for (const Pane& pane : panes) {
     if (pane.surface >= s.renderers.size() || !s.renderers[pane.surface] || pane.width <= 0 || pane.height <= 0)
       continue;
@@ -390,32 +376,8 @@ void AppWindow::endFrame(const std::vector<Pane>& panes, const std::optional<std
   if (capture) capture->record(frame.cmd, s.swapchain->image(image));
   CUBIST_VK(vkEndCommandBuffer, frame.cmd);
 
-  VkSemaphore waitSemaphore = frame.imageReady.get();
-  VkSemaphore doneSemaphore = s.swapchain->renderDone(image);
-  VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-  VkSubmitInfo submit{};
-  submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
-  submit.waitSemaphoreCount = 1;
-  submit.pWaitSemaphores = &waitSemaphore;
-  submit.pWaitDstStageMask = &waitStage;
-  submit.commandBufferCount = 1;
-  submit.pCommandBuffers = &frame.cmd;
-  submit.signalSemaphoreCount = 1;
-  submit.pSignalSemaphores = &doneSemaphore;
-  CUBIST_VK(vkQueueSubmit, s.device->queue(), 1, &submit, fence);
-  VkSwapchainKHR swapchainHandle = s.swapchain->get();
-  VkPresentInfoKHR present{};
-  present.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR;
-  present.waitSemaphoreCount = 1;
-  present.pWaitSemaphores = &doneSemaphore;
-  present.swapchainCount = 1;
-  present.pSwapchains = &swapchainHandle;
-  present.pImageIndices = &image;
-  const VkResult presented = vkQueuePresentKHR(s.device->queue(), &present);
-  if (presented == VK_ERROR_OUT_OF_DATE_KHR || presented == VK_SUBOPTIMAL_KHR)
+  if (vk::submitAndPresent(*s.device, frame.cmd, frame.imageReady.get(), fence, *s.swapchain, image))
     s.resized = true;
-  else
-    vk::check(presented, "vkQueuePresentKHR");
   if (capture) {
     CUBIST_VK(vkWaitForFences, s.device->get(), 1, &fence, VK_TRUE, UINT64_MAX);
     writePng(*screenshot, capture->pixels());

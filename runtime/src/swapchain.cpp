@@ -100,4 +100,56 @@ Swapchain::Swapchain(const Device& device, VkSurfaceKHR surface, VkSurfaceFormat
   }
 }
 
+void beginOneTimeCommands(VkCommandBuffer cmd) {
+  CUBIST_VK(vkResetCommandBuffer, cmd, 0);
+  VkCommandBufferBeginInfo begin{};
+  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  CUBIST_VK(vkBeginCommandBuffer, cmd, &begin);
+}
+
+void beginSwapchainPass(VkCommandBuffer cmd, VkRenderPass pass, const Swapchain& swapchain, uint32_t image,
+                        VkClearColorValue background) {
+  VkClearValue clears[2];
+  clears[0].color = background;
+  clears[1].depthStencil = {1.0f, 0};
+  VkRenderPassBeginInfo passBegin{};
+  passBegin.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
+  passBegin.renderPass = pass;
+  passBegin.framebuffer = swapchain.framebuffer(image);
+  passBegin.renderArea = {{0, 0}, swapchain.extent()};
+  passBegin.clearValueCount = 2;
+  passBegin.pClearValues = clears;
+  vkCmdBeginRenderPass(cmd, &passBegin, VK_SUBPASS_CONTENTS_INLINE);
+}
+
+bool submitAndPresent(const Device& device, VkCommandBuffer cmd, VkSemaphore imageReady, VkFence done,
+                      const Swapchain& swapchain, uint32_t image) {
+  VkSemaphore doneSemaphore = swapchain.renderDone(image);
+  VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  VkSubmitInfo submit{};
+  submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+  submit.waitSemaphoreCount = 1;
+  submit.pWaitSemaphores = &imageReady;
+  submit.pWaitDstStageMask = &waitStage;
+  submit.commandBufferCount = 1;
+  submit.pCommandBuffers = &cmd;
+  submit.signalSemaphoreCount = 1;
+  submit.pSignalSemaphores = &doneSemaphore;
+  CUBIST_VK(vkQueueSubmit, device.queue(), 1, &submit, done);
+
+  VkSwapchainKHR swapchainHandle = swapchain.get();
+  VkPresentInfoKHR present{};
+  present.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR;
+  present.waitSemaphoreCount = 1;
+  present.pWaitSemaphores = &doneSemaphore;
+  present.swapchainCount = 1;
+  present.pSwapchains = &swapchainHandle;
+  present.pImageIndices = &image;
+  const VkResult result = vkQueuePresentKHR(device.queue(), &present);
+  if (result == VK_ERROR_OUT_OF_DATE_KHR || result == VK_SUBOPTIMAL_KHR) return true;
+  check(result, "vkQueuePresentKHR");
+  return false;
+}
+
 }  // namespace cubist::vk

@@ -39,4 +39,14 @@ private:
 UniqueSemaphore createSemaphore(VkDevice device);
 UniqueFence createFence(VkDevice device, bool signalled);
 
+// Resets `cmd` and begins it for one submission.
+void beginOneTimeCommands(VkCommandBuffer cmd);
+// Begins `pass` on swapchain image `image`, cleared to `background` and the far depth.
+void beginSwapchainPass(VkCommandBuffer cmd, VkRenderPass pass, const Swapchain& swapchain, uint32_t image,
+                        VkClearColorValue background);
+// Submits `cmd` (waiting on `imageReady`, signalling `done` when finished) and presents `image`;
+// true when the swapchain no longer matches the window and must be rebuilt.
+bool submitAndPresent(const Device& device, VkCommandBuffer cmd, VkSemaphore imageReady, VkFence done,
+                      const Swapchain& swapchain, uint32_t image);
+
 }  // namespace cubist::vk

@@ -158,23 +158,9 @@ struct FrameExtras {
 vk::PatchDrawStats recordFrame(VkCommandBuffer cmd, VkRenderPass pass, const vk::Swapchain& swapchain,
                                uint32_t image, const vk::SceneRenderer& renderer, const vk::FrameView& view,
                                const FrameExtras& extras) {
-  CUBIST_VK(vkResetCommandBuffer, cmd, 0);
-  VkCommandBufferBeginInfo begin{};
-  begin.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-  begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  CUBIST_VK(vkBeginCommandBuffer, cmd, &begin);
+  vk::beginOneTimeCommands(cmd);
   extras.counter.reset(cmd, extras.query);  // outside the render pass, as resets must be
-  VkClearValue clears[2];
-  clears[0].color = vk::kBackground;
-  clears[1].depthStencil = {1.0f, 0};
-  VkRenderPassBeginInfo passBegin{};
-  passBegin.sType = VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO;
-  passBegin.renderPass = pass;
-  passBegin.framebuffer = swapchain.framebuffer(image);
-  passBegin.renderArea = {{0, 0}, swapchain.extent()};
-  passBegin.clearValueCount = 2;
-  passBegin.pClearValues = clears;
-  vkCmdBeginRenderPass(cmd, &passBegin, VK_SUBPASS_CONTENTS_INLINE);
+  vk::beginSwapchainPass(cmd, pass, swapchain, image, vk::kBackground);
   // The query counts the scene alone: the overlay's own triangles come after it.
   extras.counter.begin(cmd, extras.query);
   const vk::PatchDrawStats drawn = renderer.record(cmd, view);
@@ -190,32 +176,7 @@ vk::PatchDrawStats recordFrame(VkCommandBuffer cmd, VkRenderPass pass, const vk:
 // matches the window and must be rebuilt.
 bool submitAndPresent(const vk::Device& device, const FrameSync& frame, const vk::Swapchain& swapchain,
                       uint32_t image) {
-  VkSemaphore waitSemaphore = frame.imageReady.get();
-  VkSemaphore doneSemaphore = swapchain.renderDone(image);
-  VkPipelineStageFlags waitStage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-  VkSubmitInfo submit{};
-  submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
-  submit.waitSemaphoreCount = 1;
-  submit.pWaitSemaphores = &waitSemaphore;
-  submit.pWaitDstStageMask = &waitStage;
-  submit.commandBufferCount = 1;
-  submit.pCommandBuffers = &frame.cmd;
-  submit.signalSemaphoreCount = 1;
-  submit.pSignalSemaphores = &doneSemaphore;
-  CUBIST_VK(vkQueueSubmit, device.queue(), 1, &submit, frame.done.get());
-
-  VkSwapchainKHR swapchainHandle = swapchain.get();
-  VkPresentInfoKHR present{};
-  present.sType = VK_STRUCTURE_TYPE_PRESENT_INFO_KHR;
-  present.waitSemaphoreCount = 1;
-  present.pWaitSemaphores = &doneSemaphore;
-  present.swapchainCount = 1;
-  present.pSwapchains = &swapchainHandle;
-  present.pImageIndices = &image;
-  VkResult result = vkQueuePresentKHR(device.queue(), &present);
-  if (result == VK_ERROR_OUT_OF_DATE_KHR || result == VK_SUBOPTIMAL_KHR) return true;
-  vk::check(result, "vkQueuePresentKHR");
-  return false;
+  return vk::submitAndPresent(device, frame.cmd, frame.imageReady.get(), frame.done.get(), swapchain, image);
 }
 
 std::unique_ptr<GLFWwindow, WindowDeleter> createWindow(const RenderOptions& options) {
