@@ -1,8 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Node.js runs the Khronos glTF-Validator (tests/support/validate_gltf.js; tools/bootstrap
+# installs both): an empty path makes the tests that need it fail and say so.
+find_program(CUBIST_NODE node)
+if(NOT CUBIST_NODE)
+  set(CUBIST_NODE "")
+endif()
+
 # Every test binary knows where the sources and the sample content are.
 set(CUBIST_TEST_DEFINITIONS
+  CUBIST_NODE="${CUBIST_NODE}"
   CUBIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CUBIST_CONTENT_DIR="${PROJECT_SOURCE_DIR}/content"
   CUBIST_BINARY_DIR="${PROJECT_BINARY_DIR}"

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bake_process.h"
+#include "gltf_validator.h"
 
 namespace fs = std::filesystem;
 using cubist::test::bakeReport;
@@ -126,6 +127,7 @@ TEST(ContentBake, DebugAndExportFilesNeverChangeTheAsset) {
   for (const char* written : {"debug/grid-sn.cubist", "debug/strokes-mesh.obj", "sn.obj", "s0.obj", "dense.gltf",
                               "textures/displacement.exr"})
     EXPECT_TRUE(fs::exists(dir / written)) << written;
+  cubist::test::expectValidGltf(dir / "dense.gltf");
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 
 #include "cubist/engine/asset.h"
 #include "cubist/paint/paint_export.h"
+#include "gltf_validator.h"
 #include "run_process.h"
 
 namespace cubist {
@@ -119,6 +120,7 @@ TEST_F(PaintCli, PaintsAndExportsAnAtlasThatRoundTripsThroughOiiotool) {
 
   // The glTF: inline buffer of the declared size, accessors inside it, UVs that land on the
   // painted texels' pixels, the image beside it.
+  test::expectValidGltf(dir / "painted.gltf");
   std::ifstream in(dir / "painted.gltf");
   const nlohmann::json gltf = nlohmann::json::parse(in);
   const std::string uri = gltf["buffers"][0]["uri"];
