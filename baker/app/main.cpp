@@ -64,6 +64,11 @@ void addAutomaticOptions(CLI::App& app, CommandLine& c) {
   app.add_option("--base-faces", c.settings.automatic.baseFaces, "without --polycube: about this many base faces (500)")
       ->type_name("N")
       ->check(quiet(CLI::Range(6, 100000)));
+  app.add_option("--max-corners", c.settings.automatic.maxCorners,
+                 "without --polycube: at most about this many irregular base vertices, by a coarser polycube "
+                 "whose squares are split k x k (90; 0: one base face per square)")
+      ->type_name("N")
+      ->check(quiet(CLI::Range(0, 100000)));
   app.add_option("--align", c.align, "without --polycube: cells on the world (none) or principal axes (pca)")
       ->type_name("none|pca")
       ->check(quiet(CLI::IsMember({"pca", "none"})));

@@ -6,6 +6,7 @@ namespace cubist::runtime {
 
 void FrameStats::writeJson(std::ostream& out) const {
   out << "{\"regular_patches\": " << regularPatches << ", \"gregory_patches\": " << gregoryPatches
+      << ", \"regular_share\": " << regularShare()
       << ", \"patches_culled\": " << patchesCulled << ", \"patches_drawn\": " << patchesDrawn()
       << ", \"draw_calls\": " << drawCalls << ", \"far_field_level\": " << farFieldLevel << ", \"device_counts\": " << (deviceCounts ? "true" : "false");
   if (deviceCounts)

@@ -154,6 +154,10 @@ std::vector<std::string> statisticsLines(const Controls& c, const FrameStats* st
   } else {
     lines.push_back("patches: " + grouped(stats->regularPatches + stats->gregoryPatches) + " (" +
                     grouped(stats->regularPatches) + " Regular, " + grouped(stats->gregoryPatches) + " Gregory)");
+    if (c.color == ColorMode::Irregular) {
+      std::snprintf(text, sizeof(text), "  Regular share: %.0f%%", 100.0 * stats->regularShare());
+      lines.push_back(text);
+    }
     if (stats->farFieldLevel > 0)
       lines.push_back("  far field: the uniform surface at level " + std::to_string(stats->farFieldLevel));
     else

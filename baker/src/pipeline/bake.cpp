@@ -32,6 +32,7 @@ AutoPolycube automaticPolycube(const BakeSettings& settings, const TriangleMesh&
   const SurfaceQuery meshQuery(mesh);
   AutoPolycubeOptions autoOptions;
   autoOptions.targetSquares = settings.automatic.baseFaces;
+  autoOptions.maxCorners = settings.automatic.maxCorners;
   autoOptions.alignPrincipalAxes = settings.automatic.alignment == PolycubeAlignment::PrincipalAxes;
   autoOptions.separateGluedParts = settings.automatic.thinPartColumns;
   autoOptions.simplifyTolerance = settings.automatic.simplify ? settings.automatic.simplifyTolerance : 0.0;
@@ -373,6 +374,48 @@ BakeResult bakeComparingThinParts(const BakeSettings& settings, WarningSink& fir
   return result;
 }
 
+// The corner budget's coarse polycube (auto_polycube.h, maxCorners) has fewer irregular
+// vertices, but its map is made from fewer, farther lattice cells and can stretch more or lose
+// a thin part. Where it misses the zero-input bar (SimplifiedMapBar), or its bake fails, the
+// bake at one base face per square is made too and kept unless it misses the bar as well and
+// the coarse map is the better; so the budget never costs a map the voxelisation had.
+BakeResult bakeComparingSplits(const BakeSettings& settings, WarningSink& first, WarningSink& warnings) {
+  const bool budget = !settings.polycubePath && settings.mode == BakeMode::Asset && settings.automatic.maxCorners > 0;
+  if (!budget) return bakeComparingThinParts(settings, first, warnings);
+  std::optional<BakeResult> coarse;
+  std::string missed;
+  try {
+    coarse = bakeComparingThinParts(settings, first, warnings);
+    if (coarse->polycube.mapPolycube.baseSplit == 1) return std::move(*coarse);
+    missed = missesOfTheBar(coarse->map->metrics, settings.automatic.simplifiedMapBar);
+    if (missed.empty()) return std::move(*coarse);
+  } catch (const InputError& error) {
+    missed = error.what();
+  }
+  BakeSettings fine = settings;
+  fine.automatic.maxCorners = 0;
+  const int split = coarse ? coarse->polycube.mapPolycube.baseSplit : 0;
+  const std::string message = "the map on the polycube split " +
+                              (coarse ? std::to_string(split) + " x " + std::to_string(split) : std::string("coarser")) +
+                              " for --max-corners missed the zero-input numbers (" + missed +
+                              "); baked at one base face per square to compare";
+  WarningSink second(warnings.echo());
+  second.warn(message);
+  BakeResult other = bakeComparingThinParts(fine, second, warnings);
+  BakeResult::SplitComparison compared;
+  compared.baseSplit = split;
+  if (coarse) compared.coarse = coarse->map->metrics;
+  compared.missed = missed;
+  compared.fine = other.map->metrics;
+  const bool fineMisses = !missesOfTheBar(other.map->metrics, settings.automatic.simplifiedMapBar).empty();
+  compared.keptCoarse = coarse && fineMisses && betterMap(coarse->map->metrics, other.map->metrics);
+  if (compared.keptCoarse) first.record(message);
+  else first = std::move(second);
+  BakeResult kept = compared.keptCoarse ? std::move(*coarse) : std::move(other);
+  kept.splitCompared = compared;
+  return kept;
+}
+
 // A zero-input bake of a mesh with handles whose map from the outermost control points folds,
 // or whose automatic strokes fail, is made again from the ends' middles and the better map
 // kept, with its files (auto_polycube.h: neither placement suits every shape). A failure of
@@ -386,7 +429,7 @@ BakeResult bake(const BakeSettings& settings, WarningSink& warnings) {
   std::exception_ptr firstError;
   std::string firstMessage;
   try {
-    result = bakeComparingThinParts(settings, first, warnings);
+    result = bakeComparingSplits(settings, first, warnings);
   } catch (const InputError& error) {
     // Only a mesh with handles has control points to place otherwise (its load is repeated
     // here only on this path, which is about to fail or bake again).
@@ -411,7 +454,7 @@ BakeResult bake(const BakeSettings& settings, WarningSink& warnings) {
   BakeSettings middles = settings;
   middles.automatic.controlPoints = ControlPointPlacement::EndMiddle;
   const auto bakeFromMiddles = [&](WarningSink& sink) {
-    BakeResult other = bakeComparingThinParts(middles, sink, warnings);
+    BakeResult other = bakeComparingSplits(middles, sink, warnings);
     other.controlPointPlacement = ControlPointPlacement::EndMiddle;
     return other;
   };

@@ -67,6 +67,7 @@ json bakeOptions(const BakeSettings& s) {
     const AutomaticPolycubeSettings& a = s.automatic;
     options["automatic"] = {
         {"base_faces", a.baseFaces},
+        {"max_corners", a.maxCorners},
         {"align", a.alignment == PolycubeAlignment::PrincipalAxes ? "pca" : "none"},
         {"simplify", a.simplify},
         {"thin_part_columns", a.thinPartColumns},

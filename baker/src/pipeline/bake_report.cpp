@@ -1,5 +1,6 @@
 // report.json and the asset's metadata from a bake's typed results, and the writing of all a
 // bake makes (bake.h).
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <map>
@@ -191,7 +192,14 @@ json polycubeReport(const BakeSettings& settings, const BakeResult& result) {
   if (!p.automatic) return r;
   const AutoPolycube& a = p.autoPolycube;
   r["cell_size"] = p.mapPolycube.cellSize;
-  r["target_squares"] = settings.automatic.baseFaces;
+  r["target_squares"] = settings.automatic.baseFaces;  // base faces: squares times base_split squared
+  r["max_corners"] = settings.automatic.maxCorners;
+  r["corners"] = a.corners;  // irregular lattice vertices of the polycube the map is made on
+  json splits = json::array();
+  for (const SplitCandidate& c : a.splitsConsidered)
+    splits.push_back({{"base_split", c.baseSplit}, {"target_squares", c.targetSquares}, {"squares", c.squares},
+                      {"corners", c.corners}});
+  r["splits_considered"] = splits;
   r["voxelisation_attempts"] = a.attempts;
   r["align"] = settings.automatic.alignment == PolycubeAlignment::PrincipalAxes ? "pca" : "none";
   r["thin_parts_separated"] = a.thinPartLoops.size();
@@ -217,6 +225,12 @@ json polycubeReport(const BakeSettings& settings, const BakeResult& result) {
     simplification["irregularity_after"] = p.kept ? p.simplifications[*p.kept].irregularity : a.irregularity;
   }
   r["simplification"] = simplification;
+  if (const auto& c = result.splitCompared)
+    r["split_compared"] = {{"base_split", c->baseSplit},
+                           {"coarse", c->coarse ? mapNumbers(*c->coarse) : json(nullptr)},
+                           {"missed", c->missed},
+                           {"one_face_per_square", mapNumbers(c->fine)},
+                           {"kept", c->keptCoarse ? "coarse" : "one face per square"}};
   if (result.thinPartColumnsCompared)
     r["thin_part_columns_compared"] = {{"with", mapNumbers(result.thinPartColumnsCompared->withColumns)},
                                        {"without", mapNumbers(result.thinPartColumnsCompared->withoutColumns)}};
@@ -236,7 +250,14 @@ json baseReport(const QuadMesh& mesh, const BaseFitResult& fit) {
   }
   json h = json::object();
   for (const auto& [k, count] : histogram) h[std::to_string(k)] = count;
+  // A face is a Regular patch where its four corners have valence 4 (acc_patches.h).
+  std::size_t regular = 0;
+  for (const auto& quad : mesh.quads)
+    regular += std::all_of(quad.begin(), quad.end(), [&](uint32_t v) { return valence[v] == 4; }) ? 1 : 0;
   return {{"irregular_vertices", irregular},
+          {"regular_patches", regular},
+          {"gregory_patches", mesh.quads.size() - regular},
+          {"regular_share", mesh.quads.empty() ? 0.0 : double(regular) / double(mesh.quads.size())},
           {"valence_histogram", h},
           {"faces", mesh.quads.size()},
           {"vertices", mesh.positions.size()},

@@ -42,6 +42,9 @@ void checkRanges(const BakeSettings& s) {
     throw InputError("--snap-tolerance must be positive (a fraction of the mesh's bounding-box diagonal)");
   if (s.automatic.baseFaces < 6 || s.automatic.baseFaces > 100000)
     throw InputError("--base-faces " + std::to_string(s.automatic.baseFaces) + " is out of range; choose 6 to 100000");
+  if (s.automatic.maxCorners < 0 || s.automatic.maxCorners > 100000)
+    throw InputError("--max-corners " + std::to_string(s.automatic.maxCorners) +
+                     " is out of range; choose 0 (no budget: one base face per square) to 100000");
   if (s.automatic.simplifyTolerance < 0.0 || s.automatic.simplifyTolerance > 0.5)
     throw InputError("--simplify-tolerance must lie in [0, 0.5]");
 }

@@ -201,14 +201,25 @@ struct Attempt {
   bool valid = false;
   int genus = -1;
   std::size_t squares = 0;
+  std::size_t corners = 0;  // irregular lattice vertices
   Polycube polycube;
   std::vector<ThinPartLoop> thinPartLoops;
   VoxelSimplifyResult simplified;
 };
 
+// Vertices of the polycube's surface whose valence is not 4: its corners that make irregular
+// base vertices (the split's own vertices all have valence 4).
+std::size_t irregularVertices(const PolycubeSurface& surface) {
+  std::vector<int> valence(surface.mesh.positions.size(), 0);
+  for (const auto& quad : surface.mesh.quads)
+    for (uint32_t v : quad) ++valence[v];
+  return std::size_t(std::count_if(valence.begin(), valence.end(), [](int k) { return k != 4; }));
+}
+
 Attempt attemptOf(const Voxels& v, const LatticeFrame& frame) {
   Attempt attempt;
   attempt.polycube.automatic = true;
+  attempt.polycube.baseSplit = frame.baseSplit;
   attempt.polycube.cellSize = frame.cellSize;
   attempt.polycube.origin = frame.origin;
   attempt.polycube.rotation = frame.rotation;
@@ -222,6 +233,7 @@ Attempt attemptOf(const Voxels& v, const LatticeFrame& frame) {
     attempt.valid = true;
     attempt.genus = surface.genus;
     attempt.squares = surface.squareAxis.size();
+    attempt.corners = irregularVertices(surface);
   } catch (const InputError&) {
     attempt.valid = false;  // contacts the mending could not remove at this size
   }
@@ -306,7 +318,8 @@ VoxelSimplifyResult simplify(Voxels& v, const TriangleMesh& mesh, const SurfaceQ
 // `graph`: M's edges where glued parts are separated (AutoPolycubeOptions::separateGluedParts).
 // `simplifyTolerance`: VoxelSimplifyOptions::occupancyTolerance.
 Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, const SurfaceGraph* graph, double cellSize,
-                    const glm::dmat3& rotation, int genus, const AutoPolycubeOptions& options, double simplifyTolerance) {
+                    const glm::dmat3& rotation, int baseSplit, int genus, const AutoPolycubeOptions& options,
+                    double simplifyTolerance) {
   std::vector<glm::dvec3> local;  // M in the lattice's frame
   for (const glm::dvec3& p : mesh.positions) local.push_back(glm::transpose(rotation) * p);
   const BoundingBox box = boundingBox(local);
@@ -315,7 +328,7 @@ Attempt tryCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, const S
   const glm::dvec3 centre = 0.5 * (box.min + box.max);
   const glm::dvec3 origin = rotation * (centre - 0.5 * cellSize * glm::dvec3(v.dims));
   v.filled = voxelise(query, origin, cellSize, v.dims, rotation);
-  const LatticeFrame frame{origin, cellSize, rotation};
+  const LatticeFrame frame{origin, cellSize, rotation, baseSplit};
   coverVertices(v, mesh, frame);
   mendAndKeepOnePiece(v);
   const int reach = options.thinPartReach;
@@ -465,54 +478,96 @@ std::string polycubeJson(const Polycube& polycube) {
   return out;
 }
 
-AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery& query, int genus,
-                                    const AutoPolycubeOptions& options) {
-  if (options.targetSquares < 6)
-    throw InputError("--base-faces " + std::to_string(options.targetSquares) + " is too few; give at least 6");
-  // A voxel surface has about 1.4 times the area of the smooth one it approximates.
-  double cellSize = std::sqrt(1.4 * surfaceArea(mesh) / double(options.targetSquares));
-  const glm::dmat3 rotation = options.alignPrincipalAxes ? principalAxes(mesh) : glm::dmat3(1.0);
-  const auto keep = [](const Attempt& a, int attempt) {
-    AutoPolycube kept;
-    kept.polycube = a.polycube;
-    kept.json = polycubeJson(a.polycube);
-    kept.squares = a.squares;
-    kept.attempts = attempt;
-    kept.thinPartLoops = a.thinPartLoops;
-    kept.irregularity = a.simplified.irregularityBefore;
-    return kept;
-  };
+namespace {
+
+// The cell size whose voxelisation has M's genus and about `targetSquares` squares, at one base
+// split; `best` has no cells where no size within the attempts has the genus.
+struct CellSizeSearch {
   AutoPolycube best;
-  double bestError = std::numeric_limits<double>::infinity(), bestCellSize = 0.0;
+  double cellSize = 0.0;
   int lastGenus = -1;
-  const std::optional<SurfaceGraph> graph =
-      options.separateGluedParts ? std::optional<SurfaceGraph>(std::in_place, mesh) : std::nullopt;
+};
+
+CellSizeSearch searchCellSize(const TriangleMesh& mesh, const SurfaceQuery& query, const SurfaceGraph* graph,
+                              const glm::dmat3& rotation, int genus, const AutoPolycubeOptions& options,
+                              int targetSquares, int baseSplit) {
+  // A voxel surface has about 1.4 times the area of the smooth one it approximates.
+  double cellSize = std::sqrt(1.4 * surfaceArea(mesh) / double(targetSquares));
+  CellSizeSearch search;
+  double bestError = std::numeric_limits<double>::infinity();
   // The cell size is chosen from the voxelisation as it is, so that simplifying never moves
   // the lattice: only the chosen size's voxels are simplified.
   for (int attempt = 1; attempt <= options.maxAttempts; ++attempt) {
-    const Attempt a = tryCellSize(mesh, query, graph ? &*graph : nullptr, cellSize, rotation, genus, options, 0.0);
-    lastGenus = a.genus;
+    const Attempt a = tryCellSize(mesh, query, graph, cellSize, rotation, baseSplit, genus, options, 0.0);
+    search.lastGenus = a.genus;
     if (!a.valid || a.genus != genus) {
       cellSize *= 0.85;  // finer cells keep thin parts and narrow tunnels
       continue;
     }
-    const double ratio = double(a.squares) / double(options.targetSquares);
+    const double ratio = double(a.squares) / double(targetSquares);
     const double error = std::abs(std::log(ratio));
     if (error < bestError) {
       bestError = error;
-      bestCellSize = cellSize;
-      best = keep(a, attempt);
+      search.cellSize = cellSize;
+      AutoPolycube& kept = search.best;
+      kept.polycube = a.polycube;
+      kept.json = polycubeJson(a.polycube);
+      kept.squares = a.squares;
+      kept.corners = a.corners;
+      kept.attempts = attempt;
+      kept.thinPartLoops = a.thinPartLoops;
+      kept.irregularity = a.simplified.irregularityBefore;
     }
     if (error < std::log(1.25)) break;
     cellSize *= std::sqrt(ratio);
   }
+  return search;
+}
+
+// The base split the corner budget picks (AutoPolycubeOptions::maxCorners): the first k whose
+// voxelisation is within it, else the one with the fewest corners.
+CellSizeSearch searchBaseSplit(const TriangleMesh& mesh, const SurfaceQuery& query, const SurfaceGraph* graph,
+                               const glm::dmat3& rotation, int genus, const AutoPolycubeOptions& options) {
+  std::vector<SplitCandidate> considered;
+  CellSizeSearch chosen;
+  const int maxSplit = options.maxCorners > 0 ? options.maxBaseSplit : 1;
+  for (int k = 1; k <= maxSplit; ++k) {
+    const int target = int(std::lround(double(options.targetSquares) / double(k * k)));
+    if (k > 1 && target < options.minSquares) break;
+    CellSizeSearch search = searchCellSize(mesh, query, graph, rotation, genus, options, target, k);
+    considered.push_back({k, target, search.best.squares, search.best.corners});
+    if (search.best.polycube.cells.empty()) {
+      if (k == 1) chosen = std::move(search);  // its error names the genus reached
+      continue;
+    }
+    const bool better = chosen.best.polycube.cells.empty() || search.best.corners < chosen.best.corners;
+    if (better) chosen = std::move(search);
+    if (chosen.best.corners <= std::size_t(std::max(options.maxCorners, 0)) || options.maxCorners <= 0) break;
+  }
+  chosen.best.splitsConsidered = std::move(considered);
+  return chosen;
+}
+
+}  // namespace
+
+AutoPolycube buildAutomaticPolycube(const TriangleMesh& mesh, const SurfaceQuery& query, int genus,
+                                    const AutoPolycubeOptions& options) {
+  if (options.targetSquares < 6)
+    throw InputError("--base-faces " + std::to_string(options.targetSquares) + " is too few; give at least 6");
+  const glm::dmat3 rotation = options.alignPrincipalAxes ? principalAxes(mesh) : glm::dmat3(1.0);
+  const std::optional<SurfaceGraph> graph =
+      options.separateGluedParts ? std::optional<SurfaceGraph>(std::in_place, mesh) : std::nullopt;
+  CellSizeSearch search = searchBaseSplit(mesh, query, graph ? &*graph : nullptr, rotation, genus, options);
+  AutoPolycube& best = search.best;
   if (best.polycube.cells.empty())
     throw InputError("could not build a polycube of the mesh's genus " + std::to_string(genus) +
-                     " by voxelising it (the last try had genus " + std::to_string(lastGenus) +
+                     " by voxelising it (the last try had genus " + std::to_string(search.lastGenus) +
                      "); give more --base-faces so that thin parts and narrow tunnels survive, or give --polycube");
+  const int split = best.polycube.baseSplit;
   double tolerance = options.simplifyTolerance;
   for (int attempt = 0; tolerance > 0.0 && attempt < options.simplifyTries; ++attempt, tolerance *= 0.5) {
-    const Attempt a = tryCellSize(mesh, query, graph ? &*graph : nullptr, bestCellSize, rotation, genus, options, tolerance);
+    const Attempt a = tryCellSize(mesh, query, graph ? &*graph : nullptr, search.cellSize, rotation, split, genus,
+                                  options, tolerance);
     if (!a.valid || a.genus != genus || !hasUnsimplified(a.polycube)) break;  // fewer changes from here on
     CUBIST_ASSERT(unsimplifiedPolycube(a.polycube).cells == best.polycube.cells,
                   "every simplification is of the polycube kept unsimplified");

@@ -142,6 +142,11 @@ struct FrameStats {
   std::optional<HeatLegend> legend;  // with a heat colouring
 
   uint32_t patchesDrawn() const { return regularPatches + gregoryPatches - patchesCulled; }
+  // Of all the asset's patches, the Regular ones (faces whose four corners have valence 4).
+  double regularShare() const {
+    const uint32_t all = regularPatches + gregoryPatches;
+    return all == 0 ? 0.0 : double(regularPatches) / double(all);
+  }
   // One JSON object on one line.
   void writeJson(std::ostream& out) const;
 };

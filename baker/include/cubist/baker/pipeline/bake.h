@@ -112,6 +112,17 @@ struct BakeResult {
   std::optional<DisplacementStageResult> displacement;
   std::optional<Asset> asset;
   std::optional<ThinPartComparison> thinPartColumnsCompared;
+  // Zero-input: a coarse polycube split k x k (the corner budget) whose map missed the
+  // zero-input bar (or whose bake failed: no numbers), and the bake at one base face per square
+  // made to compare; `keptCoarse` says which was kept.
+  struct SplitComparison {
+    int baseSplit = 1;
+    std::optional<MapMetrics> coarse;
+    std::string missed;  // what of the bar the coarse map missed, or its bake's error
+    MapMetrics fine;
+    bool keptCoarse = false;
+  };
+  std::optional<SplitComparison> splitCompared;
   // A fitted map that folded, and the map from the polycube as it lies, baked to compare.
   struct FitComparison {
     MapMetrics fitted, unfitted;

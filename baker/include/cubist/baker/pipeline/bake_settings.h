@@ -39,7 +39,11 @@ struct SimplifiedMapBar {
 
 // Without a polycube: how the automatic one is made (auto_polycube.h).
 struct AutomaticPolycubeSettings {
-  int baseFaces = 500;  // about this many polycube squares
+  int baseFaces = 500;  // about this many base faces (squares times base_split squared)
+  // The corner budget (AutoPolycubeOptions::maxCorners): the base faces come from a coarser
+  // polycube split k x k where the finer one has more irregular lattice vertices; 0: k = 1.
+  // The default is the benchmark's (docs/design/automatic-polycube.md, Coarse polycubes).
+  int maxCorners = 90;
   PolycubeAlignment alignment = PolycubeAlignment::World;
   bool simplify = true;  // cells near half full may change toward fewer corners (voxel_simplify.h)
   // Developer switches (--help-all): ablations, not settings a model should need.

@@ -27,7 +27,16 @@
 namespace cubist {
 
 struct AutoPolycubeOptions {
-  int targetSquares = 500;  // base faces at base_split 1
+  int targetSquares = 500;  // base faces: squares times baseSplit squared
+  // The corner budget: the polycube's irregular lattice vertices (each an irregular vertex of
+  // the base mesh, whose faces become Gregory patches). The base faces come from a polycube
+  // voxelised at targetSquares / k^2 squares, each square split k x k (base_split k), for the
+  // smallest k from 1 to maxBaseSplit whose voxelisation has at most this many corners (a
+  // split adds only valence-4 vertices); where none has, the one with the fewest. <= 0: k = 1,
+  // the voxelisation alone. cubist-bake passes its --max-corners (AutomaticPolycubeSettings).
+  int maxCorners = 0;
+  int maxBaseSplit = 3;
+  int minSquares = 40;  // no split below this many squares (the shape's parts need cells)
   int maxAttempts = 10;
   // Voxelise in the frame of M's principal axes (area-weighted PCA; polycube.json then has a
   // "rotation") instead of the world axes, for meshes that are not axis-aligned.
@@ -60,10 +69,20 @@ struct SimplifiedPolycube {
   long irregularity = 0;  // sum of |valence - 4| over the lattice vertices
 };
 
+// One base split the corner budget considered (AutoPolycubeOptions::maxCorners).
+struct SplitCandidate {
+  int baseSplit = 1;
+  int targetSquares = 0;
+  std::size_t squares = 0;  // 0: no valid polycube of the mesh's genus at that size
+  std::size_t corners = 0;  // irregular lattice vertices, unsimplified
+};
+
 struct AutoPolycube {
   Polycube polycube;   // the voxelisation as it is, which the map is made on; parsing `json` gives it
   std::string json;    // polycube.json
   std::size_t squares = 0;
+  std::size_t corners = 0;  // irregular lattice vertices (valence other than 4) of `polycube`
+  std::vector<SplitCandidate> splitsConsidered;  // in order of k; the kept one has polycube.baseSplit
   int attempts = 0;
   std::vector<ThinPartLoop> thinPartLoops;  // one per separated thin part, for the strokes
   std::size_t thinPartsUnmatched = 0;       // separated, then not, as their strokes did not segment (cubist-bake)

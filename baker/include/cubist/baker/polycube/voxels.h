@@ -31,6 +31,7 @@ struct LatticeFrame {
   glm::dvec3 origin{0.0};
   double cellSize = 1.0;
   glm::dmat3 rotation{1.0};
+  int baseSplit = 1;  // Polycube::baseSplit of the polycubes made on this lattice
 
   glm::dvec3 local(const glm::dvec3& p) const { return glm::transpose(rotation) * (p - origin) / cellSize; }  // in cells
   glm::dvec3 world(const glm::dvec3& cells) const { return origin + rotation * (cells * cellSize); }
