@@ -106,8 +106,12 @@ protected:
     EXPECT_EQ(r["strokes"]["source"], "automatic");
     EXPECT_EQ(r["polycube"]["genus"], genus);
     EXPECT_EQ(r["strokes"]["tunnel_loops"].size(), std::size_t(genus));
-    EXPECT_GT(r["polycube"]["squares"].get<int>(), 100);
-    EXPECT_LT(r["polycube"]["squares"].get<int>(), 400);
+    // About the 200 base faces asked for: squares split base_split x base_split (the corner
+    // budget splits the generated torus's 72 squares 2 x 2).
+    EXPECT_GT(r["base_mesh"]["faces"].get<int>(), 100);
+    EXPECT_LT(r["base_mesh"]["faces"].get<int>(), 400);
+    const int split = r["polycube"]["base_split"].get<int>();
+    EXPECT_EQ(r["base_mesh"]["faces"].get<int>(), r["polycube"]["squares"].get<int>() * split * split);
     EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
     // The relaxation is on; with it the distortion is inside the issue's bounds (angle 1.15,
     // area 1.25) even at these small settings (measured 1.04-1.07 for both).
@@ -630,6 +634,64 @@ TEST_F(AutomaticBake, StrokesWithoutTheirPolycubeAreRefused) {
   EXPECT_NE(result.output.find("--strokes needs the --polycube"), std::string::npos) << result.output;
   EXPECT_FALSE(fs::exists(dir_ / "out.cubist"));
   EXPECT_FALSE(fs::exists(dir_ / "out.polycube.json"));
+}
+
+// The corner budget (--max-corners, default 90) at the default 500 base faces: spot's
+// voxelisation at 500 squares has 226 corners, at 125 squares 92, at 56 squares 32, so its
+// base mesh is the 48-square polycube split 3 x 3 (432 faces, 32 irregular vertices, 72% of the
+// patches Regular; one face per square: 466 faces, 176 irregular, 23% Regular). Its map is within
+// the zero-input numbers (measured 1.115 / 1.140 / 0.0045 at 4 levels) and the polycube.json it
+// writes, base_split 3, re-bakes to the same asset.
+TEST_F(AutomaticBake, TheCornerBudgetGivesFewIrregularVerticesAndMostlyRegularPatches) {
+  const auto r = bakeAtTheIssuesSettings(kMeshes / "spot.obj", {"--levels", "4"});
+  const auto& base = r["base_mesh"];
+  std::printf("spot: split %d, %d faces, %d irregular, Regular share %.3f, angle %.4f area %.4f hausdorff %.5f\n",
+              r["polycube"]["base_split"].get<int>(), base["faces"].get<int>(), base["irregular_vertices"].get<int>(),
+              base["regular_share"].get<double>(), r["polycube_map"]["angle_distortion"].get<double>(),
+              r["polycube_map"]["area_distortion"].get<double>(), r["polycube_map"]["hausdorff"].get<double>());
+  EXPECT_GT(r["polycube"]["base_split"].get<int>(), 1);
+  EXPECT_EQ(r["polycube"]["max_corners"], 90);
+  EXPECT_LE(r["polycube"]["corners"].get<int>(), 90);
+  EXPECT_GT(base["faces"].get<int>(), 350);
+  EXPECT_LT(base["faces"].get<int>(), 700);
+  EXPECT_LE(base["irregular_vertices"].get<int>(), 90);
+  EXPECT_GE(base["regular_share"].get<double>(), 0.5);
+  EXPECT_EQ(base["regular_patches"].get<int>() + base["gregory_patches"].get<int>(), base["faces"].get<int>());
+  EXPECT_FALSE(r["polycube"].contains("split_compared"));
+  EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
+  EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
+  EXPECT_LE(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
+  EXPECT_LE(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
+  EXPECT_EQ(cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "written").baseSplit,
+            r["polycube"]["base_split"].get<int>());
+  fs::rename(dir_ / "out.cubist", dir_ / "first.cubist");
+  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "spot.obj").string(), "--polycube",
+                                 (dir_ / "out.polycube.json").string(), "--strokes", (dir_ / "out.strokes.json").string(),
+                                 "--levels", "4", "-o", (dir_ / "second.cubist").string()});
+  ASSERT_EQ(again.exitCode, 0) << again.output;
+  EXPECT_TRUE(bytesOf(dir_ / "first.cubist") == bytesOf(dir_ / "second.cubist"))
+      << "the re-bake from the written polycube and strokes differs";
+}
+
+// Where the coarse polycube's map misses the zero-input numbers (bunny-small split 2 x 2:
+// angle 1.212 at 4 levels), the bake at one base face per square is made and kept: the same
+// asset as with the budget off, and report.json says what the coarse map missed.
+TEST_F(AutomaticBake, ACoarseMapOutsideTheNumbersFallsBackToOneFacePerSquare) {
+  const auto r = bakeAtTheIssuesSettings(kMeshes / "bunny-small.off", {"--levels", "4"});
+  ASSERT_TRUE(r["polycube"].contains("split_compared"));
+  const auto& compared = r["polycube"]["split_compared"];
+  EXPECT_GT(compared["base_split"].get<int>(), 1);
+  EXPECT_NE(compared["missed"].get<std::string>(), "");
+  EXPECT_EQ(compared["kept"], "one face per square");
+  EXPECT_EQ(r["polycube"]["base_split"], 1);
+  EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
+  const std::string written = bytesOf(dir_ / "out.polycube.json");
+  const auto off = bakeAtTheIssuesSettings(kMeshes / "bunny-small.off", {"--levels", "4", "--max-corners", "0"});
+  EXPECT_EQ(off["polycube"]["base_split"], 1);
+  EXPECT_EQ(off["polycube"]["splits_considered"].size(), 1u);
+  EXPECT_EQ(bytesOf(dir_ / "out.polycube.json"), written) << "the fallback's polycube is not the one without the budget";
+  EXPECT_EQ(off["polycube_map"], r["polycube_map"]) << "the fallback's map is not the one without the budget";
+  EXPECT_EQ(compared["one_face_per_square"]["angle_distortion"], off["polycube_map"]["angle_distortion"]);
 }
 
 }  // namespace

@@ -220,3 +220,46 @@ TEST(AutoPolycube, PrincipalAxesRecoverATurnedSlab) {
 }
 
 }  // namespace
+
+namespace {
+
+std::size_t irregularSurfaceVertices(const cubist::Polycube& p) {
+  const cubist::PolycubeSurface s = cubist::buildPolycubeSurface(p, "polycube");
+  std::vector<int> valence(s.mesh.positions.size(), 0);
+  for (const auto& q : s.mesh.quads)
+    for (uint32_t v : q) ++valence[v];
+  return std::size_t(std::count_if(valence.begin(), valence.end(), [](int k) { return k != 4; }));
+}
+
+}  // namespace
+
+// The corner budget: spot voxelised at 500, 125 and 56 squares has 226, 92 and 32 irregular
+// lattice vertices, so a budget of 90 takes base split 3, a budget of 100 split 2, and none
+// split 1. The kept polycube has about base-faces / k^2 squares, its corners are counted
+// on its own surface (the split adds none), and its simplifications share its split.
+TEST(AutoPolycube, TheCornerBudgetPicksTheSmallestSplitWithinIt) {
+  const std::filesystem::path meshes = std::filesystem::path(CUBIST_CONTENT_DIR) / "meshes";
+  const LoadedMesh spot = loadMesh(meshes / "spot.obj");
+  const SurfaceQuery query(spot.mesh);
+  const AutoPolycube none = buildAutomaticPolycube(spot.mesh, query, 0, {.targetSquares = 500});
+  EXPECT_EQ(none.polycube.baseSplit, 1);
+  ASSERT_EQ(none.splitsConsidered.size(), 1u);
+  for (const int budget : {90, 100}) {
+    SCOPED_TRACE(budget);
+    const AutoPolycube coarse = buildAutomaticPolycube(spot.mesh, query, 0, {.targetSquares = 500, .maxCorners = budget});
+    ASSERT_GE(coarse.splitsConsidered.size(), 2u);
+    const SplitCandidate& last = coarse.splitsConsidered.back();
+    EXPECT_EQ(coarse.polycube.baseSplit, last.baseSplit);
+    EXPECT_GT(coarse.polycube.baseSplit, 1);
+    EXPECT_LE(coarse.corners, std::size_t(budget));
+    EXPECT_EQ(coarse.corners, irregularSurfaceVertices(coarse.polycube));
+    for (std::size_t i = 0; i + 1 < coarse.splitsConsidered.size(); ++i)
+      EXPECT_GT(coarse.splitsConsidered[i].corners, std::size_t(budget)) << "split " << i + 1;
+    EXPECT_EQ(coarse.splitsConsidered.front().corners, none.corners);
+    const double faces = double(coarse.squares) * coarse.polycube.baseSplit * coarse.polycube.baseSplit;
+    EXPECT_GT(faces, 500.0 / 1.5);
+    EXPECT_LT(faces, 500.0 * 1.5);
+    EXPECT_EQ(parsePolycube(coarse.json, "written").baseSplit, coarse.polycube.baseSplit);
+    for (const SimplifiedPolycube& s : coarse.simplifications) EXPECT_EQ(s.polycube.baseSplit, coarse.polycube.baseSplit);
+  }
+}
