@@ -636,36 +636,36 @@ TEST_F(AutomaticBake, StrokesWithoutTheirPolycubeAreRefused) {
   EXPECT_FALSE(fs::exists(dir_ / "out.polycube.json"));
 }
 
-// The corner budget (--max-corners, default 90) at the default 500 base faces: spot's
-// voxelisation at 500 squares has 226 corners, at 125 squares 92, at 56 squares 32, so its
-// base mesh is the 48-square polycube split 3 x 3 (432 faces, 32 irregular vertices, 72% of the
-// patches Regular; one face per square: 466 faces, 176 irregular, 23% Regular). Its map is within
-// the zero-input numbers (measured 1.115 / 1.140 / 0.0045 at 4 levels) and the polycube.json it
-// writes, base_split 3, re-bakes to the same asset.
+// The corner budget (--max-corners, default 90) at the default 500 base faces: 3holes's
+// voxelisation has 48 corners at 176 squares (the genus needs cells finer than 125 squares ask
+// for), so its base mesh is that polycube split 2 x 2 (704 faces, 48 irregular vertices, 70% of
+// the patches Regular, against 24% at one face per square on bunny-small and spot).
+// Its map is within the map issue's numbers (measured 1.024 / 1.022 / 0.0010 at 4 levels), so
+// it is kept, and the polycube.json it writes, base_split 2, re-bakes to the same asset.
 TEST_F(AutomaticBake, TheCornerBudgetGivesFewIrregularVerticesAndMostlyRegularPatches) {
-  const auto r = bakeAtTheIssuesSettings(kMeshes / "spot.obj", {"--levels", "4"});
+  const auto r = bakeAtTheIssuesSettings(kMeshes / "3holes.off", {"--levels", "4"});
   const auto& base = r["base_mesh"];
-  std::printf("spot: split %d, %d faces, %d irregular, Regular share %.3f, angle %.4f area %.4f hausdorff %.5f\n",
+  std::printf("3holes: split %d, %d faces, %d irregular, Regular share %.3f, angle %.4f area %.4f hausdorff %.5f\n",
               r["polycube"]["base_split"].get<int>(), base["faces"].get<int>(), base["irregular_vertices"].get<int>(),
               base["regular_share"].get<double>(), r["polycube_map"]["angle_distortion"].get<double>(),
               r["polycube_map"]["area_distortion"].get<double>(), r["polycube_map"]["hausdorff"].get<double>());
   EXPECT_GT(r["polycube"]["base_split"].get<int>(), 1);
   EXPECT_EQ(r["polycube"]["max_corners"], 90);
   EXPECT_LE(r["polycube"]["corners"].get<int>(), 90);
-  EXPECT_GT(base["faces"].get<int>(), 350);
-  EXPECT_LT(base["faces"].get<int>(), 700);
+  EXPECT_GT(base["faces"].get<int>(), 500 / 1.5);
+  EXPECT_LT(base["faces"].get<int>(), 500 * 1.5);
   EXPECT_LE(base["irregular_vertices"].get<int>(), 90);
   EXPECT_GE(base["regular_share"].get<double>(), 0.5);
   EXPECT_EQ(base["regular_patches"].get<int>() + base["gregory_patches"].get<int>(), base["faces"].get<int>());
   EXPECT_FALSE(r["polycube"].contains("split_compared"));
   EXPECT_EQ(r["polycube_map"]["flipped_elements"], 0);
-  EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.15);
-  EXPECT_LE(r["polycube_map"]["area_distortion"].get<double>(), 1.25);
-  EXPECT_LE(r["polycube_map"]["hausdorff"].get<double>(), 0.006);
+  EXPECT_LE(r["polycube_map"]["angle_distortion"].get<double>(), 1.10);
+  EXPECT_LE(r["polycube_map"]["area_distortion"].get<double>(), 1.15);
+  EXPECT_LE(r["polycube_map"]["hausdorff"].get<double>(), 0.004);
   EXPECT_EQ(cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "written").baseSplit,
             r["polycube"]["base_split"].get<int>());
   fs::rename(dir_ / "out.cubist", dir_ / "first.cubist");
-  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "spot.obj").string(), "--polycube",
+  const auto again = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "3holes.off").string(), "--polycube",
                                  (dir_ / "out.polycube.json").string(), "--strokes", (dir_ / "out.strokes.json").string(),
                                  "--levels", "4", "-o", (dir_ / "second.cubist").string()});
   ASSERT_EQ(again.exitCode, 0) << again.output;
@@ -673,7 +673,7 @@ TEST_F(AutomaticBake, TheCornerBudgetGivesFewIrregularVerticesAndMostlyRegularPa
       << "the re-bake from the written polycube and strokes differs";
 }
 
-// Where the coarse polycube's map misses the zero-input numbers (bunny-small split 2 x 2:
+// Where the coarse polycube's map misses the map issue's numbers (bunny-small split 2 x 2:
 // angle 1.212 at 4 levels), the bake at one base face per square is made and kept: the same
 // asset as with the budget off, and report.json says what the coarse map missed.
 TEST_F(AutomaticBake, ACoarseMapOutsideTheNumbersFallsBackToOneFacePerSquare) {

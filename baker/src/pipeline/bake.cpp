@@ -376,9 +376,10 @@ BakeResult bakeComparingThinParts(const BakeSettings& settings, WarningSink& fir
 
 // The corner budget's coarse polycube (auto_polycube.h, maxCorners) has fewer irregular
 // vertices, but its map is made from fewer, farther lattice cells and can stretch more or lose
-// a thin part. Where it misses the zero-input bar (SimplifiedMapBar), or its bake fails, the
-// bake at one base face per square is made too and kept unless it misses the bar as well and
-// the coarse map is the better; so the budget never costs a map the voxelisation had.
+// a thin part. Where it misses the coarse bar (AutomaticPolycubeSettings::coarseMapBar), or its
+// bake fails, the bake at one base face per square is made too and kept, unless that one misses
+// the bar as well and folds more than the coarse one; so the budget never costs a map the
+// voxelisation had.
 BakeResult bakeComparingSplits(const BakeSettings& settings, WarningSink& first, WarningSink& warnings) {
   const bool budget = !settings.polycubePath && settings.mode == BakeMode::Asset && settings.automatic.maxCorners > 0;
   if (!budget) return bakeComparingThinParts(settings, first, warnings);
@@ -387,7 +388,7 @@ BakeResult bakeComparingSplits(const BakeSettings& settings, WarningSink& first,
   try {
     coarse = bakeComparingThinParts(settings, first, warnings);
     if (coarse->polycube.mapPolycube.baseSplit == 1) return std::move(*coarse);
-    missed = missesOfTheBar(coarse->map->metrics, settings.automatic.simplifiedMapBar);
+    missed = missesOfTheBar(coarse->map->metrics, settings.automatic.coarseMapBar);
     if (missed.empty()) return std::move(*coarse);
   } catch (const InputError& error) {
     missed = error.what();
@@ -397,7 +398,7 @@ BakeResult bakeComparingSplits(const BakeSettings& settings, WarningSink& first,
   const int split = coarse ? coarse->polycube.mapPolycube.baseSplit : 0;
   const std::string message = "the map on the polycube split " +
                               (coarse ? std::to_string(split) + " x " + std::to_string(split) : std::string("coarser")) +
-                              " for --max-corners missed the zero-input numbers (" + missed +
+                              " for --max-corners missed the map's numbers (" + missed +
                               "); baked at one base face per square to compare";
   WarningSink second(warnings.echo());
   second.warn(message);
@@ -407,8 +408,11 @@ BakeResult bakeComparingSplits(const BakeSettings& settings, WarningSink& first,
   if (coarse) compared.coarse = coarse->map->metrics;
   compared.missed = missed;
   compared.fine = other.map->metrics;
-  const bool fineMisses = !missesOfTheBar(other.map->metrics, settings.automatic.simplifiedMapBar).empty();
-  compared.keptCoarse = coarse && fineMisses && betterMap(coarse->map->metrics, other.map->metrics);
+  const bool fineMisses = !missesOfTheBar(other.map->metrics, settings.automatic.coarseMapBar).empty();
+  // Both missing: the fine map unless it folds more (its angle and distance are the
+  // voxelisation's, which the coarse one's were measured against).
+  compared.keptCoarse =
+      coarse && fineMisses && coarse->map->metrics.flippedElements < other.map->metrics.flippedElements;
   if (compared.keptCoarse) first.record(message);
   else first = std::move(second);
   BakeResult kept = compared.keptCoarse ? std::move(*coarse) : std::move(other);

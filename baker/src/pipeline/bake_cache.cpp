@@ -75,7 +75,11 @@ json bakeOptions(const BakeSettings& s) {
         {"simplified_map_bar",
          {{"max_angle", a.simplifiedMapBar.maxAngle},
           {"max_area", a.simplifiedMapBar.maxArea},
-          {"max_hausdorff", a.simplifiedMapBar.maxHausdorff}}}};
+          {"max_hausdorff", a.simplifiedMapBar.maxHausdorff}}},
+        {"coarse_map_bar",
+         {{"max_angle", a.coarseMapBar.maxAngle},
+          {"max_area", a.coarseMapBar.maxArea},
+          {"max_hausdorff", a.coarseMapBar.maxHausdorff}}}};
   }
   // A target's name (its mesh's file stem) is stored in the asset: it is a setting, not a path.
   json targets = json::array();

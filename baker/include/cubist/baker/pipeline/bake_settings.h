@@ -53,6 +53,11 @@ struct AutomaticPolycubeSettings {
   ControlPointPlacement controlPoints = ControlPointPlacement::Outermost;
   double simplifyTolerance = 0.25;  // AutoPolycubeOptions::simplifyTolerance
   SimplifiedMapBar simplifiedMapBar;
+  // A coarse polycube from the corner budget is kept only where its map is within these (the
+  // map issue's numbers, tighter than the simplification's bar: a coarser layout is worth
+  // fewer corners only where the map stays as good as the robust maps are); else the bake at
+  // one base face per square is made (bake.cpp, bakeComparingSplits).
+  SimplifiedMapBar coarseMapBar{1.10, 1.15, 0.004};
 };
 
 // The map's beyond-the-paper steps, each on by default; off only to measure what it does.
