@@ -92,11 +92,13 @@ protected:
 
   // The cells of the polycube a zero-input bake of `mesh` writes unsimplified (--polycube-only at
   // --simplify-tolerance 0): what a simplified polycube's "unsimplified" cells must give back.
+  // One face per square (--max-corners 0): --polycube-only makes no map, so it cannot fall back
+  // from a coarse polycube as the bakes these are compared with (spot, the cow) do.
   std::vector<glm::ivec3> unsimplifiedCells(const fs::path& mesh) {
     fs::remove(dir_ / "out.polycube.json");
     fs::remove(dir_ / "out.strokes.json");
     const auto plain = runProcess({CUBIST_BAKE_EXE, "--mesh", mesh.string(), "--simplify-tolerance", "0",
-                                   "--polycube-only", "-o", (dir_ / "out.cubist").string()});
+                                   "--max-corners", "0", "--polycube-only", "-o", (dir_ / "out.cubist").string()});
     EXPECT_EQ(plain.exitCode, 0) << plain.output;
     return cubist::parsePolycube(bytesOf(dir_ / "out.polycube.json"), "unsimplified").cells;
   }
@@ -458,8 +460,11 @@ TEST_F(AutomaticBake, MorphTargetsOnASimplifiedPolycubeAreCarriedToo) {
 TEST_F(AutomaticBake, ASimplifiedCowKeepsItsTailsColumn) {
   fs::remove(dir_ / "out.polycube.json");
   fs::remove(dir_ / "out.strokes.json");
-  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--polycube-only", "-o",
-                                  (dir_ / "out.cubist").string(), "--report", (dir_ / "report.json").string()});
+  // At one face per square (--max-corners 0): the cow's split-2 polycube loses a leg in the map,
+  // so its bake keeps this one, which --polycube-only (no map) cannot know.
+  const auto result = runProcess({CUBIST_BAKE_EXE, "--mesh", (kMeshes / "cow.off").string(), "--max-corners", "0",
+                                  "--polycube-only", "-o", (dir_ / "out.cubist").string(), "--report",
+                                  (dir_ / "report.json").string()});
   ASSERT_EQ(result.exitCode, 0) << result.output;
   EXPECT_EQ(result.output.find("without their columns"), std::string::npos) << result.output;
   std::ifstream in(dir_ / "report.json");
