@@ -369,6 +369,10 @@ TEST(WindowControls, StatisticsLinesShowTheFrameAndTheSettings) {
                                "draw calls: 7", "device memory: 3.00 MiB", "tessellation: level 8 (equal)",
                                "culling: on\n"})
     EXPECT_NE(text.find(expected), std::string::npos) << expected << " in\n" << text;
+  EXPECT_EQ(text.find("Regular share"), std::string::npos) << text;  // only with --color irregular
+  c.color = ColorMode::Irregular;
+  EXPECT_NE(joined(statisticsLines(c, &stats)).find("Regular share: 1%"), std::string::npos);
+  c.color = ColorMode::Shaded;
 
   c.tess.uniformLevel.reset();
   c.tess.pixelsPerSegment = 12.0f;
