@@ -65,8 +65,8 @@ void addAutomaticOptions(CLI::App& app, CommandLine& c) {
       ->type_name("N")
       ->check(quiet(CLI::Range(6, 100000)));
   app.add_option("--max-corners", c.settings.automatic.maxCorners,
-                 "without --polycube: at most about this many irregular base vertices, by a coarser polycube "
-                 "whose squares are split k x k (90; 0: one base face per square)")
+                 "without --polycube: aim at most this many irregular base vertices by a coarser polycube "
+                 "split k x k, kept where its map stays within the numbers (90; 0: one base face per square)")
       ->type_name("N")
       ->check(quiet(CLI::Range(0, 100000)));
   app.add_option("--align", c.align, "without --polycube: cells on the world (none) or principal axes (pca)")
