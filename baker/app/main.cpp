@@ -86,16 +86,6 @@ void addOutputOptions(CLI::App& app, CommandLine& c) {
   app.add_option("--max-error", c.settings.maxError,
                  "error a face's displacement tile may add, of the diagonal; sets tile sizes and precision (0.002)")
       ->type_name("E");
-  app.add_option("--tile", c.tile, "one tile resolution for every face, 4 to 64 (default: chosen per face)")
-      ->type_name("N")
-      ->check(quiet(CLI::Range(cubist::kMinTileSize, cubist::kMaxTileSize)) & CLI::Validator(
-                                                          [](std::string& v) {
-                                                            const int t = std::stoi(v);
-                                                            return (t & (t - 1)) == 0
-                                                                       ? std::string()
-                                                                       : v + " is not a power of two; choose 8, 16, 32, ...";
-                                                          },
-                                                          ""));
   app.add_option("--displacement", c.displacement, "offsets as 3-vectors, or heights along the ACC normal")
       ->type_name("vector|normal")
       ->check(quiet(CLI::IsMember({"vector", "normal"})));
@@ -117,6 +107,17 @@ void addBuildOptions(CLI::App& app, CommandLine& c, bool shown) {
   app.add_flag("!--no-heat-maps", c.settings.heatMaps,
                "leave the heat maps (cubist-view --color angle|area|distance) out of the asset; report.json still "
                "lists the worst places")
+      ->group(group);
+  app.add_option("--tile", c.tile, "one tile resolution for every face, 4 to 64 (default: chosen per face)")
+      ->type_name("N")
+      ->check(quiet(CLI::Range(cubist::kMinTileSize, cubist::kMaxTileSize)) & CLI::Validator(
+                                                          [](std::string& v) {
+                                                            const int t = std::stoi(v);
+                                                            return (t & (t - 1)) == 0
+                                                                       ? std::string()
+                                                                       : v + " is not a power of two; choose 8, 16, 32, ...";
+                                                          },
+                                                          ""))
       ->group(group);
   app.add_option("--debug-dir", c.debugDir, "folder for debug files: M, P, strokes, segmentations, S_n")
       ->type_name("DIR")

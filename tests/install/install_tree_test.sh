@@ -11,12 +11,12 @@ fail() { echo "install_tree: $*" >&2; exit 1; }
 rm -rf "$stage"
 cmake --install "$build" --prefix "$stage" >/dev/null
 
-expected=(bin/cubist-bake lib/libcubist_engine.a
+expected=(bin/cubist-bake bin/cubist-paint lib/libcubist_engine.a
   lib/cmake/Cubist/CubistConfig.cmake lib/cmake/Cubist/CubistConfigVersion.cmake
   lib/cmake/Cubist/CubistTargets.cmake lib/cmake/Cubist/CubistBake.cmake
   include/cubist/engine/asset.h include/cubist/engine/acc_patches.h include/cubist/engine/version.h)
 if [[ $runtime == ON ]]; then
-  expected+=(bin/cubist-view share/cubist/shaders/patch.tese share/cubist/shaders/include/cubist/shaders/patch_interface.h
+  expected+=(bin/cubist-view bin/cubist-edit share/cubist/shaders/patch.tese share/cubist/shaders/include/cubist/shaders/patch_interface.h
              share/cubist/shaders/include/cubist/engine/patch_eval.h)
 fi
 for f in "${expected[@]}"; do
