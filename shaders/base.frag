@@ -22,6 +22,10 @@ void main() {
   vec3 albedo = vec3(0.80, 0.78, 0.74);
   if (colorMode == CUBIST_COLOR_PATCHES) albedo = patchColor(inPatch);
   if (colorMode == CUBIST_COLOR_IRREGULAR) albedo = irregularColor(inIrregular);
+  if (colorMode == CUBIST_COLOR_PACKED) {
+    const vec3 srgb = unpackUnorm4x8(inPatch).rgb;
+    albedo = mix(srgb / 12.92, pow((srgb + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), srgb));
+  }
   // Linear colour: the sRGB attachment encodes it on store.
   outColor = vec4(shade(albedo, inNormal, draw.headlight.xyz), 1.0);
 }

@@ -9,13 +9,16 @@
 
 int main(int argc, char** argv) {
   cubist::editor::EditorOptions options;
-  std::string mesh, polycube, strokes, save, replay, output = ".";
+  std::string mesh, polycube, strokes, save, replay, asset, output = ".";
   bool validate = false;
   CLI::App app{"cubist-edit: sketch the strokes of a polycube map with live segmentation"};
   app.add_option("--mesh", mesh, "the mesh M (OBJ, OFF, PLY, STL)")->required()->check(CLI::ExistingFile);
   app.add_option("--polycube", polycube, "the polycube P (polycube.json); without it, the automatic one")
       ->check(CLI::ExistingFile);
   app.add_option("--strokes", strokes, "a strokes.json to open")->check(CLI::ExistingFile);
+  app.add_option("--asset", asset, "a baked .cubist for the Paint mode (N) until Bake makes one; one without "
+                                   "polycube points takes them from --polycube")
+      ->check(CLI::ExistingFile);
   app.add_option("--save", save, "where Save (Ctrl+S) writes strokes.json (default: --strokes, else "
                                  "OUTPUT/edited.strokes.json)");
   app.add_option("-o,--output-dir", output, "where Bake writes edited.cubist and edited.report.json, and a replay "
@@ -41,6 +44,7 @@ int main(int argc, char** argv) {
   if (!strokes.empty()) options.strokesPath = strokes;
   if (!save.empty()) options.savePath = save;
   if (!replay.empty()) options.replay = replay;
+  if (!asset.empty()) options.assetPath = asset;
   options.outputDir = output;
   cubist::runtime::ValidationLog log;
   options.gpu.validation = validate;

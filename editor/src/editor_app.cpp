@@ -17,10 +17,12 @@
 
 #include "cubist/baker/common/surface_query.h"
 #include "cubist/editor/live_segmentation.h"
+#include "cubist/editor/paint_mode.h"
 #include "cubist/editor/replay.h"
 #include "cubist/editor/view_layout.h"
 #include "cubist/engine/atomic_file.h"
 #include "cubist/engine/error.h"
+#include "cubist/paint/polycube_link.h"
 #include "cubist/runtime/app_window.h"
 
 namespace cubist::editor {
@@ -33,6 +35,11 @@ constexpr double kSketchSpacingPixels = 4.0;
 // A press within this many pixels of a stroke picks it (Move mode).
 constexpr double kPickPixels = 12.0;
 constexpr double kOrbitDegreesPerPixel = 0.3;
+// The window's surfaces: 0 and 1 the sketch's M and P, 2 the baked base mesh, 3 and 4 the Paint
+// mode's M and the slider's surface.
+constexpr std::size_t kAssetSurface = 2, kPaintSurfaces = 3;
+// The surfaces the V key steps through (the slider takes any weight).
+constexpr float kWeightSteps[] = {0.0f, 0.5f, 1.0f};
 
 runtime::PaneSurface paneSurface(const TriangleMesh& mesh, const std::vector<uint32_t>& colours, const Framing& framing) {
   return editor::paneSurface(mesh, colours, framing.center, framing.radius);
@@ -121,7 +128,7 @@ struct BakeJob {
 
 // A drag in progress: the points of a stroke being drawn, a stroke being moved, or an orbit.
 struct Drag {
-  enum class Kind { Sketch, Move, Orbit } kind = Kind::Sketch;
+  enum class Kind { Sketch, Move, Orbit, Paint } kind = Kind::Sketch;
   std::size_t pane = 0;
   std::vector<glm::dvec3> points;      // Sketch
   bool append = false;                 // Sketch with Shift: continues the selected stroke on this side
@@ -176,6 +183,21 @@ private:
   void save();
   void startBake();
   void drawPanel();
+  void drawPaintPanel();
+  // Of the paint (canvas snapshots) in Paint mode, else of the sketch.
+  void undo(bool painting) {
+    if (painting) paint_->undo();
+    else if (history_.canUndo()) history_.undo();
+  }
+  void redo(bool painting) {
+    if (painting) paint_->redo();
+    else if (history_.canRedo()) history_.redo();
+  }
+  void enterPaint();
+  void beginPaint(const runtime::AppInput& input, std::size_t pane);
+  void exportPaint();
+  void updatePaint(runtime::AppWindow& window);
+  const Framing& framing(std::size_t pane) const { return mode_ == EditorMode::Paint ? paintFramings_[pane] : framings_[pane]; }
   void drawOverlays();
   void drawPolyline(ImDrawList* list, std::size_t pane, const std::vector<glm::dvec3>& points, bool closed, ImU32 colour,
                     float thickness) const;
@@ -202,6 +224,10 @@ private:
   std::optional<BakeJob::Outcome> baked_;
   std::string status_;
   bool quit_ = false;
+  // The Paint mode's document, made on entering it from the last bake's asset or --asset.
+  std::unique_ptr<PaintSession> paint_;
+  std::array<Framing, 2> paintFramings_{};
+  uint64_t paintShown_ = UINT64_MAX, paintGeometryShown_ = UINT64_MAX;
 };
 
 std::optional<std::size_t> Editor::paneAt(double x, double y) const {
@@ -212,7 +238,7 @@ std::optional<std::size_t> Editor::paneAt(double x, double y) const {
 
 void Editor::resetCameras(ViewPreset preset, std::optional<std::size_t> only) {
   for (std::size_t p = 0; p < 2; ++p)
-    if (!only || *only == p || linked_) cameras_[p] = presetCamera(preset, framings_[p], panes_[p].aspect());
+    if (!only || *only == p || linked_) cameras_[p] = presetCamera(preset, framing(p), panes_[p].aspect());
 }
 
 std::filesystem::path Editor::savePath() const {
@@ -237,9 +263,10 @@ void Editor::startBake() {
 }
 
 void Editor::handleKeys(const runtime::AppInput& input, std::optional<std::size_t> hovered) {
+  const bool painting = mode_ == EditorMode::Paint && paint_;
   for (const std::string& key : input.keysPressed) {
-    if (input.ctrl && key == "Z" && !input.shift) history_.undo();
-    else if (input.ctrl && (key == "Y" || (key == "Z" && input.shift))) history_.redo();
+    if (input.ctrl && key == "Z" && !input.shift) undo(painting);
+    else if (input.ctrl && (key == "Y" || (key == "Z" && input.shift))) redo(painting);
     else if (input.ctrl && key == "S") save();
     else if (input.ctrl) continue;
     else if (key.size() == 1 && presetForKey(key[0])) resetCameras(*presetForKey(key[0]), hovered);
@@ -251,6 +278,12 @@ void Editor::handleKeys(const runtime::AppInput& input, std::optional<std::size_
     else if (key == "M") mode_ = EditorMode::Move;
     else if (key == "P") mode_ = EditorMode::ControlPoints;
     else if (key == "B") startBake();
+    else if (key == "N") enterPaint();
+    else if (key == "V" && painting) {
+      const float* next = std::upper_bound(std::begin(kWeightSteps), std::end(kWeightSteps), paint_->weight());
+      paint_->setWeight(next == std::end(kWeightSteps) ? kWeightSteps[0] : *next);
+    } else if (key == "H" && painting) paint_->showAllCells();
+    else if (key == "E" && painting) exportPaint();
     else if (key == "Tab" && !history_.sketch().strokes.empty())
       selected_ = selected_ ? (*selected_ + 1) % history_.sketch().strokes.size() : 0;
     else if ((key == "Delete" || key == "Backspace") && selected_) {
@@ -287,6 +320,7 @@ void Editor::beginDrag(const runtime::AppInput& input, std::size_t pane, bool or
     drag_ = drag;
     return;
   }
+  if (mode_ == EditorMode::Paint) return beginPaint(input, pane);
   const std::optional<RayHit> hit =
       pickSurface(queries_[pane], input.mouseX, input.mouseY, cameras_[pane], panes_[pane], framings_[pane]);
   const Side side = pane == 0 ? Side::Mesh : Side::Polycube;
@@ -323,6 +357,12 @@ void Editor::continueDrag(const runtime::AppInput& input) {
     drag.lastY = input.mouseY;
     return;
   }
+  if (drag.kind == Drag::Kind::Paint) {
+    // Every frame the pointer is on the surface: the brush drags on from its last stamp.
+    const paint::Ray ray = paneRay(input.mouseX, input.mouseY, cameras_[drag.pane], panes_[drag.pane], framing(drag.pane));
+    if (const std::optional<paint::SurfaceHit> hit = paint_->pick(drag.pane, ray)) paint_->continueStroke(drag.pane, hit->point);
+    return;
+  }
   if (std::hypot(input.mouseX - drag.lastX, input.mouseY - drag.lastY) < kSketchSpacingPixels) return;
   const std::optional<RayHit> hit = pickSurface(queries_[drag.pane], input.mouseX, input.mouseY, cameras_[drag.pane],
                                                 panes_[drag.pane], framings_[drag.pane]);
@@ -355,6 +395,100 @@ void Editor::endDrag() {
       if (const std::optional<SurfacePoint> on = queries_[drag.pane].closestPoint(p + drag.offset)) moved.push_back(on->point);
     history_.setStrokePoints(drag.stroke, side, std::move(moved));
   }
+}
+
+// Paint mode needs an asset: the last bake's, else --asset's (P's points from --polycube where
+// the file has none). The document lasts until a new bake replaces it.
+void Editor::enterPaint() {
+  if (!paint_) {
+    try {
+      if (baked_ && baked_->built) {
+        paint_ = std::make_unique<PaintSession>(*baked_->built, baked_->asset.string());
+      } else if (options_.assetPath) {
+        Asset asset = readAsset(*options_.assetPath);
+        if (!asset.polycube && options_.settings.polycubePath)
+          paint::attachPolycube(asset, *options_.settings.polycubePath, options_.assetPath->string());
+        paint_ = std::make_unique<PaintSession>(std::move(asset), options_.assetPath->string());
+      } else {
+        status_ = "Paint needs an asset: bake first (B), or open one with --asset";
+        return;
+      }
+    } catch (const std::exception& error) {
+      status_ = std::string("cannot paint: ") + error.what();
+      std::cout << "cubist-edit: " << status_ << "\n";
+      return;
+    }
+    paintFramings_ = {framingOf(paint_->surface(0)), framingOf(paint_->surface(1))};
+    paintShown_ = paintGeometryShown_ = UINT64_MAX;
+  }
+  mode_ = EditorMode::Paint;
+}
+
+// A left press in Paint mode: with Shift it hides the polycube cell under the pointer, else the
+// brush's first stamp where the pointer's ray meets the pane's surface.
+void Editor::beginPaint(const runtime::AppInput& input, std::size_t pane) {
+  if (!paint_) return;
+  const paint::Ray ray = paneRay(input.mouseX, input.mouseY, cameras_[pane], panes_[pane], framing(pane));
+  if (input.shift) {
+    if (const std::optional<glm::ivec3> cell = paint_->hideCellAt(pane, ray))
+      status_ = "hid cell [" + std::to_string(cell->x) + ", " + std::to_string(cell->y) + ", " + std::to_string(cell->z) +
+                "] (H shows all)";
+    return;
+  }
+  const std::optional<paint::SurfaceHit> hit = paint_->pick(pane, ray);
+  if (!hit) return;
+  paint_->beginStroke(pane, hit->point);
+  Drag drag;
+  drag.kind = Drag::Kind::Paint;
+  drag.pane = pane;
+  drag_ = drag;
+}
+
+void Editor::exportPaint() {
+  try {
+    const PaintOutputs out = paint_->save(options_.outputDir);
+    // File names in the panel (replays' screenshots do not depend on the folder), paths printed.
+    status_ = "saved " + out.asset.filename().string() + ", exported " + out.png.filename().string() + ", " +
+              out.exr.filename().string() + ", " + out.obj.filename().string() + ", " + out.gltf.filename().string();
+    std::cout << "cubist-edit: saved " << out.asset.string() << " and exported its paint beside it\n";
+  } catch (const std::exception& error) {
+    status_ = std::string("export failed: ") + error.what();
+    std::cout << "cubist-edit: " << status_ << "\n";
+  }
+}
+
+// The paint panes follow the document: a new surface or hidden cells rebuild their geometry, a
+// stamp only recolours their triangles (one vertex upload, the renderers kept).
+void Editor::updatePaint(runtime::AppWindow& window) {
+  if (!paint_ || mode_ != EditorMode::Paint) return;
+  if (paintGeometryShown_ != paint_->geometryRevision()) {
+    for (std::size_t p = 0; p < 2; ++p) window.setSurface(kPaintSurfaces + p, paint_->displaySurface(p));
+    paintGeometryShown_ = paint_->geometryRevision();
+    paintShown_ = paint_->paintRevision();
+  } else if (paintShown_ != paint_->paintRevision()) {
+    for (std::size_t p = 0; p < 2; ++p) window.setSurfaceColors(kPaintSurfaces + p, paint_->displayColors(p));
+    paintShown_ = paint_->paintRevision();
+  }
+}
+
+void Editor::drawPaintPanel() {
+  ImGui::Separator();
+  if (!paint_) return;
+  float weight = paint_->weight();
+  ImGui::TextUnformatted("right pane's surface (V): M 0, P 1");
+  ImGui::SliderFloat("##surface", &weight, 0.0f, 1.0f, "%.2f");
+  if (ImGui::IsItemDeactivatedAfterEdit()) paint_->setWeight(weight);
+  paint::BrushSettings& brush = paint_->brush;
+  ImGui::SliderFloat("radius", &brush.radius, 0.002f, 0.2f, "%.3f", ImGuiSliderFlags_Logarithmic);
+  ImGui::ColorEdit3("colour", &brush.color.x);
+  ImGui::SliderFloat("hardness", &brush.hardness, 0.0f, 1.0f, "%.2f");
+  ImGui::SliderFloat("opacity", &brush.opacity, 0.0f, 1.0f, "%.2f");
+  ImGui::Text("paint %u x %u a face, %zu cells hidden", paint_->canvas().resolution(), paint_->canvas().resolution(),
+              paint_->hiddenCellCount());
+  ImGui::TextUnformatted("Shift+click hides a cell, H shows all");
+  if (ImGui::Button("Show cells")) paint_->showAllCells();
+  ImGui::SameLine();
+  if (ImGui::Button("Save + export (E)")) exportPaint();
 }
 
 void Editor::handleMouse(const runtime::AppInput& input, bool interfaceHasMouse) {
@@ -397,7 +531,11 @@ void Editor::updateBake(runtime::AppWindow& window) {
     std::cout << "cubist-edit: baked " << baked_->asset.string() << ": " << baked_->baseFaces << " base faces, angle "
               << baked_->metrics.angleDistortion << ", area " << baked_->metrics.areaDistortion << ", Hausdorff "
               << baked_->metrics.hausdorff << ", flipped " << baked_->metrics.flippedElements << "\n";
-    if (baked_->built) window.setSurface(2, assetSurface(*baked_->built, framings_[1]));
+    if (baked_->built) window.setSurface(kAssetSurface, assetSurface(*baked_->built, framings_[1]));
+    // The next Paint mode paints the new asset.
+    const bool painting = mode_ == EditorMode::Paint;
+    paint_.reset();
+    if (painting) enterPaint();
   } else {
     status_ = "bake failed: " + baked_->error;
     std::cout << "cubist-edit: the bake failed: " << baked_->error << "\n";
@@ -409,17 +547,16 @@ void Editor::drawPanel() {
   ImGui::SetNextWindowSize(ImVec2(float(kPanelWidth), ImGui::GetIO().DisplaySize.y), ImGuiCond_Always);
   ImGui::Begin("cubist-edit", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   int mode = int(mode_);
-  ImGui::TextUnformatted("Mode (S, M, P)");
+  ImGui::TextUnformatted("Mode (S, M, P, N)");
   ImGui::RadioButton("Sketch", &mode, int(EditorMode::Sketch));
   ImGui::SameLine();
   ImGui::RadioButton("Move", &mode, int(EditorMode::Move));
   ImGui::SameLine();
   ImGui::RadioButton("Points", &mode, int(EditorMode::ControlPoints));
-  // The painting tools' place (docs/design/editor.md); they are not built yet.
-  ImGui::BeginDisabled();
+  ImGui::SameLine();
   ImGui::RadioButton("Paint", &mode, int(EditorMode::Paint));
-  ImGui::EndDisabled();
-  mode_ = EditorMode(mode);
+  if (EditorMode(mode) == EditorMode::Paint && mode_ != EditorMode::Paint) enterPaint();
+  else mode_ = EditorMode(mode);
   ImGui::Checkbox("next stroke closed (O)", &closedNext_);
   ImGui::Checkbox("cameras linked (L)", &linked_);
   if (mode_ == EditorMode::ControlPoints) {
@@ -429,10 +566,12 @@ void Editor::drawPanel() {
     ImGui::RadioButton("point 2", &k, 1);
     controlPoint_ = std::size_t(k);
   }
+  if (mode_ == EditorMode::Paint) drawPaintPanel();
   ImGui::Separator();
-  if (ImGui::Button("Undo") && history_.canUndo()) history_.undo();
+  const bool painting = mode_ == EditorMode::Paint && paint_;
+  if (ImGui::Button("Undo")) undo(painting);
   ImGui::SameLine();
-  if (ImGui::Button("Redo") && history_.canRedo()) history_.redo();
+  if (ImGui::Button("Redo")) redo(painting);
   ImGui::SameLine();
   if (ImGui::Button("Save")) save();
   ImGui::SameLine();
@@ -495,6 +634,7 @@ void Editor::drawPolyline(ImDrawList* list, std::size_t pane, const std::vector<
 }
 
 void Editor::drawOverlays() {
+  if (mode_ == EditorMode::Paint) return;  // the strokes lie on M and P, not on the asset's surfaces
   ImDrawList* list = ImGui::GetBackgroundDrawList();
   const Sketch& sketch = history_.sketch();
   const auto named = [&](std::size_t s) {
@@ -583,16 +723,22 @@ int Editor::run(std::optional<Replay> replay) {
     last = now;
     const bool interfaceHasMouse = window.beginFrame(input, dt);
     panes_ = paneRects(window.width(), window.height());
+    const bool paintingBefore = mode_ == EditorMode::Paint;
     handleKeys(input, paneAt(input.mouseX, input.mouseY));
+    if (paintingBefore != (mode_ == EditorMode::Paint)) resetCameras(ViewPreset::ThreeQuarter);
     handleMouse(input, interfaceHasMouse && !drag_);
     updateSegmentation(window);
     updateBake(window);
     drawPanel();
+    if (paintingBefore != (mode_ == EditorMode::Paint)) resetCameras(ViewPreset::ThreeQuarter);
+    updatePaint(window);
     drawOverlays();
     std::vector<runtime::Pane> panes;
+    const bool painting = mode_ == EditorMode::Paint;
     for (std::size_t p = 0; p < 2; ++p) {
-      const std::size_t surface = p == 1 && showAsset_ ? 2 : p;
-      panes.push_back({surface, panes_[p].x, panes_[p].y, panes_[p].width, panes_[p].height, cameras_[p], true, wireframe_});
+      const std::size_t surface = painting ? kPaintSurfaces + p : p == 1 && showAsset_ ? kAssetSurface : p;
+      panes.push_back(
+          {surface, panes_[p].x, panes_[p].y, panes_[p].width, panes_[p].height, cameras_[p], true, wireframe_, painting});
     }
     window.endFrame(panes, screenshot ? std::optional(options_.outputDir / *screenshot) : std::nullopt);
     times.seconds.push_back(dt);

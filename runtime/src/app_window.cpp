@@ -292,6 +292,14 @@ void AppWindow::setSurface(std::size_t index, const PreparedSurface& surface) {
                                                              TessSpacing::Equal);
 }
 
+void AppWindow::setSurfaceColors(std::size_t index, const std::vector<uint32_t>& trianglePatch) {
+  State& s = *state_;
+  if (index >= s.renderers.size() || !s.renderers[index])
+    throw InputError("surface " + std::to_string(index) + " is recoloured before it is set");
+  CUBIST_VK(vkDeviceWaitIdle, s.device->get());
+  s.renderers[index]->recolorBaseMesh(trianglePatch);
+}
+
 AppInput AppWindow::pollInput() {
   State& s = *state_;
   glfwPollEvents();
@@ -369,6 +377,7 @@ void AppWindow::endFrame(const std::vector<Pane>& panes, const std::optional<std
     view.wireframe = pane.wireframe;
     view.color = pane.patchColors ? ColorMode::Patches : ColorMode::Shaded;
     view.base = true;
+    view.packedColors = pane.packedColors;
     s.renderers[pane.surface]->record(frame.cmd, view);
   }
   ImGui_ImplVulkan_RenderDrawData(ImGui::GetDrawData(), frame.cmd);

@@ -140,6 +140,12 @@ void SceneRenderer::replaceBaseMesh(const runtime::DrawMesh& mesh) {
   edgeVertices_ = createDeviceBuffer(*gpu_, bytesOf(mesh.edges), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
 }
 
+void SceneRenderer::recolorBaseMesh(const std::vector<uint32_t>& trianglePatch) {
+  CUBIST_ASSERT(3 * trianglePatch.size() == mesh_.triangles.size(), "one patch word a base triangle");
+  for (std::size_t v = 0; v < mesh_.triangles.size(); ++v) mesh_.triangles[v].patch = trianglePatch[v / 3];
+  surfaceVertices_ = createDeviceBuffer(*gpu_, bytesOf(mesh_.triangles), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+}
+
 VkDeviceSize SceneRenderer::deviceBytes() const {
   if (!patches_) return baseDeviceBytes();
   VkDeviceSize bytes = patches_->deviceBytes();
@@ -193,7 +199,7 @@ gpu::DrawConstants baseConstants(const runtime::DrawMesh& framing, const FrameVi
   constants.viewProjection = runtime::viewProjection(camera, aspect, framing.radius);
   constants.headlight = glm::vec4(headlightDirection(camera), 0.0f);
   constants.wireColor = glm::vec4(0.02f, 0.02f, 0.025f, 1.0f);
-  constants.colorMode = baseColorMode(view.color);
+  constants.colorMode = view.packedColors ? CUBIST_COLOR_PACKED : baseColorMode(view.color);
   return constants;
 }
 

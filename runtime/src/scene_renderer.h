@@ -28,6 +28,8 @@ struct FrameView {
   float displacementScale = 1.0f;
   glm::vec4 morphWeights{0.0f};  // of the morph targets the renderer was built with
   VkOffset2D origin{0, 0};  // of the viewport in the framebuffer (the editor's side-by-side panes)
+  // The base mesh's patch words are colours (CUBIST_COLOR_PACKED), whatever `color` says.
+  bool packedColors = false;
 };
 
 class SceneRenderer {
@@ -48,6 +50,9 @@ public:
   // The base mesh drawn from now on (the editor recolours its surfaces after each
   // segmentation). The device must no longer read the old buffers: wait for it first.
   void replaceBaseMesh(const runtime::DrawMesh& mesh);
+  // New patch words for the base mesh's triangles (one a triangle), its positions kept: only the
+  // triangles' vertex buffer is uploaded again. The device must no longer read it: wait first.
+  void recolorBaseMesh(const std::vector<uint32_t>& trianglePatch);
   bool hasPatches() const { return patches_.has_value(); }
   bool hasDisplacement() const { return patches_ && patches_->hasDisplacement(); }
   // Of the ACC surface's buffers, or with no patches of the base mesh's.

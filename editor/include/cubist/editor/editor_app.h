@@ -8,8 +8,8 @@
 
 namespace cubist::editor {
 
-// What the mouse's left button does on M and P. Paint is the painting tools' slot
-// (docs/design/editor.md): shown, not yet usable.
+// What the mouse's left button does on M and P. Paint works on the baked asset instead
+// (paint_mode.h): its M in the left pane, the slider's surface (M, P or a morph) in the right.
 enum class EditorMode { Sketch, Move, ControlPoints, Paint };
 
 struct EditorOptions {
@@ -20,9 +20,13 @@ struct EditorOptions {
   // Where Save (Ctrl+S) writes strokes.json: --save, else --strokes, else edited.strokes.json
   // in the output folder.
   std::optional<std::filesystem::path> savePath;
-  // Where the Bake action (B) writes edited.cubist and edited.report.json, and replays their
-  // screenshots.
+  // Where the Bake action (B) writes edited.cubist and edited.report.json, the Paint mode's
+  // export (E) painted.cubist, paint.png, paint.exr, painted.obj and painted.gltf, and replays
+  // their screenshots.
   std::filesystem::path outputDir = ".";
+  // The asset the Paint mode paints until a bake replaces it (--asset); without PCUB it takes
+  // P's points from settings.polycubePath.
+  std::optional<std::filesystem::path> assetPath;
   std::optional<std::filesystem::path> replay;
   bool printFrameTimes = false;  // every frame's time on stdout (replays print a summary anyway)
   runtime::GpuOptions gpu;

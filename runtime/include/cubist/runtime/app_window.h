@@ -69,6 +69,9 @@ struct Pane {
   PaneCamera camera;
   bool patchColors = true;  // false: plain shaded
   bool wireframe = false;
+  // The surface's triangle ids are colours: sRGB RGBA8 words, R in the low byte, alpha ignored
+  // (the editor's painted surfaces); patchColors is then ignored.
+  bool packedColors = false;
 };
 
 // One frame's input. Keys are named as the replay format names them (docs/editor-replay-format.md):
@@ -102,6 +105,9 @@ public:
   // Sets or replaces surface `index` (waits for the device to finish the frames in flight).
   void setSurface(std::size_t index, const PaneSurface& surface);
   void setSurface(std::size_t index, const PreparedSurface& surface);
+  // New triangle ids (colours, for a Pane with packedColors) for surface `index`, one a triangle
+  // of the surface it was set to: only its triangles are uploaded again (waits for the device).
+  void setSurfaceColors(std::size_t index, const std::vector<uint32_t>& trianglePatch);
 
   // The window's events since the last call, as this frame's input.
   AppInput pollInput();

@@ -22,6 +22,9 @@ namespace cubist::gpu {
 #define CUBIST_COLOR_PATCHES 1
 #define CUBIST_COLOR_IRREGULAR 2
 #define CUBIST_COLOR_NORMALS 3
+// The base pass only: each triangle's patch word is its own colour, sRGB RGBA8 (R in the low
+// byte, alpha ignored): the editor's painted surfaces.
+#define CUBIST_COLOR_PACKED 4
 // base.frag's specialization constant for the colour mode: a shader compiler for a SIMD CPU
 // (lavapipe's) runs both sides of a branch under a mask, so every mode would otherwise cost
 // what all of them do. DrawConstants::colorMode keeps the same value.
