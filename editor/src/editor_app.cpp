@@ -397,22 +397,27 @@ void Editor::endDrag() {
   }
 }
 
-// Paint mode needs an asset: the last bake's, else --asset's (P's points from --polycube where
-// the file has none). The document lasts until a new bake replaces it.
+// Paint mode needs an asset: the last bake's, else --asset's, with P's points from --polycube
+// where it has none. The document lasts until a new bake replaces it.
 void Editor::enterPaint() {
   if (!paint_) {
     try {
+      std::optional<Asset> asset;
+      std::string name;
       if (baked_ && baked_->built) {
-        paint_ = std::make_unique<PaintSession>(*baked_->built, baked_->asset.string());
+        asset = *baked_->built;
+        name = baked_->asset.string();
       } else if (options_.assetPath) {
-        Asset asset = readAsset(*options_.assetPath);
-        if (!asset.polycube && options_.settings.polycubePath)
-          paint::attachPolycube(asset, *options_.settings.polycubePath, options_.assetPath->string());
-        paint_ = std::make_unique<PaintSession>(std::move(asset), options_.assetPath->string());
+        asset = readAsset(*options_.assetPath);
+        name = options_.assetPath->string();
       } else {
         status_ = "Paint needs an asset: bake first (B), or open one with --asset";
         return;
       }
+      // The bake does not store P's points; the polycube it was baked from gives them.
+      if (!asset->polycube && options_.settings.polycubePath)
+        paint::attachPolycube(*asset, *options_.settings.polycubePath, name);
+      paint_ = std::make_unique<PaintSession>(std::move(*asset), name);
     } catch (const std::exception& error) {
       status_ = std::string("cannot paint: ") + error.what();
       std::cout << "cubist-edit: " << status_ << "\n";

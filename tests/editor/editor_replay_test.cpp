@@ -1,17 +1,25 @@
 // Whole cubist-edit sessions replayed under Xvfb on lavapipe: the bunny-small strokes drawn as
 // mouse paths (placed with the editor's own cameras), the live segmentation's grey-then-valid
 // sequence against goldens, Save, and the Bake action against a bake of the content file; undo
-// and redo; and a saved sketch reopened and saved again.
+// and redo; a saved sketch reopened and saved again; and the Paint mode: a stroke painted over P
+// on a baked asset, checked texel by texel, against a golden, and its atlas through oiiotool.
+#include <OpenImageIO/imageio.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "cubist/editor/live_segmentation.h"
+#include "cubist/editor/paint_mode.h"
+#include "cubist/engine/paint_sampling.h"
+#include "cubist/paint/paint_export.h"
+#include "cubist/paint/polycube_link.h"
 #include "cubist/editor/replay.h"
 #include "cubist/editor/view_layout.h"
 #include "image_compare.h"
@@ -430,6 +438,247 @@ TEST(EditorReplay, PlacesTheControlPointsOfAGenus3Mesh) {
   EXPECT_EQ(view->tunnels.size(), 3u);
   EXPECT_TRUE(view->consistent) << view->message;
   expectGolden(dir / "control-points.png", "editor-control-points");
+}
+
+}  // namespace
+}  // namespace cubist::test
+
+namespace cubist::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The nearest hit of a ray with P's squares, from the asset's PCUB points alone (not the painting
+// library's surface): each base face's corners on P, the face as two triangles (P's squares are
+// flat), and (u, v) along its first and last edges.
+struct PolycubeHit {
+  uint32_t face = 0;
+  float u = 0.0f, v = 0.0f;
+  glm::vec3 point{0.0f};
+};
+std::optional<PolycubeHit> hitPolycube(const Asset& asset, const paint::Ray& ray) {
+  std::optional<PolycubeHit> best;
+  float bestT = std::numeric_limits<float>::max();
+  const std::vector<glm::vec3>& p = asset.polycube->positions;
+  for (uint32_t f = 0; f < asset.base.quads.size(); ++f) {
+    const auto& q = asset.base.quads[f];
+    for (const std::array<int, 3> tri : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+      const glm::vec3 a = p[q[tri[0]]], e1 = p[q[tri[1]]] - a, e2 = p[q[tri[2]]] - a;
+      const glm::vec3 h = glm::cross(ray.direction, e2);
+      const float det = glm::dot(e1, h);
+      if (std::abs(det) < 1e-12f) continue;
+      const glm::vec3 s = ray.origin - a;
+      const float b1 = glm::dot(s, h) / det;
+      const glm::vec3 qv = glm::cross(s, e1);
+      const float b2 = glm::dot(ray.direction, qv) / det, t = glm::dot(e2, qv) / det;
+      if (b1 < -1e-6f || b2 < -1e-6f || b1 + b2 > 1.0f + 1e-6f || t <= 0.0f || t >= bestT) continue;
+      bestT = t;
+      const glm::vec3 point = ray.origin + t * ray.direction, c0 = p[q[0]];
+      const glm::vec3 du = p[q[1]] - c0, dv = p[q[3]] - c0;
+      best = PolycubeHit{f, glm::dot(point - c0, du) / glm::dot(du, du), glm::dot(point - c0, dv) / glm::dot(dv, dv), point};
+    }
+  }
+  return best;
+}
+
+std::vector<float> readPixels(const fs::path& path, int& width, int& height) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  std::unique_ptr<OIIO::ImageInput> in = OIIO::ImageInput::open(path.string(), &config);
+  EXPECT_TRUE(in) << path;
+  if (!in) return {};
+  width = in->spec().width;
+  height = in->spec().height;
+  std::vector<float> pixels(std::size_t(width) * height * 4);
+  EXPECT_EQ(in->spec().nchannels, 4) << path;
+  EXPECT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, pixels.data()));
+  return pixels;
+}
+
+// Paint mode on an asset baked from the bunny-small strokes: a stroke dragged over P (the right
+// pane) across base-face edges; a second stroke undone, redone and undone again; saved and
+// exported (E). The saved asset's texels are checked against an independent computation (the
+// texels whose P point lies within the brush's radius of the stroke's hits on P's squares), the
+// paint on M at each hit's (face, u, v), and every shared edge texel against its other faces';
+// the screenshot against a golden; the atlas through oiiotool.
+TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
+  if (!canReplay()) GTEST_SKIP() << "xvfb-run is not installed: no display for the editor's window";
+  ASSERT_FALSE(std::string(CUBIST_OIIOTOOL).empty()) << "oiiotool (Debian: openimageio-tools) is needed";
+  const fs::path dir = freshDir("paint");
+  BakeSettings baking = settings();
+  baking.levels = 2;  // the paint does not depend on the displacement's levels
+  baking.strokesPath = kStrokes;
+  baking.mode = BakeMode::Asset;
+  baking.outputPath = dir / "bunny.cubist";
+  baking.reportPath = dir / "bunny.report.json";
+  baking.showProgress = false;
+  WarningSink warnings;
+  writeBakeOutputs(baking, bake(baking, warnings));
+  // The bake stores no P points; the editor takes them from --polycube, and so does the test.
+  Asset asset = readAsset(dir / "bunny.cubist");
+  paint::attachPolycube(asset, kPolycube, "bunny.cubist");
+
+  const paint::BrushSettings brush;  // the editor's brush until its panel changes it
+  glm::vec3 low(std::numeric_limits<float>::max()), high(-low);
+  for (const glm::vec3& x : asset.polycube->positions) {
+    low = glm::min(low, x);
+    high = glm::max(high, x);
+  }
+  const float radius = brush.radius * glm::length(high - low);
+  // The pointer's paths: horizontal lines in the right pane, in the three-quarter view the mode
+  // starts in, every pixel, as far left and right of the pane's middle (up to 40 pixels) as
+  // they stay on P and each hit lies within a drag's spacing of the one before (so the editor's
+  // brush stamps at every hit exactly, and nowhere else); the hits on P's squares, computed here.
+  const paint::PaintSurface p(asset, {paint::SurfaceKind::Polycube, 1.0f}, paint::kDefaultPaintResolution);
+  const editor::Framing framing = editor::framingOf(p);
+  const editor::PaneRect pane = editor::paneRects(kWidth, kHeight)[1];
+  const runtime::PaneCamera camera = editor::presetCamera(editor::ViewPreset::ThreeQuarter, framing, pane.aspect());
+  std::set<uint32_t> faces;
+  std::vector<glm::vec3> firstHits, secondHits;
+  const auto strokeAt = [&](double y, std::vector<glm::vec3>& hits) {
+    std::vector<glm::dvec2> pixels;
+    const double cx = pane.x + pane.width / 2.0;
+    const std::optional<PolycubeHit> middle = hitPolycube(asset, editor::paneRay(cx, y, camera, pane, framing));
+    for (int direction : {-1, 1}) {
+      std::optional<PolycubeHit> before = middle;
+      for (int i = direction < 0 ? 0 : 1; i <= 40 && before; ++i) {
+        const glm::dvec2 w(cx + direction * 1.0 * i, y);
+        const std::optional<PolycubeHit> hit = hitPolycube(asset, editor::paneRay(w.x, w.y, camera, pane, framing));
+        if (!hit || glm::length(hit->point - before->point) > 0.9f * brush.spacing * radius) break;
+        before = hit;
+        if (direction < 0) pixels.insert(pixels.begin(), w);
+        else pixels.push_back(w);
+      }
+    }
+    for (const glm::dvec2& w : pixels) {
+      const PolycubeHit hit = *hitPolycube(asset, editor::paneRay(w.x, w.y, camera, pane, framing));
+      hits.push_back(hit.point);
+      if (&hits == &firstHits) faces.insert(hit.face);
+    }
+    return pixels;
+  };
+  const std::vector<glm::dvec2> first = strokeAt(pane.y + pane.height * 0.5, firstHits);
+  const std::vector<glm::dvec2> second = strokeAt(pane.y + pane.height * 0.3, secondHits);
+  ASSERT_GE(first.size(), 10u) << "the pane's middle shows P";
+  ASSERT_GE(second.size(), 3u);
+  std::cout << "paint stroke: " << first.size() << " pixels over " << faces.size() << " base faces\n";
+  ASSERT_GE(faces.size(), 3u) << "the stroke crosses base-face edges";
+
+  editor::Replay replay;
+  replay.width = kWidth;
+  replay.height = kHeight;
+  const auto frame = [&](glm::dvec2 at, bool left, std::vector<std::string> keys = {}, bool ctrl = false) {
+    editor::ReplayFrame f;
+    f.input.mouseX = at.x;
+    f.input.mouseY = at.y;
+    f.input.buttons = {left, false, false};
+    f.input.keysPressed = std::move(keys);
+    f.input.ctrl = ctrl;
+    replay.frames.push_back(f);
+  };
+  const auto drag = [&](const std::vector<glm::dvec2>& pixels) {
+    frame(pixels.front(), false);
+    for (const glm::dvec2& w : pixels) frame(w, true);
+    frame(pixels.back(), false);
+  };
+  const glm::dvec2 corner(pane.x + 10.0, pane.y + 10.0);
+  frame(corner, false, {"N"});
+  drag(first);
+  drag(second);
+  frame(corner, false, {"Z"}, true);
+  frame(corner, false, {"Y"}, true);
+  frame(corner, false, {"Z"}, true);
+  frame(corner, false, {"E"});
+  replay.frames.push_back({});
+  replay.frames.back().input.mouseX = corner.x;
+  replay.frames.back().input.mouseY = corner.y;
+  replay.frames.back().wait = editor::ReplayWait::Idle;  // the panel's segmentation lines settled
+  replay.frames.back().screenshot = "painted-over-p.png";
+  std::ofstream(dir / "paint.replay.json") << replay.json();
+  const ProcessResult run = runEditor({"--mesh", kMesh.string(), "--polycube", kPolycube.string(), "--levels", "2",
+                                       "--asset", (dir / "bunny.cubist").string(), "-o", dir.string(), "--replay",
+                                       (dir / "paint.replay.json").string()});
+  ASSERT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+
+  const editor::PaintOutputs out = editor::paintOutputs(dir);
+  const Asset painted = readAsset(out.asset);
+  ASSERT_TRUE(painted.paint);
+  const AssetPaint& paint = *painted.paint;
+  const uint32_t r = paint.resolution;
+  ASSERT_EQ(r, paint::kDefaultPaintResolution);
+  const auto unpacked = [](uint32_t word) { return paint_sampling::cubistUnpackPaint(word); };
+  // Every texel: painted to full strength inside the hardness's share of the radius of a hit,
+  // untouched beyond the radius of every hit (2% margins for the two ray casts' rounding); the
+  // undone stroke left nothing.
+  std::size_t inside = 0, outside = 0, paintedTexels = 0;
+  std::set<uint32_t> paintedFaces;
+  for (uint32_t f = 0; f < painted.base.quads.size(); ++f)
+    for (uint32_t j = 0; j <= r; ++j)
+      for (uint32_t i = 0; i <= r; ++i) {
+        const auto& q = painted.base.quads[f];
+        const std::vector<glm::vec3>& pc = painted.polycube->positions;
+        const float u = float(i) / float(r), v = float(j) / float(r);
+        const glm::vec3 x = (1 - v) * ((1 - u) * pc[q[0]] + u * pc[q[1]]) + v * ((1 - u) * pc[q[3]] + u * pc[q[2]]);
+        float d = std::numeric_limits<float>::max();
+        for (const glm::vec3& h : firstHits) d = std::min(d, glm::length(x - h));
+        const glm::vec4 c = unpacked(paintWord(paint, f, i, j));
+        if (c.a > 0.0f) {
+          ++paintedTexels;
+          paintedFaces.insert(f);
+        }
+        if (d < 0.98f * brush.hardness * radius) {
+          ++inside;
+          EXPECT_NEAR(c.a, brush.opacity, 1.5f / 255.0f) << "face " << f << " texel " << i << ", " << j << " at " << d / radius;
+          EXPECT_NEAR(c.r, brush.color.r, 1.5f / 255.0f);
+        } else if (d > 1.02f * radius) {
+          ++outside;
+          EXPECT_EQ(c.a, 0.0f) << "face " << f << " texel " << i << ", " << j << " at " << d / radius << " radii";
+        }
+      }
+  EXPECT_GT(inside, 100u);
+  EXPECT_GE(paintedFaces.size(), 3u);
+  std::cout << "paint: " << paintedTexels << " texels painted on " << paintedFaces.size() << " faces (" << inside
+            << " checked at full strength, " << outside << " checked untouched), brush radius " << radius << "\n";
+  // On M: the paint at each hit's (face, u, v), where the asset's map places P's point.
+  for (const glm::dvec2& w : first) {
+    const PolycubeHit hit = *hitPolycube(asset, editor::paneRay(w.x, w.y, camera, pane, framing));
+    EXPECT_GT(samplePaint(paint, hit.face, hit.u, hit.v).a, 0.99f) << "face " << hit.face << " at " << hit.u << ", " << hit.v;
+  }
+  // No seam: a texel on a base face's edge or corner holds the same word in every face.
+  const std::vector<uint32_t> owners = paintTexelOwners(painted.base, r);
+  const uint32_t perFace = (r + 1) * (r + 1);
+  std::size_t shared = 0;
+  for (std::size_t t = 0; t < owners.size(); ++t) {
+    if (owners[t] == t) continue;
+    ++shared;
+    const auto word = [&](std::size_t k) {
+      const auto f = uint32_t(k / perFace), local = uint32_t(k % perFace);
+      return paintWord(paint, f, local % (r + 1), local / (r + 1));
+    };
+    EXPECT_EQ(word(t), word(owners[t])) << "texel " << t;
+  }
+  EXPECT_GT(shared, 0u);
+  expectGolden(dir / "painted-over-p.png", "editor-paint-over-p");
+
+  // The atlas through OpenImageIO's oiiotool: the PNG copied exactly, the EXR the same image.
+  const paint::PaintAtlas atlas = paint::makePaintAtlas(paint, uint32_t(painted.base.quads.size()));
+  for (const fs::path& image : {out.png, out.exr}) {
+    const fs::path copy = dir / ("roundtrip-" + image.filename().string());
+    const ProcessResult tool =
+        runProgram({CUBIST_OIIOTOOL, "--iconfig", "oiio:UnassociatedAlpha", "1", image.string(), "-o", copy.string()});
+    ASSERT_EQ(tool.exitCode, 0) << tool.err;
+    int width = 0, height = 0;
+    const std::vector<float> a = readPixels(image, width, height), b = readPixels(copy, width, height);
+    ASSERT_EQ(width, int(atlas.width));
+    ASSERT_EQ(height, int(atlas.height));
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << copy << " value " << k;
+    if (image == out.png) {
+      for (std::size_t k = 0; k < atlas.rgba.size(); ++k) ASSERT_EQ(std::lround(b[k] * 255.0f), long(atlas.rgba[k])) << k;
+    }
+  }
+  EXPECT_TRUE(fs::exists(out.obj) && fs::exists(out.gltf));
 }
 
 }  // namespace
