@@ -228,6 +228,10 @@ private:
   std::unique_ptr<PaintSession> paint_;
   std::array<Framing, 2> paintFramings_{};
   uint64_t paintShown_ = UINT64_MAX, paintGeometryShown_ = UINT64_MAX;
+  // The panes' recolouring after stamps (the colours; their upload, which first waits for the
+  // frame in flight), printed after a replay.
+  std::size_t recolours_ = 0;
+  double colourSeconds_ = 0.0, uploadSeconds_ = 0.0;
 };
 
 std::optional<std::size_t> Editor::paneAt(double x, double y) const {
@@ -435,9 +439,11 @@ void Editor::beginPaint(const runtime::AppInput& input, std::size_t pane) {
   if (!paint_) return;
   const paint::Ray ray = paneRay(input.mouseX, input.mouseY, cameras_[pane], panes_[pane], framing(pane));
   if (input.shift) {
-    if (const std::optional<glm::ivec3> cell = paint_->hideCellAt(pane, ray))
+    if (const std::optional<glm::ivec3> cell = paint_->hideCellAt(pane, ray)) {
       status_ = "hid cell [" + std::to_string(cell->x) + ", " + std::to_string(cell->y) + ", " + std::to_string(cell->z) +
                 "] (H shows all)";
+      std::cout << "cubist-edit: " << status_ << "\n";
+    }
     return;
   }
   const std::optional<paint::SurfaceHit> hit = paint_->pick(pane, ray);
@@ -471,8 +477,15 @@ void Editor::updatePaint(runtime::AppWindow& window) {
     paintGeometryShown_ = paint_->geometryRevision();
     paintShown_ = paint_->paintRevision();
   } else if (paintShown_ != paint_->paintRevision()) {
-    for (std::size_t p = 0; p < 2; ++p) window.setSurfaceColors(kPaintSurfaces + p, paint_->displayColors(p));
+    const auto start = std::chrono::steady_clock::now();
+    const std::array<std::vector<uint32_t>, 2> colors = {paint_->displayColors(0), paint_->displayColors(1)};
+    const auto computed = std::chrono::steady_clock::now();
+    for (std::size_t p = 0; p < 2; ++p) window.setSurfaceColors(kPaintSurfaces + p, colors[p]);
     paintShown_ = paint_->paintRevision();
+    const auto seconds = [](auto from, auto to) { return std::chrono::duration<double>(to - from).count(); };
+    ++recolours_;
+    colourSeconds_ += seconds(start, computed);
+    uploadSeconds_ += seconds(computed, std::chrono::steady_clock::now());
   }
 }
 
@@ -751,6 +764,10 @@ int Editor::run(std::optional<Replay> replay) {
   }
   if (bake_.thread.joinable()) bake_.thread.join();
   if (player) times.print(std::cout, options_.printFrameTimes);
+  if (player && recolours_ > 0)
+    std::cout << "paint: " << recolours_ << " recolourings of the panes, mean " << colourSeconds_ / double(recolours_) * 1e3
+              << " ms for the colours, " << uploadSeconds_ / double(recolours_) * 1e3
+              << " ms for the upload (with the wait for the frame in flight)\n";
   return 0;
 }
 

@@ -589,17 +589,34 @@ TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
   frame(corner, false, {"Y"}, true);
   frame(corner, false, {"Z"}, true);
   frame(corner, false, {"E"});
-  replay.frames.push_back({});
-  replay.frames.back().input.mouseX = corner.x;
-  replay.frames.back().input.mouseY = corner.y;
-  replay.frames.back().wait = editor::ReplayWait::Idle;  // the panel's segmentation lines settled
-  replay.frames.back().screenshot = "painted-over-p.png";
+  const auto shoot = [&](const std::string& name) {
+    replay.frames.push_back({});
+    replay.frames.back().input.mouseX = corner.x;
+    replay.frames.back().input.mouseY = corner.y;
+    replay.frames.back().wait = editor::ReplayWait::Idle;  // the panel's segmentation lines settled
+    replay.frames.back().screenshot = name;
+  };
+  shoot("painted-over-p.png");
+  // Shift+click on the stroke's middle hides the cell of the face under it (and its faces on M).
+  const glm::dvec2 middle(pane.x + pane.width / 2.0, pane.y + pane.height * 0.5);
+  frame(middle, false);
+  replay.frames.push_back(replay.frames.back());
+  replay.frames.back().input.buttons[0] = true;
+  replay.frames.back().input.shift = true;
+  frame(middle, false);
+  shoot("hidden-cell.png");
   std::ofstream(dir / "paint.replay.json") << replay.json();
   const ProcessResult run = runEditor({"--mesh", kMesh.string(), "--polycube", kPolycube.string(), "--levels", "2",
                                        "--asset", (dir / "bunny.cubist").string(), "-o", dir.string(), "--replay",
                                        (dir / "paint.replay.json").string()});
   ASSERT_EQ(run.exitCode, 0) << run.err;
   EXPECT_EQ(run.err, "");
+  const PolycubeHit under = *hitPolycube(asset, editor::paneRay(middle.x, middle.y, camera, pane, framing));
+  const glm::ivec3 cell = asset.polycube->squareCell[asset.base.quadSquare[under.face]];
+  EXPECT_NE(run.out.find("cubist-edit: hid cell [" + std::to_string(cell.x) + ", " + std::to_string(cell.y) + ", " +
+                         std::to_string(cell.z) + "]"),
+            std::string::npos)
+      << run.out;
 
   const editor::PaintOutputs out = editor::paintOutputs(dir);
   const Asset painted = readAsset(out.asset);
@@ -660,6 +677,7 @@ TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
   }
   EXPECT_GT(shared, 0u);
   expectGolden(dir / "painted-over-p.png", "editor-paint-over-p");
+  expectGolden(dir / "hidden-cell.png", "editor-paint-hidden-cell");
 
   // The atlas through OpenImageIO's oiiotool: the PNG copied exactly, the EXR the same image.
   const paint::PaintAtlas atlas = paint::makePaintAtlas(paint, uint32_t(painted.base.quads.size()));
