@@ -565,14 +565,13 @@ void Editor::drawPanel() {
   ImGui::SetNextWindowSize(ImVec2(float(kPanelWidth), ImGui::GetIO().DisplaySize.y), ImGuiCond_Always);
   ImGui::Begin("cubist-edit", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   int mode = int(mode_);
-  ImGui::TextUnformatted("Mode (S, M, P, N)");
+  ImGui::TextUnformatted("Mode (S, M, P)");
   ImGui::RadioButton("Sketch", &mode, int(EditorMode::Sketch));
   ImGui::SameLine();
   ImGui::RadioButton("Move", &mode, int(EditorMode::Move));
   ImGui::SameLine();
   ImGui::RadioButton("Points", &mode, int(EditorMode::ControlPoints));
-  ImGui::SameLine();
-  ImGui::RadioButton("Paint", &mode, int(EditorMode::Paint));
+  ImGui::RadioButton("Paint (N)", &mode, int(EditorMode::Paint));
   if (EditorMode(mode) == EditorMode::Paint && mode_ != EditorMode::Paint) enterPaint();
   else mode_ = EditorMode(mode);
   ImGui::Checkbox("next stroke closed (O)", &closedNext_);
