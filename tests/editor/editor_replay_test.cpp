@@ -497,7 +497,7 @@ std::vector<float> readPixels(const fs::path& path, int& width, int& height) {
 
 // Paint mode on an asset baked from the bunny-small strokes: a stroke dragged over P (the right
 // pane) across base-face edges; a second stroke undone, redone and undone again; saved and
-// exported (E). The saved asset's texels are checked against an independent computation (the
+// exported (E); a cell hidden with Shift+click; the morph shown (V). The saved asset's texels are checked against an independent computation (the
 // texels whose P point lies within the brush's radius of the stroke's hits on P's squares), the
 // paint on M at each hit's (face, u, v), and every shared edge texel against its other faces';
 // the screenshot against a golden; the atlas through oiiotool.
@@ -605,6 +605,10 @@ TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
   replay.frames.back().input.shift = true;
   frame(middle, false);
   shoot("hidden-cell.png");
+  // V twice: the right pane's surface goes from P to M, then to the half-way morph, painted alike.
+  frame(corner, false, {"V"});
+  frame(corner, false, {"V"});
+  shoot("morph.png");
   std::ofstream(dir / "paint.replay.json") << replay.json();
   const ProcessResult run = runEditor({"--mesh", kMesh.string(), "--polycube", kPolycube.string(), "--levels", "2",
                                        "--asset", (dir / "bunny.cubist").string(), "-o", dir.string(), "--replay",
@@ -678,6 +682,7 @@ TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
   EXPECT_GT(shared, 0u);
   expectGolden(dir / "painted-over-p.png", "editor-paint-over-p");
   expectGolden(dir / "hidden-cell.png", "editor-paint-hidden-cell");
+  expectGolden(dir / "morph.png", "editor-paint-morph");
 
   // The atlas through OpenImageIO's oiiotool: the PNG copied exactly, the EXR the same image.
   const paint::PaintAtlas atlas = paint::makePaintAtlas(paint, uint32_t(painted.base.quads.size()));
