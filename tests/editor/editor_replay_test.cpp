@@ -495,18 +495,12 @@ std::vector<float> readPixels(const fs::path& path, int& width, int& height) {
   return pixels;
 }
 
-// Paint mode on an asset baked from the bunny-small strokes: a stroke dragged over P (the right
-// pane) across base-face edges; a second stroke undone, redone and undone again; saved and
-// exported (E); a cell hidden with Shift+click; the morph shown (V). The saved asset's texels are checked against an independent computation (the
-// texels whose P point lies within the brush's radius of the stroke's hits on P's squares), the
-// paint on M at each hit's (face, u, v), and every shared edge texel against its other faces';
-// the screenshot against a golden; the atlas through oiiotool.
-TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
-  if (!canReplay()) GTEST_SKIP() << "xvfb-run is not installed: no display for the editor's window";
-  ASSERT_FALSE(std::string(CUBIST_OIIOTOOL).empty()) << "oiiotool (Debian: openimageio-tools) is needed";
-  const fs::path dir = freshDir("paint");
+// The bunny-small strokes baked at --levels 2 (the paint does not depend on the displacement's
+// levels), with P's points from the polycube: the bake stores none; the editor takes them from
+// --polycube, and so does the test.
+Asset bakePaintAsset(const fs::path& dir) {
   BakeSettings baking = settings();
-  baking.levels = 2;  // the paint does not depend on the displacement's levels
+  baking.levels = 2;
   baking.strokesPath = kStrokes;
   baking.mode = BakeMode::Asset;
   baking.outputPath = dir / "bunny.cubist";
@@ -514,66 +508,78 @@ TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
   baking.showProgress = false;
   WarningSink warnings;
   writeBakeOutputs(baking, bake(baking, warnings));
-  // The bake stores no P points; the editor takes them from --polycube, and so does the test.
   Asset asset = readAsset(dir / "bunny.cubist");
   paint::attachPolycube(asset, kPolycube, "bunny.cubist");
+  return asset;
+}
 
-  const paint::BrushSettings brush;  // the editor's brush until its panel changes it
+// Where the right pane (P, in the three-quarter view the Paint mode starts in) shows the asset's
+// P, and the brush's radius there, from the asset's PCUB points alone.
+struct PaintView {
+  editor::Framing framing;
+  editor::PaneRect pane;
+  runtime::PaneCamera camera;
+  float radius = 0.0f;
+  std::optional<PolycubeHit> hit(const Asset& asset, const glm::dvec2& w) const {
+    return hitPolycube(asset, editor::paneRay(w.x, w.y, camera, pane, framing));
+  }
+};
+PaintView paintView(const Asset& asset, const paint::BrushSettings& brush) {
+  const paint::PaintSurface p(asset, {paint::SurfaceKind::Polycube, 1.0f}, paint::kDefaultPaintResolution);
+  PaintView view;
+  view.framing = editor::framingOf(p);
+  view.pane = editor::paneRects(kWidth, kHeight)[1];
+  view.camera = editor::presetCamera(editor::ViewPreset::ThreeQuarter, view.framing, view.pane.aspect());
   glm::vec3 low(std::numeric_limits<float>::max()), high(-low);
   for (const glm::vec3& x : asset.polycube->positions) {
     low = glm::min(low, x);
     high = glm::max(high, x);
   }
-  const float radius = brush.radius * glm::length(high - low);
-  // The pointer's paths: horizontal lines in the right pane, in the three-quarter view the mode
-  // starts in, every pixel, as far left and right of the pane's middle (up to 40 pixels) as
-  // they stay on P and each hit lies within a drag's spacing of the one before (so the editor's
-  // brush stamps at every hit exactly, and nowhere else); the hits on P's squares, computed here.
-  const paint::PaintSurface p(asset, {paint::SurfaceKind::Polycube, 1.0f}, paint::kDefaultPaintResolution);
-  const editor::Framing framing = editor::framingOf(p);
-  const editor::PaneRect pane = editor::paneRects(kWidth, kHeight)[1];
-  const runtime::PaneCamera camera = editor::presetCamera(editor::ViewPreset::ThreeQuarter, framing, pane.aspect());
-  std::set<uint32_t> faces;
-  std::vector<glm::vec3> firstHits, secondHits;
-  const auto strokeAt = [&](double y, std::vector<glm::vec3>& hits) {
-    std::vector<glm::dvec2> pixels;
-    const double cx = pane.x + pane.width / 2.0;
-    const std::optional<PolycubeHit> middle = hitPolycube(asset, editor::paneRay(cx, y, camera, pane, framing));
-    for (int direction : {-1, 1}) {
-      std::optional<PolycubeHit> before = middle;
-      for (int i = direction < 0 ? 0 : 1; i <= 40 && before; ++i) {
-        const glm::dvec2 w(cx + direction * 1.0 * i, y);
-        const std::optional<PolycubeHit> hit = hitPolycube(asset, editor::paneRay(w.x, w.y, camera, pane, framing));
-        if (!hit || glm::length(hit->point - before->point) > 0.9f * brush.spacing * radius) break;
-        before = hit;
-        if (direction < 0) pixels.insert(pixels.begin(), w);
-        else pixels.push_back(w);
-      }
-    }
-    for (const glm::dvec2& w : pixels) {
-      const PolycubeHit hit = *hitPolycube(asset, editor::paneRay(w.x, w.y, camera, pane, framing));
-      hits.push_back(hit.point);
-      if (&hits == &firstHits) faces.insert(hit.face);
-    }
-    return pixels;
-  };
-  const std::vector<glm::dvec2> first = strokeAt(pane.y + pane.height * 0.5, firstHits);
-  const std::vector<glm::dvec2> second = strokeAt(pane.y + pane.height * 0.3, secondHits);
-  ASSERT_GE(first.size(), 10u) << "the pane's middle shows P";
-  ASSERT_GE(second.size(), 3u);
-  std::cout << "paint stroke: " << first.size() << " pixels over " << faces.size() << " base faces\n";
-  ASSERT_GE(faces.size(), 3u) << "the stroke crosses base-face edges";
+  view.radius = brush.radius * glm::length(high - low);
+  return view;
+}
 
+// A pointer path: a horizontal line at `y`, every pixel, as far left and right of the pane's
+// middle (up to 40 pixels) as it stays on P and each hit lies within a drag's spacing of the one
+// before (so the editor's brush stamps at every hit exactly, and nowhere else); and its hits.
+struct PointerStroke {
+  std::vector<glm::dvec2> pixels;
+  std::vector<PolycubeHit> hits;
+};
+PointerStroke strokeOnP(const Asset& asset, const PaintView& view, const paint::BrushSettings& brush, double y) {
+  PointerStroke stroke;
+  const double cx = view.pane.x + view.pane.width / 2.0;
+  for (int direction : {-1, 1}) {
+    std::optional<PolycubeHit> before = view.hit(asset, {cx, y});
+    for (int i = direction < 0 ? 0 : 1; i <= 40 && before; ++i) {
+      const glm::dvec2 w(cx + direction * 1.0 * i, y);
+      const std::optional<PolycubeHit> hit = view.hit(asset, w);
+      if (!hit || glm::length(hit->point - before->point) > 0.9f * brush.spacing * view.radius) break;
+      before = hit;
+      stroke.pixels.insert(direction < 0 ? stroke.pixels.begin() : stroke.pixels.end(), w);
+      stroke.hits.insert(direction < 0 ? stroke.hits.begin() : stroke.hits.end(), *hit);
+    }
+  }
+  return stroke;
+}
+
+// The session: N (Paint mode), the first stroke dragged, the second dragged then undone, redone
+// and undone again, E; a screenshot; Shift+click at `hide`; a screenshot; V twice (P to M to the
+// half-way morph); a screenshot.
+editor::Replay paintReplay(const PaintView& view, const PointerStroke& first, const PointerStroke& second,
+                           const glm::dvec2& hide) {
   editor::Replay replay;
   replay.width = kWidth;
   replay.height = kHeight;
-  const auto frame = [&](glm::dvec2 at, bool left, std::vector<std::string> keys = {}, bool ctrl = false) {
+  const auto frame = [&](glm::dvec2 at, bool left, std::vector<std::string> keys = {}, bool ctrl = false,
+                         bool shift = false) {
     editor::ReplayFrame f;
     f.input.mouseX = at.x;
     f.input.mouseY = at.y;
     f.input.buttons = {left, false, false};
     f.input.keysPressed = std::move(keys);
     f.input.ctrl = ctrl;
+    f.input.shift = shift;
     replay.frames.push_back(f);
   };
   const auto drag = [&](const std::vector<glm::dvec2>& pixels) {
@@ -581,69 +587,47 @@ TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
     for (const glm::dvec2& w : pixels) frame(w, true);
     frame(pixels.back(), false);
   };
-  const glm::dvec2 corner(pane.x + 10.0, pane.y + 10.0);
-  frame(corner, false, {"N"});
-  drag(first);
-  drag(second);
-  frame(corner, false, {"Z"}, true);
-  frame(corner, false, {"Y"}, true);
-  frame(corner, false, {"Z"}, true);
-  frame(corner, false, {"E"});
+  const glm::dvec2 corner(view.pane.x + 10.0, view.pane.y + 10.0);
   const auto shoot = [&](const std::string& name) {
-    replay.frames.push_back({});
-    replay.frames.back().input.mouseX = corner.x;
-    replay.frames.back().input.mouseY = corner.y;
+    frame(corner, false);
     replay.frames.back().wait = editor::ReplayWait::Idle;  // the panel's segmentation lines settled
     replay.frames.back().screenshot = name;
   };
+  frame(corner, false, {"N"});
+  drag(first.pixels);
+  drag(second.pixels);
+  for (const char* key : {"Z", "Y", "Z"}) frame(corner, false, {key}, true);
+  frame(corner, false, {"E"});
   shoot("painted-over-p.png");
-  // Shift+click on the stroke's middle hides the cell of the face under it (and its faces on M).
-  const glm::dvec2 middle(pane.x + pane.width / 2.0, pane.y + pane.height * 0.5);
-  frame(middle, false);
-  replay.frames.push_back(replay.frames.back());
-  replay.frames.back().input.buttons[0] = true;
-  replay.frames.back().input.shift = true;
-  frame(middle, false);
+  frame(hide, false);
+  frame(hide, true, {}, false, true);
+  frame(hide, false);
   shoot("hidden-cell.png");
-  // V twice: the right pane's surface goes from P to M, then to the half-way morph, painted alike.
   frame(corner, false, {"V"});
   frame(corner, false, {"V"});
   shoot("morph.png");
-  std::ofstream(dir / "paint.replay.json") << replay.json();
-  const ProcessResult run = runEditor({"--mesh", kMesh.string(), "--polycube", kPolycube.string(), "--levels", "2",
-                                       "--asset", (dir / "bunny.cubist").string(), "-o", dir.string(), "--replay",
-                                       (dir / "paint.replay.json").string()});
-  ASSERT_EQ(run.exitCode, 0) << run.err;
-  EXPECT_EQ(run.err, "");
-  const PolycubeHit under = *hitPolycube(asset, editor::paneRay(middle.x, middle.y, camera, pane, framing));
-  const glm::ivec3 cell = asset.polycube->squareCell[asset.base.quadSquare[under.face]];
-  EXPECT_NE(run.out.find("cubist-edit: hid cell [" + std::to_string(cell.x) + ", " + std::to_string(cell.y) + ", " +
-                         std::to_string(cell.z) + "]"),
-            std::string::npos)
-      << run.out;
+  return replay;
+}
 
-  const editor::PaintOutputs out = editor::paintOutputs(dir);
-  const Asset painted = readAsset(out.asset);
-  ASSERT_TRUE(painted.paint);
+// Every texel of the saved paint against the brush's discs around the stroke's hits on P:
+// painted to full strength inside the hardness's share of the radius of a hit, untouched beyond
+// the radius of every hit (2% margins for the two ray casts' rounding; the undone stroke left
+// nothing); and on M, the paint at each hit's (face, u, v), where the map places P's point.
+void expectPaintedDiscs(const Asset& painted, const PointerStroke& stroke, const paint::BrushSettings& brush, float radius) {
   const AssetPaint& paint = *painted.paint;
   const uint32_t r = paint.resolution;
-  ASSERT_EQ(r, paint::kDefaultPaintResolution);
-  const auto unpacked = [](uint32_t word) { return paint_sampling::cubistUnpackPaint(word); };
-  // Every texel: painted to full strength inside the hardness's share of the radius of a hit,
-  // untouched beyond the radius of every hit (2% margins for the two ray casts' rounding); the
-  // undone stroke left nothing.
+  const std::vector<glm::vec3>& pc = painted.polycube->positions;
   std::size_t inside = 0, outside = 0, paintedTexels = 0;
   std::set<uint32_t> paintedFaces;
   for (uint32_t f = 0; f < painted.base.quads.size(); ++f)
     for (uint32_t j = 0; j <= r; ++j)
       for (uint32_t i = 0; i <= r; ++i) {
         const auto& q = painted.base.quads[f];
-        const std::vector<glm::vec3>& pc = painted.polycube->positions;
         const float u = float(i) / float(r), v = float(j) / float(r);
         const glm::vec3 x = (1 - v) * ((1 - u) * pc[q[0]] + u * pc[q[1]]) + v * ((1 - u) * pc[q[3]] + u * pc[q[2]]);
         float d = std::numeric_limits<float>::max();
-        for (const glm::vec3& h : firstHits) d = std::min(d, glm::length(x - h));
-        const glm::vec4 c = unpacked(paintWord(paint, f, i, j));
+        for (const PolycubeHit& h : stroke.hits) d = std::min(d, glm::length(x - h.point));
+        const glm::vec4 c = paint_sampling::cubistUnpackPaint(paintWord(paint, f, i, j));
         if (c.a > 0.0f) {
           ++paintedTexels;
           paintedFaces.insert(f);
@@ -661,31 +645,32 @@ TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
   EXPECT_GE(paintedFaces.size(), 3u);
   std::cout << "paint: " << paintedTexels << " texels painted on " << paintedFaces.size() << " faces (" << inside
             << " checked at full strength, " << outside << " checked untouched), brush radius " << radius << "\n";
-  // On M: the paint at each hit's (face, u, v), where the asset's map places P's point.
-  for (const glm::dvec2& w : first) {
-    const PolycubeHit hit = *hitPolycube(asset, editor::paneRay(w.x, w.y, camera, pane, framing));
+  for (const PolycubeHit& hit : stroke.hits)
     EXPECT_GT(samplePaint(paint, hit.face, hit.u, hit.v).a, 0.99f) << "face " << hit.face << " at " << hit.u << ", " << hit.v;
-  }
-  // No seam: a texel on a base face's edge or corner holds the same word in every face.
-  const std::vector<uint32_t> owners = paintTexelOwners(painted.base, r);
-  const uint32_t perFace = (r + 1) * (r + 1);
-  std::size_t shared = 0;
-  for (std::size_t t = 0; t < owners.size(); ++t) {
-    if (owners[t] == t) continue;
-    ++shared;
-    const auto word = [&](std::size_t k) {
-      const auto f = uint32_t(k / perFace), local = uint32_t(k % perFace);
-      return paintWord(paint, f, local % (r + 1), local / (r + 1));
-    };
-    EXPECT_EQ(word(t), word(owners[t])) << "texel " << t;
-  }
-  EXPECT_GT(shared, 0u);
-  expectGolden(dir / "painted-over-p.png", "editor-paint-over-p");
-  expectGolden(dir / "hidden-cell.png", "editor-paint-hidden-cell");
-  expectGolden(dir / "morph.png", "editor-paint-morph");
+}
 
-  // The atlas through OpenImageIO's oiiotool: the PNG copied exactly, the EXR the same image.
-  const paint::PaintAtlas atlas = paint::makePaintAtlas(paint, uint32_t(painted.base.quads.size()));
+// No seam: a texel on a base face's edge or corner holds the same word in every face.
+void expectSharedTexelsEqual(const Asset& painted) {
+  const AssetPaint& paint = *painted.paint;
+  const uint32_t r = paint.resolution, perFace = (r + 1) * (r + 1);
+  const std::vector<uint32_t> owners = paintTexelOwners(painted.base, r);
+  const auto word = [&](std::size_t k) {
+    const auto f = uint32_t(k / perFace), local = uint32_t(k % perFace);
+    return paintWord(paint, f, local % (r + 1), local / (r + 1));
+  };
+  std::size_t shared = 0;
+  for (std::size_t t = 0; t < owners.size(); ++t)
+    if (owners[t] != t) {
+      ++shared;
+      EXPECT_EQ(word(t), word(owners[t])) << "texel " << t;
+    }
+  EXPECT_GT(shared, 0u);
+}
+
+// The atlas through OpenImageIO's oiiotool: the PNG and the EXR copied value for value, the PNG
+// holding the library's atlas of the saved paint exactly.
+void expectAtlasRoundTrip(const editor::PaintOutputs& out, const Asset& painted, const fs::path& dir) {
+  const paint::PaintAtlas atlas = paint::makePaintAtlas(*painted.paint, uint32_t(painted.base.quads.size()));
   for (const fs::path& image : {out.png, out.exr}) {
     const fs::path copy = dir / ("roundtrip-" + image.filename().string());
     const ProcessResult tool =
@@ -702,6 +687,51 @@ TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
     }
   }
   EXPECT_TRUE(fs::exists(out.obj) && fs::exists(out.gltf));
+}
+
+// Paint mode on an asset baked from the bunny-small strokes (paintReplay): a stroke over P across
+// base-face edges, another undone; saved and exported; a cell hidden; the morph shown. The saved
+// texels against an independent computation (expectPaintedDiscs), the shared edge texels, three
+// goldens, the hidden cell against the one under the pointer, the atlas through oiiotool.
+TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
+  if (!canReplay()) GTEST_SKIP() << "xvfb-run is not installed: no display for the editor's window";
+  ASSERT_FALSE(std::string(CUBIST_OIIOTOOL).empty()) << "oiiotool (Debian: openimageio-tools) is needed";
+  const fs::path dir = freshDir("paint");
+  const Asset asset = bakePaintAsset(dir);
+  const paint::BrushSettings brush;  // the editor's brush until its panel changes it
+  const PaintView view = paintView(asset, brush);
+  const PointerStroke first = strokeOnP(asset, view, brush, view.pane.y + view.pane.height * 0.5);
+  const PointerStroke second = strokeOnP(asset, view, brush, view.pane.y + view.pane.height * 0.3);
+  ASSERT_GE(first.pixels.size(), 10u) << "the pane's middle shows P";
+  ASSERT_GE(second.pixels.size(), 3u);
+  std::set<uint32_t> faces;
+  for (const PolycubeHit& hit : first.hits) faces.insert(hit.face);
+  std::cout << "paint stroke: " << first.pixels.size() << " pixels over " << faces.size() << " base faces\n";
+  ASSERT_GE(faces.size(), 3u) << "the stroke crosses base-face edges";
+
+  const glm::dvec2 hide = first.pixels[first.pixels.size() / 2];
+  std::ofstream(dir / "paint.replay.json") << paintReplay(view, first, second, hide).json();
+  const ProcessResult run = runEditor({"--mesh", kMesh.string(), "--polycube", kPolycube.string(), "--levels", "2",
+                                       "--asset", (dir / "bunny.cubist").string(), "-o", dir.string(), "--replay",
+                                       (dir / "paint.replay.json").string()});
+  ASSERT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  const glm::ivec3 cell = asset.polycube->squareCell[asset.base.quadSquare[view.hit(asset, hide)->face]];
+  EXPECT_NE(run.out.find("cubist-edit: hid cell [" + std::to_string(cell.x) + ", " + std::to_string(cell.y) + ", " +
+                         std::to_string(cell.z) + "]"),
+            std::string::npos)
+      << run.out;
+
+  const editor::PaintOutputs out = editor::paintOutputs(dir);
+  const Asset painted = readAsset(out.asset);
+  ASSERT_TRUE(painted.paint && painted.polycube);
+  ASSERT_EQ(painted.paint->resolution, paint::kDefaultPaintResolution);
+  expectPaintedDiscs(painted, first, brush, view.radius);
+  expectSharedTexelsEqual(painted);
+  expectGolden(dir / "painted-over-p.png", "editor-paint-over-p");
+  expectGolden(dir / "hidden-cell.png", "editor-paint-hidden-cell");
+  expectGolden(dir / "morph.png", "editor-paint-morph");
+  expectAtlasRoundTrip(out, painted, dir);
 }
 
 }  // namespace
