@@ -405,9 +405,9 @@ void Editor::endDrag() {
 // where it has none. The document lasts until a new bake replaces it.
 void Editor::enterPaint() {
   if (!paint_) {
+    std::string name;
     try {
       std::optional<Asset> asset;
-      std::string name;
       if (baked_ && baked_->built) {
         asset = *baked_->built;
         name = baked_->asset.string();
@@ -429,6 +429,8 @@ void Editor::enterPaint() {
     }
     paintFramings_ = {framingOf(paint_->surface(0)), framingOf(paint_->surface(1))};
     paintShown_ = paintGeometryShown_ = UINT64_MAX;
+    std::cout << "cubist-edit: painting " << name << ": " << paint_->asset().base.quads.size() << " faces, "
+              << paint_->canvas().resolution() << " x " << paint_->canvas().resolution() << " texel cells a face\n";
   }
   mode_ = EditorMode::Paint;
 }

@@ -252,12 +252,14 @@ TEST(EditorReplay, DrawsTheBunnyStrokesAndBakesWhatTheContentFileBakes) {
   session.waitAndShoot(editor::ReplayWait::Bake, std::nullopt);
   session.keys({"A"});
   session.waitAndShoot(editor::ReplayWait::Idle, "baked-asset.png");
+  session.keys({"N"});  // Paint mode on the asset just baked (P's points from --polycube)
   const fs::path saved = dir / "drawn.strokes.json";
   const ProcessResult run = runEditor({"--mesh", kMesh.string(), "--polycube", kPolycube.string(), "--levels",
                                        std::to_string(kLevels), "--save", saved.string(), "-o", dir.string(),
                                        "--replay", session.write(dir / "bunny.replay.json").string()});
   ASSERT_EQ(run.exitCode, 0) << run.err;
   EXPECT_EQ(run.err, "");  // validation on: silent
+  EXPECT_NE(run.out.find("cubist-edit: painting " + (dir / "edited.cubist").string() + ": "), std::string::npos) << run.out;
 
   // The strokes as drawn: the same points (picked back from their own pixels), closed alike.
   const StrokeFile drawn = readStrokes(saved);
