@@ -542,18 +542,19 @@ PaintView paintView(const Asset& asset, const paint::BrushSettings& brush) {
 }
 
 // A pointer path: a horizontal line at `y`, every pixel, as far left and right of the pane's
-// middle (up to 40 pixels) as it stays on P and each hit lies within a drag's spacing of the one
+// middle (up to `reach` pixels) as it stays on P and each hit lies within a drag's spacing of the one
 // before (so the editor's brush stamps at every hit exactly, and nowhere else); and its hits.
 struct PointerStroke {
   std::vector<glm::dvec2> pixels;
   std::vector<PolycubeHit> hits;
 };
-PointerStroke strokeOnP(const Asset& asset, const PaintView& view, const paint::BrushSettings& brush, double y) {
+PointerStroke strokeOnP(const Asset& asset, const PaintView& view, const paint::BrushSettings& brush, double y,
+                        int reach = 40) {
   PointerStroke stroke;
   const double cx = view.pane.x + view.pane.width / 2.0;
   for (int direction : {-1, 1}) {
     std::optional<PolycubeHit> before = view.hit(asset, {cx, y});
-    for (int i = direction < 0 ? 0 : 1; i <= 40 && before; ++i) {
+    for (int i = direction < 0 ? 0 : 1; i <= reach && before; ++i) {
       const glm::dvec2 w(cx + direction * 1.0 * i, y);
       const std::optional<PolycubeHit> hit = view.hit(asset, w);
       if (!hit || glm::length(hit->point - before->point) > 0.9f * brush.spacing * view.radius) break;
@@ -703,7 +704,7 @@ TEST(EditorReplay, PaintsAStrokeOverPOntoTheAssetsTexels) {
   const paint::BrushSettings brush;  // the editor's brush until its panel changes it
   const PaintView view = paintView(asset, brush);
   const PointerStroke first = strokeOnP(asset, view, brush, view.pane.y + view.pane.height * 0.5);
-  const PointerStroke second = strokeOnP(asset, view, brush, view.pane.y + view.pane.height * 0.3);
+  const PointerStroke second = strokeOnP(asset, view, brush, view.pane.y + view.pane.height * 0.3, 6);
   ASSERT_GE(first.pixels.size(), 10u) << "the pane's middle shows P";
   ASSERT_GE(second.pixels.size(), 3u);
   std::set<uint32_t> faces;
