@@ -197,7 +197,9 @@ private:
   void beginPaint(const runtime::AppInput& input, std::size_t pane);
   void exportPaint();
   void updatePaint(runtime::AppWindow& window);
-  const Framing& framing(std::size_t pane) const { return mode_ == EditorMode::Paint ? paintFramings_[pane] : framings_[pane]; }
+  const Framing& framing(std::size_t pane) const {
+    return mode_ == EditorMode::Paint ? paintFramings_[pane] : framings_[pane];
+  }
   void drawOverlays();
   void drawPolyline(ImDrawList* list, std::size_t pane, const std::vector<glm::dvec3>& points, bool closed, ImU32 colour,
                     float thickness) const;
@@ -363,8 +365,9 @@ void Editor::continueDrag(const runtime::AppInput& input) {
   }
   if (drag.kind == Drag::Kind::Paint) {
     // Every frame the pointer is on the surface: the brush drags on from its last stamp.
-    const paint::Ray ray = paneRay(input.mouseX, input.mouseY, cameras_[drag.pane], panes_[drag.pane], framing(drag.pane));
-    if (const std::optional<paint::SurfaceHit> hit = paint_->pick(drag.pane, ray)) paint_->continueStroke(drag.pane, hit->point);
+    const std::size_t p = drag.pane;
+    const paint::Ray ray = paneRay(input.mouseX, input.mouseY, cameras_[p], panes_[p], framing(p));
+    if (const std::optional<paint::SurfaceHit> hit = paint_->pick(p, ray)) paint_->continueStroke(p, hit->point);
     return;
   }
   if (std::hypot(input.mouseX - drag.lastX, input.mouseY - drag.lastY) < kSketchSpacingPixels) return;
