@@ -77,6 +77,7 @@ struct BakeJob {
   std::mutex mutex;
   std::optional<Outcome> finished;
   std::chrono::steady_clock::time_point started;
+  std::string stage;  // the bake's stage now running (under `mutex`)
 
   ~BakeJob() {
     if (thread.joinable()) thread.join();
@@ -87,6 +88,7 @@ struct BakeJob {
     if (thread.joinable()) thread.join();
     running = true;
     started = std::chrono::steady_clock::now();
+    stage = "starting";  // the thread is not running: no lock needed
     thread = std::thread([this, settings = std::move(settings), strokes, dir]() mutable {
       Outcome outcome;
       try {
@@ -98,6 +100,10 @@ struct BakeJob {
         settings.outputPath = outcome.asset = dir / "edited.cubist";
         settings.reportPath = outcome.report = dir / "edited.report.json";
         settings.showProgress = false;
+        settings.onStage = [this](const std::string& name) {
+          std::lock_guard lock(mutex);
+          stage = name;
+        };
         validateBakeSettings(settings);
         WarningSink warnings(stderr);
         BakeResult result = bake(settings, warnings);
@@ -116,6 +122,11 @@ struct BakeJob {
       finished = std::move(outcome);
       running = false;
     });
+  }
+
+  std::string currentStage() {
+    std::lock_guard lock(mutex);
+    return stage;
   }
 
   std::optional<Outcome> take() {
@@ -621,7 +632,8 @@ void Editor::drawPanel() {
     if (!shown_->message.empty()) ImGui::TextWrapped("%s", shown_->message.c_str());
   }
   if (bake_.running)
-    ImGui::Text("baking: %.0f s", std::chrono::duration<double>(std::chrono::steady_clock::now() - bake_.started).count());
+    ImGui::Text("baking: %s, %.0f s", bake_.currentStage().c_str(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - bake_.started).count());
   if (baked_ && baked_->ok)
     ImGui::Text("bake: %zu faces, angle %.3f, area %.3f,\nHausdorff %.5f, %zu flipped (A: show)", baked_->baseFaces,
                 baked_->metrics.angleDistortion, baked_->metrics.areaDistortion, baked_->metrics.hausdorff,

@@ -73,9 +73,16 @@ protected:
     settings.outputPath = dir_ / "out.cubist";
     settings.reportPath = dir_ / "report.json";
     settings.automatic.simplifiedMapBar = bar;
+    std::vector<std::string> heard;  // the progress a caller such as the editor shows
+    settings.onStage = [&](const std::string& stage) { heard.push_back(stage); };
     cubist::runBake(settings);
     std::ifstream in(dir_ / "report.json");
-    return nlohmann::json::parse(in);
+    const nlohmann::json report = nlohmann::json::parse(in);
+    // Every stage of the kept bake was announced as it began (a compared bake's too, so more).
+    EXPECT_GE(heard.size(), report["stages"].size());
+    for (const auto& stage : report["stages"])
+      EXPECT_NE(std::find(heard.begin(), heard.end(), stage["name"].get<std::string>()), heard.end()) << stage["name"];
+    return report;
   }
 
   // Bakes `mesh` again with the polycube.json and strokes.json the last bake wrote beside

@@ -16,6 +16,7 @@ void StageTimer::begin(std::string name) {
   current_ = std::move(name);
   start_ = std::chrono::steady_clock::now();
   if (showProgress_) std::fprintf(stderr, "cubist-bake: %s...\n", current_.c_str());
+  if (onStage_) onStage_(current_);
 }
 
 void StageTimer::end() {

@@ -218,7 +218,7 @@ void morphStages(const BakeSettings& settings, BakeResult& result, StageTimer& t
 }
 
 BakeResult bakeOnce(const BakeSettings& settings, WarningSink& warnings) {
-  StageTimer timer(settings.showProgress);
+  StageTimer timer(settings.showProgress, settings.onStage);
   BakeResult result;
   result.mode = settings.mode;
   {

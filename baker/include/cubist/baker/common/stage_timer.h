@@ -1,6 +1,7 @@
 #pragma once
 // Per-stage wall time and peak resident memory, for report.json and tools/bench.
 #include <chrono>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,7 +16,9 @@ struct StageRecord {
 
 class StageTimer {
 public:
-  explicit StageTimer(bool showProgress) : showProgress_(showProgress) {}
+  // `onStage` (may be empty) hears each stage's name as it begins: an application's progress.
+  explicit StageTimer(bool showProgress, std::function<void(const std::string&)> onStage = {})
+      : showProgress_(showProgress), onStage_(std::move(onStage)) {}
   void begin(std::string name);
   void end();
   const std::vector<StageRecord>& records() const { return records_; }
@@ -23,6 +26,7 @@ public:
 
 private:
   bool showProgress_;
+  std::function<void(const std::string&)> onStage_;
   std::string current_;
   std::chrono::steady_clock::time_point start_;
   std::vector<StageRecord> records_;

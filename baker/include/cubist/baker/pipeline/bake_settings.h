@@ -2,6 +2,7 @@
 // Everything a bake is asked to do, resolved once into typed values (the command line, a test
 // or a tool fills it in); validateBakeSettings checks it before any work starts.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -102,6 +103,9 @@ struct BakeSettings {
   MapAblations ablations;
   ExtraOutputs extras;
   bool showProgress = false;  // one line per stage on stderr
+  // Called with each stage's name as it begins, on the bake's thread (the editor's progress);
+  // never part of what the asset depends on.
+  std::function<void(const std::string& stage)> onStage;
 };
 
 inline constexpr int kMaxLevels = 7;
