@@ -39,14 +39,8 @@ uint32_t cellColor(const paint::PaintCanvas& canvas, uint32_t face, uint32_t i0,
 }  // namespace
 
 paint::Ray paneRay(double x, double y, const runtime::PaneCamera& camera, const PaneRect& pane, const Framing& framing) {
-  const glm::dmat4 inverse = glm::inverse(glm::dmat4(runtime::paneViewProjection(camera, pane.aspect(), framing.radius)));
-  const double nx = 2.0 * (x - pane.x) / pane.width - 1.0, ny = 2.0 * (y - pane.y) / pane.height - 1.0;
-  const auto unproject = [&](double z) {
-    const glm::dvec4 p = inverse * glm::dvec4(nx, ny, z, 1.0);
-    return glm::dvec3(p) / p.w;
-  };
-  const glm::dvec3 nearPoint = unproject(0.0), farPoint = unproject(1.0);
-  return {glm::vec3(nearPoint), glm::vec3(farPoint - nearPoint)};
+  const WindowRay ray = windowRay(x, y, camera, pane, framing);
+  return {glm::vec3(ray.origin), glm::vec3(ray.direction)};
 }
 
 Framing framingOf(const paint::PaintSurface& surface) {

@@ -78,9 +78,8 @@ std::optional<glm::dvec3> projectToWindow(const glm::dvec3& point, const runtime
   return glm::dvec3(pane.x + (ndc.x + 1.0) * 0.5 * pane.width, pane.y + (ndc.y + 1.0) * 0.5 * pane.height, ndc.z);
 }
 
-std::optional<RayHit> pickSurface(const SurfaceQuery& surface, double x, double y, const runtime::PaneCamera& camera,
-                                  const PaneRect& pane, const Framing& framing) {
-  if (!pane.contains(x, y)) return std::nullopt;
+WindowRay windowRay(double x, double y, const runtime::PaneCamera& camera, const PaneRect& pane,
+                    const Framing& framing) {
   const glm::dmat4 inverse = glm::inverse(glm::dmat4(runtime::paneViewProjection(camera, pane.aspect(), framing.radius)));
   const double nx = 2.0 * (x - pane.x) / pane.width - 1.0, ny = 2.0 * (y - pane.y) / pane.height - 1.0;
   const auto unproject = [&](double z) {
@@ -88,7 +87,14 @@ std::optional<RayHit> pickSurface(const SurfaceQuery& surface, double x, double 
     return glm::dvec3(p) / p.w;
   };
   const glm::dvec3 nearPoint = unproject(0.0), farPoint = unproject(1.0);
-  return surface.intersect(nearPoint, farPoint - nearPoint, 0.0, 1.0);
+  return {nearPoint, farPoint - nearPoint};
+}
+
+std::optional<RayHit> pickSurface(const SurfaceQuery& surface, double x, double y, const runtime::PaneCamera& camera,
+                                  const PaneRect& pane, const Framing& framing) {
+  if (!pane.contains(x, y)) return std::nullopt;
+  const WindowRay ray = windowRay(x, y, camera, pane, framing);
+  return surface.intersect(ray.origin, ray.direction, 0.0, 1.0);
 }
 
 }  // namespace cubist::editor

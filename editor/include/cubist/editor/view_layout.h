@@ -42,6 +42,14 @@ runtime::PaneCamera presetCamera(ViewPreset preset, const Framing& framing, floa
 std::optional<glm::dvec3> projectToWindow(const glm::dvec3& point, const runtime::PaneCamera& camera,
                                           const PaneRect& pane, const Framing& framing);
 
+// The ray under window pixel (x, y) of the pane, from the near plane (origin) to the far plane
+// (origin + direction).
+struct WindowRay {
+  glm::dvec3 origin, direction;
+};
+WindowRay windowRay(double x, double y, const runtime::PaneCamera& camera, const PaneRect& pane,
+                    const Framing& framing);
+
 // The first surface point under window pixel (x, y) of the pane; nullopt where the ray misses.
 std::optional<RayHit> pickSurface(const SurfaceQuery& surface, double x, double y, const runtime::PaneCamera& camera,
                                   const PaneRect& pane, const Framing& framing);
