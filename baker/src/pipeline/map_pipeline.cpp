@@ -202,8 +202,7 @@ PolycubeMapResult buildPolycubeMap(const SnappedStrokes& snapped, const Polycube
       refineOnce(options.relaxation.carryThroughPatches);
     }
     // Each carrying to a finer level turns a folded cell into four and folds a few more where
-    // M is thin for the coarse cells, so the folds are undone on every level before the next:
-    // the automatic knight's folds 49 -> 13, the armadillo's 23 -> 16, the rest unchanged.
+    // M is thin for the coarse cells, so the folds are undone on every level before the next.
     const auto untangleHere = [&] {
       if (options.untangle && level < options.levels) untangleMap(snapped.mesh, result.grid, result.map, options.untangling);
     };

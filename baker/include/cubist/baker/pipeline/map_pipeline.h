@@ -50,9 +50,9 @@ struct PolycubeMapOptions {
   RelaxationOptions relaxation;
   bool relax = false;
   // A map carried to another polycube (carryPolycubeMap) is smoothed, before its untangling,
-  // only at its filled vertices and this many rings around them (the filling compresses M's
-  // part under a flattened step; at 16 rings and 100 steps the zero-input knight's, cow's and
-  // armadillo's angle distortion is 0.003 lower; the whole smoothing took 6 s more on the knight).
+  // only at its filled vertices and this many rings around them: the filling compresses M's
+  // part under a flattened step, and smoothing the whole map costs seconds for no better map
+  // (docs/design/map-carrying.md).
   int carrySmoothingRings = 16;
   int carrySmoothingSteps = 100;
   // Pair P's lattice vertices with their nearest mesh points as extra samples (where they
