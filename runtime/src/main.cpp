@@ -272,10 +272,7 @@ int run(Arguments& a, cubist::runtime::ValidationLog& log) {
     cubist::runtime::FrameStats stats;
     cubist::runtime::RgbaImage image = cubist::runtime::renderOffscreen(asset, a.render, a.gpu, &stats);
     cubist::runtime::writePng(a.output, image);
-    std::cout << a.output << '\n';
-    if (a.render.color == cubist::runtime::ColorMode::Irregular)
-      std::cout << stats.regularPatches << " of " << stats.regularPatches + stats.gregoryPatches
-                << " patches Regular (" << std::lround(100.0 * stats.regularShare()) << "%)\n";
+    std::cout << a.output << '\n';  // alone: scripts and the golden tests read it (the Regular share is in --stats)
     if (a.stats) stats.writeJson(std::cout);
   } else {
     cubist::runtime::WindowOptions window;
