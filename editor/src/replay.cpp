@@ -107,11 +107,7 @@ Replay parseReplay(std::string_view text, const std::string& source) {
 }
 
 Replay readReplay(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseReplay(text.str(), path.string());
+  return parseReplay(readTextFile(path, "cannot be read"), path.string());
 }
 
 std::string Replay::json() const {

@@ -346,11 +346,7 @@ Polycube unsimplifiedPolycube(const Polycube& polycube) {
 }
 
 Polycube readPolycube(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open the polycube file; check the path");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parsePolycube(text.str(), path.string());
+  return parsePolycube(readTextFile(path, "cannot open the polycube file; check the path"), path.string());
 }
 
 PolycubeSurface buildPolycubeSurface(const Polycube& polycube, const std::string& source) {

@@ -1,10 +1,21 @@
 #include "cubist/engine/versioned_json.h"
 
+#include <fstream>
+#include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "cubist/engine/error.h"
 
 namespace cubist {
+
+std::string readTextFile(const std::filesystem::path& path, const std::string& cannotOpen) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": " + cannotOpen);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
 nlohmann::json parseVersionedJson(std::string_view text, const std::string& source, const std::string& format,
                                   int version, const std::string& kind) {

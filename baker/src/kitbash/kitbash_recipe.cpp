@@ -159,11 +159,7 @@ KitbashRecipe parseKitbashRecipe(std::string_view text, const std::filesystem::p
 }
 
 KitbashRecipe readKitbashRecipe(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open the kitbash recipe; check the path");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseKitbashRecipe(text.str(), path);
+  return parseKitbashRecipe(readTextFile(path, "cannot open the kitbash recipe; check the path"), path);
 }
 
 }  // namespace cubist

@@ -101,11 +101,7 @@ StrokeFile parseStrokes(std::string_view text, const std::string& source) {
 }
 
 StrokeFile readStrokes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open the strokes file; check the path");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseStrokes(text.str(), path.string());
+  return parseStrokes(readTextFile(path, "cannot open the strokes file; check the path"), path.string());
 }
 
 // ---- crossings ------------------------------------------------------------------------------

@@ -136,11 +136,7 @@ PaintScript parsePaintScript(std::string_view text, const std::string& source) {
 }
 
 PaintScript readPaintScript(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open the paint script");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parsePaintScript(text.str(), path.string());
+  return parsePaintScript(readTextFile(path, "cannot open the paint script"), path.string());
 }
 
 ScriptResult runPaintScript(const PaintScript& script, Asset& asset, PaintCanvas& canvas, const std::string& source) {
